@@ -1,0 +1,7 @@
+add_subdirectory(runner)
+add_subdirectory(cli)
+file(GLOB famc_micro_srcs "${CMAKE_CURRENT_SOURCE_DIR}/micro/*_bench.cc")
+if(FAMC_BUILD_BENCHMARKS AND famc_micro_srcs)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(micro)
+endif()

@@ -1,0 +1,4 @@
+# The famcbench command-line tool: main.cc plus one file per subcommand.
+file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
+add_executable(famcbench ${srcs})
+target_link_libraries(famcbench PRIVATE famc_runner famc_codec CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,1 @@
+famc_add_library(famc_runner famc_codec nlohmann_json::nlohmann_json)

@@ -1,0 +1,13 @@
+# The codec, one library per pipeline stage (STYLE.md "The house");
+# dependencies point one way: core <- mesh <- stages <- pipeline.
+add_subdirectory(core)
+add_subdirectory(mesh)
+add_subdirectory(io)
+add_subdirectory(entropy)
+add_subdirectory(metrics)
+add_subdirectory(pipeline)
+
+# The codec as one target.
+add_library(famc_codec INTERFACE)
+target_link_libraries(famc_codec INTERFACE
+  famc_core famc_mesh famc_io famc_entropy famc_metrics famc_pipeline)

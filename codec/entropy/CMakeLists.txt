@@ -1,0 +1,1 @@
+famc_add_library(famc_entropy famc_core)

@@ -1,0 +1,1 @@
+famc_add_library(famc_io famc_mesh OpenMP::OpenMP_CXX)

@@ -1,0 +1,1 @@
+famc_add_library(famc_pipeline famc_io famc_entropy famc_metrics)

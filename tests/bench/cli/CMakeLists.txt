@@ -1,0 +1,4 @@
+famc_add_test_dir(test_cli famc_codec)
+if(TARGET test_cli)
+  add_dependencies(test_cli famcbench)
+endif()

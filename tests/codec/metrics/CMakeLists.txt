@@ -1,0 +1,1 @@
+famc_add_test_dir(test_metrics famc_metrics famc_io)
