@@ -2,14 +2,52 @@
 // file and registers itself through commands.h.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <utility>
+#include <vector>
+
+#include "bench/cli/commands.h"
+
+namespace famc::cli {
+
+int ReportError(const Status& status) {
+  std::cerr << "famcbench: error: " << status.ToString() << "\n";
+  return status.code() == StatusCode::kInternal ? 1 : 2;
+}
+
+}  // namespace famc::cli
 
 int main(int argc, char** argv) {
+  using namespace famc::cli;
   CLI::App app{"famcbench: rate-distortion benchmarking of animated-mesh coders (MPEG-4 FAMC)"};
   app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, CommandRunner>> commands;
+  auto add = [&](CommandRunner (*adder)(CLI::App&)) {
+    const size_t before = app.get_subcommands({}).size();
+    CommandRunner run = adder(app);
+    const auto subs = app.get_subcommands({});
+    if (subs.size() > before) commands.emplace_back(subs.back(), std::move(run));
+  };
+  add(&AddInfoCommand);
+  add(&AddEncodeCommand);
+  add(&AddDecodeCommand);
+  add(&AddMetricsCommand);
+  add(&AddConvertCommand);
+  add(&AddBdrateCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // --help prints and exits 0; a usage error exits 2 like any bad input.
     return app.exit(e) == 0 ? 0 : 2;
   }
-  return 0;
+  for (auto& [sub, run] : commands) {
+    if (sub->parsed()) {
+      try {
+        return run();
+      } catch (const std::exception& e) {
+        std::cerr << "famcbench: internal error: " << e.what() << "\n";
+        return 1;
+      }
+    }
+  }
+  return 2;
 }
