@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The test command of the README (and of .ci/run): installs what is missing,
+# fetches the data the integration tests read, builds the whole project with
+# AddressSanitizer + UndefinedBehaviorSanitizer and runs every test through
+# ctest. Any test failure or sanitizer report fails it (non-zero exit).
+#
+#   scripts/test.sh            build folder: build-asan/ (override: FAMC_TEST_BUILD_DIR)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${FAMC_TEST_BUILD_DIR:-$ROOT/build-asan}"
+JOBS="${FAMC_JOBS:-2}"
+
+"$ROOT/scripts/install-deps.sh"
+"$ROOT/scripts/fetch-data.sh"
+
+# -O1 keeps the sanitized suite fast enough; the sanitizers abort on the first report.
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFAMC_SANITIZE=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DFAMC_DATA_DIR="$ROOT/data" >/dev/null
+cmake --build "$BUILD" -j"$JOBS"
+
+export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+cd "$BUILD"
+ctest --output-on-failure -j"$JOBS" --timeout 900
