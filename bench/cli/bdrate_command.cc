@@ -1,11 +1,170 @@
-// STUB: replaced by the real `famcbench bdrate` subcommand.
+// famcbench bdrate ANCHOR.csv TEST.csv: Bjøntegaard delta rate and quality
+// of one RD curve against another (DESIGN.md §8, bench/runner/bdrate.h).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "bench/cli/commands.h"
+#include "bench/runner/bdrate.h"
+#include "bench/runner/curve.h"
 
 namespace famc::cli {
+namespace {
+
+struct BdrateArgs {
+  std::string anchor;
+  std::string test;
+  bool error = false;
+  bool quality = false;
+  std::vector<std::string> methods;
+  double min_overlap = BdOptions{}.warn_overlap_below;
+  bool json = false;
+};
+
+std::string Fixed(double v, const char* fmt) {
+  if (v != v) return "n/a";  // NaN: BD-quality undefined (warned)
+  char buf[48];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+Status RunBdrate(const BdrateArgs& args) {
+  const ValueKind kind = args.error ? ValueKind::kError : ValueKind::kQuality;
+  // Methods in the order asked, without repeats; "all" expands in place.
+  std::vector<BdMethod> methods;
+  std::set<BdMethod> seen;
+  auto add = [&](BdMethod m) {
+    if (seen.insert(m).second) methods.push_back(m);
+  };
+  for (const std::string& name : args.methods) {
+    if (name == "all") {
+      for (BdMethod m : {BdMethod::kPchip, BdMethod::kCubic, BdMethod::kAkima}) add(m);
+    } else {
+      ASSIGN_OR_RETURN(const BdMethod m, ParseBdMethod(name));
+      add(m);
+    }
+  }
+  if (methods.empty()) add(BdMethod::kPchip);
+
+  BdOptions options;
+  options.anchor_name = args.anchor;
+  options.test_name = args.test;
+  options.warn_overlap_below = args.min_overlap;
+  RETURN_IF_ERROR(options.Validate());
+  ASSIGN_OR_RETURN(const std::vector<RdPoint> anchor, ReadRdCsv(args.anchor, kind));
+  ASSIGN_OR_RETURN(const std::vector<RdPoint> test, ReadRdCsv(args.test, kind));
+
+  // Compute everything first so a failing method prints nothing at all.
+  std::vector<BdResult> results;
+  for (BdMethod m : methods) {
+    ASSIGN_OR_RETURN(BdResult r, ComputeBdRate(anchor, test, kind, m, options));
+    results.push_back(std::move(r));
+  }
+
+  const std::string quality_unit =
+      kind == ValueKind::kError ? "dB of -10*log10(error)" : "units of the value column";
+  std::set<std::string> printed;
+  for (size_t i = 0; i < methods.size(); ++i) {
+    for (const std::string& w : results[i].warnings) {
+      // The overlap warnings are the same for every method: print each once.
+      if (printed.insert(w).second) std::cerr << "famcbench: warning: " << w << "\n";
+    }
+  }
+
+  if (args.json) {
+    nlohmann::json out;
+    out["anchor"] = args.anchor;
+    out["test"] = args.test;
+    out["anchor_points"] = anchor.size();
+    out["test_points"] = test.size();
+    out["value_kind"] = ValueKindName(kind);
+    out["quality_axis"] = kind == ValueKind::kError ? "-10*log10(error)" : "value";
+    out["bd_quality_unit"] = quality_unit;
+    nlohmann::json list = nlohmann::json::array();
+    for (size_t i = 0; i < methods.size(); ++i) {
+      const BdResult& r = results[i];
+      nlohmann::json j;
+      j["method"] = BdMethodName(methods[i]);
+      j["bd_rate_percent"] = r.bd_rate_percent;
+      j["bd_quality"] = r.bd_quality;  // NaN is written as null
+      j["overlap_fraction"] = r.overlap_fraction;
+      j["rate_overlap_fraction"] = r.rate_overlap_fraction;
+      j["warnings"] = r.warnings;
+      list.push_back(std::move(j));
+    }
+    out["results"] = std::move(list);
+    std::cout << out.dump(2) << "\n";
+    return Status::Ok();
+  }
+
+  std::cout << "anchor: " << args.anchor << " (" << anchor.size() << " points)\n"
+            << "test:   " << args.test << " (" << test.size() << " points)\n"
+            << "value:  " << ValueKindName(kind)
+            << (kind == ValueKind::kError ? " (lower is better; Q = -10*log10(error))\n"
+                                          : " (higher is better; Q = value)\n")
+            << "BD-quality in " << quality_unit << "\n\n";
+  std::printf("%-7s %12s %12s %10s %13s\n", "method", "BD-rate[%]", "BD-quality", "Q-overlap",
+              "rate-overlap");
+  std::fflush(stdout);
+  for (size_t i = 0; i < methods.size(); ++i) {
+    const BdResult& r = results[i];
+    std::printf("%-7s %12s %12s %9s%% %12s%%\n", BdMethodName(methods[i]),
+                Fixed(r.bd_rate_percent, "%+.4f").c_str(), Fixed(r.bd_quality, "%+.4f").c_str(),
+                Fixed(100 * r.overlap_fraction, "%.1f").c_str(),
+                Fixed(100 * r.rate_overlap_fraction, "%.1f").c_str());
+  }
+  std::printf("\nBD-rate < 0: the test needs fewer bits for the same quality; "
+              "BD-quality > 0: the test is better at the same rate.\n");
+  std::fflush(stdout);
+  return Status::Ok();
+}
+
+}  // namespace
 
 CommandRunner AddBdrateCommand(CLI::App& app) {
-  app.add_subcommand("bdrate", "(not built yet)");
-  return [] { return ReportError(UnimplementedError("bdrate is not built yet")); };
+  auto args = std::make_shared<BdrateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bdrate",
+      "Bjontegaard delta rate (BD-rate, %) and delta quality of TEST against ANCHOR (DESIGN.md "
+      "section 8). Each CSV has a header line, then one 'rate,value' point a line (any order, "
+      "blank lines ignored); both files must use the same rate unit (kbps, bpvf, bytes).");
+  cmd->add_option("anchor", args->anchor, "CSV of the anchor (reference) curve")
+      ->required()
+      ->type_name("ANCHOR.csv");
+  cmd->add_option("test", args->test, "CSV of the tested curve")->required()->type_name("TEST.csv");
+  CLI::Option* quality = cmd->add_flag(
+      "--quality", args->quality,
+      "the value column is a quality, higher is better (PSNR in dB, ...); the default");
+  CLI::Option* error = cmd->add_flag(
+      "--error", args->error,
+      "the value column is an error, lower is better and > 0 (KG, RMSE, Da); it is mapped to "
+      "Q = -10*log10(error), and BD-quality is then in dB of that Q (+1 = 0.794x the error)");
+  error->excludes(quality);
+  cmd->add_option("--method", args->methods,
+                  "curve fit: pchip (piecewise cubic Hermite, JCT-VC/JVET, the default; >= 2 "
+                  "points), cubic (least-squares cubic polynomial, VCEG-M33; >= 4 points), akima "
+                  "(>= 2 points) or all; repeat the option or give a comma list for several")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->delimiter(',')
+      ->check(CLI::IsMember({"pchip", "cubic", "akima", "all"}))
+      ->type_name("NAME");
+  cmd->add_option("--min-overlap", args->min_overlap,
+                  "warn when the curves' ranges overlap by less than this fraction (0..1) of "
+                  "their union, on the quality axis (BD-rate) or the log-rate axis (BD-quality)")
+      ->capture_default_str()
+      ->type_name("FRACTION");
+  cmd->add_flag("--json", args->json,
+                "print one JSON object (bd_rate_percent, bd_quality, overlap fractions and "
+                "warnings per method) instead of the table; warnings also go to stderr");
+  return [args] {
+    const Status s = RunBdrate(*args);
+    return s.ok() ? 0 : ReportError(s);
+  };
 }
 
 }  // namespace famc::cli

@@ -1,11 +1,43 @@
-// STUB: replaced by the real `famcbench convert` subcommand.
+// famcbench convert IN OUT: change the file format of an animation.
+#include <memory>
+
+#include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
 
 namespace famc::cli {
+namespace {
+
+struct ConvertArgs {
+  std::string input;
+  std::string output;
+  InputFlags input_flags;
+};
+
+Status RunConvert(const ConvertArgs& args) {
+  ASSIGN_OR_RETURN(const AnimationFormat out_format, FormatFromPath(args.output));
+  if (out_format == AnimationFormat::kFamc)
+    return InvalidArgumentError(args.output + ": use `famcbench encode --coder none` to write a .famc stream");
+  if (out_format == AnimationFormat::kMd2)
+    return InvalidArgumentError(args.output + ": MD2 is read-only");
+  ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.input, args.input_flags));
+  return WriteAnimation(animation, args.output);
+}
+
+}  // namespace
 
 CommandRunner AddConvertCommand(CLI::App& app) {
-  app.add_subcommand("convert", "(not built yet)");
-  return [] { return ReportError(UnimplementedError("convert is not built yet")); };
+  auto args = std::make_shared<ConvertArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "convert", "Convert an animation between formats (positions are written as float32)");
+  cmd->add_option("IN", args->input,
+                  "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file, or .famc: decoded)")
+      ->required();
+  cmd->add_option("OUT", args->output,
+                  "output: .pc2, .mdd, or an OBJ printf pattern such as out/f_%04d.obj "
+                  "(written atomically)")
+      ->required();
+  AddInputFlags(cmd, &args->input_flags);
+  return [args] { return RunCommand([&] { return RunConvert(*args); }); };
 }
 
 }  // namespace famc::cli

@@ -1,11 +1,42 @@
-// STUB: replaced by the real `famcbench decode` subcommand.
+// famcbench decode IN.famc -o OUT
+#include <memory>
+
+#include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
+#include "codec/core/file_io.h"
+#include "codec/pipeline/pipeline.h"
 
 namespace famc::cli {
+namespace {
+
+struct DecodeArgs {
+  std::string input;
+  std::string output;
+};
+
+Status RunDecode(const DecodeArgs& args) {
+  ASSIGN_OR_RETURN(const AnimationFormat in_format, FormatFromPath(args.input));
+  if (in_format != AnimationFormat::kFamc)
+    return InvalidArgumentError(args.input + ": the input of decode must be a .famc stream");
+  ASSIGN_OR_RETURN(const AnimationFormat out_format, FormatFromPath(args.output));
+  if (out_format == AnimationFormat::kFamc || out_format == AnimationFormat::kMd2)
+    return InvalidArgumentError(args.output + ": decode writes .pc2, .mdd or an OBJ pattern");
+  ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(args.input));
+  ASSIGN_OR_RETURN(const Animation animation, Decode(bytes, args.input));
+  return WriteAnimation(animation, args.output);
+}
+
+}  // namespace
 
 CommandRunner AddDecodeCommand(CLI::App& app) {
-  app.add_subcommand("decode", "(not built yet)");
-  return [] { return ReportError(UnimplementedError("decode is not built yet")); };
+  auto args = std::make_shared<DecodeArgs>();
+  CLI::App* cmd = app.add_subcommand("decode", "Decode a .famc stream from its bytes alone");
+  cmd->add_option("IN", args->input, "input .famc stream")->required();
+  cmd->add_option("-o,--output", args->output,
+                  "output animation: .pc2, .mdd, or an OBJ printf pattern such as "
+                  "out/f_%04d.obj (frames numbered from 1; written atomically)")
+      ->required();
+  return [args] { return RunCommand([&] { return RunDecode(*args); }); };
 }
 
 }  // namespace famc::cli

@@ -1,11 +1,83 @@
-// STUB: replaced by the real `famcbench encode` subcommand.
+// famcbench encode IN -o OUT.famc --coder NAME [--set key=value ...]
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
+#include "codec/core/file_io.h"
+#include "codec/pipeline/pipeline.h"
 
 namespace famc::cli {
+namespace {
+
+struct EncodeArgs {
+  std::string input;
+  std::string output;
+  std::string coder;
+  std::vector<std::string> settings;
+  double fps = 0;  // 0: the input's own (25 unless the format records one)
+  InputFlags input_flags;
+};
+
+Status RunEncode(const EncodeArgs& args) {
+  ASSIGN_OR_RETURN(const AnimationFormat out_format, FormatFromPath(args.output));
+  if (out_format != AnimationFormat::kFamc)
+    return InvalidArgumentError(args.output + ": the output of encode must be a .famc file");
+  // Options before input: a typo in --coder/--set fails fast.
+  std::vector<CoderParamValue> settings;
+  for (const std::string& s : args.settings) {
+    ASSIGN_OR_RETURN(CoderParamValue kv, ParseKeyValue(s));
+    settings.push_back(std::move(kv));
+  }
+  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder,
+                   CoderRegistry::Builtin().Create(args.coder, settings));
+  if (args.fps < 0 || !std::isfinite(args.fps))
+    return InvalidArgumentError("--fps " + std::to_string(args.fps) + ": must be > 0");
+
+  ASSIGN_OR_RETURN(Animation animation, LoadAnimation(args.input, args.input_flags));
+  if (args.fps > 0) animation.mutable_metadata().fps = args.fps;
+  const auto start = std::chrono::steady_clock::now();
+  ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(animation, *coder));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  RateOptions rate_options;
+  rate_options.fps = animation.metadata().fps;
+  ASSIGN_OR_RETURN(const RateFigures rate,
+                   ComputeRate(encoded.stream_bytes, animation.num_vertices(),
+                               animation.num_frames(), rate_options));
+  RETURN_IF_ERROR(WriteFileAtomic(args.output, encoded.bytes));
+  char line[512];
+  std::snprintf(line, sizeof(line),
+                "%s: %llu bytes, %.3f kbps (%.3f with frame 0), %.4f bpvf, coder %s, "
+                "encode %.3f s\n",
+                args.output.c_str(), static_cast<unsigned long long>(rate.bytes), rate.kbps,
+                rate.kbps_with_frame0, rate.bpvf, encoded.descriptor.c_str(), seconds);
+  std::cout << line;
+  return Status::Ok();
+}
+
+}  // namespace
 
 CommandRunner AddEncodeCommand(CLI::App& app) {
-  app.add_subcommand("encode", "(not built yet)");
-  return [] { return ReportError(UnimplementedError("encode is not built yet")); };
+  auto args = std::make_shared<EncodeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "encode", "Encode an animation into a .famc stream and print bytes, kbps and encode time");
+  cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file)")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically)")
+      ->required();
+  cmd->add_option("--coder", args->coder, "coder name (known: none; required)")->required();
+  cmd->add_option("--set", args->settings,
+                  "coder parameter key=value, repeatable (units, defaults and ranges: the "
+                  "coder's parameter table; unknown keys are errors)")
+      ->allow_extra_args(false);
+  cmd->add_option("--fps", args->fps,
+                  "frames per second recorded in the stream and used for kbps, Hz "
+                  "(default: the input's, 25 when the format has none)");
+  AddInputFlags(cmd, &args->input_flags);
+  return [args] { return RunCommand([&] { return RunEncode(*args); }); };
 }
 
 }  // namespace famc::cli

@@ -1,0 +1,49 @@
+#include "bench/cli/cli_util.h"
+
+#include <iostream>
+
+#include "bench/cli/commands.h"
+#include "codec/core/file_io.h"
+#include "codec/pipeline/pipeline.h"
+
+namespace famc::cli {
+
+void AddInputFlags(CLI::App* cmd, InputFlags* flags) {
+  cmd->add_option("--mesh", flags->mesh,
+                  "OBJ file whose faces give the triangles of a .pc2/.mdd input (default: none; "
+                  "its vertex count must equal the cache's)");
+  cmd->add_flag("--mdd-skip-rest-block", flags->mdd_skip_rest_block,
+                "accept an .mdd input that has the extra rest-pose block of old Blender "
+                "exporters, dropping that block (default: off, such a file is an error)");
+}
+
+StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags) {
+  ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
+  if (format == AnimationFormat::kFamc) {
+    if (!flags.mesh.empty())
+      return InvalidArgumentError(path + ": --mesh does not apply to a .famc stream (it carries its triangles)");
+    ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
+    return Decode(bytes, path);
+  }
+  ReadOptions options;
+  options.mesh_path = flags.mesh;
+  options.mdd_skip_rest_block = flags.mdd_skip_rest_block;
+  return ReadAnimation(path, options);
+}
+
+std::string FormatName(const std::string& path) {
+  auto format = FormatFromPath(path);
+  return format.ok() ? AnimationFormatName(*format) : "unknown";
+}
+
+void PrintFigures(const FiguresJson& figures, bool as_json) {
+  if (as_json) std::cout << figures.dump(2) << "\n";
+  else std::cout << FiguresText(figures);
+}
+
+int RunCommand(const std::function<Status()>& body) {
+  const Status s = body();
+  return s.ok() ? 0 : ReportError(s);
+}
+
+}  // namespace famc::cli

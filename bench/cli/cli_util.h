@@ -1,0 +1,38 @@
+// Helpers shared by the famcbench subcommands: the input flags every reading
+// command has, loading any input (a .famc is decoded), and printing figures.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "bench/runner/figures_json.h"
+#include "codec/core/status.h"
+#include "codec/io/animation_io.h"
+#include "codec/mesh/animation.h"
+
+namespace famc::cli {
+
+// Flags of every command that reads an animation.
+struct InputFlags {
+  std::string mesh;                  // companion OBJ with the triangles of a PC2/MDD input
+  bool mdd_skip_rest_block = false;  // accept an MDD with the old extra rest-pose block
+};
+
+// Adds --mesh and --mdd-skip-rest-block to `cmd`, bound to `flags` (which
+// must outlive the parse).
+void AddInputFlags(CLI::App* cmd, InputFlags* flags);
+
+// Reads `path` with ReadAnimation, or, for a .famc stream, decodes it (then
+// --mesh is refused: a stream carries its own triangles). Errors name the file.
+StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags);
+
+// The format name of `path` ("obj", "pc2", ...) for the figures.
+std::string FormatName(const std::string& path);
+
+// Prints `figures` to stdout: pretty JSON, or FiguresText lines.
+void PrintFigures(const FiguresJson& figures, bool as_json);
+
+// Runs `body`; returns 0 on OK, else ReportError's exit status.
+int RunCommand(const std::function<Status()>& body);
+
+}  // namespace famc::cli

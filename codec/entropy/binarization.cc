@@ -1,0 +1,24 @@
+#include "codec/entropy/binarization.h"
+
+#include <string>
+
+namespace famc {
+
+Status UegConfig::Validate() const {
+  if (k > kMaxUegOrder) {
+    return InvalidArgumentError("UegConfig.k = " + std::to_string(k) + " outside 0.." +
+                                std::to_string(kMaxUegOrder));
+  }
+  if (cutoff > kMaxUegCutoff) {
+    return InvalidArgumentError("UegConfig.cutoff = " + std::to_string(cutoff) +
+                                " outside 0.." + std::to_string(kMaxUegCutoff));
+  }
+  if (prefix_contexts < 1 || prefix_contexts > kMaxPrefixContexts) {
+    return InvalidArgumentError("UegConfig.prefix_contexts = " +
+                                std::to_string(prefix_contexts) + " outside 1.." +
+                                std::to_string(kMaxPrefixContexts));
+  }
+  return Status::Ok();
+}
+
+}  // namespace famc

@@ -1,0 +1,66 @@
+#include "codec/pipeline/pipeline.h"
+
+namespace famc {
+
+StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder) {
+  const std::string what =
+      animation.metadata().source.empty() ? "animation" : animation.metadata().source;
+  RETURN_IF_ERROR(animation.Validate(what));
+  RETURN_IF_ERROR(coder.Validate());
+  auto encoded = coder.Encode(animation);
+  if (!encoded.ok()) return encoded.status().WithPrefix(what);
+  EncoderOutput& out = *encoded;
+
+  StreamHeader header;
+  header.num_vertices = animation.num_vertices();
+  header.num_frames = animation.num_frames();
+  header.num_triangles = animation.num_triangles();
+  header.fps = animation.metadata().fps;
+  header.coder_id = coder.id();
+  header.coder_name = coder.name();
+  header.coder_params = coder.Values();
+  auto bytes = SerializeStream(header, out.chunks);
+  if (!bytes.ok()) return bytes.status().WithPrefix(what);
+
+  EncodedStream result;
+  result.bytes = std::move(bytes).value();
+  // Counted from the serialized bytes, exactly as InspectStream counts them.
+  ASSIGN_OR_RETURN(const ParsedStream parsed, ParseStream(result.bytes, what));
+  result.stream_bytes = CountStreamBytes(parsed);
+  result.reconstruction = std::move(out.reconstruction);
+  result.descriptor = coder.Descriptor();
+  return result;
+}
+
+StatusOr<Animation> Decode(std::span<const uint8_t> bytes, const std::string& name_for_errors,
+                           const CoderRegistry& registry) {
+  ASSIGN_OR_RETURN(const ParsedStream stream, ParseStream(bytes, name_for_errors));
+  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.FromStreamHeader(stream));
+  ASSIGN_OR_RETURN(Animation decoded, coder->Decode(stream));
+  const StreamHeader& h = stream.header;
+  if (decoded.num_vertices() != h.num_vertices || decoded.num_frames() != h.num_frames ||
+      decoded.num_triangles() != h.num_triangles) {
+    return CorruptStreamError(name_for_errors + ": coder '" + h.coder_name +
+                              "' decoded a different V, F or T than the header's");
+  }
+  decoded.mutable_metadata().source = name_for_errors;
+  decoded.mutable_metadata().fps = h.fps;
+  return decoded;
+}
+
+StatusOr<StreamInfo> InspectStream(std::span<const uint8_t> bytes, const std::string& name_for_errors,
+                                   const CoderRegistry& registry) {
+  ASSIGN_OR_RETURN(const ParsedStream stream, ParseStream(bytes, name_for_errors));
+  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.FromStreamHeader(stream));
+  StreamInfo info;
+  info.header = stream.header;
+  info.descriptor = coder->Descriptor();
+  info.total_bytes = stream.total_bytes;
+  info.header_bytes = stream.header_bytes;
+  for (const ParsedChunk& c : stream.chunks)
+    info.chunks.push_back({c.index, c.type, c.offset, c.payload.size()});
+  info.stream_bytes = CountStreamBytes(stream);
+  return info;
+}
+
+}  // namespace famc

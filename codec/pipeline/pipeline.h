@@ -1,0 +1,67 @@
+// The encode/decode pipeline (DESIGN.md §1, §9): Animation -> coder chunks
+// -> famc container bytes, and back from the bytes alone.
+//
+// Rate figures come from these bytes (DESIGN.md §1: "every rate number is
+// the size of bytes that the decoder actually reads"): EncodedStream and
+// StreamInfo both count them with CountStreamBytes (container.h), so the
+// encoder side and `famcbench info` can never disagree.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "codec/core/status.h"
+#include "codec/mesh/animation.h"
+#include "codec/metrics/rate.h"
+#include "codec/pipeline/coder.h"
+#include "codec/pipeline/container.h"
+#include "codec/pipeline/registry.h"
+
+namespace famc {
+
+struct EncodedStream {
+  std::vector<uint8_t> bytes;   // the whole .famc stream
+  Animation reconstruction;     // what Decode(bytes) returns, bit for bit
+  StreamBytes stream_bytes;     // bytes per rate category; sums to bytes.size()
+  std::string descriptor;       // the coder's full descriptor (Coder::Descriptor)
+};
+
+// One chunk as `info` lists it.
+struct ChunkInfo {
+  size_t index = 0;           // position in the stream, 0-based
+  ChunkType type = ChunkType::kCoderData;
+  size_t offset = 0;          // byte offset of the chunk's type byte
+  size_t payload_bytes = 0;   // payload length (framing excluded)
+};
+
+struct StreamInfo {
+  StreamHeader header;
+  std::string descriptor;     // rebuilt from the header's coder name + params
+  size_t total_bytes = 0;     // whole stream
+  size_t header_bytes = 0;    // container header incl. its CRC
+  std::vector<ChunkInfo> chunks;
+  StreamBytes stream_bytes;   // per rate category
+};
+
+// Encodes `animation` (validated first; errors name metadata().source or
+// "animation") with a configured coder. The header records V, F, T,
+// metadata().fps and the coder's id, name and every parameter.
+StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder);
+
+// Decodes a stream from its bytes alone. `name_for_errors` (usually the file
+// name) starts every error message. The coder is found by the header's coder
+// id in `registry` and configured from the recorded parameters. The result's
+// metadata: source = name_for_errors, fps from the header. Checks that the
+// coder's output agrees with the header's V, F, T.
+StatusOr<Animation> Decode(std::span<const uint8_t> bytes, const std::string& name_for_errors,
+                           const CoderRegistry& registry = CoderRegistry::Builtin());
+
+// Parses the container only (no decoding): header, descriptor, chunk list,
+// bytes per category. Fails like ParseStream, and if the header names no
+// known coder.
+StatusOr<StreamInfo> InspectStream(std::span<const uint8_t> bytes, const std::string& name_for_errors,
+                                   const CoderRegistry& registry = CoderRegistry::Builtin());
+
+}  // namespace famc

@@ -1,0 +1,143 @@
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <vector>
+
+#include "codec/metrics/surface_distance.h"
+#include "tests/codec/metrics/metrics_test_util.h"
+
+using namespace famc;
+using famc::testing::OraclePointTriangleDistanceSquared;
+using famc::testing::OracleSymmetricRms;
+using famc::testing::WavyGrid;
+
+TEST_CASE("surface_distance: point-triangle distance in every Voronoi region", "[metrics]") {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  CHECK(PointTriangleDistanceSquared({0.2, 0.2, 3}, a, b, c) == Approx(9.0));   // face
+  CHECK(PointTriangleDistanceSquared({0.2, 0.2, 0}, a, b, c) == 0.0);           // on the face
+  CHECK(PointTriangleDistanceSquared({0.5, -1, 0}, a, b, c) == Approx(1.0));    // edge ab
+  CHECK(PointTriangleDistanceSquared({1, 1, 0}, a, b, c) == Approx(0.5));       // edge bc
+  CHECK(PointTriangleDistanceSquared({-2, 0.5, 1}, a, b, c) == Approx(5.0));    // edge ca
+  CHECK(PointTriangleDistanceSquared({-1, -1, 1}, a, b, c) == Approx(3.0));     // vertex a
+  CHECK(PointTriangleDistanceSquared({2, -1, 0}, a, b, c) == Approx(2.0));      // vertex b
+  CHECK(PointTriangleDistanceSquared({-1, 3, 0}, a, b, c) == Approx(5.0));      // vertex c
+  // Degenerate triangles: a point and a segment.
+  CHECK(PointTriangleDistanceSquared({1, 2, 2}, a, a, a) == Approx(9.0));
+  CHECK(PointTriangleDistanceSquared({0.5, 0, 2}, a, b, Eigen::Vector3d(0.5, 0, 0)) == Approx(4.0));
+  CHECK(PointTriangleDistanceSquared({3, 0, 0}, a, b, Eigen::Vector3d(0.5, 0, 0)) == Approx(4.0));
+}
+
+TEST_CASE("surface_distance: point-triangle distance matches the Gram-system oracle", "[metrics]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto rv = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)); };
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d a = rv(), b = rv(), c = (i % 10 == 0) ? a + 0.5 * (b - a) : rv();
+    const Eigen::Vector3d p = 2 * rv();
+    const double fast = PointTriangleDistanceSquared(p, a, b, c);
+    const double slow = OraclePointTriangleDistanceSquared(p, a, b, c);
+    REQUIRE(fast == Approx(slow).epsilon(1e-9).margin(1e-14));
+  }
+}
+
+TEST_CASE("surface_distance: sampling rule counts, positions and centroid", "[metrics]") {
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> v;
+  v << 0, 0, 0, 1, 0, 0, 0, 0.5, 0;  // longest edge sqrt(1.25) = 1.118
+  const ConstVertexMap verts(v.data(), 3, 3);
+  TriangleMatrix t(1, 3);
+  t << 0, 1, 2;
+  // step >= longest edge: exactly the centroid.
+  std::vector<Eigen::Vector3d> s;
+  ForEachSurfaceSample(verts, t, 2.0, [&](const Eigen::Vector3d& p, int tri) {
+    CHECK(tri == 0);
+    s.push_back(p);
+  });
+  REQUIRE(s.size() == 1);
+  CHECK((s[0] - Eigen::Vector3d(1.0 / 3, 0.5 / 3, 0)).norm() < 1e-15);
+  // step 0.3 -> n = ceil(1.118 / 0.3) = 4 -> 16 samples, all inside, mean = centroid.
+  s.clear();
+  ForEachSurfaceSample(verts, t, 0.3, [&](const Eigen::Vector3d& p, int) { s.push_back(p); });
+  REQUIRE(s.size() == 16);
+  CHECK(CountSurfaceSamples(verts, t, 0.3) == 16.0);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : s) {
+    CHECK(p.x() > 0);
+    CHECK(p.y() > 0);
+    CHECK(p.x() + 2 * p.y() < 1);  // strictly inside the hypotenuse
+    mean += p / 16.0;
+  }
+  CHECK((mean - Eigen::Vector3d(1.0 / 3, 0.5 / 3, 0)).norm() < 1e-14);
+  // Distinct points (no duplicates on the sub-triangle grid).
+  for (size_t i = 0; i < s.size(); ++i)
+    for (size_t j = i + 1; j < s.size(); ++j) CHECK((s[i] - s[j]).norm() > 0.05);
+}
+
+TEST_CASE("surface_distance: BVH query equals brute force over all triangles", "[metrics]") {
+  const Animation mesh = WavyGrid(17, 13, 1, 0.02, 11);
+  const auto verts = mesh.frame(0);
+  const TriangleMatrix& tris = mesh.triangles();
+  const TriangleBvh bvh(verts, tris);
+  REQUIRE(bvh.num_triangles() == tris.rows());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  std::uniform_int_distribution<int> pick(-1, static_cast<int>(tris.rows()) - 1);
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 0.3 * u(rng));
+    double brute = std::numeric_limits<double>::infinity();
+    for (int t = 0; t < tris.rows(); ++t) {
+      brute = std::min(brute, PointTriangleDistanceSquared(p, verts.row(tris(t, 0)).transpose(),
+                                                           verts.row(tris(t, 1)).transpose(),
+                                                           verts.row(tris(t, 2)).transpose()));
+    }
+    const TriangleBvh::Nearest n = bvh.Query(p, pick(rng));  // any hint: same answer
+    REQUIRE(n.distance_squared == Approx(brute).epsilon(1e-12).margin(1e-300));
+    REQUIRE(n.triangle >= 0);
+    const double at_reported = PointTriangleDistanceSquared(
+        p, verts.row(tris(n.triangle, 0)).transpose(), verts.row(tris(n.triangle, 1)).transpose(),
+        verts.row(tris(n.triangle, 2)).transpose());
+    REQUIRE(at_reported == n.distance_squared);
+  }
+  // An empty mesh answers +inf.
+  const TriangleBvh empty(verts, TriangleMatrix(0, 3));
+  CHECK(std::isinf(empty.Query(Eigen::Vector3d::Zero()).distance_squared));
+}
+
+TEST_CASE("surface_distance: symmetric RMS equals brute force and is symmetric", "[metrics]") {
+  // Different topologies (9x7 against 12x10 grids) so nothing relies on the
+  // shared-topology seed, then a shared topology with noise.
+  const Animation a = WavyGrid(9, 7, 1, 0.01, 1);
+  const Animation b = WavyGrid(12, 10, 1, 0.03, 2);
+  const double step = 0.04;
+  auto ab = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step);
+  auto ba = ComputeSurfaceDistance(b.frame(0), b.triangles(), a.frame(0), a.triangles(), step);
+  REQUIRE(ab.ok());
+  REQUIRE(ba.ok());
+  const double oracle = OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step);
+  CHECK(ab->rms > 0.005);
+  CHECK(ab->rms == Approx(oracle).epsilon(1e-12));
+  CHECK(ab->rms == ba->rms);
+  CHECK(ab->a_to_b.num_samples == ba->b_to_a.num_samples);
+  CHECK(ab->a_to_b.num_samples ==
+        static_cast<int64_t>(CountSurfaceSamples(a.frame(0), a.triangles(), step)));
+  CHECK(ab->a_to_b.max >= std::sqrt(ab->a_to_b.sum_squared / ab->a_to_b.num_samples));
+
+  const Animation c = famc::testing::AddNoise(a, 0.02, 5);
+  auto ac = ComputeSurfaceDistance(a.frame(0), a.triangles(), c.frame(0), c.triangles(), step);
+  REQUIRE(ac.ok());
+  CHECK(ac->rms ==
+        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), c.frame(0), c.triangles(), step))
+            .epsilon(1e-12));
+}
+
+TEST_CASE("surface_distance: bad step or missing triangles are errors", "[metrics]") {
+  const Animation a = WavyGrid(4, 4, 1, 0, 1);
+  auto r = ComputeSurfaceDistance(a.frame(0), a.triangles(), a.frame(0), a.triangles(), 0.0);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.status().message().find("step") != std::string::npos);
+  r = ComputeSurfaceDistance(a.frame(0), a.triangles(), a.frame(0), TriangleMatrix(0, 3), 0.1);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.status().message().find("mesh B has no triangles") != std::string::npos);
+  r = ComputeSurfaceDistance(a.frame(0), a.triangles(), a.frame(0), a.triangles(), 1e-6);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.status().message().find("limit") != std::string::npos);
+}

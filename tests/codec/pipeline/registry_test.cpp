@@ -1,0 +1,150 @@
+#include <catch2/catch.hpp>
+
+#include "codec/pipeline/none_decoder.h"
+#include "codec/pipeline/none_encoder.h"
+#include "codec/pipeline/pipeline.h"
+#include "codec/pipeline/registry.h"
+#include "tests/codec/pipeline/pipeline_test_util.h"
+
+using namespace famc;
+
+namespace {
+
+// A test-only coder with one integer and one real parameter: none's chunks,
+// positions scaled by `scale` on both sides (so the closed loop only holds
+// when the decoder really received the recorded parameters).
+struct FakeOptions {
+  int bits = 8;         // bits, [1, 16]
+  double scale = 1.0;   // dimensionless, [0.125, 4]
+  Status Validate() const {
+    if (bits == 13) return InvalidArgumentError("fake: bits must not be 13");
+    return Status::Ok();
+  }
+};
+
+Animation Scaled(Animation a, double s) {
+  a.mutable_positions() *= s;
+  return a;
+}
+
+std::unique_ptr<Coder> MakeFakeCoder() {
+  CoderDefinition<FakeOptions> def;
+  def.name = "fake";
+  def.id = CoderId::kDct;
+  def.summary = "test coder";
+  def.params = {{"bits", "bits", "quantization bits", 1, 16, &FakeOptions::bits},
+                {"scale", "", "position scale", 0.125, 4, &FakeOptions::scale}};
+  def.encode = [](const Animation& a, const FakeOptions& o) -> StatusOr<EncoderOutput> {
+    ASSIGN_OR_RETURN(EncoderOutput out, EncodeNone(a, NoneOptions{}));
+    out.reconstruction = Scaled(std::move(out.reconstruction), o.scale);
+    return out;
+  };
+  def.decode = [](const ParsedStream& s, const FakeOptions& o) -> StatusOr<Animation> {
+    ASSIGN_OR_RETURN(Animation a, DecodeNone(s, NoneOptions{}));
+    return Scaled(std::move(a), o.scale);
+  };
+  return MakeCoder(std::move(def));
+}
+
+CoderRegistry TestRegistry() {
+  CoderRegistry r;
+  REQUIRE(r.Register([] { return CoderRegistry::Builtin().Create("none").value()->Clone(); }).ok());
+  REQUIRE(r.Register(&MakeFakeCoder).ok());
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("registry: unknown coder name lists the known names", "[pipeline]") {
+  auto c = CoderRegistry::Builtin().Create("lifty");
+  REQUIRE_FALSE(c.ok());
+  CHECK(c.status().code() == StatusCode::kInvalidArgument);
+  CHECK(c.status().message() == "unknown coder 'lifty' (known coders: none)");
+  CHECK_THAT(TestRegistry().Create("x").status().message(), Catch::EndsWith("(known coders: none, fake)"));
+}
+
+TEST_CASE("registry: none has no parameters, so every --set key is unknown", "[pipeline]") {
+  auto c = CoderRegistry::Builtin().Create("none", {{"qCoord", "8"}});
+  REQUIRE_FALSE(c.ok());
+  CHECK(c.status().code() == StatusCode::kInvalidArgument);
+  CHECK(c.status().message() ==
+        "coder 'none': unknown parameter 'qCoord' (this coder has no parameters)");
+}
+
+TEST_CASE("registry: unknown key lists the coder's keys, bad values name key and value", "[pipeline]") {
+  const CoderRegistry r = TestRegistry();
+  auto msg = [&](std::vector<CoderParamValue> s) { return r.Create("fake", s).status().message(); };
+  CHECK(msg({{"bitz", "3"}}) == "coder 'fake': unknown parameter 'bitz' (known parameters: bits, scale)");
+  CHECK(msg({{"bits", "abc"}}) ==
+        "coder 'fake': parameter 'bits': value 'abc' is not an integer (allowed [1, 16] bits)");
+  CHECK(msg({{"bits", "8.5"}}) ==
+        "coder 'fake': parameter 'bits': value '8.5' is not an integer (allowed [1, 16] bits)");
+  CHECK(msg({{"bits", "17"}}) == "coder 'fake': parameter 'bits': value '17' is outside [1, 16] bits");
+  CHECK(msg({{"scale", "nan"}}) ==
+        "coder 'fake': parameter 'scale': value 'nan' is not a finite number (allowed [0.125, 4])");
+  CHECK(msg({{"scale", "0.1"}}) == "coder 'fake': parameter 'scale': value '0.1' is outside [0.125, 4]");
+  CHECK(msg({{"scale", ""}}) ==
+        "coder 'fake': parameter 'scale': value '' is not a finite number (allowed [0.125, 4])");
+  // Cross-field / option checks come from the options' Validate().
+  CHECK(msg({{"bits", "13"}}) == "fake: bits must not be 13");
+  CHECK(r.Create("fake", {{"bits", "12"}, {"scale", "0.5"}}).ok());
+}
+
+TEST_CASE("registry: parameter table reports units, defaults and ranges", "[pipeline]") {
+  auto c = TestRegistry().Create("fake");
+  REQUIRE(c.ok());
+  const auto params = (*c)->Params();
+  REQUIRE(params.size() == 2);
+  CHECK(params[0].key == "bits");
+  CHECK(params[0].unit == "bits");
+  CHECK(params[0].integer);
+  CHECK(params[0].default_value == 8);
+  CHECK(params[0].min_value == 1);
+  CHECK(params[0].max_value == 16);
+  CHECK_FALSE(params[1].integer);
+  CHECK(params[1].default_value == 1.0);
+}
+
+TEST_CASE("registry: descriptor lists every parameter and parses back", "[pipeline]") {
+  const CoderRegistry r = TestRegistry();
+  auto c = r.Create("fake", {{"scale", "0.3"}});
+  REQUIRE(c.ok());
+  CHECK((*c)->Descriptor() == "fake:bits=8,scale=0.3");
+  auto back = r.FromDescriptor((*c)->Descriptor());
+  REQUIRE(back.ok());
+  CHECK((*back)->Descriptor() == "fake:bits=8,scale=0.3");
+  CHECK((*back)->Values() == (*c)->Values());
+  CHECK(r.FromDescriptor("fake").value()->Descriptor() == "fake:bits=8,scale=1");
+  CHECK(r.FromDescriptor("none").value()->Descriptor() == "none");
+  CHECK_THAT(r.FromDescriptor("fake:bits").status().message(),
+             Catch::Contains("'bits' is not of the form key=value"));
+  CHECK_THAT(r.FromDescriptor("fake:bits=2,").status().message(),
+             Catch::Contains("is not of the form key=value"));
+}
+
+TEST_CASE("registry: duplicate name or id is refused", "[pipeline]") {
+  CoderRegistry r = TestRegistry();
+  CHECK_THAT(r.Register(&MakeFakeCoder).message(), Catch::Contains("name 'fake' registered twice"));
+}
+
+TEST_CASE("registry: the stream header carries the configuration to the decoder", "[pipeline]") {
+  const CoderRegistry r = TestRegistry();
+  auto c = r.Create("fake", {{"scale", "0.25"}, {"bits", "5"}});
+  REQUIRE(c.ok());
+  const Animation a = famc::testing::MakeTestAnimation(3, 6);
+  auto enc = Encode(a, **c);
+  REQUIRE(enc.ok());
+  CHECK(enc->descriptor == "fake:bits=5,scale=0.25");
+  auto dec = Decode(enc->bytes, "f.famc", r);
+  REQUIRE(dec.ok());
+  CHECK(dec->positions() == enc->reconstruction.positions());
+  auto info = InspectStream(enc->bytes, "f.famc", r);
+  REQUIRE(info.ok());
+  CHECK(info->descriptor == "fake:bits=5,scale=0.25");
+  // The built-in registry has no coder with id 1 yet: a clear error.
+  auto builtin = Decode(enc->bytes, "f.famc");
+  REQUIRE_FALSE(builtin.ok());
+  CHECK(builtin.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(builtin.status().message(),
+             Catch::Contains("f.famc: header: coder id 1 is reserved but not built"));
+}
