@@ -1,0 +1,1 @@
+famc_add_library(famc_skinning famc_segmentation famc_mesh OpenMP::OpenMP_CXX)

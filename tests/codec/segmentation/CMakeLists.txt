@@ -1,0 +1,1 @@
+famc_add_test_dir(test_segmentation famc_segmentation famc_io)

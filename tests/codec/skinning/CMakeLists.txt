@@ -1,0 +1,1 @@
+famc_add_test_dir(test_skinning famc_skinning famc_io)
