@@ -16,6 +16,8 @@ constexpr const char* kKnownFormats =
     "(frame_%04d.obj), .pc2, .mdd, .md2, .famc";
 
 // Gives the triangles of the companion OBJ to a point cache.
+// The OBJ's own positions are ignored: only its connectivity is used, and the
+// vertex count is the one check that the two files belong together.
 Status AttachMesh(const std::string& mesh_path, const std::string& cache_path, Animation* animation) {
   ASSIGN_OR_RETURN(const ObjMesh mesh, ReadObjFile(mesh_path));
   if (mesh.num_vertices() != animation->num_vertices()) {
@@ -41,6 +43,7 @@ const char* AnimationFormatName(AnimationFormat format) {
 }
 
 StatusOr<AnimationFormat> FormatFromPath(const std::string& path) {
+  // A folder wins over its name's extension ("clip.obj/" holding frames).
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec) || IsFramePattern(path)) {
     return AnimationFormat::kObjSequence;
@@ -66,6 +69,8 @@ Status ReadOptions::Validate() const {
 StatusOr<Animation> ReadAnimation(const std::string& path, const ReadOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
+  // Only point caches lack triangles; silently replacing an OBJ's or MD2's own
+  // faces would hide a user's mistake.
   const bool is_cache = format == AnimationFormat::kPc2 || format == AnimationFormat::kMdd;
   if (!options.mesh_path.empty() && !is_cache) {
     return InvalidArgumentError(path + ": a companion mesh (" + options.mesh_path +
@@ -93,6 +98,8 @@ StatusOr<Animation> ReadAnimation(const std::string& path, const ReadOptions& op
       return InvalidArgumentError(path + ": a .famc bitstream is read by the decoder "
                                   "(famcbench decode), not as an input animation");
   }
+  // The readers already check what their format can get wrong; Validate is
+  // the one place that guarantees the Animation invariants to every stage.
   if (!options.mesh_path.empty()) RETURN_IF_ERROR(AttachMesh(options.mesh_path, path, &animation));
   RETURN_IF_ERROR(animation.Validate(path));
   return animation;
@@ -104,6 +111,7 @@ Status WriteAnimation(const Animation& animation, const std::string& path) {
     case AnimationFormat::kObjSequence: return WriteObjSequence(animation, path);
     case AnimationFormat::kPc2: return WritePc2(animation, path);
     case AnimationFormat::kMdd: return WriteMdd(animation, path);
+    // MD2 would quantize every frame to 8 bits: not a faithful output format.
     case AnimationFormat::kMd2:
       return InvalidArgumentError(path + ": MD2 is read-only here; write .pc2, .mdd or an OBJ pattern");
     case AnimationFormat::kFamc:

@@ -2,16 +2,9 @@
 // one entry point that dispatches on the path, over the per-format files
 // obj_sequence.h, pc2.h, mdd.h and md2.h.
 //
-// | format       | read | write | path                                        |
-// |--------------|------|-------|---------------------------------------------|
-// | OBJ sequence | yes  | yes   | folder, printf pattern, or a single .obj    |
-// | PC2          | yes  | yes   | *.pc2 (float32: written positions round)    |
-// | MDD          | yes  | yes   | *.mdd (float32: written positions round)    |
-// | MD2          | yes  | no    | *.md2                                       |
-// | famc         | no   | no    | *.famc: the pipeline's encoder and decoder  |
-//
-// Every failure is a Status naming the file (and the frame or line); nothing
-// is left at the output path(s) when a write fails.
+// Read and write: OBJ sequences, PC2, MDD (PC2/MDD store float32); read only:
+// MD2; .famc belongs to the pipeline. Every failure is a Status naming the
+// file (and frame or line); a failed write leaves nothing at the output path.
 #pragma once
 
 #include <string>

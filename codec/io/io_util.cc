@@ -7,6 +7,9 @@
 
 namespace famc::io_internal {
 
+// Header counts come from the file, so the size arithmetic must not wrap:
+// a wrapped product could equal the real file size and let a hostile header
+// through to a huge allocation.
 bool CheckedFileSize(uint64_t head, uint64_t count_a, uint64_t count_b, uint64_t record_bytes,
                      uint64_t* size) {
   uint64_t n = 0;
@@ -26,6 +29,8 @@ Status ReadFloatFrames(ByteReader& reader, Endian endian, int num_frames, int nu
       float value = 0;
       RETURN_IF_ERROR(endian == Endian::kLittle ? reader.GetF32LE(&value)
                                                 : reader.GetF32BE(&value));
+      // Checked here, while the frame number is known, rather than left to
+      // Animation::Validate, so the message can name the frame and vertex.
       if (!std::isfinite(value)) {
         return CorruptStreamError(reader.name() + ": frame " +
                                   std::to_string(first_frame_number + f) + ", vertex " +
@@ -42,6 +47,7 @@ Status CheckFloat32Range(const Animation& animation, const std::string& path) {
   const PositionMatrix& p = animation.positions();
   for (Eigen::Index f = 0; f < p.rows(); ++f) {
     for (Eigen::Index i = 0; i < p.cols(); ++i) {
+      // A double beyond FLT_MAX would silently become inf in the file.
       if (std::fabs(p(f, i)) > static_cast<double>(FLT_MAX)) {
         return InvalidArgumentError(path + ": frame " + std::to_string(f) + ", vertex " +
                                     std::to_string(i / 3) + ": coordinate " +

@@ -56,6 +56,8 @@ StatusOr<Animation> ParseMd2(std::span<const uint8_t> bytes, const std::string& 
     return UnsupportedVersionError(name + ": MD2 version " + std::to_string(version) +
                                    ", only version 8 is read");
   }
+  // Negative counts or offsets are rejected up front so every later check can
+  // work in unsigned arithmetic.
   std::array<int32_t, kNumFields> h{};
   for (int i = 0; i < kNumFields; ++i) {
     RETURN_IF_ERROR(reader.GetI32LE(&h[static_cast<size_t>(i)]));
@@ -100,6 +102,8 @@ StatusOr<Animation> ParseMd2(std::span<const uint8_t> bytes, const std::string& 
     RETURN_IF_ERROR(tri_reader.Skip(6));  // st[3]
   }
 
+  // All sections are known to be inside the file from here on; the readers
+  // still bound every access.
   PositionMatrix positions(num_frames, 3 * static_cast<Eigen::Index>(num_xyz));
   for (int f = 0; f < num_frames; ++f) {
     ByteReader fr(bytes, name);

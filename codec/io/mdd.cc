@@ -28,6 +28,8 @@ StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& 
   }
   const auto f64 = static_cast<uint64_t>(num_frames);
   const auto v64 = static_cast<uint64_t>(num_points);
+  // Both the plain and the rest-pose size are computed before anything is
+  // allocated, so the error can say which of the two the file is close to.
   const uint64_t head = 8 + 4 * f64;  // cannot overflow: F < 2^31
   uint64_t expected = 0, with_rest = 0;
   const bool fits = io_internal::CheckedFileSize(head, v64, f64, 12, &expected);
@@ -67,6 +69,8 @@ StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& 
                                                num_points, 0, 0, &positions));
   AnimationMetadata metadata;
   metadata.source = name;
+  // The average step over the whole clip, not t1 - t0: exporters round each
+  // time to float32, and one step carries that rounding alone.
   if (num_frames >= 2) {
     const double span = static_cast<double>(times.back()) - times.front();
     if (span > 0) {

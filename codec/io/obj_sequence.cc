@@ -111,9 +111,16 @@ Status ReadFrameInto(const std::string& path, const ObjMesh& first, const std::s
                                 std::to_string(mesh->num_triangles()) + " triangles here, " +
                                 std::to_string(first.num_triangles()) + " in frame 0");
     }
+    // Appends rather than "(" + ... because GCC 12 -O2 warns falsely
+    // (-Wrestrict, GCC bug 105329) on a literal + std::string.
     auto tri = [](const std::vector<int32_t>& v, int k) {
-      return "(" + std::to_string(v[3 * k] + 1) + " " + std::to_string(v[3 * k + 1] + 1) + " " +
-             std::to_string(v[3 * k + 2] + 1) + ")";
+      std::string s(1, '(');
+      for (int c = 0; c < 3; ++c) {
+        if (c > 0) s += ' ';
+        s += std::to_string(v[3 * k + c] + 1);
+      }
+      s += ')';
+      return s;
     };
     return CorruptStreamError(path + ": line " + std::to_string(mesh->triangle_lines[t]) +
                               ": face list differs from frame 0 (" + first_path + "): triangle " +
@@ -133,11 +140,14 @@ TriangleMatrix ObjMesh::ToTriangleMatrix() const {
   return t;
 }
 
+// One pass over the buffer, a line at a time (memchr finds the line end):
+// only the "v " and "f " lines are looked at, everything else is skipped
+// without tokenizing, which is most of the speed on the Chicken files.
 Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
   mesh->positions.clear();
   mesh->triangles.clear();
   mesh->triangle_lines.clear();
-  std::vector<int32_t> polygon;
+  std::vector<int32_t> polygon;  // one face's indices before triangulation
   const char* p = text.data();
   const char* const end = p + text.size();
   int line = 0;
@@ -172,6 +182,7 @@ Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
     } else if (q[0] == 'f') {
       q += 2;
       polygon.clear();
+      // Relative indices count back from the vertices defined before this line.
       const int64_t defined = static_cast<int64_t>(mesh->positions.size() / 3);
       while (true) {
         q = SkipBlanks(q, eol);
@@ -232,6 +243,7 @@ StatusOr<ObjMesh> ReadObjFile(const std::string& path) {
   return mesh;
 }
 
+// No std::regex and no allocation: the comparator runs O(F log F) times.
 bool NaturalLess(std::string_view a, std::string_view b) {
   auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
   size_t i = 0, j = 0;
@@ -297,6 +309,8 @@ StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_
   if (!fs::is_directory(folder, ec)) {
     return IoError(folder_or_pattern + ": folder " + folder + " does not exist");
   }
+  // Matching by formatting back (below) is exact for every flag and width
+  // without re-implementing printf's parsing rules.
   std::vector<std::pair<int64_t, std::string>> numbered;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
@@ -328,6 +342,8 @@ StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_
 
 StatusOr<Animation> ReadObjFrames(const std::vector<std::string>& files, const std::string& name) {
   if (files.empty()) return InvalidArgumentError(name + ": no OBJ frames given");
+  // Frame 0 first, alone: it fixes V and the face list every other frame is
+  // checked against, and the size of the position matrix they are parsed into.
   ASSIGN_OR_RETURN(const ObjMesh first, ReadObjFile(files[0]));
   if (first.num_vertices() == 0) return CorruptStreamError(files[0] + ": has no 'v' lines");
   const int num_frames = static_cast<int>(files.size());
@@ -341,7 +357,8 @@ StatusOr<Animation> ReadObjFrames(const std::vector<std::string>& files, const s
   std::atomic<int> first_bad(num_frames);
 #pragma omp parallel
   {
-    ObjMesh mesh;
+    ObjMesh mesh;  // per thread, so its buffers are reused frame after frame
+    // Dynamic: file sizes and the page cache make frame times uneven.
 #pragma omp for schedule(dynamic, 1)
     for (int f = 1; f < num_frames; ++f) {
       if (f > first_bad.load(std::memory_order_relaxed)) continue;
@@ -372,6 +389,7 @@ std::string FormatObjFrame(const Animation& animation, int f) {
   std::string text;
   const int nv = animation.num_vertices();
   const int nt = animation.num_triangles();
+  // About 3 x 20 characters per vertex line: one allocation per frame.
   text.reserve(static_cast<size_t>(nv) * 64 + static_cast<size_t>(nt) * 24);
   char buf[32];
   const auto frame = animation.frame(f);
@@ -411,6 +429,7 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern) 
                                 " frames needs a printf pattern with one integer conversion, "
                                 "e.g. out/frame_%04d.obj");
   }
+  // Not created on demand: a typo in the folder should fail, not scatter files.
   const fs::path folder = fs::path(targets[0]).parent_path();
   std::error_code ec;
   if (!folder.empty() && !fs::is_directory(folder, ec)) {
@@ -419,8 +438,10 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern) 
   std::vector<std::string> temps(targets.size());
   for (size_t f = 0; f < targets.size(); ++f) {
     const fs::path t(targets[f]);
-    temps[f] = (t.parent_path() / ("." + t.filename().string() + ".tmp" +
-                                   std::to_string(::getpid()))).string();
+    std::string name(1, '.');  // not "." + ...: see the -Wrestrict note above
+    name += t.filename().string();
+    name += ".tmp" + std::to_string(::getpid());
+    temps[f] = (t.parent_path() / name).string();
   }
   // Every temporary is written (in parallel) and closed before any rename,
   // so at most one file is open per thread whatever F is.
@@ -442,6 +463,7 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern) 
       status[static_cast<size_t>(f)] = IoError(targets[static_cast<size_t>(f)] + ": write failed");
     }
   }
+  // Undo: targets [0, renamed) were already renamed, the rest are temporaries.
   auto remove_all = [&](size_t renamed) {
     for (size_t i = 0; i < targets.size(); ++i) {
       std::remove((i < renamed ? targets[i] : temps[i]).c_str());

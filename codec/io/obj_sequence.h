@@ -1,30 +1,17 @@
 // Wavefront OBJ files and OBJ sequences (one OBJ per frame; DESIGN.md §3).
 //
-// What is read from an OBJ file:
-//   - `v x y z [w ...]` lines: the first three numbers are the vertex, in file
-//     order (parsed as double with std::from_chars; "+1.5", "1e-3", "nan" and
-//     "inf" are recognised, and a non-finite value is an error naming the line);
-//   - `f` lines: 1-based indices, negative (relative: -1 is the last vertex
-//     defined so far) and the `v/vt/vn`, `v//vn`, `v/vt` forms (only v is
-//     used); a polygon v0 v1 ... v{n-1} is triangulated as the fan
-//     (v0, vi, vi+1), i = 1 .. n-2, in that order;
-//   - every other line (vn, vt, vp, #, o, g, s, usemtl, mtllib, l, ...) is
-//     ignored.
-// Errors name the file and the 1-based line: "<file>: line <n>: <what>".
+// Read: `v x y z [w]` lines (first three numbers, as double, in file order; a
+// non-finite value is an error) and `f` lines (1-based, negative = relative,
+// `v/vt/vn` forms; polygons fan-triangulated as (v0, vi, vi+1)). Every other
+// line is ignored. Errors read "<file>: line <n>: <what>".
 //
-// An OBJ sequence is given as
-//   - a folder: every *.obj file in it (extension case-insensitive), in
-//     natural order of file names ("2.obj" < "10.obj"; "0001.obj" and
-//     "mesh_0000.obj" work), or
-//   - a printf pattern with one integer conversion (%d, %i, %u with optional
-//     flags and width, e.g. "frames/%d.obj", "out/frame_%04d.obj"; "%%" is a
-//     literal '%'): the files of the pattern's folder whose name is exactly
-//     the pattern formatted with some number >= 0, in increasing number, or
-//   - a single .obj file: a one-frame animation.
-// Every frame must have frame 0's vertex count and exactly frame 0's face
-// list (after triangulation); frames are parsed in parallel (OpenMP) and
-// assembled in frame order, so the result and the error reported (the one of
-// the lowest-numbered bad frame) do not depend on the thread count.
+// A sequence is a folder (its *.obj files in natural order: "2.obj" <
+// "10.obj"), a printf pattern with one integer conversion ("frames/%d.obj",
+// "out/frame_%04d.obj": the files whose name is exactly the pattern formatted
+// with some number, in numeric order), or a single .obj file (one frame).
+// Every frame must have frame 0's vertex count and face list. Frames are
+// parsed in parallel (OpenMP) into their own rows, so the result and the
+// error reported (the lowest bad frame's) do not depend on the thread count.
 #pragma once
 
 #include <cstdint>
@@ -49,21 +36,19 @@ struct ObjMesh {
   TriangleMatrix ToTriangleMatrix() const;
 };
 
-// Parses OBJ text into `mesh` (cleared first; its capacity is reused, which
-// is why this is not a StatusOr). `name` (the file) starts every error. Face
-// indices are checked against the file's final vertex count.
+// Parses OBJ text into `mesh` (cleared first, capacity reused). `name` (the
+// file) starts every error. Indices are checked against the final vertex count.
 Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh);
 
 // Reads and parses one OBJ file.
 StatusOr<ObjMesh> ReadObjFile(const std::string& path);
 
-// Natural order of file names: runs of digits compare by numeric value
-// ("2" < "10"), everything else byte by byte; equal values with different
-// zero padding order the shorter run first.
+// Natural order: digit runs compare by value ("2" < "10"; on equal values the
+// shorter run first), everything else byte by byte.
 bool NaturalLess(std::string_view a, std::string_view b);
 
-// True when `path`'s file name holds exactly one integer printf conversion
-// (and the folder part none).
+// True when the file name holds exactly one %d/%i/%u conversion (flags and
+// width allowed, "%%" literal) and the folder part none.
 bool IsFramePattern(const std::string& path);
 
 // The pattern formatted with `number` ("out/frame_%04d.obj", 7 ->
@@ -86,12 +71,11 @@ StatusOr<Animation> ReadObjSequence(const std::string& path);
 // is exact, then "f a b c" lines (1-based).
 std::string FormatObjFrame(const Animation& animation, int f);
 
-// Writes frame f (0-based) to the pattern formatted with f + 1, so frames are
-// numbered from 1 like the Chicken files (metadata.start_frame is not used).
-// A plain .obj path (no conversion) is accepted for a one-frame animation.
-// The folder must exist. Atomic: every frame goes to a temporary file first;
-// the temporaries are renamed to their targets only when all were written, and
-// on any failure the temporaries and the targets renamed so far are removed.
+// Writes frame f to the pattern formatted with f + 1 (numbered from 1 like the
+// Chicken files; metadata.start_frame is not used), or a one-frame animation to
+// a plain .obj path. The folder must exist. Atomic: all frames go to
+// temporaries, renamed only when all were written; on failure the temporaries
+// and the targets renamed so far are removed.
 Status WriteObjSequence(const Animation& animation, const std::string& pattern);
 
 }  // namespace famc

@@ -44,6 +44,8 @@ StatusOr<Animation> ParsePc2(std::span<const uint8_t> bytes, const std::string& 
     return CorruptStreamError(name + ": PC2 header: numSamples " + std::to_string(num_samples) +
                               " must be > 0");
   }
+  // The size check comes before the allocation: the header alone must not be
+  // able to ask for memory the file does not back.
   uint64_t expected = 0;
   const bool fits = io_internal::CheckedFileSize(kPc2HeaderBytes, static_cast<uint64_t>(num_points),
                                                  static_cast<uint64_t>(num_samples), 12, &expected);
@@ -76,7 +78,9 @@ StatusOr<std::vector<uint8_t>> EncodePc2(const Animation& animation, const std::
   RETURN_IF_ERROR(animation.Validate(name));
   RETURN_IF_ERROR(io_internal::CheckFloat32Range(animation, name));
   ByteWriter w;
-  w.PutBytes(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(kMagic), sizeof(kMagic)));
+  // Byte by byte: a 12-byte PutBytes into the empty buffer trips a false
+  // -Wstringop-overflow in GCC 12 -O2.
+  for (char c : kMagic) w.PutU8(static_cast<uint8_t>(c));
   w.PutI32LE(1);
   w.PutI32LE(animation.num_vertices());
   w.PutF32LE(static_cast<float>(animation.metadata().start_frame));

@@ -57,6 +57,7 @@ CsrAdjacency FromPairs(const std::vector<std::pair<int32_t, int32_t>>& pairs, in
 StatusOr<CsrAdjacency> BuildVertexAdjacency(const TriangleMatrix& triangles, int num_vertices) {
   RETURN_IF_ERROR(CheckTriangles(triangles, num_vertices));
   std::vector<std::pair<int32_t, int32_t>> pairs;
+  // Each edge is emitted in both directions so rows need no symmetrization.
   pairs.reserve(static_cast<size_t>(triangles.rows()) * 6);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
     for (int c = 0; c < 3; ++c) {
@@ -69,6 +70,8 @@ StatusOr<CsrAdjacency> BuildVertexAdjacency(const TriangleMatrix& triangles, int
   return FromPairs(pairs, num_vertices);
 }
 
+// Sorting the 3T edge records groups the triangles of each edge, which avoids
+// a hash map and gives a deterministic order.
 StatusOr<CsrAdjacency> BuildTriangleAdjacency(const TriangleMatrix& triangles, int num_vertices) {
   RETURN_IF_ERROR(CheckTriangles(triangles, num_vertices));
   struct Edge {

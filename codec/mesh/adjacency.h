@@ -1,7 +1,5 @@
-// Mesh adjacency in compressed sparse row (CSR) form, built from a
-// TriangleMatrix (T x 3, 0-based; animation.h). Used by motion segmentation
-// (DESIGN.md §4.2: merging adjacent clusters), skinning (§4.4: clusters
-// adjacent to a vertex's cluster) and predictive frame-0 coding (§4.7).
+// Mesh adjacency in CSR form from a TriangleMatrix (T x 3, 0-based), for
+// motion segmentation (DESIGN.md §4.2), skinning (§4.4) and frame-0 coding (§4.7).
 //
 // CSR layout, for N elements (vertices or triangles):
 //   offsets     N + 1 entries, offsets[0] = 0, non-decreasing,
