@@ -28,6 +28,7 @@ void BitWriter::Flush() {
   pending_bits_ = 0;
 }
 
+// Take() flushes so a caller cannot lose the last partial byte.
 std::vector<uint8_t> BitWriter::Take() {
   Flush();
   std::vector<uint8_t> out = std::move(bytes_);
@@ -49,6 +50,8 @@ Status BitReader::GetBits(int n, uint64_t* value) {
     return Error("truncated: need " + std::to_string(n) + " bits, " +
                  std::to_string(bits_left()) + " left");
   }
+  // Byte-wise gather: the bound was checked once above, so the loop only
+  // touches bytes inside the span, and the position moves only on success.
   uint64_t v = 0;
   size_t pos = bit_pos_;
   int todo = n;

@@ -44,7 +44,7 @@ class ArithmeticEncoder {
   // Codes an equiprobable bin (no context).
   void EncodeBypass(bool bin) {
     range_ >>= 1;
-    if (bin) low_ += range_;
+    low_ += range_ & (0u - static_cast<uint32_t>(bin));  // branch-free: bins are random
     Renormalize();
   }
 
@@ -61,8 +61,8 @@ class ArithmeticEncoder {
   // independent stream).
   [[nodiscard]] std::vector<uint8_t> Finish();
 
-  // Bytes written so far. The final size is this plus 1 (Finish);
-  // the exact coded rate is Finish().size().
+  // Bytes written so far. Finish() adds 1 (0 when no bin was coded); the
+  // exact coded rate is Finish().size().
   size_t bytes_written() const { return out_.size(); }
 
  private:

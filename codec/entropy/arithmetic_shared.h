@@ -5,14 +5,11 @@
 // The coder is a 32-bit binary range coder of the CABAC family:
 //   - state: `range` (32 bits, kept in [2^24, 2^32) by byte-wise
 //     renormalization) and `low` (encoder) / `code` (decoder);
-//   - a context-coded bin with model probability p1 = P(bin = 1) = P / 2^15
-//     splits the range at bound = (range * P) >> 15 (a 32x15-bit product in
-//     64 bits: the rounding costs < 2^-20 bit per bin, where the cheaper
-//     (range >> 15) * P loses up to ~1e-4 bit per bin on saturated
-//     contexts); a 1 takes [0, bound), a 0 takes [bound, range);
+//   - a context-coded bin with P(bin = 1) = P / 2^15 splits the range at
+//     bound = (range * P) >> 15 (64-bit product: (range >> 15) * P would lose
+//     ~1e-4 bit/bin on saturated contexts); 1 -> [0, bound), 0 -> [bound, range);
 //   - a bypass bin halves the range (range >>= 1); a 1 takes the upper half;
-//   - carries propagate into the bytes already written (no outstanding-bits
-//     counter is needed because the encoder owns its output buffer).
+//   - carries propagate into the bytes already written.
 //
 // Probability model (one ContextModel per context): two estimators of
 // P(bin = 1) in 15-bit fixed point, adapting at two speeds, mixed by

@@ -4,6 +4,8 @@
 
 namespace famc {
 
+// The bounds keep every shift in the UEG-k coders below 64 bits and every
+// context index inside ValueContexts::prefix.
 Status UegConfig::Validate() const {
   if (k > kMaxUegOrder) {
     return InvalidArgumentError("UegConfig.k = " + std::to_string(k) + " outside 0.." +
