@@ -48,8 +48,9 @@ Status RunBdrate(const BdrateArgs& args) {
       add(m);
     }
   }
-  if (methods.empty()) add(BdMethod::kPchip);
+  if (methods.empty()) add(BdMethod::kPchip);  // DESIGN.md §8 default
 
+  // The CSV paths name the curves, so every refusal points at a file.
   BdOptions options;
   options.anchor_name = args.anchor;
   options.test_name = args.test;
@@ -75,6 +76,7 @@ Status RunBdrate(const BdrateArgs& args) {
     }
   }
 
+  // JSON is for scripts (CI gates): full precision numbers, fixed keys.
   if (args.json) {
     nlohmann::json out;
     out["anchor"] = args.anchor;
@@ -101,6 +103,7 @@ Status RunBdrate(const BdrateArgs& args) {
     return Status::Ok();
   }
 
+  // The table rounds to 4 decimals, the precision the goldens are quoted at.
   std::cout << "anchor: " << args.anchor << " (" << anchor.size() << " points)\n"
             << "test:   " << args.test << " (" << test.size() << " points)\n"
             << "value:  " << ValueKindName(kind)
@@ -136,6 +139,7 @@ CommandRunner AddBdrateCommand(CLI::App& app) {
       ->required()
       ->type_name("ANCHOR.csv");
   cmd->add_option("test", args->test, "CSV of the tested curve")->required()->type_name("TEST.csv");
+  // --quality is the default; it exists so scripts can say so explicitly.
   CLI::Option* quality = cmd->add_flag(
       "--quality", args->quality,
       "the value column is a quality, higher is better (PSNR in dB, ...); the default");
@@ -149,6 +153,7 @@ CommandRunner AddBdrateCommand(CLI::App& app) {
                   "points), cubic (least-squares cubic polynomial, VCEG-M33; >= 4 points), akima "
                   "(>= 2 points) or all; repeat the option or give a comma list for several")
       ->expected(1)
+      ->allow_extra_args(false)  // one NAME per --method, so positionals may follow
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->delimiter(',')
       ->check(CLI::IsMember({"pchip", "cubic", "akima", "all"}))
@@ -161,6 +166,8 @@ CommandRunner AddBdrateCommand(CLI::App& app) {
   cmd->add_flag("--json", args->json,
                 "print one JSON object (bd_rate_percent, bd_quality, overlap fractions and "
                 "warnings per method) instead of the table; warnings also go to stderr");
+  // The arguments live in a shared_ptr: CLI11 binds to them at setup and the
+  // runner reads them after parsing.
   return [args] {
     const Status s = RunBdrate(*args);
     return s.ok() ? 0 : ReportError(s);

@@ -43,6 +43,8 @@ StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind,
                                   ": an error value must be > 0 (it is mapped to -10*log10(error))");
     }
   }
+  // Sort indices, not points, so messages can still name the original line
+  // or index; stable so equal rates report in input order.
   std::vector<size_t> order(points.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -50,6 +52,7 @@ StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind,
   PreparedCurve c;
   for (size_t k = 0; k < order.size(); ++k) {
     const RdPoint& p = points[order[k]];
+    // Monotonicity is checked on Q so one rule covers both value kinds.
     const double q = QualityOf(p.value, kind);
     if (k > 0) {
       const RdPoint& prev = points[order[k - 1]];
@@ -101,6 +104,8 @@ struct AxisOverlap {
   double lo, hi, fraction;
 };
 
+// Both inputs are sorted ascending. The union length is the span covering
+// both ranges, which is their union whenever they overlap.
 AxisOverlap Overlap(std::span<const double> a, std::span<const double> b) {
   const double lo = std::max(a.front(), b.front());
   const double hi = std::min(a.back(), b.back());
@@ -148,7 +153,8 @@ StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<cons
   const char* mname = BdMethodName(method);
   BdResult r;
 
-  // BD-rate: log10(rate) as a function of Q over the Q overlap.
+  // BD-rate: log10(rate) as a function of Q over the Q overlap. Outside the
+  // overlap one curve would be extrapolated, which BD never does.
   const AxisOverlap q = Overlap(a.quality, t.quality);
   if (!(q.hi > q.lo)) {
     return InvalidArgumentError(
@@ -159,6 +165,7 @@ StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<cons
   r.overlap_fraction = q.fraction;
   ASSIGN_OR_RETURN(const PiecewiseCubic fa, Fit(method, a.quality, a.log_rate));
   ASSIGN_OR_RETURN(const PiecewiseCubic ft, Fit(method, t.quality, t.log_rate));
+  // Mean horizontal gap in log10(rate); 10^gap is the rate ratio.
   const double mean_dx = (ft.Integrate(q.lo, q.hi) - fa.Integrate(q.lo, q.hi)) / (q.hi - q.lo);
   r.bd_rate_percent = (std::pow(10.0, mean_dx) - 1) * 100;
   if (q.fraction < options.warn_overlap_below) {
@@ -174,6 +181,9 @@ StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<cons
   }
 
   // BD-quality: Q as a function of log10(rate) over the log-rate overlap.
+  // BD-quality: a large gain can leave the rate ranges disjoint while BD-rate
+  // is well defined, so this half degrades to NaN with a warning instead of
+  // failing the whole comparison.
   const AxisOverlap x = Overlap(a.log_rate, t.log_rate);
   r.rate_overlap_fraction = x.fraction;
   if (!(x.hi > x.lo)) {
@@ -204,6 +214,7 @@ StatusOr<BdAverage> AverageBdRates(std::span<const SequenceBdResult> per_sequenc
   BdAverage avg;
   double sum_rate = 0, sum_quality = 0;
   for (const SequenceBdResult& s : per_sequence) {
+    // A repeated name would weight one sequence twice in the mean.
     if (!seen.insert(s.sequence).second) {
       return InvalidArgumentError("BD average: sequence \"" + s.sequence +
                                   "\" appears twice (average one BD figure per sequence)");

@@ -1,20 +1,15 @@
 // Bjøntegaard delta metrics between an anchor and a test RD curve
 // (DESIGN.md §8; G. Bjøntegaard, VCEG-M33, 2001; JCTVC-L1100 for PCHIP).
 //
-// BD-rate: on the quality axis Q (the value itself for a quality metric,
-// Q = -10 log10(err) for an error metric), fit x = log10(rate) as a function
-// of Q for each curve, integrate both fits over the Q range where the curves
-// overlap, and report
-//   BD-rate = (10^(mean of x_test - x_anchor) - 1) * 100 %.
-// Negative means the test coder needs fewer bits for the same quality.
-// BD-quality: the other integral, Q as a function of log10(rate), averaged
-// over the overlapping log-rate range: mean (Q_test - Q_anchor), positive
-// means the test coder is better. It is in the units of Q: dB for PSNR, and
-// for an error metric "dB of -10 log10(err)" (so +1 means 10^-0.1 = 0.794x
-// the error). Both are invariant under Q -> a + b Q with b > 0.
-//
-// Golden values (x265 presets, DESIGN.md §8): PCHIP -4.4175 %, cubic
-// -4.4205 %, Akima -4.4252 %, BD-PSNR PCHIP +0.1197 dB; tests pin them.
+// BD-rate: fit x = log10(rate) as a function of the quality Q (the value, or
+// Q = -10 log10(err) for an error metric) per curve, integrate both over the
+// overlapping Q range: BD-rate = (10^(mean x_test - x_anchor) - 1) * 100 %;
+// negative = the test needs fewer bits. BD-quality: Q as a function of
+// log10(rate), mean Q_test - Q_anchor over the log-rate overlap; positive =
+// the test is better; in Q units (dB for PSNR, "dB of -10 log10(err)" for an
+// error: +1 = 0.794x the error). Both are invariant under Q -> a + b Q, b > 0.
+// Goldens (tests pin them): PCHIP -4.4175 %, cubic -4.4205 %, Akima
+// -4.4252 %, BD-PSNR PCHIP +0.1197 dB.
 #pragma once
 
 #include <span>
@@ -34,14 +29,12 @@ enum class BdMethod {
   kAkima,  // Akima 1970 piecewise cubic
 };
 
-// "pchip" / "cubic" / "akima", and back (an unknown name is an error that
-// lists the valid ones).
+// "pchip" / "cubic" / "akima", and back (unknown names are refused).
 const char* BdMethodName(BdMethod method);
 StatusOr<BdMethod> ParseBdMethod(std::string_view name);
 
-// Fewest points a curve needs for `method`: cubic 4 (a cubic has 4
-// coefficients; with exactly 4 it interpolates), PCHIP and Akima 2 (with 2
-// points both are the straight line through them; 4 or more are advised).
+// Fewest points per curve: cubic 4 (4 coefficients), PCHIP and Akima 2 (then
+// the straight line; 4 or more are advised).
 size_t MinPointsFor(BdMethod method);
 
 struct BdOptions {
@@ -53,30 +46,23 @@ struct BdOptions {
 
 struct BdResult {
   double bd_rate_percent = 0;  // %, (10^mean dlog10(rate) - 1) * 100 over the Q overlap
-  // Mean Q_test - Q_anchor over the log10(rate) overlap, in Q units (see the
-  // file comment); NaN (with a warning) when the rate ranges do not overlap,
-  // which happens with large gains although BD-rate is still defined.
+  // Mean Q_test - Q_anchor over the log10(rate) overlap, in Q units; NaN and
+  // a warning when the rate ranges do not overlap (large gains).
   double bd_quality = 0;
-  // Overlap of the two curves' Q ranges divided by the length of their union
-  // (0..1; 1 = same range), on the axis BD-rate integrates over.
+  // Length of the Q ranges' overlap / length of their union (0..1).
   double overlap_fraction = 0;
-  // The same on the log10(rate) axis, the range BD-quality integrates over
-  // (0 when they do not overlap).
+  // The same on the log10(rate) axis (BD-quality's range); 0 if disjoint.
   double rate_overlap_fraction = 0;
-  // Human-readable: an overlap below BdOptions::warn_overlap_below, a fit that
-  // is not monotone on the overlap (possible for cubic and Akima), NaN BD-quality.
+  // Overlap below warn_overlap_below, a fit not monotone on the overlap
+  // (cubic, Akima), undefined BD-quality.
   std::vector<std::string> warnings;
 };
 
-// Computes BD-rate and BD-quality of `test` against `anchor`. Points may come
-// in any order (they are sorted by rate). Refused, with a message naming the
-// curve, the point's line (or index) and its rate and value:
-//   - fewer than MinPointsFor(method) points;
-//   - a non-finite number, a rate <= 0, an error value <= 0 (kind kError);
-//   - duplicate points, two points with the same rate, and points that are
-//     not strictly monotone together (a higher rate must give a strictly
-//     higher quality, i.e. a strictly lower error);
-//   - Q ranges that do not overlap (BD-rate undefined).
+// BD figures of `test` against `anchor`; points in any order (sorted by
+// rate). Refused, naming curve, line (or index), rate and value: fewer than
+// MinPointsFor(method) points; non-finite numbers, rate <= 0, error <= 0;
+// duplicates, equal rates, or points not strictly monotone together (higher
+// rate = strictly higher quality / lower error); disjoint Q ranges.
 StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<const RdPoint> test,
                                  ValueKind kind, BdMethod method,
                                  const BdOptions& options = {});
@@ -94,10 +80,9 @@ struct BdAverage {
   std::vector<std::string> warnings;  // every sequence's warnings, "<sequence>: <warning>"
 };
 
-// Averages per-sequence BD figures the way the JCT-VC/JVET common test
-// conditions do: one BD-rate per sequence, then their arithmetic mean. Points
-// of different sequences are never pooled into one curve (that would mix
-// unrelated rate scales). Refuses an empty list and repeated sequence names.
+// Arithmetic mean of per-sequence BD figures (JCT-VC/JVET practice); points of
+// different sequences are never pooled into one curve. Refuses an empty list
+// and repeated sequence names.
 StatusOr<BdAverage> AverageBdRates(std::span<const SequenceBdResult> per_sequence);
 
 }  // namespace famc

@@ -25,6 +25,8 @@ bool ParseDouble(std::string_view field, double* out) {
   return ec == std::errc() && end == field.data() + field.size();
 }
 
+// %.10g keeps the CSV's digits recognisable in messages without the noise
+// of a full 17-digit round trip.
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -63,6 +65,7 @@ StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::st
     ++line_no;
     if (line.empty()) continue;
     const std::string where = source + " line " + std::to_string(line_no);
+    // Parse once; the header check and the point check share the result.
     const size_t comma = line.find(',');
     const bool two_fields = comma != std::string_view::npos &&
                             line.find(',', comma + 1) == std::string_view::npos;
@@ -70,6 +73,8 @@ StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::st
     const bool numeric = two_fields && ParseDouble(Trim(line.substr(0, comma)), &rate) &&
                          ParseDouble(Trim(line.substr(comma + 1)), &value);
     if (!header_seen) {
+      // A numeric first line means the header is missing: skipping it would
+      // silently drop a point, so refuse.
       header_seen = true;
       if (numeric) {
         return InvalidArgumentError(where + ": expected a header line (e.g. \"rate,value\"), got "
@@ -91,6 +96,7 @@ StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::st
     if (!(rate > 0)) {
       return InvalidArgumentError(where + ": rate must be > 0, got " + Num(rate));
     }
+    // Only error values go through a logarithm; a quality may be <= 0.
     if (kind == ValueKind::kError && !(value > 0)) {
       return InvalidArgumentError(where + ": an error value must be > 0 (it is mapped to "
                                   "-10*log10(error)), got " + Num(value));

@@ -26,18 +26,11 @@ struct RdPoint {
   int line = 0;      // 1-based line of the CSV it came from; 0 when not from a file
 };
 
-// Reads a curve from a CSV file:
-//   - the first non-blank line is a header (e.g. "rate,value"; it must not be
-//     two numbers, so a file that forgot its header is refused rather than
-//     losing a point);
-//   - then one point a line: "rate,value", exactly two comma-separated
-//     fields, surrounding spaces and a trailing '\r' allowed;
-//   - blank lines are ignored anywhere.
-// Any other line, a field that is not a whole number, NaN or infinity, a rate
-// <= 0, or (kind == kError) an error value <= 0 is refused with a message
-// naming the file and line. A file with a header and no point is refused.
-// Points keep file order (ComputeBdRate sorts them by rate) and carry their
-// line numbers for later messages.
+// Reads a CSV curve: a header line (refused if it is two numbers, so a
+// missing header does not lose a point), then "rate,value" lines (spaces and
+// CRLF allowed); blank lines ignored. A bad line, NaN/inf, rate <= 0, error
+// <= 0 (kError) or no point at all is refused naming file and line. Points
+// keep file order and their line numbers.
 StatusOr<std::vector<RdPoint>> ReadRdCsv(const std::string& path,
                                          ValueKind kind = ValueKind::kQuality);
 
@@ -45,13 +38,12 @@ StatusOr<std::vector<RdPoint>> ReadRdCsv(const std::string& path,
 StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::string& source,
                                           ValueKind kind = ValueKind::kQuality);
 
-// The quality axis value of a point: `value` for kQuality, -10 log10(value)
-// (in dB) for kError. DESIGN.md §8: any a - b log10(err), b > 0, gives the same
-// BD-rate; plain negation of the error would not.
+// Q of a value: itself (kQuality) or -10 log10(value) dB (kError; §8: any
+// a - b log10(err), b > 0, gives the same BD-rate, negation would not).
 double QualityOf(double value, ValueKind kind);
 
-// "<source> line 4: (rate 2486.44, value 36.845)", or without a line
-// "<source> point #3: (...)" (0-based index), for messages about one point.
+// "<source> line 4: (rate 2486.44, value 36.845)", or "<source> point #3: ..."
+// (0-based index) for a point without a line.
 std::string DescribePoint(const std::string& source, std::span<const RdPoint> points,
                           size_t index);
 

@@ -32,6 +32,8 @@ Status CheckKnots(std::span<const double> x, std::span<const double> y, size_t m
   return Status::Ok();
 }
 
+// -1, 0 or +1; PCHIP compares signs of slopes, and a zero slope has its own
+// class (it forces a flat derivative).
 int Sign(double v) { return (v > 0) - (v < 0); }
 
 // SciPy/MATLAB end rule: the three-point non-centred estimate, clipped so the
@@ -56,6 +58,8 @@ StatusOr<PiecewiseCubic> PiecewiseCubic::Hermite(std::span<const double> x,
     return InvalidArgumentError("Hermite interpolant: " + std::to_string(d.size()) +
                                 " derivatives for " + std::to_string(x.size()) + " knots");
   }
+  // Each piece uses u = (t - x_k) / h in [0, 1]; the Hermite basis expanded
+  // in powers of u gives the coefficients below.
   PiecewiseCubic f;
   f.breaks_.assign(x.begin(), x.end());
   for (size_t k = 0; k + 1 < x.size(); ++k) {
@@ -102,6 +106,9 @@ double PiecewiseCubic::Derivative(double t) const {
   return (p.coef[1] + u * (2 * p.coef[2] + u * 3 * p.coef[3])) / p.scale;
 }
 
+// Sums the closed-form integral of each piece over its share of [a, b]; the
+// end pieces own (-inf, breaks[1]] and [breaks[n-2], +inf) so extrapolated
+// ranges are integrated consistently with Evaluate.
 double PiecewiseCubic::Integrate(double a, double b) const {
   if (a > b) return -Integrate(b, a);
   double total = 0;
@@ -131,12 +138,14 @@ StatusOr<PiecewiseCubic> FitPchip(std::span<const double> x, std::span<const dou
     m[k] = (y[k + 1] - y[k]) / h[k];
   }
   if (n == 2) {
-    d[0] = d[1] = m[0];
+    d[0] = d[1] = m[0];  // the three-point end rule needs 3 knots
   } else {
     for (size_t k = 1; k + 1 < n; ++k) {
       if (Sign(m[k - 1]) != Sign(m[k]) || m[k - 1] == 0 || m[k] == 0) {
         d[k] = 0;  // local extremum or flat: keeps the interpolant monotone
       } else {
+        // Fritsch-Butland weights: the slope of the shorter interval counts
+        // more, which keeps d within the Fritsch-Carlson monotone region.
         const double w1 = 2 * h[k] + h[k - 1];
         const double w2 = h[k] + 2 * h[k - 1];
         d[k] = (w1 + w2) / (w1 / m[k - 1] + w2 / m[k]);
@@ -152,6 +161,8 @@ StatusOr<PiecewiseCubic> FitAkima(std::span<const double> x, std::span<const dou
   RETURN_IF_ERROR(CheckKnots(x, y, 2, "Akima"));
   const size_t n = x.size();
   if (n == 2) {
+    // The slope extrapolation below needs two chords; with one, every
+    // extended slope equals it and Akima reduces to the line.
     const double s = (y[1] - y[0]) / (x[1] - x[0]);
     const double d[2] = {s, s};
     return PiecewiseCubic::Hermite(x, y, d);
@@ -201,6 +212,8 @@ StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x,
   const auto [lo_it, hi_it] = std::minmax_element(x.begin(), x.end());
   const double lo = *lo_it, hi = *hi_it;
   if (!(hi > lo)) return InvalidArgumentError("cubic fit: all abscissae are equal");
+  // Mapping x to [-1, 1] keeps the Vandermonde columns of similar size: with
+  // raw Q ~ 40 dB the u^3 column would be ~6e4 times the constant one.
   const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
 
   // Householder QR of the n x 4 Vandermonde matrix A (column-major), applied
@@ -237,6 +250,7 @@ StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x,
     for (size_t k = j + 1; k < 4; ++k) reflect(&a[k * n]);
     reflect(b.data());
   }
+  // QR rather than the normal equations: those square the condition number.
   std::array<double, 4> c{};
   for (size_t jj = 4; jj-- > 0;) {
     double s = b[jj];
