@@ -5,6 +5,7 @@ add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(entropy)
 add_subdirectory(metrics)
+add_subdirectory(keyframe)
 add_subdirectory(segmentation)
 add_subdirectory(skinning)
 add_subdirectory(residual)
@@ -13,5 +14,5 @@ add_subdirectory(pipeline)
 # The codec as one target.
 add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
-  famc_core famc_mesh famc_io famc_entropy famc_metrics
+  famc_core famc_mesh famc_io famc_entropy famc_metrics famc_keyframe
   famc_segmentation famc_skinning famc_residual famc_pipeline)

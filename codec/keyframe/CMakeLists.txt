@@ -1,0 +1,1 @@
+famc_add_library(famc_keyframe famc_entropy famc_mesh)

@@ -1,0 +1,1 @@
+famc_add_test_dir(test_keyframe famc_keyframe famc_io)
