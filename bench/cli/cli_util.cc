@@ -41,6 +41,24 @@ void PrintFigures(const FiguresJson& figures, bool as_json) {
   else std::cout << FiguresText(figures);
 }
 
+std::string CoderHelp() {
+  std::string text;
+  const CoderRegistry& registry = CoderRegistry::Builtin();
+  for (const std::string& name : registry.Names()) {
+    const std::unique_ptr<Coder> coder = registry.Create(name).value();
+    text += "\n    " + name + ": " + coder->summary();
+    const auto params = coder->Params();
+    if (params.empty()) text += " (no parameters)";
+    for (const ParamInfo& p : params) {
+      text += "\n      " + p.key + " (" + (p.unit.empty() ? "" : p.unit + ", ") + "default " +
+              FormatParamValue(p.default_value, p.integer) + ", range [" +
+              FormatParamValue(p.min_value, p.integer) + ", " +
+              FormatParamValue(p.max_value, p.integer) + "]): " + p.help;
+    }
+  }
+  return text;
+}
+
 int RunCommand(const std::function<Status()>& body) {
   const Status s = body();
   return s.ok() ? 0 : ReportError(s);

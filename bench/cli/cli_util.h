@@ -32,6 +32,10 @@ std::string FormatName(const std::string& path);
 // Prints `figures` to stdout: pretty JSON, or FiguresText lines.
 void PrintFigures(const FiguresJson& figures, bool as_json);
 
+// Help text listing every registered coder with its parameters (key, unit,
+// default, range, help), for --coder / --set.
+std::string CoderHelp();
+
 // Runs `body`; returns 0 on OK, else ReportError's exit status.
 int RunCommand(const std::function<Status()>& body);
 

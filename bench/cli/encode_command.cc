@@ -68,7 +68,7 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically)")
       ->required();
-  cmd->add_option("--coder", args->coder, "coder name (known: none; required)")->required();
+  cmd->add_option("--coder", args->coder, "coder name (required); the coders and their parameters:" + CoderHelp())->required();
   cmd->add_option("--set", args->settings,
                   "coder parameter key=value, repeatable (units, defaults and ranges: the "
                   "coder's parameter table; unknown keys are errors)")

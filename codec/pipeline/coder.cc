@@ -8,8 +8,12 @@ namespace famc {
 StatusOr<double> ParseParamValue(const std::string& coder, const ParamInfo& info,
                                  std::string_view text) {
   const std::string where = "coder '" + coder + "': parameter '" + info.key + "'";
-  const std::string range = "[" + FormatParamValue(info.min_value, info.integer) + ", " +
-                            FormatParamValue(info.max_value, info.integer) + "]";
+  // Appended piecewise: `"[" + std::string` trips GCC 12's -Wrestrict false positive.
+  std::string range = "[";
+  range += FormatParamValue(info.min_value, info.integer);
+  range += ", ";
+  range += FormatParamValue(info.max_value, info.integer);
+  range += "]";
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   double v = 0;

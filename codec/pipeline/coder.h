@@ -25,6 +25,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -142,8 +143,10 @@ class TypedCoder final : public Coder {
     for (const auto& f : def_->params) {
       if (key != f.key) continue;
       ASSIGN_OR_RETURN(const double v, ParseParamValue(def_->name, Info(f, Options{}), value));
-      if (auto p = std::get_if<int Options::*>(&f.member)) options_.*(*p) = static_cast<int>(v);
-      else options_.*std::get<double Options::*>(f.member) = v;
+      if constexpr (!std::is_empty_v<Options>) {
+        if (auto p = std::get_if<int Options::*>(&f.member)) options_.*(*p) = static_cast<int>(v);
+        else options_.*std::get<double Options::*>(f.member) = v;
+      }
       return Status::Ok();
     }
     return UnknownParamError(def_->name, key, Params());
@@ -173,8 +176,14 @@ class TypedCoder final : public Coder {
 
  private:
   static double Get(const ParamField<Options>& f, const Options& o) {
-    if (auto p = std::get_if<int Options::*>(&f.member)) return o.*(*p);
-    return o.*std::get<double Options::*>(f.member);
+    // An options struct without fields has an empty table: nothing to read
+    // (and GCC's -Warray-bounds would flag the dead member access).
+    if constexpr (std::is_empty_v<Options>) {
+      return 0;
+    } else {
+      if (auto p = std::get_if<int Options::*>(&f.member)) return o.*(*p);
+      return o.*std::get<double Options::*>(f.member);
+    }
   }
   static ParamInfo Info(const ParamField<Options>& f, const Options& defaults) {
     return ParamInfo{f.key, f.unit, f.help, std::holds_alternative<int Options::*>(f.member),

@@ -59,13 +59,23 @@ StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header,
   body.PutVarint(chunks.size());
   if (body.size() > kMaxHeaderBody) return InvalidArgumentError("stream header: too large");
 
-  ByteWriter out;
-  for (uint8_t m : kStreamMagic) out.PutU8(m);
-  out.PutU16LE(kFormatVersion);
-  out.PutU32LE(static_cast<uint32_t>(body.size()));
-  out.PutBytes(body.bytes());
-  out.PutU32LE(Crc32(out.bytes()));
+  ByteWriter head;
+  for (uint8_t m : kStreamMagic) head.PutU8(m);
+  head.PutU16LE(kFormatVersion);
+  head.PutU32LE(static_cast<uint32_t>(body.size()));
+  head.PutBytes(body.bytes());
+  head.PutU32LE(Crc32(head.bytes()));
 
+  // Sized once up front: payloads can be tens of MB (none coder), and growing
+  // the buffer chunk by chunk would copy them again.
+  size_t total = head.size();
+  for (const Chunk& c : chunks) total += kChunkFramingBytes + c.payload.size();
+  std::vector<uint8_t> out;
+  out.reserve(total);
+  out.insert(out.end(), head.bytes().begin(), head.bytes().end());
+  auto put_u32 = [&out](uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
   for (size_t i = 0; i < chunks.size(); ++i) {
     const Chunk& c = chunks[i];
     if (!IsKnownChunkType(static_cast<uint8_t>(c.type)))
@@ -74,13 +84,12 @@ StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header,
       return InvalidArgumentError("chunk " + std::to_string(i) + " (" + ChunkTypeName(c.type) +
                                   "): payload longer than 4 GiB");
     const size_t start = out.size();
-    out.PutU8(static_cast<uint8_t>(c.type));
-    out.PutU32LE(static_cast<uint32_t>(c.payload.size()));
-    out.PutBytes(c.payload);
-    const std::span<const uint8_t> framed(out.bytes().data() + start, out.size() - start);
-    out.PutU32LE(Crc32(framed));
+    out.push_back(static_cast<uint8_t>(c.type));
+    put_u32(static_cast<uint32_t>(c.payload.size()));
+    out.insert(out.end(), c.payload.begin(), c.payload.end());
+    put_u32(Crc32(std::span<const uint8_t>(out.data() + start, out.size() - start)));
   }
-  return out.Take();
+  return out;
 }
 
 StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::string& name) {
@@ -178,7 +187,8 @@ StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::st
     // CRC before the type check: a flipped type byte reads as corruption.
     if (Crc32(bytes.subspan(start, 5 + static_cast<size_t>(len))) != crc)
       return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where +
-                                " (type " + std::to_string(type) + "): CRC mismatch");
+                                " (" + (IsKnownChunkType(type) ? ChunkTypeName(static_cast<ChunkType>(type))
+                                        : "type " + std::to_string(type)) + "): CRC mismatch");
     if (!IsKnownChunkType(type))
       return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where +
                                 ": unknown chunk type " + std::to_string(type));
