@@ -1,0 +1,78 @@
+// Speed of motion segmentation (DESIGN.md §4.2; issue 3 §6): complexity fits
+// over frames F and vertices V on synthetic piecewise-affine tubes, and the
+// full Chicken / Dance sequences to 30 clusters. Release build:
+//   bench_micro --benchmark_filter=Segment
+// Targets: Chicken (3030 V, 400 F) to 20-30 clusters well under 1.5 s.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "codec/io/animation_io.h"
+#include "codec/segmentation/motion_segmentation.h"
+#include "tests/codec/segmentation/synthetic_motion.h"
+
+namespace {
+
+famc::Animation Tube(int rings, int frames) {
+  famc::testing::Tube tube;
+  tube.around = 24;
+  tube.along = rings;
+  tube.length = 0.1 * rings;
+  std::vector<int32_t> labels;
+  return famc::testing::PiecewiseAffineTube(tube, 8, frames, /*affine=*/true, &labels);
+}
+
+void Run(const famc::Animation& anim, int clusters, benchmark::State& state) {
+  famc::SegmentationOptions options;
+  options.target_clusters = clusters;
+  for (auto _ : state) {
+    auto p = famc::SegmentMotion(anim, options);
+    if (!p.ok()) {
+      state.SkipWithError(p.status().ToString().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(p->cluster_of_vertex.data());
+  }
+}
+
+// Over F at V = 24 x 50 = 1200.
+void BM_SegmentFrames(benchmark::State& state) {
+  const auto anim = Tube(50, static_cast<int>(state.range(0)));
+  Run(anim, 20, state);
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_SegmentFrames)->RangeMultiplier(2)->Range(25, 400)->Complexity(benchmark::oN)
+    ->Unit(benchmark::kMillisecond);
+
+// Over V at F = 50.
+void BM_SegmentVertices(benchmark::State& state) {
+  const auto anim = Tube(static_cast<int>(state.range(0)) / 24, 50);
+  Run(anim, 20, state);
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_SegmentVertices)->RangeMultiplier(2)->Range(600, 9600)->Complexity(benchmark::oNLogN)
+    ->Unit(benchmark::kMillisecond);
+
+void BM_SegmentSequence(benchmark::State& state, const std::string& name) {
+  static famc::Animation cached;
+  static std::string cached_name;
+  if (cached_name != name) {
+    auto anim = famc::ReadAnimation(FAMC_DATA_DIR "/" + name);
+    if (!anim.ok()) {
+      state.SkipWithError(anim.status().ToString().c_str());
+      return;
+    }
+    cached = std::move(anim).value();
+    cached_name = name;
+  }
+  Run(cached, 30, state);
+  state.counters["V"] = cached.num_vertices();
+  state.counters["F"] = cached.num_frames();
+}
+BENCHMARK_CAPTURE(BM_SegmentSequence, chicken, std::string("chicken"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_SegmentSequence, dance, std::string("dance"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+}  // namespace

@@ -1,0 +1,827 @@
+#include "codec/segmentation/motion_segmentation.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "codec/core/file_io.h"
+#include "codec/segmentation/affine_fit.h"
+
+namespace famc {
+
+Status SegmentationOptions::Validate() const {
+  if (target_clusters < 0) {
+    return InvalidArgumentError("segmentation: target_clusters " + std::to_string(target_clusters) +
+                                " must be >= 0 (0 = use global_rmse)");
+  }
+  if (target_clusters == 0 && !(global_rmse > 0.0 && std::isfinite(global_rmse))) {
+    return InvalidArgumentError("segmentation: global_rmse " + std::to_string(global_rmse) +
+                                " must be > 0 (fraction of the frame-0 diagonal)");
+  }
+  RETURN_IF_ERROR(AffineFitOptions{ridge}.Validate().WithPrefix("segmentation"));
+  if (refine_iterations < 0 || refine_iterations > 100) {
+    return InvalidArgumentError("segmentation: refine_iterations " +
+                                std::to_string(refine_iterations) + " must be in [0, 100]");
+  }
+  if (cross_component_candidates < 1 || cross_component_candidates > 64) {
+    return InvalidArgumentError("segmentation: cross_component_candidates " +
+                                std::to_string(cross_component_candidates) + " must be in [1, 64]");
+  }
+  if (!(overshoot >= 1.0 && overshoot <= 8.0)) {
+    return InvalidArgumentError("segmentation: overshoot " + std::to_string(overshoot) +
+                                " must be in [1, 8]");
+  }
+  return Status::Ok();
+}
+
+Status Partition::Validate(const std::string& what) const {
+  if (num_clusters < 1) {
+    return InvalidArgumentError(what + ": partition has " + std::to_string(num_clusters) +
+                                " clusters, needs >= 1");
+  }
+  std::vector<int> count(static_cast<size_t>(num_clusters), 0);
+  for (int v = 0; v < num_vertices(); ++v) {
+    const int32_t k = cluster_of_vertex[v];
+    if (k < 0 || k >= num_clusters) {
+      return InvalidArgumentError(what + ": vertex " + std::to_string(v) + ": cluster " +
+                                  std::to_string(k) + " out of range [0, " +
+                                  std::to_string(num_clusters) + ")");
+    }
+    ++count[k];
+  }
+  for (int k = 0; k < num_clusters; ++k) {
+    if (count[k] == 0) {
+      return InvalidArgumentError(what + ": cluster " + std::to_string(k) + " has no vertex");
+    }
+  }
+  return Status::Ok();
+}
+
+// First-occurrence order makes the ids a function of the grouping alone, so
+// two partitions that group alike compare equal element by element.
+StatusOr<Partition> MakePartition(const std::vector<int32_t>& labels) {
+  if (labels.empty()) return InvalidArgumentError("partition: no vertices");
+  Partition p;
+  p.cluster_of_vertex.resize(labels.size());
+  std::vector<int32_t> map;
+  for (size_t v = 0; v < labels.size(); ++v) {
+    const int32_t l = labels[v];
+    if (l < 0) {
+      return InvalidArgumentError("partition: vertex " + std::to_string(v) + ": negative label " +
+                                  std::to_string(l));
+    }
+    if (static_cast<size_t>(l) >= map.size()) map.resize(static_cast<size_t>(l) + 1, -1);
+    if (map[l] < 0) map[l] = p.num_clusters++;
+    p.cluster_of_vertex[v] = map[l];
+  }
+  return p;
+}
+
+StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition,
+                                             const CsrAdjacency& vertex_adjacency) {
+  if (vertex_adjacency.size() != partition.num_vertices()) {
+    return InvalidArgumentError("cluster adjacency: adjacency of " +
+                                std::to_string(vertex_adjacency.size()) + " vertices, partition of " +
+                                std::to_string(partition.num_vertices()));
+  }
+  RETURN_IF_ERROR(partition.Validate("cluster adjacency"));
+  const int k_count = partition.num_clusters;
+  std::vector<std::vector<int32_t>> rows(static_cast<size_t>(k_count));
+  for (int v = 0; v < partition.num_vertices(); ++v) {
+    const int32_t a = partition.cluster_of_vertex[v];
+    for (int32_t u : vertex_adjacency.of(v)) {
+      const int32_t b = partition.cluster_of_vertex[u];
+      if (a != b) rows[a].push_back(b);
+    }
+  }
+  CsrAdjacency adj;
+  adj.offsets.assign(static_cast<size_t>(k_count) + 1, 0);
+  for (int k = 0; k < k_count; ++k) {
+    std::sort(rows[k].begin(), rows[k].end());
+    rows[k].erase(std::unique(rows[k].begin(), rows[k].end()), rows[k].end());
+    adj.neighbours.insert(adj.neighbours.end(), rows[k].begin(), rows[k].end());
+    adj.offsets[k + 1] = static_cast<int32_t>(adj.neighbours.size());
+  }
+  return adj;
+}
+
+// Measured on the real residuals (no ridge term), so it is the error a coder
+// would actually see from hard-assigned affine prediction.
+StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& partition,
+                                  double ridge) {
+  RETURN_IF_ERROR(partition.Validate("fit rmse"));
+  const AffineFitOptions fit{ridge};
+  RETURN_IF_ERROR(fit.Validate());
+  const double diag0 = animation.Diagonal0();
+  ASSIGN_OR_RETURN(auto transforms,
+                   FitClusterTransforms(animation, partition.cluster_of_vertex,
+                                        partition.num_clusters, RidgeLambda(fit, diag0)));
+  const int num_frames = animation.num_frames();
+  const int num_vertices = animation.num_vertices();
+  std::vector<double> per_frame(static_cast<size_t>(num_frames), 0.0);
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < num_frames; ++t) {
+    double sum = 0.0;
+    for (int v = 0; v < num_vertices; ++v) {
+      const Affine3x4& a =
+          transforms[static_cast<size_t>(partition.cluster_of_vertex[v]) * num_frames + t];
+      const Eigen::Vector3d p = a.leftCols<3>() * animation.vertex(0, v) + a.col(3);
+      sum += (p - animation.vertex(t, v)).squaredNorm();
+    }
+    per_frame[t] = sum;
+  }
+  const double total = std::accumulate(per_frame.begin(), per_frame.end(), 0.0);
+  const double rmse = std::sqrt(total / (static_cast<double>(num_vertices) * num_frames));
+  return diag0 > 0.0 ? rmse / diag0 : rmse;
+}
+
+namespace {
+
+// Centred trajectories, vertex-major: vertex v's frames are 3F contiguous
+// doubles, so the cross terms of single vertices stream through memory.
+struct Trajectories {
+  int num_vertices = 0;
+  int num_frames = 0;
+  std::vector<double> x;   // V x F x 3
+  std::vector<double> h;   // V x 4: centred frame-0 position, 1
+  const double* of(int v) const { return x.data() + static_cast<size_t>(v) * num_frames * 3; }
+  const double* hom(int v) const { return h.data() + static_cast<size_t>(v) * 4; }
+};
+
+Trajectories CentredTrajectories(const Animation& animation) {
+  Trajectories tr;
+  tr.num_vertices = animation.num_vertices();
+  tr.num_frames = animation.num_frames();
+  const int nv = tr.num_vertices, nf = tr.num_frames;
+  tr.x.resize(static_cast<size_t>(nv) * nf * 3);
+  tr.h.resize(static_cast<size_t>(nv) * 4);
+  std::vector<Eigen::Vector3d> centre(static_cast<size_t>(nf));
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < nf; ++t) {
+    centre[t] = animation.frame(t).colwise().sum().transpose() / nv;
+  }
+#pragma omp parallel for schedule(static)
+  for (int v = 0; v < nv; ++v) {
+    double* out = tr.x.data() + static_cast<size_t>(v) * nf * 3;
+    for (int t = 0; t < nf; ++t) {
+      const auto p = animation.vertex(t, v);
+      for (int r = 0; r < 3; ++r) out[3 * t + r] = p[r] - centre[t][r];
+    }
+    for (int r = 0; r < 3; ++r) tr.h[4 * static_cast<size_t>(v) + r] = out[r];
+    tr.h[4 * static_cast<size_t>(v) + 3] = 1.0;
+  }
+  return tr;
+}
+
+// A live or merged-away cluster. Single vertices keep no moments: with V
+// clusters of F x 12 doubles each, Chicken would need 116 MB up front.
+struct Cluster {
+  int32_t count = 1;
+  int32_t vertex = -1;          // the vertex while count == 1
+  uint32_t version = 0;
+  bool alive = true;
+  double sum_sq = 0.0;          // sum over members and frames of |x|^2
+  double error = 0.0;           // regularised fit error E
+  Eigen::Matrix4d s = Eigen::Matrix4d::Zero();  // sum h h^T
+  Eigen::Matrix4d g = Eigen::Matrix4d::Zero();  // sum_t M_t^T M_t
+  std::vector<double> m;        // F x 12 (3x4 row-major); empty while count == 1
+  std::vector<int32_t> neighbours;  // sorted candidate clusters
+};
+
+struct Candidate {
+  double cost;
+  int32_t a, b;  // a < b
+  uint32_t va, vb;
+};
+// Min-heap order on (cost, a, b): the deterministic tie-break. The versions
+// make an entry stale as soon as either cluster changed (lazy invalidation:
+// cheaper than a decrease-key heap and just as exact).
+struct CandidateAfter {
+  bool operator()(const Candidate& x, const Candidate& y) const {
+    if (x.cost != y.cost) return x.cost > y.cost;
+    if (x.a != y.a) return x.a > y.a;
+    return x.b > y.b;
+  }
+};
+
+class Merger {
+ public:
+  // Clusters from labels in [0, num_clusters) (every cluster non-empty); a
+  // single-vertex cluster keeps the rank-1 shortcut (no stored moments).
+  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels,
+         int num_clusters)
+      : tr_(tr), lambda_(lambda) {
+    const int nv = tr.num_vertices, nf = tr.num_frames;
+    clusters_.resize(static_cast<size_t>(num_clusters));
+    parent_.resize(static_cast<size_t>(num_clusters));
+    std::iota(parent_.begin(), parent_.end(), 0);
+    std::vector<std::vector<int32_t>> members(static_cast<size_t>(num_clusters));
+    for (int v = 0; v < nv; ++v) members[labels[v]].push_back(v);
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int k = 0; k < num_clusters; ++k) {
+      Cluster& c = clusters_[k];
+      c.count = static_cast<int32_t>(members[k].size());
+      c.vertex = c.count == 1 ? members[k][0] : -1;
+      if (c.count > 1) c.m.assign(static_cast<size_t>(nf) * 12, 0.0);
+      for (int32_t v : members[k]) {
+        const Eigen::Map<const Eigen::Vector4d> h(tr.hom(v));
+        c.s += h * h.transpose();
+        const double* x = tr.of(v);
+        for (int i = 0; i < 3 * nf; ++i) c.sum_sq += x[i] * x[i];
+        if (c.count > 1) AddOuter(x, tr.hom(v), nf, c.m.data());
+      }
+      if (c.count == 1) {
+        c.g = c.s * c.sum_sq;
+      } else {
+        const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> m(
+            c.m.data(), 3 * nf, 4);
+        c.g = m.transpose() * m;
+      }
+      c.error = FitError(c.s, c.g, c.sum_sq);
+    }
+    for (const Cluster& c : clusters_) total_error_ += c.error;
+    alive_ = num_clusters;
+  }
+
+  int alive() const { return alive_; }
+  double total_error() const { return total_error_; }
+
+  // Adds symmetric candidate links (pairs of cluster ids, any order,
+  // duplicates allowed) and queues their merge costs.
+  void Seed(std::vector<std::pair<int32_t, int32_t>> pairs) {
+    for (auto& [a, b] : pairs) {
+      if (a > b) std::swap(a, b);
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                               [](const auto& p) { return p.first == p.second; }),
+                pairs.end());
+    for (const auto& [a, b] : pairs) {
+      clusters_[a].neighbours.push_back(b);
+      clusters_[b].neighbours.push_back(a);
+    }
+    for (Cluster& c : clusters_) {
+      std::sort(c.neighbours.begin(), c.neighbours.end());
+      c.neighbours.erase(std::unique(c.neighbours.begin(), c.neighbours.end()), c.neighbours.end());
+    }
+    QueuePairs(pairs);
+  }
+
+  // Target mode, no adjacent pair left: links every live cluster to its
+  // nearest live clusters by frame-0 barycenter, then queues those pairs.
+  void SeedNearest(int per_cluster) {
+    std::vector<int32_t> live;
+    for (int i = 0; i < static_cast<int>(clusters_.size()); ++i) {
+      if (clusters_[i].alive) live.push_back(i);
+    }
+    const int n = static_cast<int>(live.size());
+    const int k = std::min(per_cluster, n - 1);
+    std::vector<Eigen::Vector3d> centre(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const Cluster& c = clusters_[live[i]];
+      centre[i] = c.s.block<3, 1>(0, 3) / c.s(3, 3);
+    }
+    std::vector<std::vector<int32_t>> nearest(static_cast<size_t>(n));
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int i = 0; i < n; ++i) {
+      std::vector<std::pair<double, int32_t>> d;
+      d.reserve(static_cast<size_t>(n));
+      for (int j = 0; j < n; ++j) {
+        if (j != i) d.emplace_back((centre[i] - centre[j]).squaredNorm(), live[j]);
+      }
+      std::partial_sort(d.begin(), d.begin() + k, d.end());
+      for (int j = 0; j < k; ++j) nearest[i].push_back(d[j].second);
+    }
+    std::vector<std::pair<int32_t, int32_t>> pairs;
+    for (int i = 0; i < n; ++i) {
+      for (int32_t j : nearest[i]) {
+        pairs.emplace_back(std::min(live[i], j), std::max(live[i], j));
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    for (const auto& [a, b] : pairs) {
+      InsertSorted(&clusters_[a].neighbours, b);
+      InsertSorted(&clusters_[b].neighbours, a);
+    }
+    QueuePairs(pairs);
+  }
+
+  // Pops stale entries; returns false when no valid candidate is left.
+  bool PeekBest(Candidate* best) {
+    while (!heap_.empty()) {
+      const Candidate& c = heap_.top();
+      if (clusters_[c.a].alive && clusters_[c.b].alive && clusters_[c.a].version == c.va &&
+          clusters_[c.b].version == c.vb) {
+        *best = c;
+        return true;
+      }
+      heap_.pop();
+    }
+    return false;
+  }
+
+  void MergeBest(const Candidate& best) {
+    heap_.pop();
+    const int32_t a = best.a, b = best.b;
+    Cluster& ca = clusters_[a];
+    Cluster& cb = clusters_[b];
+    // The cross term is recomputed rather than cached in the heap entry:
+    // 16 doubles per entry for O(F) work once per merge is not worth it.
+    const Eigen::Matrix4d cross = Cross(ca, cb);
+    const int nf = tr_.num_frames;
+    if (ca.m.empty()) Materialise(&ca);
+    if (cb.m.empty()) {
+      AddOuter(tr_.of(cb.vertex), tr_.hom(cb.vertex), nf, ca.m.data());
+    } else {
+      for (size_t i = 0; i < ca.m.size(); ++i) ca.m[i] += cb.m[i];
+    }
+    ca.g = ca.g + cb.g + cross + cross.transpose();
+    ca.s += cb.s;
+    ca.sum_sq += cb.sum_sq;
+    const double merged = FitError(ca.s, ca.g, ca.sum_sq);
+    total_error_ += merged - ca.error - cb.error;
+    ca.error = merged;
+    ca.count += cb.count;
+    ca.vertex = -1;
+    ++ca.version;
+    ++cb.version;
+    cb.alive = false;
+    std::vector<double>().swap(cb.m);
+    parent_[b] = a;
+    --alive_;
+
+    // Neighbour lists: a takes b's; every neighbour of b now points at a.
+    std::vector<int32_t> merged_nb;
+    std::set_union(ca.neighbours.begin(), ca.neighbours.end(), cb.neighbours.begin(),
+                   cb.neighbours.end(), std::back_inserter(merged_nb));
+    merged_nb.erase(std::remove_if(merged_nb.begin(), merged_nb.end(),
+                                   [&](int32_t c) { return c == a || c == b; }),
+                    merged_nb.end());
+    for (int32_t c : cb.neighbours) {
+      if (c == a) continue;
+      auto& nb = clusters_[c].neighbours;
+      nb.erase(std::lower_bound(nb.begin(), nb.end(), b));
+      InsertSorted(&nb, a);
+    }
+    ca.neighbours = std::move(merged_nb);
+    std::vector<int32_t>().swap(cb.neighbours);
+
+    std::vector<std::pair<int32_t, int32_t>> pairs;
+    pairs.reserve(ca.neighbours.size());
+    for (int32_t c : ca.neighbours) pairs.emplace_back(std::min(a, c), std::max(a, c));
+    QueuePairs(pairs);
+  }
+
+  // Root cluster of every vertex (union-find with path halving).
+  std::vector<int32_t> Labels() {
+    std::vector<int32_t> labels(parent_.size());
+    for (size_t v = 0; v < parent_.size(); ++v) {
+      int32_t r = static_cast<int32_t>(v);
+      while (parent_[r] != r) {
+        parent_[r] = parent_[parent_[r]];
+        r = parent_[r];
+      }
+      labels[v] = r;
+    }
+    return labels;
+  }
+
+ private:
+  static void InsertSorted(std::vector<int32_t>* v, int32_t x) {
+    const auto it = std::lower_bound(v->begin(), v->end(), x);
+    if (it == v->end() || *it != x) v->insert(it, x);
+  }
+
+  // m_t += x_t h^T for every frame.
+  static void AddOuter(const double* x, const double* h, int nf, double* m) {
+    for (int t = 0; t < nf; ++t) {
+      for (int r = 0; r < 3; ++r) {
+        for (int j = 0; j < 4; ++j) m[12 * t + 4 * r + j] += x[3 * t + r] * h[j];
+      }
+    }
+  }
+
+  void Materialise(Cluster* c) const {
+    c->m.assign(static_cast<size_t>(tr_.num_frames) * 12, 0.0);
+    AddOuter(tr_.of(c->vertex), tr_.hom(c->vertex), tr_.num_frames, c->m.data());
+  }
+
+  // E = sum |x|^2 - tr(S^-1 G) (affine_fit.h): one 4x4 Cholesky whatever F.
+  double FitError(const Eigen::Matrix4d& s, const Eigen::Matrix4d& g, double sum_sq) const {
+    const Eigen::LLT<Eigen::Matrix4d> llt(RegularisedGram(s, lambda_));
+    return sum_sq - llt.solve(g).trace();
+  }
+
+  // sum_t M_a,t^T M_b,t (4x4): O(F), with the rank-1 shortcuts for single vertices.
+  Eigen::Matrix4d Cross(const Cluster& a, const Cluster& b) const {
+    const int nf = tr_.num_frames;
+    if (a.m.empty() && b.m.empty()) {
+      const double* xa = tr_.of(a.vertex);
+      const double* xb = tr_.of(b.vertex);
+      double dot = 0.0;
+      for (int i = 0; i < 3 * nf; ++i) dot += xa[i] * xb[i];
+      const Eigen::Map<const Eigen::Vector4d> ha(tr_.hom(a.vertex)), hb(tr_.hom(b.vertex));
+      return ha * hb.transpose() * dot;
+    }
+    if (b.m.empty() || a.m.empty()) {
+      const Cluster& multi = a.m.empty() ? b : a;
+      const Cluster& single = a.m.empty() ? a : b;
+      const double* x = tr_.of(single.vertex);
+      double w[4] = {0, 0, 0, 0};
+      const double* m = multi.m.data();
+      for (int t = 0; t < nf; ++t) {
+        for (int r = 0; r < 3; ++r) {
+          const double xr = x[3 * t + r];
+          for (int j = 0; j < 4; ++j) w[j] += m[12 * t + 4 * r + j] * xr;
+        }
+      }
+      const Eigen::Map<const Eigen::Vector4d> wv(w), h(tr_.hom(single.vertex));
+      const Eigen::Matrix4d c = wv * h.transpose();  // = sum M_multi^T M_single
+      return a.m.empty() ? Eigen::Matrix4d(c.transpose()) : c;
+    }
+    double c[16] = {0};
+    const double* ma = a.m.data();
+    const double* mb = b.m.data();
+    for (int t = 0; t < nf; ++t) {
+      const double* pa = ma + 12 * t;
+      const double* pb = mb + 12 * t;
+      for (int r = 0; r < 3; ++r) {
+        for (int i = 0; i < 4; ++i) {
+          const double ai = pa[4 * r + i];
+          for (int j = 0; j < 4; ++j) c[4 * i + j] += ai * pb[4 * r + j];
+        }
+      }
+    }
+    return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c);
+  }
+
+  double MergeCost(int32_t a, int32_t b) const {
+    const Cluster& ca = clusters_[a];
+    const Cluster& cb = clusters_[b];
+    const Eigen::Matrix4d cross = Cross(ca, cb);
+    const Eigen::Matrix4d g = ca.g + cb.g + cross + cross.transpose();
+    return FitError(ca.s + cb.s, g, ca.sum_sq + cb.sum_sq) - ca.error - cb.error;
+  }
+
+  // Costs in parallel into a fixed array, pushed in the given order. Only
+  // large batches (the seeding) go parallel: a parallel region per merge
+  // costs more than it saves, and on a loaded machine every region waits for
+  // a descheduled thread (measured: 30x slower on the shared 2-core box).
+  void QueuePairs(const std::vector<std::pair<int32_t, int32_t>>& pairs) {
+    const int n = static_cast<int>(pairs.size());
+    std::vector<double> cost(static_cast<size_t>(n));
+#pragma omp parallel for schedule(dynamic, 64) if (n >= 1024)
+    for (int i = 0; i < n; ++i) cost[i] = MergeCost(pairs[i].first, pairs[i].second);
+    for (int i = 0; i < n; ++i) {
+      const auto [a, b] = pairs[i];
+      heap_.push({cost[i], a, b, clusters_[a].version, clusters_[b].version});
+    }
+  }
+
+  const Trajectories& tr_;
+  double lambda_;
+  std::vector<Cluster> clusters_;
+  std::vector<int32_t> parent_;
+  std::priority_queue<Candidate, std::vector<Candidate>, CandidateAfter> heap_;
+  double total_error_ = 0.0;
+  int alive_ = 0;
+};
+
+// One refinement pass (see the header, step 5). Returns the number of moves.
+// allow_empty: clusters every vertex leaves disappear (ids then compacted).
+StatusOr<int> RefinePass(const Animation& animation, const CsrAdjacency& adj, double lambda,
+                         bool allow_empty, Partition* partition) {
+  const int nf = animation.num_frames();
+  const int nv = animation.num_vertices();
+  const int kc = partition->num_clusters;
+  ASSIGN_OR_RETURN(auto transforms,
+                   FitClusterTransforms(animation, partition->cluster_of_vertex, kc, lambda));
+  const std::vector<int32_t>& label = partition->cluster_of_vertex;
+  std::vector<int32_t> proposal(label);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int v = 0; v < nv; ++v) {
+    const int32_t own = label[v];
+    std::vector<int32_t> cand;
+    for (int32_t u : adj.of(v)) {
+      if (label[u] != own) cand.push_back(label[u]);
+    }
+    if (cand.empty()) continue;
+    std::sort(cand.begin(), cand.end());
+    cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    const Eigen::Vector3d p0 = animation.vertex(0, v);
+    auto error_of = [&](int32_t k) {
+      double e = 0.0;
+      const Affine3x4* a = transforms.data() + static_cast<size_t>(k) * nf;
+      for (int t = 0; t < nf; ++t) {
+        e += (a[t].leftCols<3>() * p0 + a[t].col(3) - animation.vertex(t, v)).squaredNorm();
+      }
+      return e;
+    };
+    double best = error_of(own);
+    for (int32_t k : cand) {
+      const double e = error_of(k);
+      if (e < best) {
+        best = e;
+        proposal[v] = k;
+      }
+    }
+  }
+  // Jacobi-style: all proposals come from the same transforms, then apply,
+  // so the result does not depend on the vertex order or the thread count.
+  // A cluster that every vertex would leave keeps all of its vertices.
+  std::vector<int> stays(static_cast<size_t>(kc), 0);
+  for (int v = 0; v < nv; ++v) {
+    if (proposal[v] == label[v]) ++stays[label[v]];
+  }
+  int moves = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (proposal[v] != label[v] && (allow_empty || stays[label[v]] > 0)) {
+      partition->cluster_of_vertex[v] = proposal[v];
+      ++moves;
+    }
+  }
+  if (allow_empty && moves > 0) {
+    ASSIGN_OR_RETURN(*partition, MakePartition(partition->cluster_of_vertex));
+  }
+  return moves;
+}
+
+}  // namespace
+
+StatusOr<Partition> SegmentMotion(const Animation& animation, const SegmentationOptions& options) {
+  const int nv = animation.num_vertices();
+  if (nv <= 0 || animation.num_frames() <= 0) {
+    return InvalidArgumentError("segmentation: empty animation");
+  }
+  if (!animation.has_triangles()) {
+    CsrAdjacency none;
+    none.offsets.assign(static_cast<size_t>(nv) + 1, 0);
+    return SegmentMotion(animation, none, options);
+  }
+  ASSIGN_OR_RETURN(auto adj, BuildVertexAdjacency(animation.triangles(), nv));
+  return SegmentMotion(animation, adj, options);
+}
+
+namespace {
+
+// Component id per vertex (union-find over the adjacency).
+std::vector<int32_t> Components(const CsrAdjacency& adj, int* count) {
+  const int nv = adj.size();
+  std::vector<int32_t> root(static_cast<size_t>(nv));
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](int32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  for (int v = 0; v < nv; ++v) {
+    for (int32_t u : adj.of(v)) {
+      const int32_t a = find(v), b = find(u);
+      if (a != b) root[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<int32_t> comp(static_cast<size_t>(nv));
+  std::vector<int32_t> id(static_cast<size_t>(nv), -1);
+  *count = 0;
+  for (int v = 0; v < nv; ++v) {
+    const int32_t r = find(v);
+    if (id[r] < 0) id[r] = (*count)++;
+    comp[v] = id[r];
+  }
+  return comp;
+}
+
+// Every vertex linked to its nearest frame-0 vertex in another component.
+// Linking every vertex (not just one pair per component) lets each part of a
+// component merge with whatever piece it actually moves with.
+// (brute force, O(V^2) but only when there are several components).
+std::vector<std::pair<int32_t, int32_t>> ProximityLinks(const Trajectories& tr,
+                                                        const std::vector<int32_t>& comp) {
+  const int nv = tr.num_vertices;
+  std::vector<int32_t> nearest(static_cast<size_t>(nv), -1);
+#pragma omp parallel for schedule(dynamic, 32)
+  for (int v = 0; v < nv; ++v) {
+    const double* hv = tr.hom(v);
+    double best = std::numeric_limits<double>::infinity();
+    for (int u = 0; u < nv; ++u) {
+      if (comp[u] == comp[v]) continue;
+      const double* hu = tr.hom(u);
+      const double d = (hv[0] - hu[0]) * (hv[0] - hu[0]) + (hv[1] - hu[1]) * (hv[1] - hu[1]) +
+                       (hv[2] - hu[2]) * (hv[2] - hu[2]);
+      if (d < best) {
+        best = d;
+        nearest[v] = u;
+      }
+    }
+  }
+  std::vector<std::pair<int32_t, int32_t>> links;
+  for (int v = 0; v < nv; ++v) {
+    if (nearest[v] >= 0) links.emplace_back(v, nearest[v]);
+  }
+  return links;
+}
+
+struct MergeGoal {
+  int target = 0;           // clusters to stop at (0: threshold)
+  double limit = 0.0;       // threshold on the total regularised error
+  bool nearest_fallback = false;
+  int nearest_candidates = 4;
+};
+
+void RunMerges(const MergeGoal& goal, Merger* merger) {
+  while (true) {
+    if (goal.target > 0 && merger->alive() <= goal.target) break;
+    Candidate best;
+    if (!merger->PeekBest(&best)) {
+      if (!goal.nearest_fallback || merger->alive() <= 1) break;
+      merger->SeedNearest(goal.nearest_candidates);
+      if (!merger->PeekBest(&best)) break;
+    }
+    if (goal.target == 0 && merger->total_error() + best.cost > goal.limit) break;
+    merger->MergeBest(best);
+  }
+}
+
+// Candidate pairs between the clusters of `labels` from vertex-level pairs.
+std::vector<std::pair<int32_t, int32_t>> ClusterPairs(
+    const std::vector<std::pair<int32_t, int32_t>>& vertex_pairs, const std::vector<int32_t>& labels) {
+  std::vector<std::pair<int32_t, int32_t>> out;
+  out.reserve(vertex_pairs.size());
+  for (const auto& [u, v] : vertex_pairs) {
+    if (labels[u] != labels[v]) out.emplace_back(labels[u], labels[v]);
+  }
+  return out;
+}
+
+}  // namespace
+
+StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency& vertex_adjacency,
+                                  const SegmentationOptions& options) {
+  RETURN_IF_ERROR(options.Validate());
+  const int nv = animation.num_vertices();
+  const int nf = animation.num_frames();
+  if (nv <= 0 || nf <= 0) return InvalidArgumentError("segmentation: empty animation");
+  if (vertex_adjacency.size() != nv) {
+    return InvalidArgumentError("segmentation: adjacency of " +
+                                std::to_string(vertex_adjacency.size()) + " vertices for " +
+                                std::to_string(nv));
+  }
+  const bool by_count = options.target_clusters > 0;
+  if (!by_count && !options.link_components && vertex_adjacency.neighbours.empty() && nv > 1) {
+    return InvalidArgumentError(
+        "segmentation: the mesh has no edges; without link_components the threshold mode merges "
+        "only adjacent clusters, so set target_clusters");
+  }
+  const double diag0 = animation.Diagonal0();
+  const double lambda = RidgeLambda(AffineFitOptions{options.ridge}, diag0);
+  const Trajectories tr = CentredTrajectories(animation);
+
+  // The candidate graph: mesh edges, plus proximity links between components.
+  // Kept at vertex level so that phase 3 can map it onto any partition.
+  std::vector<std::pair<int32_t, int32_t>> graph;
+  for (int v = 0; v < nv; ++v) {
+    for (int32_t u : vertex_adjacency.of(v)) {
+      if (u > v) graph.emplace_back(v, u);
+    }
+  }
+  int components = 0;
+  const std::vector<int32_t> comp = Components(vertex_adjacency, &components);
+  if (options.link_components && components > 1) {
+    const auto links = ProximityLinks(tr, comp);
+    graph.insert(graph.end(), links.begin(), links.end());
+  }
+
+  // The threshold bounds the regularised total error; the ridge part is
+  // O(lambda) per cluster and frame, far below global_rmse^2 diag0^2 V F.
+  const double scale = diag0 > 0.0 ? diag0 : 1.0;
+  MergeGoal goal;
+  goal.limit = options.global_rmse * options.global_rmse * scale * scale * static_cast<double>(nv) * nf;
+  goal.nearest_fallback = by_count;
+  goal.nearest_candidates = options.cross_component_candidates;
+
+  // Phase 1: from single vertices, to overshoot x K clusters (or the threshold).
+  std::vector<int32_t> singles(static_cast<size_t>(nv));
+  std::iota(singles.begin(), singles.end(), 0);
+  Partition partition;
+  {
+    Merger merger(tr, lambda, singles, nv);
+    merger.Seed(graph);
+    MergeGoal first = goal;
+    if (by_count && options.refine_iterations > 0) {
+      first.target = static_cast<int>(std::min<double>(
+          nv, std::ceil(options.overshoot * options.target_clusters)));
+    } else if (by_count) {
+      first.target = options.target_clusters;
+    }
+    RunMerges(first, &merger);
+    ASSIGN_OR_RETURN(partition, MakePartition(merger.Labels()));
+  }
+  // Phase 2: refinement may dissolve clusters that straddle part boundaries
+  // (glued early, when tiny clusters fit anything); phase 3 merges on from there.
+  if (options.refine_iterations > 0 && partition.num_clusters > 1) {
+    for (int pass = 0; pass < options.refine_iterations; ++pass) {
+      ASSIGN_OR_RETURN(const int moves,
+                       RefinePass(animation, vertex_adjacency, lambda, /*allow_empty=*/true, &partition));
+      if (moves == 0) break;
+    }
+    Merger merger(tr, lambda, partition.cluster_of_vertex, partition.num_clusters);
+    merger.Seed(ClusterPairs(graph, partition.cluster_of_vertex));
+    MergeGoal second = goal;
+    second.target = by_count ? options.target_clusters : 0;
+    RunMerges(second, &merger);
+    const std::vector<int32_t> roots = merger.Labels();
+    std::vector<int32_t> labels(static_cast<size_t>(nv));
+    for (int v = 0; v < nv; ++v) labels[v] = roots[partition.cluster_of_vertex[v]];
+    ASSIGN_OR_RETURN(partition, MakePartition(labels));
+  }
+  // Phase 4: final refinement at the chosen cluster count.
+  for (int pass = 0; pass < options.refine_iterations && partition.num_clusters > 1; ++pass) {
+    ASSIGN_OR_RETURN(const int moves,
+                     RefinePass(animation, vertex_adjacency, lambda, /*allow_empty=*/false, &partition));
+    if (moves == 0) break;
+  }
+  // Refinement keeps every cluster non-empty; renumber in order of first vertex.
+  return MakePartition(partition.cluster_of_vertex);
+}
+
+StatusOr<Partition> ReadPartitionFile(const std::string& path, int num_vertices) {
+  if (num_vertices <= 0) {
+    return InvalidArgumentError(path + ": num_vertices " + std::to_string(num_vertices) +
+                                " must be > 0");
+  }
+  // One pass over the bytes; line numbers count every line, blank or not,
+  // so they match what an editor shows.
+  ASSIGN_OR_RETURN(const auto bytes, ReadFileBytes(path));
+  const char* p = reinterpret_cast<const char*>(bytes.data());
+  const char* end = p + bytes.size();
+  std::vector<int32_t> labels;
+  labels.reserve(static_cast<size_t>(num_vertices));
+  int line = 0;
+  int first_blank = 0;  // a blank line is fine only if nothing follows it
+  while (p < end) {
+    ++line;
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (eol == nullptr) eol = end;
+    const char* b = p;
+    const char* e = eol;
+    while (b < e && (*b == ' ' || *b == '\t')) ++b;
+    while (e > b && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r')) --e;
+    p = eol < end ? eol + 1 : end;
+    if (b == e) {
+      if (first_blank == 0) first_blank = line;
+      continue;
+    }
+    const std::string where = path + ": line " + std::to_string(line);
+    if (first_blank != 0) {
+      return CorruptStreamError(path + ": line " + std::to_string(first_blank) +
+                                ": blank line before the end of the file");
+    }
+    int64_t value = 0;
+    const auto [next, ec] = std::from_chars(b, e, value);
+    if (ec != std::errc() || next != e) {
+      return CorruptStreamError(where + ": '" + std::string(b, e) + "' is not an integer cluster id");
+    }
+    if (value < 0) {
+      return CorruptStreamError(where + ": negative cluster id " + std::to_string(value));
+    }
+    if (value > std::numeric_limits<int32_t>::max() || value >= num_vertices) {
+      return CorruptStreamError(where + ": cluster id " + std::to_string(value) +
+                                " is not below the vertex count " + std::to_string(num_vertices));
+    }
+    if (static_cast<int>(labels.size()) == num_vertices) {
+      return CorruptStreamError(where + ": more ids than the " + std::to_string(num_vertices) +
+                                " vertices");
+    }
+    labels.push_back(static_cast<int32_t>(value));
+  }
+  if (static_cast<int>(labels.size()) != num_vertices) {
+    return CorruptStreamError(path + ": line " + std::to_string(labels.size() + 1) + ": file ends after " +
+                              std::to_string(labels.size()) + " ids, expected " +
+                              std::to_string(num_vertices) + " (one per vertex)");
+  }
+  auto partition = MakePartition(labels);
+  if (!partition.ok()) return partition.status().WithPrefix(path);
+  return partition;
+}
+
+Status WritePartitionFile(const Partition& partition, const std::string& path) {
+  RETURN_IF_ERROR(partition.Validate(path));
+  std::string text;
+  text.reserve(static_cast<size_t>(partition.num_vertices()) * 4);
+  for (int32_t k : partition.cluster_of_vertex) {
+    text += std::to_string(k);
+    text += '\n';
+  }
+  return WriteFileAtomic(path, text);
+}
+
+}  // namespace famc

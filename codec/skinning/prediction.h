@@ -1,0 +1,40 @@
+// Skinning prediction (paper eq. 1; DESIGN.md §4.5) and the global-motion
+// helpers (DESIGN.md §4.1).
+//
+//   x_hat_t^v = sum_k w_v^k A_t^k chi_1^v        (paper eq. 1)
+//   e_t^v     = chi_t^v - x_hat_t^v               (paper eq. 3; the caller subtracts)
+//
+// Closed loop: call with the decoded frame 0, the decoded transforms and the
+// dequantized weights, exactly what the decoder has, so both sides compute
+// bit-identical predictions (the loop over vertices is parallel, but every
+// output value is computed by one thread in a fixed order of operations).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "codec/core/status.h"
+#include "codec/mesh/animation.h"
+#include "codec/skinning/affine_motion.h"
+#include "codec/skinning/skinning_weights.h"
+
+namespace famc {
+
+// F x 3 barycenter trajectory, row t = mean position of frame t (input units).
+using BarycenterTrajectory = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+// Predicted positions, F x 3V in the Animation layout (row t = frame t as
+// x0 y0 z0 x1 ...), F = motion.num_frames, V = frame0.rows(). Fails on size
+// mismatches or a weight naming a cluster outside the motion.
+StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                          const SkinningWeights& weights);
+
+// Per-frame barycenters of an animation (the global motion the reference
+// codes before everything else). Summed in vertex order: deterministic.
+BarycenterTrajectory FrameBarycenters(const Animation& animation);
+
+// Subtracts (Add: adds back) barycenters.row(t) from every vertex of frame t.
+// Fails if barycenters has not F rows.
+Status SubtractGlobalMotion(const BarycenterTrajectory& barycenters, Animation* animation);
+Status AddGlobalMotion(const BarycenterTrajectory& barycenters, Animation* animation);
+
+}  // namespace famc
