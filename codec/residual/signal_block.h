@@ -1,0 +1,27 @@
+// Blocks of signals along time, the shape every residual transform works on
+// (DESIGN.md §5: residual trajectories, one signal per vertex coordinate).
+//
+// A block is N x C, row-major: row t = time t (a frame), column c = signal c.
+// The project's residual matrix (F x 3V, row f = frame f as x0 y0 z0 x1 ...;
+// codec/mesh/animation.h) is such a block, so no transposition is needed:
+// signal 3v + j is coordinate j of vertex v. Transforms take a Ref whose rows
+// are contiguous (inner stride 1) and may be a row range of a bigger matrix
+// (`m.middleRows(f0, n)`, one segment of DESIGN.md §4.6).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace famc {
+
+// N x C doubles, row t = time t.
+using SignalBlock =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using SignalBlockRef = Eigen::Ref<SignalBlock, 0, Eigen::OuterStride<>>;
+
+// N x C integers (quantized residuals, lifting coefficients), row t = time t.
+using IntSignalBlock =
+    Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using IntSignalBlockRef = Eigen::Ref<IntSignalBlock, 0, Eigen::OuterStride<>>;
+
+}  // namespace famc
