@@ -27,9 +27,11 @@
 // two sums and the two counts).
 //
 // The nearest-triangle search goes through a bounding-volume hierarchy with
-// exact pruning (a box is skipped only when its distance is at least the best
-// distance found), so it returns what the brute-force minimum over all
-// triangles returns, up to the rounding of the final comparison.
+// exact pruning (a box or triangle is skipped only when a lower bound of its
+// distance is at least the best distance found); on a shared topology each
+// triangle's samples scan a candidate list proven to hold the nearest
+// triangle (see SampledDistanceToSurface). Either way the result is the
+// brute-force minimum over all triangles, up to rounding (tested to 1e-12).
 #pragma once
 
 #include <Eigen/Core>
@@ -43,22 +45,60 @@
 
 namespace famc {
 
-// V x 3 row-major vertex positions of one frame (row v = vertex v), e.g.
-// Animation::frame(f).
-using ConstVertexMap = Animation::ConstFrameMap;
+// V x 3 vertex positions of one frame (row v = vertex v), e.g.
+// Animation::frame(f) of a const or non-const Animation (binds without a copy
+// to any row-major V x 3 block).
+using ConstVertexMap =
+    Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+
+// A triangle prepared for repeated point-distance queries: unit normal and
+// unit in-plane edge normals (pointing inward), computed once.
+//
+// Distance rule (plain double arithmetic): with h the signed distance of p to
+// the triangle's plane and σ_k the signed in-plane distances to the three edge
+// lines, the squared distance is h² when every σ_k >= 0 (p's projection is
+// inside), else the smallest squared distance to the three edges (segments).
+// Triangles with a corner angle of sin < 1e-12 (zero area: a segment or a
+// point) are treated as their three edges.
+class PreparedTriangle {
+ public:
+  PreparedTriangle() = default;
+  PreparedTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+  // Squared distance from p to the closed triangle, input units².
+  double DistanceSquared(const Eigen::Vector3d& p) const;
+  // The same when it is < `bound`; otherwise some value >= bound (a cheap
+  // lower bound, h² + (largest edge-line violation)², is used to skip the
+  // exact computation). The search loops prune with it.
+  double DistanceSquaredIfBelow(const Eigen::Vector3d& p, double bound) const;
+
+  // False only if no point of the triangle (a, b, c) is within `radius`
+  // (input units) of this one, shown by a separating direction (this
+  // triangle's normal or an edge normal). True means "maybe".
+  bool MayComeWithin(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                     double radius) const;
+
+  const Eigen::Vector3d& corner(int k) const { return corner_[k]; }
+
+ private:
+  double EdgesDistanceSquared(const Eigen::Vector3d& p) const;
+
+  Eigen::Vector3d corner_[3];
+  Eigen::Vector3d normal_;        // unit normal of (b − a) x (c − a)
+  Eigen::Vector3d edge_normal_[3];  // unit, in-plane, inward, of edges ab, bc, ca
+  bool degenerate_ = true;
+};
 
 // Squared Euclidean distance from p to the nearest point of the closed
-// triangle (a, b, c). Exact in the sense of plain double arithmetic: inside
-// the triangle's prism it is the squared plane distance, outside it the
-// smallest squared distance to the three edges. Degenerate triangles (zero
-// area: a segment or a point) are handled as their edges.
+// triangle (a, b, c): PreparedTriangle(a, b, c).DistanceSquared(p).
 double PointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                     const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 // A bounding-volume hierarchy over the triangles of one mesh frame, for
-// nearest-point queries. Built by median splits along the longest axis of the
-// triangle centroids, at most 4 triangles per leaf; axis-aligned boxes in
-// double precision. Copies the coordinates it needs: the inputs may go away.
+// nearest-point and box-proximity queries. Built by median splits along the
+// longest axis of the triangle centroids, at most 4 triangles per leaf;
+// axis-aligned boxes in double precision. Copies what it needs: the inputs
+// may go away.
 class TriangleBvh {
  public:
   // vertices: V x 3; triangles: T x 3 with indices in [0, V) (not checked
@@ -74,6 +114,30 @@ class TriangleBvh {
   // to seed the bound; it only changes the speed, never the result.
   Nearest Query(const Eigen::Vector3d& p, int hint = -1) const;
 
+  // Appends to `out` (input triangle indices, any order) every triangle whose
+  // bounding box is within `radius` (input units) of the box [lo, hi]
+  // (box-to-box distance <= radius). A superset of the triangles that come
+  // within `radius` of any point of the box.
+  void CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double radius,
+                      std::vector<int32_t>* out) const;
+
+  // Squared distance between triangle t's bounding box and the box [lo, hi].
+  double BoxDistanceSquaredToTriangleBox(int t, const Eigen::Vector3d& lo,
+                                         const Eigen::Vector3d& hi) const {
+    const Box& b = box_[position_of_[t]];
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double gap = std::max({b.lo[k] - hi[k], lo[k] - b.hi[k], 0.0});
+      d2 += gap * gap;
+    }
+    return d2;
+  }
+  // Input triangle indices in leaf order: runs of consecutive entries are
+  // spatially compact.
+  const std::vector<int32_t>& triangles_in_leaf_order() const { return triangle_of_; }
+
+  // Triangle t (input index), prepared.
+  const PreparedTriangle& triangle(int t) const { return tri_[position_of_[t]]; }
   int num_triangles() const { return static_cast<int>(position_of_.size()); }
 
  private:
@@ -82,10 +146,11 @@ class TriangleBvh {
     int32_t first;        // leaf: first slot in tri_; inner: index of the right child
     int32_t count;        // leaf: number of triangles (> 0); inner: 0 (left child = this + 1)
   };
-  double TriangleSlotDistanceSquared(const Eigen::Vector3d& p, int slot) const;
 
   std::vector<Node> nodes_;
-  std::vector<double> tri_;            // 9 doubles per slot: the 3 corners, leaf order
+  struct Box { double lo[3], hi[3]; };
+  std::vector<PreparedTriangle> tri_;  // by slot (leaf order)
+  std::vector<Box> box_;               // by slot: each triangle's own box
   std::vector<int32_t> triangle_of_;   // slot -> input triangle index
   std::vector<int32_t> position_of_;   // input triangle index -> slot
 };
@@ -116,13 +181,25 @@ struct SurfaceDistance {
   double rms = 0;                  // symmetric RMS, input units
 };
 
-// Samples of `from` against the surface indexed by `to`. When the two meshes
-// share their triangle list, pass same_topology = true: sample i of triangle t
-// then seeds the search with triangle t (speed only).
+// Samples of `from` against the surface indexed by `to` (built from
+// `to_vertices` and the same triangle list when same_topology).
+//
+// General case: one BVH query per sample, seeded with the previous sample's
+// nearest triangle. Shared topology (same_topology = true, `to` built on the
+// same triangle list): for the samples of triangle t, every distance is at
+// most R_t = max over t's corners of |from corner − to corner| (the point with
+// the same barycentric coordinates on the other triangle t is that close), so
+// only the triangles whose boxes come within R_t of t's box can hold the
+// nearest point; they are collected once per triangle and each sample scans
+// that short list. Both paths give the brute-force minimum. `from_index`, a
+// TriangleBvh of the `from` mesh, orders the triangles into compact groups
+// for the shared-topology path (built here when null).
 OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vertices,
                                                  const TriangleMatrix& from_triangles,
+                                                 const ConstVertexMap& to_vertices,
                                                  const TriangleBvh& to, double step,
-                                                 bool same_topology);
+                                                 bool same_topology,
+                                                 const TriangleBvh* from_index = nullptr);
 
 // Symmetric RMS surface distance between mesh A and mesh B at sampling `step`
 // (input units). Errors (InvalidArgument): a mesh without triangles, step not
@@ -136,13 +213,57 @@ StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertice
                                                  double step);
 
 // ---------------------------------------------------------------------------
-// Implementation of the template.
+// Implementation of the inline hot paths and the template.
+
+inline double PreparedTriangle::DistanceSquaredIfBelow(const Eigen::Vector3d& p,
+                                                       double bound) const {
+  if (degenerate_) return EdgesDistanceSquared(p);
+  const double h = normal_.dot(p - corner_[0]);
+  const double h2 = h * h;
+  if (h2 >= bound) return h2;  // the plane is no farther than the triangle
+  const double s0 = edge_normal_[0].dot(p - corner_[0]);
+  const double s1 = edge_normal_[1].dot(p - corner_[1]);
+  const double s2 = edge_normal_[2].dot(p - corner_[2]);
+  if (s0 >= 0 && s1 >= 0 && s2 >= 0) return h2;
+  // Outside an edge line by o, the in-plane distance is at least o.
+  const double o = -std::min({s0, s1, s2});
+  const double lower = h2 + o * o;
+  if (lower >= bound) return lower;
+  return EdgesDistanceSquared(p);
+}
 
 namespace internal {
 // n of the sampling rule for a triangle with longest edge `longest`, as a double.
 inline double SubdivisionCount(double longest, double step) {
   const double n = std::ceil(longest / step);
   return n < 1 ? 1 : n;
+}
+
+// n of the sampling rule for triangle t (corner p0, edges e1 = p1 − p0, e2 = p2 − p0).
+inline int TriangleSubdivision(const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double step) {
+  const double longest =
+      std::sqrt(std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()}));
+  return static_cast<int>(SubdivisionCount(longest, step));
+}
+
+// fn(sample, u, v) for the n² samples of one triangle, (u, v) its barycentric
+// coordinates along e1 and e2.
+template <typename Fn>
+void ForEachTriangleSample(const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
+                           const Eigen::Vector3d& e2, int n, Fn&& fn) {
+  const double inv_n = 1.0 / n;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; i + j <= n - 1; ++j) {
+      const double u = (i + 1.0 / 3.0) * inv_n, v = (j + 1.0 / 3.0) * inv_n;
+      fn(Eigen::Vector3d(p0 + u * e1 + v * e2), u, v);
+    }
+  }
+  for (int i = 0; i < n - 1; ++i) {
+    for (int j = 0; i + j <= n - 2; ++j) {
+      const double u = (i + 2.0 / 3.0) * inv_n, v = (j + 2.0 / 3.0) * inv_n;
+      fn(Eigen::Vector3d(p0 + u * e1 + v * e2), u, v);
+    }
+  }
 }
 }  // namespace internal
 
@@ -153,22 +274,8 @@ void ForEachSurfaceSample(const ConstVertexMap& vertices, const TriangleMatrix& 
     const Eigen::Vector3d p0 = vertices.row(triangles(t, 0)).transpose();
     const Eigen::Vector3d e1 = vertices.row(triangles(t, 1)).transpose() - p0;
     const Eigen::Vector3d e2 = vertices.row(triangles(t, 2)).transpose() - p0;
-    const double longest =
-        std::sqrt(std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()}));
-    const int n = static_cast<int>(internal::SubdivisionCount(longest, step));
-    const double inv_n = 1.0 / n;
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; i + j <= n - 1; ++j) {
-        const double u = (i + 1.0 / 3.0) * inv_n, v = (j + 1.0 / 3.0) * inv_n;
-        fn(Eigen::Vector3d(p0 + u * e1 + v * e2), t);
-      }
-    }
-    for (int i = 0; i < n - 1; ++i) {
-      for (int j = 0; i + j <= n - 2; ++j) {
-        const double u = (i + 2.0 / 3.0) * inv_n, v = (j + 2.0 / 3.0) * inv_n;
-        fn(Eigen::Vector3d(p0 + u * e1 + v * e2), t);
-      }
-    }
+    internal::ForEachTriangleSample(p0, e1, e2, internal::TriangleSubdivision(e1, e2, step),
+                                    [&](const Eigen::Vector3d& s, double, double) { fn(s, t); });
   }
 }
 

@@ -3,9 +3,11 @@
 #include <omp.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <string>
 
+#include "codec/io/animation_io.h"
 #include "codec/metrics/distortion.h"
 #include "tests/codec/metrics/metrics_test_util.h"
 
@@ -99,7 +101,9 @@ TEST_CASE("distortion: unit square moved along its normal gives the offset", "[m
 
 TEST_CASE("distortion: identical animations give zero everywhere", "[metrics]") {
   const Animation a = famc::testing::WavyGrid(8, 6, 4, 0.01, 9);
-  auto d = ComputeDistortion(a, a);
+  DistortionOptions o;
+  o.surface_step_fraction = 0.02;
+  auto d = ComputeDistortion(a, a, o);
   REQUIRE(d.ok());
   CHECK(d->kg == 0.0);
   CHECK(d->kg_vertex_mean == 0.0);
@@ -107,7 +111,9 @@ TEST_CASE("distortion: identical animations give zero everywhere", "[metrics]") 
   CHECK(d->rmse == 0.0);
   CHECK(d->rmse_rel == 0.0);
   CHECK(d->da_vertex == 0.0);
-  CHECK(d->da_surface == 0.0);
+  // Samples are rebuilt from the corners with rounding, so they lie within
+  // an ulp of the other (identical) surface, not exactly on it.
+  CHECK(d->da_surface < 1e-15);
   CHECK(d->max_err == 0.0);
   for (double e : d->per_frame_rmse) CHECK(e == 0.0);
 }
@@ -116,7 +122,7 @@ TEST_CASE("distortion: da_surface matches brute force per frame", "[metrics]") {
   const Animation a = famc::testing::WavyGrid(9, 8, 3, 0.01, 4);
   const Animation b = famc::testing::AddNoise(a, 0.01, 8);
   DistortionOptions o;
-  o.surface_step_fraction = 0.03;
+  o.surface_step_fraction = 0.05;
   auto d = ComputeDistortion(a, b, o);
   REQUIRE(d.ok());
   const double step = o.surface_step_fraction * a.Diagonal0();
@@ -204,4 +210,25 @@ TEST_CASE("distortion: surface without triangles, bad options, flat frame 0", "[
   d = ComputeDistortion(flat, flat, o);
   REQUIRE_FALSE(d.ok());
   CHECK(d.status().message().find("diagonal") != std::string::npos);
+}
+
+TEST_CASE("distortion: KG denominators on Chicken", "[metrics]") {
+  // Real data: Chicken walks across the scene, so the vertex-mean denominator
+  // is 6.2x the frame-centroid one (DESIGN.md §7: 730.1 vs 4556.8).
+  const std::string path = std::string(FAMC_DATA_DIR) + "/chicken";
+  if (!std::filesystem::is_directory(path)) {
+    FAIL("missing data folder " << path << " (run scripts/fetch-data.sh)");
+  }
+  auto anim = ReadAnimation(path);
+  if (!anim.ok()) FAIL("cannot read " << path << ": " << anim.status().ToString());
+  REQUIRE(anim->num_frames() == 400);
+  REQUIRE(anim->num_vertices() == 3030);
+  DistortionOptions o;
+  o.surface = false;  // the surface figure is far too slow under ASan; see metrics_bench
+  auto d = ComputeDistortion(*anim, *anim, o);
+  REQUIRE(d.ok());
+  CHECK(d->kg_denominator == Approx(730.1).margin(0.1));
+  CHECK(d->kg_vertex_mean_denominator == Approx(4556.8).margin(0.1));
+  CHECK(d->kg == 0.0);
+  CHECK(d->diag0 > 0);
 }

@@ -43,7 +43,7 @@ TEST_CASE("surface_distance: point-triangle distance matches the Gram-system ora
 TEST_CASE("surface_distance: sampling rule counts, positions and centroid", "[metrics]") {
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> v;
   v << 0, 0, 0, 1, 0, 0, 0, 0.5, 0;  // longest edge sqrt(1.25) = 1.118
-  const ConstVertexMap verts(v.data(), 3, 3);
+  const ConstVertexMap verts(v);
   TriangleMatrix t(1, 3);
   t << 0, 1, 2;
   // step >= longest edge: exactly the centroid.
@@ -140,4 +140,50 @@ TEST_CASE("surface_distance: bad step or missing triangles are errors", "[metric
   r = ComputeSurfaceDistance(a.frame(0), a.triangles(), a.frame(0), a.triangles(), 1e-6);
   REQUIRE_FALSE(r.ok());
   CHECK(r.status().message().find("limit") != std::string::npos);
+}
+
+TEST_CASE("surface_distance: shared-topology path is exact across a fold", "[metrics]") {
+  // Two sheets 0.002 apart in one mesh (a fold: the sheets are far apart in
+  // the connectivity but close in space), decoded with noise larger than the
+  // gap, so many nearest points lie on the other sheet, not on a neighbour.
+  const Animation sheet = WavyGrid(7, 6, 1, 0.0, 3);
+  const int v = sheet.num_vertices(), t = sheet.num_triangles();
+  Animation a(1, 2 * v);
+  for (int i = 0; i < v; ++i) {
+    a.vertex(0, i) = sheet.vertex(0, i);
+    a.vertex(0, v + i) = sheet.vertex(0, i) + Eigen::Vector3d(0, 0, 0.002);
+  }
+  TriangleMatrix tris(2 * t, 3);
+  tris.topRows(t) = sheet.triangles();
+  tris.bottomRows(t) = sheet.triangles().array() + v;
+  a.set_triangles(tris);
+  const Animation b = famc::testing::AddNoise(a, 0.006, 17);
+  const double step = 0.05;
+  auto d = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step);
+  REQUIRE(d.ok());
+  int64_t n = 0;
+  const double oracle_ab = famc::testing::OracleOneSidedSumSquared(
+      a.frame(0), a.triangles(), b.frame(0), b.triangles(), step, &n);
+  CHECK(n == d->a_to_b.num_samples);
+  CHECK(d->a_to_b.sum_squared == Approx(oracle_ab).epsilon(1e-12));
+  CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
+                                            step)).epsilon(1e-12));
+  // The general (per-sample BVH query) path gives the same sum.
+  const TriangleBvh bvh_b(b.frame(0), b.triangles());
+  const OneSidedSurfaceDistance general =
+      SampledDistanceToSurface(a.frame(0), a.triangles(), b.frame(0), bvh_b, step, false);
+  CHECK(general.sum_squared == Approx(oracle_ab).epsilon(1e-12));
+}
+
+TEST_CASE("surface_distance: large triangles (split into 4 regions) equal brute force", "[metrics]") {
+  // 4x4 grid, edges 0.33..0.47 at step 0.02: n = 17..24 per triangle, so the
+  // shared-topology path splits every triangle into its 4 corner/centre regions.
+  const Animation a = WavyGrid(4, 4, 1, 0.02, 31);
+  const Animation b = famc::testing::AddNoise(a, 0.03, 32);
+  const double step = 0.02;
+  auto d = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step);
+  REQUIRE(d.ok());
+  CHECK(d->a_to_b.num_samples > 18 * 17 * 17);
+  CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
+                                            step)).epsilon(1e-12));
 }
