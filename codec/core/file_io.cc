@@ -37,7 +37,11 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {
 AtomicFileWriter::AtomicFileWriter(std::string target_path) : target_(std::move(target_path)) {
   // Hidden temporary beside the target so the rename stays on one filesystem.
   const std::filesystem::path p(target_);
-  const std::string name = "." + p.filename().string() + ".tmp" + std::to_string(::getpid());
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string&&.
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
   temp_ = (p.parent_path() / name).string();
 }
 
