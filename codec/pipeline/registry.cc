@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "codec/pipeline/famc_decoder.h"
+#include "codec/pipeline/famc_encoder.h"
 #include "codec/pipeline/none_decoder.h"
 #include "codec/pipeline/none_encoder.h"
 
@@ -18,11 +20,51 @@ std::unique_ptr<Coder> MakeNoneCoder() {
   return MakeCoder(std::move(def));
 }
 
+// The parameters both FAMC coders share, after their residual parameter.
+void AddFamcMotionParams(std::vector<ParamField<FamcOptions>>* p) {
+  p->push_back({"qAT", "bits", "control-point trajectory DCT quantization", 4, 24, &FamcOptions::qAT});
+  p->push_back({"clusters", "count", "target cluster count K (0: stop by globalRMSE)", 0, 1000000,
+                &FamcOptions::clusters});
+  p->push_back({"globalRMSE", "fraction of diag0", "segmentation RMSE threshold when clusters=0", 1e-9,
+                0.999999, &FamcOptions::globalRMSE});
+  p->push_back({"ratioWeights", "ratio", "skinning-weight pruning ratio", 0, 1, &FamcOptions::ratioWeights});
+  p->push_back({"qWeights", "bits", "skinning-weight quantization", 1, 31, &FamcOptions::qWeights});
+  p->push_back({"qFrame0", "bits", "frame-0 quantization per coordinate", 4, 24, &FamcOptions::qFrame0});
+  p->push_back({"qGlobal", "bits", "global-motion DCT quantization", 4, 24, &FamcOptions::qGlobal});
+}
+
+std::unique_ptr<Coder> MakeLiftCoder() {
+  CoderDefinition<FamcOptions> def;
+  def.name = "lift";
+  def.id = CoderId::kLift;
+  def.summary = "FAMC Lift: skinning motion model + residuals quantized to qCoord bits, integer (4,2) lifting";
+  def.params.push_back({"qCoord", "bits", "residual quantization per component range", 1, 24, &FamcOptions::qCoord});
+  AddFamcMotionParams(&def.params);
+  def.encode = [](const Animation& a, const FamcOptions& o) { return EncodeFamc(a, o, FamcResidualMode::kLift); };
+  def.decode = [](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, FamcResidualMode::kLift); };
+  return MakeCoder(std::move(def));
+}
+
+std::unique_ptr<Coder> MakeDctCoder() {
+  CoderDefinition<FamcOptions> def;
+  def.name = "dct";
+  def.id = CoderId::kDct;
+  def.summary = "FAMC DCT: skinning motion model + orthonormal temporal DCT of the residuals at qDCT bits";
+  def.params.push_back({"qDCT", "bits", "DCT coefficient quantization per component", 1, 24, &FamcOptions::qDCT});
+  AddFamcMotionParams(&def.params);
+  def.encode = [](const Animation& a, const FamcOptions& o) { return EncodeFamc(a, o, FamcResidualMode::kDct); };
+  def.decode = [](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, FamcResidualMode::kDct); };
+  return MakeCoder(std::move(def));
+}
+
 CoderRegistry MakeBuiltin() {
   CoderRegistry r;
   // Built-in registrations cannot collide; a failure here is a programming error.
-  Status s = r.Register(&MakeNoneCoder);
-  if (!s.ok()) std::abort();
+  for (CoderFactory f : {CoderFactory(&MakeNoneCoder), CoderFactory(&MakeDctCoder),
+                         CoderFactory(&MakeLiftCoder)}) {
+    Status s = r.Register(std::move(f));
+    if (!s.ok()) std::abort();
+  }
   return r;
 }
 

@@ -59,7 +59,7 @@ TEST_CASE("registry: unknown coder name lists the known names", "[pipeline]") {
   auto c = CoderRegistry::Builtin().Create("lifty");
   REQUIRE_FALSE(c.ok());
   CHECK(c.status().code() == StatusCode::kInvalidArgument);
-  CHECK(c.status().message() == "unknown coder 'lifty' (known coders: none)");
+  CHECK(c.status().message() == "unknown coder 'lifty' (known coders: none, dct, lift)");
   CHECK_THAT(TestRegistry().Create("x").status().message(), Catch::EndsWith("(known coders: none, fake)"));
 }
 
@@ -141,10 +141,11 @@ TEST_CASE("registry: the stream header carries the configuration to the decoder"
   auto info = InspectStream(enc->bytes, "f.famc", r);
   REQUIRE(info.ok());
   CHECK(info->descriptor == "fake:bits=5,scale=0.25");
-  // The built-in registry has no coder with id 1 yet: a clear error.
+  // In the built-in registry id 1 is `dct`: the recorded name 'fake' does not
+  // match it, a clear error.
   auto builtin = Decode(enc->bytes, "f.famc");
   REQUIRE_FALSE(builtin.ok());
   CHECK(builtin.status().code() == StatusCode::kCorruptStream);
   CHECK_THAT(builtin.status().message(),
-             Catch::Contains("f.famc: header: coder id 1 is reserved but not built"));
+             Catch::Contains("f.famc: header: coder id 1 is 'dct' but the recorded name is 'fake'"));
 }

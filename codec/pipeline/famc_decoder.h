@@ -1,0 +1,16 @@
+// The FAMC decoder, the inverse of famc_encoder.h (layout in famc_shared.h).
+#pragma once
+
+#include "codec/mesh/animation.h"
+#include "codec/pipeline/container.h"
+#include "codec/pipeline/famc_shared.h"
+
+namespace famc {
+
+// Rebuilds the animation from the chunks alone (every parameter the decoder
+// needs is in the chunks; `options` is not consulted beyond the mode).
+// Checks the chunk set, V·F <= kMaxFamcSamples before allocating, and every
+// payload; errors are kCorruptStream naming the stream and the chunk.
+StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode);
+
+}  // namespace famc

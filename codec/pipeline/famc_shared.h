@@ -1,0 +1,69 @@
+// What the FAMC encoder and decoder (`dct` and `lift` coders) agree on:
+// options, stream layout and the reconstruction formula (DESIGN.md §4, §5, §9;
+// issue 3).
+//
+// Chunks, in this order (all little-endian; payload layouts in the files named):
+//   kConnectivity  triangles                     keyframe/connectivity_coder.h
+//   kFrame0        frame 0 at qFrame0 bits       keyframe/keyframe_encoder.h
+//   kGlobalMotion  F x 3 barycenters, DCT at qGlobal bits   motion_coding.h
+//   kPartition     cluster id per vertex                    motion_coding.h
+//   kAffine        control-point trajectories, DCT at qAT   motion_coding.h
+//   kWeights       skinning weights at qWeights bits        motion_coding.h
+//   kResidual      frames 1..F-1 (absent when F = 1)
+//                  residual/lift_shared.h or residual/dct_shared.h
+//
+// Model (decoder side; the encoder computes the same from its decoded copies,
+// closed loop, DESIGN.md §4.5):
+//   G_t   decoded barycenter of frame t
+//   R     decoded frame 0 minus G_0 (the skinning reference chi_1)
+//   P_t   PredictPositions(R, decoded transforms, dequantized weights)
+//   frame 0   = the decoded key frame exactly (no residual: FAMC streams
+//               start at frame 1, DESIGN.md §4.7)
+//   frame t>0 = (P_t + E_t) + G_t, E = decoded residual row t-1.
+// The whole sequence is one segment (DESIGN.md §4.6 sizeAnimSeg = F).
+#pragma once
+
+#include <cstdint>
+
+#include "codec/core/status.h"
+#include "codec/mesh/animation.h"
+#include "codec/residual/signal_block.h"
+#include "codec/skinning/prediction.h"
+
+namespace famc {
+
+// Which residual coder follows the motion model.
+enum class FamcResidualMode { kLift, kDct };
+
+// Parameters of both FAMC coders (the `lift` coder ignores qDCT and the
+// `dct` coder qCoord; their parameter tables list only their own).
+struct FamcOptions {
+  int qCoord = 8;             // lift: bits per quantized residual, [1, 24]
+  int qDCT = 8;               // dct: bits of the DCT coefficient quantizer, [1, 24]
+  int qAT = 12;               // bits of the control-point DCT coefficients, [4, 24]
+  int clusters = 30;          // target cluster count K (>= 1); 0 = use globalRMSE
+  double globalRMSE = 0.0025; // threshold mode: affine-fit RMSE / diag0, (0, 1)
+  double ratioWeights = 0.05; // weight pruning ratio (dimensionless), [0, 1]
+  int qWeights = 16;          // bits per skinning weight, [1, 31]
+  int qFrame0 = 14;           // bits per coordinate of frame 0, [4, 24]
+  int qGlobal = 16;           // bits of the global-motion DCT coefficients, [4, 24]
+  Status Validate() const;
+};
+
+// Largest V·F a FAMC stream may declare: a hostile header cannot make the
+// decoder allocate more than this many vertex positions (Chicken: 1.2e6).
+inline constexpr int64_t kMaxFamcSamples = int64_t{1} << 28;
+
+// Frame t of the output as both sides compute it (see the header comment):
+// out row t = (prediction row t + residual row t-1) + barycenter t, t >= 1;
+// row 0 = frame0. prediction: F x 3V; residual: (F-1) x 3V (ignored if F = 1);
+// frame0: V x 3.
+Animation AssembleFamcReconstruction(const VertexPositions& frame0, const PositionMatrix& prediction,
+                                     const SignalBlock& residual,
+                                     const BarycenterTrajectory& barycenters);
+
+// R = frame0 - barycenters.row(0), per vertex.
+VertexPositions FamcReferenceFrame(const VertexPositions& frame0,
+                                   const BarycenterTrajectory& barycenters);
+
+}  // namespace famc

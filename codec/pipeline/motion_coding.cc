@@ -1,0 +1,353 @@
+#include "codec/pipeline/motion_coding.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "codec/core/byte_io.h"
+#include "codec/entropy/arithmetic_decoder.h"
+#include "codec/entropy/arithmetic_encoder.h"
+#include "codec/entropy/binarization.h"
+#include "codec/residual/coefficient_coding.h"
+#include "codec/residual/dct_transform.h"
+#include "codec/residual/residual_quantizer.h"
+
+namespace famc {
+namespace {
+
+Status Corrupt(const std::string& name, const std::string& what) {
+  return CorruptStreamError(name + ": " + what);
+}
+
+// Frame-0 control point i (0..3) of a cluster, coordinate `axis`.
+double ControlPoint0(const ControlFrame& f, int i, int axis) {
+  return f.center[axis] + (i >= 1 && i - 1 == axis ? f.extent[axis] : 0.0);
+}
+
+// Largest magnitude of a control-point coefficient level.
+constexpr double kMaxAffineLevel = 1 << 30;
+
+int IdBits(int k) { return static_cast<int>(std::bit_width(static_cast<unsigned>(k - 1))); }
+
+}  // namespace
+
+StatusOr<EncodedGlobalMotion> EncodeGlobalMotion(const BarycenterTrajectory& g, int bits) {
+  if (g.rows() < 1 || !g.allFinite()) return InvalidArgumentError("global motion: empty or not finite");
+  if (bits < 4 || bits > 24) return InvalidArgumentError("global motion: bits outside [4, 24]");
+  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(static_cast<int>(g.rows())));
+  SignalBlock c = g;
+  RETURN_IF_ERROR(plan.Forward(c));
+  ByteWriter w;
+  w.PutU8(static_cast<uint8_t>(bits));
+  IntSignalBlock q(c.rows(), 3);
+  SignalBlock rec(c.rows(), 3);
+  for (int j = 0; j < 3; ++j) {
+    ASSIGN_OR_RETURN(const FamcDctQuantizer quant, FamcDctQuantizer::Fit(ComponentValues(c, j), bits));
+    w.PutF64LE(quant.max_abs());
+    for (Eigen::Index t = 0; t < c.rows(); ++t) {
+      q(t, j) = quant.QuantizeValue(c(t, j));
+      rec(t, j) = quant.DequantizeValue(q(t, j));
+    }
+  }
+  RETURN_IF_ERROR(plan.Inverse(rec));
+  w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(c.rows()))));
+  EncodedGlobalMotion out;
+  out.bytes = w.Take();
+  out.decoded = rec;
+  return out;
+}
+
+StatusOr<BarycenterTrajectory> DecodeGlobalMotion(std::span<const uint8_t> bytes, int num_frames,
+                                                  const std::string& name) {
+  ByteReader r(bytes, name);
+  uint8_t bits = 0;
+  RETURN_IF_ERROR(r.GetU8(&bits));
+  if (bits < 4 || bits > 24) return Corrupt(name, "byte 0: bits " + std::to_string(bits) + " outside [4, 24]");
+  std::vector<FamcDctQuantizer> quant;
+  for (int j = 0; j < 3; ++j) {
+    double m = 0;
+    RETURN_IF_ERROR(r.GetF64LE(&m));
+    auto q = FamcDctQuantizer::FromParameters(m, bits);
+    if (!q.ok()) return Corrupt(name, "axis " + std::to_string(j) + ": " + q.status().message());
+    quant.push_back(*q);
+  }
+  IntSignalBlock q(num_frames, 3);
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), name, &q));
+  SignalBlock rec(num_frames, 3);
+  for (int j = 0; j < 3; ++j)
+    for (int t = 0; t < num_frames; ++t) {
+      if (std::abs(int64_t{q(t, j)}) > quant[static_cast<size_t>(j)].max_level())
+        return Corrupt(name, "frequency " + std::to_string(t) + ": level out of range");
+      rec(t, j) = quant[static_cast<size_t>(j)].DequantizeValue(q(t, j));
+    }
+  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(num_frames));
+  RETURN_IF_ERROR(plan.Inverse(rec));
+  return BarycenterTrajectory(rec);
+}
+
+std::vector<uint8_t> EncodePartition(const Partition& p) {
+  ByteWriter w;
+  w.PutVarint(static_cast<uint64_t>(p.num_clusters));
+  const int nbits = IdBits(p.num_clusters);
+  ArithmeticEncoder enc;
+  ContextModel same;
+  for (int v = 0; v < p.num_vertices(); ++v) {
+    const int32_t id = p.cluster_of_vertex[static_cast<size_t>(v)];
+    if (v > 0) {
+      const bool s = id == p.cluster_of_vertex[static_cast<size_t>(v - 1)];
+      enc.EncodeBin(same, s);
+      if (s) continue;
+    }
+    enc.EncodeBypassBits(static_cast<uint32_t>(id), nbits);
+  }
+  w.PutBytes(enc.Finish());
+  return w.Take();
+}
+
+StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vertices,
+                                    const std::string& name) {
+  ByteReader r(bytes, name);
+  uint64_t k = 0;
+  RETURN_IF_ERROR(r.GetVarint(&k));
+  if (k < 1 || k > static_cast<uint64_t>(num_vertices))
+    return Corrupt(name, "cluster count " + std::to_string(k) + " outside [1, " + std::to_string(num_vertices) + "]");
+  Partition p;
+  p.num_clusters = static_cast<int>(k);
+  p.cluster_of_vertex.resize(static_cast<size_t>(num_vertices));
+  const int nbits = IdBits(p.num_clusters);
+  ArithmeticDecoder dec(bytes.subspan(r.position()), name);
+  ContextModel same;
+  for (int v = 0; v < num_vertices; ++v) {
+    if (v > 0 && dec.DecodeBin(same)) {
+      p.cluster_of_vertex[static_cast<size_t>(v)] = p.cluster_of_vertex[static_cast<size_t>(v - 1)];
+      continue;
+    }
+    const uint32_t id = dec.DecodeBypassBits(nbits);
+    if (id >= k) {
+      dec.ReportCorrupt("partition: cluster id out of range");
+      break;
+    }
+    p.cluster_of_vertex[static_cast<size_t>(v)] = static_cast<int32_t>(id);
+  }
+  RETURN_IF_ERROR(dec.Finish());
+  {
+    Status s = p.Validate(name);
+    if (!s.ok()) return CorruptStreamError(s.message());
+  }
+  return p;
+}
+
+StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion,
+                                           const std::vector<ControlFrame>& frames, int bits) {
+  if (bits < 4 || bits > 24) return InvalidArgumentError("affine motion: bits outside [4, 24]");
+  const int k_count = motion.num_clusters, f_count = motion.num_frames;
+  ASSIGN_OR_RETURN(const ControlPointTrajectories points, AffineToControlPoints(motion, frames));
+  SignalBlock c(f_count, 12 * k_count);
+  for (int k = 0; k < k_count; ++k)
+    for (int t = 0; t < f_count; ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int a = 0; a < 3; ++a)
+          c(t, 12 * k + 3 * i + a) = points.point(k, t, i)[a] - ControlPoint0(frames[static_cast<size_t>(k)], i, a);
+  if (!c.allFinite()) return InvalidArgumentError("affine motion: control points not finite");
+  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(f_count));
+  RETURN_IF_ERROR(plan.Forward(c));
+  ByteWriter w;
+  w.PutU8(static_cast<uint8_t>(bits));
+  w.PutVarint(static_cast<uint64_t>(k_count));
+  IntSignalBlock q(f_count, 12 * k_count);
+  SignalBlock rec(f_count, 12 * k_count);
+  for (int k = 0; k < k_count; ++k) {
+    // One step per cluster, set by the largest AC coefficient: the DC (the
+    // mean displacement) is often far larger and would otherwise make the
+    // step, hence the white noise the quantization adds to every frame of
+    // the prediction, several times coarser.
+    const auto cols = c.middleCols(12 * k, 12);
+    const double ac_max = f_count > 1 ? cols.bottomRows(f_count - 1).cwiseAbs().maxCoeff() : 0.0;
+    const double all_max = cols.cwiseAbs().maxCoeff();
+    const double levels = std::ldexp(1.0, bits) - 1.0;
+    double step = (ac_max > 0 ? ac_max : all_max) / levels;
+    // Levels stay below kMaxAffineLevel in magnitude.
+    if (step > 0 && all_max / step > kMaxAffineLevel) step = all_max / kMaxAffineLevel;
+    w.PutF64LE(step);
+    for (int t = 0; t < f_count; ++t)
+      for (int m = 12 * k; m < 12 * k + 12; ++m) {
+        q(t, m) = step > 0 ? static_cast<int32_t>(std::round(c(t, m) / step)) : 0;
+        rec(t, m) = q(t, m) * step;
+      }
+  }
+  RETURN_IF_ERROR(plan.Inverse(rec));
+  w.PutBytes(EncodeCoefficients(q, DctBands(f_count)));
+  ControlPointTrajectories decoded_points{k_count, f_count, std::vector<double>(static_cast<size_t>(12) * k_count * f_count)};
+  for (int k = 0; k < k_count; ++k)
+    for (int t = 0; t < f_count; ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int a = 0; a < 3; ++a)
+          decoded_points.point(k, t, i)[a] = rec(t, 12 * k + 3 * i + a) + ControlPoint0(frames[static_cast<size_t>(k)], i, a);
+  EncodedAffine out;
+  out.bytes = w.Take();
+  ASSIGN_OR_RETURN(out.decoded, ControlPointsToAffine(decoded_points, frames));
+  return out;
+}
+
+StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
+                                          const std::vector<ControlFrame>& frames, int num_frames,
+                                          const std::string& name) {
+  ByteReader r(bytes, name);
+  uint8_t bits = 0;
+  RETURN_IF_ERROR(r.GetU8(&bits));
+  if (bits < 4 || bits > 24) return Corrupt(name, "byte 0: bits " + std::to_string(bits) + " outside [4, 24]");
+  uint64_t k = 0;
+  RETURN_IF_ERROR(r.GetVarint(&k));
+  if (k != frames.size())
+    return Corrupt(name, "cluster count " + std::to_string(k) + " differs from the partition's " +
+                             std::to_string(frames.size()));
+  const int k_count = static_cast<int>(k);
+  std::vector<double> steps;
+  for (int i = 0; i < k_count; ++i) {
+    double step = 0;
+    RETURN_IF_ERROR(r.GetF64LE(&step));
+    if (!(std::isfinite(step) && step >= 0))
+      return Corrupt(name, "cluster " + std::to_string(i) + ": step is not finite and >= 0");
+    steps.push_back(step);
+  }
+  IntSignalBlock q(num_frames, 12 * k_count);
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), name, &q));
+  SignalBlock rec(num_frames, 12 * k_count);
+  for (int c = 0; c < k_count; ++c)
+    for (int t = 0; t < num_frames; ++t)
+      for (int m = 12 * c; m < 12 * c + 12; ++m) {
+        if (std::abs(int64_t{q(t, m)}) > kMaxAffineLevel)
+          return Corrupt(name, "cluster " + std::to_string(c) + ": level out of range");
+        rec(t, m) = q(t, m) * steps[static_cast<size_t>(c)];
+      }
+  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(num_frames));
+  RETURN_IF_ERROR(plan.Inverse(rec));
+  ControlPointTrajectories pts{k_count, num_frames, std::vector<double>(static_cast<size_t>(12) * k_count * num_frames)};
+  for (int c = 0; c < k_count; ++c)
+    for (int t = 0; t < num_frames; ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int a = 0; a < 3; ++a)
+          pts.point(c, t, i)[a] = rec(t, 12 * c + 3 * i + a) + ControlPoint0(frames[static_cast<size_t>(c)], i, a);
+  auto motion = ControlPointsToAffine(pts, frames);
+  if (!motion.ok()) return Corrupt(name, motion.status().message());
+  {
+    Status s = motion->Validate(name);
+    if (!s.ok()) return CorruptStreamError(s.message());
+  }
+  return motion;
+}
+
+namespace {
+
+UegConfig WeightConfig(int k) {
+  UegConfig c;
+  c.k = static_cast<uint32_t>(k);
+  c.cutoff = 4;
+  c.prefix_contexts = 4;
+  return c;
+}
+
+// The code a weight of `w` would get (the prediction of a code).
+int64_t PredictedCode(const QuantizedWeights& q, double w) {
+  const double step = q.step();
+  if (!(step > 0)) return 0;
+  const double levels = std::ldexp(1.0, q.bits) - 1.0;
+  return static_cast<int64_t>(std::clamp(std::round((w - q.min_weight) / step), 0.0, levels));
+}
+
+}  // namespace
+
+StatusOr<EncodedWeights> EncodeWeights(const SkinningWeights& weights, const Partition& partition,
+                                       const CsrAdjacency& cluster_adjacency, int bits) {
+  const int v_count = weights.num_vertices();
+  std::vector<uint8_t> blended(static_cast<size_t>(v_count));
+  for (int v = 0; v < v_count; ++v) blended[static_cast<size_t>(v)] = weights.blended(v) ? 1 : 0;
+  ASSIGN_OR_RETURN(SkinningWeights layout, MakeWeightLayout(partition, cluster_adjacency, blended));
+  if (layout.clusters != weights.clusters || layout.offsets != weights.offsets)
+    return InternalError("weights coding: the solved weights do not follow MakeWeightLayout");
+  ASSIGN_OR_RETURN(const QuantizedWeights q, QuantizeWeights(weights, bits));
+  // Residuals of the codes from their predictions (1.0 for the own cluster,
+  // 0.0 for a neighbour); k from their mean magnitude.
+  std::vector<int64_t> diff;
+  size_t ci = 0;
+  for (int v = 0; v < v_count; ++v) {
+    if (!weights.blended(v)) continue;
+    for (int e = 0; e < weights.count(v); ++e, ++ci)
+      diff.push_back(int64_t{q.codes[ci]} - PredictedCode(q, e == 0 ? 1.0 : 0.0));
+  }
+  double mean = 0;
+  for (int64_t d : diff) mean += std::abs(static_cast<double>(d));
+  if (!diff.empty()) mean /= static_cast<double>(diff.size());
+  const int k = std::clamp(mean > 2 ? static_cast<int>(std::floor(std::log2(mean))) - 1 : 0, 0, 30);
+  ByteWriter w;
+  w.PutU8(static_cast<uint8_t>(q.bits));
+  w.PutF32LE(static_cast<float>(q.min_weight));
+  w.PutF32LE(static_cast<float>(q.max_weight));
+  w.PutU8(static_cast<uint8_t>(k));
+  ArithmeticEncoder enc;
+  ContextModel flag_ctx[2];
+  for (int v = 0; v < v_count; ++v)
+    enc.EncodeBin(flag_ctx[v > 0 ? blended[static_cast<size_t>(v - 1)] : 0], blended[static_cast<size_t>(v)] != 0);
+  ValueContexts code_ctx[2];
+  const UegConfig cfg = WeightConfig(k);
+  ci = 0;
+  for (int v = 0; v < v_count; ++v) {
+    if (!weights.blended(v)) continue;
+    for (int e = 0; e < weights.count(v); ++e, ++ci)
+      EncodeSigned(enc, code_ctx[e == 0 ? 0 : 1], cfg, static_cast<int32_t>(diff[ci]));
+  }
+  w.PutBytes(enc.Finish());
+  EncodedWeights out;
+  out.bytes = w.Take();
+  ASSIGN_OR_RETURN(out.decoded, DequantizeWeights(layout, q));
+  return out;
+}
+
+StatusOr<SkinningWeights> DecodeWeights(std::span<const uint8_t> bytes, const Partition& partition,
+                                        const CsrAdjacency& cluster_adjacency,
+                                        const std::string& name) {
+  ByteReader r(bytes, name);
+  uint8_t bits = 0, k = 0;
+  float lo = 0, hi = 0;
+  RETURN_IF_ERROR(r.GetU8(&bits));
+  RETURN_IF_ERROR(r.GetF32LE(&lo));
+  RETURN_IF_ERROR(r.GetF32LE(&hi));
+  RETURN_IF_ERROR(r.GetU8(&k));
+  if (bits < 1 || bits > 31) return Corrupt(name, "byte 0: weight bits " + std::to_string(bits) + " outside [1, 31]");
+  if (k > 30) return Corrupt(name, "byte 9: UEG order " + std::to_string(k) + " above 30");
+  QuantizedWeights q;
+  q.bits = bits;
+  q.min_weight = lo;
+  q.max_weight = hi;
+  {
+    Status s = q.Validate(name);
+    if (!s.ok()) return CorruptStreamError(s.message());
+  }
+  const int v_count = partition.num_vertices();
+  ArithmeticDecoder dec(bytes.subspan(r.position()), name);
+  ContextModel flag_ctx[2];
+  std::vector<uint8_t> blended(static_cast<size_t>(v_count));
+  for (int v = 0; v < v_count; ++v)
+    blended[static_cast<size_t>(v)] = dec.DecodeBin(flag_ctx[v > 0 ? blended[static_cast<size_t>(v - 1)] : 0]) ? 1 : 0;
+  ASSIGN_OR_RETURN(SkinningWeights layout, MakeWeightLayout(partition, cluster_adjacency, blended));
+  ValueContexts code_ctx[2];
+  const UegConfig cfg = WeightConfig(k);
+  const int64_t max_code = (int64_t{1} << bits) - 1;
+  for (int v = 0; v < v_count && !dec.overrun(); ++v) {
+    if (!blended[static_cast<size_t>(v)]) continue;
+    for (int e = 0; e < layout.count(v); ++e) {
+      const int64_t code = int64_t{DecodeSigned(dec, code_ctx[e == 0 ? 0 : 1], cfg)} + PredictedCode(q, e == 0 ? 1.0 : 0.0);
+      if (code < 0 || code > max_code) {
+        dec.ReportCorrupt("weights: code out of range");
+        break;
+      }
+      q.codes.push_back(static_cast<uint32_t>(code));
+    }
+  }
+  RETURN_IF_ERROR(dec.Finish());
+  auto w = DequantizeWeights(layout, q);
+  if (!w.ok()) return Corrupt(name, w.status().message());
+  return w;
+}
+
+}  // namespace famc

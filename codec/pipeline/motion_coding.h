@@ -1,0 +1,82 @@
+// Coders of the FAMC motion side information (DESIGN.md §4.1-§4.4): the
+// global-motion trajectory, the partition, the per-cluster affine motion (as
+// control-point trajectories) and the skinning weights. Each encoder returns
+// the chunk payload and the values the decoder will rebuild from it, so the
+// FAMC encoder can predict from exactly those (closed loop, §4.5).
+//
+// Payloads (little-endian; "coefficients" = residual/coefficient_coding.h
+// with DctBands of the trajectory length):
+//   global motion  u8 bits; 3 x f64 max|c|_j; coefficients of the F x 3
+//                  orthonormal DCT of the barycenters (one FamcDctQuantizer
+//                  per axis; the reference codes it with a DCT at 16 bits).
+//   partition      varint K; arithmetic: per vertex a bin "same cluster as
+//                  the previous vertex" (context), else the id in
+//                  bit_width(K-1) bypass bits.
+//   affine         u8 bits; varint K; K x f64 step_k; coefficients of the
+//                  F x 12K DCT of the control-point DISPLACEMENTS
+//                  Q_i(k, t) - q_i(k) (affine_motion.h; column 12k + 3i + axis),
+//                  level = round(c / step_k), one uniform step per cluster:
+//                  step_k = (largest |AC coefficient| of cluster k) /
+//                  (2^qAT - 1), so the DC (mean displacement), which may be
+//                  much larger, does not coarsen the step (levels |.| <= 2^30).
+//                  Coding the displacement from the frame-0 points (known to
+//                  the decoder) keeps the DC small.
+//   weights        u8 bits; f32 min; f32 max; u8 k; arithmetic: per vertex
+//                  the "blended" flag (context = previous flag), then for
+//                  every entry of a blended vertex the signed difference of
+//                  its code from the code of 1.0 (own cluster, first entry)
+//                  or of 0.0 (neighbours), UEG-k.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "codec/core/status.h"
+#include "codec/mesh/adjacency.h"
+#include "codec/segmentation/motion_segmentation.h"
+#include "codec/skinning/affine_motion.h"
+#include "codec/skinning/prediction.h"
+#include "codec/skinning/skinning_weights.h"
+
+namespace famc {
+
+struct EncodedGlobalMotion {
+  std::vector<uint8_t> bytes;
+  BarycenterTrajectory decoded;  // F x 3, what DecodeGlobalMotion returns
+};
+// barycenters: F x 3 (F >= 1), finite; bits in [4, 24].
+StatusOr<EncodedGlobalMotion> EncodeGlobalMotion(const BarycenterTrajectory& barycenters, int bits);
+StatusOr<BarycenterTrajectory> DecodeGlobalMotion(std::span<const uint8_t> bytes, int num_frames,
+                                                  const std::string& name);
+
+std::vector<uint8_t> EncodePartition(const Partition& partition);
+// Errors: K outside [1, V], an id >= K, an empty cluster, bad arithmetic stream.
+StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vertices,
+                                    const std::string& name);
+
+struct EncodedAffine {
+  std::vector<uint8_t> bytes;
+  AffineMotion decoded;  // K x F transforms rebuilt from the decoded points
+};
+// motion: K x F; frames: K control frames from the DECODED reference frame.
+StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion,
+                                           const std::vector<ControlFrame>& frames, int bits);
+StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
+                                          const std::vector<ControlFrame>& frames, int num_frames,
+                                          const std::string& name);
+
+struct EncodedWeights {
+  std::vector<uint8_t> bytes;
+  SkinningWeights decoded;  // dequantized, what DecodeWeights returns
+};
+// weights: from ComputeSkinningWeights with the same partition and cluster
+// adjacency (its layout must be MakeWeightLayout's). bits in [1, 31].
+StatusOr<EncodedWeights> EncodeWeights(const SkinningWeights& weights, const Partition& partition,
+                                       const CsrAdjacency& cluster_adjacency, int bits);
+StatusOr<SkinningWeights> DecodeWeights(std::span<const uint8_t> bytes, const Partition& partition,
+                                        const CsrAdjacency& cluster_adjacency,
+                                        const std::string& name);
+
+}  // namespace famc

@@ -1,0 +1,139 @@
+#include "codec/residual/coefficient_coding.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+
+#include "codec/entropy/arithmetic_decoder.h"
+#include "codec/entropy/arithmetic_encoder.h"
+#include "codec/entropy/binarization.h"
+#include "codec/residual/lifting_transform.h"
+
+namespace famc {
+namespace {
+
+// Classes of the neighbourhood magnitude m = |(r-1, c)| + |(r, c-3)|: 0 for
+// m = 0, else bit_width(m) capped, so big neighbours select contexts and a
+// UEG order suited to big values.
+constexpr int kNeighbourhoods = 8;
+
+UegConfig ConfigFor(int k) {
+  UegConfig c;
+  c.k = static_cast<uint32_t>(k);
+  c.cutoff = 8;
+  c.prefix_contexts = 8;
+  return c;
+}
+
+// Neighbourhood class of value (r, c) from the coded neighbours (r-1, c) (same
+// band only), (r, c-3) (previous vertex) and (r, c-1) (previous coordinate of
+// the same vertex).
+template <class Block>
+int Neighbourhood(const Block& b, const CoefficientBands& bands, Eigen::Index r, Eigen::Index c) {
+  uint64_t m = 0;
+  if (r > 0 && bands.band_of_row[static_cast<size_t>(r - 1)] == bands.band_of_row[static_cast<size_t>(r)])
+    m += static_cast<uint64_t>(std::abs(int64_t{b(r - 1, c)}));
+  if (c >= 3) m += static_cast<uint64_t>(std::abs(int64_t{b(r, c - 3)}));
+  // The other coordinates of the same vertex, when already coded.
+  if (c % 3 != 0) m += static_cast<uint64_t>(std::abs(int64_t{b(r, c - 1)}));
+  return std::min(kNeighbourhoods - 1, static_cast<int>(std::bit_width(m)));
+}
+
+}  // namespace
+
+CoefficientBands DctBands(int n) {
+  CoefficientBands b;
+  b.band_of_row.resize(static_cast<size_t>(std::max(n, 0)));
+  for (int k = 0; k < n; ++k) {
+    b.band_of_row[static_cast<size_t>(k)] = static_cast<int>(std::bit_width(static_cast<unsigned>(k)));
+    b.num_bands = std::max(b.num_bands, b.band_of_row[static_cast<size_t>(k)] + 1);
+  }
+  return b;
+}
+
+CoefficientBands LiftingBands(int n) {
+  CoefficientBands b;
+  b.band_of_row.resize(static_cast<size_t>(std::max(n, 0)));
+  if (n < 1) return b;
+  for (const LiftingSubband& s : LiftingSubbands(n)) {
+    for (int r = s.offset; r < s.offset + s.length; ++r) b.band_of_row[static_cast<size_t>(r)] = s.level;
+    b.num_bands = std::max(b.num_bands, s.level + 1);
+  }
+  return b;
+}
+
+std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands) {
+  const int classes = bands.num_bands * 3 * kNeighbourhoods;
+  // The order k of each class: a UEG-k suffix is cheapest when 2^k is near
+  // the typical magnitude of the values that reach it.
+  std::vector<double> sum(static_cast<size_t>(classes), 0.0);
+  std::vector<double> count(static_cast<size_t>(classes), 0.0);
+  for (Eigen::Index r = 0; r < block.rows(); ++r) {
+    const int band = bands.band_of_row[static_cast<size_t>(r)];
+    for (Eigen::Index c = 0; c < block.cols(); ++c) {
+      const int32_t v = block(r, c);
+      if (v == 0) continue;
+      const size_t cls = static_cast<size_t>((band * 3 + c % 3) * kNeighbourhoods + Neighbourhood(block, bands, r, c));
+      sum[cls] += std::abs(static_cast<double>(v)) - 1.0;
+      count[cls] += 1.0;
+    }
+  }
+  std::vector<uint8_t> out;
+  std::vector<UegConfig> configs;
+  for (int i = 0; i < classes; ++i) {
+    const double mean = count[static_cast<size_t>(i)] > 0 ? sum[static_cast<size_t>(i)] / count[static_cast<size_t>(i)] : 0.0;
+    int k = mean > 1.0 ? static_cast<int>(std::floor(std::log2(mean))) - 1 : 0;
+    k = std::clamp(k, 0, kMaxCoefficientOrder);
+    out.push_back(static_cast<uint8_t>(k));
+    configs.push_back(ConfigFor(k));
+  }
+  std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
+  ArithmeticEncoder enc(static_cast<size_t>(block.size() / 4 + 16));
+  for (Eigen::Index r = 0; r < block.rows(); ++r) {
+    const int band = bands.band_of_row[static_cast<size_t>(r)];
+    for (Eigen::Index c = 0; c < block.cols(); ++c) {
+      const size_t cls = static_cast<size_t>((band * 3 + static_cast<int>(c % 3)) * kNeighbourhoods +
+                                             Neighbourhood(block, bands, r, c));
+      EncodeSigned(enc, ctx[cls], configs[cls], block(r, c));
+    }
+  }
+  const std::vector<uint8_t> coded = enc.Finish();
+  out.insert(out.end(), coded.begin(), coded.end());
+  return out;
+}
+
+Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
+                          const std::string& name, IntSignalBlock* out) {
+  const int classes = bands.num_bands * 3 * kNeighbourhoods;
+  if (bytes.size() < static_cast<size_t>(classes))
+    return CorruptStreamError(name + ": coefficient payload has " + std::to_string(bytes.size()) +
+                              " bytes, fewer than its " + std::to_string(classes) + " order bytes");
+  if (static_cast<size_t>(out->rows()) != bands.band_of_row.size())
+    return InternalError(name + ": coefficient block has the wrong number of rows");
+  std::vector<UegConfig> configs;
+  for (int i = 0; i < classes; ++i) {
+    if (bytes[static_cast<size_t>(i)] > kMaxCoefficientOrder)
+      return CorruptStreamError(name + ": byte " + std::to_string(i) + ": UEG order " +
+                                std::to_string(bytes[static_cast<size_t>(i)]) + " above " +
+                                std::to_string(kMaxCoefficientOrder));
+    configs.push_back(ConfigFor(bytes[static_cast<size_t>(i)]));
+  }
+  std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
+  ArithmeticDecoder dec(bytes.subspan(static_cast<size_t>(classes)), name);
+  IntSignalBlock& b = *out;
+  for (Eigen::Index r = 0; r < b.rows(); ++r) {
+    const int band = bands.band_of_row[static_cast<size_t>(r)];
+    for (Eigen::Index c = 0; c < b.cols(); ++c) {
+      const size_t cls = static_cast<size_t>((band * 3 + static_cast<int>(c % 3)) * kNeighbourhoods +
+                                             Neighbourhood(b, bands, r, c));
+      b(r, c) = DecodeSigned(dec, ctx[cls], configs[cls]);
+    }
+    // A hostile stream can claim anything; stop early once it has run out
+    // (bounded work either way, but this keeps fuzz loops fast).
+    if (dec.overrun()) break;
+  }
+  return dec.Finish();
+}
+
+}  // namespace famc

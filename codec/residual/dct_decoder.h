@@ -1,0 +1,19 @@
+// FAMC `dct` residual decoder (layout in dct_shared.h).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "codec/core/status.h"
+#include "codec/residual/dct_shared.h"
+#include "codec/residual/signal_block.h"
+
+namespace famc {
+
+// Decodes an N x C block (C a multiple of 3; the caller has bounded N·C).
+// kCorruptStream prefixed with `name` for any malformed payload.
+StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows, int cols,
+                                        const std::string& name);
+
+}  // namespace famc

@@ -1,0 +1,42 @@
+#include "codec/residual/dct_encoder.h"
+
+#include <cmath>
+
+#include "codec/core/byte_io.h"
+#include "codec/residual/coefficient_coding.h"
+#include "codec/residual/dct_transform.h"
+#include "codec/residual/residual_quantizer.h"
+
+namespace famc {
+
+StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits) {
+  if (bits < kMinDctBits || bits > kMaxDctBits)
+    return InvalidArgumentError("dct residual: bits " + std::to_string(bits) + " outside [" +
+                                std::to_string(kMinDctBits) + ", " + std::to_string(kMaxDctBits) + "]");
+  if (residual.rows() < 1 || residual.cols() < 3 || residual.cols() % 3 != 0)
+    return InvalidArgumentError("dct residual: block must be N x 3V with N, V >= 1");
+  if (!residual.allFinite()) return InvalidArgumentError("dct residual: a value is not finite");
+  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(static_cast<int>(residual.rows())));
+  SignalBlock coeff = residual;
+  RETURN_IF_ERROR(plan.Forward(coeff));
+  ByteWriter w;
+  w.PutU8(static_cast<uint8_t>(bits));
+  IntSignalBlock q(coeff.rows(), coeff.cols());
+  ResidualEncoding out;
+  out.reconstruction.resize(coeff.rows(), coeff.cols());
+  for (int j = 0; j < 3; ++j) {
+    ASSIGN_OR_RETURN(const FamcDctQuantizer quant, FamcDctQuantizer::Fit(ComponentValues(coeff, j), bits));
+    w.PutF64LE(quant.max_abs());
+    for (Eigen::Index r = 0; r < coeff.rows(); ++r)
+      for (Eigen::Index c = j; c < coeff.cols(); c += 3) {
+        q(r, c) = quant.QuantizeValue(coeff(r, c));
+        out.reconstruction(r, c) = quant.DequantizeValue(q(r, c));
+      }
+  }
+  RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
+  w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(coeff.rows()))));
+  out.bytes = w.Take();
+  return out;
+}
+
+}  // namespace famc

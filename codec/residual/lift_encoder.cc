@@ -1,0 +1,47 @@
+#include "codec/residual/lift_encoder.h"
+
+#include <cmath>
+
+#include "codec/core/byte_io.h"
+#include "codec/residual/coefficient_coding.h"
+#include "codec/residual/lifting_transform.h"
+#include "codec/residual/residual_quantizer.h"
+
+namespace famc {
+
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits) {
+  if (bits < kMinLiftBits || bits > kMaxLiftBits)
+    return InvalidArgumentError("lift residual: bits " + std::to_string(bits) + " outside [" +
+                                std::to_string(kMinLiftBits) + ", " + std::to_string(kMaxLiftBits) + "]");
+  if (residual.rows() < 1 || residual.cols() < 3 || residual.cols() % 3 != 0)
+    return InvalidArgumentError("lift residual: block must be N x 3V with N, V >= 1");
+  ByteWriter w;
+  w.PutU8(static_cast<uint8_t>(bits));
+  IntSignalBlock q(residual.rows(), residual.cols());
+  ResidualEncoding out;
+  out.reconstruction.resize(residual.rows(), residual.cols());
+  for (int j = 0; j < 3; ++j) {
+    ASSIGN_OR_RETURN(const FamcLiftQuantizer quant,
+                     FamcLiftQuantizer::Fit(ComponentValues(residual, j), bits));
+    w.PutF64LE(quant.min());
+    w.PutF64LE(quant.max());
+    const int32_t zero = quant.QuantizeValue(0.0);
+    for (Eigen::Index r = 0; r < residual.rows(); ++r)
+      for (Eigen::Index c = j; c < residual.cols(); c += 3) {
+        const double x = residual(r, c);
+        if (!std::isfinite(x))
+          return InvalidArgumentError("lift residual: value (" + std::to_string(r) + ", " +
+                                      std::to_string(c) + ") is not finite");
+        const int32_t level = quant.QuantizeValue(x);
+        out.reconstruction(r, c) = quant.DequantizeValue(level);
+        q(r, c) = level - zero;
+      }
+  }
+  RETURN_IF_ERROR(ForwardLiftingInt(q));
+  const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(residual.rows())));
+  w.PutBytes(coded);
+  out.bytes = w.Take();
+  return out;
+}
+
+}  // namespace famc

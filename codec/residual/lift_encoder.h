@@ -1,0 +1,23 @@
+// FAMC `lift` residual encoder (layout and steps in lift_shared.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "codec/core/status.h"
+#include "codec/residual/lift_shared.h"
+#include "codec/residual/signal_block.h"
+
+namespace famc {
+
+struct ResidualEncoding {
+  std::vector<uint8_t> bytes;   // the payload of the residual chunk
+  SignalBlock reconstruction;   // N x 3V, exactly what the decoder returns
+};
+
+// residual: N x 3V (N >= 1, V >= 1), finite. bits in [kMinLiftBits,
+// kMaxLiftBits]. Peak error per coordinate: half a quantization step,
+// (max_j - min_j) / (2 (2^bits - 1)).
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits);
+
+}  // namespace famc

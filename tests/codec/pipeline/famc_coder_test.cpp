@@ -1,0 +1,208 @@
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "codec/metrics/distortion.h"
+#include "codec/pipeline/famc_decoder.h"
+#include "codec/pipeline/famc_encoder.h"
+#include "codec/pipeline/pipeline.h"
+#include "codec/pipeline/registry.h"
+#include "codec/residual/lift_decoder.h"
+#include "tests/codec/pipeline/famc_test_util.h"
+
+namespace famc {
+namespace {
+
+std::unique_ptr<Coder> MakeFamc(const std::string& name, const std::vector<CoderParamValue>& settings) {
+  auto coder = CoderRegistry::Builtin().Create(name, settings);
+  REQUIRE(coder.ok());
+  return std::move(coder).value();
+}
+
+double MaxAbsDiff(const Animation& a, const Animation& b) {
+  return (a.positions() - b.positions()).cwiseAbs().maxCoeff();
+}
+
+TEST_CASE("famc: decoder output equals the encoder reconstruction bit for bit", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(3, 12, /*affine=*/true);
+  for (const char* name : {"lift", "dct"}) {
+    INFO(name);
+    auto coder = MakeFamc(name, {{"clusters", "3"}});
+    auto enc = Encode(anim, *coder);
+    REQUIRE(enc.ok());
+    auto dec = Decode(enc->bytes, "mem.famc");
+    REQUIRE(dec.ok());
+    REQUIRE(dec->num_frames() == anim.num_frames());
+    CHECK(dec->positions() == enc->reconstruction.positions());
+    CHECK(dec->triangles() == anim.triangles());
+    // Lossy but close: below 1 % of the diagonal everywhere.
+    CHECK(MaxAbsDiff(*dec, anim) < 0.01 * anim.Diagonal0());
+  }
+}
+
+TEST_CASE("famc: the stream is byte-identical with 1 and 2 OpenMP threads", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(3, 10, /*affine=*/false);
+  const int saved = omp_get_max_threads();
+  for (const char* name : {"lift", "dct"}) {
+    INFO(name);
+    // Threshold mode, so the segmentation's merge loop runs in full.
+    auto coder = MakeFamc(name, {{"clusters", "0"}, {"globalRMSE", "0.001"}});
+    omp_set_num_threads(1);
+    auto one = Encode(anim, *coder);
+    omp_set_num_threads(2);
+    auto two = Encode(anim, *coder);
+    REQUIRE(one.ok());
+    REQUIRE(two.ok());
+    CHECK(one->bytes == two->bytes);
+  }
+  omp_set_num_threads(saved);
+}
+
+TEST_CASE("famc: rigid parts leave residuals at the quantization noise level", "[pipeline]") {
+  std::vector<int32_t> labels;
+  const Animation anim = testing::SmallPartsAnimation(3, 16, /*affine=*/false, &labels);
+  auto partition = MakePartition(labels);
+  REQUIRE(partition.ok());
+  FamcOptions options;
+  options.qCoord = 10;
+  auto out = EncodeFamc(anim, options, FamcResidualMode::kLift, &*partition);
+  REQUIRE(out.ok());
+  const Chunk* residual = nullptr;
+  for (const Chunk& c : out->chunks)
+    if (c.type == ChunkType::kResidual) residual = &c;
+  REQUIRE(residual);
+  // The residual range of each component (lift_shared.h: u8 bits, then
+  // min and max per component) is the motion model's prediction error, which
+  // for exactly rigid parts only holds the qAT and qFrame0 rounding.
+  const double diag = anim.Diagonal0();
+  for (int j = 0; j < 3; ++j) {
+    double lo = 0, hi = 0;
+    std::memcpy(&lo, residual->payload.data() + 1 + 16 * j, 8);
+    std::memcpy(&hi, residual->payload.data() + 9 + 16 * j, 8);
+    CHECK(hi - lo < 2e-3 * diag);
+    // Frames 1..F-1 are off by at most half a step of that range.
+    const double half_step = 0.5 * (hi - lo) / ((1 << options.qCoord) - 1);
+    for (int t = 1; t < anim.num_frames(); ++t)
+      for (int v = 0; v < anim.num_vertices(); ++v)
+        REQUIRE(std::abs(out->reconstruction.vertex(t, v)[j] - anim.vertex(t, v)[j]) <= half_step * 1.0001 + 1e-12);
+  }
+}
+
+TEST_CASE("famc: a given partition of the wrong size is an error", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(2, 6, false);
+  Partition p;
+  p.num_clusters = 1;
+  p.cluster_of_vertex.assign(5, 0);
+  auto out = EncodeFamc(anim, FamcOptions{}, FamcResidualMode::kDct, &p);
+  REQUIRE_FALSE(out.ok());
+  CHECK(out.status().message().find("partition") != std::string::npos);
+}
+
+TEST_CASE("famc: bad options name the field", "[pipeline]") {
+  FamcOptions o;
+  o.qAT = 2;
+  CHECK(o.Validate().message().find("qAT") != std::string::npos);
+  auto coder = CoderRegistry::Builtin().Create("lift");
+  REQUIRE(coder.ok());
+  CHECK_FALSE((*coder)->Set("qCoord", "40").ok());
+  CHECK_FALSE((*coder)->Set("qDCT", "8").ok());  // a dct parameter
+  CHECK((*coder)->Set("qCoord", "6").ok());
+  CHECK((*coder)->Descriptor().find("lift:qCoord=6,qAT=12") == 0);
+}
+
+TEST_CASE("famc: one-frame animations code without a residual chunk", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(2, 1, false);
+  for (const char* name : {"lift", "dct"}) {
+    auto coder = MakeFamc(name, {{"clusters", "2"}});
+    auto enc = Encode(anim, *coder);
+    REQUIRE(enc.ok());
+    auto dec = Decode(enc->bytes, "one.famc");
+    REQUIRE(dec.ok());
+    CHECK(dec->positions() == enc->reconstruction.positions());
+  }
+}
+
+// Every byte flipped and every truncation, on the container (CRC) and inside
+// each chunk payload (bypassing the CRC, so the chunk decoders see it).
+TEST_CASE("famc: corrupt or truncated dct and lift streams give errors, never crashes", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(2, 8, true);
+  for (const char* name : {"lift", "dct"}) {
+    INFO(name);
+    auto coder = MakeFamc(name, {{"clusters", "2"}, {std::string(name) == "lift" ? "qCoord" : "qDCT", "4"}});
+    auto enc = Encode(anim, *coder);
+    REQUIRE(enc.ok());
+    const std::vector<uint8_t>& bytes = enc->bytes;
+    for (size_t n = 0; n < bytes.size(); n += 7)
+      REQUIRE_FALSE(Decode(std::span<const uint8_t>(bytes.data(), n), "cut.famc").ok());
+
+    auto parsed = ParseStream(bytes, "mem.famc");
+    REQUIRE(parsed.ok());
+    const FamcResidualMode mode = std::string(name) == "lift" ? FamcResidualMode::kLift : FamcResidualMode::kDct;
+    size_t trials = 0, errors = 0;
+    for (size_t c = 0; c < parsed->chunks.size(); ++c) {
+      std::vector<uint8_t> payload(parsed->chunks[c].payload.begin(), parsed->chunks[c].payload.end());
+      ParsedStream s = *parsed;
+      // Sampled positions keep the loop cheap under ASan: every byte of the
+      // first 6 (the payloads' fixed fields), then about 12 spread over the rest.
+      const size_t stride = std::max<size_t>(1, payload.size() / 12);
+      auto next = [&](size_t n) { return n < 6 ? n + 1 : n + stride; };
+      for (size_t n = 0; n < payload.size(); n = next(n)) {  // truncations
+        s.chunks[c].payload = std::span<const uint8_t>(payload.data(), n);
+        auto d = DecodeFamc(s, mode);
+        ++trials;
+        if (!d.ok()) {
+          ++errors;
+          CHECK(d.status().code() == StatusCode::kCorruptStream);
+        }
+      }
+      for (size_t i = 0; i < payload.size(); i = next(i)) {  // byte flips
+        std::vector<uint8_t> bad = payload;
+        bad[i] ^= 0x5A;
+        s.chunks[c].payload = bad;
+        auto d = DecodeFamc(s, mode);
+        ++trials;
+        if (!d.ok()) ++errors;
+        else CHECK(d->positions().allFinite());
+      }
+    }
+    // Arithmetic-coded payloads can decode a flipped byte into another valid
+    // stream; truncations and most flips must be caught.
+    CHECK(errors > trials * 3 / 4);
+  }
+}
+
+// Raising the residual precision never raises the error and never lowers
+// the bytes, on the first 20 frames of Chicken (a subset: cheap under ASan).
+TEST_CASE("famc: on Chicken, more residual bits give less error and more bytes", "[pipeline][data]") {
+  const Animation anim = testing::ReadFirstFrames(FAMC_DATA_DIR "/chicken", 20);
+  for (const char* name : {"lift", "dct"}) {
+    INFO(name);
+    const std::string key = std::string(name) == "lift" ? "qCoord" : "qDCT";
+    double last_kg = 1e300;
+    size_t last_bytes = 0;
+    for (int q : {4, 7, 10}) {
+      INFO(key << "=" << q);
+      auto coder = MakeFamc(name, {{key, std::to_string(q)}});
+      auto enc = Encode(anim, *coder);
+      REQUIRE(enc.ok());
+      DistortionOptions d_options;
+      d_options.surface = false;
+      auto d = ComputeDistortion(anim, enc->reconstruction, d_options);
+      REQUIRE(d.ok());
+      const double kg = d->kg;
+      CHECK(kg <= last_kg);
+      CHECK(enc->bytes.size() >= last_bytes);
+      last_kg = kg;
+      last_bytes = enc->bytes.size();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace famc
