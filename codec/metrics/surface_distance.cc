@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <optional>
 #include <string>
 
 namespace famc {
@@ -236,6 +235,121 @@ void TriangleBvh::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3
   }
 }
 
+TriangleGrid::TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix& triangles) {
+  const int num_tris = static_cast<int>(triangles.rows());
+  box_.resize(num_tris);
+  first_cell_.assign(3 * static_cast<size_t>(num_tris), 0);
+  cell_start_.assign(2, 0);
+  if (num_tris == 0) return;
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  double mean_extent = 0;
+  for (int t = 0; t < num_tris; ++t) {
+    Box& b = box_[t];
+    double extent = 0;
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min({vertices(triangles(t, 0), k), vertices(triangles(t, 1), k),
+                          vertices(triangles(t, 2), k)});
+      b.hi[k] = std::max({vertices(triangles(t, 0), k), vertices(triangles(t, 1), k),
+                          vertices(triangles(t, 2), k)});
+      lo[k] = std::min(lo[k], b.lo[k]);
+      hi[k] = std::max(hi[k], b.hi[k]);
+      extent = std::max(extent, b.hi[k] - b.lo[k]);
+    }
+    mean_extent += extent / num_tris;
+  }
+  double cell = 0.6 * mean_extent;
+  if (!(cell > 0)) cell = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (!(cell > 0)) cell = 1.0;  // every triangle is the same point
+  const double max_cells = 32.0 * num_tris + 64;
+  auto count_cells = [&](double c) {
+    double total = 1;
+    for (int k = 0; k < 3; ++k) total *= std::floor((hi[k] - lo[k]) / c) + 1;
+    return total;
+  };
+  while (count_cells(cell) > max_cells) cell *= 1.25;
+  for (int k = 0; k < 3; ++k) {
+    origin_[k] = lo[k];
+    dims_[k] = static_cast<int>(std::floor((hi[k] - lo[k]) / cell)) + 1;
+  }
+  inv_cell_ = 1.0 / cell;
+  for (int k = 0; k < 3; ++k) magnitude_ = std::max({magnitude_, std::abs(lo[k]), std::abs(hi[k])});
+  const size_t num_cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
+  // Two passes (count, then fill) into one CSR array.
+  std::vector<int32_t> last_cell(3 * static_cast<size_t>(num_tris));
+  cell_start_.assign(num_cells + 1, 0);
+  for (int t = 0; t < num_tris; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      first_cell_[3 * t + k] = CellOf(k, box_[t].lo[k]);
+      last_cell[3 * t + k] = CellOf(k, box_[t].hi[k]);
+    }
+    const int32_t* f = &first_cell_[3 * t];
+    const int32_t* l = &last_cell[3 * t];
+    for (int z = f[2]; z <= l[2]; ++z)
+      for (int y = f[1]; y <= l[1]; ++y)
+        for (int x = f[0]; x <= l[0]; ++x)
+          ++cell_start_[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x + 1];
+  }
+  for (size_t c = 0; c < num_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  entries_.resize(cell_start_[num_cells]);
+  std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (int t = 0; t < num_tris; ++t) {
+    const int32_t* f = &first_cell_[3 * t];
+    const int32_t* l = &last_cell[3 * t];
+    for (int z = f[2]; z <= l[2]; ++z)
+      for (int y = f[1]; y <= l[1]; ++y)
+        for (int x = f[0]; x <= l[0]; ++x)
+          entries_[fill[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x]++] = t;
+  }
+}
+
+int TriangleGrid::CellOf(int k, double x) const {
+  // floor((x − origin) / cell) is monotone in x, so overlapping intervals map
+  // to overlapping cell ranges.
+  const double c = std::floor((x - origin_[k]) * inv_cell_);
+  if (!(c > 0)) return 0;
+  return c >= dims_[k] - 1 ? dims_[k] - 1 : static_cast<int>(c);
+}
+
+void TriangleGrid::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                  double radius, std::vector<int32_t>* out) const {
+  if (box_.empty()) return;
+  const double r2 = radius * radius;
+  // The cell range is widened (relative 1e-9, and 1e-12 x the coordinates'
+  // magnitude) so that rounding in the
+  // box-distance test below cannot admit a box outside it.
+  double magnitude = magnitude_;
+  for (int k = 0; k < 3; ++k) magnitude = std::max({magnitude, std::abs(lo[k]), std::abs(hi[k])});
+  const double reach = radius * (1 + 1e-9) + 1e-12 * magnitude;
+  int q0[3], q1[3];
+  for (int k = 0; k < 3; ++k) {
+    q0[k] = CellOf(k, lo[k] - reach);
+    q1[k] = CellOf(k, hi[k] + reach);
+  }
+  for (int z = q0[2]; z <= q1[2]; ++z) {
+    for (int y = q0[1]; y <= q1[1]; ++y) {
+      for (int x = q0[0]; x <= q1[0]; ++x) {
+        const size_t cell = (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
+        for (int32_t e = cell_start_[cell]; e < cell_start_[cell + 1]; ++e) {
+          const int32_t t = entries_[e];
+          const int32_t* f = &first_cell_[3 * static_cast<size_t>(t)];
+          // Reported once: in the first cell shared by its range and the query's.
+          if (std::max(f[0], q0[0]) != x || std::max(f[1], q0[1]) != y ||
+              std::max(f[2], q0[2]) != z) {
+            continue;
+          }
+          const Box& b = box_[t];
+          double d2 = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double gap = std::max({b.lo[k] - hi[k], lo[k] - b.hi[k], 0.0});
+            d2 += gap * gap;
+          }
+          if (d2 <= r2) out->push_back(t);
+        }
+      }
+    }
+  }
+}
+
 double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
                            double step) {
   double total = 0;
@@ -251,12 +365,199 @@ double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix&
   return total;
 }
 
+namespace {
+
+// Triangle t of the mesh, prepared, by triangle index.
+std::vector<PreparedTriangle> PrepareTriangles(const ConstVertexMap& vertices,
+                                               const TriangleMatrix& triangles) {
+  std::vector<PreparedTriangle> out(triangles.rows());
+  for (int t = 0; t < static_cast<int>(out.size()); ++t) {
+    out[t] = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
+                              vertices.row(triangles(t, 1)).transpose(),
+                              vertices.row(triangles(t, 2)).transpose());
+  }
+  return out;
+}
+
+// The shared-topology path of SampledDistanceToSurface (see the header):
+// `to_tris` (by triangle index) and `grid` describe the other mesh, on the
+// same triangle list `from_triangles`.
+OneSidedSurfaceDistance SameTopologyDistance(const ConstVertexMap& from_vertices,
+                                             const TriangleMatrix& from_triangles,
+                                             const ConstVertexMap& to_vertices,
+                                             const std::vector<PreparedTriangle>& to_tris,
+                                             const TriangleGrid& grid, double step) {
+  OneSidedSurfaceDistance out;
+  double max2 = 0;
+  auto record = [&](double d2) {
+    out.sum_squared += d2;
+    max2 = std::max(max2, d2);
+    ++out.num_samples;
+  };
+  // Slack for rounding (of the samples, which may leave t by
+  // an ulp, of R_t and of the affine bounds): it only lengthens the lists.
+  double extent = 0;
+  for (Eigen::Index i = 0; i < from_vertices.rows(); ++i) {
+    extent = std::max(extent, from_vertices.row(i).cwiseAbs().maxCoeff());
+  }
+  for (Eigen::Index i = 0; i < to_vertices.rows(); ++i) {
+    extent = std::max(extent, to_vertices.row(i).cwiseAbs().maxCoeff());
+  }
+  const double slack = 1e-12 * extent;
+  const int num_from = static_cast<int>(from_triangles.rows());
+  // The candidates of t (structure of arrays, so the bound pass vectorises),
+  // each with its affine lower bound f(u, v) = f0 + u·fu + v·fv of the
+  // distance from the sample at barycentric (u, v) of t (slack included).
+  std::vector<const PreparedTriangle*> cand_tri;
+  std::vector<double> cand_f0, cand_fu, cand_fv;
+  // The samples of t (structure of arrays) and their best squared distance.
+  std::vector<double> su, sv, sx, sy, sz, sbest;
+  struct Block { double umin, umax, vmin, vmax, best; };
+  std::vector<Block> blocks;
+  std::vector<int32_t> near;
+  for (int t = 0; t < num_from; ++t) {
+    Eigen::Vector3d a[3];
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
+    double radius = 0;
+    for (int c = 0; c < 3; ++c) {
+      a[c] = from_vertices.row(from_triangles(t, c)).transpose();
+      const Eigen::Vector3d b = to_vertices.row(from_triangles(t, c)).transpose();
+      lo = lo.cwiseMin(a[c]);
+      hi = hi.cwiseMax(a[c]);
+      radius = std::max(radius, (a[c] - b).norm());
+    }
+    radius = radius * (1 + 1e-9) + slack;
+    near.clear();
+    grid.CollectNearBox(lo, hi, radius, &near);
+    const PreparedTriangle from_tri(a[0], a[1], a[2]);
+    cand_tri.clear();
+    cand_f0.clear();
+    cand_fu.clear();
+    cand_fv.clear();
+    for (int32_t c : near) {
+      if (c == t) continue;
+      const PreparedTriangle& tc = to_tris[c];
+      // Separating directions w (unit): dist(s, c) >= min over c of w·x − w·s,
+      // affine in s. g[k] is that bound at t's corner k; over t it is at
+      // least the smallest g[k]. Keep the direction largest at the centroid.
+      bool drop = false;
+      double best_sum = -kInf, g_best[3] = {0, 0, 0};
+      auto consider = [&](double g0, double g1, double g2) {
+        if (std::min({g0, g1, g2}) - slack >= radius) drop = true;
+        if (g0 + g1 + g2 > best_sum) {
+          best_sum = g0 + g1 + g2;
+          g_best[0] = g0;
+          g_best[1] = g1;
+          g_best[2] = g2;
+        }
+      };
+      if (!tc.degenerate()) {
+        const Eigen::Vector3d& nc = tc.normal();
+        double h[3];
+        for (int k = 0; k < 3; ++k) h[k] = nc.dot(a[k] - tc.corner(0));
+        consider(h[0], h[1], h[2]);
+        consider(-h[0], -h[1], -h[2]);
+        for (int e = 0; e < 3 && !drop; ++e) {
+          const Eigen::Vector3d& ge = tc.edge_normal(e);
+          consider(-ge.dot(a[0] - tc.corner(e)), -ge.dot(a[1] - tc.corner(e)),
+                   -ge.dot(a[2] - tc.corner(e)));
+        }
+      }
+      if (!drop && !from_tri.degenerate()) {
+        // t's own directions: its normal (constant over t) and its outward
+        // edge normals.
+        const Eigen::Vector3d& nt = from_tri.normal();
+        double cmin = kInf, cmax = -kInf;
+        for (int k = 0; k < 3; ++k) {
+          const double x = nt.dot(tc.corner(k) - a[0]);
+          cmin = std::min(cmin, x);
+          cmax = std::max(cmax, x);
+        }
+        consider(cmin, cmin, cmin);
+        consider(-cmax, -cmax, -cmax);
+        for (int e = 0; e < 3 && !drop; ++e) {
+          const Eigen::Vector3d& ge = from_tri.edge_normal(e);
+          double m = -kInf;
+          for (int k = 0; k < 3; ++k) m = std::max(m, ge.dot(tc.corner(k) - a[e]));
+          double g[3];
+          for (int k = 0; k < 3; ++k) g[k] = ge.dot(a[k] - a[e]) - m;
+          consider(g[0], g[1], g[2]);
+        }
+      }
+      if (drop) continue;
+      cand_tri.push_back(&tc);
+      cand_f0.push_back(g_best[0] - slack);
+      cand_fu.push_back(g_best[1] - g_best[0]);
+      cand_fv.push_back(g_best[2] - g_best[0]);
+    }
+    // Samples first, with the same-index triangle's distance as the seed;
+    // then candidate by candidate, a vectorisable bound pass over all
+    // samples and an exact test where the bound does not reach the best.
+    const PreparedTriangle& own = to_tris[t];
+    su.clear();
+    sv.clear();
+    sx.clear();
+    sy.clear();
+    sz.clear();
+    sbest.clear();
+    const Eigen::Vector3d e1 = a[1] - a[0], e2 = a[2] - a[0];
+    internal::ForEachTriangleSample(a[0], e1, e2, internal::TriangleSubdivision(e1, e2, step),
+                                    [&](const Eigen::Vector3d& p, double u, double v) {
+                                      su.push_back(u);
+                                      sv.push_back(v);
+                                      sx.push_back(p.x());
+                                      sy.push_back(p.y());
+                                      sz.push_back(p.z());
+                                      sbest.push_back(own.DistanceSquared(p));
+                                    });
+    // Blocks of kBlock consecutive samples with their (u, v) box and largest
+    // seed: a candidate whose bound over the box reaches that seed is skipped
+    // for the whole block.
+    constexpr int kBlock = 8;
+    const int num_samples = static_cast<int>(su.size());
+    const int num_blocks = (num_samples + kBlock - 1) / kBlock;
+    blocks.resize(num_blocks);
+    for (int b = 0; b < num_blocks; ++b) {
+      Block& bl = blocks[b];
+      bl.umin = bl.vmin = kInf;
+      bl.umax = bl.vmax = bl.best = -kInf;
+      for (int i = b * kBlock; i < std::min(num_samples, (b + 1) * kBlock); ++i) {
+        bl.umin = std::min(bl.umin, su[i]);
+        bl.umax = std::max(bl.umax, su[i]);
+        bl.vmin = std::min(bl.vmin, sv[i]);
+        bl.vmax = std::max(bl.vmax, sv[i]);
+        bl.best = std::max(bl.best, sbest[i]);
+      }
+    }
+    for (size_t c = 0; c < cand_tri.size(); ++c) {
+      const double f0 = cand_f0[c], fu = cand_fu[c], fv = cand_fv[c];
+      const PreparedTriangle& tc = *cand_tri[c];
+      for (int b = 0; b < num_blocks; ++b) {
+        const Block& bl = blocks[b];
+        const double fmin = f0 + std::min(fu * bl.umin, fu * bl.umax) +
+                            std::min(fv * bl.vmin, fv * bl.vmax);
+        if (fmin > 0 && fmin * fmin >= bl.best) continue;
+        for (int i = b * kBlock; i < std::min(num_samples, (b + 1) * kBlock); ++i) {
+          const double f = f0 + su[i] * fu + sv[i] * fv;
+          if (f > 0 && f * f >= sbest[i]) continue;
+          const Eigen::Vector3d p(sx[i], sy[i], sz[i]);
+          sbest[i] = std::min(sbest[i], tc.DistanceSquaredIfBelow(p, sbest[i]));
+        }
+      }
+    }
+    for (int i = 0; i < num_samples; ++i) record(sbest[i]);
+  }
+  out.max = std::sqrt(max2);
+  return out;
+}
+
+}  // namespace
+
 OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vertices,
                                                  const TriangleMatrix& from_triangles,
                                                  const ConstVertexMap& to_vertices,
                                                  const TriangleBvh& to, double step,
-                                                 bool same_topology,
-                                                 const TriangleBvh* from_index) {
+                                                 bool same_topology) {
   OneSidedSurfaceDistance out;
   double max2 = 0;
   auto record = [&](double d2) {
@@ -277,126 +578,11 @@ OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vert
     return out;
   }
 
-  // Shared topology. A triangle with many samples is split at its edge
-  // midpoints into 4 regions (corner 0, 1, 2, centre) with a candidate list
-  // each, which drops the neighbours that only touch the far corners.
-  // Triangles are visited in groups of kGroup consecutive ones in the order
-  // of a BVH over `from` (so a group is compact), with one box query per
-  // group; each triangle then keeps the group's triangles near its own box.
-  constexpr int kGroup = 8;
-  std::optional<TriangleBvh> own_index;
-  if (from_index == nullptr) from_index = &own_index.emplace(from_vertices, from_triangles);
-  const std::vector<int32_t>& order = from_index->triangles_in_leaf_order();
-  const int num_from = static_cast<int>(order.size());
-  std::vector<int32_t> group_near, near;
-  std::array<std::vector<int32_t>, 4> lists;
-  struct TriangleInfo { Eigen::Vector3d lo, hi; double radius; };
-  std::array<TriangleInfo, kGroup> info;
-  for (int g0 = 0; g0 < num_from; g0 += kGroup) {
-  const int g1 = std::min(num_from, g0 + kGroup);
-  Eigen::Vector3d glo = Eigen::Vector3d::Constant(kInf), ghi = -glo;
-  double gradius = 0;
-  for (int i = g0; i < g1; ++i) {
-    const int t = order[i];
-    TriangleInfo& ti = info[i - g0];
-    ti.lo = Eigen::Vector3d::Constant(kInf);
-    ti.hi = -ti.lo;
-    double radius = 0, extent = 0;
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector3d a = from_vertices.row(from_triangles(t, c)).transpose();
-      const Eigen::Vector3d b = to_vertices.row(from_triangles(t, c)).transpose();
-      ti.lo = ti.lo.cwiseMin(a);
-      ti.hi = ti.hi.cwiseMax(a);
-      radius = std::max(radius, (a - b).norm());
-      extent = std::max(extent, a.cwiseAbs().maxCoeff());
-    }
-    // Slack for the rounding of the samples (which may leave the triangle by
-    // an ulp) and of the bound itself: it only lengthens the lists.
-    ti.radius = radius * (1 + 1e-9) + 1e-12 * extent;
-    glo = glo.cwiseMin(ti.lo);
-    ghi = ghi.cwiseMax(ti.hi);
-    gradius = std::max(gradius, ti.radius);
-  }
-  group_near.clear();
-  to.CollectNearBox(glo, ghi, gradius, &group_near);
-  for (int i = g0; i < g1; ++i) {
-    const int t = order[i];
-    const TriangleInfo& ti = info[i - g0];
-    const double radius = ti.radius;
-    near.clear();
-    for (int32_t c : group_near) {
-      if (to.BoxDistanceSquaredToTriangleBox(c, ti.lo, ti.hi) <= radius * radius) near.push_back(c);
-    }
-    Eigen::Vector3d a[3];
-    for (int c = 0; c < 3; ++c) a[c] = from_vertices.row(from_triangles(t, c)).transpose();
-
-    const Eigen::Vector3d e1 = a[1] - a[0], e2 = a[2] - a[0];
-    const int n = internal::TriangleSubdivision(e1, e2, step);
-    // Only large triangles (>= 64 samples) repay the 4 extra list filters.
-    const bool split = n >= 8;
-    const Eigen::Vector3d m01 = 0.5 * (a[0] + a[1]), m12 = 0.5 * (a[1] + a[2]),
-                          m20 = 0.5 * (a[2] + a[0]);
-    const std::array<std::array<Eigen::Vector3d, 3>, 4> region = {{
-        {a[0], m01, m20}, {m01, a[1], m12}, {m20, m12, a[2]}, {m01, m12, m20}}};
-    // Whole-triangle list first, then (if split) each region's list from it,
-    // with a box test before the separating-direction bounds.
-    const PreparedTriangle from_tri(a[0], a[1], a[2]);
-    std::vector<int32_t>& whole = lists[split ? 3 : 0];
-    whole.clear();
-    whole.push_back(t);  // the seed: first, so later ones are pruned early
-    for (int32_t c : near) {
-      if (c == t) continue;
-      const PreparedTriangle& tc = to.triangle(c);
-      if (tc.MayComeWithin(a[0], a[1], a[2], radius) &&
-          from_tri.MayComeWithin(tc.corner(0), tc.corner(1), tc.corner(2), radius)) {
-        whole.push_back(c);
-      }
-    }
-    if (split) {
-      // lists[3] (the centre) is last so the whole list survives until the
-      // corner lists are made; the centre list is then filtered in place.
-      for (int r = 0; r < 4; ++r) {
-        const std::array<Eigen::Vector3d, 3>& q = region[r];
-        const Eigen::Vector3d rlo = q[0].cwiseMin(q[1]).cwiseMin(q[2]).array() - radius;
-        const Eigen::Vector3d rhi = q[0].cwiseMax(q[1]).cwiseMax(q[2]).array() + radius;
-        const PreparedTriangle from_region(q[0], q[1], q[2]);
-        std::vector<int32_t>& list = lists[r];
-        size_t kept = 0;
-        const size_t size = whole.size();
-        if (r < 3) list.clear();
-        for (size_t i = 0; i < size; ++i) {
-          const int32_t c = whole[i];
-          const PreparedTriangle& tc = to.triangle(c);
-          bool keep = c == t;
-          if (!keep) {
-            const Eigen::Vector3d clo = tc.corner(0).cwiseMin(tc.corner(1)).cwiseMin(tc.corner(2));
-            const Eigen::Vector3d chi = tc.corner(0).cwiseMax(tc.corner(1)).cwiseMax(tc.corner(2));
-            keep = (clo.array() <= rhi.array()).all() && (chi.array() >= rlo.array()).all() &&
-                   tc.MayComeWithin(q[0], q[1], q[2], radius) &&
-                   from_region.MayComeWithin(tc.corner(0), tc.corner(1), tc.corner(2), radius);
-          }
-          if (!keep) continue;
-          if (r < 3) {
-            list.push_back(c);
-          } else {
-            whole[kept++] = c;  // in place: kept <= i
-          }
-        }
-        if (r == 3) whole.resize(kept);
-      }
-    }
-    internal::ForEachTriangleSample(a[0], e1, e2, n, [&](const Eigen::Vector3d& s, double u,
-                                                         double v) {
-      int r = 0;
-      if (split) r = u + v <= 0.5 ? 0 : (u >= 0.5 ? 1 : (v >= 0.5 ? 2 : 3));
-      double best = kInf;
-      for (int32_t c : lists[r]) best = std::min(best, to.triangle(c).DistanceSquaredIfBelow(s, best));
-      record(best);
-    });
-  }
-  }
-  out.max = std::sqrt(max2);
-  return out;
+  // Shared topology.
+  std::vector<PreparedTriangle> to_tris(from_triangles.rows());
+  for (int t = 0; t < static_cast<int>(to_tris.size()); ++t) to_tris[t] = to.triangle(t);
+  return SameTopologyDistance(from_vertices, from_triangles, to_vertices, to_tris,
+                              TriangleGrid(to_vertices, from_triangles), step);
 }
 
 StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertices,
@@ -422,12 +608,20 @@ StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertice
   }
   const bool same_topology = a_triangles.rows() == b_triangles.rows() && a_triangles == b_triangles;
   SurfaceDistance out;
-  const TriangleBvh bvh_a(a_vertices, a_triangles);
-  const TriangleBvh bvh_b(b_vertices, b_triangles);
-  out.a_to_b = SampledDistanceToSurface(a_vertices, a_triangles, b_vertices, bvh_b, step,
-                                        same_topology, &bvh_a);
-  out.b_to_a = SampledDistanceToSurface(b_vertices, b_triangles, a_vertices, bvh_a, step,
-                                        same_topology, &bvh_b);
+  if (same_topology) {
+    // No BVH needed: prepared triangles and a grid per mesh.
+    const std::vector<PreparedTriangle> tris_a = PrepareTriangles(a_vertices, a_triangles);
+    const std::vector<PreparedTriangle> tris_b = PrepareTriangles(b_vertices, b_triangles);
+    out.a_to_b = SameTopologyDistance(a_vertices, a_triangles, b_vertices, tris_b,
+                                      TriangleGrid(b_vertices, b_triangles), step);
+    out.b_to_a = SameTopologyDistance(b_vertices, b_triangles, a_vertices, tris_a,
+                                      TriangleGrid(a_vertices, a_triangles), step);
+  } else {
+    const TriangleBvh bvh_a(a_vertices, a_triangles);
+    const TriangleBvh bvh_b(b_vertices, b_triangles);
+    out.a_to_b = SampledDistanceToSurface(a_vertices, a_triangles, b_vertices, bvh_b, step, false);
+    out.b_to_a = SampledDistanceToSurface(b_vertices, b_triangles, a_vertices, bvh_a, step, false);
+  }
   out.rms = std::sqrt((out.a_to_b.sum_squared + out.b_to_a.sum_squared) /
                       static_cast<double>(out.a_to_b.num_samples + out.b_to_a.num_samples));
   return out;

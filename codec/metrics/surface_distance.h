@@ -79,6 +79,12 @@ class PreparedTriangle {
                      double radius) const;
 
   const Eigen::Vector3d& corner(int k) const { return corner_[k]; }
+  // True for a zero-area triangle (then normal() and edge_normal() are unset).
+  bool degenerate() const { return degenerate_; }
+  // Unit normal of (b − a) x (c − a).
+  const Eigen::Vector3d& normal() const { return normal_; }
+  // Unit in-plane normal of edge k (corner k to corner k + 1 mod 3), pointing inward.
+  const Eigen::Vector3d& edge_normal(int k) const { return edge_normal_[k]; }
 
  private:
   double EdgesDistanceSquared(const Eigen::Vector3d& p) const;
@@ -155,6 +161,41 @@ class TriangleBvh {
   std::vector<int32_t> position_of_;   // input triangle index -> slot
 };
 
+// A uniform grid over the bounding boxes of one mesh frame's triangles, for
+// box-proximity queries (the candidate lists of the shared-topology path:
+// cheaper than a BVH traversal for the many small queries of one frame). The
+// cell edge is the mean of the triangles' largest box extents, enlarged when
+// needed so that there are at most 8·T + 64 cells. Each triangle is listed in
+// every cell its box overlaps. Copies what it needs.
+class TriangleGrid {
+ public:
+  // vertices: V x 3 (finite); triangles: T x 3 with indices in [0, V). T may be 0.
+  TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix& triangles);
+
+  // Appends to `out`, each once, every triangle whose bounding box is within
+  // `radius` (input units) of the box [lo, hi] (box-to-box distance <=
+  // radius): the same set as TriangleBvh::CollectNearBox, in another order
+  // (deterministic: cell order, then insertion order).
+  void CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double radius,
+                      std::vector<int32_t>* out) const;
+
+  int num_triangles() const { return static_cast<int>(box_.size()); }
+
+ private:
+  struct Box { double lo[3], hi[3]; };
+  // Cell coordinate of x along axis k (clamped to the grid).
+  int CellOf(int k, double x) const;
+
+  double origin_[3] = {0, 0, 0};
+  double inv_cell_ = 1;
+  double magnitude_ = 0;  // largest |coordinate| of the triangles' boxes
+  int dims_[3] = {0, 0, 0};
+  std::vector<Box> box_;             // by triangle
+  std::vector<int32_t> first_cell_;  // 3 per triangle: lowest cell coordinates of its box
+  std::vector<int32_t> cell_start_;  // CSR: cell c holds entries [cell_start_[c], cell_start_[c + 1])
+  std::vector<int32_t> entries_;     // triangle indices
+};
+
 // Number of samples the rule above puts on the triangles at `step` (input
 // units), as a double so that absurd inputs cannot overflow.
 double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
@@ -186,20 +227,24 @@ struct SurfaceDistance {
 //
 // General case: one BVH query per sample, seeded with the previous sample's
 // nearest triangle. Shared topology (same_topology = true, `to` built on the
-// same triangle list): for the samples of triangle t, every distance is at
-// most R_t = max over t's corners of |from corner − to corner| (the point with
-// the same barycentric coordinates on the other triangle t is that close), so
-// only the triangles whose boxes come within R_t of t's box can hold the
-// nearest point; they are collected once per triangle and each sample scans
-// that short list. Both paths give the brute-force minimum. `from_index`, a
-// TriangleBvh of the `from` mesh, orders the triangles into compact groups
-// for the shared-topology path (built here when null).
+// same triangle list): for a sample s of triangle t, the exact distance d_t(s)
+// to the other mesh's triangle t is at most R_t = max over t's corners of
+// |from corner − to corner| (the point with the same barycentric coordinates
+// is that close). Only the triangles whose boxes come within R_t of t's box
+// and that no separating direction keeps farther than R_t from t can hold a
+// nearer point; they are collected once per triangle (one BVH box query).
+// Each such candidate c also gets one affine lower bound f_c(u, v) of the
+// distance from the sample at barycentric (u, v) of t to c (from the
+// separating direction, among the normals and edge normals of t and c, that
+// is largest at t's centroid); a sample skips c when f_c² >= d_t(s)², and
+// computes the exact distance to c otherwise. Rounding is covered by a slack
+// of 1e-12 x the largest coordinate magnitude, so both paths give the
+// brute-force minimum.
 OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vertices,
                                                  const TriangleMatrix& from_triangles,
                                                  const ConstVertexMap& to_vertices,
                                                  const TriangleBvh& to, double step,
-                                                 bool same_topology,
-                                                 const TriangleBvh* from_index = nullptr);
+                                                 bool same_topology);
 
 // Symmetric RMS surface distance between mesh A and mesh B at sampling `step`
 // (input units). Errors (InvalidArgument): a mesh without triangles, step not

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -186,4 +187,61 @@ TEST_CASE("surface_distance: large triangles (split into 4 regions) equal brute 
   CHECK(d->a_to_b.num_samples > 18 * 17 * 17);
   CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
                                             step)).epsilon(1e-12));
+}
+
+TEST_CASE("surface_distance: grid box query equals brute force and the BVH", "[metrics]") {
+  const Animation mesh = WavyGrid(15, 11, 1, 0.05, 21);
+  const auto verts = mesh.frame(0);
+  const TriangleMatrix& tris = mesh.triangles();
+  const TriangleGrid grid(verts, tris);
+  const TriangleBvh bvh(verts, tris);
+  REQUIRE(grid.num_triangles() == tris.rows());
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-0.3, 1.3), r(0, 0.2);
+  int nonempty = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Eigen::Vector3d lo(u(rng), u(rng), 0.2 * u(rng)), hi = lo;
+    hi += Eigen::Vector3d(r(rng), r(rng), r(rng)) * (i % 3 == 0 ? 0.0 : 1.0);  // points too
+    const double radius = (i % 5 == 0) ? 0.0 : r(rng);
+    std::vector<int32_t> brute;
+    for (int t = 0; t < tris.rows(); ++t) {
+      if (bvh.BoxDistanceSquaredToTriangleBox(t, lo, hi) <= radius * radius) brute.push_back(t);
+    }
+    std::vector<int32_t> from_grid, from_bvh;
+    grid.CollectNearBox(lo, hi, radius, &from_grid);
+    bvh.CollectNearBox(lo, hi, radius, &from_bvh);
+    std::sort(from_grid.begin(), from_grid.end());
+    std::sort(from_bvh.begin(), from_bvh.end());
+    REQUIRE(std::adjacent_find(from_grid.begin(), from_grid.end()) == from_grid.end());  // once each
+    REQUIRE(from_grid == brute);
+    REQUIRE(from_bvh == brute);
+    nonempty += !brute.empty();
+  }
+  CHECK(nonempty > 500);
+  // An empty mesh finds nothing.
+  const TriangleGrid empty(verts, TriangleMatrix(0, 3));
+  std::vector<int32_t> none;
+  empty.CollectNearBox(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), 1.0, &none);
+  CHECK(none.empty());
+}
+
+TEST_CASE("surface_distance: shared-topology one-sided sums equal brute force", "[metrics]") {
+  // Large noise relative to the triangles (many candidates per triangle),
+  // both directions, through the public one-sided entry point.
+  const Animation a = WavyGrid(6, 6, 1, 0.04, 41);
+  const Animation b = famc::testing::AddNoise(a, 0.05, 42);
+  const double step = 0.07;
+  for (int dir = 0; dir < 2; ++dir) {
+    const Animation& from = dir == 0 ? a : b;
+    const Animation& to = dir == 0 ? b : a;
+    const TriangleBvh bvh_to(to.frame(0), to.triangles());
+    const OneSidedSurfaceDistance d =
+        SampledDistanceToSurface(from.frame(0), from.triangles(), to.frame(0), bvh_to, step, true);
+    int64_t n = 0;
+    const double oracle = famc::testing::OracleOneSidedSumSquared(
+        from.frame(0), from.triangles(), to.frame(0), to.triangles(), step, &n);
+    CHECK(d.num_samples == n);
+    CHECK(d.sum_squared > 0);
+    CHECK(d.sum_squared == Approx(oracle).epsilon(1e-12));
+  }
 }
