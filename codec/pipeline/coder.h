@@ -68,12 +68,22 @@ StatusOr<double> ParseParamValue(const std::string& coder, const ParamInfo& info
 // shortest form that parses back to the same double.
 std::string FormatParamValue(double value, bool integer);
 
+// One timed stage of an encoder, in seconds of wall time.
+struct StageTime {
+  std::string name;
+  double seconds = 0;
+};
+
 // What an encoder produces: the chunks (any order the coder's decoder
 // accepts) and the decoder-side reconstruction (F x V positions and the
 // triangles, as Decode() will return them).
 struct EncoderOutput {
   std::vector<Chunk> chunks;
   Animation reconstruction;
+  // Wall time of the encoder's stages in the order they ran ("segmentation",
+  // "affine", "weights", "residual", ...); a coder without stages leaves it
+  // empty. The runner reports them next to the whole encode time.
+  std::vector<StageTime> stages;
 };
 
 class Coder {

@@ -1,5 +1,7 @@
 #include "codec/pipeline/famc_encoder.h"
 
+#include <chrono>
+
 #include "codec/keyframe/connectivity_coder.h"
 #include "codec/keyframe/keyframe_encoder.h"
 #include "codec/mesh/adjacency.h"
@@ -11,6 +13,24 @@
 #include "codec/skinning/skinning_weights.h"
 
 namespace famc {
+namespace {
+
+// Appends the wall time since the last Lap (or construction) as one stage.
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTime>* stages) : stages_(stages) {}
+  void Lap(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    stages_->push_back({name, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<StageTime>* stages_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
 
 StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions& options,
                                    FamcResidualMode mode, const Partition* given_partition) {
@@ -21,6 +41,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
     return InvalidArgumentError("famc encoder: V x F = " + std::to_string(int64_t{f_count} * v_count) +
                                 " above the stream limit " + std::to_string(kMaxFamcSamples));
   EncoderOutput out;
+  StageClock clock(&out.stages);
   out.chunks.push_back({ChunkType::kConnectivity, EncodeConnectivity(animation.triangles())});
 
   // Frame 0 first: everything after predicts from its decoded version.
@@ -29,6 +50,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
   ASSIGN_OR_RETURN(EncodedKeyframe kf, EncodeKeyframe(FramePositions(animation.frame(0)),
                                                       animation.triangles(), kf_options));
   out.chunks.push_back({ChunkType::kFrame0, std::move(kf.bytes)});
+  clock.Lap("frame0");
 
   ASSIGN_OR_RETURN(EncodedGlobalMotion gm, EncodeGlobalMotion(FrameBarycenters(animation), options.qGlobal));
   out.chunks.push_back({ChunkType::kGlobalMotion, std::move(gm.bytes)});
@@ -41,6 +63,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
   Animation target = animation;
   RETURN_IF_ERROR(SubtractGlobalMotion(g, &target));
   target.frame(0) = reference;
+  clock.Lap("global_motion");
 
   ASSIGN_OR_RETURN(const CsrAdjacency vertex_adjacency,
                    BuildVertexAdjacency(animation.triangles(), v_count));
@@ -59,11 +82,13 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
     ASSIGN_OR_RETURN(partition, SegmentMotion(target, vertex_adjacency, seg));
   }
   out.chunks.push_back({ChunkType::kPartition, EncodePartition(partition)});
+  clock.Lap("segmentation");
 
   ASSIGN_OR_RETURN(const AffineMotion fitted, FitAffineMotion(target, partition));
   ASSIGN_OR_RETURN(const std::vector<ControlFrame> control, ComputeControlFrames(reference, partition));
   ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(fitted, control, options.qAT));
   out.chunks.push_back({ChunkType::kAffine, std::move(affine.bytes)});
+  clock.Lap("affine");
 
   ASSIGN_OR_RETURN(const CsrAdjacency cluster_adjacency, BuildClusterAdjacency(partition, vertex_adjacency));
   SkinningWeightOptions w_options;
@@ -73,9 +98,11 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
                                           affine.decoded, w_options));
   ASSIGN_OR_RETURN(EncodedWeights weights, EncodeWeights(solved, partition, cluster_adjacency, options.qWeights));
   out.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
+  clock.Lap("weights");
 
   ASSIGN_OR_RETURN(const PositionMatrix prediction,
                    PredictPositions(reference, affine.decoded, weights.decoded));
+  clock.Lap("prediction");
   SignalBlock residual_rec;
   if (f_count > 1) {
     // Residuals of frames 1..F-1 (famc_shared.h).
@@ -90,6 +117,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
     out.chunks.push_back({ChunkType::kResidual, std::move(enc.bytes)});
     residual_rec = std::move(enc.reconstruction);
   }
+  clock.Lap("residual");
   out.reconstruction = AssembleFamcReconstruction(kf.reconstruction, prediction, residual_rec, g);
   out.reconstruction.set_triangles(animation.triangles());
   out.reconstruction.mutable_metadata() = animation.metadata();

@@ -29,6 +29,7 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder) {
   result.stream_bytes = CountStreamBytes(parsed);
   result.reconstruction = std::move(out.reconstruction);
   result.descriptor = coder.Descriptor();
+  result.stages = std::move(out.stages);
   return result;
 }
 

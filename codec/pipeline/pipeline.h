@@ -26,6 +26,7 @@ struct EncodedStream {
   Animation reconstruction;     // what Decode(bytes) returns, bit for bit
   StreamBytes stream_bytes;     // bytes per rate category; sums to bytes.size()
   std::string descriptor;       // the coder's full descriptor (Coder::Descriptor)
+  std::vector<StageTime> stages;  // the encoder's stage timings (EncoderOutput)
 };
 
 // One chunk as `info` lists it.
