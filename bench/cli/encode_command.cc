@@ -18,6 +18,7 @@ struct EncodeArgs {
   std::string coder;
   std::vector<std::string> settings;
   double fps = 0;  // 0: the input's own (25 unless the format records one)
+  std::string partition;  // --partition FILE; empty: the coder segments
   InputFlags input_flags;
 };
 
@@ -36,10 +37,20 @@ Status RunEncode(const EncodeArgs& args) {
   if (args.fps < 0 || !std::isfinite(args.fps))
     return InvalidArgumentError("--fps " + std::to_string(args.fps) + ": must be > 0");
 
+  if (!args.partition.empty() && !coder->UsesPartition())
+    return InvalidArgumentError("--partition " + args.partition + ": coder '" + coder->name() +
+                                "' has no motion partition");
+
   ASSIGN_OR_RETURN(Animation animation, LoadAnimation(args.input, args.input_flags));
   if (args.fps > 0) animation.mutable_metadata().fps = args.fps;
+  Partition partition;
+  EncodeInputs inputs;
+  if (!args.partition.empty()) {
+    ASSIGN_OR_RETURN(partition, ReadPartitionFile(args.partition, animation.num_vertices()));
+    inputs.partition = &partition;
+  }
   const auto start = std::chrono::steady_clock::now();
-  ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(animation, *coder));
+  ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(animation, *coder, inputs));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RateOptions rate_options;
@@ -76,6 +87,9 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
   cmd->add_option("--fps", args->fps,
                   "frames per second recorded in the stream and used for kbps, Hz "
                   "(default: the input's, 25 when the format has none)");
+  cmd->add_option("--partition", args->partition,
+                  "motion partition to use instead of segmenting: one cluster id per line, one "
+                  "line per vertex (the reference software's format; coders dct and lift)");
   AddInputFlags(cmd, &args->input_flags);
   return [args] { return RunCommand([&] { return RunEncode(*args); }); };
 }

@@ -15,6 +15,10 @@ Status UegConfig::Validate() const {
     return InvalidArgumentError("UegConfig.cutoff = " + std::to_string(cutoff) +
                                 " outside 0.." + std::to_string(kMaxUegCutoff));
   }
+  if (rice_bits > kMaxRiceBits) {
+    return InvalidArgumentError("UegConfig.rice_bits = " + std::to_string(rice_bits) +
+                                " outside 0.." + std::to_string(kMaxRiceBits));
+  }
   if (prefix_contexts < 1 || prefix_contexts > kMaxPrefixContexts) {
     return InvalidArgumentError("UegConfig.prefix_contexts = " +
                                 std::to_string(prefix_contexts) + " outside 1.." +

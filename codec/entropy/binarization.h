@@ -8,6 +8,10 @@
 //           prefix bin i is context coded with prefix[min(i, prefix_contexts - 1)];
 //   suffix (only when v >= c): Exp-Golomb of order k of u = v - c, in bypass:
 //           while u >= 2^k { 1; u -= 2^k; k += 1 }  0  then k bits of u, MSB first.
+// With a Rice split of b bits (UegConfig::rice_bits), the above codes v >> b
+// and the b low bits of v follow in bypass, MSB first: the context-coded
+// prefix then learns the shape of large-magnitude distributions (whose low
+// bits are close to uniform) instead of saturating at the cut-off.
 // Signed value s:
 //   significance bin (s != 0) with its own context; if s != 0:
 //   UEG-k of |s| - 1, then the sign in bypass (1 = negative).
@@ -36,6 +40,8 @@ inline constexpr uint32_t kMaxPrefixContexts = 16;
 inline constexpr uint32_t kMaxUegCutoff = 32;
 // Largest Exp-Golomb order.
 inline constexpr uint32_t kMaxUegOrder = 31;
+// Largest Rice split.
+inline constexpr uint32_t kMaxRiceBits = 31;
 
 // Binarization parameters of one value stream. Encoder and decoder must use
 // the same values (coders put them in the stream or freeze them).
@@ -47,6 +53,9 @@ struct UegConfig {
   // Distinct contexts over the prefix positions [contexts],
   // 1..kMaxPrefixContexts; prefix bin i uses context min(i, prefix_contexts - 1).
   uint32_t prefix_contexts = 6;
+  // Low bits of the value sent in bypass after the UEG-k of value >> rice_bits
+  // [bits], 0..kMaxRiceBits (0: plain UEG-k).
+  uint32_t rice_bits = 0;
 
   // Names the bad field and its allowed range.
   Status Validate() const;
@@ -67,11 +76,14 @@ struct ValueContexts {
 inline void EncodeUeg(ArithmeticEncoder& enc, ValueContexts& ctx, const UegConfig& cfg,
                       uint32_t value) {
   assert(cfg.Validate().ok());
+  const uint32_t low = value & ((uint32_t{1} << cfg.rice_bits) - 1u);
+  value >>= cfg.rice_bits;
   const uint32_t last = cfg.prefix_contexts - 1;
   const uint32_t ones = value < cfg.cutoff ? value : cfg.cutoff;
   for (uint32_t i = 0; i < ones; ++i) enc.EncodeBin(ctx.prefix[i < last ? i : last], true);
   if (value < cfg.cutoff) {
     enc.EncodeBin(ctx.prefix[value < last ? value : last], false);
+    enc.EncodeBypassBits(low, static_cast<int>(cfg.rice_bits));
     return;
   }
   uint64_t u = value - cfg.cutoff;
@@ -83,10 +95,11 @@ inline void EncodeUeg(ArithmeticEncoder& enc, ValueContexts& ctx, const UegConfi
   }
   enc.EncodeBypass(false);
   enc.EncodeBypassBits(static_cast<uint32_t>(u), static_cast<int>(k));  // k <= 32
+  enc.EncodeBypassBits(low, static_cast<int>(cfg.rice_bits));
 }
 
-inline uint32_t DecodeUeg(ArithmeticDecoder& dec, ValueContexts& ctx, const UegConfig& cfg) {
-  assert(cfg.Validate().ok());
+// The UEG-k part, without the Rice split's low bits.
+inline uint32_t DecodeUegHigh(ArithmeticDecoder& dec, ValueContexts& ctx, const UegConfig& cfg) {
   const uint32_t last = cfg.prefix_contexts - 1;
   uint32_t i = 0;
   while (i < cfg.cutoff && dec.DecodeBin(ctx.prefix[i < last ? i : last])) ++i;
@@ -102,6 +115,17 @@ inline uint32_t DecodeUeg(ArithmeticDecoder& dec, ValueContexts& ctx, const UegC
     }
   }
   const uint64_t v = uint64_t{cfg.cutoff} + base + dec.DecodeBypassBits(static_cast<int>(k));
+  if (v > UINT32_MAX) {
+    dec.ReportCorrupt("UEG-k: value does not fit in 32 bits");
+    return 0;
+  }
+  return static_cast<uint32_t>(v);
+}
+
+inline uint32_t DecodeUeg(ArithmeticDecoder& dec, ValueContexts& ctx, const UegConfig& cfg) {
+  assert(cfg.Validate().ok());
+  const uint64_t high = DecodeUegHigh(dec, ctx, cfg);
+  const uint64_t v = (high << cfg.rice_bits) | dec.DecodeBypassBits(static_cast<int>(cfg.rice_bits));
   if (v > UINT32_MAX) {
     dec.ReportCorrupt("UEG-k: value does not fit in 32 bits");
     return 0;

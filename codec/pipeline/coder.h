@@ -32,6 +32,7 @@
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
 #include "codec/pipeline/container.h"
+#include "codec/segmentation/motion_segmentation.h"
 #include "codec/pipeline/stream_ids.h"
 
 namespace famc {
@@ -74,6 +75,14 @@ struct StageTime {
   double seconds = 0;
 };
 
+// What an encoder may be given besides the animation and its options.
+struct EncodeInputs {
+  // A motion partition to use instead of the coder's own segmentation
+  // (`--partition FILE`), one cluster per vertex; nullptr = segment. Only
+  // coders whose UsesPartition() is true accept one (others refuse it).
+  const Partition* partition = nullptr;
+};
+
 // What an encoder produces: the chunks (any order the coder's decoder
 // accepts) and the decoder-side reconstruction (F x V positions and the
 // triangles, as Decode() will return them).
@@ -107,10 +116,16 @@ class Coder {
   // Precondition for both: Validate() is OK. Encode also requires a valid
   // animation (Animation::Validate). Decode reads only `stream`'s header and
   // chunks and checks every chunk size against the header before allocating.
-  virtual StatusOr<EncoderOutput> Encode(const Animation& animation) const = 0;
+  // A given partition (inputs.partition) is refused with kInvalidArgument by
+  // coders whose UsesPartition() is false.
+  virtual StatusOr<EncoderOutput> Encode(const Animation& animation,
+                                         const EncodeInputs& inputs = {}) const = 0;
   virtual StatusOr<Animation> Decode(const ParsedStream& stream) const = 0;
 
   virtual std::unique_ptr<Coder> Clone() const = 0;
+
+  // Whether the coder has a motion partition that EncodeInputs may give.
+  virtual bool UsesPartition() const = 0;
 
   // "name" when the coder has no parameters, else "name:k1=v1,k2=v2,...".
   std::string Descriptor() const;
@@ -123,7 +138,8 @@ struct CoderDefinition {
   CoderId id = CoderId::kNone;
   std::string summary;
   std::vector<ParamField<Options>> params;
-  std::function<StatusOr<EncoderOutput>(const Animation&, const Options&)> encode;
+  bool uses_partition = false;  // accepts EncodeInputs::partition
+  std::function<StatusOr<EncoderOutput>(const Animation&, const Options&, const EncodeInputs&)> encode;
   std::function<StatusOr<Animation>(const ParsedStream&, const Options&)> decode;
 };
 
@@ -173,9 +189,13 @@ class TypedCoder final : public Coder {
 
   Status Validate() const override { return options_.Validate(); }
 
-  StatusOr<EncoderOutput> Encode(const Animation& animation) const override {
-    return def_->encode(animation, options_);
+  StatusOr<EncoderOutput> Encode(const Animation& animation,
+                                 const EncodeInputs& inputs = {}) const override {
+    if (inputs.partition && !def_->uses_partition)
+      return InvalidArgumentError("coder '" + def_->name + "' has no motion partition to give");
+    return def_->encode(animation, options_, inputs);
   }
+  bool UsesPartition() const override { return def_->uses_partition; }
   StatusOr<Animation> Decode(const ParsedStream& stream) const override {
     return def_->decode(stream, options_);
   }

@@ -86,7 +86,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
 
   ASSIGN_OR_RETURN(const AffineMotion fitted, FitAffineMotion(target, partition));
   ASSIGN_OR_RETURN(const std::vector<ControlFrame> control, ComputeControlFrames(reference, partition));
-  ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(fitted, control, options.qAT));
+  ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(fitted, control, EffectiveQat(options, mode)));
   out.chunks.push_back({ChunkType::kAffine, std::move(affine.bytes)});
   clock.Lap("affine");
 

@@ -1,5 +1,7 @@
 #include "codec/pipeline/famc_shared.h"
 
+#include <algorithm>
+
 #include "codec/residual/dct_shared.h"
 #include "codec/residual/lift_shared.h"
 
@@ -16,7 +18,7 @@ Status RangeError(const char* key, double v, double lo, double hi) {
 Status FamcOptions::Validate() const {
   if (qCoord < kMinLiftBits || qCoord > kMaxLiftBits) return RangeError("qCoord", qCoord, kMinLiftBits, kMaxLiftBits);
   if (qDCT < kMinDctBits || qDCT > kMaxDctBits) return RangeError("qDCT", qDCT, kMinDctBits, kMaxDctBits);
-  if (qAT < 4 || qAT > 24) return RangeError("qAT", qAT, 4, 24);
+  if (qAT != 0 && (qAT < 4 || qAT > 24)) return RangeError("qAT (0 = matched)", qAT, 4, 24);
   if (clusters < 0 || clusters > 1000000) return RangeError("clusters", clusters, 0, 1000000);
   if (!(globalRMSE > 0 && globalRMSE < 1)) return RangeError("globalRMSE", globalRMSE, 0, 1);
   if (!(ratioWeights >= 0 && ratioWeights <= 1)) return RangeError("ratioWeights", ratioWeights, 0, 1);
@@ -24,6 +26,12 @@ Status FamcOptions::Validate() const {
   if (qFrame0 < 4 || qFrame0 > 24) return RangeError("qFrame0", qFrame0, 4, 24);
   if (qGlobal < 4 || qGlobal > 24) return RangeError("qGlobal", qGlobal, 4, 24);
   return Status::Ok();
+}
+
+int EffectiveQat(const FamcOptions& options, FamcResidualMode mode) {
+  if (options.qAT != 0) return options.qAT;
+  return mode == FamcResidualMode::kLift ? std::clamp(options.qCoord + 7, 12, 18)
+                                         : std::clamp(options.qDCT + 7, 10, 16);
 }
 
 VertexPositions FamcReferenceFrame(const VertexPositions& frame0,

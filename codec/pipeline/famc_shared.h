@@ -40,7 +40,8 @@ enum class FamcResidualMode { kLift, kDct };
 struct FamcOptions {
   int qCoord = 8;             // lift: bits per quantized residual, [1, 24]
   int qDCT = 8;               // dct: bits of the DCT coefficient quantizer, [1, 24]
-  int qAT = 12;               // bits of the control-point DCT coefficients, [4, 24]
+  int qAT = 0;                // bits of the control-point DCT coefficients, [4, 24];
+                              // 0 = matched to the residual quantization (EffectiveQat)
   int clusters = 30;          // target cluster count K (>= 1); 0 = use globalRMSE
   double globalRMSE = 0.0025; // threshold mode: affine-fit RMSE / diag0, (0, 1)
   double ratioWeights = 0.05; // weight pruning ratio (dimensionless), [0, 1]
@@ -49,6 +50,16 @@ struct FamcOptions {
   int qGlobal = 16;           // bits of the global-motion DCT coefficients, [4, 24]
   Status Validate() const;
 };
+
+// The qAT the encoder uses: options.qAT when set, else the one matched to
+// the residual step. The affine quantization noise reaches the residual as
+// temporally white noise, which costs residual bits at every rate; past the
+// match, finer motion costs more than the residual saves. Measured on Cow
+// (30 clusters, whole sequence; best qAT per residual step): lift qCoord
+// 4/6/8/10 -> 12/14/14-16/16; dct qDCT 2/4/6/8 -> 10/12/13-14/14. Hence
+//   lift: clamp(qCoord + 7, 12, 18),  dct: clamp(qDCT + 7, 10, 16).
+// The chosen value is in the affine chunk, so the decoder does not need it.
+int EffectiveQat(const FamcOptions& options, FamcResidualMode mode);
 
 // Largest V·F a FAMC stream may declare: a hostile header cannot make the
 // decoder allocate more than this many vertex positions (Chicken: 1.2e6).

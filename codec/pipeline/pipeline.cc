@@ -2,12 +2,13 @@
 
 namespace famc {
 
-StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder) {
+StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
+                               const EncodeInputs& inputs) {
   const std::string what =
       animation.metadata().source.empty() ? "animation" : animation.metadata().source;
   RETURN_IF_ERROR(animation.Validate(what));
   RETURN_IF_ERROR(coder.Validate());
-  auto encoded = coder.Encode(animation);
+  auto encoded = coder.Encode(animation, inputs);
   if (!encoded.ok()) return encoded.status().WithPrefix(what);
   EncoderOutput& out = *encoded;
 

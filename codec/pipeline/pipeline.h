@@ -49,7 +49,9 @@ struct StreamInfo {
 // Encodes `animation` (validated first; errors name metadata().source or
 // "animation") with a configured coder. The header records V, F, T,
 // metadata().fps and the coder's id, name and every parameter.
-StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder);
+// `inputs` (coder.h) may give a motion partition (checked against V).
+StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
+                               const EncodeInputs& inputs = {});
 
 // Decodes a stream from its bytes alone. `name_for_errors` (usually the file
 // name) starts every error message. The coder is found by the header's coder

@@ -15,14 +15,15 @@ std::unique_ptr<Coder> MakeNoneCoder() {
   def.name = "none";
   def.id = CoderId::kNone;
   def.summary = "raw float32 positions of every frame (harness overhead, no loss but float32 rounding)";
-  def.encode = &EncodeNone;
+  def.encode = [](const Animation& a, const NoneOptions& o, const EncodeInputs&) { return EncodeNone(a, o); };
   def.decode = &DecodeNone;
   return MakeCoder(std::move(def));
 }
 
 // The parameters both FAMC coders share, after their residual parameter.
 void AddFamcMotionParams(std::vector<ParamField<FamcOptions>>* p) {
-  p->push_back({"qAT", "bits", "control-point trajectory DCT quantization", 4, 24, &FamcOptions::qAT});
+  p->push_back({"qAT", "bits", "control-point trajectory DCT quantization (0: matched to the residual step)", 0, 24,
+                &FamcOptions::qAT});
   p->push_back({"clusters", "count", "target cluster count K (0: stop by globalRMSE)", 0, 1000000,
                 &FamcOptions::clusters});
   p->push_back({"globalRMSE", "fraction of diag0", "segmentation RMSE threshold when clusters=0", 1e-9,
@@ -40,7 +41,10 @@ std::unique_ptr<Coder> MakeLiftCoder() {
   def.summary = "FAMC Lift: skinning motion model + residuals quantized to qCoord bits, integer (4,2) lifting";
   def.params.push_back({"qCoord", "bits", "residual quantization per component range", 1, 24, &FamcOptions::qCoord});
   AddFamcMotionParams(&def.params);
-  def.encode = [](const Animation& a, const FamcOptions& o) { return EncodeFamc(a, o, FamcResidualMode::kLift); };
+  def.uses_partition = true;
+  def.encode = [](const Animation& a, const FamcOptions& o, const EncodeInputs& in) {
+    return EncodeFamc(a, o, FamcResidualMode::kLift, in.partition);
+  };
   def.decode = [](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, FamcResidualMode::kLift); };
   return MakeCoder(std::move(def));
 }
@@ -52,7 +56,10 @@ std::unique_ptr<Coder> MakeDctCoder() {
   def.summary = "FAMC DCT: skinning motion model + orthonormal temporal DCT of the residuals at qDCT bits";
   def.params.push_back({"qDCT", "bits", "DCT coefficient quantization per component", 1, 24, &FamcOptions::qDCT});
   AddFamcMotionParams(&def.params);
-  def.encode = [](const Animation& a, const FamcOptions& o) { return EncodeFamc(a, o, FamcResidualMode::kDct); };
+  def.uses_partition = true;
+  def.encode = [](const Animation& a, const FamcOptions& o, const EncodeInputs& in) {
+    return EncodeFamc(a, o, FamcResidualMode::kDct, in.partition);
+  };
   def.decode = [](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, FamcResidualMode::kDct); };
   return MakeCoder(std::move(def));
 }

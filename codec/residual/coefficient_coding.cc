@@ -18,11 +18,16 @@ namespace {
 // UEG order suited to big values.
 constexpr int kNeighbourhoods = 8;
 
-UegConfig ConfigFor(int k) {
+// |v| - 1 = q·2^b + r: q (typically 0..3) through 16 context-coded unary
+// bins, an Exp-Golomb-0 escape beyond, r in b bypass bits. With b from the
+// class's mean magnitude the contexts see the shape of the distribution at
+// every rate, where a fixed unary cut-off would saturate at high rates.
+UegConfig ConfigFor(int b) {
   UegConfig c;
-  c.k = static_cast<uint32_t>(k);
-  c.cutoff = 8;
-  c.prefix_contexts = 8;
+  c.k = 0;
+  c.cutoff = 16;
+  c.prefix_contexts = 16;
+  c.rice_bits = static_cast<uint32_t>(b);
   return c;
 }
 
@@ -35,6 +40,10 @@ int Neighbourhood(const Block& b, const CoefficientBands& bands, Eigen::Index r,
   if (r > 0 && bands.band_of_row[static_cast<size_t>(r - 1)] == bands.band_of_row[static_cast<size_t>(r)])
     m += static_cast<uint64_t>(std::abs(int64_t{b(r - 1, c)}));
   if (c >= 3) m += static_cast<uint64_t>(std::abs(int64_t{b(r, c - 3)}));
+  if (!bands.parent_of_row.empty()) {
+    const int parent = bands.parent_of_row[static_cast<size_t>(r)];
+    if (parent >= 0) m += static_cast<uint64_t>(std::abs(int64_t{b(parent, c)}));
+  }
   // The other coordinates of the same vertex, when already coded.
   if (c % 3 != 0) m += static_cast<uint64_t>(std::abs(int64_t{b(r, c - 1)}));
   return std::min(kNeighbourhoods - 1, static_cast<int>(std::bit_width(m)));
@@ -56,9 +65,20 @@ CoefficientBands LiftingBands(int n) {
   CoefficientBands b;
   b.band_of_row.resize(static_cast<size_t>(std::max(n, 0)));
   if (n < 1) return b;
-  for (const LiftingSubband& s : LiftingSubbands(n)) {
+  b.parent_of_row.assign(static_cast<size_t>(n), -1);
+  const std::vector<LiftingSubband> subbands = LiftingSubbands(n);
+  for (size_t i = 0; i < subbands.size(); ++i) {
+    const LiftingSubband& s = subbands[i];
     for (int r = s.offset; r < s.offset + s.length; ++r) b.band_of_row[static_cast<size_t>(r)] = s.level;
     b.num_bands = std::max(b.num_bands, s.level + 1);
+    if (i == 0) continue;  // the low band has no parent
+    // Row order A_J, H_J, ..., H_1: the coarser band is the previous one.
+    const LiftingSubband& coarser = subbands[i - 1];
+    // H_J and A_J have the same time grid; H_j has twice H_{j+1}'s.
+    for (int k = 0; k < s.length; ++k) {
+      const int at = coarser.level == 0 ? k : k / 2;
+      b.parent_of_row[static_cast<size_t>(s.offset + k)] = coarser.offset + std::min(at, coarser.length - 1);
+    }
   }
   return b;
 }
@@ -83,7 +103,7 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const Coeff
   std::vector<UegConfig> configs;
   for (int i = 0; i < classes; ++i) {
     const double mean = count[static_cast<size_t>(i)] > 0 ? sum[static_cast<size_t>(i)] / count[static_cast<size_t>(i)] : 0.0;
-    int k = mean > 1.0 ? static_cast<int>(std::floor(std::log2(mean))) - 1 : 0;
+    int k = mean > 2.0 ? static_cast<int>(std::floor(std::log2(mean))) - 1 : 0;
     k = std::clamp(k, 0, kMaxCoefficientOrder);
     out.push_back(static_cast<uint8_t>(k));
     configs.push_back(ConfigFor(k));

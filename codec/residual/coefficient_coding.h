@@ -30,6 +30,10 @@ namespace famc {
 struct CoefficientBands {
   std::vector<int> band_of_row;
   int num_bands = 1;
+  // Row of the same-time coefficient one level coarser, coded earlier
+  // (lifting: H_j index i -> H_{j+1} index i/2, H_J -> A_J); -1 for none.
+  // Empty: no row has one (DCT).
+  std::vector<int> parent_of_row;
 };
 
 // Bands of a length-n DCT: band of frequency k = bit width of k (0, 1, 2-3,

@@ -374,3 +374,32 @@ TEST_CASE("cli: unknown coder name and unknown --set key exit 2 naming them", "[
   ExpectBadInput(dir, "encode in.pc2 -o out.pc2 --coder none", "out.pc2", {"out.pc2", ".famc"});
   ExpectBadInput(dir, "metrics in.pc2 in.pc2 --surface-step 7", "nothing", {"surface_step_fraction"});
 }
+
+TEST_CASE("cli: encode --partition uses the given motion partition, bad files exit 2", "[cli]") {
+  TempDir dir;
+  WritePc2WithMesh(dir);
+  std::string two, short_file, bad;
+  for (int v = 0; v < kV; ++v) two += std::to_string(v < kV / 2 ? 0 : 5) + "\n";
+  for (int v = 0; v + 1 < kV; ++v) short_file += "0\n";
+  for (int v = 0; v < kV; ++v) bad += (v == 3 ? "x" : "0") + std::string("\n");
+  WriteFile(dir / "two.txt", two);
+  WriteFile(dir / "short.txt", short_file);
+  WriteFile(dir / "bad.txt", bad);
+  RunResult r = Run(dir, "encode in.pc2 --mesh mesh.obj -o given.famc --coder lift --partition two.txt");
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exit_status == 0);
+  r = Run(dir, "encode in.pc2 --mesh mesh.obj -o own.famc --coder lift --set clusters=1");
+  REQUIRE(r.exit_status == 0);
+  CHECK(Slurp(dir / "given.famc") != Slurp(dir / "own.famc"));
+  REQUIRE(Run(dir, "decode given.famc -o given.pc2").exit_status == 0);
+  for (const char* f : {"given.famc", "own.famc", "given.pc2"}) fs::remove(dir / f);
+
+  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder lift --partition short.txt",
+                 "out.famc", {"short.txt"});
+  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder dct --partition bad.txt",
+                 "out.famc", {"bad.txt", "line 4"});
+  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder lift --partition nofile.txt",
+                 "out.famc", {"nofile.txt"});
+  ExpectBadInput(dir, "encode in.pc2 -o out.famc --coder none --partition two.txt", "out.famc",
+                 {"coder 'none' has no motion partition"});
+}

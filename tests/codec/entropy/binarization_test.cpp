@@ -32,6 +32,23 @@ std::vector<uint32_t> EdgeValues(uint32_t c, uint32_t k, std::mt19937_64& rng) {
   return v;
 }
 
+// Codes `values` with one context set, decodes them back, and checks both
+// sides adapted the same contexts.
+void ExpectUegRoundTrip(const std::vector<uint32_t>& values, const UegConfig& cfg) {
+  ArithmeticEncoder enc;
+  ValueContexts ectx;
+  for (uint32_t v : values) EncodeUeg(enc, ectx, cfg, v);
+  const std::vector<uint8_t> bytes = enc.Finish();
+  ArithmeticDecoder dec(bytes, "ueg");
+  ValueContexts dctx;
+  for (uint32_t v : values) {
+    INFO("value " << v);
+    REQUIRE(DecodeUeg(dec, dctx, cfg) == v);
+  }
+  REQUIRE(dec.Finish().ok());
+  CHECK(dctx.prefix == ectx.prefix);
+}
+
 }  // namespace
 
 TEST_CASE("binarization: UEG-k round trip over orders, cut-offs and magnitudes", "[entropy]") {
@@ -41,19 +58,8 @@ TEST_CASE("binarization: UEG-k round trip over orders, cut-offs and magnitudes",
       for (const uint32_t nctx : {1u, 4u, 16u}) {
         const UegConfig cfg{k, c, nctx};
         REQUIRE(cfg.Validate().ok());
-        const std::vector<uint32_t> values = EdgeValues(c, k, rng);
-        ArithmeticEncoder enc;
-        ValueContexts ectx;
-        for (uint32_t v : values) EncodeUeg(enc, ectx, cfg, v);
-        const std::vector<uint8_t> bytes = enc.Finish();
-        ArithmeticDecoder dec(bytes, "ueg");
-        ValueContexts dctx;
-        for (uint32_t v : values) {
-          INFO("k " << k << " cutoff " << c << " contexts " << nctx << " value " << v);
-          REQUIRE(DecodeUeg(dec, dctx, cfg) == v);
-        }
-        REQUIRE(dec.Finish().ok());
-        CHECK(dctx.prefix == ectx.prefix);  // both sides adapted the same contexts
+        INFO("k " << k << " cutoff " << c << " contexts " << nctx);
+        ExpectUegRoundTrip(EdgeValues(c, k, rng), cfg);
       }
     }
   }
@@ -171,4 +177,33 @@ TEST_CASE("binarization: UegConfig validation names the field", "[entropy]") {
   CHECK(UegConfig{0, 12, 0}.Validate().message() ==
         "UegConfig.prefix_contexts = 0 outside 1..16");
   CHECK_FALSE(UegConfig{0, 12, 17}.Validate().ok());
+  CHECK(UegConfig{0, 12, 6, 31}.Validate().ok());
+  CHECK(UegConfig{0, 12, 6, 32}.Validate().message() == "UegConfig.rice_bits = 32 outside 0..31");
+}
+
+TEST_CASE("binarization: Rice split round trips every magnitude and only adds bypass bits", "[entropy]") {
+  std::mt19937_64 rng(7);
+  for (const uint32_t b : {1u, 3u, 8u, 31u}) {
+    for (const uint32_t c : {0u, 4u, 16u}) {
+      const UegConfig cfg{0, c, 16, b};
+      REQUIRE(cfg.Validate().ok());
+      std::vector<uint32_t> values = EdgeValues(c, 0, rng);
+      for (uint32_t v : EdgeValues(c, 0, rng)) values.push_back(v << b);
+      INFO("rice " << b << " cutoff " << c);
+      ExpectUegRoundTrip(values, cfg);
+    }
+  }
+  // The low bits are bypass: values equal above bit b code exactly like
+  // their high part with b bypass bits appended (same context states).
+  const UegConfig split{0, 16, 16, 4};
+  const UegConfig plain{0, 16, 16, 0};
+  ValueContexts a, b;
+  ArithmeticEncoder ea, eb;
+  for (uint32_t v : {5u, 17u, 200u, 31u}) {
+    EncodeUeg(ea, a, split, v);
+    EncodeUeg(eb, b, plain, v >> 4);
+    eb.EncodeBypassBits(v & 15u, 4);
+  }
+  CHECK(ea.Finish() == eb.Finish());
+  CHECK(a.prefix == b.prefix);
 }

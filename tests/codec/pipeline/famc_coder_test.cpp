@@ -11,6 +11,7 @@
 #include "codec/metrics/distortion.h"
 #include "codec/pipeline/famc_decoder.h"
 #include "codec/pipeline/famc_encoder.h"
+#include "codec/pipeline/motion_coding.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
 #include "codec/residual/lift_decoder.h"
@@ -113,7 +114,7 @@ TEST_CASE("famc: bad options name the field", "[pipeline]") {
   CHECK_FALSE((*coder)->Set("qCoord", "40").ok());
   CHECK_FALSE((*coder)->Set("qDCT", "8").ok());  // a dct parameter
   CHECK((*coder)->Set("qCoord", "6").ok());
-  CHECK((*coder)->Descriptor().find("lift:qCoord=6,qAT=12") == 0);
+  CHECK((*coder)->Descriptor().find("lift:qCoord=6,qAT=0") == 0);
 }
 
 TEST_CASE("famc: one-frame animations code without a residual chunk", "[pipeline]") {
@@ -202,6 +203,80 @@ TEST_CASE("famc: on Chicken, more residual bits give less error and more bytes",
       last_bytes = enc->bytes.size();
     }
   }
+}
+
+TEST_CASE("famc: a partition given through Encode is the one the stream carries", "[pipeline]") {
+  std::vector<int32_t> labels;
+  const Animation anim = testing::SmallPartsAnimation(3, 8, /*affine=*/true, &labels);
+  auto partition = MakePartition(labels);
+  REQUIRE(partition.ok());
+  // One cluster fewer than generated: the coder could not have found it.
+  std::vector<int32_t> merged = labels;
+  for (int32_t& l : merged) l = l == 2 ? 1 : l;
+  auto given = MakePartition(merged);
+  REQUIRE(given.ok());
+  for (const char* name : {"lift", "dct"}) {
+    auto coder = MakeFamc(name, {{"clusters", "3"}});
+    EncodeInputs inputs;
+    inputs.partition = &*given;
+    auto enc = Encode(anim, *coder, inputs);
+    REQUIRE(enc.ok());
+    auto own = Encode(anim, *coder);
+    REQUIRE(own.ok());
+    CHECK(enc->bytes != own->bytes);
+    // The partition chunk decodes to the given partition.
+    auto parsed = ParseStream(enc->bytes, "given.famc");
+    REQUIRE(parsed.ok());
+    bool found = false;
+    for (const ParsedChunk& c : parsed->chunks) {
+      if (c.type != ChunkType::kPartition) continue;
+      auto decoded = DecodePartition(c.payload, anim.num_vertices(), "given.famc");
+      REQUIRE(decoded.ok());
+      CHECK(decoded->cluster_of_vertex == given->cluster_of_vertex);
+      found = true;
+    }
+    CHECK(found);
+    auto dec = Decode(enc->bytes, "given.famc");
+    REQUIRE(dec.ok());
+    CHECK(dec->positions() == enc->reconstruction.positions());
+  }
+  auto none = CoderRegistry::Builtin().Create("none");
+  REQUIRE(none.ok());
+  CHECK_FALSE((*none)->UsesPartition());
+  EncodeInputs inputs;
+  inputs.partition = &*partition;
+  auto refused = Encode(anim, **none, inputs);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.status().message().find("partition") != std::string::npos);
+}
+
+TEST_CASE("famc: qAT 0 is matched to the residual step, an explicit qAT is kept", "[pipeline]") {
+  FamcOptions o;
+  CHECK(o.qAT == 0);
+  o.qCoord = 4;
+  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 12);
+  o.qCoord = 8;
+  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 15);
+  o.qCoord = 20;
+  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 18);
+  o.qDCT = 2;
+  CHECK(EffectiveQat(o, FamcResidualMode::kDct) == 10);
+  o.qDCT = 6;
+  CHECK(EffectiveQat(o, FamcResidualMode::kDct) == 13);
+  o.qAT = 9;
+  CHECK(EffectiveQat(o, FamcResidualMode::kDct) == 9);
+  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 9);
+  o.qAT = 3;
+  CHECK_FALSE(o.Validate().ok());
+  // The affine chunk starts with the bits it was coded at (motion_coding.h).
+  const Animation anim = testing::SmallPartsAnimation(2, 6, false);
+  auto coder = MakeFamc("lift", {{"clusters", "2"}, {"qCoord", "8"}});
+  auto enc = Encode(anim, *coder);
+  REQUIRE(enc.ok());
+  auto parsed = ParseStream(enc->bytes, "qat.famc");
+  REQUIRE(parsed.ok());
+  for (const ParsedChunk& c : parsed->chunks)
+    if (c.type == ChunkType::kAffine) CHECK(c.payload[0] == 15);
 }
 
 }  // namespace

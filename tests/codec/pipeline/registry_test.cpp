@@ -34,7 +34,7 @@ std::unique_ptr<Coder> MakeFakeCoder() {
   def.summary = "test coder";
   def.params = {{"bits", "bits", "quantization bits", 1, 16, &FakeOptions::bits},
                 {"scale", "", "position scale", 0.125, 4, &FakeOptions::scale}};
-  def.encode = [](const Animation& a, const FakeOptions& o) -> StatusOr<EncoderOutput> {
+  def.encode = [](const Animation& a, const FakeOptions& o, const EncodeInputs&) -> StatusOr<EncoderOutput> {
     ASSIGN_OR_RETURN(EncoderOutput out, EncodeNone(a, NoneOptions{}));
     out.reconstruction = Scaled(std::move(out.reconstruction), o.scale);
     return out;

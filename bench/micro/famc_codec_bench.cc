@@ -1,0 +1,91 @@
+// The whole FAMC codec on real sequences (issue 3 speed targets, this
+// machine: Chicken lift encode <= 3 s with segmentation, decode <= 0.3 s;
+// Dance encode <= 6 s). Encode = Encode() from the Animation in memory to the
+// stream bytes (segmentation, motion, weights, residual, entropy coding);
+// decode = Decode() from the bytes alone to the Animation. File reading and
+// writing are not included (io_bench.cc measures OBJ reading). Wall time
+// (UseRealTime), since the encoder uses every OpenMP thread. The encoder's
+// own stage timings of one run are reported as counters, in seconds.
+//
+//   bench_micro --benchmark_filter=Famc
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "codec/io/animation_io.h"
+#include "codec/pipeline/pipeline.h"
+
+namespace {
+
+const famc::Animation& Sequence(const std::string& name) {
+  static std::map<std::string, famc::Animation> loaded;
+  auto it = loaded.find(name);
+  if (it != loaded.end()) return it->second;
+  const std::string path = std::string(FAMC_DATA_DIR) + "/" + name;
+  auto anim = famc::ReadAnimation(path);
+  if (!anim.ok()) {
+    std::fprintf(stderr, "famc_codec_bench: cannot read %s: %s\n", path.c_str(),
+                 anim.status().ToString().c_str());
+    std::exit(2);
+  }
+  return loaded.emplace(name, std::move(anim).value()).first->second;
+}
+
+std::unique_ptr<famc::Coder> MakeCoder(const std::string& descriptor) {
+  auto coder = famc::CoderRegistry::Builtin().FromDescriptor(descriptor);
+  if (!coder.ok()) {
+    std::fprintf(stderr, "famc_codec_bench: %s\n", coder.status().ToString().c_str());
+    std::exit(2);
+  }
+  return std::move(coder).value();
+}
+
+void BM_FamcEncode(benchmark::State& state, const std::string& sequence, const std::string& descriptor) {
+  const famc::Animation& a = Sequence(sequence);
+  const auto coder = MakeCoder(descriptor);
+  size_t bytes = 0;
+  std::vector<famc::StageTime> stages;
+  for (auto _ : state) {
+    auto s = famc::Encode(a, *coder);
+    if (!s.ok()) {
+      state.SkipWithError(s.status().ToString().c_str());
+      return;
+    }
+    bytes = s->bytes.size();
+    stages = s->stages;
+  }
+  state.counters["stream_bytes"] = static_cast<double>(bytes);
+  for (const famc::StageTime& st : stages) state.counters[st.name + "_s"] = st.seconds;
+}
+
+void BM_FamcDecode(benchmark::State& state, const std::string& sequence, const std::string& descriptor) {
+  const famc::Animation& a = Sequence(sequence);
+  const auto coder = MakeCoder(descriptor);
+  auto s = famc::Encode(a, *coder);
+  if (!s.ok()) {
+    state.SkipWithError(s.status().ToString().c_str());
+    return;
+  }
+  for (auto _ : state) {
+    auto d = famc::Decode(s->bytes, "bench.famc");
+    if (!d.ok()) {
+      state.SkipWithError(d.status().ToString().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(d->positions().data());
+  }
+  state.counters["stream_bytes"] = static_cast<double>(s->bytes.size());
+}
+
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
