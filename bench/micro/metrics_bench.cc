@@ -15,8 +15,10 @@
 
 namespace {
 
-// Chicken and a noisy copy (uniform noise of 1e-3·diag0 per coordinate, about
-// what a mid-rate coder leaves), loaded once.
+// Chicken and a noisy copy (uniform noise of 1e-3·diag0 per coordinate,
+// independent per vertex like quantised transform residuals: KG 0.38 %,
+// KG with the temporal vertex mean 0.06 %, rmse 1e-3·diag0; a mid-rate coder;
+// the lift coder at qCoord=8 leaves KG 0.04 %), loaded once.
 struct ChickenPair {
   famc::Animation original, decoded;
 };

@@ -9,6 +9,10 @@
 #include <numeric>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace famc {
 
 namespace {
@@ -235,7 +239,11 @@ void TriangleBvh::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3
   }
 }
 
-TriangleGrid::TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix& triangles) {
+TriangleGrid::TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix& triangles)
+    : TriangleGrid(vertices, vertices, triangles) {}
+
+TriangleGrid::TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
+                           const TriangleMatrix& triangles) {
   const int num_tris = static_cast<int>(triangles.rows());
   box_.resize(num_tris);
   first_cell_.assign(3 * static_cast<size_t>(num_tris), 0);
@@ -247,10 +255,14 @@ TriangleGrid::TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix&
     Box& b = box_[t];
     double extent = 0;
     for (int k = 0; k < 3; ++k) {
-      b.lo[k] = std::min({vertices(triangles(t, 0), k), vertices(triangles(t, 1), k),
-                          vertices(triangles(t, 2), k)});
-      b.hi[k] = std::max({vertices(triangles(t, 0), k), vertices(triangles(t, 1), k),
-                          vertices(triangles(t, 2), k)});
+      b.lo[k] = kInf;
+      b.hi[k] = -kInf;
+      for (const ConstVertexMap* frame : {&frame_a, &frame_b}) {
+        for (int c = 0; c < 3; ++c) {
+          b.lo[k] = std::min(b.lo[k], (*frame)(triangles(t, c), k));
+          b.hi[k] = std::max(b.hi[k], (*frame)(triangles(t, c), k));
+        }
+      }
       lo[k] = std::min(lo[k], b.lo[k]);
       hi[k] = std::max(hi[k], b.hi[k]);
       extent = std::max(extent, b.hi[k] - b.lo[k]);
@@ -367,189 +379,529 @@ double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix&
 
 namespace {
 
-// Triangle t of the mesh, prepared, by triangle index.
-std::vector<PreparedTriangle> PrepareTriangles(const ConstVertexMap& vertices,
-                                               const TriangleMatrix& triangles) {
-  std::vector<PreparedTriangle> out(triangles.rows());
+// An affine function f(u, v) = c0 + u·cu + v·cv of the barycentric
+// coordinates of a triangle's samples (sample = p0 + u·e1 + v·e2).
+struct Affine {
+  double c0 = 0, cu = 0, cv = 0;
+};
+
+// w·(sample − o) as an affine function of (u, v).
+Affine AffineAlong(const Eigen::Vector3d& w, const Eigen::Vector3d& o, const Eigen::Vector3d& p0,
+                   const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  auto dot = [&w](double x, double y, double z) { return w[0] * x + w[1] * y + w[2] * z; };
+  return {dot(p0[0] - o[0], p0[1] - o[1], p0[2] - o[2]), dot(e1[0], e1[1], e1[2]),
+          dot(e2[0], e2[1], e2[2])};
+}
+
+// A non-degenerate triangle c seen from the samples of another triangle, in
+// c's orthonormal edge frames: h = signed distance to c's plane, s_k = signed
+// in-plane distance to edge line k (inward > 0), t_k = position along edge k
+// from corner k, all affine in (u, v). The exact squared distance is
+//   h² + (min_k s_k >= 0 ? 0 : min_k (s_k² + e_k²)),  e_k = max(0, −t_k, t_k − len_k):
+// the projection when it is inside, else the nearest of the three segments
+// (offset s_k across the line, overshoot e_k past its ends).
+struct TriangleFunctions {
+  Affine h, s[3], t[3];
+  double len[3] = {0, 0, 0};
+};
+
+// What the shared-topology search needs of one triangle of one frame.
+struct FrameTriangle {
+  PreparedTriangle tri;
+  Eigen::Vector3d dir[3];     // unit direction of edge k (corner k to corner k + 1 mod 3)
+  double len[3] = {0, 0, 0};  // length of edge k, input units
+  double lo[3], hi[3];        // bounding box
+};
+
+std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
+                                        const TriangleMatrix& triangles) {
+  std::vector<FrameTriangle> out(triangles.rows());
   for (int t = 0; t < static_cast<int>(out.size()); ++t) {
-    out[t] = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
-                              vertices.row(triangles(t, 1)).transpose(),
-                              vertices.row(triangles(t, 2)).transpose());
+    FrameTriangle& f = out[t];
+    f.tri = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
+                             vertices.row(triangles(t, 1)).transpose(),
+                             vertices.row(triangles(t, 2)).transpose());
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d edge = f.tri.corner((k + 1) % 3) - f.tri.corner(k);
+      f.len[k] = edge.norm();
+      f.dir[k] = f.len[k] > 0 ? Eigen::Vector3d(edge / f.len[k]) : Eigen::Vector3d::Zero();
+      f.lo[k] = std::min({f.tri.corner(0)[k], f.tri.corner(1)[k], f.tri.corner(2)[k]});
+      f.hi[k] = std::max({f.tri.corner(0)[k], f.tri.corner(1)[k], f.tri.corner(2)[k]});
+    }
   }
   return out;
 }
 
-// The shared-topology path of SampledDistanceToSurface (see the header):
-// `to_tris` (by triangle index) and `grid` describe the other mesh, on the
-// same triangle list `from_triangles`.
-OneSidedSurfaceDistance SameTopologyDistance(const ConstVertexMap& from_vertices,
-                                             const TriangleMatrix& from_triangles,
-                                             const ConstVertexMap& to_vertices,
-                                             const std::vector<PreparedTriangle>& to_tris,
-                                             const TriangleGrid& grid, double step) {
-  OneSidedSurfaceDistance out;
-  double max2 = 0;
-  auto record = [&](double d2) {
-    out.sum_squared += d2;
-    max2 = std::max(max2, d2);
-    ++out.num_samples;
-  };
-  // Slack for rounding (of the samples, which may leave t by
-  // an ulp, of R_t and of the affine bounds): it only lengthens the lists.
-  double extent = 0;
-  for (Eigen::Index i = 0; i < from_vertices.rows(); ++i) {
-    extent = std::max(extent, from_vertices.row(i).cwiseAbs().maxCoeff());
+TriangleFunctions FunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0,
+                              const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  TriangleFunctions f;
+  f.h = AffineAlong(c.tri.normal(), c.tri.corner(0), p0, e1, e2);
+  for (int k = 0; k < 3; ++k) {
+    f.s[k] = AffineAlong(c.tri.edge_normal(k), c.tri.corner(k), p0, e1, e2);
+    f.t[k] = AffineAlong(c.dir[k], c.tri.corner(k), p0, e1, e2);
+    f.len[k] = c.len[k];
   }
-  for (Eigen::Index i = 0; i < to_vertices.rows(); ++i) {
-    extent = std::max(extent, to_vertices.row(i).cwiseAbs().maxCoeff());
-  }
-  const double slack = 1e-12 * extent;
-  const int num_from = static_cast<int>(from_triangles.rows());
-  // The candidates of t (structure of arrays, so the bound pass vectorises),
-  // each with its affine lower bound f(u, v) = f0 + u·fu + v·fv of the
-  // distance from the sample at barycentric (u, v) of t (slack included).
-  std::vector<const PreparedTriangle*> cand_tri;
-  std::vector<double> cand_f0, cand_fu, cand_fv;
-  // The samples of t (structure of arrays) and their best squared distance.
-  std::vector<double> su, sv, sx, sy, sz, sbest;
-  struct Block { double umin, umax, vmin, vmax, best; };
-  std::vector<Block> blocks;
-  std::vector<int32_t> near;
-  for (int t = 0; t < num_from; ++t) {
-    Eigen::Vector3d a[3];
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
-    double radius = 0;
-    for (int c = 0; c < 3; ++c) {
-      a[c] = from_vertices.row(from_triangles(t, c)).transpose();
-      const Eigen::Vector3d b = to_vertices.row(from_triangles(t, c)).transpose();
-      lo = lo.cwiseMin(a[c]);
-      hi = hi.cwiseMax(a[c]);
-      radius = std::max(radius, (a[c] - b).norm());
-    }
-    radius = radius * (1 + 1e-9) + slack;
-    near.clear();
-    grid.CollectNearBox(lo, hi, radius, &near);
-    const PreparedTriangle from_tri(a[0], a[1], a[2]);
-    cand_tri.clear();
-    cand_f0.clear();
-    cand_fu.clear();
-    cand_fv.clear();
-    for (int32_t c : near) {
-      if (c == t) continue;
-      const PreparedTriangle& tc = to_tris[c];
-      // Separating directions w (unit): dist(s, c) >= min over c of w·x − w·s,
-      // affine in s. g[k] is that bound at t's corner k; over t it is at
-      // least the smallest g[k]. Keep the direction largest at the centroid.
-      bool drop = false;
-      double best_sum = -kInf, g_best[3] = {0, 0, 0};
-      auto consider = [&](double g0, double g1, double g2) {
-        if (std::min({g0, g1, g2}) - slack >= radius) drop = true;
-        if (g0 + g1 + g2 > best_sum) {
-          best_sum = g0 + g1 + g2;
-          g_best[0] = g0;
-          g_best[1] = g1;
-          g_best[2] = g2;
-        }
-      };
-      if (!tc.degenerate()) {
-        const Eigen::Vector3d& nc = tc.normal();
-        double h[3];
-        for (int k = 0; k < 3; ++k) h[k] = nc.dot(a[k] - tc.corner(0));
-        consider(h[0], h[1], h[2]);
-        consider(-h[0], -h[1], -h[2]);
-        for (int e = 0; e < 3 && !drop; ++e) {
-          const Eigen::Vector3d& ge = tc.edge_normal(e);
-          consider(-ge.dot(a[0] - tc.corner(e)), -ge.dot(a[1] - tc.corner(e)),
-                   -ge.dot(a[2] - tc.corner(e)));
-        }
-      }
-      if (!drop && !from_tri.degenerate()) {
-        // t's own directions: its normal (constant over t) and its outward
-        // edge normals.
-        const Eigen::Vector3d& nt = from_tri.normal();
-        double cmin = kInf, cmax = -kInf;
-        for (int k = 0; k < 3; ++k) {
-          const double x = nt.dot(tc.corner(k) - a[0]);
-          cmin = std::min(cmin, x);
-          cmax = std::max(cmax, x);
-        }
-        consider(cmin, cmin, cmin);
-        consider(-cmax, -cmax, -cmax);
-        for (int e = 0; e < 3 && !drop; ++e) {
-          const Eigen::Vector3d& ge = from_tri.edge_normal(e);
-          double m = -kInf;
-          for (int k = 0; k < 3; ++k) m = std::max(m, ge.dot(tc.corner(k) - a[e]));
-          double g[3];
-          for (int k = 0; k < 3; ++k) g[k] = ge.dot(a[k] - a[e]) - m;
-          consider(g[0], g[1], g[2]);
-        }
-      }
-      if (drop) continue;
-      cand_tri.push_back(&tc);
-      cand_f0.push_back(g_best[0] - slack);
-      cand_fu.push_back(g_best[1] - g_best[0]);
-      cand_fv.push_back(g_best[2] - g_best[0]);
-    }
-    // Samples first, with the same-index triangle's distance as the seed;
-    // then candidate by candidate, a vectorisable bound pass over all
-    // samples and an exact test where the bound does not reach the best.
-    const PreparedTriangle& own = to_tris[t];
-    su.clear();
-    sv.clear();
-    sx.clear();
-    sy.clear();
-    sz.clear();
-    sbest.clear();
-    const Eigen::Vector3d e1 = a[1] - a[0], e2 = a[2] - a[0];
-    internal::ForEachTriangleSample(a[0], e1, e2, internal::TriangleSubdivision(e1, e2, step),
-                                    [&](const Eigen::Vector3d& p, double u, double v) {
-                                      su.push_back(u);
-                                      sv.push_back(v);
-                                      sx.push_back(p.x());
-                                      sy.push_back(p.y());
-                                      sz.push_back(p.z());
-                                      sbest.push_back(own.DistanceSquared(p));
-                                    });
-    // Blocks of kBlock consecutive samples with their (u, v) box and largest
-    // seed: a candidate whose bound over the box reaches that seed is skipped
-    // for the whole block.
-    constexpr int kBlock = 8;
-    const int num_samples = static_cast<int>(su.size());
-    const int num_blocks = (num_samples + kBlock - 1) / kBlock;
-    blocks.resize(num_blocks);
-    for (int b = 0; b < num_blocks; ++b) {
-      Block& bl = blocks[b];
-      bl.umin = bl.vmin = kInf;
-      bl.umax = bl.vmax = bl.best = -kInf;
-      for (int i = b * kBlock; i < std::min(num_samples, (b + 1) * kBlock); ++i) {
-        bl.umin = std::min(bl.umin, su[i]);
-        bl.umax = std::max(bl.umax, su[i]);
-        bl.vmin = std::min(bl.vmin, sv[i]);
-        bl.vmax = std::max(bl.vmax, sv[i]);
-        bl.best = std::max(bl.best, sbest[i]);
-      }
-    }
-    for (size_t c = 0; c < cand_tri.size(); ++c) {
-      const double f0 = cand_f0[c], fu = cand_fu[c], fv = cand_fv[c];
-      const PreparedTriangle& tc = *cand_tri[c];
-      for (int b = 0; b < num_blocks; ++b) {
-        const Block& bl = blocks[b];
-        const double fmin = f0 + std::min(fu * bl.umin, fu * bl.umax) +
-                            std::min(fv * bl.vmin, fv * bl.vmax);
-        if (fmin > 0 && fmin * fmin >= bl.best) continue;
-        for (int i = b * kBlock; i < std::min(num_samples, (b + 1) * kBlock); ++i) {
-          const double f = f0 + su[i] * fu + sv[i] * fv;
-          if (f > 0 && f * f >= sbest[i]) continue;
-          const Eigen::Vector3d p(sx[i], sy[i], sz[i]);
-          sbest[i] = std::min(sbest[i], tc.DistanceSquaredIfBelow(p, sbest[i]));
-        }
-      }
-    }
-    for (int i = 0; i < num_samples; ++i) record(sbest[i]);
-  }
-  out.max = std::sqrt(max2);
-  return out;
+  return f;
 }
+
+// Samples are processed in runs of kBlock consecutive ones (generation order).
+constexpr int kBlock = 8;
+
+// Two doubles processed together: SSE2 where the target has it (every
+// x86-64), else plain scalars with the same operations in the same order, so
+// the results are the same bits either way. (Written out because GCC does
+// not if-convert these min/max chains under its default -ftrapping-math.)
+constexpr int kLanes = 2;
+#if defined(__SSE2__)
+struct Pack {
+  __m128d x;
+};
+inline Pack Load(const double* p) { return {_mm_loadu_pd(p)}; }
+inline void Store(double* p, Pack a) { _mm_storeu_pd(p, a.x); }
+inline Pack Splat(double a) { return {_mm_set1_pd(a)}; }
+inline Pack operator+(Pack a, Pack b) { return {_mm_add_pd(a.x, b.x)}; }
+inline Pack operator-(Pack a, Pack b) { return {_mm_sub_pd(a.x, b.x)}; }
+inline Pack operator*(Pack a, Pack b) { return {_mm_mul_pd(a.x, b.x)}; }
+inline Pack Min(Pack a, Pack b) { return {_mm_min_pd(a.x, b.x)}; }  // a < b ? a : b
+inline Pack Max(Pack a, Pack b) { return {_mm_max_pd(a.x, b.x)}; }  // a > b ? a : b
+inline Pack Abs(Pack a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.x)}; }
+// 0 in the lanes where m >= 0, else q.
+inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
+  return {_mm_andnot_pd(_mm_cmpge_pd(m.x, _mm_setzero_pd()), q.x)};
+}
+// a < b in some lane.
+inline bool AnyLess(Pack a, Pack b) { return _mm_movemask_pd(_mm_cmplt_pd(a.x, b.x)) != 0; }
+#else
+struct Pack {
+  double x[kLanes];
+};
+template <typename Op>
+inline Pack Lanewise(Pack a, Pack b, Op op) {
+  return {{op(a.x[0], b.x[0]), op(a.x[1], b.x[1])}};
+}
+inline Pack Load(const double* p) { return {{p[0], p[1]}}; }
+inline void Store(double* p, Pack a) { p[0] = a.x[0], p[1] = a.x[1]; }
+inline Pack Splat(double a) { return {{a, a}}; }
+inline Pack operator+(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x + y; }); }
+inline Pack operator-(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x - y; }); }
+inline Pack operator*(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x * y; }); }
+inline Pack Min(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x < y ? x : y; }); }
+inline Pack Max(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x > y ? x : y; }); }
+inline Pack Abs(Pack a) { return {{std::abs(a.x[0]), std::abs(a.x[1])}}; }
+inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
+  return Lanewise(m, q, [](double x, double y) { return x >= 0 ? 0.0 : y; });
+}
+inline bool AnyLess(Pack a, Pack b) { return a.x[0] < b.x[0] || a.x[1] < b.x[1]; }
+#endif
+
+// The coefficients of a TriangleFunctions, each in every lane: c0, cu, cv of
+// h, s_0..2 and t_0..2, then len_0..2.
+struct SplatFunctions {
+  Pack c[24];
+  int edge = 0;  // the s_k of the quick bound (MayImprove)
+  explicit SplatFunctions(const TriangleFunctions& f, int quick_edge = 0) : edge(quick_edge) {
+    const Affine* g[7] = {&f.h, &f.s[0], &f.s[1], &f.s[2], &f.t[0], &f.t[1], &f.t[2]};
+    for (int j = 0; j < 7; ++j) {
+      c[3 * j] = Splat(g[j]->c0);
+      c[3 * j + 1] = Splat(g[j]->cu);
+      c[3 * j + 2] = Splat(g[j]->cv);
+    }
+    for (int k = 0; k < 3; ++k) c[21 + k] = Splat(f.len[k]);
+  }
+};
+
+// False when no sample (u[i], v[i]) can come nearer to c than best[i]:
+// per sample, h² + max(0, −s_edge)² (the bound of CandidateSet::LowerBounds
+// at a point) already reaches best[i]. Lowered by `slack` for rounding.
+inline bool MayImprove(const SplatFunctions& f, const double* u, const double* v,
+                       const double* best, Pack slack) {
+  const Pack zero = Splat(0.0);
+  const int j = 3 + 3 * f.edge;
+  for (int i = 0; i < kBlock; i += kLanes) {
+    const Pack pu = Load(u + i), pv = Load(v + i);
+    const Pack h = Max(Abs(f.c[0] + pu * f.c[1] + pv * f.c[2]) - slack, zero);
+    const Pack o = Max(zero - (f.c[j] + pu * f.c[j + 1] + pv * f.c[j + 2]) - slack, zero);
+    if (AnyLess(h * h + o * o, Load(best + i))) return true;
+  }
+  return false;
+}
+
+// best[i] = d²(sample i, c) when kSeed, else min(d², best[i]), for the kBlock
+// samples (u[i], v[i]): the formula of TriangleFunctions, branch-free.
+template <bool kSeed>
+void ExactDistances(const SplatFunctions& f, const double* u, const double* v, double* best) {
+  const Pack zero = Splat(0.0);
+  for (int i = 0; i < kBlock; i += kLanes) {
+    const Pack pu = Load(u + i), pv = Load(v + i);
+    auto at = [&](int j) { return f.c[3 * j] + pu * f.c[3 * j + 1] + pv * f.c[3 * j + 2]; };
+    const Pack h = at(0);
+    Pack q = zero, m = zero;
+    for (int k = 0; k < 3; ++k) {
+      const Pack sk = at(1 + k), tk = at(4 + k);
+      // max(0, −t_k, t_k − len_k) as a sum: len_k > 0, so at most one term
+      // is positive and the sum is exact.
+      const Pack xk = Max(zero - tk, zero) + Max(tk - f.c[21 + k], zero);
+      const Pack qk = sk * sk + xk * xk;
+      q = k == 0 ? qk : Min(q, qk);
+      m = k == 0 ? sk : Min(m, sk);
+    }
+    const Pack d2 = h * h + ZeroWhereNonNegative(m, q);
+    Store(best + i, kSeed ? d2 : Min(d2, Load(best + i)));
+  }
+}
+
+// Candidates of one triangle: their functions (AoS, for ExactDistances) and,
+// as columns for a vectorised lower-bound pass over all candidates of a
+// block, the coefficients of h and of the edge function s_k that is most
+// negative at the triangle's centroid (the edge line c lies across).
+class CandidateSet {
+ public:
+  void Clear() {
+    functions_.clear();
+    for (auto& c : columns_) c.clear();
+  }
+  void Add(const TriangleFunctions& f) {
+    for (auto& c : columns_) c.resize(functions_.size());  // drop any padding
+    auto at_centroid = [](const Affine& g) { return g.c0 + (g.cu + g.cv) / 3.0; };
+    int k = 0;
+    for (int j = 1; j < 3; ++j) {
+      if (at_centroid(f.s[j]) < at_centroid(f.s[k])) k = j;
+    }
+    functions_.emplace_back(f, k);
+    const Affine* a[2] = {&f.h, &f.s[k]};
+    for (int j = 0; j < 2; ++j) {
+      columns_[5 * j].push_back(a[j]->c0);
+      columns_[5 * j + 1].push_back(a[j]->cu);
+      columns_[5 * j + 2].push_back(a[j]->cv);
+      columns_[5 * j + 3].push_back(std::abs(a[j]->cu));
+      columns_[5 * j + 4].push_back(std::abs(a[j]->cv));
+    }
+  }
+  int size() const { return static_cast<int>(functions_.size()); }
+  const SplatFunctions& functions(int k) const { return functions_[k]; }
+
+  // lb[k] = a lower bound of d²(sample, candidate k) over the (u, v) box
+  // [uc ± wu] x [vc ± wv]. Over the box an affine g spans
+  // g(centre) ± (|g_u|·wu + |g_v|·wv); h² is at least the smallest |h|², and
+  // a point outside edge line k by o is at least o from c in its plane, so
+  //   lb = max(0, min |h|)² + max(0, −max s_k)²,
+  // each term lowered by `slack` for rounding.
+  void LowerBounds(double uc, double vc, double wu, double wv, double slack, double* lb) {
+    const int num = size();
+    // Pad the columns to whole packs (the padding lanes are never read back).
+    for (auto& c : columns_) c.resize((num + kLanes - 1) / kLanes * kLanes, 0.0);
+    const double* c[10];
+    for (int i = 0; i < 10; ++i) c[i] = columns_[i].data();
+    const Pack zero = Splat(0.0), pslack = Splat(slack);
+    const Pack puc = Splat(uc), pvc = Splat(vc), pwu = Splat(wu), pwv = Splat(wv);
+    for (int k = 0; k < num; k += kLanes) {
+      const Pack hc = Load(c[0] + k) + puc * Load(c[1] + k) + pvc * Load(c[2] + k);
+      const Pack hlow =
+          Max(Abs(hc) - (Load(c[3] + k) * pwu + Load(c[4] + k) * pwv) - pslack, zero);
+      const Pack smax = Load(c[5] + k) + puc * Load(c[6] + k) + pvc * Load(c[7] + k) +
+                        (Load(c[8] + k) * pwu + Load(c[9] + k) * pwv);
+      const Pack o = Max(zero - smax - pslack, zero);
+      Store(lb + k, hlow * hlow + o * o);
+    }
+  }
+
+ private:
+  std::vector<SplatFunctions> functions_;
+  // c0, cu, cv, |cu|, |cv| of h, then of the chosen s_k.
+  std::array<std::vector<double>, 10> columns_;
+};
+
+// The boxes of a list of triangles of one frame, as columns.
+class BoxColumns {
+ public:
+  void Gather(const std::vector<FrameTriangle>& frame, const std::vector<int32_t>& ids) {
+    // Padded to whole packs with empty boxes far away (never listed).
+    for (auto& c : col_) c.assign((ids.size() + kLanes - 1) / kLanes * kLanes, 0.0);
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const FrameTriangle& f = frame[ids[i]];
+      for (int k = 0; k < 3; ++k) {
+        col_[k][i] = f.lo[k];
+        col_[3 + k][i] = f.hi[k];
+      }
+    }
+  }
+  // *out = the ids[i] != self whose box is within `radius` of t's box
+  // (box-to-box distance), in list order; *d2 is scratch.
+  void Near(const FrameTriangle& t, double radius, const std::vector<int32_t>& ids, int self,
+            std::vector<double>* d2, std::vector<int32_t>* out) const {
+    const int num = static_cast<int>(ids.size());
+    d2->resize(col_[0].size());
+    double* dist = d2->data();
+    const Pack zero = Splat(0.0);
+    for (int i = 0; i < num; i += kLanes) {
+      Pack sum = zero;
+      for (int k = 0; k < 3; ++k) {
+        const Pack gap = Max(Max(Load(col_[k].data() + i) - Splat(t.hi[k]),
+                                 Splat(t.lo[k]) - Load(col_[3 + k].data() + i)),
+                             zero);
+        sum = sum + gap * gap;
+      }
+      Store(dist + i, sum);
+    }
+    const double r2 = radius * radius;
+    out->clear();
+    for (int i = 0; i < num; ++i) {
+      if (dist[i] <= r2 && ids[i] != self) out->push_back(ids[i]);
+    }
+  }
+
+ private:
+  std::array<std::vector<double>, 6> col_;  // lo x, y, z, hi x, y, z
+};
+
+// Bits of x (< 1024) spread to every third bit.
+uint32_t SpreadBits(uint32_t x) {
+  x = (x | (x << 16)) & 0x030000FF;
+  x = (x | (x << 8)) & 0x0300F00F;
+  x = (x | (x << 4)) & 0x030C30C3;
+  x = (x | (x << 2)) & 0x09249249;
+  return x;
+}
+
+// Triangle indices sorted by the Morton code of their centroids (10 bits
+// per axis over the centroids' box), ties by index.
+std::vector<int32_t> SpatialOrder(const ConstVertexMap& vertices, const TriangleMatrix& triangles) {
+  const int num_tris = static_cast<int>(triangles.rows());
+  std::vector<Eigen::Vector3d> centroid(num_tris);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
+  for (int t = 0; t < num_tris; ++t) {
+    centroid[t] = (vertices.row(triangles(t, 0)) + vertices.row(triangles(t, 1)) +
+                   vertices.row(triangles(t, 2))).transpose() / 3.0;
+    lo = lo.cwiseMin(centroid[t]);
+    hi = hi.cwiseMax(centroid[t]);
+  }
+  const double size = (hi - lo).maxCoeff();
+  const double scale = size > 0 ? 1023.0 / size : 0.0;
+  std::vector<std::pair<uint32_t, int32_t>> keyed(num_tris);
+  for (int t = 0; t < num_tris; ++t) {
+    uint32_t key = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double q = std::clamp((centroid[t][k] - lo[k]) * scale, 0.0, 1023.0);
+      key |= SpreadBits(static_cast<uint32_t>(q)) << k;
+    }
+    keyed[t] = {key, t};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int32_t> order(num_tris);
+  for (int t = 0; t < num_tris; ++t) order[t] = keyed[t].second;
+  return order;
+}
+
+// Running sums of one direction, in sample order.
+struct Accumulator {
+  double sum = 0, max2 = 0;
+  int64_t count = 0;
+  // The sum of `parts`, in their order.
+  static Accumulator Total(const std::vector<Accumulator>& parts) {
+    Accumulator total;
+    for (const Accumulator& p : parts) {
+      total.sum += p.sum;
+      total.max2 = std::max(total.max2, p.max2);
+      total.count += p.count;
+    }
+    return total;
+  }
+  OneSidedSurfaceDistance Result() const {
+    OneSidedSurfaceDistance out;
+    out.sum_squared = sum;
+    out.num_samples = count;
+    out.max = std::sqrt(max2);
+    return out;
+  }
+};
+
+// The shared-topology search of the header (SampledDistanceToSurface), for
+// both directions of a frame pair at once: one grid over the union of each
+// triangle's boxes in the two frames, one query per triangle whose list
+// serves both directions.
+class SharedTopologySearch {
+ public:
+  SharedTopologySearch(const ConstVertexMap& a, const ConstVertexMap& b,
+                       const TriangleMatrix& triangles, double step)
+      : a_(a), b_(b), triangles_(triangles), step_(step) {}
+
+  // A to B in *ab, and B to A in *ba unless ba is null.
+  void Run(OneSidedSurfaceDistance* ab, OneSidedSurfaceDistance* ba) {
+    const int num_tris = static_cast<int>(triangles_.rows());
+    // Work in a spatial order of the triangles (their neighbours are then
+    // near in memory, and consecutive triangles share one grid query); the
+    // sums are kept per input triangle and added in input order, so the
+    // order changes only the speed.
+    const std::vector<int32_t> order = SpatialOrder(a_, triangles_);
+    TriangleMatrix tris(num_tris, 3);
+    for (int p = 0; p < num_tris; ++p) tris.row(p) = triangles_.row(order[p]);
+    const std::vector<FrameTriangle> frame_a = PrepareFrame(a_, tris);
+    const std::vector<FrameTriangle> frame_b = PrepareFrame(b_, tris);
+    const TriangleGrid grid(a_, b_, tris);
+    // Slack for rounding (of the samples' functions, of R_t and of the
+    // bounds): it only lengthens the candidate lists.
+    double extent = 0;
+    for (Eigen::Index i = 0; i < a_.rows(); ++i) {
+      extent = std::max({extent, a_.row(i).cwiseAbs().maxCoeff(), b_.row(i).cwiseAbs().maxCoeff()});
+    }
+    slack_ = 1e-12 * extent;
+    std::vector<Accumulator> sums_ab(num_tris), sums_ba(ba != nullptr ? num_tris : 0);
+    std::vector<int32_t> near;
+    // Consecutive triangles (in the spatial order) per grid query.
+    constexpr int kCluster = 8;
+    Eigen::Vector3d ca[kCluster][3], cb[kCluster][3];
+    double r_ab[kCluster], r_ba[kCluster];
+    for (int first = 0; first < num_tris; first += kCluster) {
+      const int size = std::min(kCluster, num_tris - first);
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
+      double reach = 0;
+      for (int m = 0; m < size; ++m) {
+        const int p = first + m;
+        for (int c = 0; c < 3; ++c) {
+          ca[m][c] = a_.row(tris(p, c)).transpose();
+          cb[m][c] = b_.row(tris(p, c)).transpose();
+          lo = lo.cwiseMin(ca[m][c]).cwiseMin(cb[m][c]);
+          hi = hi.cwiseMax(ca[m][c]).cwiseMax(cb[m][c]);
+        }
+        // R_t of each direction: the distance from a sample to the
+        // same-index triangle is convex in (u, v), so at most its largest
+        // value at t's corners (at most the largest corner displacement).
+        r_ab[m] = CornerRadius(ca[m], frame_b[p]);
+        r_ba[m] = ba != nullptr ? CornerRadius(cb[m], frame_a[p]) : 0.0;
+        reach = std::max({reach, r_ab[m], r_ba[m]});
+      }
+      near.clear();
+      grid.CollectNearBox(lo, hi, reach, &near);
+      boxes_a_.Gather(frame_a, near);
+      boxes_b_.Gather(frame_b, near);
+      for (int m = 0; m < size; ++m) {
+        const int p = first + m;
+        boxes_b_.Near(frame_a[p], r_ab[m], near, p, &d2_, &candidates_of_);
+        Triangle(p, frame_a[p], ca[m], frame_b, candidates_of_, r_ab[m], &sums_ab[order[p]]);
+        if (ba != nullptr) {
+          boxes_a_.Near(frame_b[p], r_ba[m], near, p, &d2_, &candidates_of_);
+          Triangle(p, frame_b[p], cb[m], frame_a, candidates_of_, r_ba[m], &sums_ba[order[p]]);
+        }
+      }
+    }
+    *ab = Accumulator::Total(sums_ab).Result();
+    if (ba != nullptr) *ba = Accumulator::Total(sums_ba).Result();
+  }
+
+ private:
+  // The samples of triangle t (corners `from`) against the triangles `to` of
+  // the other frame: t's counterpart and the others listed in `near` (those
+  // whose boxes come within `radius` of t's).
+  void Triangle(int t, const FrameTriangle& self, const Eigen::Vector3d (&from)[3],
+                const std::vector<FrameTriangle>& to,
+                const std::vector<int32_t>& near, double radius, Accumulator* acc) {
+    const Eigen::Vector3d p0 = from[0], e1 = from[1] - from[0], e2 = from[2] - from[0];
+    const double r2 = radius * radius;
+    candidates_.Clear();
+    degenerate_.clear();
+    for (int32_t c : near) {
+      const FrameTriangle& fc = to[c];
+      // t's own separating directions (its normal and edge normals).
+      if (!self.tri.MayComeWithin(fc.tri.corner(0), fc.tri.corner(1), fc.tri.corner(2), radius)) {
+        continue;
+      }
+      if (fc.tri.degenerate()) {
+        degenerate_.push_back(&fc.tri);
+        continue;
+      }
+      const TriangleFunctions f = FunctionsOf(fc, p0, e1, e2);
+      // The bound of CandidateSet::LowerBounds over the whole triangle (an
+      // affine function's extremes are at the corners (0,0), (1,0), (0,1)):
+      // a candidate that stays R_t away cannot beat the same-index triangle.
+      auto lowest = [](const Affine& g) { return std::min({g.c0, g.c0 + g.cu, g.c0 + g.cv}); };
+      auto highest = [](const Affine& g) { return std::max({g.c0, g.c0 + g.cu, g.c0 + g.cv}); };
+      const double hlow = std::max(std::max(lowest(f.h), -highest(f.h)) - slack_, 0.0);
+      double o = 0;
+      for (int k = 0; k < 3; ++k) o = std::max(o, -highest(f.s[k]) - slack_);
+      if (hlow * hlow + o * o >= r2) continue;
+      candidates_.Add(f);
+    }
+    const int num_candidates = candidates_.size();
+    lb_.resize(num_candidates + kLanes);
+
+    const FrameTriangle& own = to[t];
+    const bool own_exact = !own.tri.degenerate();
+    const SplatFunctions own_f(own_exact ? FunctionsOf(own, p0, e1, e2) : TriangleFunctions{});
+    double u[kBlock], v[kBlock], best[kBlock];
+    int count = 0;
+    const Pack slack = Splat(slack_);
+    auto flush = [&] {
+      // A short block is padded with copies of its last sample: they change
+      // no box and no maximum, so every pass below runs on kBlock lanes.
+      for (int i = count; i < kBlock; ++i) {
+        u[i] = u[count - 1];
+        v[i] = v[count - 1];
+      }
+      if (own_exact) {
+        ExactDistances<true>(own_f, u, v, best);
+      } else {
+        for (int i = 0; i < kBlock; ++i) best[i] = own.tri.DistanceSquared(p0 + u[i] * e1 + v[i] * e2);
+      }
+      for (const PreparedTriangle* d : degenerate_) {
+        for (int i = 0; i < kBlock; ++i) {
+          best[i] = std::min(best[i], d->DistanceSquaredIfBelow(p0 + u[i] * e1 + v[i] * e2, best[i]));
+        }
+      }
+      if (num_candidates > 0) {
+        double umin = u[0], umax = u[0], vmin = v[0], vmax = v[0], worst = best[0];
+        for (int i = 1; i < kBlock; ++i) {
+          umin = std::min(umin, u[i]);
+          umax = std::max(umax, u[i]);
+          vmin = std::min(vmin, v[i]);
+          vmax = std::max(vmax, v[i]);
+          worst = std::max(worst, best[i]);
+        }
+        candidates_.LowerBounds(0.5 * (umin + umax), 0.5 * (vmin + vmax), 0.5 * (umax - umin),
+                                0.5 * (vmax - vmin), slack_, lb_.data());
+        for (int k = 0; k < num_candidates; ++k) {
+          // The block's worst distance only falls: a bound that reaches it
+          // rules the candidate out for every sample of the block.
+          if (lb_[k] >= worst) continue;
+          if (!MayImprove(candidates_.functions(k), u, v, best, slack)) continue;
+          ExactDistances<false>(candidates_.functions(k), u, v, best);
+          worst = *std::max_element(best, best + kBlock);
+        }
+      }
+      for (int i = 0; i < count; ++i) {
+        acc->sum += best[i];
+        acc->max2 = std::max(acc->max2, best[i]);
+      }
+      acc->count += count;
+      count = 0;
+    };
+    internal::ForEachTriangleUv(internal::TriangleSubdivision(e1, e2, step_),
+                                [&](double su, double sv) {
+                                  u[count] = su;
+                                  v[count] = sv;
+                                  if (++count == kBlock) flush();
+                                });
+    if (count > 0) flush();
+  }
+
+  // Largest distance from the corners `from` to the triangle `own`, padded.
+  double CornerRadius(const Eigen::Vector3d (&from)[3], const FrameTriangle& own) const {
+    double r2 = 0;
+    for (int c = 0; c < 3; ++c) r2 = std::max(r2, own.tri.DistanceSquared(from[c]));
+    return std::sqrt(r2) * (1 + 1e-9) + slack_;
+  }
+
+  const ConstVertexMap& a_;
+  const ConstVertexMap& b_;
+  const TriangleMatrix& triangles_;
+  const double step_;
+  double slack_ = 0;
+  BoxColumns boxes_a_, boxes_b_;
+  std::vector<double> d2_;
+  std::vector<int32_t> candidates_of_;
+  CandidateSet candidates_;
+  std::vector<const PreparedTriangle*> degenerate_;
+  std::vector<double> lb_;
+};
 
 }  // namespace
 
@@ -559,30 +911,22 @@ OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vert
                                                  const TriangleBvh& to, double step,
                                                  bool same_topology) {
   OneSidedSurfaceDistance out;
-  double max2 = 0;
-  auto record = [&](double d2) {
-    out.sum_squared += d2;
-    max2 = std::max(max2, d2);
-    ++out.num_samples;
-  };
-  if (!same_topology) {
-    // Consecutive samples are close to each other, so the previous answer is
-    // a tight seed for the next search.
-    int last_nearest = -1;
-    ForEachSurfaceSample(from_vertices, from_triangles, step, [&](const Eigen::Vector3d& s, int) {
-      const TriangleBvh::Nearest nearest = to.Query(s, last_nearest);
-      last_nearest = nearest.triangle;
-      record(nearest.distance_squared);
-    });
-    out.max = std::sqrt(max2);
+  if (same_topology) {
+    SharedTopologySearch(from_vertices, to_vertices, from_triangles, step).Run(&out, nullptr);
     return out;
   }
-
-  // Shared topology.
-  std::vector<PreparedTriangle> to_tris(from_triangles.rows());
-  for (int t = 0; t < static_cast<int>(to_tris.size()); ++t) to_tris[t] = to.triangle(t);
-  return SameTopologyDistance(from_vertices, from_triangles, to_vertices, to_tris,
-                              TriangleGrid(to_vertices, from_triangles), step);
+  // Consecutive samples are close to each other, so the previous answer is
+  // a tight seed for the next search.
+  Accumulator acc;
+  int last_nearest = -1;
+  ForEachSurfaceSample(from_vertices, from_triangles, step, [&](const Eigen::Vector3d& s, int) {
+    const TriangleBvh::Nearest nearest = to.Query(s, last_nearest);
+    last_nearest = nearest.triangle;
+    acc.sum += nearest.distance_squared;
+    acc.max2 = std::max(acc.max2, nearest.distance_squared);
+    ++acc.count;
+  });
+  return acc.Result();
 }
 
 StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertices,
@@ -609,13 +953,7 @@ StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertice
   const bool same_topology = a_triangles.rows() == b_triangles.rows() && a_triangles == b_triangles;
   SurfaceDistance out;
   if (same_topology) {
-    // No BVH needed: prepared triangles and a grid per mesh.
-    const std::vector<PreparedTriangle> tris_a = PrepareTriangles(a_vertices, a_triangles);
-    const std::vector<PreparedTriangle> tris_b = PrepareTriangles(b_vertices, b_triangles);
-    out.a_to_b = SameTopologyDistance(a_vertices, a_triangles, b_vertices, tris_b,
-                                      TriangleGrid(b_vertices, b_triangles), step);
-    out.b_to_a = SameTopologyDistance(b_vertices, b_triangles, a_vertices, tris_a,
-                                      TriangleGrid(a_vertices, a_triangles), step);
+    SharedTopologySearch(a_vertices, b_vertices, a_triangles, step).Run(&out.a_to_b, &out.b_to_a);
   } else {
     const TriangleBvh bvh_a(a_vertices, a_triangles);
     const TriangleBvh bvh_b(b_vertices, b_triangles);

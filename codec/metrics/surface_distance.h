@@ -171,6 +171,11 @@ class TriangleGrid {
  public:
   // vertices: V x 3 (finite); triangles: T x 3 with indices in [0, V). T may be 0.
   TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix& triangles);
+  // The same over two frames of one topology: triangle t's box is the union
+  // of its boxes in frame_a and frame_b (both V x 3, finite), so one query
+  // serves the candidate lists of both directions (A to B and B to A).
+  TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
+               const TriangleMatrix& triangles);
 
   // Appends to `out`, each once, every triangle whose bounding box is within
   // `radius` (input units) of the box [lo, hi] (box-to-box distance <=
@@ -226,20 +231,25 @@ struct SurfaceDistance {
 // `to_vertices` and the same triangle list when same_topology).
 //
 // General case: one BVH query per sample, seeded with the previous sample's
-// nearest triangle. Shared topology (same_topology = true, `to` built on the
-// same triangle list): for a sample s of triangle t, the exact distance d_t(s)
-// to the other mesh's triangle t is at most R_t = max over t's corners of
-// |from corner − to corner| (the point with the same barycentric coordinates
-// is that close). Only the triangles whose boxes come within R_t of t's box
-// and that no separating direction keeps farther than R_t from t can hold a
-// nearer point; they are collected once per triangle (one BVH box query).
-// Each such candidate c also gets one affine lower bound f_c(u, v) of the
-// distance from the sample at barycentric (u, v) of t to c (from the
-// separating direction, among the normals and edge normals of t and c, that
-// is largest at t's centroid); a sample skips c when f_c² >= d_t(s)², and
-// computes the exact distance to c otherwise. Rounding is covered by a slack
-// of 1e-12 x the largest coordinate magnitude, so both paths give the
-// brute-force minimum.
+// nearest triangle. Shared topology (same_topology = true; `to` is then not
+// used): for a sample s of triangle t, the exact distance d_t(s) to the other
+// mesh's triangle t is the seed. It is convex in s's barycentric coordinates,
+// so it is at most R_t = the largest distance from t's corners to that
+// triangle. Only triangles whose boxes come within R_t of t's box (one
+// TriangleGrid query over the union of both frames' boxes, shared by the two
+// directions and by 8 consecutive triangles of a spatial order) and that no
+// separating direction (t's normal and edge normals, the candidate's plane
+// and edge lines) keeps farther than R_t can hold a nearer point. For each
+// candidate c the signed distance to c's plane, the signed distances to its
+// edge lines and the positions along its edges are affine in (u, v): the
+// exact distance follows from them in closed form (two doubles at a time),
+// and so do lower bounds. Samples go in runs of 8 (generation order); a run
+// skips c when the bound over the run's (u, v) box reaches the run's largest
+// distance so far, or when every sample's own bound reaches its distance.
+// Rounding is covered by a slack of 1e-12 x the largest coordinate magnitude
+// (it only keeps more candidates), so both paths give the brute-force
+// minimum up to rounding. Sums are formed per triangle, then added in
+// triangle order: the result does not depend on threads.
 OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vertices,
                                                  const TriangleMatrix& from_triangles,
                                                  const ConstVertexMap& to_vertices,
@@ -291,24 +301,24 @@ inline int TriangleSubdivision(const Eigen::Vector3d& e1, const Eigen::Vector3d&
   return static_cast<int>(SubdivisionCount(longest, step));
 }
 
-// fn(sample, u, v) for the n² samples of one triangle, (u, v) its barycentric
-// coordinates along e1 and e2.
+// fn(u, v) for the barycentric coordinates (along e1 and e2) of the n²
+// samples of a triangle cut n times per side, in the order of the rule above.
+template <typename Fn>
+void ForEachTriangleUv(int n, Fn&& fn) {
+  const double inv_n = 1.0 / n;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; i + j <= n - 1; ++j) fn((i + 1.0 / 3.0) * inv_n, (j + 1.0 / 3.0) * inv_n);
+  }
+  for (int i = 0; i < n - 1; ++i) {
+    for (int j = 0; i + j <= n - 2; ++j) fn((i + 2.0 / 3.0) * inv_n, (j + 2.0 / 3.0) * inv_n);
+  }
+}
+
+// fn(sample, u, v) for the n² samples of one triangle (corner p0, edges e1, e2).
 template <typename Fn>
 void ForEachTriangleSample(const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
                            const Eigen::Vector3d& e2, int n, Fn&& fn) {
-  const double inv_n = 1.0 / n;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; i + j <= n - 1; ++j) {
-      const double u = (i + 1.0 / 3.0) * inv_n, v = (j + 1.0 / 3.0) * inv_n;
-      fn(Eigen::Vector3d(p0 + u * e1 + v * e2), u, v);
-    }
-  }
-  for (int i = 0; i < n - 1; ++i) {
-    for (int j = 0; i + j <= n - 2; ++j) {
-      const double u = (i + 2.0 / 3.0) * inv_n, v = (j + 2.0 / 3.0) * inv_n;
-      fn(Eigen::Vector3d(p0 + u * e1 + v * e2), u, v);
-    }
-  }
+  ForEachTriangleUv(n, [&](double u, double v) { fn(Eigen::Vector3d(p0 + u * e1 + v * e2), u, v); });
 }
 }  // namespace internal
 

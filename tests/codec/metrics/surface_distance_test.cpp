@@ -245,3 +245,75 @@ TEST_CASE("surface_distance: shared-topology one-sided sums equal brute force", 
     CHECK(d.sum_squared == Approx(oracle).epsilon(1e-12));
   }
 }
+
+TEST_CASE("surface_distance: shared topology with zero-area triangles equals brute force",
+          "[metrics]") {
+  // Collapse some vertices onto others so that triangles become segments or
+  // points, in one frame only and in both (the search treats such triangles
+  // as their edges, seen from either side).
+  const Animation a0 = WavyGrid(5, 5, 1, 0.01, 51);
+  Animation a = a0;
+  Animation b = famc::testing::AddNoise(a0, 0.03, 52);
+  for (int v : {6, 12}) a.vertex(0, v) = a.vertex(0, v + 1);
+  for (int v : {7, 18}) b.vertex(0, v) = b.vertex(0, v - 5);
+  const double step = 0.1;
+  const Animation* others[] = {&a0, &b};
+  for (const Animation* other : others) {
+    auto d = ComputeSurfaceDistance(a.frame(0), a.triangles(), other->frame(0), a.triangles(), step);
+    REQUIRE(d.ok());
+    int64_t n = 0;
+    const double ab = famc::testing::OracleOneSidedSumSquared(
+        a.frame(0), a.triangles(), other->frame(0), a.triangles(), step, &n);
+    CHECK(d->a_to_b.num_samples == n);
+    CHECK(d->a_to_b.sum_squared == Approx(ab).epsilon(1e-12));
+    CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), other->frame(0),
+                                              a.triangles(), step)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("surface_distance: shared-topology result does not depend on the triangle order",
+          "[metrics]") {
+  // The search reorders the triangles internally (spatial order) and adds
+  // the per-triangle sums in input order: a permuted triangle list gives the
+  // same sums up to rounding, and the same list gives bit-identical sums.
+  const Animation a = WavyGrid(9, 8, 1, 0.02, 61);
+  const Animation b = famc::testing::AddNoise(a, 0.015, 62);
+  const double step = 0.03;
+  TriangleMatrix reversed = a.triangles().colwise().reverse();
+  auto d1 = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), a.triangles(), step);
+  auto d2 = ComputeSurfaceDistance(a.frame(0), reversed, b.frame(0), reversed, step);
+  auto d3 = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), a.triangles(), step);
+  REQUIRE(d1.ok());
+  REQUIRE(d2.ok());
+  REQUIRE(d3.ok());
+  CHECK(d1->a_to_b.num_samples == d2->a_to_b.num_samples);
+  CHECK(d1->rms == Approx(d2->rms).epsilon(1e-13));
+  CHECK(d1->a_to_b.max == Approx(d2->a_to_b.max).epsilon(1e-13));
+  CHECK(d1->rms == d3->rms);
+  CHECK(d1->a_to_b.sum_squared == d3->a_to_b.sum_squared);
+}
+
+TEST_CASE("surface_distance: per-frame distances are bit-identical with 1 and 2 threads",
+          "[metrics]") {
+  // Frames are independent and each is computed in one fixed order, so the
+  // thread count (and which thread gets which frame) cannot change a bit.
+  const Animation a = WavyGrid(7, 6, 4, 0.01, 71);
+  const Animation b = famc::testing::AddNoise(a, 0.01, 72);
+  const double step = 0.06;
+  auto run = [&](int threads) {
+    std::vector<double> rms(a.num_frames(), -1.0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int f = 0; f < a.num_frames(); ++f) {
+      auto d = ComputeSurfaceDistance(a.frame(f), a.triangles(), b.frame(f), b.triangles(), step);
+      if (d.ok()) rms[f] = d->rms;
+    }
+    return rms;
+  };
+  const std::vector<double> one = run(1), two = run(2);
+  for (int f = 0; f < a.num_frames(); ++f) {
+    CHECK(one[f] > 0);
+    CHECK(one[f] == two[f]);
+  }
+  CHECK(one[0] == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
+                                            step)).epsilon(1e-12));
+}
