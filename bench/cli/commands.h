@@ -23,6 +23,10 @@ CommandRunner AddDecodeCommand(CLI::App& app);
 CommandRunner AddMetricsCommand(CLI::App& app);
 CommandRunner AddConvertCommand(CLI::App& app);
 CommandRunner AddBdrateCommand(CLI::App& app);
+CommandRunner AddSweepCommand(CLI::App& app);
+CommandRunner AddMergeCommand(CLI::App& app);
+CommandRunner AddCompareCommand(CLI::App& app);
+CommandRunner AddCheckCommand(CLI::App& app);
 
 // Prints "famcbench: error: <status>" to stderr and returns the exit status
 // for it: 1 for kInternal, 2 for everything else.

@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   add(&AddMetricsCommand);
   add(&AddConvertCommand);
   add(&AddBdrateCommand);
+  add(&AddSweepCommand);
+  add(&AddMergeCommand);
+  add(&AddCompareCommand);
+  add(&AddCheckCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

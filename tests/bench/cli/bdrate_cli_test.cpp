@@ -2,27 +2,16 @@
 // temporary folder and checks its output and exit status.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
-namespace fs = std::filesystem;
+#include "tests/bench/cli/scratch_dir.h"
 
 namespace {
 
-struct RunResult {
-  int exit_status = -1;
-  std::string out;
-  std::string err;
-};
+using famc::test::RunResult;
 
 std::string Exact(double v) {
   char buf[32];
@@ -30,44 +19,11 @@ std::string Exact(double v) {
   return buf;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// A scratch folder per test case and process (CTest may run cases in parallel).
-class BdrateCliDir {
+// A scratch folder that runs `famcbench bdrate`.
+class BdrateCliDir : public famc::test::ScratchDir {
  public:
-  BdrateCliDir() {
-    dir_ = fs::temp_directory_path() /
-           ("famc_bdrate_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
-    fs::create_directories(dir_);
-  }
-  ~BdrateCliDir() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  RunResult Run(const std::string& args) const {
-    const std::string cmd = std::string("'") + FAMC_CLI_PATH + "' bdrate " + args + " > '" +
-                            Path("stdout.txt") + "' 2> '" + Path("stderr.txt") + "'";
-    const int raw = std::system(cmd.c_str());
-    RunResult r;
-    r.exit_status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = Slurp(Path("stdout.txt"));
-    r.err = Slurp(Path("stderr.txt"));
-    return r;
-  }
-
- private:
-  static inline int counter_ = 0;
-  fs::path dir_;
+  BdrateCliDir() : ScratchDir("famc_bdrate_cli") {}
+  RunResult Run(const std::string& args) const { return Exec(FAMC_CLI_PATH, "bdrate " + args); }
 };
 
 // DESIGN.md §8 golden curves, deliberately not in rate order.

@@ -1,0 +1,34 @@
+// famcbench merge A.json B.json ... -o ALL.json: shard outputs into one results file.
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/cli_util.h"
+#include "bench/cli/commands.h"
+#include "bench/runner/sweep.h"
+
+namespace famc::cli {
+
+CommandRunner AddMergeCommand(CLI::App& app) {
+  auto options = std::make_shared<MergeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "merge",
+      "Merge results files (e.g. the shards of one sweep) into one, sorted in config order. Refuses files from "
+      "different configs (provenance.config_sha256) or builds (git_commit, git_dirty) unless --force, and a point "
+      "present twice with different figures.");
+  cmd->add_option("INPUTS", options->inputs, "results files, JSON")->required();
+  cmd->add_option("-o,--output", options->output_path, "merged results file to write, JSON (written atomically)")
+      ->required();
+  cmd->add_flag("--force", options->force,
+                "merge even if the config hashes or git commits differ (default: off; each input is listed in "
+                "provenance.merged_from either way)");
+  return [options] {
+    return RunCommand([&]() -> Status {
+      ASSIGN_OR_RETURN(const ResultsFile merged, MergeResultsFiles(*options));
+      std::cerr << options->output_path << ": " << merged.points.size() << " points from " << options->inputs.size()
+                << " files\n";
+      return Status::Ok();
+    });
+  };
+}
+
+}  // namespace famc::cli

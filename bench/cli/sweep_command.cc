@@ -1,0 +1,96 @@
+// famcbench sweep CONFIG -o RESULTS: runs a config's RD points (bench/runner/sweep.h).
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/cli_util.h"
+#include "bench/cli/commands.h"
+#include "bench/runner/sweep.h"
+
+namespace famc::cli {
+namespace {
+
+struct SweepArgs {
+  std::string config;
+  std::string output;
+  int jobs = 1;
+  std::string shard = "1/1";
+  bool resume = false;
+  std::string filter;
+  std::string data_dir;
+};
+
+// Set by SIGINT/SIGTERM: no new point starts. The handler re-arms the default
+// action, so a second Ctrl-C kills at once (finished points are on disk anyway).
+std::atomic<bool> g_cancel{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void OnSignal(int sig) {
+  g_signal = sig;
+  g_cancel.store(true);
+  std::signal(sig, SIG_DFL);
+}
+
+int RunSweepCommand(const SweepArgs& args) {
+  SweepOptions options;
+  options.config_path = args.config;
+  options.output_path = args.output;
+  options.jobs = args.jobs;
+  options.resume = args.resume;
+  options.filter = args.filter;
+  if (!args.data_dir.empty()) options.data_dir = args.data_dir;
+  else if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0') options.data_dir = env;
+  if (Status s = ParseShard(args.shard, &options.shard_index, &options.shard_count); !s.ok()) return ReportError(s);
+  options.progress = &std::cerr;
+  options.progress_interactive = ::isatty(STDERR_FILENO) == 1;
+  options.cancel = &g_cancel;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  auto summary = RunSweep(options);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!summary.ok()) return ReportError(summary.status());
+  if (summary->interrupted) {
+    std::cerr << "famcbench: interrupted (signal " << static_cast<int>(g_signal) << "): " << summary->saved
+              << " points saved in " << args.output << "; run the same command with --resume to continue\n";
+    return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT);
+  }
+  std::cerr << args.output << ": " << summary->saved << " points (" << summary->finished << " run now, "
+            << summary->already_present << " already there; " << summary->selected << " of " << summary->planned
+            << " points selected)\n";
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner AddSweepCommand(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run every (sequence x coder label x ladder value) point of CONFIG (configs/README.md): encode -> bytes -> "
+      "decode -> metrics, writing RESULTS (results/README.md) atomically after each point. Ctrl-C or SIGTERM: "
+      "finished points are kept, exit status 128+signal, --resume continues.");
+  cmd->add_option("CONFIG", args->config, "sweep config, JSON (configs/README.md)")->required();
+  cmd->add_option("-o,--output", args->output, "results file to write, JSON; refused if it exists (unless --resume)")
+      ->required();
+  cmd->add_option("--jobs", args->jobs,
+                  "points run in parallel, count in [1, 256] (default: 1); each point uses the config's \"threads\" "
+                  "OpenMP threads; the results are the same for any --jobs (apart from timings and memory)");
+  cmd->add_option("--shard", args->shard,
+                  "i/N: run only the points whose index in the full point list is i-1 modulo N, for N independent "
+                  "jobs merged later with `famcbench merge` (default: 1/1)");
+  cmd->add_flag("--resume", args->resume,
+                "continue an existing RESULTS made from the same config bytes, commit and shard: its points are "
+                "not run again (default: off)");
+  cmd->add_option("--filter", args->filter,
+                  "SEQ/LABEL: only points whose sequence name and coder label match, '*' a wildcard, e.g. "
+                  "\"cow100/*\" or \"*/lift\" (default: every point)");
+  cmd->add_option("--data-dir", args->data_dir,
+                  "folder of the \"data\" sequence names (default: $FAMC_DATA_DIR if set, else ./data)");
+  return [args] { return RunSweepCommand(*args); };
+}
+
+}  // namespace famc::cli

@@ -1,0 +1,109 @@
+// Reading results files for analysis: the RD points of one or more results
+// JSON files (schema "famcbench-results" v1, results/README.md, DESIGN.md
+// §10) as per-(sequence, label) curves of (rate, error) and as points looked
+// up by their identity (sequence, descriptor). `compare` and `check` read
+// results only through this file.
+//
+// Reading validates what the analysis uses and names the file and the JSON
+// path of anything wrong ("a.json: points[3].rate.kbps: expected a number,
+// got string"). Figures the analysis does not use are kept as read (`json`).
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bench/runner/curve.h"
+#include "bench/runner/figures_json.h"
+#include "codec/core/status.h"
+
+namespace famc {
+
+// The rate axis of a curve: a field of a point's "rate" object.
+enum class RateAxis {
+  kKbps,   // "kbps": 1024-bit kilobits per second at the config's fps, frame 0 excluded
+  kBpvf,   // "bpvf": bits per vertex and frame, frame 0 excluded
+  kBytes,  // "bytes": the whole stream, bytes
+};
+
+// The error axis of a curve: a field of a point's "distortion" object; every
+// one is an error (lower is better, ValueKind::kError, Q = -10 log10(err)).
+enum class ErrorMetric {
+  kDaVertex,      // "da_vertex": mean per-frame RMSE / diag0 (docs/metrics.md)
+  kKg,            // "kg": Karni-Gotsman error, centroid denominator, %
+  kKgVertexMean,  // "kg_vertex_mean": KG with the per-vertex temporal mean, %
+  kRmseRel,       // "rmse_rel": RMSE / diag0
+  kDaSurface,     // "da_surface": symmetric RMS surface distance / diag0; null if not computed
+};
+
+// JSON field names ("kbps", "da_vertex", ...) and back; unknown names are
+// refused listing the known ones.
+const char* RateAxisName(RateAxis axis);
+const char* ErrorMetricName(ErrorMetric metric);
+StatusOr<RateAxis> ParseRateAxis(std::string_view name);
+StatusOr<ErrorMetric> ParseErrorMetric(std::string_view name);
+
+// One RD point of a results file.
+struct ResultPoint {
+  std::string source;      // "<file>: points[<i>]", for messages
+  std::string sequence;    // sequence name (a config "sequences" name)
+  std::string label;       // curve label (a config coder label)
+  std::string coder;       // registered coder name
+  std::string descriptor;  // Coder::Descriptor(): identity together with `sequence`
+  std::string swept_key;   // the ladder's parameter, "" when the coder had no ladder
+  double swept_value = 0;  // its value at this point (0 when swept_key is "")
+  FiguresJson json;        // the whole point object as read
+};
+
+// Everything `compare` and `check` need from one or more results files.
+struct ResultsTable {
+  std::string source;                  // the file name(s), ", "-joined, for messages
+  std::optional<std::string> anchor;   // the config's "anchor" label (first file that has one)
+  std::vector<std::string> sequences;  // sequence names, in file order (first appearance)
+  std::vector<std::string> input_sha256;  // per sequence: its "input_sha256", "" if absent
+  std::vector<std::string> labels;     // labels, in order of first appearance in "points"
+  std::vector<ResultPoint> points;     // in file order, files in the order given
+
+  // The point with this identity, or nullptr.
+  const ResultPoint* Find(std::string_view sequence, std::string_view descriptor) const;
+  // The points of one curve, in file order (empty if none).
+  std::vector<const ResultPoint*> CurvePoints(std::string_view sequence,
+                                              std::string_view label) const;
+};
+
+// Parses results JSON text; `source` (the file name) prefixes every message.
+// Checks: schema name "famcbench-results" and version 1; "points" an array of
+// objects with string sequence/label/coder/descriptor, "swept" null or
+// {key: string, value: number}, "rate" and "distortion" objects; every point's
+// sequence in "sequences"; no identity twice. Refused with kInvalidArgument.
+StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& source);
+
+// Reads and parses one file (kIoError when it cannot be read).
+StatusOr<ResultsTable> ReadResults(const std::string& path);
+
+// Several files as one table (shards or separate runs). Refused: a point
+// identity in two files, or one (sequence, label) curve split over two files
+// (the curves would pool points of different runs); both files are named.
+StatusOr<ResultsTable> ReadResultsFiles(std::span<const std::string> paths);
+
+// A figure of a point: rate.<axis>, or distortion.<metric>; refused naming the
+// point's source and key when absent, not a number, or null (a metric the
+// sweep did not compute). NaN never comes back.
+StatusOr<double> RateOf(const ResultPoint& point, RateAxis axis);
+StatusOr<double> ErrorOf(const ResultPoint& point, ErrorMetric metric);
+
+// The (rate, error) curve of `points`, in their order (RdPoint::line 0, so
+// BD messages name a point by its index in `points`). Fails like RateOf/ErrorOf.
+StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> points, RateAxis axis,
+                                       ErrorMetric metric);
+
+// Console tables of the analysis commands: `rows` (row 0 the header) as
+// columns two spaces apart, column 0 left-aligned, the others right-aligned
+// when `right_align`; a dashed rule under the header and above the last row
+// when `rule_above_last`. Widths count bytes (the cells are ASCII).
+std::string AlignedTable(const std::vector<std::vector<std::string>>& rows, bool right_align,
+                         bool rule_above_last);
+
+}  // namespace famc

@@ -1,0 +1,415 @@
+#include "bench/runner/results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+#include "codec/core/file_io.h"
+
+namespace famc {
+namespace {
+
+using Json = FiguresJson;
+
+Json Pooled(const PooledSeconds& p) { return {{"median", p.median}, {"min", p.min}, {"max", p.max}}; }
+
+Json Frames(const std::optional<std::pair<int, int>>& f) {
+  return f ? Json::array({f->first, f->second}) : Json(nullptr);
+}
+
+// Typed access to a JSON tree (the reading side of ToJson below; the writing
+// side is figures_json.h, and the round-trip test keeps the two in step); every error names the source and the path.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  Status Error(const std::string& path, const std::string& what) const {
+    return InvalidArgumentError(source_ + ": " + path + ": " + what);
+  }
+  static std::string Key(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  StatusOr<const Json*> Field(const Json& obj, const std::string& path, const std::string& key) const {
+    if (!obj.is_object()) return Error(path.empty() ? "(top level)" : path, "must be a JSON object");
+    auto it = obj.find(key);
+    if (it == obj.end()) return Error(Key(path, key), "missing");
+    return &*it;
+  }
+  Status Object(const Json& obj, const std::string& path, const std::string& key, const Json** out) const {
+    ASSIGN_OR_RETURN(*out, Field(obj, path, key));
+    if (!(*out)->is_object()) return Error(Key(path, key), "must be a JSON object");
+    return Status::Ok();
+  }
+  Status Array(const Json& obj, const std::string& path, const std::string& key, const Json** out) const {
+    ASSIGN_OR_RETURN(*out, Field(obj, path, key));
+    if (!(*out)->is_array()) return Error(Key(path, key), "must be a list");
+    return Status::Ok();
+  }
+  // null reads as NaN (how NaN is written).
+  Status Number(const Json& v, const std::string& path, double* out) const {
+    if (v.is_null()) *out = std::numeric_limits<double>::quiet_NaN();
+    else if (v.is_number()) *out = v.get<double>();
+    else return Error(path, "must be a number or null");
+    return Status::Ok();
+  }
+  Status Number(const Json& obj, const std::string& path, const std::string& key, double* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    return Number(*v, Key(path, key), out);
+  }
+  Status Unsigned(const Json& obj, const std::string& path, const std::string& key, uint64_t* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<long long>() >= 0))
+      return Error(Key(path, key), "must be a non-negative integer");
+    *out = v->get<uint64_t>();
+    return Status::Ok();
+  }
+  Status Int(const Json& obj, const std::string& path, const std::string& key, int* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    if (!v->is_number_integer()) return Error(Key(path, key), "must be an integer");
+    *out = v->get<int>();
+    return Status::Ok();
+  }
+  Status String(const Json& obj, const std::string& path, const std::string& key, std::string* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    if (!v->is_string()) return Error(Key(path, key), "must be a string");
+    *out = v->get<std::string>();
+    return Status::Ok();
+  }
+  Status Bool(const Json& obj, const std::string& path, const std::string& key, bool* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    if (!v->is_boolean()) return Error(Key(path, key), "must be true or false");
+    *out = v->get<bool>();
+    return Status::Ok();
+  }
+  Status Numbers(const Json& obj, const std::string& path, const std::string& key,
+                 std::vector<double>* out) const {
+    const Json* a = nullptr;
+    RETURN_IF_ERROR(Array(obj, path, key, &a));
+    out->assign(a->size(), 0.0);
+    for (size_t i = 0; i < a->size(); ++i)
+      RETURN_IF_ERROR(Number((*a)[i], Key(path, key) + "[" + std::to_string(i) + "]", &(*out)[i]));
+    return Status::Ok();
+  }
+  Status Vector3(const Json& obj, const std::string& path, const std::string& key, Eigen::Vector3d* out) const {
+    std::vector<double> v;
+    RETURN_IF_ERROR(Numbers(obj, path, key, &v));
+    if (v.size() != 3) return Error(Key(path, key), "must be [x, y, z]");
+    *out = Eigen::Vector3d(v[0], v[1], v[2]);
+    return Status::Ok();
+  }
+  Status Box(const Json& obj, const std::string& path, const std::string& key, BoundingBox* out) const {
+    const Json* b = nullptr;
+    RETURN_IF_ERROR(Object(obj, path, key, &b));
+    RETURN_IF_ERROR(Vector3(*b, Key(path, key), "min", &out->min));
+    return Vector3(*b, Key(path, key), "max", &out->max);
+  }
+  Status Pooled(const Json& obj, const std::string& path, const std::string& key, PooledSeconds* out) const {
+    const Json* p = nullptr;
+    RETURN_IF_ERROR(Object(obj, path, key, &p));
+    const std::string at = Key(path, key);
+    RETURN_IF_ERROR(Number(*p, at, "median", &out->median));
+    RETURN_IF_ERROR(Number(*p, at, "min", &out->min));
+    return Number(*p, at, "max", &out->max);
+  }
+  Status Frames(const Json& obj, const std::string& path, std::optional<std::pair<int, int>>* out) const {
+    auto it = obj.find("frames");
+    if (it == obj.end() || it->is_null()) return Status::Ok();
+    if (!it->is_array() || it->size() != 2 || !(*it)[0].is_number_integer() || !(*it)[1].is_number_integer())
+      return Error(Key(path, "frames"), "must be null or [first, end]");
+    *out = std::make_pair((*it)[0].get<int>(), (*it)[1].get<int>());
+    return Status::Ok();
+  }
+
+ private:
+  std::string source_;
+};
+
+// Unknown keys are tolerated on reading (a newer writer may add figures);
+// every key this schema version defines is required.
+Status ReadRate(const Reader& r, const Json& j, const std::string& at, RateFigures* rate) {
+  RETURN_IF_ERROR(r.Unsigned(j, at, "bytes", &rate->bytes));
+  RETURN_IF_ERROR(r.Unsigned(j, at, "bytes_frame0", &rate->bytes_frame0));
+  const Json* chunks = nullptr;
+  RETURN_IF_ERROR(r.Object(j, at, "bytes_by_chunk", &chunks));
+  for (int c = 0; c < kNumRateCategories; ++c)
+    RETURN_IF_ERROR(r.Unsigned(*chunks, Reader::Key(at, "bytes_by_chunk"),
+                               RateCategoryName(static_cast<RateCategory>(c)), &rate->bytes_by_chunk[c]));
+  const std::pair<const char*, double*> numbers[] = {
+      {"bpvf", &rate->bpvf},
+      {"kbps", &rate->kbps},
+      {"kbps_1000", &rate->kbps_1000},
+      {"bpvf_with_frame0", &rate->bpvf_with_frame0},
+      {"kbps_with_frame0", &rate->kbps_with_frame0},
+      {"kbps_1000_with_frame0", &rate->kbps_1000_with_frame0},
+      {"fps", &rate->fps}};
+  for (const auto& [key, out] : numbers) RETURN_IF_ERROR(r.Number(j, at, key, out));
+  return Status::Ok();
+}
+
+Status ReadDistortion(const Reader& r, const Json& j, const std::string& at, Distortion* d) {
+  const std::pair<const char*, double*> numbers[] = {
+      {"kg", &d->kg},
+      {"kg_vertex_mean", &d->kg_vertex_mean},
+      {"kg_denominator", &d->kg_denominator},
+      {"kg_vertex_mean_denominator", &d->kg_vertex_mean_denominator},
+      {"rmse", &d->rmse},
+      {"rmse_rel", &d->rmse_rel},
+      {"da_vertex", &d->da_vertex},
+      {"da_surface", &d->da_surface},
+      {"max_err", &d->max_err},
+      {"diag0", &d->diag0}};
+  for (const auto& [key, out] : numbers) RETURN_IF_ERROR(r.Number(j, at, key, out));
+  RETURN_IF_ERROR(r.Numbers(j, at, "per_frame_rmse", &d->per_frame_rmse));
+  return r.Numbers(j, at, "per_frame_surface_rms", &d->per_frame_surface_rms);
+}
+
+Status ReadFacts(const Reader& r, const Json& j, const std::string& at, AnimationFacts* f) {
+  RETURN_IF_ERROR(r.String(j, at, "source", &f->source));
+  RETURN_IF_ERROR(r.String(j, at, "format", &f->format));
+  RETURN_IF_ERROR(r.Int(j, at, "num_vertices", &f->num_vertices));
+  RETURN_IF_ERROR(r.Int(j, at, "num_frames", &f->num_frames));
+  RETURN_IF_ERROR(r.Int(j, at, "num_triangles", &f->num_triangles));
+  RETURN_IF_ERROR(r.Number(j, at, "fps", &f->fps));
+  RETURN_IF_ERROR(r.Box(j, at, "bbox_frame0", &f->bbox_frame0));
+  RETURN_IF_ERROR(r.Box(j, at, "bbox_all_frames", &f->bbox_all_frames));
+  return r.Number(j, at, "diag0", &f->diag0);
+}
+
+Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, Provenance* p) {
+  const std::pair<const char*, std::string*> strings[] = {
+      {"git_commit", &p->git_commit}, {"compiler", &p->compiler},       {"flags", &p->flags},
+      {"build_type", &p->build_type}, {"date", &p->date},               {"config_path", &p->config_path},
+      {"config_sha256", &p->config_sha256}, {"shard", &p->shard}};
+  for (const auto& [key, out] : strings) RETURN_IF_ERROR(r.String(j, at, key, out));
+  RETURN_IF_ERROR(r.Bool(j, at, "git_dirty", &p->git_dirty));
+  RETURN_IF_ERROR(r.Int(j, at, "threads", &p->threads));
+  if (!j.contains("merged_from")) return Status::Ok();
+  const Json* list = nullptr;
+  RETURN_IF_ERROR(r.Array(j, at, "merged_from", &list));
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string e = Reader::Key(at, "merged_from") + "[" + std::to_string(i) + "]";
+    MergedFrom m;
+    const std::pair<const char*, std::string*> fields[] = {
+        {"file", &m.file}, {"git_commit", &m.git_commit}, {"config_sha256", &m.config_sha256}, {"shard", &m.shard}};
+    for (const auto& [key, out] : fields) RETURN_IF_ERROR(r.String((*list)[i], e, key, out));
+    RETURN_IF_ERROR(r.Bool((*list)[i], e, "git_dirty", &m.git_dirty));
+    p->merged_from.push_back(std::move(m));
+  }
+  return Status::Ok();
+}
+
+// Stage order is kept as written: it is the order the encoder ran them.
+Status ReadTimings(const Reader& r, const Json& j, const std::string& at, PointTimings* t) {
+  RETURN_IF_ERROR(r.Int(j, at, "repetitions", &t->repetitions));
+  RETURN_IF_ERROR(r.Pooled(j, at, "encode_seconds", &t->encode_seconds));
+  RETURN_IF_ERROR(r.Pooled(j, at, "decode_seconds", &t->decode_seconds));
+  RETURN_IF_ERROR(r.Pooled(j, at, "metrics_seconds", &t->metrics_seconds));
+  const Json* stages = nullptr;
+  RETURN_IF_ERROR(r.Object(j, at, "stages", &stages));
+  for (auto it = stages->begin(); it != stages->end(); ++it) {
+    StageSeconds s;
+    s.name = it.key();
+    RETURN_IF_ERROR(r.Pooled(*stages, Reader::Key(at, "stages"), it.key(), &s.seconds));
+    t->stages.push_back(std::move(s));
+  }
+  return Status::Ok();
+}
+
+Status ReadPoint(const Reader& r, const Json& j, const std::string& at, PointResult* p) {
+  RETURN_IF_ERROR(r.String(j, at, "sequence", &p->sequence));
+  RETURN_IF_ERROR(r.String(j, at, "label", &p->label));
+  RETURN_IF_ERROR(r.String(j, at, "coder", &p->coder));
+  RETURN_IF_ERROR(r.String(j, at, "descriptor", &p->descriptor));
+  const Json* params = nullptr;
+  RETURN_IF_ERROR(r.Object(j, at, "params", &params));
+  for (auto it = params->begin(); it != params->end(); ++it) {
+    double v = 0;
+    RETURN_IF_ERROR(r.Number(*it, Reader::Key(Reader::Key(at, "params"), it.key()), &v));
+    p->params.emplace_back(it.key(), v);
+  }
+  ASSIGN_OR_RETURN(const Json* swept, r.Field(j, at, "swept"));
+  if (!swept->is_null()) {
+    std::pair<std::string, double> s;
+    RETURN_IF_ERROR(r.String(*swept, Reader::Key(at, "swept"), "key", &s.first));
+    RETURN_IF_ERROR(r.Number(*swept, Reader::Key(at, "swept"), "value", &s.second));
+    p->swept = s;
+  }
+  const Json* part = nullptr;
+  RETURN_IF_ERROR(r.Object(j, at, "rate", &part));
+  RETURN_IF_ERROR(ReadRate(r, *part, Reader::Key(at, "rate"), &p->rate));
+  RETURN_IF_ERROR(r.Object(j, at, "distortion", &part));
+  RETURN_IF_ERROR(ReadDistortion(r, *part, Reader::Key(at, "distortion"), &p->distortion));
+  RETURN_IF_ERROR(r.Object(j, at, "timings", &part));
+  RETURN_IF_ERROR(ReadTimings(r, *part, Reader::Key(at, "timings"), &p->timings));
+  return r.Unsigned(j, at, "peak_rss_bytes", &p->peak_rss_bytes);
+}
+
+Status ReadSequence(const Reader& r, const Json& j, const std::string& at, SequenceResult* s) {
+  RETURN_IF_ERROR(r.String(j, at, "name", &s->name));
+  if (j.contains("data")) RETURN_IF_ERROR(r.String(j, at, "data", &s->data));
+  if (j.contains("path")) RETURN_IF_ERROR(r.String(j, at, "path", &s->path));
+  RETURN_IF_ERROR(r.Frames(j, at, &s->frames));
+  RETURN_IF_ERROR(r.String(j, at, "input_sha256", &s->input_sha256));
+  return ReadFacts(r, j, at, &s->facts);
+}
+
+}  // namespace
+
+// Median, not mean: one slow run (page cache, another process) must not move
+// the figure.
+PooledSeconds Pool(std::vector<double> samples) {
+  std::sort(samples.begin(), samples.end());
+  const size_t n = samples.size();
+  PooledSeconds p;
+  if (n == 0) return p;
+  p.min = samples.front();
+  p.max = samples.back();
+  p.median = n % 2 == 1 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
+  return p;
+}
+
+Json ToJson(const Provenance& p) {
+  Json j = {{"git_commit", p.git_commit}, {"git_dirty", p.git_dirty},   {"compiler", p.compiler},
+            {"flags", p.flags},           {"build_type", p.build_type}, {"threads", p.threads},
+            {"date", p.date},             {"config_path", p.config_path},
+            {"config_sha256", p.config_sha256}, {"shard", p.shard}};
+  if (!p.merged_from.empty()) {
+    Json list = Json::array();
+    for (const MergedFrom& m : p.merged_from)
+      list.push_back({{"file", m.file}, {"git_commit", m.git_commit}, {"git_dirty", m.git_dirty},
+                      {"config_sha256", m.config_sha256}, {"shard", m.shard}});
+    j["merged_from"] = list;
+  }
+  return j;
+}
+
+Json ToJson(const PointTimings& t) {
+  Json stages = Json::object();
+  for (const StageSeconds& s : t.stages) stages[s.name] = Pooled(s.seconds);
+  return {{"repetitions", t.repetitions},
+          {"encode_seconds", Pooled(t.encode_seconds)},
+          {"decode_seconds", Pooled(t.decode_seconds)},
+          {"metrics_seconds", Pooled(t.metrics_seconds)},
+          {"stages", stages}};
+}
+
+Json ToJson(const PointResult& p) {
+  Json params = Json::object();
+  for (const auto& [key, value] : p.params) params[key] = value;
+  Json swept = p.swept ? Json{{"key", p.swept->first}, {"value", p.swept->second}} : Json(nullptr);
+  return {{"sequence", p.sequence},
+          {"label", p.label},
+          {"coder", p.coder},
+          {"descriptor", p.descriptor},
+          {"params", params},
+          {"swept", swept},
+          {"rate", ToJson(p.rate)},
+          {"distortion", ToJson(p.distortion)},
+          {"timings", ToJson(p.timings)},
+          {"peak_rss_bytes", p.peak_rss_bytes}};
+}
+
+Json ToJson(const SequenceResult& s) {
+  Json j = {{"name", s.name}};
+  if (!s.data.empty()) j["data"] = s.data;
+  if (!s.path.empty()) j["path"] = s.path;
+  j["frames"] = Frames(s.frames);
+  j["input_sha256"] = s.input_sha256;
+  const Json facts = ToJson(s.facts);
+  for (auto it = facts.begin(); it != facts.end(); ++it) j[it.key()] = *it;
+  return j;
+}
+
+Json ToJson(const ResultsFile& r) {
+  Json sequences = Json::array();
+  for (const SequenceResult& s : r.sequences) sequences.push_back(ToJson(s));
+  Json points = Json::array();
+  for (const PointResult& p : r.points) points.push_back(ToJson(p));
+  return {{"schema", {{"name", kResultsSchemaName}, {"version", kResultsSchemaVersion}}},
+          {"provenance", ToJson(r.provenance)},
+          {"config", r.config},
+          {"sequences", sequences},
+          {"points", points}};
+}
+
+StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& source) {
+  const Reader r(source);
+  const Json* part = nullptr;
+  RETURN_IF_ERROR(r.Object(json, "", "schema", &part));
+  std::string name;
+  int version = 0;
+  RETURN_IF_ERROR(r.String(*part, "schema", "name", &name));
+  if (name != kResultsSchemaName)
+    return r.Error("schema.name", "'" + name + "' is not a " + kResultsSchemaName + " file");
+  RETURN_IF_ERROR(r.Int(*part, "schema", "version", &version));
+  if (version != kResultsSchemaVersion)
+    return Status(StatusCode::kUnsupportedVersion,
+                  source + ": schema.version " + std::to_string(version) + " (this build reads " +
+                      std::to_string(kResultsSchemaVersion) + ")");
+  ResultsFile out;
+  RETURN_IF_ERROR(r.Object(json, "", "provenance", &part));
+  RETURN_IF_ERROR(ReadProvenance(r, *part, "provenance", &out.provenance));
+  RETURN_IF_ERROR(r.Object(json, "", "config", &part));
+  out.config = *part;
+  RETURN_IF_ERROR(r.Array(json, "", "sequences", &part));
+  for (size_t i = 0; i < part->size(); ++i) {
+    SequenceResult s;
+    RETURN_IF_ERROR(ReadSequence(r, (*part)[i], "sequences[" + std::to_string(i) + "]", &s));
+    out.sequences.push_back(std::move(s));
+  }
+  RETURN_IF_ERROR(r.Array(json, "", "points", &part));
+  for (size_t i = 0; i < part->size(); ++i) {
+    PointResult p;
+    RETURN_IF_ERROR(ReadPoint(r, (*part)[i], "points[" + std::to_string(i) + "]", &p));
+    out.points.push_back(std::move(p));
+  }
+  return out;
+}
+
+StatusOr<ResultsFile> ReadResultsFile(const std::string& path) {
+  ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
+  ASSIGN_OR_RETURN(const Json json, ParseJsonText(std::string(bytes.begin(), bytes.end()), path));
+  return ResultsFileFromJson(json, path);
+}
+
+Status WriteResultsFile(const std::string& path, const ResultsFile& results) {
+  return WriteFileAtomic(path, ToJson(results).dump(1) + "\n");
+}
+
+bool SameFigures(const PointResult& a, const PointResult& b) {
+  // Through the JSON form: NaN (null) compares equal to NaN, as in the files.
+  auto figures = [](const PointResult& p) {
+    Json j = ToJson(p);
+    j.erase("timings");
+    j.erase("peak_rss_bytes");
+    return j.dump();
+  };
+  return figures(a) == figures(b);
+}
+
+void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
+  // Sorting by config positions rather than by name keeps the order a reader
+  // wrote in the config (ladders low to high or high to low, as given).
+  constexpr size_t kAfter = std::numeric_limits<size_t>::max();
+  auto key = [&](const PointResult& p) {
+    size_t s = kAfter, k = kAfter, l = kAfter;
+    for (size_t i = 0; i < config.sequences.size(); ++i)
+      if (config.sequences[i].name == p.sequence) s = i;
+    for (size_t i = 0; i < config.coders.size(); ++i) {
+      if (config.coders[i].label != p.label) continue;
+      k = i;
+      const auto& ladder = config.coders[i].ladder;
+      if (!ladder) l = p.swept ? kAfter : 0;
+      else if (p.swept && p.swept->first == ladder->key)
+        for (size_t v = 0; v < ladder->values.size(); ++v)
+          if (ladder->values[v] == p.swept->second) l = v;
+    }
+    return std::make_tuple(s, k, l, p.sequence, p.label, p.descriptor);
+  };
+  std::stable_sort(points->begin(), points->end(),
+                   [&](const PointResult& a, const PointResult& b) { return key(a) < key(b); });
+}
+
+}  // namespace famc

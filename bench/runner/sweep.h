@@ -1,0 +1,103 @@
+// The experiment runner (DESIGN.md §10, issue 5 §1-3): a config's points,
+// each run as Encode -> bytes -> Decode(bytes) -> ComputeDistortion(input,
+// decoded) + ComputeRate, written to a results file (results.h) after every
+// finished point; and the merge of shard outputs.
+//
+// Guarantees:
+//  - The output is rewritten atomically after each point, sorted in results
+//    order, so an interrupted sweep (signal, kill, crash) loses no finished
+//    point, and the file is the same whatever `jobs` (apart from timings,
+//    peak_rss_bytes and provenance.date).
+//  - An existing output is never overwritten without `resume`; with it, the
+//    existing file must come from the same config bytes (config_sha256), the
+//    same git commit and shard, and its points are not recomputed.
+//  - Sequences are read once each (frame range applied) and shared by the
+//    points; an input whose hash changed since the resumed file is an error.
+//  - Errors name the config (and key path) or the point; non-OK statuses are
+//    kInvalidArgument (bad input) except broken invariants (kInternal).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "bench/runner/config.h"
+#include "bench/runner/results.h"
+#include "codec/core/status.h"
+#include "codec/mesh/animation.h"
+
+namespace famc {
+
+struct SweepOptions {
+  std::string config_path;     // the config file (configs/README.md)
+  std::string output_path;     // the results file (results/README.md)
+  std::string data_dir = "data";  // folder that "data" sequence names are looked up in
+  int jobs = 1;                // points run at once (std::thread workers), [1, 256];
+                               // each point uses the config's `threads` OpenMP threads
+  int shard_index = 1;         // run only points with plan index % shard_count == shard_index - 1
+  int shard_count = 1;         // 1 <= shard_index <= shard_count
+  bool resume = false;         // continue an existing output instead of refusing it
+  std::string filter;          // "SEQ/LABEL" with '*' wildcards ("cow100/*"); "" = every point
+  std::ostream* progress = nullptr;   // progress stream (stderr in the CLI); nullptr = silent
+  bool progress_interactive = false;  // one updating line (a terminal) instead of a line per point
+  // Cancellation: once *cancel is true no new point starts; running points
+  // finish and are saved; RunSweep returns with `interrupted` set.
+  const std::atomic<bool>* cancel = nullptr;
+  // Test hook, called after each point is saved, with the number of points
+  // finished in this run (called under the runner's lock: keep it short).
+  std::function<void(size_t)> on_point_saved;
+
+  // Names the bad field and its range.
+  Status Validate() const;
+};
+
+struct SweepSummary {
+  size_t planned = 0;          // points in the whole config
+  size_t selected = 0;         // after --shard and --filter
+  size_t already_present = 0;  // selected points found in the resumed output
+  size_t finished = 0;         // points run and saved by this call
+  size_t saved = 0;            // points in the output file now
+  bool interrupted = false;    // cancelled before every selected point ran
+};
+
+// Runs the sweep. On a failed point, the points finished before it are saved
+// and the error says how many and that --resume continues.
+StatusOr<SweepSummary> RunSweep(const SweepOptions& options,
+                                const CoderRegistry& registry = CoderRegistry::Builtin());
+
+// "i/N" with 1 <= i <= N. Errors name the text.
+Status ParseShard(const std::string& text, int* index, int* count);
+// Glob with '*' (any run of characters, also empty); everything else literal.
+bool GlobMatch(const std::string& pattern, const std::string& text);
+// "SEQ/LABEL" filter; "" matches everything. Precondition: a valid filter.
+bool MatchFilter(const std::string& filter, const std::string& sequence, const std::string& label);
+
+// SHA-256 of F x V x 3 float64 little-endian positions (frame-major, Animation
+// layout), then T x 3 int32 little-endian triangles: the input_sha256 of a sequence.
+std::string InputSha256(const Animation& animation);
+
+// The file or folder of a sequence: `path` as given, or for a `data` name the
+// folder <data_dir>/<data>, or the only .md2/.pc2/.mdd file in it when the
+// folder holds no .obj files (faerie/faerie.md2).
+StatusOr<std::string> ResolveSequencePath(const SequenceSpec& spec, const std::string& data_dir);
+
+struct MergeOptions {
+  std::vector<std::string> inputs;  // results files, >= 1
+  std::string output_path;          // the merged results file
+  // Merge even if config_sha256, git_commit or git_dirty differ (each input
+  // is recorded in provenance.merged_from either way).
+  bool force = false;
+  Status Validate() const;
+};
+
+// Reads every input, checks they agree (config_sha256, git_commit, git_dirty;
+// errors name both files and the field), unions sequences (same name must
+// have the same input_sha256) and points (a point in two files must have the
+// same figures), sorts them, sets provenance.shard = "merged" and writes the
+// output atomically. Returns the merged results.
+StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options,
+                                        const CoderRegistry& registry = CoderRegistry::Builtin());
+
+}  // namespace famc

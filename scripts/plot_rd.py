@@ -1,0 +1,406 @@
+#!/usr/bin/python3
+"""Plots of famcbench results files (schema "famcbench-results" v1,
+results/README.md; DESIGN.md section 10 "Analysis").
+
+Per sequence, into OUTDIR:
+  <seq>_rd_da_vertex.<fmt>   Da (vertex) vs kbps, one curve per label
+  <seq>_rd_kg.<fmt>          KG vs bpvf
+  <seq>_rd_da_surface.<fmt>  Da (surface) vs kbps, only when some point has it
+  <seq>_per_frame.<fmt>      per-frame RMSE of chosen points
+  <seq>_stages.<fmt>         encoder stage medians (stacked) + encode/decode totals
+  <seq>_chunks.<fmt>         bytes per chunk category (stacked), one bar per point
+
+Usage: plot_rd.py RESULTS.json [more.json ...] -o OUTDIR [--formats png,svg]
+                  [--per-frame LABEL=DESCRIPTOR|LABEL=SWEPT_VALUE ...]
+Exit status: 0 ok, 2 bad input (the message names the file and key).
+"""
+import argparse
+import json
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+
+# Dashes too, so curves that coincide stay distinguishable.
+LINESTYLES = ["-", "--", "-.", ":"]
+MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
+COLOURS = plt.get_cmap("tab10").colors
+KBPS_AXIS = "rate (kbps, 1 kbit = 1024 bits, frame 0 excluded)"
+BPVF_AXIS = "rate (bits per vertex and frame, frame 0 excluded)"
+
+
+class BadInput(Exception):
+    """A results file that cannot be plotted; the message names file and key."""
+
+
+def require(cond, message):
+    if not cond:
+        raise BadInput(message)
+
+
+def number(obj, key, where, allow_null=False):
+    require(isinstance(obj, dict) and key in obj, "%s.%s: missing" % (where, key))
+    v = obj[key]
+    if v is None and allow_null:
+        return None
+    require(isinstance(v, (int, float)) and not isinstance(v, bool),
+            "%s.%s: expected a number, got %s" % (where, key, type(v).__name__))
+    return float(v)
+
+
+def load(paths):
+    """Reads every file; returns (sequence facts by name, points, label order, anchor)."""
+    sequences, points, labels, seen = {}, [], [], set()
+    for path in paths:
+        try:
+            with open(path) as f:
+                doc = json.load(f)
+        except OSError as e:
+            raise BadInput("%s: cannot read: %s" % (path, e.strerror))
+        except ValueError as e:
+            raise BadInput("%s: not valid JSON: %s" % (path, e))
+        require(isinstance(doc, dict), "%s: expected a JSON object" % path)
+        schema = doc.get("schema", {})
+        require(isinstance(schema, dict) and schema.get("name") == "famcbench-results",
+                "%s: schema.name must be \"famcbench-results\"" % path)
+        require(schema.get("version") == 1, "%s: schema.version must be 1" % path)
+        require(isinstance(doc.get("sequences"), list), "%s: sequences: expected an array" % path)
+        require(isinstance(doc.get("points"), list), "%s: points: expected an array" % path)
+        for i, s in enumerate(doc["sequences"]):
+            where = "%s: sequences[%d]" % (path, i)
+            require(isinstance(s, dict) and isinstance(s.get("name"), str), where + ".name: missing")
+            sequences.setdefault(s["name"], s)
+        for i, p in enumerate(doc["points"]):
+            where = "%s: points[%d]" % (path, i)
+            require(isinstance(p, dict), where + ": expected an object")
+            for key in ("sequence", "label", "coder", "descriptor"):
+                require(isinstance(p.get(key), str), "%s.%s: expected a string" % (where, key))
+            require(p["sequence"] in sequences,
+                    "%s.sequence: \"%s\" is not in the file's sequences" % (where, p["sequence"]))
+            ident = (p["sequence"], p["descriptor"])
+            require(ident not in seen, "%s: point %s %s appears twice" % (where, *ident))
+            seen.add(ident)
+            rate = p.get("rate")
+            dist = p.get("distortion")
+            for key in ("kbps", "bpvf", "bytes"):
+                number(rate, key, where + ".rate")
+            for key in ("da_vertex", "kg"):
+                number(dist, key, where + ".distortion")
+            number(dist, "da_surface", where + ".distortion", allow_null=True)
+            p["_where"] = where
+            points.append(p)
+            if p["label"] not in labels:
+                labels.append(p["label"])
+    return sequences, points, labels
+
+
+def short_descriptor(p):
+    """The descriptor without the swept key: what is common to a curve."""
+    swept = p.get("swept")
+    desc = p["descriptor"]
+    if not swept or ":" not in desc:
+        return desc
+    name, params = desc.split(":", 1)
+    kept = [kv for kv in params.split(",") if kv.split("=", 1)[0] != swept.get("key")]
+    return name + (":" + ",".join(kept) if kept else "") + " (%s swept)" % swept.get("key")
+
+
+def curve_label(label, pts):
+    desc = short_descriptor(pts[0])
+    return label if desc == label else "%s  [%s]" % (label, desc)
+
+
+def style(labels):
+    return {l: (COLOURS[i % len(COLOURS)], MARKERS[i % len(MARKERS)]) for i, l in enumerate(labels)}
+
+
+def title(seq_name, facts, what):
+    v, f = facts.get("num_vertices"), facts.get("num_frames")
+    size = " (V = %s, F = %s)" % (v, f) if v is not None and f is not None else ""
+    return "%s%s: %s" % (seq_name, size, what)
+
+
+def save(fig, outdir, stem, formats, written):
+    for fmt in formats:
+        path = os.path.join(outdir, "%s.%s" % (stem, fmt))
+        fig.savefig(path, dpi=130, bbox_inches="tight")
+        written.append(path)
+    plt.close(fig)
+
+
+def file_stem(name):
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
+
+
+def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what):
+    """One RD figure; returns None when no point has the metric."""
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    drawn = False
+    for label, pts in by_label.items():
+        xy = sorted((p["rate"][rate_key], p["distortion"].get(metric)) for p in pts)
+        xy = [(x, y) for x, y in xy if y is not None and y > 0 and x > 0]
+        if not xy:
+            continue
+        colour, marker = styles[label]
+        ax.plot([x for x, _ in xy], [y for _, y in xy], marker=marker, color=colour,
+                linestyle=LINESTYLES[list(styles).index(label) % len(LINESTYLES)]
+                if len(xy) > 1 else "none", markersize=6, linewidth=1.6,
+                label=curve_label(label, pts))
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel, fontsize=11)
+    ax.set_ylabel(ylabel, fontsize=11)
+    ax.set_title(title(seq, facts, what), fontsize=12)
+    ax.grid(True, which="major", alpha=0.45)
+    ax.grid(True, which="minor", alpha=0.15)
+    ax.legend(fontsize=9, loc="best", framealpha=0.9)
+    return fig
+
+
+def nearest_median_rate(pts):
+    rates = sorted(p["rate"]["kbps"] for p in pts)
+    median = rates[len(rates) // 2]
+    return min(pts, key=lambda p: abs(math.log(p["rate"]["kbps"]) - math.log(median)))
+
+
+def parse_per_frame(specs):
+    chosen = {}
+    for spec in specs or []:
+        require("=" in spec, "--per-frame %s: expected LABEL=DESCRIPTOR or LABEL=VALUE" % spec)
+        label, what = spec.split("=", 1)
+        chosen.setdefault(label, []).append(what)
+    return chosen
+
+
+def pick_per_frame(seq, by_label, chosen):
+    """[(label, point)] of the per-frame plot: the asked points, else each
+    label's point nearest its median rate."""
+    picks = []
+    for label, pts in by_label.items():
+        if label not in chosen:
+            if not chosen:
+                picks.append((label, nearest_median_rate(pts)))
+            continue
+        for what in chosen[label]:
+            match = [p for p in pts if p["descriptor"] == what or
+                     (p.get("swept") and _same_number(p["swept"].get("value"), what))]
+            require(match, "--per-frame %s=%s: no such point on sequence %s (descriptors: %s)"
+                    % (label, what, seq, ", ".join(p["descriptor"] for p in pts)))
+            picks.append((label, match[0]))
+    return picks
+
+
+def _same_number(value, text):
+    try:
+        return value is not None and float(text) == float(value)
+    except ValueError:
+        return False
+
+
+def per_frame_plot(seq, facts, picks, styles):
+    labels_order = list(styles)
+    fig, ax = plt.subplots(figsize=(8, 4.6))
+    drawn = False
+    for label, p in picks:
+        series = p["distortion"].get("per_frame_rmse") or []
+        series = [v for v in series if isinstance(v, (int, float))]
+        if not series:
+            continue
+        colour, _ = styles[label]
+        swept = p.get("swept")
+        tag = ", %s=%g" % (swept["key"], swept["value"]) if swept else ""
+        ax.plot(range(len(series)), [max(v, 1e-300) for v in series], color=colour,
+                linestyle=LINESTYLES[labels_order.index(label) % len(LINESTYLES)],
+                linewidth=1.5, label="%s%s (%.4g kbps)" % (label, tag, p["rate"]["kbps"]))
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_yscale("log")
+    ax.set_xlabel("frame", fontsize=11)
+    ax.set_ylabel("RMSE of the frame (input units)", fontsize=11)
+    ax.set_title(title(seq, facts, "per-frame RMSE"), fontsize=12)
+    ax.grid(True, alpha=0.35)
+    ax.legend(fontsize=9, loc="best", framealpha=0.9)
+    return fig
+
+
+def stages_plot(seq, facts, by_label, picks_by_label, styles):
+    """Stacked encoder-stage medians per label at its representative point,
+    with the encode and decode totals beside."""
+    labels = list(by_label)
+    stage_names = []
+    for label in labels:
+        for name in (picks_by_label[label].get("timings", {}).get("stages") or {}):
+            if name not in stage_names:
+                stage_names.append(name)
+    fig, ax = plt.subplots(figsize=(max(6.5, 1.9 * len(labels) + 2.5), 5))
+    width = 0.27
+    xs = range(len(labels))
+    bottoms = [0.0] * len(labels)
+    cmap = plt.get_cmap("tab20")
+    for k, name in enumerate(stage_names):
+        vals = []
+        for label in labels:
+            st = (picks_by_label[label].get("timings", {}).get("stages") or {}).get(name)
+            vals.append(float(st["median"]) if isinstance(st, dict) and
+                        isinstance(st.get("median"), (int, float)) else 0.0)
+        ax.bar([x - width for x in xs], vals, width, bottom=bottoms, color=cmap(k % 20),
+               label="stage: " + name, edgecolor="white", linewidth=0.5)
+        bottoms = [b + v for b, v in zip(bottoms, vals)]
+    for offset, key, colour, name in ((0.0, "encode_seconds", "#555555", "encode (total)"),
+                                      (width, "decode_seconds", "#bbbbbb", "decode (total)")):
+        vals = []
+        for label in labels:
+            t = picks_by_label[label].get("timings", {}).get(key) or {}
+            vals.append(float(t["median"]) if isinstance(t.get("median"), (int, float)) else 0.0)
+        ax.bar([x + offset for x in xs], vals, width, color=colour, label=name,
+               edgecolor="white", linewidth=0.5)
+    ax.set_xticks(list(xs))
+    ax.set_xticklabels(["%s\n%s" % (l, _point_tag(picks_by_label[l])) for l in labels], fontsize=9)
+    ax.set_ylabel("wall time, median over repetitions (s)", fontsize=11)
+    ax.set_title(title(seq, facts, "encoder stages | encode | decode"), fontsize=12)
+    ax.grid(True, axis="y", alpha=0.35)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+    return fig
+
+
+def _point_tag(p):
+    swept = p.get("swept")
+    return "%s=%g" % (swept["key"], swept["value"]) if swept else "(one point)"
+
+
+def chunks_plot(seq, facts, by_label):
+    """Stacked bytes per chunk category (frame 0 left out: it is the same for
+    every coder and not in kbps), one bar per point, grouped by label. A bar
+    far above the others (the none coder) is clipped and labelled with its
+    total, so the coded points stay readable."""
+    bars, ticks, groups = [], [], []
+    for label, pts in by_label.items():
+        start = len(bars)
+        for p in sorted(pts, key=lambda q: q["rate"]["bytes"]):
+            bars.append(p)
+            ticks.append(_point_tag(p).replace("(one point)", "-"))
+        groups.append((label, start, len(bars) - 1))
+    categories = []
+    for p in bars:
+        for name in (p["rate"].get("bytes_by_chunk") or {}):
+            if name not in categories and name != "frame0":
+                categories.append(name)
+    chunk = lambda p, name: float((p["rate"].get("bytes_by_chunk") or {}).get(name, 0)) / 1024
+    totals = [sum(chunk(p, c) for c in categories) for p in bars]
+    ordered = sorted(totals)
+    typical = ordered[(len(ordered) - 1) // 2] if ordered else 1
+    top = max(totals) if totals else 1
+    clip = top > 6 * typical > 0
+    if clip:
+        top = 2.2 * max(t for t in totals if t <= 6 * typical)
+    fig, ax = plt.subplots(figsize=(max(7.0, 0.42 * len(bars) + 3), 5))
+    bottoms = [0.0] * len(bars)
+    cmap = plt.get_cmap("tab10")
+    for k, name in enumerate(categories):
+        vals = [chunk(p, name) for p in bars]
+        if not any(vals):
+            continue
+        ax.bar(range(len(bars)), vals, 0.8, bottom=bottoms, color=cmap(k % 10), label=name,
+               edgecolor="white", linewidth=0.4)
+        bottoms = [b + v for b, v in zip(bottoms, vals)]
+    for i, t in enumerate(totals):
+        if t > top:
+            ax.text(i, top * 0.97, "%.0f KiB\n(clipped)" % t, ha="center", va="top", fontsize=7,
+                    rotation=90, color="white", fontweight="bold")
+    ax.set_xticks(range(len(bars)))
+    ax.set_xticklabels(ticks, rotation=90, fontsize=8)
+    for label, lo, hi in groups:
+        ax.text((lo + hi) / 2, top * 1.02, label, ha="center", va="bottom", fontsize=10,
+                fontweight="bold")
+        if lo > 0:
+            ax.axvline(lo - 0.5, color="#888888", linewidth=0.8)
+    ax.set_ylim(0, top * 1.12)
+    frame0 = [chunk(p, "frame0") for p in bars]
+    note = " (+ %.0f KiB frame 0)" % frame0[0] if frame0 and min(frame0) == max(frame0) else ""
+    ax.set_ylabel("stream size, KiB (1024 bytes), frame 0 excluded", fontsize=11)
+    ax.set_title(title(seq, facts, "bitstream by chunk category" + note), fontsize=12, pad=18)
+    ax.grid(True, axis="y", alpha=0.35)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+    return fig
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(
+        description="RD curves, per-frame error, stage times and bitstream breakdown of "
+                    "famcbench results files, per sequence.")
+    parser.add_argument("results", nargs="+", help="results JSON file(s) of famcbench sweep")
+    parser.add_argument("-o", "--output", required=True, help="output folder (created)")
+    parser.add_argument("--formats", default="png",
+                        help="comma list of image formats, e.g. png,svg (default png)")
+    parser.add_argument("--per-frame", action="append", metavar="LABEL=POINT",
+                        help="point of LABEL for the per-frame plot: its descriptor or its "
+                             "swept value; repeatable (default: each label's point nearest "
+                             "its median rate)")
+    args = parser.parse_args(argv)
+    formats = [f.strip() for f in args.formats.split(",") if f.strip()]
+    try:
+        require(formats, "--formats: empty")
+        for fmt in formats:
+            require(fmt in ("png", "svg", "pdf"), "--formats: unknown format %s (png, svg, pdf)"
+                    % fmt)
+        sequences, points, labels = load(args.results)
+        chosen = parse_per_frame(args.per_frame)
+        for label in chosen:
+            require(label in labels, "--per-frame %s: no such label (labels: %s)"
+                    % (label, ", ".join(labels)))
+        require(points, "%s: no points to plot" % ", ".join(args.results))
+        os.makedirs(args.output, exist_ok=True)
+        styles = style(labels)
+        written = []
+        for seq, facts in sequences.items():
+            by_label = {l: [p for p in points if p["sequence"] == seq and p["label"] == l]
+                        for l in labels}
+            by_label = {l: pts for l, pts in by_label.items() if pts}
+            if not by_label:
+                continue
+            stem = file_stem(seq)
+            fig = rd_plot(seq, facts, by_label, styles, "kbps", "da_vertex",
+                          "Da (vertex): mean per-frame RMSE / diag0", KBPS_AXIS, "Da vs rate")
+            save(fig, args.output, stem + "_rd_da_vertex", formats, written)
+            fig = rd_plot(seq, facts, by_label, styles, "bpvf", "kg", "KG error (%)", BPVF_AXIS,
+                          "KG vs rate")
+            save(fig, args.output, stem + "_rd_kg", formats, written)
+            fig = rd_plot(seq, facts, by_label, styles, "kbps", "da_surface",
+                          "Da (surface): RMS surface distance / diag0", KBPS_AXIS,
+                          "surface Da vs rate")
+            if fig is not None:
+                save(fig, args.output, stem + "_rd_da_surface", formats, written)
+            picks = pick_per_frame(seq, by_label, chosen)
+            fig = per_frame_plot(seq, facts, picks, styles)
+            if fig is not None:
+                save(fig, args.output, stem + "_per_frame", formats, written)
+            representative = {l: nearest_median_rate(pts) for l, pts in by_label.items()}
+            save(stages_plot(seq, facts, by_label, representative, styles), args.output,
+                 stem + "_stages", formats, written)
+            save(chunks_plot(seq, facts, by_label), args.output, stem + "_chunks", formats,
+                 written)
+    except BadInput as e:
+        print("plot_rd.py: error: %s" % e, file=sys.stderr)
+        return 2
+    except OSError as e:
+        print("plot_rd.py: error: %s: %s" % (e.filename or args.output, e.strerror),
+              file=sys.stderr)
+        return 2
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

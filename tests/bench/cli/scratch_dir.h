@@ -1,0 +1,67 @@
+// Test helper of the CLI tests: a scratch folder per test case and process
+// (CTest may run cases in parallel) that runs a program with stdout and
+// stderr captured into files inside it.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace famc::test {
+
+struct RunResult {
+  int exit_status = -1;  // the program's exit status; -1 if it did not exit normally
+  std::string out;       // its stdout
+  std::string err;       // its stderr
+};
+
+class ScratchDir {
+ public:
+  // `prefix` names the folder under the system temp folder.
+  explicit ScratchDir(const std::string& prefix) {
+    dir_ = std::filesystem::temp_directory_path() /
+           (prefix + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    std::filesystem::create_directories(dir_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  // Writes `text` to <dir>/<name>; returns its path.
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return Path(name);
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  static std::string Slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  // Runs `'program' args` through the shell (args are shell text: quote paths).
+  RunResult Exec(const std::string& program, const std::string& args) const {
+    const std::string cmd = "'" + program + "' " + args + " > '" + Path("stdout.txt") + "' 2> '" +
+                            Path("stderr.txt") + "'";
+    const int raw = std::system(cmd.c_str());
+    RunResult r;
+    r.exit_status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = Slurp(Path("stdout.txt"));
+    r.err = Slurp(Path("stderr.txt"));
+    return r;
+  }
+
+ private:
+  static inline int counter_ = 0;
+  std::filesystem::path dir_;
+};
+
+}  // namespace famc::test

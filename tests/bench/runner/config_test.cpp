@@ -1,0 +1,170 @@
+// Sweep config validation (bench/runner/config.h): every error names the
+// config and the JSON path of the bad key.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "bench/runner/config.h"
+
+using namespace famc;
+
+namespace {
+
+// A valid config: two sequences, none + lift with a ladder + dct.
+FiguresJson Base() {
+  return FiguresJson::parse(R"({
+    "name": "t",
+    "sequences": [{"name": "a", "data": "cow", "frames": [0, 10]}, {"name": "b", "path": "x.md2"}],
+    "coders": [{"coder": "none"},
+               {"coder": "lift", "params": {"qAT": 10}, "ladder": {"qCoord": [4, 5, 6]}},
+               {"coder": "dct", "label": "dct8", "params": {"qDCT": 8}}]
+  })");
+}
+
+std::string ErrorOf(const FiguresJson& j) {
+  auto c = ParseConfig(j, "cfg.json");
+  REQUIRE_FALSE(c.ok());
+  CHECK(c.status().code() == StatusCode::kInvalidArgument);
+  CHECK(c.status().message().rfind("cfg.json: ", 0) == 0);  // starts with the file name
+  return c.status().message();
+}
+
+}  // namespace
+
+TEST_CASE("config: a valid config parses with its defaults", "[runner]") {
+  auto c = ParseConfig(Base(), "cfg.json");
+  INFO(c.status().ToString());
+  REQUIRE(c.ok());
+  CHECK(c->name == "t");
+  CHECK(c->fps == 25);
+  CHECK(c->threads == 0);
+  CHECK(c->repetitions == 1);
+  CHECK_FALSE(c->metrics.surface);
+  REQUIRE(c->sequences.size() == 2);
+  CHECK(c->sequences[0].frames == std::make_pair(0, 10));
+  CHECK_FALSE(c->sequences[1].frames.has_value());
+  REQUIRE(c->coders.size() == 3);
+  CHECK(c->coders[0].label == "none");
+  CHECK(c->coders[2].label == "dct8");
+  REQUIRE(c->coders[1].ladder.has_value());
+  CHECK(c->coders[1].ladder->key == "qCoord");
+  CHECK(c->coders[1].ladder->values == std::vector<double>{4, 5, 6});
+  CHECK(c->json == Base());
+}
+
+TEST_CASE("config: errors name the JSON path of the bad key", "[runner]") {
+  FiguresJson j = Base();
+  SECTION("unknown key in a sequence") {
+    j["sequences"][1]["frame"] = FiguresJson::array({0, 3});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].frame: unknown key"));
+  }
+  SECTION("unknown top-level key") {
+    j["repetition"] = 3;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("repetition: unknown key"));
+  }
+  SECTION("unknown coder") {
+    j["coders"][2]["coder"] = "dctt";
+    const std::string e = ErrorOf(j);
+    CHECK_THAT(e, Catch::Contains("coders[2].coder"));
+    CHECK_THAT(e, Catch::Contains("dctt"));
+  }
+  SECTION("unknown parameter in a ladder lists the known keys") {
+    j["coders"][1]["ladder"] = FiguresJson::parse(R"({"qCoordd": [4]})");
+    const std::string e = ErrorOf(j);
+    CHECK_THAT(e, Catch::Contains("coders[1].ladder.qCoordd"));
+    CHECK_THAT(e, Catch::Contains("qCoord, qAT"));
+  }
+  SECTION("unknown fixed parameter") {
+    j["coders"][2]["params"]["qdct"] = 8;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[2].params.qdct"));
+  }
+  SECTION("out-of-range ladder value names its index") {
+    j["coders"][1]["ladder"]["qCoord"] = FiguresJson::array({4, 5, 30});
+    const std::string e = ErrorOf(j);
+    CHECK_THAT(e, Catch::Contains("coders[1].ladder.qCoord[2]"));
+    CHECK_THAT(e, Catch::Contains("[1, 24]"));
+  }
+  SECTION("a fraction for an integer parameter") {
+    j["coders"][1]["ladder"]["qCoord"] = FiguresJson::array({4.5});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[1].ladder.qCoord[0]"));
+  }
+  SECTION("a string ladder value") {
+    j["coders"][1]["ladder"]["qCoord"] = FiguresJson::array({4, "5"});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[1].ladder.qCoord[1]: must be a number"));
+  }
+  SECTION("empty ladder") {
+    j["coders"][1]["ladder"]["qCoord"] = FiguresJson::array();
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[1].ladder.qCoord: must be a non-empty list"));
+  }
+  SECTION("two ladder keys") {
+    j["coders"][1]["ladder"]["qAT"] = FiguresJson::array({8});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[1].ladder: must be an object with exactly one key"));
+  }
+  SECTION("duplicate label") {
+    j["coders"][2]["label"] = "lift";
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[2].label: duplicate label 'lift'"));
+  }
+  SECTION("duplicate sequence name") {
+    j["sequences"][1]["name"] = "a";
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].name: duplicate sequence name"));
+  }
+  SECTION("both data and path") {
+    j["sequences"][0]["path"] = "x";
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[0]: needs exactly one of"));
+  }
+  SECTION("bad frame range") {
+    j["sequences"][0]["frames"] = FiguresJson::array({5, 5});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[0].frames"));
+  }
+  SECTION("wrong type") {
+    j["threads"] = "two";
+    CHECK_THAT(ErrorOf(j), Catch::Contains("threads: must be an integer"));
+  }
+  SECTION("anchor must be a label") {
+    j["anchor"] = "pca";
+    CHECK_THAT(ErrorOf(j), Catch::Contains("anchor: 'pca' is not the label"));
+  }
+  SECTION("missing name") {
+    j.erase("name");
+    CHECK_THAT(ErrorOf(j), Catch::Contains("name: required key is missing"));
+  }
+  SECTION("empty sequences") {
+    j["sequences"] = FiguresJson::array();
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences: must be a non-empty list"));
+  }
+  SECTION("a swept key also fixed") {
+    j["coders"][1]["params"]["qCoord"] = 4;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[1].params.qCoord: is also the swept ladder key"));
+  }
+  SECTION("two points with one descriptor") {
+    j["coders"][1]["ladder"]["qCoord"] = FiguresJson::array({4, 4});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("coders[1].ladder.qCoord[1]: the same coder descriptor"));
+  }
+}
+
+TEST_CASE("config: bad JSON names the file and the byte offset", "[runner]") {
+  auto j = ParseJsonText("{\"name\": }", "cfg.json");
+  REQUIRE_FALSE(j.ok());
+  CHECK_THAT(j.status().message(), Catch::StartsWith("cfg.json: invalid JSON at byte 10"));
+}
+
+TEST_CASE("config: points are planned in sequence then coder then ladder order", "[runner]") {
+  auto c = ParseConfig(Base(), "cfg.json");
+  REQUIRE(c.ok());
+  auto plan = PlanPoints(*c);
+  REQUIRE(plan.ok());
+  REQUIRE(plan->size() == 10);  // 2 sequences x (1 + 3 + 1)
+  const PlannedPoint& p = (*plan)[2];
+  CHECK(p.index == 2);
+  CHECK(p.sequence == "a");
+  CHECK(p.label == "lift");
+  CHECK(p.ladder_index == 1);
+  REQUIRE(p.swept.has_value());
+  CHECK(p.swept->first == "qCoord");
+  CHECK(p.swept->second == 5);
+  CHECK_THAT(p.descriptor, Catch::StartsWith("lift:qCoord=5,qAT=10,"));
+  CHECK((*plan)[0].descriptor == "none");
+  CHECK_FALSE((*plan)[0].swept.has_value());
+  CHECK((*plan)[5].sequence == "b");
+  CHECK((*plan)[9].label == "dct8");
+}

@@ -1,0 +1,262 @@
+// The runner (bench/runner/sweep.h) on two short slices of the Faerie MD2
+// model with the none and lift coders: interrupted + resumed, --jobs 2,
+// shards + merge, each equal to one uninterrupted run (figures compared,
+// timings and memory not); existing outputs are never overwritten.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "bench/runner/sha256.h"
+#include "bench/runner/sweep.h"
+#include "codec/core/file_io.h"
+#include "tests/bench/cli/scratch_dir.h"
+
+using namespace famc;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kFaerie = FAMC_DATA_DIR "/faerie/faerie.md2";
+
+using famc::test::ScratchDir;
+
+std::string Slurp(const std::string& path) { return ScratchDir::Slurp(path); }
+
+// 2 sequences x (none + lift at 2 ladder values) = 6 points.
+std::string WriteConfig(const ScratchDir& dir, const std::string& name = "cfg.json", const std::string& extra = "") {
+  INFO("the Faerie model is missing: run scripts/fetch-data.sh faerie (looked for " << kFaerie << ")");
+  REQUIRE(fs::exists(kFaerie));
+  const std::string path = dir.Path(name);
+  std::ofstream(path) << R"({"name": "t", "threads": 1)" << extra << R"(,
+    "sequences": [{"name": "f0", "path": ")" << kFaerie << R"(", "frames": [0, 16]},
+                  {"name": "f1", "path": ")" << kFaerie << R"(", "frames": [16, 32]}],
+    "coders": [{"coder": "none"}, {"coder": "lift", "params": {"clusters": 4}, "ladder": {"qCoord": [4, 6]}}]})";
+  return path;
+}
+
+SweepOptions Options(const std::string& config, const std::string& output) {
+  SweepOptions o;
+  o.config_path = config;
+  o.output_path = output;
+  return o;
+}
+
+SweepSummary MustRun(const SweepOptions& o) {
+  auto s = RunSweep(o);
+  INFO(s.status().ToString());
+  REQUIRE(s.ok());
+  return *s;
+}
+
+ResultsFile MustRead(const std::string& path) {
+  auto r = ReadResultsFile(path);
+  INFO(r.status().ToString());
+  REQUIRE(r.ok());
+  return *r;
+}
+
+// Same points (identity, order, figures) and sequences; timings may differ.
+void RequireSameFigures(const ResultsFile& a, const ResultsFile& b) {
+  REQUIRE(a.points.size() == b.points.size());
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    INFO("point " << i << ": " << a.points[i].sequence << " " << a.points[i].descriptor);
+    CHECK(SameFigures(a.points[i], b.points[i]));
+  }
+  REQUIRE(a.sequences.size() == b.sequences.size());
+  for (size_t i = 0; i < a.sequences.size(); ++i) CHECK(ToJson(a.sequences[i]).dump() == ToJson(b.sequences[i]).dump());
+  CHECK(a.config == b.config);
+  CHECK(a.provenance.config_sha256 == b.provenance.config_sha256);
+}
+
+}  // namespace
+
+TEST_CASE("sweep: a run measures every point against the input in config order", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir);
+  const SweepSummary s = MustRun(Options(config, dir.Path("out.json")));
+  CHECK(s.planned == 6);
+  CHECK(s.finished == 6);
+  CHECK_FALSE(s.interrupted);
+  const ResultsFile r = MustRead(dir.Path("out.json"));
+  REQUIRE(r.points.size() == 6);
+  CHECK(r.points[0].descriptor == "none");
+  CHECK(r.points[0].sequence == "f0");
+  CHECK(r.points[1].swept->second == 4);
+  CHECK(r.points[2].swept->second == 6);
+  CHECK(r.points[3].sequence == "f1");
+  // lift at 6 bits is closer to the input than at 4 bits, and costs more.
+  CHECK(r.points[2].distortion.kg < r.points[1].distortion.kg);
+  CHECK(r.points[2].rate.bytes > r.points[1].rate.bytes);
+  CHECK(r.points[1].rate.bytes == r.points[1].rate.bytes_by_chunk[0] + r.points[1].rate.bytes_by_chunk[1] +
+                                      r.points[1].rate.bytes_by_chunk[2] + r.points[1].rate.bytes_by_chunk[3] +
+                                      r.points[1].rate.bytes_by_chunk[4] + r.points[1].rate.bytes_by_chunk[5] +
+                                      r.points[1].rate.bytes_by_chunk[6]);
+  CHECK_FALSE(r.points[1].timings.stages.empty());
+  CHECK(r.points[1].peak_rss_bytes > 0);
+  CHECK(r.points[1].distortion.per_frame_rmse.size() == 16);
+  REQUIRE(r.sequences.size() == 2);
+  CHECK(r.sequences[1].facts.num_frames == 16);
+  CHECK(r.sequences[0].input_sha256 != r.sequences[1].input_sha256);
+  CHECK(r.sequences[0].input_sha256.size() == 64);
+  CHECK(r.provenance.shard == "1/1");
+  CHECK(r.provenance.threads == 1);
+  const std::string bytes = Slurp(config);
+  CHECK(r.provenance.config_sha256 ==
+        Sha256Hex(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size())));
+}
+
+TEST_CASE("sweep: an interrupted sweep resumed equals an uninterrupted one", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir);
+  MustRun(Options(config, dir.Path("full.json")));
+
+  std::atomic<bool> cancel{false};
+  SweepOptions o = Options(config, dir.Path("part.json"));
+  o.cancel = &cancel;
+  o.on_point_saved = [&](size_t done) {
+    if (done == 2) cancel = true;
+  };
+  const SweepSummary first = MustRun(o);
+  CHECK(first.interrupted);
+  CHECK(first.finished == 2);
+  CHECK(MustRead(dir.Path("part.json")).points.size() == 2);  // finished points are on disk
+
+  SweepOptions again = Options(config, dir.Path("part.json"));
+  again.resume = true;
+  const SweepSummary second = MustRun(again);
+  CHECK(second.already_present == 2);
+  CHECK(second.finished == 4);
+  CHECK_FALSE(second.interrupted);
+  RequireSameFigures(MustRead(dir.Path("full.json")), MustRead(dir.Path("part.json")));
+}
+
+TEST_CASE("sweep: --jobs 2 gives the same results as --jobs 1", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir);
+  MustRun(Options(config, dir.Path("one.json")));
+  SweepOptions o = Options(config, dir.Path("two.json"));
+  o.jobs = 2;
+  MustRun(o);
+  const ResultsFile one = MustRead(dir.Path("one.json")), two = MustRead(dir.Path("two.json"));
+  RequireSameFigures(one, two);
+  for (size_t i = 0; i < one.points.size(); ++i) CHECK(one.points[i].descriptor == two.points[i].descriptor);
+}
+
+TEST_CASE("sweep: two shards merged equal one run", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir);
+  MustRun(Options(config, dir.Path("all.json")));
+  for (int i = 1; i <= 2; ++i) {
+    SweepOptions o = Options(config, dir.Path("s" + std::to_string(i) + ".json"));
+    o.shard_index = i;
+    o.shard_count = 2;
+    CHECK(MustRun(o).selected == 3);
+  }
+  CHECK(MustRead(dir.Path("s2.json")).provenance.shard == "2/2");
+  MergeOptions m;
+  m.inputs = {dir.Path("s2.json"), dir.Path("s1.json")};
+  m.output_path = dir.Path("merged.json");
+  auto merged = MergeResultsFiles(m);
+  INFO(merged.status().ToString());
+  REQUIRE(merged.ok());
+  const ResultsFile back = MustRead(dir.Path("merged.json"));
+  RequireSameFigures(MustRead(dir.Path("all.json")), back);
+  CHECK(back.provenance.shard == "merged");
+  REQUIRE(back.provenance.merged_from.size() == 2);
+  CHECK(back.provenance.merged_from[0].shard == "2/2");
+
+  // A point present twice with identical figures merges; doctored figures do not.
+  m.inputs = {dir.Path("all.json"), dir.Path("s1.json")};
+  m.output_path = dir.Path("again.json");
+  CHECK(MergeResultsFiles(m).ok());
+  FiguresJson doctored = ToJson(MustRead(dir.Path("s1.json")));
+  doctored["points"][0]["rate"]["bytes"] = 1;
+  REQUIRE(WriteFileAtomic(dir.Path("bad.json"), doctored.dump()).ok());
+  m.inputs = {dir.Path("all.json"), dir.Path("bad.json")};
+  auto clash = MergeResultsFiles(m);
+  REQUIRE_FALSE(clash.ok());
+  CHECK_THAT(clash.status().message(), Catch::Contains("with different figures"));
+}
+
+TEST_CASE("sweep: an existing output is refused without resume and left unchanged", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir);
+  std::ofstream(dir.Path("out.json")) << "precious";
+  auto s = RunSweep(Options(config, dir.Path("out.json")));
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.status().code() == StatusCode::kInvalidArgument);
+  CHECK_THAT(s.status().message(), Catch::Contains("use --resume"));
+  CHECK(Slurp(dir.Path("out.json")) == "precious");
+}
+
+TEST_CASE("sweep: resume refuses an output made from another config", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string a = WriteConfig(dir, "a.json");
+  const std::string b = WriteConfig(dir, "b.json", R"(, "fps": 30)");
+  SweepOptions o = Options(a, dir.Path("out.json"));
+  o.filter = "f0/none";
+  MustRun(o);
+  const std::string before = Slurp(dir.Path("out.json"));
+  SweepOptions other = Options(b, dir.Path("out.json"));
+  other.resume = true;
+  auto s = RunSweep(other);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.status().message(), Catch::Contains("provenance.config_sha256"));
+  CHECK(Slurp(dir.Path("out.json")) == before);
+}
+
+TEST_CASE("merge: results of different configs are refused unless forced", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  SweepOptions a = Options(WriteConfig(dir, "a.json"), dir.Path("a_out.json"));
+  a.filter = "f0/none";
+  MustRun(a);
+  SweepOptions b = Options(WriteConfig(dir, "b.json", R"(, "repetitions": 2)"), dir.Path("b_out.json"));
+  b.filter = "f1/none";
+  MustRun(b);
+  MergeOptions m;
+  m.inputs = {dir.Path("a_out.json"), dir.Path("b_out.json")};
+  m.output_path = dir.Path("m.json");
+  auto refused = MergeResultsFiles(m);
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.status().message(), Catch::Contains("provenance.config_sha256"));
+  CHECK_THAT(refused.status().message(), Catch::Contains("b_out.json"));
+  CHECK_FALSE(fs::exists(dir.Path("m.json")));
+  m.force = true;
+  auto forced = MergeResultsFiles(m);
+  INFO(forced.status().ToString());
+  REQUIRE(forced.ok());
+  CHECK(forced->points.size() == 2);
+  CHECK(forced->provenance.merged_from.size() == 2);
+  CHECK(forced->points[1].timings.repetitions == 2);
+}
+
+TEST_CASE("sweep: --filter and --shard select points and a filter matching nothing is an error", "[runner]") {
+  CHECK(GlobMatch("*", ""));
+  CHECK(GlobMatch("cow*", "cow100"));
+  CHECK(GlobMatch("*w1*", "cow100"));
+  CHECK_FALSE(GlobMatch("cow", "cow100"));
+  CHECK(MatchFilter("*/lift", "cow100", "lift"));
+  CHECK_FALSE(MatchFilter("faerie/*", "cow100", "lift"));
+  int i = 0, n = 0;
+  CHECK(ParseShard("2/3", &i, &n).ok());
+  CHECK((i == 2 && n == 3));
+  CHECK_FALSE(ParseShard("0/3", &i, &n).ok());
+  CHECK_FALSE(ParseShard("4/3", &i, &n).ok());
+  CHECK_FALSE(ParseShard("2/3x", &i, &n).ok());
+
+  ScratchDir dir("famc_sweep");
+  SweepOptions o = Options(WriteConfig(dir), dir.Path("out.json"));
+  o.filter = "*/none";
+  CHECK(MustRun(o).finished == 2);
+  o.output_path = dir.Path("none.json");
+  o.filter = "nope/*";
+  auto s = RunSweep(o);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.status().message(), Catch::Contains("no point of 6 matches"));
+  CHECK_FALSE(fs::exists(dir.Path("none.json")));
+}
