@@ -1,16 +1,23 @@
 #!/usr/bin/env bash
 # The main job of the README: installs what is missing, builds famcbench
-# (Release), obtains the sequences, prints `famcbench info` for each and runs
-# an encode -> bytes -> decode -> metrics round trip with the `none` coder.
-# (The runner issue turns this into the paper's RD sweep.)
+# (Release), obtains the sequences, runs the paper sweep (configs/paper.json:
+# Chicken and Cow, every registered residual coder over its RD ladder), and
+# writes the results, the BD-rate tables and the plots.
 #
 #   scripts/run.sh             build folder: build/ (override: FAMC_BUILD_DIR)
-#                              outputs: build/run/ (override: FAMC_RUN_DIR)
+#                              outputs: results/paper/ (override: FAMC_RESULTS_DIR)
+#                              config: configs/paper.json (override: FAMC_CONFIG)
+#
+# The sweep writes into a fresh temporary file next to the outputs; only a
+# finished run replaces results/paper/results.json, so a failed or
+# interrupted run leaves the previous results as they were.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${FAMC_BUILD_DIR:-$ROOT/build}"
-OUT="${FAMC_RUN_DIR:-$BUILD/run}"
+OUT="${FAMC_RESULTS_DIR:-$ROOT/results/paper}"
+CONFIG="${FAMC_CONFIG:-$ROOT/configs/paper.json}"
 JOBS="${FAMC_JOBS:-2}"
+START=$(date +%s)
 
 "$ROOT/scripts/install-deps.sh"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DFAMC_DATA_DIR="$ROOT/data" >/dev/null
@@ -19,15 +26,36 @@ cmake --build "$BUILD" -j"$JOBS" --target famcbench
 
 FAMC="$BUILD/bench/cli/famcbench"
 mkdir -p "$OUT"
-for seq in chicken cow dance horse-gallop crane faerie/faerie.md2; do
-  echo "== famcbench info data/$seq"
-  "$FAMC" info "$ROOT/data/$seq"
-done
+TMP="$(mktemp -d "$OUT/.run.XXXXXX")"
+trap 'rm -rf "$TMP"' EXIT
 
-echo "== round trip with the none coder on cow"
-"$FAMC" encode "$ROOT/data/cow" -o "$OUT/cow.none.famc" --coder none
-"$FAMC" info "$OUT/cow.none.famc"
-"$FAMC" decode "$OUT/cow.none.famc" -o "$OUT/cow.none.decoded.pc2"
-"$FAMC" metrics "$ROOT/data/cow" "$OUT/cow.none.famc" --json > "$OUT/cow.none.metrics.json"
-"$FAMC" metrics "$ROOT/data/cow" "$OUT/cow.none.decoded.pc2"
-echo "run: outputs in $OUT"
+echo "== famcbench sweep $CONFIG (--jobs $JOBS)"
+"$FAMC" sweep "$CONFIG" -o "$TMP/results.json" --jobs "$JOBS" --data-dir "$ROOT/data"
+
+echo "== BD-rate against the config's anchor (da_vertex and kg vs kbps)"
+{
+  "$FAMC" compare "$TMP/results.json" --metric da_vertex
+  echo
+  "$FAMC" compare "$TMP/results.json" --metric kg
+} | tee "$TMP/bdrate.txt"
+"$FAMC" compare "$TMP/results.json" --metric da_vertex --json > "$TMP/bdrate.json"
+
+ANCHORS="$ROOT/../shared/anchors/openfamc_rd.json"
+if [ -f "$ANCHORS" ]; then
+  echo "== BD-rate against the MPEG FAMC reference software ($ANCHORS)"
+  /usr/bin/python3 "$ROOT/scripts/anchor_bdrate.py" "$TMP/results.json" "$ANCHORS" "$FAMC" \
+    -o "$TMP/bdrate_vs_reference.md"
+else
+  echo "== no $ANCHORS: BD-rate against the MPEG reference skipped"
+fi
+
+echo "== plots"
+/usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMP/results.json" -o "$TMP/plots" --formats png
+
+# Everything succeeded: replace the previous outputs.
+rm -rf "$OUT/plots"
+for f in results.json bdrate.txt bdrate.json bdrate_vs_reference.md; do
+  [ -f "$TMP/$f" ] && mv -f "$TMP/$f" "$OUT/$f"
+done
+mv "$TMP/plots" "$OUT/plots"
+echo "run: $(( $(date +%s) - START )) s; results in $OUT (results.json, bdrate.txt, bdrate.json, plots/)"

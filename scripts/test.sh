@@ -2,7 +2,11 @@
 # The test command of the README (and of .ci/run): installs what is missing,
 # fetches the data the integration tests read, builds the whole project with
 # AddressSanitizer + UndefinedBehaviorSanitizer and runs every test through
-# ctest. Any test failure or sanitizer report fails it (non-zero exit).
+# ctest, then the RD regression gate: configs/ci.json swept with the same
+# (sanitized) famcbench and `famcbench check` against the committed
+# results/reference/ci.json (bytes and distortion within the tolerances of
+# results/reference/tolerances.json, both ways; BD-rates not lost). Any test
+# failure, sanitizer report or gate failure fails it (non-zero exit).
 #
 #   scripts/test.sh            build folder: build-asan/ (override: FAMC_TEST_BUILD_DIR)
 set -euo pipefail
@@ -22,3 +26,11 @@ export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:chec
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 cd "$BUILD"
 ctest --output-on-failure -j"$JOBS" --timeout 900
+
+echo "== RD regression gate: configs/ci.json against results/reference/ci.json"
+GATE="$(mktemp -d)"
+trap 'rm -rf "$GATE"' EXIT
+"$BUILD/bench/cli/famcbench" sweep "$ROOT/configs/ci.json" -o "$GATE/ci.json" --jobs "$JOBS" \
+  --data-dir "$ROOT/data"
+"$BUILD/bench/cli/famcbench" check "$GATE/ci.json" --against "$ROOT/results/reference/ci.json" \
+  --tolerances "$ROOT/results/reference/tolerances.json"

@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""BD-rate of famcbench's dct and lift curves against the MPEG FAMC reference
+software's measured curves (../shared/anchors/openfamc_rd.json, issue 3 §5).
+
+Rate: stream bytes without frame 0 on both sides (the reference writes its
+first-frame mesh to a separate file; famcbench's frame-0 chunk is left out);
+error: kg (frame-centroid KG, DESIGN.md §7). The reference curve of a mode is
+its 30-cluster, one-segment, qAT 12 ladder, as in the issue's table. The BD-rate
+itself is computed by `famcbench bdrate --error` (pchip), so there is one
+implementation of it.
+
+usage: anchor_bdrate.py RESULTS.json ANCHORS.json FAMCBENCH [-o TABLE.md]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+SEQUENCES = {"chicken": "chickenCrossing", "cow": "pcow"}
+MODES = {"dct": "dct", "lift": "lifting"}
+
+
+def fail(msg):
+    print(f"anchor_bdrate.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("results")
+    ap.add_argument("anchors")
+    ap.add_argument("famcbench")
+    ap.add_argument("-o", "--output", help="markdown table to write (default: stdout only)")
+    args = ap.parse_args()
+    results = load(args.results)
+    anchors = load(args.anchors)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for seq, ref_seq in SEQUENCES.items():
+            for label, mode in MODES.items():
+                ours = [p for p in results.get("points", [])
+                        if p.get("sequence") == seq and p.get("label") == label]
+                ref = [r for r in anchors if r.get("sequence") == ref_seq and r.get("transform") == mode
+                       and r.get("clusters") == 30 and r.get("sizeAnimSeg") == -1 and r.get("qAT") == 12]
+                if not ours or not ref:
+                    continue
+                a = os.path.join(tmp, f"{seq}_{label}_ref.csv")
+                t = os.path.join(tmp, f"{seq}_{label}_ours.csv")
+                with open(a, "w") as f:
+                    f.write("bytes,kg\n")
+                    for r in ref:
+                        f.write(f"{r['bytes']},{r['kg_frame_centroid']}\n")
+                with open(t, "w") as f:
+                    f.write("bytes,kg\n")
+                    for p in ours:
+                        rate = p["rate"]
+                        f.write(f"{rate['bytes'] - rate['bytes_frame0']},{p['distortion']['kg']}\n")
+                run = subprocess.run([args.famcbench, "bdrate", "--error", "--json", a, t],
+                                     capture_output=True, text=True)
+                if run.returncode != 0:
+                    fail(f"famcbench bdrate for {seq}/{label}: {run.stderr.strip()}")
+                bd = json.loads(run.stdout)
+                rows.append((seq, label, len(ref), len(ours), bd))
+    if not rows:
+        fail(f"{args.results}: no chicken/cow dct or lift curve to compare")
+    lines = ["| sequence | coder | reference points | our points | BD-rate vs reference (kg, bytes w/o frame 0) | quality overlap |",
+             "|---|---|---:|---:|---:|---:|"]
+    for seq, label, n_ref, n_ours, bd in rows:
+        m = bd["results"][0]
+        rate = m.get("bd_rate_percent")
+        overlap = m.get("overlap_fraction")
+        rate_s = "n/a" if rate is None else f"{rate:+.1f} %"
+        ov_s = "n/a" if overlap is None else f"{100 * overlap:.0f} %"
+        lines.append(f"| {seq} | {label} | {n_ref} | {n_ours} | {rate_s} | {ov_s} |")
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if args.output:
+        tmp_out = args.output + ".tmp"
+        with open(tmp_out, "w") as f:
+            f.write(text)
+        os.replace(tmp_out, args.output)
+
+
+if __name__ == "__main__":
+    main()
