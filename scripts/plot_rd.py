@@ -162,7 +162,9 @@ def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what
     ax.set_title(title(seq, facts, what), fontsize=12)
     ax.grid(True, which="major", alpha=0.45)
     ax.grid(True, which="minor", alpha=0.15)
-    ax.legend(fontsize=9, loc="best", framealpha=0.9)
+    # Below the axes: full descriptors are long and would hide the curves.
+    ax.legend(fontsize=8.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=1,
+              framealpha=0.9)
     return fig
 
 

@@ -33,12 +33,13 @@ echo "== famcbench sweep $CONFIG (--jobs $JOBS)"
 "$FAMC" sweep "$CONFIG" -o "$TMP/results.json" --jobs "$JOBS" --data-dir "$ROOT/data"
 
 echo "== BD-rate against the config's anchor (da_vertex and kg vs kbps)"
-{
-  "$FAMC" compare "$TMP/results.json" --metric da_vertex
-  echo
-  "$FAMC" compare "$TMP/results.json" --metric kg
-} | tee "$TMP/bdrate.txt"
-"$FAMC" compare "$TMP/results.json" --metric da_vertex --json > "$TMP/bdrate.json"
+# From inside the run folder, so the tables name "results.json", not a temporary path.
+(
+  cd "$TMP"
+  { "$FAMC" compare results.json --metric da_vertex; echo; "$FAMC" compare results.json --metric kg; } |
+    tee bdrate.txt
+  "$FAMC" compare results.json --metric da_vertex --json > bdrate.json
+)
 
 ANCHORS="$ROOT/../shared/anchors/openfamc_rd.json"
 if [ -f "$ANCHORS" ]; then

@@ -48,8 +48,10 @@ Provenance CurrentProvenance() {
     while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
     if (IsHex40(out)) {
       p.git_commit = out;
-      // Untracked files count as dirty too: a new source file changes the build.
-      if (RunCapture(git + "status --porcelain 2>/dev/null", &out)) p.git_dirty = !out.empty();
+      // Untracked files count as dirty too (a new source file changes the
+      // build), except under results/, where sweeps write their outputs.
+      if (RunCapture(git + "status --porcelain -- . ':(exclude)results' 2>/dev/null", &out))
+        p.git_dirty = !out.empty();
     }
   }
   return p;

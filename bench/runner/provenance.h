@@ -22,7 +22,7 @@ struct MergedFrom {
 
 struct Provenance {
   std::string git_commit = "unknown";  // 40 hex digits of HEAD, or "unknown" (no git / no checkout)
-  bool git_dirty = false;              // `git status --porcelain` printed anything
+  bool git_dirty = false;              // `git status --porcelain` printed anything outside results/
   std::string compiler;                // "GNU 12.2.0" (CMake compiler id and version)
   std::string flags;                   // CMAKE_CXX_FLAGS + build-type flags (+ sanitizer flags)
   std::string build_type;              // CMAKE_BUILD_TYPE, "Release"
