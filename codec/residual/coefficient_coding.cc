@@ -119,6 +119,10 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const Coeff
     }
   }
   const std::vector<uint8_t> coded = enc.Finish();
+  // The coded length, so a cut or padded payload is always detected (an
+  // arithmetic stream's last bytes are not always needed to decode it).
+  const uint32_t n = static_cast<uint32_t>(coded.size());
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(n >> (8 * i)));
   out.insert(out.end(), coded.begin(), coded.end());
   return out;
 }
@@ -126,9 +130,16 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const Coeff
 Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
                           const std::string& name, IntSignalBlock* out) {
   const int classes = bands.num_bands * 3 * kNeighbourhoods;
-  if (bytes.size() < static_cast<size_t>(classes))
+  if (bytes.size() < static_cast<size_t>(classes) + 4)
     return CorruptStreamError(name + ": coefficient payload has " + std::to_string(bytes.size()) +
-                              " bytes, fewer than its " + std::to_string(classes) + " order bytes");
+                              " bytes, fewer than its " + std::to_string(classes) +
+                              " order bytes and length");
+  uint32_t coded_size = 0;
+  for (int i = 0; i < 4; ++i) coded_size |= uint32_t{bytes[static_cast<size_t>(classes + i)]} << (8 * i);
+  if (coded_size != bytes.size() - static_cast<size_t>(classes) - 4)
+    return CorruptStreamError(name + ": coefficient payload announces " + std::to_string(coded_size) +
+                              " coded bytes, " + std::to_string(bytes.size() - static_cast<size_t>(classes) - 4) +
+                              " follow (truncated or padded)");
   if (static_cast<size_t>(out->rows()) != bands.band_of_row.size())
     return InternalError(name + ": coefficient block has the wrong number of rows");
   std::vector<UegConfig> configs;
@@ -140,7 +151,7 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
     configs.push_back(ConfigFor(bytes[static_cast<size_t>(i)]));
   }
   std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
-  ArithmeticDecoder dec(bytes.subspan(static_cast<size_t>(classes)), name);
+  ArithmeticDecoder dec(bytes.subspan(static_cast<size_t>(classes) + 4), name);
   IntSignalBlock& b = *out;
   for (Eigen::Index r = 0; r < b.rows(); ++r) {
     const int band = bands.band_of_row[static_cast<size_t>(r)];

@@ -11,9 +11,10 @@
 // order = band order), each with EncodeSigned (significance, UEG-k of |v|-1,
 // sign in bypass).
 //
-// Payload: (num_bands x 3 x 8) bytes, the UEG order k of each (band,
-// coordinate, neighbourhood) class, chosen by the encoder from the mean magnitude; then the arithmetic
-// coded values. The decoder needs N, C and the bands from its own side.
+// Payload: (num_bands x 3 x 8) bytes, the Rice split b of each (band,
+// coordinate, neighbourhood) class, chosen by the encoder from the mean magnitude; u32 LE
+// length of the arithmetic stream (checked: a cut or padded payload is an
+// error); then the arithmetic coded values. The decoder needs N, C and the bands from its own side.
 #pragma once
 
 #include <cstdint>

@@ -22,7 +22,7 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
   out.reconstruction.resize(residual.rows(), residual.cols());
   for (int j = 0; j < 3; ++j) {
     ASSIGN_OR_RETURN(const FamcLiftQuantizer quant,
-                     FamcLiftQuantizer::Fit(ComponentValues(residual, j), bits));
+                     FamcLiftQuantizer::FitZeroOnGrid(ComponentValues(residual, j), bits));
     w.PutF64LE(quant.min());
     w.PutF64LE(quant.max());
     const int32_t zero = quant.QuantizeValue(0.0);

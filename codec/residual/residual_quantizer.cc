@@ -1,6 +1,7 @@
 #include "codec/residual/residual_quantizer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace famc {
@@ -74,6 +75,20 @@ StatusOr<FamcLiftQuantizer> FamcLiftQuantizer::Fit(StridedValues values, int bit
     if (i == 0 || v > hi) hi = v;
   }
   return FamcLiftQuantizer(lo, hi, bits);
+}
+
+StatusOr<FamcLiftQuantizer> FamcLiftQuantizer::FitZeroOnGrid(StridedValues values, int bits) {
+  ASSIGN_OR_RETURN(const FamcLiftQuantizer plain, Fit(values, bits));
+  const double lo = plain.min(), hi = plain.max();
+  const int32_t levels = plain.max_level();
+  if (levels < 2 || !(lo < 0 && hi > 0)) return plain;
+  const double step = (hi - lo) / (levels - 1);
+  const double start = std::floor(lo / step) * step;
+  const double end = start + levels * step;
+  // Rounding could leave the end a hair below hi; the plain fit is then
+  // the safe choice (it never happens for ranges of sane magnitude).
+  if (!(start <= lo && end >= hi) || !std::isfinite(end)) return plain;
+  return FamcLiftQuantizer(start, end, bits);
 }
 
 StatusOr<FamcLiftQuantizer> FamcLiftQuantizer::FromParameters(double min, double max, int bits) {

@@ -104,6 +104,15 @@ class FamcLiftQuantizer {
  public:
   // Encoder side: min and max of `values` (an empty view gives [0, 0]).
   static StatusOr<FamcLiftQuantizer> Fit(StridedValues values, int bits);
+  // Encoder side, zero on the level grid: when the values straddle 0 and
+  // bits >= 2, step = (max - min) / (2^bits - 2) and the range starts at
+  // floor(min / step)·step, so [min, max] stays covered (one level spare)
+  // and 0 is a reconstruction level. With the plain Fit, 0 falls anywhere
+  // between two levels: near-zero residuals (most of a skinning residual)
+  // then flip between them from frame to frame, and the lifting turns that
+  // into detail coefficients of ±1 everywhere (measured: Chicken qCoord 5
+  // cost 2.8x its qCoord 4). The stream is the same format (min, max).
+  static StatusOr<FamcLiftQuantizer> FitZeroOnGrid(StridedValues values, int bits);
   // Decoder side: finite min <= max.
   static StatusOr<FamcLiftQuantizer> FromParameters(double min, double max, int bits);
 

@@ -34,7 +34,9 @@ TEST_CASE("lift coder: decode equals the encoder reconstruction, error within ha
         double lo = 1e300, hi = -1e300;
         for (int t = 0; t < n; ++t)
           for (int c = j; c < 15; c += 3) lo = std::min(lo, r(t, c)), hi = std::max(hi, r(t, c));
-        const double half_step = 0.5 * (hi - lo) / ((1 << bits) - 1);
+        // FitZeroOnGrid: one spare level when bits >= 2 (residual_quantizer.h).
+        const int levels = (1 << bits) - 1;
+        const double half_step = 0.5 * (hi - lo) / (levels >= 2 ? levels - 1 : levels);
         for (int t = 0; t < n; ++t)
           for (int c = j; c < 15; c += 3) REQUIRE(std::abs((*dec)(t, c) - r(t, c)) <= half_step * (1 + 1e-9) + 1e-15);
       }

@@ -135,6 +135,40 @@ TEST_CASE("residual_quantizer: FAMC Lift range, peak error and monotonicity", "[
   CHECK(q5->step() < q4->step() * 0.52);
 }
 
+TEST_CASE("residual_quantizer: FAMC Lift zero-on-grid fit covers the range with 0 as a level", "[residual]") {
+  std::vector<double> v = RandomValues(3000, -3.0, 7.0, 5);
+  const double lo = *std::min_element(v.begin(), v.end());
+  const double hi = *std::max_element(v.begin(), v.end());
+  for (int bits = 2; bits <= 16; ++bits) {
+    INFO("bits = " << bits);
+    auto q = FamcLiftQuantizer::FitZeroOnGrid(AllValues(v), bits);
+    REQUIRE(q.ok());
+    const int32_t levels = (1 << bits) - 1;
+    CHECK(q->min() <= lo);
+    CHECK(q->max() >= hi);
+    CHECK(q->step() == Approx((hi - lo) / (levels - 1)));
+    // 0 reconstructs to 0 (up to rounding), so values near 0 do not flip.
+    CHECK(std::abs(q->DequantizeValue(q->QuantizeValue(0.0))) <= 1e-9 * (hi - lo));
+    CHECK(q->QuantizeValue(1e-6 * q->step()) == q->QuantizeValue(-1e-6 * q->step()));
+    std::vector<int32_t> lv(v.size());
+    REQUIRE(QuantizeAll(*q, AllValues(v), lv).ok());
+    for (size_t i = 0; i < v.size(); ++i)
+      REQUIRE(std::abs(q->DequantizeValue(lv[i]) - v[i]) <= q->step() / 2 * (1 + 1e-9));
+    // The decoder rebuilds the same quantizer from the transmitted range.
+    auto d = FamcLiftQuantizer::FromParameters(q->min(), q->max(), bits);
+    REQUIRE(d.ok());
+    CHECK(d->step() == q->step());
+  }
+  // One-sided values and 1 bit: the plain fit.
+  std::vector<double> pos = RandomValues(100, 1.0, 2.0, 6);
+  auto a = FamcLiftQuantizer::FitZeroOnGrid(AllValues(pos), 6);
+  auto b = FamcLiftQuantizer::Fit(AllValues(pos), 6);
+  CHECK(a->min() == b->min());
+  CHECK(a->max() == b->max());
+  auto one = FamcLiftQuantizer::FitZeroOnGrid(AllValues(v), 1);
+  CHECK(one->min() == lo);
+}
+
 TEST_CASE("residual_quantizer: FAMC Lift degenerate and bad input", "[residual]") {
   const std::vector<double> flat(40, 2.75);
   auto q = FamcLiftQuantizer::Fit(AllValues(flat), 12);
