@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "codec/core/byte_io.h"
 #include "codec/entropy/arithmetic_decoder.h"
 #include "codec/entropy/arithmetic_encoder.h"
 #include "codec/entropy/binarization.h"
@@ -119,12 +120,13 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const Coeff
     }
   }
   const std::vector<uint8_t> coded = enc.Finish();
+  ByteWriter w;
+  w.PutBytes(out);
   // The coded length, so a cut or padded payload is always detected (an
   // arithmetic stream's last bytes are not always needed to decode it).
-  const uint32_t n = static_cast<uint32_t>(coded.size());
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(n >> (8 * i)));
-  out.insert(out.end(), coded.begin(), coded.end());
-  return out;
+  w.PutU32LE(static_cast<uint32_t>(coded.size()));
+  w.PutBytes(coded);
+  return w.Take();
 }
 
 Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
@@ -134,24 +136,28 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
     return CorruptStreamError(name + ": coefficient payload has " + std::to_string(bytes.size()) +
                               " bytes, fewer than its " + std::to_string(classes) +
                               " order bytes and length");
+  ByteReader reader(bytes, name);
+  std::span<const uint8_t> splits, coded;
   uint32_t coded_size = 0;
-  for (int i = 0; i < 4; ++i) coded_size |= uint32_t{bytes[static_cast<size_t>(classes + i)]} << (8 * i);
-  if (coded_size != bytes.size() - static_cast<size_t>(classes) - 4)
+  RETURN_IF_ERROR(reader.GetSpan(static_cast<size_t>(classes), &splits));
+  RETURN_IF_ERROR(reader.GetU32LE(&coded_size));
+  if (coded_size != reader.remaining())
     return CorruptStreamError(name + ": coefficient payload announces " + std::to_string(coded_size) +
-                              " coded bytes, " + std::to_string(bytes.size() - static_cast<size_t>(classes) - 4) +
+                              " coded bytes, " + std::to_string(reader.remaining()) +
                               " follow (truncated or padded)");
+  RETURN_IF_ERROR(reader.GetSpan(reader.remaining(), &coded));
   if (static_cast<size_t>(out->rows()) != bands.band_of_row.size())
     return InternalError(name + ": coefficient block has the wrong number of rows");
   std::vector<UegConfig> configs;
   for (int i = 0; i < classes; ++i) {
-    if (bytes[static_cast<size_t>(i)] > kMaxCoefficientOrder)
-      return CorruptStreamError(name + ": byte " + std::to_string(i) + ": UEG order " +
-                                std::to_string(bytes[static_cast<size_t>(i)]) + " above " +
-                                std::to_string(kMaxCoefficientOrder));
-    configs.push_back(ConfigFor(bytes[static_cast<size_t>(i)]));
+    const uint8_t split = splits[static_cast<size_t>(i)];
+    if (split > kMaxCoefficientOrder)
+      return CorruptStreamError(name + ": byte " + std::to_string(i) + ": Rice split " +
+                                std::to_string(split) + " above " + std::to_string(kMaxCoefficientOrder));
+    configs.push_back(ConfigFor(split));
   }
   std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
-  ArithmeticDecoder dec(bytes.subspan(static_cast<size_t>(classes) + 4), name);
+  ArithmeticDecoder dec(coded, name);
   IntSignalBlock& b = *out;
   for (Eigen::Index r = 0; r < b.rows(); ++r) {
     const int band = bands.band_of_row[static_cast<size_t>(r)];

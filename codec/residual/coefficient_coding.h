@@ -44,7 +44,7 @@ CoefficientBands DctBands(int n);
 // (lifting_transform.h LiftingSubbands).
 CoefficientBands LiftingBands(int n);
 
-// Largest UEG order the coder writes or accepts [bits].
+// Largest Rice split the coder writes or accepts [bits].
 inline constexpr int kMaxCoefficientOrder = 24;
 
 // Codes `block` (N x C, N = bands.band_of_row.size()).
@@ -52,7 +52,7 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const Coeff
 
 // Decodes into `out`, which the caller has sized N x C (N =
 // bands.band_of_row.size()). kCorruptStream, prefixed with `name`, on a short
-// payload, an order above kMaxCoefficientOrder or a bad arithmetic stream
+// payload, a Rice split above kMaxCoefficientOrder or a bad arithmetic stream
 // (truncated, trailing bytes, impossible value).
 Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
                           const std::string& name, IntSignalBlock* out);
