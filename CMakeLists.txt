@@ -32,6 +32,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(zstd REQUIRED CONFIG)   # quant-zstd baseline (libzstd-dev)
+find_package(draco REQUIRED CONFIG)  # draco baseline (libdraco-dev)
 
 add_subdirectory(codec)
 add_subdirectory(bench)

@@ -9,10 +9,12 @@ add_subdirectory(keyframe)
 add_subdirectory(segmentation)
 add_subdirectory(skinning)
 add_subdirectory(residual)
+add_subdirectory(ld)
+add_subdirectory(baselines)
 add_subdirectory(pipeline)
 
 # The codec as one target.
 add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
   famc_core famc_mesh famc_io famc_entropy famc_metrics famc_keyframe
-  famc_segmentation famc_skinning famc_residual famc_pipeline)
+  famc_segmentation famc_skinning famc_residual famc_ld famc_baselines famc_pipeline)

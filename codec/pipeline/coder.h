@@ -81,6 +81,20 @@ struct EncodeInputs {
   // (`--partition FILE`), one cluster per vertex; nullptr = segment. Only
   // coders whose UsesPartition() is true accept one (others refuse it).
   const Partition* partition = nullptr;
+  // Bytes of the container header the stream will have (container.h: magic,
+  // version, sizes, coder name and parameters, CRC), set by Encode
+  // (pipeline.h) before it calls the coder, so that rate-targeted coders
+  // count every byte of the stream; 0 when a caller encodes on its own.
+  size_t container_header_bytes = 0;
+};
+
+// What a decoder may leave out (scalable streams; DESIGN.md §5 `ld`). The
+// default decodes everything; coders without the scalability refuse any
+// other value (kInvalidArgument naming the option).
+struct DecodeInputs {
+  int ld_layers = -1;       // decode only the first n spatial layers (base = 1), n >= 1; -1 all
+  bool ld_ip_only = false;  // decode only the I/P frames; B frames interpolated in time
+  bool is_default() const { return ld_layers == -1 && !ld_ip_only; }
 };
 
 // What an encoder produces: the chunks (any order the coder's decoder
@@ -120,7 +134,7 @@ class Coder {
   // coders whose UsesPartition() is false.
   virtual StatusOr<EncoderOutput> Encode(const Animation& animation,
                                          const EncodeInputs& inputs = {}) const = 0;
-  virtual StatusOr<Animation> Decode(const ParsedStream& stream) const = 0;
+  virtual StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs = {}) const = 0;
 
   virtual std::unique_ptr<Coder> Clone() const = 0;
 
@@ -141,6 +155,8 @@ struct CoderDefinition {
   bool uses_partition = false;  // accepts EncodeInputs::partition
   std::function<StatusOr<EncoderOutput>(const Animation&, const Options&, const EncodeInputs&)> encode;
   std::function<StatusOr<Animation>(const ParsedStream&, const Options&)> decode;
+  // A partial decode (DecodeInputs not default); empty: the coder has none.
+  std::function<StatusOr<Animation>(const ParsedStream&, const Options&, const DecodeInputs&)> decode_partial;
 };
 
 // Unknown-key error shared by every coder: lists the known keys.
@@ -160,15 +176,14 @@ class TypedCoder final : public Coder {
 
   std::vector<ParamInfo> Params() const override {
     std::vector<ParamInfo> out;
-    const Options defaults{};
-    for (const auto& f : def_->params) out.push_back(Info(f, defaults));
+    for (const auto& f : def_->params) out.push_back(Info(f, Defaults()));
     return out;
   }
 
   Status Set(std::string_view key, std::string_view value) override {
     for (const auto& f : def_->params) {
       if (key != f.key) continue;
-      ASSIGN_OR_RETURN(const double v, ParseParamValue(def_->name, Info(f, Options{}), value));
+      ASSIGN_OR_RETURN(const double v, ParseParamValue(def_->name, Info(f, Defaults()), value));
       if constexpr (!std::is_empty_v<Options>) {
         if (auto p = std::get_if<int Options::*>(&f.member)) options_.*(*p) = static_cast<int>(v);
         else options_.*std::get<double Options::*>(f.member) = v;
@@ -196,8 +211,13 @@ class TypedCoder final : public Coder {
     return def_->encode(animation, options_, inputs);
   }
   bool UsesPartition() const override { return def_->uses_partition; }
-  StatusOr<Animation> Decode(const ParsedStream& stream) const override {
-    return def_->decode(stream, options_);
+  StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs = {}) const override {
+    if (inputs.is_default()) return def_->decode(stream, options_);
+    if (!def_->decode_partial)
+      return InvalidArgumentError("coder '" + def_->name +
+                                  "' has no spatial layers or B frames to leave out (--ld-layers and "
+                                  "--ld-ip-only are for ld streams)");
+    return def_->decode_partial(stream, options_, inputs);
   }
   std::unique_ptr<Coder> Clone() const override { return std::make_unique<TypedCoder>(*this); }
 
@@ -205,6 +225,12 @@ class TypedCoder final : public Coder {
   Options& mutable_options() { return options_; }
 
  private:
+  // Static storage: GCC cannot then mistake the defaults for uninitialized
+  // memory when it inlines Get() for an options struct without double fields.
+  static const Options& Defaults() {
+    static const Options defaults{};
+    return defaults;
+  }
   static double Get(const ParamField<Options>& f, const Options& o) {
     // An options struct without fields has an empty table: nothing to read
     // (and GCC's -Warray-bounds would flag the dead member access).

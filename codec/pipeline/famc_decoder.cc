@@ -5,7 +5,10 @@
 #include "codec/mesh/adjacency.h"
 #include "codec/pipeline/motion_coding.h"
 #include "codec/residual/dct_decoder.h"
+#include "codec/ld/ld_decoder.h"
 #include "codec/residual/lift_decoder.h"
+#include "codec/residual/lift_opt_decoder.h"
+#include "codec/residual/pca_decoder.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 
@@ -21,12 +24,22 @@ Status AsCorrupt(const Status& s, const std::string& where) {
 
 }  // namespace
 
-StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode) {
-  static constexpr ChunkType kAllowed[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
-                                           ChunkType::kGlobalMotion, ChunkType::kPartition,
-                                           ChunkType::kAffine,       ChunkType::kWeights,
-                                           ChunkType::kResidual};
-  RETURN_IF_ERROR(CheckChunkTypes(stream, kAllowed));
+StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode, const FamcOptions& options,
+                               const DecodeInputs& partial) {
+  const bool motion_model = !(mode == FamcResidualMode::kLd && options.skinning == 0);
+  static constexpr ChunkType kWithMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
+                                              ChunkType::kGlobalMotion, ChunkType::kPartition,
+                                              ChunkType::kAffine,       ChunkType::kWeights,
+                                              ChunkType::kResidual};
+  static constexpr ChunkType kWithoutMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
+                                                 ChunkType::kResidual};
+  if (motion_model) {
+    RETURN_IF_ERROR(CheckChunkTypes(stream, kWithMotion));
+  } else {
+    RETURN_IF_ERROR(CheckChunkTypes(stream, kWithoutMotion));
+  }
+  if (!partial.is_default() && mode != FamcResidualMode::kLd)
+    return InternalError(stream.name + ": partial decode of a non-ld stream");
   const StreamHeader& h = stream.header;
   const int f_count = h.num_frames, v_count = h.num_vertices;
   if (f_count < 1 || v_count < 1 || static_cast<int64_t>(f_count) * v_count > kMaxFamcSamples)
@@ -34,10 +47,6 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode
                               std::to_string(f_count) + " outside [1, " + std::to_string(kMaxFamcSamples) + "]");
   ASSIGN_OR_RETURN(const ParsedChunk* conn, FindChunk(stream, ChunkType::kConnectivity, true));
   ASSIGN_OR_RETURN(const ParsedChunk* frame0, FindChunk(stream, ChunkType::kFrame0, true));
-  ASSIGN_OR_RETURN(const ParsedChunk* global, FindChunk(stream, ChunkType::kGlobalMotion, true));
-  ASSIGN_OR_RETURN(const ParsedChunk* part, FindChunk(stream, ChunkType::kPartition, true));
-  ASSIGN_OR_RETURN(const ParsedChunk* affine, FindChunk(stream, ChunkType::kAffine, true));
-  ASSIGN_OR_RETURN(const ParsedChunk* wchunk, FindChunk(stream, ChunkType::kWeights, true));
   ASSIGN_OR_RETURN(const ParsedChunk* res, FindChunk(stream, ChunkType::kResidual, f_count > 1));
   if (f_count == 1 && res)
     return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
@@ -46,33 +55,65 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode
                    DecodeConnectivity(conn->payload, v_count, h.num_triangles, stream.Where(*conn)));
   ASSIGN_OR_RETURN(const FramePositions f0,
                    DecodeKeyframe(frame0->payload, v_count, triangles, stream.Where(*frame0)));
-  ASSIGN_OR_RETURN(const BarycenterTrajectory g,
-                   DecodeGlobalMotion(global->payload, f_count, stream.Where(*global)));
-  const VertexPositions reference = FamcReferenceFrame(f0, g);
-
   auto vertex_adjacency = BuildVertexAdjacency(triangles, v_count);
   RETURN_IF_ERROR(AsCorrupt(vertex_adjacency.status(), stream.Where(*conn)));
-  ASSIGN_OR_RETURN(const Partition partition, DecodePartition(part->payload, v_count, stream.Where(*part)));
-  auto control = ComputeControlFrames(reference, partition);
-  RETURN_IF_ERROR(AsCorrupt(control.status(), stream.Where(*part)));
-  ASSIGN_OR_RETURN(const AffineMotion motion,
-                   DecodeAffineMotion(affine->payload, *control, f_count, stream.Where(*affine)));
-  auto cluster_adjacency = BuildClusterAdjacency(partition, *vertex_adjacency);
-  RETURN_IF_ERROR(AsCorrupt(cluster_adjacency.status(), stream.Where(*part)));
-  ASSIGN_OR_RETURN(const SkinningWeights weights,
-                   DecodeWeights(wchunk->payload, partition, *cluster_adjacency, stream.Where(*wchunk)));
-  auto prediction = PredictPositions(reference, motion, weights);
-  RETURN_IF_ERROR(AsCorrupt(prediction.status(), stream.Where(*wchunk)));
+
+  // Without a motion model the prediction of every frame is frame 0 itself
+  // (famc_shared.h), and there is no global motion.
+  PositionMatrix prediction;
+  BarycenterTrajectory g = BarycenterTrajectory::Zero(f_count, 3);
+  Partition partition;
+  if (motion_model) {
+    ASSIGN_OR_RETURN(const ParsedChunk* global, FindChunk(stream, ChunkType::kGlobalMotion, true));
+    ASSIGN_OR_RETURN(const ParsedChunk* part, FindChunk(stream, ChunkType::kPartition, true));
+    ASSIGN_OR_RETURN(const ParsedChunk* affine, FindChunk(stream, ChunkType::kAffine, true));
+    ASSIGN_OR_RETURN(const ParsedChunk* wchunk, FindChunk(stream, ChunkType::kWeights, true));
+    ASSIGN_OR_RETURN(g, DecodeGlobalMotion(global->payload, f_count, stream.Where(*global)));
+    const VertexPositions reference = FamcReferenceFrame(f0, g);
+    ASSIGN_OR_RETURN(partition, DecodePartition(part->payload, v_count, stream.Where(*part)));
+    auto control = ComputeControlFrames(reference, partition);
+    RETURN_IF_ERROR(AsCorrupt(control.status(), stream.Where(*part)));
+    ASSIGN_OR_RETURN(const AffineMotion motion,
+                     DecodeAffineMotion(affine->payload, *control, f_count, stream.Where(*affine)));
+    auto cluster_adjacency = BuildClusterAdjacency(partition, *vertex_adjacency);
+    RETURN_IF_ERROR(AsCorrupt(cluster_adjacency.status(), stream.Where(*part)));
+    ASSIGN_OR_RETURN(const SkinningWeights weights,
+                     DecodeWeights(wchunk->payload, partition, *cluster_adjacency, stream.Where(*wchunk)));
+    auto predicted = PredictPositions(reference, motion, weights);
+    RETURN_IF_ERROR(AsCorrupt(predicted.status(), stream.Where(*wchunk)));
+    prediction = std::move(predicted).value();
+  } else {
+    prediction = StaticPrediction(f0, f_count);
+  }
 
   SignalBlock residual;
   if (f_count > 1) {
-    if (mode == FamcResidualMode::kLift) {
-      ASSIGN_OR_RETURN(residual, DecodeLiftResidual(res->payload, f_count - 1, 3 * v_count, stream.Where(*res)));
-    } else {
-      ASSIGN_OR_RETURN(residual, DecodeDctResidual(res->payload, f_count - 1, 3 * v_count, stream.Where(*res)));
+    const int rows = f_count - 1, cols = 3 * v_count;
+    const std::string where = stream.Where(*res);
+    StatusOr<SignalBlock> decoded = InternalError(where + ": unknown residual mode");
+    switch (mode) {
+      case FamcResidualMode::kLift:
+        decoded = DecodeLiftResidual(res->payload, rows, cols, where, &*vertex_adjacency);
+        break;
+      case FamcResidualMode::kDct:
+        decoded = DecodeDctResidual(res->payload, rows, cols, where, &*vertex_adjacency);
+        break;
+      case FamcResidualMode::kPca:
+        decoded = DecodePcaResidual(res->payload, rows, cols, partition.cluster_of_vertex,
+                                    partition.num_clusters, where);
+        break;
+      case FamcResidualMode::kLiftOpt: decoded = DecodeLiftOptResidual(res->payload, rows, cols, where); break;
+      case FamcResidualMode::kLd: {
+        LdDecodeOptions ld;
+        ld.max_layers = partial.ld_layers;
+        ld.ip_only = partial.ld_ip_only;
+        decoded = DecodeLdResidual(res->payload, rows, cols, triangles, where, ld);
+        break;
+      }
     }
+    ASSIGN_OR_RETURN(residual, std::move(decoded));
   }
-  Animation out = AssembleFamcReconstruction(f0, *prediction, residual, g);
+  Animation out = AssembleFamcReconstruction(f0, prediction, residual, g);
   if (!out.positions().allFinite())
     return CorruptStreamError(stream.name + ": decoded positions are not finite");
   out.set_triangles(std::move(triangles));

@@ -32,8 +32,17 @@
 
 namespace famc {
 
-// Which residual coder follows the motion model.
-enum class FamcResidualMode { kLift, kDct };
+// Which residual coder follows the motion model. kLift and kDct take a
+// quantization (qCoord, qDCT); kPca and kLiftOpt take a rate target
+// (target_kbps or target_bpvf) and fit their residual to the bytes left
+// after the side information; kLd takes qLD (codec/ld/ld_shared.h) and, with
+// skinning = 0, codes the displacements from frame 0 without motion model.
+enum class FamcResidualMode { kLift, kDct, kPca, kLiftOpt, kLd };
+
+// True for the rate-targeted modes (kPca, kLiftOpt).
+inline bool IsRateTargeted(FamcResidualMode mode) {
+  return mode == FamcResidualMode::kPca || mode == FamcResidualMode::kLiftOpt;
+}
 
 // Parameters of both FAMC coders (the `lift` coder ignores qDCT and the
 // `dct` coder qCoord; their parameter tables list only their own).
@@ -48,6 +57,19 @@ struct FamcOptions {
   int qWeights = 16;          // bits per skinning weight, [1, 31]
   int qFrame0 = 14;           // bits per coordinate of frame 0, [4, 24]
   int qGlobal = 16;           // bits of the global-motion DCT coefficients, [4, 24]
+  // Rate target of pca and lift-opt (the other coders ignore both): the
+  // whole stream without frame 0 (FAMC convention, metrics/rate.h). At most
+  // one may be non-zero; both 0 = kDefaultTargetBpvf.
+  double target_kbps = 0;     // 1024-bit kilobits per second at 25 fps, >= 0
+  double target_bpvf = 0;     // bits per vertex per frame, >= 0
+  int allocate = 1;           // lift-opt: 1 = model-based steps, 0 = one common step
+  // ld (codec/ld/ld_shared.h LdParams; the other coders ignore these).
+  int qLD = 10;               // bin = component range / 2^qLD, bits [1, 24]
+  int ldLayers = 6;           // spatial layers, base included, [1, 16]
+  int ldP = 4;                // distance between I/P frames [frames], [1, 65536]
+  int ldB = 2;                // hierarchical B levels, [0, 16]; ldP <= 2^ldB
+  int ldPred = 1;             // 0 delta, 1 linear, 2 rotation-invariant
+  int skinning = 1;           // ld: 1 = on the skinning residuals, 0 = on x_t - frame 0
   Status Validate() const;
 };
 
@@ -57,9 +79,32 @@ struct FamcOptions {
 // match, finer motion costs more than the residual saves. Measured on Cow
 // (30 clusters, whole sequence; best qAT per residual step): lift qCoord
 // 4/6/8/10 -> 12/14/14-16/16; dct qDCT 2/4/6/8 -> 10/12/13-14/14. Hence
-//   lift: clamp(qCoord + 7, 12, 18),  dct: clamp(qDCT + 7, 10, 16).
+//   lift: clamp(qCoord + 7, 12, 18),  dct: clamp(qDCT + 7, 10, 16);
+//   ld: clamp(qLD + 7, 12, 18) (its bin is lift's step at qCoord = qLD);
+//   pca, lift-opt: kProbeQat, the first of their two passes (below).
 // The chosen value is in the affine chunk, so the decoder does not need it.
 int EffectiveQat(const FamcOptions& options, FamcResidualMode mode);
+
+// The rate-targeted modes have no quantization to match qAT to before their
+// residual is coded, so (qAT = 0) they code once at kProbeQat, measure the
+// RMS error e of the residual they reached, and code again at the qAT the
+// lift rule gives for that error: lift's error at qCoord bits is
+// e = range / ((2^qCoord - 1)·sqrt(12)), so qCoord_equivalent =
+// log2(range / (e·sqrt(12))), range = mean component range of the residual.
+// Returns clamp(round(qCoord_equivalent) + 7, 12, 18), as EffectiveQat.
+// When the target cannot pay for the matched qAT's side information, the
+// finest qAT between it and the probe that fits is used; when it cannot pay
+// for the probe's, the probe is retried 2 bits coarser, down to
+// kMinProbeQat (low targets), and no second pass is made.
+inline constexpr int kProbeQat = 12;
+inline constexpr int kMinProbeQat = 6;
+int MatchedQatForError(double residual_range, double rms_error);
+
+// The rate target in bytes without frame 0 for V vertices and F frames:
+// target_kbps·1024·F / (8·25), or target_bpvf·V·F / 8, or the default.
+inline constexpr double kDefaultTargetBpvf = 2.0;
+inline constexpr double kTargetFps = 25.0;  // FAMC convention for kbps
+double TargetBytes(const FamcOptions& options, int num_vertices, int num_frames);
 
 // Largest V·F a FAMC stream may declare: a hostile header cannot make the
 // decoder allocate more than this many vertex positions (Chicken: 1.2e6).
@@ -72,6 +117,10 @@ inline constexpr int64_t kMaxFamcSamples = int64_t{1} << 28;
 Animation AssembleFamcReconstruction(const VertexPositions& frame0, const PositionMatrix& prediction,
                                      const SignalBlock& residual,
                                      const BarycenterTrajectory& barycenters);
+
+// The prediction without a motion model (ld with skinning = 0): frame 0 in
+// every row, F x 3V; with zero barycenters the residual is x_t - frame 0.
+PositionMatrix StaticPrediction(const VertexPositions& frame0, int num_frames);
 
 // R = frame0 - barycenters.row(0), per vertex.
 VertexPositions FamcReferenceFrame(const VertexPositions& frame0,

@@ -8,10 +8,6 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
       animation.metadata().source.empty() ? "animation" : animation.metadata().source;
   RETURN_IF_ERROR(animation.Validate(what));
   RETURN_IF_ERROR(coder.Validate());
-  auto encoded = coder.Encode(animation, inputs);
-  if (!encoded.ok()) return encoded.status().WithPrefix(what);
-  EncoderOutput& out = *encoded;
-
   StreamHeader header;
   header.num_vertices = animation.num_vertices();
   header.num_frames = animation.num_frames();
@@ -20,6 +16,16 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
   header.coder_id = coder.id();
   header.coder_name = coder.name();
   header.coder_params = coder.Values();
+  // The header does not depend on the chunks: its size, for coders that
+  // meet a rate target, is that of the header of a stream without chunks.
+  auto bare = SerializeStream(header, {});
+  if (!bare.ok()) return bare.status().WithPrefix(what);
+  EncodeInputs with_header = inputs;
+  with_header.container_header_bytes = bare->size();
+
+  auto encoded = coder.Encode(animation, with_header);
+  if (!encoded.ok()) return encoded.status().WithPrefix(what);
+  EncoderOutput& out = *encoded;
   auto bytes = SerializeStream(header, out.chunks);
   if (!bytes.ok()) return bytes.status().WithPrefix(what);
 
@@ -35,10 +41,10 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
 }
 
 StatusOr<Animation> Decode(std::span<const uint8_t> bytes, const std::string& name_for_errors,
-                           const CoderRegistry& registry) {
+                           const CoderRegistry& registry, const DecodeInputs& partial) {
   ASSIGN_OR_RETURN(const ParsedStream stream, ParseStream(bytes, name_for_errors));
   ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.FromStreamHeader(stream));
-  ASSIGN_OR_RETURN(Animation decoded, coder->Decode(stream));
+  ASSIGN_OR_RETURN(Animation decoded, coder->Decode(stream, partial));
   const StreamHeader& h = stream.header;
   if (decoded.num_vertices() != h.num_vertices || decoded.num_frames() != h.num_frames ||
       decoded.num_triangles() != h.num_triangles) {

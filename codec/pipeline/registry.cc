@@ -2,6 +2,10 @@
 
 #include <cstdlib>
 
+#include "codec/baselines/draco_decoder.h"
+#include "codec/baselines/draco_encoder.h"
+#include "codec/baselines/quant_zstd_decoder.h"
+#include "codec/baselines/quant_zstd_encoder.h"
 #include "codec/pipeline/famc_decoder.h"
 #include "codec/pipeline/famc_encoder.h"
 #include "codec/pipeline/none_decoder.h"
@@ -43,7 +47,7 @@ std::unique_ptr<Coder> MakeLiftCoder() {
   AddFamcMotionParams(&def.params);
   def.uses_partition = true;
   def.encode = [](const Animation& a, const FamcOptions& o, const EncodeInputs& in) {
-    return EncodeFamc(a, o, FamcResidualMode::kLift, in.partition);
+    return EncodeFamc(a, o, FamcResidualMode::kLift, in);
   };
   def.decode = [](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, FamcResidualMode::kLift); };
   return MakeCoder(std::move(def));
@@ -58,17 +62,171 @@ std::unique_ptr<Coder> MakeDctCoder() {
   AddFamcMotionParams(&def.params);
   def.uses_partition = true;
   def.encode = [](const Animation& a, const FamcOptions& o, const EncodeInputs& in) {
-    return EncodeFamc(a, o, FamcResidualMode::kDct, in.partition);
+    return EncodeFamc(a, o, FamcResidualMode::kDct, in);
   };
   def.decode = [](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, FamcResidualMode::kDct); };
   return MakeCoder(std::move(def));
+}
+
+// The rate target of pca and lift-opt (famc_shared.h TargetBytes).
+void AddRateTargetParams(std::vector<ParamField<FamcOptions>>* p) {
+  p->push_back({"target_kbps", "kbps", "rate target without frame 0 at 25 fps, 1024-bit kilobits (0: use target_bpvf)",
+                0, 1e9, &FamcOptions::target_kbps});
+  p->push_back({"target_bpvf", "bpvf", "rate target without frame 0 (0 and target_kbps 0: 2 bpvf)", 0, 1e4,
+                &FamcOptions::target_bpvf});
+}
+
+// The two rate-targeted FAMC coders of the paper (§3.1, §3.2).
+std::unique_ptr<Coder> MakeRateTargetedCoder(const char* name, CoderId id, const char* summary,
+                                             FamcResidualMode mode) {
+  CoderDefinition<FamcOptions> def;
+  def.name = name;
+  def.id = id;
+  def.summary = summary;
+  AddRateTargetParams(&def.params);
+  if (mode == FamcResidualMode::kLiftOpt)
+    def.params.push_back({"allocate", "0/1", "1: model-based step per subband, 0: one common step (ablation)", 0, 1,
+                          &FamcOptions::allocate});
+  AddFamcMotionParams(&def.params);
+  def.uses_partition = true;
+  def.encode = [mode](const Animation& a, const FamcOptions& o, const EncodeInputs& in) {
+    return EncodeFamc(a, o, mode, in);
+  };
+  def.decode = [mode](const ParsedStream& s, const FamcOptions&) { return DecodeFamc(s, mode); };
+  return MakeCoder(std::move(def));
+}
+
+std::unique_ptr<Coder> MakePcaCoder() {
+  return MakeRateTargetedCoder("pca", CoderId::kPca,
+                               "PCA-FAMC (paper §3.1): skinning motion model + per-cluster PCA of the residuals, "
+                               "RD-optimised to a rate target",
+                               FamcResidualMode::kPca);
+}
+
+std::unique_ptr<Coder> MakeLiftOptCoder() {
+  return MakeRateTargetedCoder("lift-opt", CoderId::kLiftOpt,
+                               "optimized lifting (paper §3.2): skinning motion model + real (4,2) lifting, "
+                               "model-based step per subband for a rate target",
+                               FamcResidualMode::kLiftOpt);
+}
+
+std::unique_ptr<Coder> MakeLdCoder() {
+  CoderDefinition<FamcOptions> def;
+  def.name = "ld";
+  def.id = CoderId::kLd;
+  def.summary =
+      "FAMC LD: skinning motion model + layered decomposition of the residuals (spatial layers, I/P/B "
+      "frames, delta/linear/rotation-invariant prediction); skinning=0 codes x_t - frame 0 without motion model";
+  def.params.push_back({"qLD", "bits", "residual quantization bin: component range / 2^qLD", 1, 24, &FamcOptions::qLD});
+  def.params.push_back({"ldLayers", "layers", "spatial layers, base included", 1, 16, &FamcOptions::ldLayers});
+  def.params.push_back({"ldP", "frames", "distance between I/P frames (1: all P)", 1, 65536, &FamcOptions::ldP});
+  def.params.push_back({"ldB", "levels", "hierarchical B levels between P frames (ldP <= 2^ldB)", 0, 16,
+                        &FamcOptions::ldB});
+  def.params.push_back({"ldPred", "0/1/2", "predictor: 0 delta, 1 linear, 2 rotation-invariant", 0, 2,
+                        &FamcOptions::ldPred});
+  def.params.push_back({"skinning", "0/1", "1: on the skinning residuals, 0: no motion model (x_t - frame 0)", 0, 1,
+                        &FamcOptions::skinning});
+  AddFamcMotionParams(&def.params);
+  def.uses_partition = true;
+  def.encode = [](const Animation& a, const FamcOptions& o, const EncodeInputs& in) {
+    if (in.partition && o.skinning == 0)
+      return StatusOr<EncoderOutput>(InvalidArgumentError("coder 'ld' with skinning=0 has no motion partition to give"));
+    return EncodeFamc(a, o, FamcResidualMode::kLd, in);
+  };
+  def.decode = [](const ParsedStream& s, const FamcOptions& o) { return DecodeFamc(s, FamcResidualMode::kLd, o); };
+  def.decode_partial = [](const ParsedStream& s, const FamcOptions& o, const DecodeInputs& in) {
+    return DecodeFamc(s, FamcResidualMode::kLd, o, in);
+  };
+  return MakeCoder(std::move(def));
+}
+
+// The baselines (codec/baselines) hand over plain payloads (baseline_stream.h)
+// so that famc_baselines needs no famc_pipeline; these two functions are where
+// they meet the container's chunks.
+StatusOr<EncoderOutput> BaselineOutput(StatusOr<BaselineEncoded> encoded) {
+  if (!encoded.ok()) return encoded.status();
+  EncoderOutput out;
+  out.chunks.push_back({ChunkType::kConnectivity, std::move(encoded->connectivity)});
+  out.chunks.push_back({ChunkType::kFrame0, std::move(encoded->frame0)});
+  if (encoded->reconstruction.num_frames() > 1)
+    out.chunks.push_back({ChunkType::kResidual, std::move(encoded->residual)});
+  out.reconstruction = std::move(encoded->reconstruction);
+  return out;
+}
+
+StatusOr<BaselineChunks> BaselineInput(const ParsedStream& stream) {
+  static constexpr ChunkType kAllowed[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
+                                           ChunkType::kResidual};
+  RETURN_IF_ERROR(CheckChunkTypes(stream, kAllowed));
+  const StreamHeader& h = stream.header;
+  ASSIGN_OR_RETURN(const ParsedChunk* conn, FindChunk(stream, ChunkType::kConnectivity, true));
+  ASSIGN_OR_RETURN(const ParsedChunk* frame0, FindChunk(stream, ChunkType::kFrame0, true));
+  ASSIGN_OR_RETURN(const ParsedChunk* res, FindChunk(stream, ChunkType::kResidual, h.num_frames > 1));
+  if (h.num_frames == 1 && res)
+    return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
+  BaselineChunks c;
+  c.num_vertices = h.num_vertices;
+  c.num_frames = h.num_frames;
+  c.num_triangles = h.num_triangles;
+  c.fps = h.fps;
+  c.connectivity = conn->payload;
+  c.where_connectivity = stream.Where(*conn);
+  c.frame0 = frame0->payload;
+  c.where_frame0 = stream.Where(*frame0);
+  if (res) {
+    c.residual = res->payload;
+    c.where_residual = stream.Where(*res);
+  }
+  return c;
+}
+
+// A baseline coder from its definition and its plain-type encode/decode.
+template <class Options>
+std::unique_ptr<Coder> MakeBaselineCoder(
+    CoderDefinition<Options> def,
+    StatusOr<BaselineEncoded> (*encode)(const Animation&, const Options&),
+    StatusOr<Animation> (*decode)(const BaselineChunks&, const Options&)) {
+  def.encode = [encode](const Animation& a, const Options& o, const EncodeInputs&) {
+    return BaselineOutput(encode(a, o));
+  };
+  def.decode = [decode](const ParsedStream& s, const Options& o) -> StatusOr<Animation> {
+    ASSIGN_OR_RETURN(const BaselineChunks c, BaselineInput(s));
+    return decode(c, o);
+  };
+  return MakeCoder(std::move(def));
+}
+
+std::unique_ptr<Coder> MakeQuantZstdCoder() {
+  CoderDefinition<QuantZstdOptions> def;
+  def.name = "quant-zstd";
+  def.id = CoderId::kQuantZstd;
+  def.summary = "baseline: q-bit grid over the sequence's box, per-vertex temporal differences, zstd";
+  def.params.push_back({"q", "bits", "grid bits per axis over the whole sequence's bounding box",
+                        kQuantZstdMinBits, kQuantZstdMaxBits, &QuantZstdOptions::q});
+  def.params.push_back({"level", "zstd level", "ZSTD_compress level", kQuantZstdMinLevel,
+                        kQuantZstdMaxLevel, &QuantZstdOptions::level});
+  return MakeBaselineCoder(std::move(def), &EncodeQuantZstd, &DecodeQuantZstd);
+}
+
+std::unique_ptr<Coder> MakeDracoCoder() {
+  CoderDefinition<DracoOptions> def;
+  def.name = "draco";
+  def.id = CoderId::kDraco;
+  def.summary = "baseline: every frame a Draco point cloud (order-preserving sequential method)";
+  def.params.push_back({"qp", "bits", "Draco position quantization over each frame's bounding cube",
+                        kDracoMinBits, kDracoMaxBits, &DracoOptions::qp});
+  def.params.push_back({"cl", "level", "Draco compression level (speed = 10 - cl)", kDracoMinLevel,
+                        kDracoMaxLevel, &DracoOptions::cl});
+  return MakeBaselineCoder(std::move(def), &EncodeDraco, &DecodeDraco);
 }
 
 CoderRegistry MakeBuiltin() {
   CoderRegistry r;
   // Built-in registrations cannot collide; a failure here is a programming error.
   for (CoderFactory f : {CoderFactory(&MakeNoneCoder), CoderFactory(&MakeDctCoder),
-                         CoderFactory(&MakeLiftCoder)}) {
+                         CoderFactory(&MakeLiftCoder), CoderFactory(&MakePcaCoder),
+                         CoderFactory(&MakeLiftOptCoder), CoderFactory(&MakeLdCoder),
+                         CoderFactory(&MakeQuantZstdCoder), CoderFactory(&MakeDracoCoder)}) {
     Status s = r.Register(std::move(f));
     if (!s.ok()) std::abort();
   }

@@ -27,9 +27,13 @@ enum class CoderId : uint8_t {
   kLd = 3,       // reserved: FAMC layered decomposition
   kPca = 4,      // reserved: PCA-FAMC (paper §3.1)
   kLiftOpt = 5,  // reserved: optimized lifting (paper §3.2)
+  kQuantZstd = 6,  // reserved: baseline, quantized temporal differences + zstd
+  kDraco = 7,      // reserved: baseline, Google Draco per frame
+  kKgPca = 8,      // reserved: baseline, Karni & Gotsman 2004 trajectory PCA
+  kO3dgc = 9,      // reserved: baseline, Open3DGC-style dynamic vector coding
 };
 // One past the largest assigned CoderId (for range checks only).
-inline constexpr uint8_t kCoderIdEnd = 6;
+inline constexpr uint8_t kCoderIdEnd = 10;
 
 // What a chunk's payload holds. Stored as one byte before every chunk.
 enum class ChunkType : uint8_t {

@@ -11,6 +11,17 @@
 // order = band order), each with EncodeSigned (significance, UEG-k of |v|-1,
 // sign in bypass).
 //
+// Spatial prediction (optional, when the caller gives the vertex adjacency;
+// both sides must agree): before coding, column 3v + j of every row r is
+// replaced by its difference from w·(mean of the same row and coordinate
+// over v's neighbours u < v), w = k/4 with k in [0, 4] chosen per (band,
+// coordinate) by the encoder (the bit width of the differences as cost) and
+// sent as num_bands x 3 bytes before everything else. Lossless: the decoder
+// decodes the differences, then adds the predictions back in vertex order.
+// Residuals of a skinning model are spatially smooth (the quantization noise
+// of a cluster's affine motion moves all its vertices together), so this
+// takes 6-13 % off the dct and 2-7 % off the lift payload on Chicken and Cow.
+//
 // Payload: (num_bands x 3 x 8) bytes, the Rice split b of each (band,
 // coordinate, neighbourhood) class, chosen by the encoder from the mean magnitude; u32 LE
 // length of the arithmetic stream (checked: a cut or padded payload is an
@@ -23,6 +34,8 @@
 #include <vector>
 
 #include "codec/core/status.h"
+#include "codec/entropy/binarization.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/signal_block.h"
 
 namespace famc {
@@ -47,14 +60,30 @@ CoefficientBands LiftingBands(int n);
 // Largest Rice split the coder writes or accepts [bits].
 inline constexpr int kMaxCoefficientOrder = 24;
 
-// Codes `block` (N x C, N = bands.band_of_row.size()).
-std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands);
+// The binarization of a level's |v| - 1 with a Rice split of b bits: 16
+// context-coded unary bins of (|v| - 1) >> b, an Exp-Golomb-0 escape, the b
+// low bits in bypass. One definition for every coder of quantized levels
+// (this file, the `ld` coder).
+UegConfig RiceLevelConfig(int rice_bits);
+// The Rice split for levels whose mean |v| - 1 is `mean`: a b-bit suffix is
+// cheapest when 2^b is about half the typical magnitude, so
+// floor(log2(mean)) - 1 (0 for mean <= 2), clamped to [0, max_split].
+int RiceSplitForMean(double mean, int max_split);
+
+// Codes `block` (N x C, N = bands.band_of_row.size()). With `spatial` (the
+// vertex adjacency of the C / 3 vertices; precondition: C = 3·spatial->size()),
+// spatial prediction as above (a weight whose differences would leave int32
+// is never chosen).
+std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands,
+                                        const CsrAdjacency* spatial = nullptr);
 
 // Decodes into `out`, which the caller has sized N x C (N =
 // bands.band_of_row.size()). kCorruptStream, prefixed with `name`, on a short
 // payload, a Rice split above kMaxCoefficientOrder or a bad arithmetic stream
 // (truncated, trailing bytes, impossible value).
+// `spatial` must be what the encoder was given (nullptr or the same adjacency).
 Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
-                          const std::string& name, IntSignalBlock* out);
+                          const std::string& name, IntSignalBlock* out,
+                          const CsrAdjacency* spatial = nullptr);
 
 }  // namespace famc

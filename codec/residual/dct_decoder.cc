@@ -11,7 +11,7 @@
 namespace famc {
 
 StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                        const std::string& name) {
+                                        const std::string& name, const CsrAdjacency* spatial) {
   if (rows < 1 || cols < 3 || cols % 3 != 0)
     return InternalError(name + ": dct residual: bad block shape");
   ByteReader r(bytes, name);
@@ -29,7 +29,7 @@ StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows
     quant.push_back(*q);
   }
   IntSignalBlock q(rows, cols);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(rows), name, &q));
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(rows), name, &q, spatial));
   SignalBlock out(rows, cols);
   for (int j = 0; j < 3; ++j) {
     const FamcDctQuantizer& qu = quant[static_cast<size_t>(j)];

@@ -9,13 +9,17 @@
 
 namespace famc {
 
-StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits) {
+StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits,
+                                             const CsrAdjacency* spatial) {
   if (bits < kMinDctBits || bits > kMaxDctBits)
     return InvalidArgumentError("dct residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinDctBits) + ", " + std::to_string(kMaxDctBits) + "]");
   if (residual.rows() < 1 || residual.cols() < 3 || residual.cols() % 3 != 0)
     return InvalidArgumentError("dct residual: block must be N x 3V with N, V >= 1");
   if (!residual.allFinite()) return InvalidArgumentError("dct residual: a value is not finite");
+  if (spatial && 3 * spatial->size() != residual.cols())
+    return InvalidArgumentError("dct residual: adjacency of " + std::to_string(spatial->size()) +
+                                " vertices for a block of " + std::to_string(residual.cols() / 3));
   ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(static_cast<int>(residual.rows())));
   SignalBlock coeff = residual;
   RETURN_IF_ERROR(plan.Forward(coeff));
@@ -34,7 +38,7 @@ StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bi
       }
   }
   RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
-  w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(coeff.rows()))));
+  w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(coeff.rows())), spatial));
   out.bytes = w.Take();
   return out;
 }

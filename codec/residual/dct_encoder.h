@@ -2,6 +2,7 @@
 #pragma once
 
 #include "codec/core/status.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/dct_shared.h"
 #include "codec/residual/lift_encoder.h"  // ResidualEncoding
 #include "codec/residual/signal_block.h"
@@ -10,6 +11,10 @@ namespace famc {
 
 // residual: N x 3V (N >= 1, V >= 1), finite; bits in [kMinDctBits,
 // kMaxDctBits]. The reconstruction is what DecodeDctResidual returns.
-StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits);
+// `spatial`: the vertex adjacency (V vertices) for the coefficients'
+// spatial prediction (coefficient_coding.h), or nullptr for none; the
+// decoder must be given the same.
+StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits,
+                                             const CsrAdjacency* spatial = nullptr);
 
 }  // namespace famc

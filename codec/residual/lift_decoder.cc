@@ -10,9 +10,10 @@
 namespace famc {
 
 StatusOr<SignalBlock> DecodeLiftResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                         const std::string& name) {
+                                         const std::string& name, const CsrAdjacency* spatial) {
   if (rows < 1 || cols < 3 || cols % 3 != 0)
     return InternalError(name + ": lift residual: bad block shape");
+  if (spatial && 3 * spatial->size() != cols) return InternalError(name + ": lift residual: adjacency size");
   ByteReader r(bytes, name);
   uint8_t bits = 0;
   RETURN_IF_ERROR(r.GetU8(&bits));
@@ -29,7 +30,7 @@ StatusOr<SignalBlock> DecodeLiftResidual(std::span<const uint8_t> bytes, int row
     quant.push_back(*q);
   }
   IntSignalBlock q(rows, cols);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), LiftingBands(rows), name, &q));
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), LiftingBands(rows), name, &q, spatial));
   {
     Status s = InverseLiftingInt(q);
     if (!s.ok()) return CorruptStreamError(name + ": " + s.message());

@@ -9,12 +9,16 @@
 
 namespace famc {
 
-StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits) {
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits,
+                                              const CsrAdjacency* spatial) {
   if (bits < kMinLiftBits || bits > kMaxLiftBits)
     return InvalidArgumentError("lift residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinLiftBits) + ", " + std::to_string(kMaxLiftBits) + "]");
   if (residual.rows() < 1 || residual.cols() < 3 || residual.cols() % 3 != 0)
     return InvalidArgumentError("lift residual: block must be N x 3V with N, V >= 1");
+  if (spatial && 3 * spatial->size() != residual.cols())
+    return InvalidArgumentError("lift residual: adjacency of " + std::to_string(spatial->size()) +
+                                " vertices for a block of " + std::to_string(residual.cols() / 3));
   ByteWriter w;
   w.PutU8(static_cast<uint8_t>(bits));
   IntSignalBlock q(residual.rows(), residual.cols());
@@ -38,7 +42,7 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
       }
   }
   RETURN_IF_ERROR(ForwardLiftingInt(q));
-  const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(residual.rows())));
+  const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(residual.rows())), spatial);
   w.PutBytes(coded);
   out.bytes = w.Take();
   return out;

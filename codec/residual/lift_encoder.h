@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "codec/core/status.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/lift_shared.h"
 #include "codec/residual/signal_block.h"
 
@@ -18,6 +19,8 @@ struct ResidualEncoding {
 // residual: N x 3V (N >= 1, V >= 1), finite. bits in [kMinLiftBits,
 // kMaxLiftBits]. Peak error per coordinate: half a quantization step,
 // (max_j - min_j) / (2 (2^bits - 1)).
-StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits);
+// `spatial`: as EncodeDctResidual (dct_encoder.h).
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits,
+                                              const CsrAdjacency* spatial = nullptr);
 
 }  // namespace famc

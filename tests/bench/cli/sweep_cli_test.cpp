@@ -124,8 +124,12 @@ TEST_CASE("merge cli: shards merge and different configs exit 2 naming the field
   ScratchDir dir("famc_sweep_cli");
   const std::string cfg = dir.Write("c.json", Config("[4, 6]"));
   for (int i = 1; i <= 2; ++i) {
-    const RunResult r = Sweep(dir, "'" + cfg + "' -o '" + dir.Path("s" + std::to_string(i) + ".json") +
-                                       "' --shard " + std::to_string(i) + "/2");
+    // Built with += : GCC 12's -Wrestrict misfires on the one long + chain.
+    const std::string shard = std::to_string(i);
+    std::string args = "'" + cfg;
+    args += "' -o '" + dir.Path("s" + shard + ".json");
+    args += "' --shard " + shard + "/2";
+    const RunResult r = Sweep(dir, args);
     INFO(r.err);
     REQUIRE(r.exit_status == 0);
   }

@@ -72,7 +72,7 @@ TEST_CASE("famc: rigid parts leave residuals at the quantization noise level", "
   REQUIRE(partition.ok());
   FamcOptions options;
   options.qCoord = 10;
-  auto out = EncodeFamc(anim, options, FamcResidualMode::kLift, &*partition);
+  auto out = EncodeFamc(anim, options, FamcResidualMode::kLift, EncodeInputs{.partition = &*partition});
   REQUIRE(out.ok());
   const Chunk* residual = nullptr;
   for (const Chunk& c : out->chunks)
@@ -100,7 +100,7 @@ TEST_CASE("famc: a given partition of the wrong size is an error", "[pipeline]")
   Partition p;
   p.num_clusters = 1;
   p.cluster_of_vertex.assign(5, 0);
-  auto out = EncodeFamc(anim, FamcOptions{}, FamcResidualMode::kDct, &p);
+  auto out = EncodeFamc(anim, FamcOptions{}, FamcResidualMode::kDct, EncodeInputs{.partition = &p});
   REQUIRE_FALSE(out.ok());
   CHECK(out.status().message().find("partition") != std::string::npos);
 }

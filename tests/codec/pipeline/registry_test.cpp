@@ -59,7 +59,10 @@ TEST_CASE("registry: unknown coder name lists the known names", "[pipeline]") {
   auto c = CoderRegistry::Builtin().Create("lifty");
   REQUIRE_FALSE(c.ok());
   CHECK(c.status().code() == StatusCode::kInvalidArgument);
-  CHECK(c.status().message() == "unknown coder 'lifty' (known coders: none, dct, lift)");
+  // Every built-in name, in registration order (the list grows with coders).
+  CHECK_THAT(c.status().message(), Catch::StartsWith("unknown coder 'lifty' (known coders: none, dct, lift"));
+  CHECK_THAT(c.status().message(), Catch::Contains(", quant-zstd, draco"));
+  CHECK_THAT(c.status().message(), Catch::Contains(", pca, lift-opt, ld"));
   CHECK_THAT(TestRegistry().Create("x").status().message(), Catch::EndsWith("(known coders: none, fake)"));
 }
 

@@ -1,0 +1,366 @@
+#include "codec/residual/bit_allocation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+namespace famc {
+namespace {
+
+constexpr double kLn2 = 0.69314718055994530942;
+
+// Upper regularised incomplete gamma Q(a, x) = Γ(a, x)/Γ(a), x >= 0, given
+// lgamma(a). Power series of P below x = a + 1, the Legendre continued
+// fraction (modified Lentz evaluation) above; both to ~1e-16 relative.
+double UpperGammaQ(double a, double x, double lgamma_a) {
+  if (x <= 0) return 1.0;
+  const double prefix = std::exp(a * std::log(x) - x - lgamma_a);
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 2000; ++n) {
+      term *= x / (a + n);
+      sum += term;
+      if (term < sum * 1e-17) break;
+    }
+    return std::max(0.0, 1.0 - prefix * sum);
+  }
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 2000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < 1e-16) break;
+  }
+  return std::min(1.0, prefix * h);
+}
+
+// Tail moments of the unit-variance GG: T_k(t) = ∫_t^∞ x^k p(x) dx for
+// k = 0, 1, 2 (one side). With y = (ηx)^α, T_k(t) = Γ((k+1)/α) / (2 η^k
+// Γ(1/α)) · Q((k+1)/α, (ηt)^α). Tails rather than ∫_0^t so that far bins
+// (tiny masses) are differences of small numbers.
+class GgTails {
+ public:
+  explicit GgTails(double alpha) : alpha_(alpha) {
+    const double lg1 = std::lgamma(1.0 / alpha);
+    eta_ = std::exp(0.5 * (std::lgamma(3.0 / alpha) - lg1));
+    for (int k = 0; k < 3; ++k) {
+      a_[k] = (k + 1.0) / alpha;
+      lgamma_[k] = std::lgamma(a_[k]);
+      scale_[k] = std::exp(lgamma_[k] - lg1) / (2.0 * std::pow(eta_, k));
+    }
+  }
+  void At(double t, double out[3]) const {
+    const double y = std::pow(eta_ * t, alpha_);
+    for (int k = 0; k < 3; ++k) out[k] = scale_[k] * UpperGammaQ(a_[k], y, lgamma_[k]);
+  }
+
+ private:
+  double alpha_, eta_ = 1;
+  double a_[3] = {}, lgamma_[3] = {}, scale_[3] = {};
+};
+
+double EntropyTerm(double p) { return p > 0 ? -p * std::log2(p) : 0.0; }
+
+int NumTableSteps() { return (kMaxTableLog2Step - kMinTableLog2Step) * kTableStepsPerOctave + 1; }
+int NumTableShapes() {
+  return static_cast<int>(std::lround((kGgMaxShape - kGgMinShape) / kGgShapeStep)) + 1;
+}
+
+Status ValidateSubbands(std::span<const SubbandModel> subbands, double target_bits, const char* what) {
+  if (!std::isfinite(target_bits) || target_bits < 0)
+    return InvalidArgumentError(std::string(what) + ": target " + std::to_string(target_bits) +
+                                " bits is not a finite value >= 0");
+  for (size_t i = 0; i < subbands.size(); ++i) {
+    const SubbandModel& s = subbands[i];
+    if (s.count < 0 || !std::isfinite(s.weight) || s.weight <= 0 || !std::isfinite(s.model.sigma) ||
+        s.model.sigma < 0 || !std::isfinite(s.model.shape) || s.model.shape <= 0)
+      return InvalidArgumentError(std::string(what) + ": subband " + std::to_string(i) +
+                                  ": needs count >= 0, weight > 0, sigma >= 0 and shape > 0, all finite");
+  }
+  return Status::Ok();
+}
+
+bool Active(const SubbandModel& s) { return s.count > 0 && s.model.sigma > 0; }
+
+// {min, max} of f over the active subbands ({inf, 0} when there are none).
+template <typename F>
+std::pair<double, double> ActiveRange(std::span<const SubbandModel> subbands, F f) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (const SubbandModel& s : subbands)
+    if (Active(s)) lo = std::min(lo, f(s)), hi = std::max(hi, f(s));
+  return {lo, hi};
+}
+
+// Fills the model totals of an allocation from its normalised steps
+// (u = 0: skipped).
+Allocation Totals(std::span<const SubbandModel> subbands, const std::vector<double>& u,
+                  const GgQuantizerTables& tables) {
+  Allocation a;
+  a.steps.assign(subbands.size(), 0.0);
+  for (size_t i = 0; i < subbands.size(); ++i) {
+    const SubbandModel& s = subbands[i];
+    const double n = static_cast<double>(s.count);
+    const double energy = n * s.weight * s.model.sigma * s.model.sigma;
+    if (u[i] <= 0) {
+      a.model_distortion += energy;
+      continue;
+    }
+    const NormalisedRd rd = tables.Evaluate(s.model.shape, u[i]);
+    a.steps[i] = u[i] * s.model.sigma;
+    a.model_bits += n * rd.rate;
+    a.model_distortion += energy * rd.distortion;
+  }
+  return a;
+}
+
+// Bisection on log(parameter) over [lo, hi] where the model rate decreases
+// with the parameter: the allocation with the largest rate <= target.
+template <typename AllocFn>
+Allocation BisectRate(AllocFn alloc, double lo, double hi, double target_bits) {
+  Allocation at_lo = alloc(lo);
+  if (at_lo.model_bits <= target_bits) {  // the cap: the finest steps fit
+    at_lo.finest = true;
+    return at_lo;
+  }
+  Allocation best = alloc(hi);
+  if (best.model_bits > target_bits) return best;  // caller guarantees a cheap hi
+  double llo = std::log(lo), lhi = std::log(hi);
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (llo + lhi);
+    Allocation a = alloc(std::exp(mid));
+    if (a.model_bits <= target_bits) {
+      lhi = mid;
+      best = std::move(a);
+    } else {
+      llo = mid;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double GgAbsMomentRatio(double alpha) {
+  return std::exp(std::lgamma(2.0 / alpha) -
+                  0.5 * (std::lgamma(1.0 / alpha) + std::lgamma(3.0 / alpha)));
+}
+
+double EstimateGgShape(double ratio) {
+  if (!(ratio > 0) || !std::isfinite(ratio)) return kGgMinShape;
+  double lo = kGgMinShape, hi = kGgMaxShape;
+  if (ratio <= GgAbsMomentRatio(lo)) return lo;
+  if (ratio >= GgAbsMomentRatio(hi)) return hi;
+  for (int it = 0; it < 50; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (GgAbsMomentRatio(mid) < ratio ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void SubbandMoments::Add(double x) {
+  const double a = std::abs(x);
+  ++count;
+  sum_abs += a;
+  sum_sq += x * x;
+  max_abs = std::max(max_abs, a);
+}
+
+GgModel FitGgModel(const SubbandMoments& m) {
+  GgModel g;
+  if (m.count <= 0 || !(m.sum_sq > 0)) return g;
+  const double n = static_cast<double>(m.count);
+  g.sigma = std::sqrt(m.sum_sq / n);
+  g.shape = EstimateGgShape(m.sum_abs / n / g.sigma);
+  return g;
+}
+
+Status DeadZoneShape::Validate() const {
+  if (!(dead_zone >= 0.5 && dead_zone <= 16.0))
+    return InvalidArgumentError("dead zone: dead_zone " + std::to_string(dead_zone) + " outside [0.5, 16]");
+  if (!(reconstruction >= 0.0 && reconstruction <= 1.0))
+    return InvalidArgumentError("dead zone: reconstruction " + std::to_string(reconstruction) +
+                                " outside [0, 1]");
+  return Status::Ok();
+}
+
+NormalisedRd ExactGgQuantizerRd(double alpha, double u, const DeadZoneShape& shape) {
+  const GgTails tails(alpha);
+  const double z = shape.dead_zone, g = shape.reconstruction;
+  double lo[3], hi[3];
+  tails.At(0.0, lo);
+  tails.At(z * u, hi);
+  // Zero bin [-zu, zu), reconstructed at 0 (both sides).
+  double distortion = 2.0 * (lo[2] - hi[2]);
+  double rate = EntropyTerm(2.0 * (lo[0] - hi[0]));
+  const double second_moment = lo[2];  // 1/2 (one side)
+  for (int q = 1; q < 50'000'000; ++q) {
+    std::copy(hi, hi + 3, lo);
+    const double a = (z + q - 1) * u;
+    if (lo[2] < 1e-12 * second_moment) {
+      // Tail left over: its distortion is at most its second moment.
+      distortion += 2.0 * lo[2];
+      break;
+    }
+    tails.At(a + u, hi);
+    const double m0 = lo[0] - hi[0], m1 = lo[1] - hi[1], m2 = lo[2] - hi[2];
+    const double c = a + g * u;
+    distortion += 2.0 * std::max(0.0, m2 - 2.0 * c * m1 + c * c * m0);
+    rate += 2.0 * EntropyTerm(m0);
+  }
+  return {std::clamp(distortion, 0.0, 1.0), std::max(0.0, rate)};
+}
+
+StatusOr<GgQuantizerTables> GgQuantizerTables::Build(const DeadZoneShape& shape) {
+  RETURN_IF_ERROR(shape.Validate());
+  GgQuantizerTables t;
+  t.shape_ = shape;
+  t.num_shapes_ = NumTableShapes();
+  t.num_steps_ = NumTableSteps();
+  const size_t cells = static_cast<size_t>(t.num_shapes_) * static_cast<size_t>(t.num_steps_);
+  t.log_distortion_.resize(cells);
+  t.rate_.resize(cells);
+  for (int a = 0; a < t.num_shapes_; ++a) {
+    const double alpha = kGgMinShape + a * kGgShapeStep;
+    for (int s = 0; s < t.num_steps_; ++s) {
+      const double u = std::exp2(kMinTableLog2Step + static_cast<double>(s) / kTableStepsPerOctave);
+      const NormalisedRd rd = ExactGgQuantizerRd(alpha, u, shape);
+      const size_t cell = static_cast<size_t>(a) * static_cast<size_t>(t.num_steps_) + static_cast<size_t>(s);
+      t.log_distortion_[cell] = std::log(std::max(rd.distortion, 1e-300));
+      t.rate_[cell] = rd.rate;
+    }
+  }
+  return t;
+}
+
+NormalisedRd GgQuantizerTables::Evaluate(double alpha, double u) const {
+  const double fa = (std::clamp(alpha, kGgMinShape, kGgMaxShape) - kGgMinShape) / kGgShapeStep;
+  const int ia = std::clamp(static_cast<int>(std::floor(fa)), 0, num_shapes_ - 2);
+  const double ta = fa - ia;
+  double l = std::max(std::log2(u), static_cast<double>(kMinLog2Step));
+  // Below the table: the high-rate law from its first point.
+  const double below = std::max(0.0, kMinTableLog2Step - l);
+  l = std::clamp(l, static_cast<double>(kMinTableLog2Step), static_cast<double>(kMaxTableLog2Step));
+  const double fs = (l - kMinTableLog2Step) * kTableStepsPerOctave;
+  const int is = std::clamp(static_cast<int>(std::floor(fs)), 0, num_steps_ - 2);
+  const double ts = fs - is;
+  auto bilinear = [&](const std::vector<double>& v) {
+    const size_t r0 = static_cast<size_t>(ia) * static_cast<size_t>(num_steps_) + static_cast<size_t>(is);
+    const size_t r1 = r0 + static_cast<size_t>(num_steps_);
+    return (1 - ta) * ((1 - ts) * v[r0] + ts * v[r0 + 1]) + ta * ((1 - ts) * v[r1] + ts * v[r1 + 1]);
+  };
+  NormalisedRd rd;
+  rd.distortion = std::min(1.0, std::exp(bilinear(log_distortion_) - 2.0 * kLn2 * below));
+  rd.rate = std::max(0.0, bilinear(rate_)) + below;
+  return rd;
+}
+
+namespace {
+
+// Each subband's normalised curves on a grid 4x finer than the table's, from
+// 2^kMinLog2Step to 2^kMaxTableLog2Step, sampled once per allocation so
+// that a λ costs one pass over the grid per subband (no table lookups).
+constexpr int kCurveStepsPerOctave = 4 * kTableStepsPerOctave;
+constexpr int kCurvePoints = (kMaxTableLog2Step - kMinLog2Step) * kCurveStepsPerOctave + 1;
+double CurveLevel(double k) { return kMinLog2Step + k / kCurveStepsPerOctave; }
+
+struct Curves {
+  std::vector<double> d, r;  // kCurvePoints per subband (empty for inactive ones)
+};
+
+std::vector<Curves> SampleCurves(std::span<const SubbandModel> subbands, const GgQuantizerTables& tables) {
+  std::vector<Curves> out(subbands.size());
+  for (size_t i = 0; i < subbands.size(); ++i) {
+    if (!Active(subbands[i])) continue;
+    out[i].d.resize(kCurvePoints);
+    out[i].r.resize(kCurvePoints);
+    for (int k = 0; k < kCurvePoints; ++k) {
+      const NormalisedRd rd = tables.Evaluate(subbands[i].model.shape, std::exp2(CurveLevel(k)));
+      out[i].d[static_cast<size_t>(k)] = rd.distortion;
+      out[i].r[static_cast<size_t>(k)] = rd.rate;
+    }
+  }
+  return out;
+}
+
+Allocation ForLambda(std::span<const SubbandModel> subbands, const std::vector<Curves>& curves, double lambda,
+                     const GgQuantizerTables& tables) {
+  std::vector<double> u(subbands.size(), 0.0);
+  for (size_t i = 0; i < subbands.size(); ++i) {
+    const SubbandModel& s = subbands[i];
+    if (!Active(s)) continue;
+    // Normalised cost D̃ + μ·R̃ with μ = λ / (w σ²); skipped costs 1.
+    const double mu = lambda / (s.weight * s.model.sigma * s.model.sigma);
+    const Curves& c = curves[i];
+    int best_k = -1;
+    double best = 1.0;
+    for (int k = 0; k < kCurvePoints; ++k) {
+      const double cost = c.d[static_cast<size_t>(k)] + mu * c.r[static_cast<size_t>(k)];
+      if (cost < best) best = cost, best_k = k;
+    }
+    if (best_k < 0) continue;  // skipping is cheapest
+    // Vertex of the parabola through the neighbours, so the step (and the
+    // rate) moves continuously with λ instead of in grid jumps.
+    double k_star = best_k;
+    if (best_k > 0 && best_k + 1 < kCurvePoints) {
+      auto cost = [&](int k) { return c.d[static_cast<size_t>(k)] + mu * c.r[static_cast<size_t>(k)]; };
+      const double cm = cost(best_k - 1), c0 = best, cp = cost(best_k + 1);
+      const double curvature = cm - 2 * c0 + cp;
+      if (curvature > 0) k_star += std::clamp(0.5 * (cm - cp) / curvature, -1.0, 1.0);
+    }
+    u[i] = std::exp2(CurveLevel(k_star));
+  }
+  Allocation out = Totals(subbands, u, tables);
+  out.lambda = lambda;
+  return out;
+}
+
+}  // namespace
+
+Allocation AllocateForLambda(std::span<const SubbandModel> subbands, double lambda,
+                             const GgQuantizerTables& tables) {
+  return ForLambda(subbands, SampleCurves(subbands, tables), lambda, tables);
+}
+
+StatusOr<Allocation> AllocateBits(std::span<const SubbandModel> subbands, double target_bits,
+                                  const GgQuantizerTables& tables) {
+  RETURN_IF_ERROR(ValidateSubbands(subbands, target_bits, "bit allocation"));
+  const auto [emin, emax] = ActiveRange(
+      subbands, [](const SubbandModel& s) { return s.weight * s.model.sigma * s.model.sigma; });
+  if (emax == 0) return Totals(subbands, std::vector<double>(subbands.size(), 0.0), tables);
+  // μ = λ/(wσ²) spans the slopes of the curves: ~1e-7 at the finest step,
+  // and every subband is skipped well before μ = 1e4.
+  const std::vector<Curves> curves = SampleCurves(subbands, tables);
+  return BisectRate([&](double lambda) { return ForLambda(subbands, curves, lambda, tables); },
+                    emin * 1e-12, emax * 1e4, target_bits);
+}
+
+StatusOr<Allocation> AllocateCommonStep(std::span<const SubbandModel> subbands, double target_bits,
+                                        const GgQuantizerTables& tables) {
+  RETURN_IF_ERROR(ValidateSubbands(subbands, target_bits, "common step"));
+  const auto [smin, smax] = ActiveRange(subbands, [](const SubbandModel& s) { return s.model.sigma; });
+  if (smax == 0) return Totals(subbands, std::vector<double>(subbands.size(), 0.0), tables);
+  const double finest = std::exp2(kMinLog2Step);
+  auto alloc = [&](double step) {
+    std::vector<double> u(subbands.size(), 0.0);
+    for (size_t i = 0; i < subbands.size(); ++i)
+      if (Active(subbands[i])) u[i] = std::max(step / subbands[i].model.sigma, finest);
+    return Totals(subbands, u, tables);
+  };
+  // Beyond 2^kMaxTableLog2Step·max σ every subband's rate is ~0; a target
+  // below even that skips everything.
+  const double coarsest = smax * std::exp2(kMaxTableLog2Step);
+  Allocation a = BisectRate(alloc, smin * finest, coarsest, target_bits);
+  if (a.model_bits > target_bits) return Totals(subbands, std::vector<double>(subbands.size(), 0.0), tables);
+  return a;
+}
+
+}  // namespace famc

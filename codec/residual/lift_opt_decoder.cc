@@ -1,0 +1,79 @@
+#include "codec/residual/lift_opt_decoder.h"
+
+#include <cmath>
+
+#include "codec/core/byte_io.h"
+#include "codec/residual/coefficient_coding.h"
+#include "codec/residual/lifting_transform.h"
+#include "codec/residual/residual_quantizer.h"
+
+namespace famc {
+
+StatusOr<SignalBlock> ReconstructLiftOpt(const IntSignalBlock& levels, const LiftOptCodedRows& coded,
+                                         const std::vector<double>& steps, int rows, int cols,
+                                         const std::string& name) {
+  if (levels.rows() != static_cast<Eigen::Index>(coded.rows.size()) || levels.cols() != cols)
+    return InternalError(name + ": lift-opt residual: level block has the wrong shape");
+  std::vector<DeadZoneQuantizer> quant;
+  for (double step : steps) {
+    DeadZoneParams p;
+    p.step = step > 0 ? step : 1.0;  // a skipped subband's quantizer is never used
+    p.dead_zone = kLiftOptDeadZone;
+    p.reconstruction = kLiftOptReconstruction;
+    auto q = DeadZoneQuantizer::Create(p);
+    if (!q.ok()) return CorruptStreamError(name + ": lift-opt residual: " + q.status().message());
+    quant.push_back(*q);
+  }
+  SignalBlock out = SignalBlock::Zero(rows, cols);
+  for (size_t k = 0; k < coded.rows.size(); ++k) {
+    const Eigen::Index t = coded.rows[k];
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const int32_t level = levels(static_cast<Eigen::Index>(k), c);
+      const size_t s = static_cast<size_t>(3 * coded.band_index[k] + static_cast<int>(c % 3));
+      if (steps[s] > 0) {
+        out(t, c) = quant[s].DequantizeValue(level);
+      } else if (level != 0) {
+        return CorruptStreamError(name + ": lift-opt residual: subband " + std::to_string(s) +
+                                  " is skipped but row " + std::to_string(t) + ", signal " +
+                                  std::to_string(c) + " has level " + std::to_string(level));
+      }
+    }
+  }
+  RETURN_IF_ERROR(InverseLiftingReal(out));
+  // Huge steps with huge levels can overflow to infinity; never hand that on.
+  if (!out.allFinite())
+    return CorruptStreamError(name + ": lift-opt residual: reconstruction is not finite");
+  return out;
+}
+
+StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols,
+                                            const std::string& name) {
+  if (rows < 1 || cols < 3 || cols % 3 != 0)
+    return InternalError(name + ": lift-opt residual: bad block shape");
+  const int num_subbands = LiftOptNumSubbands(rows);
+  if (bytes.size() < LiftOptHeaderBytes(rows))
+    return CorruptStreamError(name + ": lift-opt residual: " + std::to_string(bytes.size()) +
+                              " bytes, fewer than the " + std::to_string(LiftOptHeaderBytes(rows)) +
+                              " of its step table");
+  ByteReader r(bytes, name);
+  std::vector<double> steps;
+  std::vector<bool> band_coded(static_cast<size_t>(num_subbands / 3), false);
+  for (int s = 0; s < num_subbands; ++s) {
+    const size_t at = r.position();
+    float f = 0;
+    RETURN_IF_ERROR(r.GetF32LE(&f));
+    const double step = f;
+    if (!(step == 0 || (step >= kLiftOptMinStep && step <= kLiftOptMaxStep)))
+      return CorruptStreamError(name + ": byte " + std::to_string(at) + ": lift-opt subband " +
+                                std::to_string(s) + ": step " + std::to_string(step) +
+                                " is neither 0 (skipped) nor in [1e-30, 1e30]");
+    steps.push_back(step);
+    if (step > 0) band_coded[static_cast<size_t>(s / 3)] = true;
+  }
+  const LiftOptCodedRows coded = LiftingCodedBands(rows, band_coded);
+  IntSignalBlock levels(static_cast<Eigen::Index>(coded.rows.size()), cols);
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, name, &levels));
+  return ReconstructLiftOpt(levels, coded, steps, rows, cols, name);
+}
+
+}  // namespace famc

@@ -1,0 +1,85 @@
+// `lift-opt` residual encoder (paper §3.2; layout and steps in
+// lift_opt_shared.h; allocation in bit_allocation.h, DESIGN.md §5.2).
+//
+// Rate control. The payload is sized to params.budget_bytes: the model rate
+// of the allocation (zero-order entropy of the quantized symbols) is not what
+// the context-adaptive coefficient coder really produces (it exploits the
+// neighbourhoods: measured 0.3-0.5x the model on Chicken and Cow motion, ~1x
+// on white noise), and the real size jumps where a band starts being coded,
+// so the encoder searches the model target against the real coded size:
+//   - a probe block of every kLiftOptProbeStride-th vertex (1/8 of the cost
+//     of a pass) is coded for candidate targets, secant / regula falsi on
+//     log(real bytes) against log(target), until its size times `scale`
+//     is within 0.5 % of the budget (at most kLiftOptMaxProbePasses);
+//   - the whole block is coded at that target; if it is not within 1 % of
+//     the budget, scale = full / probe size is measured and the probe
+//     search runs again; once two full passes bracket the budget (the real
+//     size jumps where a band starts being coded), the next target is
+//     interpolated between them instead (at most kLiftOptMaxPasses full
+//     passes; typically 2-3).
+// The pass closest to the budget is returned. Blocks under 512 vertices
+// are their own probe (full passes, same search). Measured: within 1.3 %
+// on Chicken and Cow (first 100 frames, positions minus their temporal
+// mean) and on synthetic blocks for budgets of 3-180 kB (14-800x the
+// minimum); smaller budgets are not measured (see
+// tests/codec/residual/lift_opt_coder_test.cpp).
+//
+// Limits.
+//   - A budget below LiftOptMinimumBytes(N) (the step table and an empty
+//     coefficient payload, every subband skipped) is an InvalidArgument
+//     ("lift-opt residual: budget N bytes below the M bytes its header
+//     needs").
+//   - Near that minimum the cheapest non-empty allocation may not fit: the
+//     payload is then the all-skipped one, smaller than the budget.
+//   - Cap: no step is finer than 2^kMinLog2Step·σ of its subband (about 9
+//     bits per coefficient, RMS error σ/900, near-lossless for a residual); a
+//     budget above what those steps cost gives that smaller payload.
+//   - N <= kMaxEnergyLength (the weights are computed numerically).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "codec/core/status.h"
+#include "codec/residual/lift_encoder.h"
+#include "codec/residual/lift_opt_shared.h"
+#include "codec/residual/signal_block.h"
+
+namespace famc {
+
+inline constexpr int kLiftOptMaxPasses = 4;       // full entropy-coding passes
+inline constexpr int kLiftOptMaxProbePasses = 6;  // probe passes per full pass (18 in all at most)
+inline constexpr int kLiftOptProbeStride = 8;     // probe = every 8th vertex
+
+struct LiftOptParams {
+  int64_t budget_bytes = 0;  // target size of the residual payload [bytes], > 0
+  bool allocate = true;      // false: one common step for every subband (the ablation of issue 4)
+  // budget_bytes > 0 (the minimum for a block size is checked by the encoder).
+  Status Validate() const;
+};
+
+// What the encoder did (for tests, benchmarks and reports).
+struct LiftOptReport {
+  int passes = 0;                  // full entropy-coding passes run, 1..kLiftOptMaxPasses
+  int probe_passes = 0;            // passes on the probe block (1/8 of the vertices)
+  int64_t minimum_bytes = 0;       // LiftOptMinimumBytes(N)
+  double model_bits = 0;           // model rate of the returned allocation [bits]
+  double lambda = 0;               // its multiplier (0 with allocate = false)
+  bool capped = false;             // the finest steps were reached (budget above near-lossless)
+  std::vector<double> steps;       // the transmitted steps, subband order (0 = skipped)
+  std::vector<double> shapes;      // estimated GG shape α per subband
+  std::vector<double> weights;     // w_i per subband (per-coefficient mean of the band)
+};
+
+// The smallest payload for N rows: the step table plus the coefficient
+// payload of zero coded rows [bytes]. N >= 1.
+int64_t LiftOptMinimumBytes(int rows);
+
+// residual: N x 3V finite (1 <= N <= kMaxEnergyLength, V >= 1). The bytes
+// decode with DecodeLiftOptResidual(bytes, N, 3V, ...) to exactly
+// `reconstruction`. Deterministic, identical for any OpenMP thread count.
+StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, const LiftOptParams& params);
+StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, const LiftOptParams& params,
+                                                 LiftOptReport* report);
+
+}  // namespace famc

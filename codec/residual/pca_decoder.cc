@@ -1,0 +1,99 @@
+#include "codec/residual/pca_decoder.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "codec/core/byte_io.h"
+#include "codec/entropy/arithmetic_decoder.h"
+#include "codec/residual/coefficient_coding.h"
+
+namespace famc {
+namespace {
+
+// Where the arithmetic decoder is, for error messages (offset in the payload).
+std::string Where(const ArithmeticDecoder& dec, int k, int i) {
+  return ": cluster " + std::to_string(k) + (i >= 0 ? ", component " + std::to_string(i) : std::string()) +
+         " (near byte " + std::to_string(kPcaHeaderBytes + dec.bytes_read()) + ")";
+}
+
+// Decodes one level array into `levels` (sized by the caller).
+void DecodeLevels(ArithmeticDecoder& dec, PcaContexts& ctx, int kind, int component, int rice,
+                  std::vector<int32_t>& levels) {
+  const UegConfig cfg = RiceLevelConfig(rice);
+  for (size_t j = 0; j < levels.size(); ++j) {
+    levels[j] = DecodeSigned(dec, PcaLevelContext(ctx, kind, component, rice, levels, j), cfg);
+    if (dec.overrun()) return;  // a cut stream: stop early, Finish() reports it
+  }
+}
+
+}  // namespace
+
+StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows, int cols,
+                                        std::span<const int32_t> cluster_of_vertex, int num_clusters,
+                                        const std::string& name) {
+  if (rows < 1) return InvalidArgumentError(name + ": pca residual: " + std::to_string(rows) + " rows, need >= 1");
+  ASSIGN_OR_RETURN(const std::vector<std::vector<int>> columns,
+                   PcaClusterColumns(cluster_of_vertex, num_clusters, cols, name + ": pca residual"));
+  ByteReader r(bytes, name);
+  uint8_t version = 0;
+  uint32_t length = 0;
+  RETURN_IF_ERROR(r.GetU8(&version));
+  if (version != kPcaFormatVersion)
+    return CorruptStreamError(name + ": byte 0: pca residual version " + std::to_string(version) + ", expected " +
+                              std::to_string(kPcaFormatVersion));
+  RETURN_IF_ERROR(r.GetU32LE(&length));
+  if (length != r.remaining())
+    return CorruptStreamError(name + ": byte 1: pca residual announces " + std::to_string(length) +
+                              " coded bytes, " + std::to_string(r.remaining()) + " follow (truncated or padded)");
+  // Counts, steps and splits are checked as they arrive, before anything is
+  // allocated from them: a hostile count is bounded by min(3V_k, N).
+  ArithmeticDecoder dec(bytes.subspan(kPcaHeaderBytes), name);
+  PcaContexts ctx;
+  const UegConfig side = PcaSideConfig();
+  int64_t prev_eigen = kPcaInitialEigenStep, prev_coef = kPcaInitialCoefStep;
+  std::vector<PcaClusterCode> codes(static_cast<size_t>(num_clusters));
+  for (int k = 0; k < num_clusters && !dec.overrun(); ++k) {
+    const size_t dim = columns[static_cast<size_t>(k)].size();
+    const uint32_t count = DecodeUeg(dec, ctx.count, side);
+    const size_t max_count = std::min(dim, static_cast<size_t>(rows));
+    if (dec.overrun()) break;
+    if (count > max_count)
+      return CorruptStreamError(name + Where(dec, k, -1) + ": " + std::to_string(count) +
+                                " components, more than min(3V_k, N) = " + std::to_string(max_count));
+    PcaClusterCode& code = codes[static_cast<size_t>(k)];
+    code.components.resize(count);
+    for (int i = 0; i < static_cast<int>(count) && !dec.overrun(); ++i) {
+      PcaComponentCode& c = code.components[static_cast<size_t>(i)];
+      const int64_t eigen = prev_eigen + DecodeSigned(dec, ctx.step, side);
+      const int64_t coef = prev_coef + DecodeSigned(dec, ctx.step, side);
+      if (!PcaStepIndexValid(eigen) || !PcaStepIndexValid(coef))
+        return CorruptStreamError(name + Where(dec, k, i) + ": step index (" + std::to_string(eigen) + ", " +
+                                  std::to_string(coef) + ") outside [" + std::to_string(kPcaMinStepIndex) + ", " +
+                                  std::to_string(kPcaMaxStepIndex) + "]");
+      const uint32_t eigen_rice = DecodeUeg(dec, ctx.rice, side), coef_rice = DecodeUeg(dec, ctx.rice, side);
+      if (eigen_rice > kPcaMaxRiceBits || coef_rice > kPcaMaxRiceBits)
+        return CorruptStreamError(name + Where(dec, k, i) + ": Rice split above " + std::to_string(kPcaMaxRiceBits));
+      c.eigen_step = static_cast<int>(eigen);
+      c.coef_step = static_cast<int>(coef);
+      c.eigen_rice = static_cast<int>(eigen_rice);
+      c.coef_rice = static_cast<int>(coef_rice);
+      prev_eigen = eigen;
+      prev_coef = coef;
+      c.eigen_levels.resize(dim);
+      c.coef_levels.resize(static_cast<size_t>(rows));
+      DecodeLevels(dec, ctx, 0, i, c.eigen_rice, c.eigen_levels);
+      DecodeLevels(dec, ctx, 1, i, c.coef_rice, c.coef_levels);
+    }
+  }
+  RETURN_IF_ERROR(dec.Finish());
+  // Reconstruct only a fully valid stream; clusters own disjoint columns, so
+  // the parallel loop writes each value once and the result is the encoder's.
+  SignalBlock out(rows, cols);
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < num_clusters; ++k)
+    ReconstructPcaCluster(codes[static_cast<size_t>(k)], columns[static_cast<size_t>(k)], &out);
+  if (!out.allFinite()) return CorruptStreamError(name + ": pca residual: reconstruction is not finite");
+  return out;
+}
+
+}  // namespace famc

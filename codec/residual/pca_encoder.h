@@ -1,0 +1,89 @@
+// `pca` residual encoder (paper §3.1, DESIGN.md §5; layout in pca_shared.h,
+// decomposition in pca_decomposition.h). Cluster k's component i has energy
+// s_i², a unit eigenvector e_i (3·V_k values) and coefficients c_i = s_i·T_i
+// (N values); r_k components are kept, ê_i and ĉ_i each with its own step.
+//
+// RD optimisation (Lagrangian over all clusters, after Heu et al.): minimise
+// D + λ·R (D: squared error of the block, R: bits). With ê = e + δe and
+// ĉ = c + δc, D_i ≈ s_i²·‖δe‖² + ‖δc‖² when kept and s_i² when dropped, so at
+// high rate Δ_c = sqrt(6λ/ln 2) and Δ_e = Δ_c / s_i. The encoder tries the
+// grid steps within ±2 of those (measured D, R estimated as the levels'
+// zero-order entropy under the coder's binarization), keeps the prefix r_k
+// with the largest gain Σ (s_i² - D_i - λ·R_i), and bisects log λ until the
+// estimated total meets the budget, mixing the two bracketing choices
+// cluster by cluster. Coefficients are then re-fitted on the quantized basis
+// (C = X·Ê·(ÊᵀÊ)⁻¹, zero for a ê_i that quantized to 0) and quantized.
+// Rate control uses real coded sizes: each pass codes and measures, the next
+// re-aims the estimate (measured ratio, then interpolation between passes
+// below and above), until within tolerance/2 or max_coding_passes; the pass
+// closest to the budget wins. A budget beyond the finest steps gives a
+// smaller payload. Bytes do not depend on the thread count (per-cluster
+// work, ordered sums, serial entropy coding).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "codec/core/status.h"
+#include "codec/residual/lift_encoder.h"
+#include "codec/residual/pca_shared.h"
+#include "codec/residual/signal_block.h"
+
+namespace famc {
+
+struct PcaParams {
+  int64_t budget_bytes = 0;   // target size of the residual payload [bytes], > 0
+  double tolerance = 0.02;    // accepted |size - budget| / budget of the real payload [fraction], (0, 0.5]
+  int max_coding_passes = 6;  // real coding passes of the rate control [passes], 1..16
+  Status Validate() const;
+};
+
+// What the encoder chose (for tests, benchmarks and reports).
+struct PcaEncodeInfo {
+  std::vector<int> components;      // r_k per cluster
+  int coding_passes = 0;            // real coding passes made
+  double lambda = 0;                // the Lagrange multiplier of the returned pass [units² / bit]
+  int64_t side_info_bytes = 0;      // size of the payload with r_k = 0 everywhere [bytes]
+  double estimated_distortion = 0;  // estimate of ‖X - X̂‖² of the returned choice [units²]
+};
+
+// The encoder of one residual block and partition, for coding it at several
+// budgets (an RD ladder: the FAMC residual does not depend on the residual
+// coder's budget): Create decomposes every cluster once, each Encode runs
+// only the RD search and the coding passes. Encode gives the same bytes as
+// EncodePcaResidual with the same arguments (memoised tables are pure
+// functions of the block). Not thread-safe: one Encode at a time.
+class PcaResidualEncoder {
+ public:
+  // Arguments and errors as EncodePcaResidual's (below).
+  static StatusOr<PcaResidualEncoder> Create(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
+                                             int num_clusters);
+  StatusOr<ResidualEncoding> Encode(const PcaParams& params, PcaEncodeInfo* info = nullptr);
+  // Size of the payload with r_k = 0 everywhere, the smallest budget [bytes].
+  int64_t side_info_bytes() const;
+
+  PcaResidualEncoder(PcaResidualEncoder&&) noexcept;
+  PcaResidualEncoder& operator=(PcaResidualEncoder&&) noexcept;
+  ~PcaResidualEncoder();
+
+ private:
+  struct State;
+  explicit PcaResidualEncoder(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+// residual: N x 3V finite (N >= 1; row = frame, column 3v+j = coordinate j of
+// vertex v). cluster_of_vertex: V entries in [0, num_clusters), every cluster
+// non-empty. ResidualEncoding (lift_encoder.h): bytes + reconstruction =
+// exactly what DecodePcaResidual returns. InvalidArgument for bad input, and
+// "pca residual: budget N bytes below the M bytes its side information
+// needs" when budget_bytes < side_info_bytes.
+StatusOr<ResidualEncoding> EncodePcaResidual(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
+                                             int num_clusters, const PcaParams& params);
+// The same, reporting the choice in *info (may be null).
+StatusOr<ResidualEncoding> EncodePcaResidual(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
+                                             int num_clusters, const PcaParams& params, PcaEncodeInfo* info);
+
+}  // namespace famc

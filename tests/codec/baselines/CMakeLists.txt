@@ -1,0 +1,1 @@
+famc_add_test_dir(test_baselines famc_baselines famc_pipeline famc_io)

@@ -1,0 +1,95 @@
+// Helpers shared by the baseline coders' tests: building a coder from the
+// registry, a pipeline round trip, the faerie model, error figures and the
+// corrupt-stream sweep every coder must survive.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "codec/io/animation_io.h"
+#include "codec/pipeline/pipeline.h"
+
+namespace famc::testing {
+
+// A registered coder configured with `settings` (REQUIREs success).
+inline std::unique_ptr<Coder> BaselineCoder(const std::string& name,
+                                            const std::vector<CoderParamValue>& settings = {}) {
+  auto c = CoderRegistry::Builtin().Create(name, settings);
+  INFO(name << ": " << (c.ok() ? "" : c.status().message()));
+  REQUIRE(c.ok());
+  return std::move(c).value();
+}
+
+// Encode -> stream bytes -> Decode; REQUIREs both to succeed and the decoder
+// to reproduce the encoder's reconstruction bit for bit (coder.h).
+struct RoundTrip {
+  EncodedStream encoded;
+  Animation decoded;
+};
+inline RoundTrip EncodeDecode(const Animation& a, const Coder& coder) {
+  auto enc = Encode(a, coder);
+  INFO(coder.Descriptor() << ": " << (enc.ok() ? "" : enc.status().message()));
+  REQUIRE(enc.ok());
+  auto dec = Decode(enc->bytes, "rt.famc");
+  INFO((dec.ok() ? "" : dec.status().message()));
+  REQUIRE(dec.ok());
+  REQUIRE(dec->num_frames() == a.num_frames());
+  REQUIRE(dec->num_vertices() == a.num_vertices());
+  CHECK(dec->triangles() == a.triangles());
+  CHECK(dec->positions() == enc->reconstruction.positions());
+  return {std::move(enc).value(), std::move(dec).value()};
+}
+
+// The small real model every unit test may use (DESIGN.md §12).
+inline Animation LoadFaerie() {
+  const std::string path = FAMC_DATA_DIR "/faerie/faerie.md2";
+  INFO("missing test data " << path << ": run scripts/fetch-data.sh");
+  REQUIRE(std::filesystem::exists(path));
+  auto a = ReadAnimation(path);
+  INFO((a.ok() ? "" : a.status().message()));
+  REQUIRE(a.ok());
+  return std::move(a).value();
+}
+
+inline double Rmse(const Animation& a, const Animation& b) {
+  return (a.positions() - b.positions()).norm() / std::sqrt(static_cast<double>(a.positions().size()));
+}
+
+// Truncations of the stream and flipped bytes inside each chunk's payload
+// (the container's CRCs must catch them) all give errors, never a crash.
+inline void CheckCorruptStreamsFail(const std::vector<uint8_t>& bytes) {
+  auto info = InspectStream(bytes, "c.famc");
+  REQUIRE(info.ok());
+  for (size_t n : {size_t{0}, size_t{5}, info->header_bytes, bytes.size() / 2, bytes.size() - 1}) {
+    const std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
+    INFO("truncated to " << n << " bytes");
+    CHECK_FALSE(Decode(cut, "c.famc").ok());
+  }
+  for (const ChunkInfo& c : info->chunks) {
+    for (size_t at : {size_t{0}, c.payload_bytes / 2, c.payload_bytes - 1}) {
+      if (c.payload_bytes == 0) continue;
+      std::vector<uint8_t> bad = bytes;
+      bad[c.offset + 5 + at] ^= 0x5a;
+      auto dec = Decode(bad, "c.famc");
+      INFO("chunk " << c.index << " payload byte " << at << " flipped");
+      REQUIRE_FALSE(dec.ok());
+      CHECK(dec.status().code() == StatusCode::kCorruptStream);
+    }
+  }
+}
+
+// Set() refuses an out-of-range value and an unknown key, naming the key.
+inline void CheckRefused(Coder& coder, const std::string& key, const std::string& value) {
+  const Status s = coder.Set(key, value);
+  INFO(coder.name() << " " << key << "=" << value);
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK(s.message().find(key) != std::string::npos);
+}
+
+}  // namespace famc::testing

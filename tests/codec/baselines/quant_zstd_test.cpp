@@ -1,0 +1,173 @@
+#include <catch2/catch.hpp>
+
+#include "codec/baselines/quant_zstd_decoder.h"
+#include "codec/baselines/quant_zstd_encoder.h"
+#include "tests/codec/baselines/baseline_test_util.h"
+#include "tests/codec/pipeline/pipeline_test_util.h"
+
+using namespace famc;
+using famc::testing::BaselineCoder;
+using famc::testing::EncodeDecode;
+
+namespace {
+
+// Largest |decoded − original| along axis c over all frames and vertices,
+// divided by the grid step of that axis (the bound is 1/2).
+double MaxErrorInSteps(const Animation& a, const Animation& d, int q) {
+  const BoundingBox box = a.BoundingBoxAllFrames();
+  double worst = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double step = (box.max[c] - box.min[c]) / ((1 << q) - 1);
+    for (int f = 0; f < a.num_frames(); ++f)
+      for (int v = 0; v < a.num_vertices(); ++v)
+        worst = std::max(worst, std::abs(a.vertex(f, v)[c] - d.vertex(f, v)[c]) / step);
+  }
+  return worst;
+}
+
+BaselineChunks ChunksOf(const BaselineEncoded& e, const Animation& a) {
+  BaselineChunks c;
+  c.num_vertices = a.num_vertices();
+  c.num_frames = a.num_frames();
+  c.num_triangles = a.num_triangles();
+  c.connectivity = e.connectivity;
+  c.frame0 = e.frame0;
+  c.residual = e.residual;
+  c.where_connectivity = "conn";
+  c.where_frame0 = "frame0";
+  c.where_residual = "residual";
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("quant-zstd: synthetic round trip within half a grid step, frame 0 in the frame0 category",
+          "[baselines]") {
+  const Animation a = famc::testing::MakeTestAnimation(9, 40);
+  for (int q : {1, 6, 12, 24}) {
+    auto coder = BaselineCoder("quant-zstd", {{"q", std::to_string(q)}});
+    const auto rt = EncodeDecode(a, *coder);
+    INFO("q = " << q);
+    CHECK(MaxErrorInSteps(a, rt.decoded, q) <= 0.5 + 1e-9);
+    CHECK(rt.decoded.metadata().fps == 30.0);
+    const StreamBytes& sb = rt.encoded.stream_bytes;
+    CHECK(sb[RateCategory::kFrame0] > 48u);  // the grid box and frame 0's indices
+    CHECK(sb[RateCategory::kResidual] > 0u);
+    CHECK(sb[RateCategory::kAffine] == 0u);
+  }
+  // The error really is quantization: q = 24 is far finer than q = 6.
+  auto fine = EncodeDecode(a, *BaselineCoder("quant-zstd", {{"q", "24"}}));
+  auto coarse = EncodeDecode(a, *BaselineCoder("quant-zstd", {{"q", "6"}}));
+  CHECK(famc::testing::Rmse(a, fine.decoded) < 1e-3 * famc::testing::Rmse(a, coarse.decoded));
+}
+
+TEST_CASE("quant-zstd: one frame, no triangles, a flat axis", "[baselines]") {
+  Animation a = famc::testing::MakeTestAnimation(1, 5);
+  a.set_triangles(TriangleMatrix(0, 3));
+  const auto one = EncodeDecode(a, *BaselineCoder("quant-zstd"));
+  CHECK(one.decoded.num_triangles() == 0);
+  Animation flat = famc::testing::MakeTestAnimation(3, 6);
+  for (int f = 0; f < 3; ++f)
+    for (int v = 0; v < 6; ++v) flat.vertex(f, v).z() = 2.5;
+  const auto rt = EncodeDecode(flat, *BaselineCoder("quant-zstd"));
+  for (int f = 0; f < 3; ++f)
+    for (int v = 0; v < 6; ++v) CHECK(rt.decoded.vertex(f, v).z() == 2.5);
+}
+
+TEST_CASE("quant-zstd: faerie round trip and the q ladder (error never up, bytes never down)",
+          "[baselines]") {
+  const Animation a = famc::testing::LoadFaerie();
+  double last_err = 1e300;
+  size_t last_bytes = 0;
+  for (int q : {4, 6, 8, 10, 12, 16}) {
+    const auto rt = EncodeDecode(a, *BaselineCoder("quant-zstd", {{"q", std::to_string(q)}, {"level", "3"}}));
+    INFO("q = " << q);
+    CHECK(MaxErrorInSteps(a, rt.decoded, q) <= 0.5 + 1e-9);
+    const double err = famc::testing::Rmse(a, rt.decoded);
+    CHECK(err <= last_err);
+    CHECK(rt.encoded.bytes.size() >= last_bytes);
+    last_err = err;
+    last_bytes = rt.encoded.bytes.size();
+  }
+  // A higher zstd level never produces more bytes on this model.
+  const auto fast = EncodeDecode(a, *BaselineCoder("quant-zstd", {{"level", "1"}}));
+  const auto slow = EncodeDecode(a, *BaselineCoder("quant-zstd", {{"level", "19"}}));
+  CHECK(slow.encoded.bytes.size() < fast.encoded.bytes.size());
+  CHECK(slow.decoded.positions() == fast.decoded.positions());
+}
+
+TEST_CASE("quant-zstd: corrupt streams give errors", "[baselines]") {
+  const Animation a = famc::testing::MakeTestAnimation(6, 30);
+  const auto rt = EncodeDecode(a, *BaselineCoder("quant-zstd"));
+  famc::testing::CheckCorruptStreamsFail(rt.encoded.bytes);
+
+  // Behind the CRCs: the decoder's own checks on damaged payloads.
+  auto enc = EncodeQuantZstd(a, QuantZstdOptions{});
+  REQUIRE(enc.ok());
+  const QuantZstdOptions o;
+  REQUIRE(DecodeQuantZstd(ChunksOf(*enc, a), o).ok());
+  SECTION("every truncation of frame 0 or the residual fails") {
+    for (int which = 0; which < 2; ++which) {
+      const std::vector<uint8_t>& full = which == 0 ? enc->frame0 : enc->residual;
+      for (size_t n = 0; n < full.size(); ++n) {
+        BaselineChunks c = ChunksOf(*enc, a);
+        (which == 0 ? c.frame0 : c.residual) = std::span(full).first(n);
+        INFO((which == 0 ? "frame0" : "residual") << " cut to " << n);
+        const auto d = DecodeQuantZstd(c, o);
+        REQUIRE_FALSE(d.ok());
+        CHECK(d.status().code() == StatusCode::kCorruptStream);
+      }
+    }
+  }
+  SECTION("a non-finite grid box, a bad order or width byte, a wrong frame count") {
+    std::vector<uint8_t> f0 = enc->frame0;
+    f0[7] = 0x7f, f0[6] = 0xf0;  // min_x = +inf
+    BaselineChunks c = ChunksOf(*enc, a);
+    c.frame0 = f0;
+    auto d = DecodeQuantZstd(c, o);
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.status().message().find("frame0") != std::string::npos);
+    std::vector<uint8_t> res = enc->residual;
+    res[0] = 2;
+    c = ChunksOf(*enc, a);
+    c.residual = res;
+    CHECK_FALSE(DecodeQuantZstd(c, o).ok());
+    res = enc->residual;
+    res[1] = 0;
+    c.residual = res;
+    CHECK_FALSE(DecodeQuantZstd(c, o).ok());
+    c = ChunksOf(*enc, a);
+    c.num_frames = 7;  // the zstd frame declares 5 rows of differences, not 6
+    d = DecodeQuantZstd(c, o);
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.status().message().find("residual") != std::string::npos);
+    c.num_frames = 1 << 27;  // hostile: refused before any allocation of its size
+    CHECK_FALSE(DecodeQuantZstd(c, o).ok());
+  }
+  SECTION("flipped bytes anywhere never crash; grid indices stay checked") {
+    for (size_t at = 0; at < enc->residual.size(); ++at) {
+      std::vector<uint8_t> res = enc->residual;
+      res[at] ^= 0xff;
+      BaselineChunks c = ChunksOf(*enc, a);
+      c.residual = res;
+      const auto d = DecodeQuantZstd(c, o);
+      if (d.ok()) CHECK(d->num_frames() == a.num_frames());
+    }
+  }
+}
+
+TEST_CASE("quant-zstd: invalid and unknown parameters are refused naming the key", "[baselines]") {
+  auto coder = BaselineCoder("quant-zstd");
+  CHECK(coder->Descriptor() == "quant-zstd:q=10,level=19");
+  famc::testing::CheckRefused(*coder, "q", "0");
+  famc::testing::CheckRefused(*coder, "q", "25");
+  famc::testing::CheckRefused(*coder, "q", "8.5");
+  famc::testing::CheckRefused(*coder, "level", "23");
+  famc::testing::CheckRefused(*coder, "qCoord", "8");
+  QuantZstdOptions o;
+  o.level = 0;
+  const Status s = o.Validate();
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.message().find("level") != std::string::npos);
+  CHECK_FALSE(EncodeQuantZstd(famc::testing::MakeTestAnimation(2, 4), o).ok());
+}

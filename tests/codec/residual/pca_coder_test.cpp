@@ -1,0 +1,248 @@
+// The `pca` residual coder (paper §3.1): known-rank residuals, RD
+// monotonicity, rate control against real coded sizes (synthetic and a
+// Chicken proxy), bit-exact decoding, thread-count independence, and hostile
+// payloads.
+#include <omp.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "codec/entropy/arithmetic_encoder.h"
+#include "codec/io/obj_sequence.h"
+#include "codec/residual/pca_decoder.h"
+#include "codec/residual/pca_encoder.h"
+
+namespace famc {
+namespace {
+
+// Vertex-index blocks: vertex v in cluster v * k / V.
+std::vector<int32_t> BlockPartition(int vertices, int clusters) {
+  std::vector<int32_t> p(static_cast<size_t>(vertices));
+  for (int v = 0; v < vertices; ++v) p[static_cast<size_t>(v)] = static_cast<int32_t>(int64_t{v} * clusters / vertices);
+  return p;
+}
+
+// Cluster k (of a BlockPartition) has exactly rank[k]: a sum of rank[k]
+// random outer products with decaying weights.
+SignalBlock KnownRank(int n, int vertices, const std::vector<int>& rank, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const std::vector<int32_t> part = BlockPartition(vertices, static_cast<int>(rank.size()));
+  SignalBlock r = SignalBlock::Zero(n, 3 * vertices);
+  for (size_t k = 0; k < rank.size(); ++k)
+    for (int i = 0; i < rank[k]; ++i) {
+      Eigen::VectorXd t(n), s(3 * vertices);
+      for (int f = 0; f < n; ++f) t(f) = g(rng);
+      for (int c = 0; c < 3 * vertices; ++c) s(c) = part[static_cast<size_t>(c / 3)] == static_cast<int32_t>(k) ? g(rng) : 0.0;
+      r += std::pow(0.5, i) * t * s.transpose();
+    }
+  return r;
+}
+
+// Skinning-residual-like: smooth, spatially correlated motion of a few modes
+// per cluster plus small noise (units ~ mm).
+SignalBlock Realistic(int n, int vertices, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  SignalBlock r(n, 3 * vertices);
+  for (int f = 0; f < n; ++f)
+    for (int c = 0; c < 3 * vertices; ++c) {
+      const int v = c / 3;
+      r(f, c) = 0.5 * std::sin(0.11 * f + 0.05 * v + c % 3) + 0.2 * std::sin(0.37 * f * (1 + c % 3) + 0.3 * v) +
+                0.05 * std::cos(1.3 * f + 0.9 * v) + 0.01 * g(rng);
+    }
+  return r;
+}
+
+struct Coded {
+  ResidualEncoding enc;
+  PcaEncodeInfo info;
+};
+
+// Checks decode == reconstruction bit for bit.
+void CheckDecodes(const Coded& c, const std::vector<int32_t>& part, int clusters) {
+  const SignalBlock& rec = c.enc.reconstruction;
+  auto dec = DecodePcaResidual(c.enc.bytes, static_cast<int>(rec.rows()), static_cast<int>(rec.cols()), part, clusters, "pca");
+  REQUIRE(dec.ok());
+  REQUIRE(*dec == rec);
+}
+
+Coded EncodeAndCheck(const SignalBlock& r, const std::vector<int32_t>& part, int clusters, int64_t budget) {
+  PcaParams p;
+  p.budget_bytes = budget;
+  Coded c;
+  auto enc = EncodePcaResidual(r, part, clusters, p, &c.info);
+  REQUIRE(enc.ok());
+  c.enc = std::move(*enc);
+  CheckDecodes(c, part, clusters);
+  return c;
+}
+
+// Five or more budgets through one PcaResidualEncoder: payload within 2 % of
+// each, error decreasing, decode == reconstruction. With `check_fresh` the
+// first budget is also coded by EncodePcaResidual (a fresh encoder, no
+// memoised tables), which must give the same bytes.
+void CheckLadder(const SignalBlock& r, const std::vector<int32_t>& part, int clusters,
+                 const std::vector<int64_t>& budgets, bool check_fresh) {
+  auto encoder = PcaResidualEncoder::Create(r, part, clusters);
+  REQUIRE(encoder.ok());
+  double last_err = 1e300;
+  for (const int64_t b : budgets) {
+    PcaParams p;
+    p.budget_bytes = b;
+    Coded c;
+    auto enc = encoder->Encode(p, &c.info);
+    REQUIRE(enc.ok());
+    c.enc = std::move(*enc);
+    CheckDecodes(c, part, clusters);
+    if (check_fresh && b == budgets.back()) CHECK(EncodeAndCheck(r, part, clusters, b).enc.bytes == c.enc.bytes);
+    const double size = static_cast<double>(c.enc.bytes.size());
+    const double err = (c.enc.reconstruction - r).squaredNorm();
+    INFO("budget " << b << ": " << size << " bytes, " << c.info.coding_passes << " passes, error " << err
+                   << ", relative " << std::sqrt(err / r.squaredNorm()));
+    CHECK(std::abs(size - static_cast<double>(b)) <= 0.02 * static_cast<double>(b));
+    CHECK(err < last_err);
+    last_err = err;
+  }
+}
+
+TEST_CASE("pca coder: a residual of known rank per cluster is coded with that rank at near-zero error", "[residual]") {
+  const std::vector<int> rank = {2, 3, 1, 4};
+  const SignalBlock r = KnownRank(40, 40, rank, 5);
+  const std::vector<int32_t> part = BlockPartition(40, 4);
+  // More bytes than the finest steps need: the budget allows everything.
+  const Coded c = EncodeAndCheck(r, part, 4, 100000);
+  CHECK(c.info.components == rank);
+  CHECK((c.enc.reconstruction - r).norm() <= 1e-5 * r.norm());
+  // A moderate budget still finds the rank (a component more would only
+  // code numerical noise) at a small error.
+  const Coded m = EncodeAndCheck(r, part, 4, 1500);
+  CHECK(m.enc.bytes.size() <= 1530);
+  for (size_t k = 0; k < rank.size(); ++k) CHECK(m.info.components[k] <= rank[k]);
+  CHECK((m.enc.reconstruction - r).norm() <= 0.05 * r.norm());
+}
+
+TEST_CASE("pca coder: payload within 2 % of the budget and a higher budget never gives a higher error", "[residual]") {
+  const SignalBlock r = Realistic(60, 200, 9);
+  CheckLadder(r, BlockPartition(200, 5), 5, {700, 1400, 2800, 5600, 11200, 22400}, true);
+}
+
+TEST_CASE("pca coder: Chicken proxy (first 100 frames, minus the vertex means) within 2 % of five budgets", "[residual][data]") {
+  const std::string folder = FAMC_DATA_DIR "/chicken";
+  INFO("data folder " << folder << " (run scripts/fetch-data.sh)");
+  REQUIRE(std::filesystem::is_directory(folder));
+  auto files = ListObjSequence(folder);
+  REQUIRE(files.ok());
+  REQUIRE(files->size() >= 100);
+  files->resize(100);
+  auto anim = ReadObjFrames(*files, folder);
+  REQUIRE(anim.ok());
+  SignalBlock r = anim->positions();
+  r.rowwise() -= r.colwise().mean();
+  const int v = anim->num_vertices();
+  CheckLadder(r, BlockPartition(v, 30), 30, {6000, 12000, 24000, 48000, 96000}, false);
+}
+
+TEST_CASE("pca coder: bytes do not depend on the thread count", "[residual]") {
+  const SignalBlock r = Realistic(30, 120, 3);
+  const std::vector<int32_t> part = BlockPartition(120, 6);
+  PcaParams p;
+  p.budget_bytes = 3000;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = EncodePcaResidual(r, part, 6, p);
+  omp_set_num_threads(std::max(2, threads));
+  auto many = EncodePcaResidual(r, part, 6, p);
+  omp_set_num_threads(threads);
+  REQUIRE(one.ok());
+  REQUIRE(many.ok());
+  CHECK(one->bytes == many->bytes);
+  CHECK(one->reconstruction == many->reconstruction);
+}
+
+TEST_CASE("pca coder: bad parameters, budgets below the side information and bad partitions are errors", "[residual]") {
+  const SignalBlock r = Realistic(10, 12, 1);
+  const std::vector<int32_t> part = BlockPartition(12, 3);
+  PcaParams p;
+  CHECK(EncodePcaResidual(r, part, 3, p).status().code() == StatusCode::kInvalidArgument);  // budget 0
+  p.budget_bytes = 3;
+  auto low = EncodePcaResidual(r, part, 3, p);
+  REQUIRE_FALSE(low.ok());
+  CHECK(low.status().code() == StatusCode::kInvalidArgument);
+  CHECK_THAT(low.status().message(), Catch::Contains("pca residual: budget 3 bytes below the") &&
+                                         Catch::Contains("bytes its side information needs"));
+  p.budget_bytes = 500;
+  std::vector<int32_t> bad = part;
+  bad[4] = 3;
+  CHECK_FALSE(EncodePcaResidual(r, bad, 3, p).ok());
+  CHECK_FALSE(EncodePcaResidual(r, std::vector<int32_t>(12, 0), 2, p).ok());  // cluster 1 empty
+  CHECK_FALSE(EncodePcaResidual(r, std::vector<int32_t>(11, 0), 1, p).ok());  // wrong vertex count
+  SignalBlock nan = r;
+  nan(2, 5) = NAN;
+  CHECK_FALSE(EncodePcaResidual(nan, part, 3, p).ok());
+  p.tolerance = 0;
+  CHECK_FALSE(EncodePcaResidual(r, part, 3, p).ok());
+}
+
+TEST_CASE("pca coder: truncated, padded or corrupt payloads are kCorruptStream, never crashes", "[residual]") {
+  const SignalBlock r = Realistic(12, 16, 2);
+  const std::vector<int32_t> part = BlockPartition(16, 2);
+  const Coded c = EncodeAndCheck(r, part, 2, 400);
+  const std::vector<uint8_t>& b = c.enc.bytes;
+  REQUIRE(b.size() > 50);
+  for (size_t n = 0; n < b.size(); ++n) {
+    auto d = DecodePcaResidual(std::span<const uint8_t>(b.data(), n), 12, 48, part, 2, "cut");
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.status().code() == StatusCode::kCorruptStream);
+    CHECK_THAT(d.status().message(), Catch::StartsWith("cut"));
+  }
+  std::vector<uint8_t> padded = b;
+  padded.push_back(0);
+  CHECK(DecodePcaResidual(padded, 12, 48, part, 2, "pad").status().code() == StatusCode::kCorruptStream);
+  // Every single-byte flip: an error or a finite block, never a crash.
+  int errors = 0;
+  for (size_t i = 0; i < b.size(); ++i) {
+    std::vector<uint8_t> bad = b;
+    bad[i] ^= 0x5A;
+    auto d = DecodePcaResidual(bad, 12, 48, part, 2, "flip");
+    if (!d.ok()) {
+      ++errors;
+      CHECK(d.status().code() == StatusCode::kCorruptStream);
+    } else {
+      CHECK(d->allFinite());
+    }
+  }
+  CHECK(errors > 0);
+  // The wrong frame count or partition for the payload is detected as well.
+  CHECK_FALSE(DecodePcaResidual(b, 11, 48, part, 2, "rows").ok());
+}
+
+TEST_CASE("pca coder: a component count above min(3V_k, N) is rejected naming the cluster", "[residual]") {
+  // A hand-made stream (layout of pca_shared.h): cluster 0 claims 7
+  // components, but it has 2 vertices (6 dimensions) and 10 frames.
+  ArithmeticEncoder enc;
+  PcaContexts ctx;
+  EncodeUeg(enc, ctx.count, PcaSideConfig(), 7);
+  const std::vector<uint8_t> coded = enc.Finish();
+  std::vector<uint8_t> payload = {kPcaFormatVersion, static_cast<uint8_t>(coded.size()), 0, 0, 0};
+  payload.insert(payload.end(), coded.begin(), coded.end());
+  const std::vector<int32_t> part = {0, 0, 1};
+  auto d = DecodePcaResidual(payload, 10, 9, part, 2, "count");
+  REQUIRE_FALSE(d.ok());
+  CHECK(d.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(d.status().message(), Catch::Contains("cluster 0") && Catch::Contains("more than min(3V_k, N) = 6"));
+  // The same count is fine where the cluster is big enough to have it...
+  // ... but then its levels are missing: still an error, not a crash.
+  CHECK_FALSE(DecodePcaResidual(payload, 10, 30, std::vector<int32_t>(10, 0), 1, "count").ok());
+  payload[0] = 9;  // version
+  CHECK(DecodePcaResidual(payload, 10, 9, part, 2, "ver").status().code() == StatusCode::kCorruptStream);
+}
+
+}  // namespace
+}  // namespace famc

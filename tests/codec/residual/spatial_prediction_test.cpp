@@ -1,0 +1,104 @@
+// Spatial prediction of coefficient blocks from earlier mesh neighbours
+// (coefficient_coding.h): lossless, pays off on spatially smooth blocks,
+// survives extreme values, and a bad weight byte is a corrupt stream.
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "codec/mesh/adjacency.h"
+#include "codec/residual/coefficient_coding.h"
+
+namespace famc {
+namespace {
+
+// A w x h grid of vertices, two triangles per cell.
+CsrAdjacency GridAdjacency(int w, int h) {
+  TriangleMatrix t((w - 1) * (h - 1) * 2, 3);
+  int k = 0;
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      const int a = y * w + x, b = a + 1, c = a + w, d = c + 1;
+      t.row(k++) << a, b, d;
+      t.row(k++) << a, d, c;
+    }
+  auto adj = BuildVertexAdjacency(t, w * h);
+  REQUIRE(adj.ok());
+  return *adj;
+}
+
+// N x 3V levels that vary slowly over the grid (plus a little noise): what a
+// cluster's affine quantization noise leaves in the residual coefficients.
+IntSignalBlock SmoothBlock(int rows, int w, int h, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> noise(-1, 1);
+  IntSignalBlock q(rows, 3 * w * h);
+  for (int r = 0; r < rows; ++r)
+    for (int v = 0; v < w * h; ++v)
+      for (int j = 0; j < 3; ++j) {
+        const int x = v % w, y = v / w;
+        q(r, 3 * v + j) = ((r * 13 + j * 7) % 41 - 20) * (x + y + 10) / 10 + noise(rng);
+      }
+  return q;
+}
+
+TEST_CASE("spatial prediction: lossless round trip for every band layout", "[residual]") {
+  const CsrAdjacency adj = GridAdjacency(9, 7);
+  const IntSignalBlock q = SmoothBlock(40, 9, 7, 1);
+  for (const CoefficientBands& bands : {DctBands(40), LiftingBands(40)}) {
+    const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
+    IntSignalBlock out(40, q.cols());
+    REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out, &adj).ok());
+    CHECK(out == q);
+  }
+}
+
+TEST_CASE("spatial prediction: a spatially smooth block costs fewer bytes", "[residual]") {
+  const CsrAdjacency adj = GridAdjacency(20, 20);
+  const IntSignalBlock q = SmoothBlock(32, 20, 20, 2);
+  const CoefficientBands bands = DctBands(32);
+  const size_t plain = EncodeCoefficients(q, bands).size();
+  const size_t predicted = EncodeCoefficients(q, bands, &adj).size();
+  CHECK(predicted < 0.8 * static_cast<double>(plain));
+}
+
+TEST_CASE("spatial prediction: extreme values never overflow", "[residual]") {
+  const CsrAdjacency adj = GridAdjacency(3, 3);
+  IntSignalBlock q(8, 27);
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < 27; ++c) q(r, c) = (c % 2 ? INT32_MAX : INT32_MIN) + (r % 3);
+  const CoefficientBands bands = LiftingBands(8);
+  const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
+  IntSignalBlock out(8, 27);
+  REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out, &adj).ok());
+  CHECK(out == q);
+}
+
+TEST_CASE("spatial prediction: a weight byte above 4 is a corrupt stream naming the byte", "[residual]") {
+  const CsrAdjacency adj = GridAdjacency(4, 4);
+  const IntSignalBlock q = SmoothBlock(10, 4, 4, 3);
+  const CoefficientBands bands = DctBands(10);
+  std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
+  bytes[1] = 9;
+  IntSignalBlock out(10, q.cols());
+  const Status s = DecodeCoefficients(bytes, bands, "coeff", &out, &adj);
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.code() == StatusCode::kCorruptStream);
+  CHECK_THAT(s.message(), Catch::Contains("coeff") && Catch::Contains("byte 1") && Catch::Contains("spatial weight"));
+}
+
+TEST_CASE("spatial prediction: every truncation of a payload is an error", "[residual]") {
+  const CsrAdjacency adj = GridAdjacency(4, 3);
+  const IntSignalBlock q = SmoothBlock(9, 4, 3, 4);
+  const CoefficientBands bands = LiftingBands(9);
+  const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    INFO("length " << n);
+    IntSignalBlock out(9, q.cols());
+    CHECK_FALSE(DecodeCoefficients(std::span<const uint8_t>(bytes.data(), n), bands, "cut", &out, &adj).ok());
+  }
+}
+
+}  // namespace
+}  // namespace famc
