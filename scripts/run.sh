@@ -50,13 +50,16 @@ else
   echo "== no $ANCHORS: BD-rate against the MPEG reference skipped"
 fi
 
+echo "== the paper's comparisons (issue 4): pca, lift-opt and ld against dct and lift, whole range and low-rate half"
+/usr/bin/python3 "$ROOT/scripts/paper_bdrate.py" "$TMP/results.json" "$FAMC" -o "$TMP/paper_bdrate.md"
+
 echo "== plots"
 /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMP/results.json" -o "$TMP/plots" --formats png
 
 # Everything succeeded: replace the previous outputs.
 rm -rf "$OUT/plots"
-for f in results.json bdrate.txt bdrate.json bdrate_vs_reference.md; do
+for f in results.json bdrate.txt bdrate.json bdrate_vs_reference.md paper_bdrate.md; do
   [ -f "$TMP/$f" ] && mv -f "$TMP/$f" "$OUT/$f"
 done
 mv "$TMP/plots" "$OUT/plots"
-echo "run: $(( $(date +%s) - START )) s; results in $OUT (results.json, bdrate.txt, bdrate.json, plots/)"
+echo "run: $(( $(date +%s) - START )) s; results in $OUT (results.json, bdrate.txt, bdrate.json, paper_bdrate.md, plots/)"

@@ -1,0 +1,108 @@
+#!/usr/bin/python3
+"""The paper's comparisons (issue 4 §4) from a famcbench results file.
+
+For every sequence and every pair (test vs anchor) of DESIGN.md §11 — pca vs
+dct and lift, lift-opt vs lift and dct, ld vs dct and lift — the BD-rate
+(PCHIP, `famcbench bdrate`) on da_vertex and on kg against kbps, over the
+whole overlap of the two curves and over its low-rate half.
+
+Low-rate half: Q = -10 log10(error); with [Qlo, Qhi] the overlap of the two
+curves' Q ranges and Qm its midpoint, each curve keeps its points with
+Q <= Qm plus its first point above Qm (so that it still reaches Qm), and
+BD-rate is computed on those. The integral then covers [Qlo, ~Qm]: the
+lower-quality (= lower-rate) half of the common range.
+
+Usage: paper_bdrate.py RESULTS.json FAMCBENCH [-o OUT.md]
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+PAIRS = [("pca", "dct"), ("pca", "lift"), ("lift-opt", "lift"), ("lift-opt", "dct"),
+         ("ld", "dct"), ("ld", "lift")]
+METRICS = ["da_vertex", "kg"]
+
+
+def curves(results):
+    out = {}
+    for p in results["points"]:
+        err = p["distortion"]
+        out.setdefault(p["sequence"], {}).setdefault(p["label"], []).append(
+            (p["rate"]["kbps"], {m: err[m] for m in METRICS}))
+    return out
+
+
+def bdrate(famcbench, anchor, test):
+    with tempfile.TemporaryDirectory() as d:
+        files = []
+        for name, pts in (("anchor", anchor), ("test", test)):
+            path = os.path.join(d, name + ".csv")
+            with open(path, "w") as f:
+                f.write("kbps,error\n")
+                for r, e in pts:
+                    f.write(f"{r!r},{e!r}\n")
+            files.append(path)
+        run = subprocess.run([famcbench, "bdrate", "--error", "--json", files[0], files[1]],
+                             capture_output=True, text=True)
+        if run.returncode != 0:
+            return None, run.stderr.strip().splitlines()[-1] if run.stderr.strip() else "failed"
+        j = json.loads(run.stdout)
+        m = j["results"][0]
+        return m.get("bd_rate_percent"), None
+
+
+def low_half(anchor, test):
+    q = lambda e: -10 * math.log10(e)
+    qa = [q(e) for _, e in anchor]
+    qt = [q(e) for _, e in test]
+    lo, hi = max(min(qa), min(qt)), min(max(qa), max(qt))
+    if hi <= lo:
+        return None, None
+    mid = (lo + hi) / 2
+
+    def cut(pts):
+        pts = sorted(pts, key=lambda p: q(p[1]))
+        keep = [p for p in pts if q(p[1]) <= mid]
+        above = [p for p in pts if q(p[1]) > mid]
+        return keep + above[:1]
+    return cut(anchor), cut(test)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("results")
+    ap.add_argument("famcbench")
+    ap.add_argument("-o", "--output")
+    a = ap.parse_args()
+    with open(a.results) as f:
+        results = json.load(f)
+    c = curves(results)
+    lines = ["| sequence | test vs anchor | metric | BD-rate, whole overlap | BD-rate, low-rate half |",
+             "|---|---|---|---:|---:|"]
+    for seq, labels in c.items():
+        for test, anchor in PAIRS:
+            if test not in labels or anchor not in labels:
+                continue
+            for m in METRICS:
+                at = [(r, e[m]) for r, e in labels[anchor]]
+                tt = [(r, e[m]) for r, e in labels[test]]
+                whole, why = bdrate(a.famcbench, at, tt)
+                la, lt = low_half(at, tt)
+                low, why_low = bdrate(a.famcbench, la, lt) if la else (None, "no overlap")
+                fmt = lambda v, w: f"{v:+.1f} %" if v is not None else f"n/a ({w})"
+                lines.append(f"| {seq} | {test} vs {anchor} | {m} | {fmt(whole, why)} | {fmt(low, why_low)} |")
+    text = "\n".join(lines) + "\n"
+    if a.output:
+        tmp = a.output + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(text)
+        os.replace(tmp, a.output)
+    sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()
