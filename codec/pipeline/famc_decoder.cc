@@ -102,7 +102,7 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode
         decoded = DecodePcaResidual(res->payload, rows, cols, partition.cluster_of_vertex,
                                     partition.num_clusters, where);
         break;
-      case FamcResidualMode::kLiftOpt: decoded = DecodeLiftOptResidual(res->payload, rows, cols, where); break;
+      case FamcResidualMode::kLiftOpt: decoded = DecodeLiftOptResidual(res->payload, rows, cols, where, &*vertex_adjacency); break;
       case FamcResidualMode::kLd: {
         LdDecodeOptions ld;
         ld.max_layers = partial.ld_layers;

@@ -221,6 +221,7 @@ StatusOr<ResidualEncoding> EncodeResidual(const FamcOptions& options, FamcResidu
       LiftOptParams p;
       p.budget_bytes = budget;
       p.allocate = options.allocate != 0;
+      p.spatial = &h.vertex_adjacency;
       return EncodeLiftOptResidual(residual, p);
     }
   }

@@ -47,7 +47,7 @@ StatusOr<SignalBlock> ReconstructLiftOpt(const IntSignalBlock& levels, const Lif
 }
 
 StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                            const std::string& name) {
+                                            const std::string& name, const CsrAdjacency* spatial) {
   if (rows < 1 || cols < 3 || cols % 3 != 0)
     return InternalError(name + ": lift-opt residual: bad block shape");
   const int num_subbands = LiftOptNumSubbands(rows);
@@ -72,7 +72,8 @@ StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int 
   }
   const LiftOptCodedRows coded = LiftingCodedBands(rows, band_coded);
   IntSignalBlock levels(static_cast<Eigen::Index>(coded.rows.size()), cols);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, name, &levels));
+  if (spatial && 3 * spatial->size() != cols) return InternalError(name + ": lift-opt residual: adjacency size");
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, name, &levels, spatial));
   return ReconstructLiftOpt(levels, coded, steps, rows, cols, name);
 }
 

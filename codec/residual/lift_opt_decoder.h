@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "codec/core/status.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/lift_opt_shared.h"
 #include "codec/residual/signal_block.h"
 
@@ -18,9 +19,10 @@ namespace famc {
 // short payload, a bad step (NaN, infinite, negative, outside
 // [kLiftOptMinStep, kLiftOptMaxStep]), a non-zero level in a skipped
 // subband, a bad coefficient payload (truncated, trailing bytes) or a
-// non-finite reconstruction.
+// non-finite reconstruction. `spatial`: what the encoder was given
+// (LiftOptParams::spatial).
 StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                            const std::string& name);
+                                            const std::string& name, const CsrAdjacency* spatial = nullptr);
 
 // Steps 5 of lift_opt_shared.h, shared with the encoder so that its
 // reconstruction is the decoder's bit for bit: levels (coded.rows.size() x

@@ -44,7 +44,8 @@ struct Pass {
 // inside int32 (step >= max|x| / 2^30), marks a subband whose levels would
 // all be 0 as skipped, quantizes and codes.
 Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
-              const std::vector<SubbandMoments>& moments, const std::vector<double>& steps) {
+              const std::vector<SubbandMoments>& moments, const std::vector<double>& steps,
+              const CsrAdjacency* spatial) {
   Pass p;
   const size_t num_subbands = steps.size();
   p.steps.assign(num_subbands, 0.0);
@@ -74,7 +75,7 @@ Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
   }
   ByteWriter w;
   for (double step : p.steps) w.PutF32LE(static_cast<float>(step));
-  w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands));
+  w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands, spatial));
   p.bytes = w.Take();
   return p;
 }
@@ -122,11 +123,13 @@ Status LiftOptParams::Validate() const {
   return Status::Ok();
 }
 
-int64_t LiftOptMinimumBytes(int rows) {
+int64_t LiftOptMinimumBytes(int rows, bool spatial) {
   const LiftOptCodedRows none =
       LiftingCodedBands(rows, std::vector<bool>(LiftingSubbands(rows).size(), false));
   const IntSignalBlock empty(0, 3);
-  return static_cast<int64_t>(LiftOptHeaderBytes(rows) + EncodeCoefficients(empty, none.bands).size());
+  // Spatial prediction adds its weights, one byte per (band, coordinate).
+  const size_t weights = spatial ? 3 * static_cast<size_t>(none.bands.num_bands) : 0;
+  return static_cast<int64_t>(LiftOptHeaderBytes(rows) + weights + EncodeCoefficients(empty, none.bands).size());
 }
 
 StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, const LiftOptParams& params) {
@@ -142,7 +145,10 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
                                 std::to_string(kMaxEnergyLength) + " and V >= 1, not " +
                                 std::to_string(n) + " x " + std::to_string(cols));
   const int rows = static_cast<int>(n);
-  const int64_t minimum = LiftOptMinimumBytes(rows);
+  if (params.spatial && 3 * params.spatial->size() != cols)
+    return InvalidArgumentError("lift-opt residual: adjacency of " + std::to_string(params.spatial->size()) +
+                                " vertices for a block of " + std::to_string(cols / 3));
+  const int64_t minimum = LiftOptMinimumBytes(rows, params.spatial != nullptr);
   if (params.budget_bytes < minimum)
     return InvalidArgumentError("lift-opt residual: budget " + std::to_string(params.budget_bytes) +
                                 " bytes below the " + std::to_string(minimum) + " bytes its header needs");
@@ -218,14 +224,14 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
         if (!probe_points.empty())
           target_bits = std::clamp(NextTarget(probe_points, log_want), target_bits / 16, target_bits * 16);
         ASSIGN_OR_RETURN(const Allocation a, allocate(target_bits));
-        probe_excess = std::max(1.0, static_cast<double>(CodePass(probe, band_of_row, moments, a.steps).bytes.size()) - fixed);
+        probe_excess = std::max(1.0, static_cast<double>(CodePass(probe, band_of_row, moments, a.steps, nullptr).bytes.size()) - fixed);
         ++probe_passes;
         probe_points.push_back({std::log(target_bits), std::log(probe_excess)});
         if (std::abs(std::log(probe_excess) - log_want) < 0.005 || a.finest) break;
       }
     }
     ASSIGN_OR_RETURN(Allocation alloc, allocate(target_bits));
-    Pass p = CodePass(coeffs, band_of_row, moments, alloc.steps);
+    Pass p = CodePass(coeffs, band_of_row, moments, alloc.steps, params.spatial);
     ++passes;
     const double size = static_cast<double>(p.bytes.size());
     const bool better = best.bytes.empty() ||

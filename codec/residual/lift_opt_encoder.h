@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "codec/core/status.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_shared.h"
 #include "codec/residual/signal_block.h"
@@ -54,6 +55,11 @@ inline constexpr int kLiftOptProbeStride = 8;     // probe = every 8th vertex
 struct LiftOptParams {
   int64_t budget_bytes = 0;  // target size of the residual payload [bytes], > 0
   bool allocate = true;      // false: one common step for every subband (the ablation of issue 4)
+  // The vertex adjacency (V vertices) for the spatial prediction of the
+  // coded levels (coefficient_coding.h), or nullptr for none; the decoder
+  // must be given the same. The rate-control probe is coded without it (its
+  // vertices are not a mesh); the full/probe size ratio absorbs the gain.
+  const CsrAdjacency* spatial = nullptr;
   // budget_bytes > 0 (the minimum for a block size is checked by the encoder).
   Status Validate() const;
 };
@@ -73,7 +79,7 @@ struct LiftOptReport {
 
 // The smallest payload for N rows: the step table plus the coefficient
 // payload of zero coded rows [bytes]. N >= 1.
-int64_t LiftOptMinimumBytes(int rows);
+int64_t LiftOptMinimumBytes(int rows, bool spatial = false);
 
 // residual: N x 3V finite (1 <= N <= kMaxEnergyLength, V >= 1). The bytes
 // decode with DecodeLiftOptResidual(bytes, N, 3V, ...) to exactly

@@ -1,6 +1,7 @@
 // Spatial prediction of coefficient blocks from earlier mesh neighbours
 // (coefficient_coding.h): lossless, pays off on spatially smooth blocks,
 // survives extreme values, and a bad weight byte is a corrupt stream.
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -9,6 +10,8 @@
 
 #include "codec/mesh/adjacency.h"
 #include "codec/residual/coefficient_coding.h"
+#include "codec/residual/lift_opt_decoder.h"
+#include "codec/residual/lift_opt_encoder.h"
 
 namespace famc {
 namespace {
@@ -97,6 +100,33 @@ TEST_CASE("spatial prediction: every truncation of a payload is an error", "[res
     INFO("length " << n);
     IntSignalBlock out(9, q.cols());
     CHECK_FALSE(DecodeCoefficients(std::span<const uint8_t>(bytes.data(), n), bands, "cut", &out, &adj).ok());
+  }
+}
+
+TEST_CASE("spatial prediction: lift-opt with the adjacency round trips and meets its budget", "[residual]") {
+  const int w = 30, h = 30, rows = 40;
+  const CsrAdjacency adj = GridAdjacency(w, h);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  SignalBlock residual(rows, 3 * w * h);
+  for (int t = 0; t < rows; ++t)
+    for (int v = 0; v < w * h; ++v)
+      for (int j = 0; j < 3; ++j)
+        residual(t, 3 * v + j) = std::sin(0.3 * t + j) * (1.0 + 0.05 * (v % w + v / w)) + noise(rng);
+  for (int64_t budget : {8000, 20000}) {
+    INFO("budget " << budget);
+    LiftOptParams p;
+    p.budget_bytes = budget;
+    p.spatial = &adj;
+    auto enc = EncodeLiftOptResidual(residual, p);
+    REQUIRE(enc.ok());
+    CHECK(std::abs(static_cast<double>(enc->bytes.size()) - budget) <= 0.02 * budget);
+    auto dec = DecodeLiftOptResidual(enc->bytes, rows, 3 * w * h, "lo", &adj);
+    REQUIRE(dec.ok());
+    CHECK(*dec == enc->reconstruction);
+    // Without the adjacency the same bytes do not decode to the same block.
+    auto plain = DecodeLiftOptResidual(enc->bytes, rows, 3 * w * h, "lo");
+    CHECK((!plain.ok() || *plain != enc->reconstruction));
   }
 }
 
