@@ -381,7 +381,10 @@ TEST_CASE("cli: encode --partition uses the given motion partition, bad files ex
   std::string two, short_file, bad;
   for (int v = 0; v < kV; ++v) two += std::to_string(v < kV / 2 ? 0 : 5) + "\n";
   for (int v = 0; v + 1 < kV; ++v) short_file += "0\n";
-  for (int v = 0; v < kV; ++v) bad += (v == 3 ? "x" : "0") + std::string("\n");
+  for (int v = 0; v < kV; ++v) {
+    bad += v == 3 ? "x" : "0";
+    bad += '\n';
+  }
   WriteFile(dir / "two.txt", two);
   WriteFile(dir / "short.txt", short_file);
   WriteFile(dir / "bad.txt", bad);
@@ -402,4 +405,37 @@ TEST_CASE("cli: encode --partition uses the given motion partition, bad files ex
                  "out.famc", {"nofile.txt"});
   ExpectBadInput(dir, "encode in.pc2 -o out.famc --coder none --partition two.txt", "out.famc",
                  {"coder 'none' has no motion partition"});
+}
+
+TEST_CASE("cli: decode --ld-layers and --ld-ip-only give valid partial decodes of an ld stream", "[cli][data]") {
+  TempDir dir;
+  const std::string faerie = FAMC_DATA_DIR "/faerie/faerie.md2";
+  RunResult r = Run(dir, "encode '" + faerie + "' -o ld.famc --coder ld --set qLD=7 --set ldLayers=4");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  REQUIRE(Run(dir, "decode ld.famc -o full.pc2").exit_status == 0);
+  double last = 1e300;
+  for (int layers = 1; layers <= 4; ++layers) {
+    INFO("layers " << layers);
+    std::string out = "l";  // += : GCC 12's -Wrestrict misfires on "l" + to_string(...)
+    out += std::to_string(layers);
+    out += ".pc2";
+    r = Run(dir, "decode ld.famc -o " + out + " --ld-layers " + std::to_string(layers));
+    INFO(r.err);
+    REQUIRE(r.exit_status == 0);
+    r = Run(dir, "metrics '" + faerie + "' " + out + " --no-surface --json");
+    REQUIRE(r.exit_status == 0);
+    const double rmse = JsonNumber(r.out, "/distortion/rmse");
+    CHECK(rmse < last);
+    last = rmse;
+  }
+  r = Run(dir, "decode ld.famc -o ip.pc2 --ld-ip-only");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  r = Run(dir, "metrics '" + faerie + "' ip.pc2 --no-surface --json");
+  REQUIRE(r.exit_status == 0);
+  CHECK(std::isfinite(JsonNumber(r.out, "/distortion/rmse")));
+  // A stream without layers refuses the option, writing nothing.
+  REQUIRE(Run(dir, "encode '" + faerie + "' -o lift.famc --coder lift").exit_status == 0);
+  ExpectBadInput(dir, "decode lift.famc -o p.pc2 --ld-layers 2", "p.pc2", {"--ld-layers", "lift"});
 }

@@ -131,11 +131,21 @@ TEST_CASE("famc: one-frame animations code without a residual chunk", "[pipeline
 
 // Every byte flipped and every truncation, on the container (CRC) and inside
 // each chunk payload (bypassing the CRC, so the chunk decoders see it).
-TEST_CASE("famc: corrupt or truncated dct and lift streams give errors, never crashes", "[pipeline]") {
+TEST_CASE("famc: corrupt or truncated streams of every FAMC coder give errors, never crashes", "[pipeline]") {
   const Animation anim = testing::SmallPartsAnimation(2, 8, true);
-  for (const char* name : {"lift", "dct"}) {
+  struct Case {
+    const char* name;
+    FamcResidualMode mode;
+    CoderParamValue rd;
+  };
+  for (const Case& k : {Case{"lift", FamcResidualMode::kLift, {"qCoord", "4"}},
+                        Case{"dct", FamcResidualMode::kDct, {"qDCT", "4"}},
+                        Case{"pca", FamcResidualMode::kPca, {"target_bpvf", "60"}},
+                        Case{"lift-opt", FamcResidualMode::kLiftOpt, {"target_bpvf", "60"}},
+                        Case{"ld", FamcResidualMode::kLd, {"qLD", "6"}}}) {
+    const char* name = k.name;
     INFO(name);
-    auto coder = MakeFamc(name, {{"clusters", "2"}, {std::string(name) == "lift" ? "qCoord" : "qDCT", "4"}});
+    auto coder = MakeFamc(name, {{"clusters", "2"}, k.rd});
     auto enc = Encode(anim, *coder);
     REQUIRE(enc.ok());
     const std::vector<uint8_t>& bytes = enc->bytes;
@@ -144,7 +154,7 @@ TEST_CASE("famc: corrupt or truncated dct and lift streams give errors, never cr
 
     auto parsed = ParseStream(bytes, "mem.famc");
     REQUIRE(parsed.ok());
-    const FamcResidualMode mode = std::string(name) == "lift" ? FamcResidualMode::kLift : FamcResidualMode::kDct;
+    const FamcResidualMode mode = k.mode;
     size_t trials = 0, errors = 0;
     for (size_t c = 0; c < parsed->chunks.size(); ++c) {
       std::vector<uint8_t> payload(parsed->chunks[c].payload.begin(), parsed->chunks[c].payload.end());
