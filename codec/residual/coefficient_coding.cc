@@ -77,6 +77,26 @@ int64_t NeighbourSum(const Row& row, const CsrAdjacency& earlier, int v, int j) 
   return s;
 }
 
+// Visits every (row r, vertex v with earlier neighbours, coordinate j) in
+// coding order and calls f(r, band, j, i = 3v + j, sum of column 3u + j of
+// row r over v's earlier neighbours u, their count), reading `block` as it
+// stands when f runs: an in-place inverse sees the neighbours it has
+// already restored. f returns false to stop; then so does this.
+template <class Block, class F>
+bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdjacency& earlier, F&& f) {
+  for (Eigen::Index r = 0; r < block.rows(); ++r) {
+    const int32_t* row = block.row(r).data();
+    const int band = bands.band_of_row[static_cast<size_t>(r)];
+    for (int v = 0; v < earlier.size(); ++v) {
+      const int n = earlier.degree(v);
+      if (n == 0) continue;
+      for (int j = 0; j < 3; ++j)
+        if (!f(r, band, j, 3 * static_cast<Eigen::Index>(v) + j, NeighbourSum(row, earlier, v, j), n)) return false;
+    }
+  }
+  return true;
+}
+
 // Chooses the weight of every (band, coordinate) and returns the block of
 // differences, with the weights.
 IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBands& bands,
@@ -85,25 +105,16 @@ IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBa
   // cost[g][k]: Σ bit_width(|difference|); overflow[g][k]: a difference leaves int32.
   std::vector<uint64_t> cost(static_cast<size_t>(groups) * (kMaxWeight + 1), 0);
   std::vector<char> overflow(cost.size(), 0);
-  const int v_count = earlier.size();
-  for (Eigen::Index r = 0; r < block.rows(); ++r) {
-    const int32_t* row = block.row(r).data();
-    const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (int v = 0; v < v_count; ++v) {
-      const int n = earlier.degree(v);
-      if (n == 0) continue;
-      for (int j = 0; j < 3; ++j) {
-        const int64_t sum = NeighbourSum(row, earlier, v, j);
-        const int64_t x = row[3 * static_cast<size_t>(v) + static_cast<size_t>(j)];
-        const size_t g = static_cast<size_t>(band * 3 + j) * (kMaxWeight + 1);
-        for (int k = 0; k <= kMaxWeight; ++k) {
-          const int64_t d = x - Prediction(sum, n, k);
-          if (d < INT32_MIN || d > INT32_MAX) overflow[g + static_cast<size_t>(k)] = 1;
-          cost[g + static_cast<size_t>(k)] += static_cast<uint64_t>(std::bit_width(static_cast<uint64_t>(d < 0 ? -d : d)));
-        }
-      }
+  ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
+    const int64_t x = block(r, i);
+    const size_t g = static_cast<size_t>(band * 3 + j) * (kMaxWeight + 1);
+    for (int k = 0; k <= kMaxWeight; ++k) {
+      const int64_t d = x - Prediction(sum, n, k);
+      if (d < INT32_MIN || d > INT32_MAX) overflow[g + static_cast<size_t>(k)] = 1;
+      cost[g + static_cast<size_t>(k)] += static_cast<uint64_t>(std::bit_width(static_cast<uint64_t>(d < 0 ? -d : d)));
     }
-  }
+    return true;
+  });
   weights->assign(static_cast<size_t>(groups), 0);
   for (int g = 0; g < groups; ++g) {
     const size_t base = static_cast<size_t>(g) * (kMaxWeight + 1);
@@ -113,46 +124,29 @@ IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBa
     (*weights)[static_cast<size_t>(g)] = static_cast<uint8_t>(best);
   }
   IntSignalBlock out = block;
-  for (Eigen::Index r = 0; r < block.rows(); ++r) {
-    const int32_t* row = block.row(r).data();
-    const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (int v = 0; v < v_count; ++v) {
-      const int n = earlier.degree(v);
-      if (n == 0) continue;
-      for (int j = 0; j < 3; ++j) {
-        const int k = (*weights)[static_cast<size_t>(band * 3 + j)];
-        if (k == 0) continue;
-        out(r, 3 * v + j) = static_cast<int32_t>(row[3 * static_cast<size_t>(v) + static_cast<size_t>(j)] -
-                                                 Prediction(NeighbourSum(row, earlier, v, j), n, k));
-      }
-    }
-  }
+  ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
+    const int k = (*weights)[static_cast<size_t>(band * 3 + j)];
+    out(r, i) = static_cast<int32_t>(block(r, i) - Prediction(sum, n, k));
+    return true;
+  });
   return out;
 }
 
 // The decoder's inverse, in vertex order (earlier neighbours are final).
 Status UndoSpatialPrediction(const CoefficientBands& bands, const CsrAdjacency& earlier,
                              std::span<const uint8_t> weights, const std::string& name, IntSignalBlock* block) {
-  const int v_count = earlier.size();
-  for (Eigen::Index r = 0; r < block->rows(); ++r) {
-    int32_t* row = block->row(r).data();
-    const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (int v = 0; v < v_count; ++v) {
-      const int n = earlier.degree(v);
-      if (n == 0) continue;
-      for (int j = 0; j < 3; ++j) {
-        const int k = weights[static_cast<size_t>(band * 3 + j)];
-        if (k == 0) continue;
-        const size_t i = 3 * static_cast<size_t>(v) + static_cast<size_t>(j);
-        const int64_t x = int64_t{row[i]} + Prediction(NeighbourSum(row, earlier, v, j), n, k);
-        if (x < INT32_MIN || x > INT32_MAX)
-          return CorruptStreamError(name + ": row " + std::to_string(r) + ", signal " + std::to_string(i) +
-                                    ": spatially predicted value outside int32");
-        row[i] = static_cast<int32_t>(x);
-      }
+  Status status = Status::Ok();
+  ForEachPrediction(*block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
+    const int64_t x = int64_t{(*block)(r, i)} + Prediction(sum, n, weights[static_cast<size_t>(band * 3 + j)]);
+    if (x < INT32_MIN || x > INT32_MAX) {
+      status = CorruptStreamError(name + ": row " + std::to_string(r) + ", signal " + std::to_string(i) +
+                                  ": spatially predicted value outside int32");
+      return false;
     }
-  }
-  return Status::Ok();
+    (*block)(r, i) = static_cast<int32_t>(x);
+    return true;
+  });
+  return status;
 }
 
 }  // namespace
