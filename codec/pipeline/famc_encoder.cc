@@ -318,17 +318,4 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
   return out;
 }
 
-StatusOr<FamcResidualInput> ComputeFamcResidual(const Animation& animation, const FamcOptions& options,
-                                                FamcResidualMode mode, const Partition* partition) {
-  RETURN_IF_ERROR(options.Validate());
-  if (animation.num_frames() < 2)
-    return InvalidArgumentError("famc residual: needs at least 2 frames, has " +
-                                std::to_string(animation.num_frames()));
-  std::vector<StageTime> ignored;
-  StageClock clock(&ignored);
-  ASSIGN_OR_RETURN(FamcHead head, EncodeHead(animation, options, partition, &clock));
-  ASSIGN_OR_RETURN(FamcMotion motion, EncodeMotion(head, options, EffectiveQat(options, mode), &clock));
-  return FamcResidualInput{std::move(motion.residual), std::move(head.partition)};
-}
-
 }  // namespace famc

@@ -28,16 +28,4 @@ namespace famc {
 StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions& options,
                                    FamcResidualMode mode, const EncodeInputs& inputs = {});
 
-// The closed-loop residual the residual coder of a FAMC stream receives:
-// (F-1) x 3V (frames 1..F-1, signal_block.h layout; F >= 2), with the
-// partition that produced it (segmentation at options.clusters, or
-// `partition`), at EffectiveQat(options, mode). For tests and benchmarks of
-// the residual coders on real skinning residuals.
-struct FamcResidualInput {
-  SignalBlock residual;
-  Partition partition;
-};
-StatusOr<FamcResidualInput> ComputeFamcResidual(const Animation& animation, const FamcOptions& options,
-                                                FamcResidualMode mode, const Partition* partition = nullptr);
-
 }  // namespace famc
