@@ -70,7 +70,7 @@ TEST_CASE("spatial prediction: extreme values never overflow", "[residual]") {
   const CsrAdjacency adj = GridAdjacency(3, 3);
   IntSignalBlock q(8, 27);
   for (int r = 0; r < 8; ++r)
-    for (int c = 0; c < 27; ++c) q(r, c) = (c % 2 ? INT32_MAX : INT32_MIN) + (r % 3);
+    for (int c = 0; c < 27; ++c) q(r, c) = c % 2 ? INT32_MAX - (r % 3) : INT32_MIN + (r % 3);
   const CoefficientBands bands = LiftingBands(8);
   const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
   IntSignalBlock out(8, 27);
