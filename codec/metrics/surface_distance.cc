@@ -385,14 +385,6 @@ struct Affine {
   double c0 = 0, cu = 0, cv = 0;
 };
 
-// w·(sample − o) as an affine function of (u, v).
-Affine AffineAlong(const Eigen::Vector3d& w, const Eigen::Vector3d& o, const Eigen::Vector3d& p0,
-                   const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
-  auto dot = [&w](double x, double y, double z) { return w[0] * x + w[1] * y + w[2] * z; };
-  return {dot(p0[0] - o[0], p0[1] - o[1], p0[2] - o[2]), dot(e1[0], e1[1], e1[2]),
-          dot(e2[0], e2[1], e2[2])};
-}
-
 // A non-degenerate triangle c seen from the samples of another triangle, in
 // c's orthonormal edge frames: h = signed distance to c's plane, s_k = signed
 // in-plane distance to edge line k (inward > 0), t_k = position along edge k
@@ -408,9 +400,35 @@ struct TriangleFunctions {
 // What the shared-topology search needs of one triangle of one frame.
 struct FrameTriangle {
   PreparedTriangle tri;
-  Eigen::Vector3d dir[3];     // unit direction of edge k (corner k to corner k + 1 mod 3)
   double len[3] = {0, 0, 0};  // length of edge k, input units
   double lo[3], hi[3];        // bounding box
+  // The functions g_j(x) = w_j·x − offset_j of TriangleFunctions (zero for a
+  // degenerate triangle): j = 0 the normal (offset at corner 0), 1-3 the
+  // inward edge normals, 4-6 the unit edge directions (offsets at corner k).
+  double w[7][3];
+  double offset[7];
+  double Along(int j, const Eigen::Vector3d& x) const { return w[j][0] * x[0] + w[j][1] * x[1] + w[j][2] * x[2]; }
+  // g_j as an affine function of the (u, v) of samples p0 + u·e1 + v·e2.
+  Affine AffineOf(int j, const Eigen::Vector3d& p0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) const {
+    return {Along(j, p0) - offset[j], Along(j, e1), Along(j, e2)};
+  }
+  // False only if no point of the triangle (a, b, c) is within `radius` of
+  // this one: PreparedTriangle::MayComeWithin with the offsets precomputed
+  // (their rounding, ~1e-16 of the coordinates, is far inside the search's
+  // slack).
+  bool MayComeWithin(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                     double radius) const {
+    if (tri.degenerate()) return true;
+    const double h0 = Along(0, a) - offset[0], h1 = Along(0, b) - offset[0], h2 = Along(0, c) - offset[0];
+    if (std::min({h0, h1, h2}) > radius || std::max({h0, h1, h2}) < -radius) return false;
+    for (int j = 1; j <= 3; ++j) {
+      if (Along(j, a) - offset[j] < -radius && Along(j, b) - offset[j] < -radius &&
+          Along(j, c) - offset[j] < -radius) {
+        return false;
+      }
+    }
+    return true;
+  }
 };
 
 std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
@@ -421,10 +439,17 @@ std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
     f.tri = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
                              vertices.row(triangles(t, 1)).transpose(),
                              vertices.row(triangles(t, 2)).transpose());
+    const bool flat = f.tri.degenerate();
+    auto set = [&f](int j, const Eigen::Vector3d& w, const Eigen::Vector3d& origin) {
+      for (int a = 0; a < 3; ++a) f.w[j][a] = w[a];
+      f.offset[j] = w.dot(origin);
+    };
+    set(0, flat ? Eigen::Vector3d::Zero() : f.tri.normal(), f.tri.corner(0));
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d edge = f.tri.corner((k + 1) % 3) - f.tri.corner(k);
       f.len[k] = edge.norm();
-      f.dir[k] = f.len[k] > 0 ? Eigen::Vector3d(edge / f.len[k]) : Eigen::Vector3d::Zero();
+      set(1 + k, flat ? Eigen::Vector3d::Zero() : f.tri.edge_normal(k), f.tri.corner(k));
+      set(4 + k, f.len[k] > 0 ? Eigen::Vector3d(edge / f.len[k]) : Eigen::Vector3d::Zero(), f.tri.corner(k));
       f.lo[k] = std::min({f.tri.corner(0)[k], f.tri.corner(1)[k], f.tri.corner(2)[k]});
       f.hi[k] = std::max({f.tri.corner(0)[k], f.tri.corner(1)[k], f.tri.corner(2)[k]});
     }
@@ -432,15 +457,27 @@ std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
   return out;
 }
 
+// The plane and edge-line functions h, s_0..2 of c (what the bounds need).
+void PlaneFunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
+                      const Eigen::Vector3d& e2, TriangleFunctions* f) {
+  f->h = c.AffineOf(0, p0, e1, e2);
+  for (int k = 0; k < 3; ++k) f->s[k] = c.AffineOf(1 + k, p0, e1, e2);
+}
+
+// The rest: t_0..2 and the edge lengths.
+void EdgeFunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
+                     const Eigen::Vector3d& e2, TriangleFunctions* f) {
+  for (int k = 0; k < 3; ++k) {
+    f->t[k] = c.AffineOf(4 + k, p0, e1, e2);
+    f->len[k] = c.len[k];
+  }
+}
+
 TriangleFunctions FunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
   TriangleFunctions f;
-  f.h = AffineAlong(c.tri.normal(), c.tri.corner(0), p0, e1, e2);
-  for (int k = 0; k < 3; ++k) {
-    f.s[k] = AffineAlong(c.tri.edge_normal(k), c.tri.corner(k), p0, e1, e2);
-    f.t[k] = AffineAlong(c.dir[k], c.tri.corner(k), p0, e1, e2);
-    f.len[k] = c.len[k];
-  }
+  PlaneFunctionsOf(c, p0, e1, e2, &f);
+  EdgeFunctionsOf(c, p0, e1, e2, &f);
   return f;
 }
 
@@ -494,33 +531,42 @@ inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
 inline bool AnyLess(Pack a, Pack b) { return a.x[0] < b.x[0] || a.x[1] < b.x[1]; }
 #endif
 
-// The coefficients of a TriangleFunctions, each in every lane: c0, cu, cv of
+// The coefficients of a TriangleFunctions as one flat array: c0, cu, cv of
 // h, s_0..2 and t_0..2, then len_0..2.
+constexpr int kNumCoefficients = 24;
+void Flatten(const TriangleFunctions& f, double* c) {
+  const Affine* g[7] = {&f.h, &f.s[0], &f.s[1], &f.s[2], &f.t[0], &f.t[1], &f.t[2]};
+  for (int j = 0; j < 7; ++j) {
+    c[3 * j] = g[j]->c0;
+    c[3 * j + 1] = g[j]->cu;
+    c[3 * j + 2] = g[j]->cv;
+  }
+  for (int k = 0; k < 3; ++k) c[21 + k] = f.len[k];
+}
+
+// The same, each in every lane.
 struct SplatFunctions {
-  Pack c[24];
-  int edge = 0;  // the s_k of the quick bound (MayImprove)
-  explicit SplatFunctions(const TriangleFunctions& f, int quick_edge = 0) : edge(quick_edge) {
-    const Affine* g[7] = {&f.h, &f.s[0], &f.s[1], &f.s[2], &f.t[0], &f.t[1], &f.t[2]};
-    for (int j = 0; j < 7; ++j) {
-      c[3 * j] = Splat(g[j]->c0);
-      c[3 * j + 1] = Splat(g[j]->cu);
-      c[3 * j + 2] = Splat(g[j]->cv);
-    }
-    for (int k = 0; k < 3; ++k) c[21 + k] = Splat(f.len[k]);
+  Pack c[kNumCoefficients];
+  SplatFunctions() = default;
+  explicit SplatFunctions(const double* flat) {
+    for (int i = 0; i < kNumCoefficients; ++i) c[i] = Splat(flat[i]);
   }
 };
 
 // False when no sample (u[i], v[i]) can come nearer to c than best[i]:
 // per sample, h² + max(0, −s_edge)² (the bound of CandidateSet::LowerBounds
 // at a point) already reaches best[i]. Lowered by `slack` for rounding.
-inline bool MayImprove(const SplatFunctions& f, const double* u, const double* v,
+// `flat`: Flatten's coefficients.
+inline bool MayImprove(const double* flat, int edge, const double* u, const double* v,
                        const double* best, Pack slack) {
   const Pack zero = Splat(0.0);
-  const int j = 3 + 3 * f.edge;
+  const int j = 3 + 3 * edge;
+  const Pack h0 = Splat(flat[0]), hu = Splat(flat[1]), hv = Splat(flat[2]);
+  const Pack s0 = Splat(flat[j]), su = Splat(flat[j + 1]), sv = Splat(flat[j + 2]);
   for (int i = 0; i < kBlock; i += kLanes) {
     const Pack pu = Load(u + i), pv = Load(v + i);
-    const Pack h = Max(Abs(f.c[0] + pu * f.c[1] + pv * f.c[2]) - slack, zero);
-    const Pack o = Max(zero - (f.c[j] + pu * f.c[j + 1] + pv * f.c[j + 2]) - slack, zero);
+    const Pack h = Max(Abs(h0 + pu * hu + pv * hv) - slack, zero);
+    const Pack o = Max(zero - (s0 + pu * su + pv * sv) - slack, zero);
     if (AnyLess(h * h + o * o, Load(best + i))) return true;
   }
   return false;
@@ -550,51 +596,53 @@ void ExactDistances(const SplatFunctions& f, const double* u, const double* v, d
   }
 }
 
-// Candidates of one triangle: their functions (AoS, for ExactDistances) and,
-// as columns for a vectorised lower-bound pass over all candidates of a
-// block, the coefficients of h and of the edge function s_k that is most
-// negative at the triangle's centroid (the edge line c lies across).
+// Candidates of one triangle: their coefficients (flat, for MayImprove and
+// ExactDistances) and, as columns for a vectorised lower-bound pass over all
+// candidates of a block, the coefficients of h and of the edge function s_k
+// that is most negative at the triangle's centroid (the edge line c lies
+// across). Storage is kept between triangles (Clear keeps the capacity).
 class CandidateSet {
  public:
-  void Clear() {
-    functions_.clear();
-    for (auto& c : columns_) c.clear();
-  }
+  void Clear() { size_ = 0; }
   void Add(const TriangleFunctions& f) {
-    for (auto& c : columns_) c.resize(functions_.size());  // drop any padding
-    auto at_centroid = [](const Affine& g) { return g.c0 + (g.cu + g.cv) / 3.0; };
+    if (size_ == capacity_) Grow();
+    // Compared at 3x the centroid value (no division; the same order).
+    auto at_centroid3 = [](const Affine& g) { return 3.0 * g.c0 + (g.cu + g.cv); };
     int k = 0;
     for (int j = 1; j < 3; ++j) {
-      if (at_centroid(f.s[j]) < at_centroid(f.s[k])) k = j;
+      if (at_centroid3(f.s[j]) < at_centroid3(f.s[k])) k = j;
     }
-    functions_.emplace_back(f, k);
+    Flatten(f, flat_.data() + static_cast<size_t>(size_) * kNumCoefficients);
+    edge_[size_] = k;
     const Affine* a[2] = {&f.h, &f.s[k]};
     for (int j = 0; j < 2; ++j) {
-      columns_[5 * j].push_back(a[j]->c0);
-      columns_[5 * j + 1].push_back(a[j]->cu);
-      columns_[5 * j + 2].push_back(a[j]->cv);
-      columns_[5 * j + 3].push_back(std::abs(a[j]->cu));
-      columns_[5 * j + 4].push_back(std::abs(a[j]->cv));
+      column(5 * j)[size_] = a[j]->c0;
+      column(5 * j + 1)[size_] = a[j]->cu;
+      column(5 * j + 2)[size_] = a[j]->cv;
+      column(5 * j + 3)[size_] = std::abs(a[j]->cu);
+      column(5 * j + 4)[size_] = std::abs(a[j]->cv);
     }
+    ++size_;
   }
-  int size() const { return static_cast<int>(functions_.size()); }
-  const SplatFunctions& functions(int k) const { return functions_[k]; }
+  int size() const { return size_; }
+  const double* flat(int k) const { return flat_.data() + static_cast<size_t>(k) * kNumCoefficients; }
+  int edge(int k) const { return edge_[k]; }
 
   // lb[k] = a lower bound of d²(sample, candidate k) over the (u, v) box
-  // [uc ± wu] x [vc ± wv]. Over the box an affine g spans
-  // g(centre) ± (|g_u|·wu + |g_v|·wv); h² is at least the smallest |h|², and
-  // a point outside edge line k by o is at least o from c in its plane, so
+  // [uc ± wu] x [vc ± wv] (lb has room for size() rounded up to whole
+  // packs). Over the box an affine g spans g(centre) ± (|g_u|·wu + |g_v|·wv);
+  // h² is at least the smallest |h|², and a point outside edge line k by o
+  // is at least o from c in its plane, so
   //   lb = max(0, min |h|)² + max(0, −max s_k)²,
   // each term lowered by `slack` for rounding.
-  void LowerBounds(double uc, double vc, double wu, double wv, double slack, double* lb) {
-    const int num = size();
-    // Pad the columns to whole packs (the padding lanes are never read back).
-    for (auto& c : columns_) c.resize((num + kLanes - 1) / kLanes * kLanes, 0.0);
+  void LowerBounds(double uc, double vc, double wu, double wv, double slack, double* lb) const {
+    // The columns hold capacity_ (even) entries, so the last pack is whole;
+    // its lanes past size_ hold stale or zero values and are never read back.
     const double* c[10];
-    for (int i = 0; i < 10; ++i) c[i] = columns_[i].data();
+    for (int i = 0; i < 10; ++i) c[i] = column(i);
     const Pack zero = Splat(0.0), pslack = Splat(slack);
     const Pack puc = Splat(uc), pvc = Splat(vc), pwu = Splat(wu), pwv = Splat(wv);
-    for (int k = 0; k < num; k += kLanes) {
+    for (int k = 0; k < size_; k += kLanes) {
       const Pack hc = Load(c[0] + k) + puc * Load(c[1] + k) + pvc * Load(c[2] + k);
       const Pack hlow =
           Max(Abs(hc) - (Load(c[3] + k) * pwu + Load(c[4] + k) * pwv) - pslack, zero);
@@ -606,9 +654,23 @@ class CandidateSet {
   }
 
  private:
-  std::vector<SplatFunctions> functions_;
-  // c0, cu, cv, |cu|, |cv| of h, then of the chosen s_k.
-  std::array<std::vector<double>, 10> columns_;
+  double* column(int i) { return columns_.data() + static_cast<size_t>(i) * capacity_; }
+  const double* column(int i) const { return columns_.data() + static_cast<size_t>(i) * capacity_; }
+  void Grow() {
+    const int capacity = std::max(32, 2 * capacity_);  // even
+    std::vector<double> columns(10 * static_cast<size_t>(capacity), 0.0);
+    for (int i = 0; i < 10; ++i) std::copy_n(column(i), size_, &columns[static_cast<size_t>(i) * capacity]);
+    columns_.swap(columns);
+    capacity_ = capacity;
+    flat_.resize(static_cast<size_t>(capacity) * kNumCoefficients);
+    edge_.resize(capacity);
+  }
+
+  int size_ = 0, capacity_ = 0;
+  std::vector<double> flat_;  // kNumCoefficients per candidate
+  std::vector<int> edge_;     // the s_k of the quick bound (MayImprove)
+  // c0, cu, cv, |cu|, |cv| of h, then of the chosen s_k: 10 columns of capacity_.
+  std::vector<double> columns_;
 };
 
 // The boxes of a list of triangles of one frame, as columns.
@@ -690,6 +752,30 @@ std::vector<int32_t> SpatialOrder(const ConstVertexMap& vertices, const Triangle
   std::vector<int32_t> order(num_tris);
   for (int t = 0; t < num_tris; ++t) order[t] = keyed[t].second;
   return order;
+}
+
+// The samples of internal::ForEachTriangleUv (the same (u, v), bit for bit)
+// in an order that keeps runs of kBlock consecutive samples compact, so the
+// box bounds of a run prune more: row i holds the upward samples (i, j) and
+// the downward ones (i, j) between them, interleaved by j, and rows run
+// back and forth (serpentine), so a run that crosses into the next row
+// continues at the same end.
+template <typename Fn>
+void ForEachTriangleUvCompact(int n, Fn&& fn) {
+  const double inv_n = 1.0 / n;
+  for (int i = 0; i < n; ++i) {
+    const double up_u = (i + 1.0 / 3.0) * inv_n, down_u = (i + 2.0 / 3.0) * inv_n;
+    const int last = n - 1 - i;  // upward j in [0, last], downward j in [0, last - 1]
+    auto emit = [&](int j) {
+      fn(up_u, (j + 1.0 / 3.0) * inv_n);
+      if (j < last) fn(down_u, (j + 2.0 / 3.0) * inv_n);
+    };
+    if (i % 2 == 0) {
+      for (int j = 0; j <= last; ++j) emit(j);
+    } else {
+      for (int j = last; j >= 0; --j) emit(j);
+    }
+  }
 }
 
 // Running sums of one direction, in sample order.
@@ -799,17 +885,18 @@ class SharedTopologySearch {
     const double r2 = radius * radius;
     candidates_.Clear();
     degenerate_.clear();
+    TriangleFunctions f;  // each candidate's, filled before use
     for (int32_t c : near) {
       const FrameTriangle& fc = to[c];
       // t's own separating directions (its normal and edge normals).
-      if (!self.tri.MayComeWithin(fc.tri.corner(0), fc.tri.corner(1), fc.tri.corner(2), radius)) {
+      if (!self.MayComeWithin(fc.tri.corner(0), fc.tri.corner(1), fc.tri.corner(2), radius)) {
         continue;
       }
       if (fc.tri.degenerate()) {
         degenerate_.push_back(&fc.tri);
         continue;
       }
-      const TriangleFunctions f = FunctionsOf(fc, p0, e1, e2);
+      PlaneFunctionsOf(fc, p0, e1, e2, &f);
       // The bound of CandidateSet::LowerBounds over the whole triangle (an
       // affine function's extremes are at the corners (0,0), (1,0), (0,1)):
       // a candidate that stays R_t away cannot beat the same-index triangle.
@@ -819,6 +906,7 @@ class SharedTopologySearch {
       double o = 0;
       for (int k = 0; k < 3; ++k) o = std::max(o, -highest(f.s[k]) - slack_);
       if (hlow * hlow + o * o >= r2) continue;
+      EdgeFunctionsOf(fc, p0, e1, e2, &f);
       candidates_.Add(f);
     }
     const int num_candidates = candidates_.size();
@@ -826,7 +914,9 @@ class SharedTopologySearch {
 
     const FrameTriangle& own = to[t];
     const bool own_exact = !own.tri.degenerate();
-    const SplatFunctions own_f(own_exact ? FunctionsOf(own, p0, e1, e2) : TriangleFunctions{});
+    double own_flat[kNumCoefficients];
+    Flatten(own_exact ? FunctionsOf(own, p0, e1, e2) : TriangleFunctions{}, own_flat);
+    const SplatFunctions own_f(own_flat);
     double u[kBlock], v[kBlock], best[kBlock];
     int count = 0;
     const Pack slack = Splat(slack_);
@@ -862,8 +952,8 @@ class SharedTopologySearch {
           // The block's worst distance only falls: a bound that reaches it
           // rules the candidate out for every sample of the block.
           if (lb_[k] >= worst) continue;
-          if (!MayImprove(candidates_.functions(k), u, v, best, slack)) continue;
-          ExactDistances<false>(candidates_.functions(k), u, v, best);
+          if (!MayImprove(candidates_.flat(k), candidates_.edge(k), u, v, best, slack)) continue;
+          ExactDistances<false>(SplatFunctions(candidates_.flat(k)), u, v, best);
           worst = *std::max_element(best, best + kBlock);
         }
       }
@@ -874,12 +964,11 @@ class SharedTopologySearch {
       acc->count += count;
       count = 0;
     };
-    internal::ForEachTriangleUv(internal::TriangleSubdivision(e1, e2, step_),
-                                [&](double su, double sv) {
-                                  u[count] = su;
-                                  v[count] = sv;
-                                  if (++count == kBlock) flush();
-                                });
+    ForEachTriangleUvCompact(internal::TriangleSubdivision(e1, e2, step_), [&](double su, double sv) {
+      u[count] = su;
+      v[count] = sv;
+      if (++count == kBlock) flush();
+    });
     if (count > 0) flush();
   }
 

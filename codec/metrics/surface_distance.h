@@ -243,9 +243,11 @@ struct SurfaceDistance {
 // candidate c the signed distance to c's plane, the signed distances to its
 // edge lines and the positions along its edges are affine in (u, v): the
 // exact distance follows from them in closed form (two doubles at a time),
-// and so do lower bounds. Samples go in runs of 8 (generation order); a run
-// skips c when the bound over the run's (u, v) box reaches the run's largest
-// distance so far, or when every sample's own bound reaches its distance.
+// and so do lower bounds. Samples go in runs of 8, taken in a compact order
+// (row by row, upward and downward samples of a row interleaved, rows back
+// and forth, so a run covers a small (u, v) box); a run skips c when the
+// bound over the run's box reaches the run's largest distance so far, or
+// when every sample's own bound reaches its distance.
 // Rounding is covered by a slack of 1e-12 x the largest coordinate magnitude
 // (it only keeps more candidates), so both paths give the brute-force
 // minimum up to rounding. Sums are formed per triangle, then added in
