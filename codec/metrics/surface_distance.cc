@@ -269,7 +269,7 @@ TriangleGrid::TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& 
     }
     mean_extent += extent / num_tris;
   }
-  double cell = 0.6 * mean_extent;
+  double cell = mean_extent;
   if (!(cell > 0)) cell = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   if (!(cell > 0)) cell = 1.0;  // every triangle is the same point
   const double max_cells = 32.0 * num_tris + 64;
@@ -381,6 +381,60 @@ namespace {
 
 // An affine function f(u, v) = c0 + u·cu + v·cv of the barycentric
 // coordinates of a triangle's samples (sample = p0 + u·e1 + v·e2).
+// Samples are processed in runs of kBlock consecutive ones (generation order).
+constexpr int kBlock = 8;
+
+// Two doubles processed together: SSE2 where the target has it (every
+// x86-64), else plain scalars with the same operations in the same order, so
+// the results are the same bits either way. (Written out because GCC does
+// not if-convert these min/max chains under its default -ftrapping-math.)
+constexpr int kLanes = 2;
+#if defined(__SSE2__)
+struct Pack {
+  __m128d x;
+};
+inline Pack Load(const double* p) { return {_mm_loadu_pd(p)}; }
+inline void Store(double* p, Pack a) { _mm_storeu_pd(p, a.x); }
+inline Pack Splat(double a) { return {_mm_set1_pd(a)}; }
+inline Pack operator+(Pack a, Pack b) { return {_mm_add_pd(a.x, b.x)}; }
+inline Pack operator-(Pack a, Pack b) { return {_mm_sub_pd(a.x, b.x)}; }
+inline Pack operator*(Pack a, Pack b) { return {_mm_mul_pd(a.x, b.x)}; }
+inline Pack Min(Pack a, Pack b) { return {_mm_min_pd(a.x, b.x)}; }  // a < b ? a : b
+inline Pack Max(Pack a, Pack b) { return {_mm_max_pd(a.x, b.x)}; }  // a > b ? a : b
+inline Pack Abs(Pack a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.x)}; }
+// 0 in the lanes where m >= 0, else q.
+inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
+  return {_mm_andnot_pd(_mm_cmpge_pd(m.x, _mm_setzero_pd()), q.x)};
+}
+// a < b in some lane.
+inline bool AnyLess(Pack a, Pack b) { return _mm_movemask_pd(_mm_cmplt_pd(a.x, b.x)) != 0; }
+inline double Low(Pack a) { return _mm_cvtsd_f64(a.x); }
+inline double High(Pack a) { return _mm_cvtsd_f64(_mm_unpackhi_pd(a.x, a.x)); }
+#else
+struct Pack {
+  double x[kLanes];
+};
+template <typename Op>
+inline Pack Lanewise(Pack a, Pack b, Op op) {
+  return {{op(a.x[0], b.x[0]), op(a.x[1], b.x[1])}};
+}
+inline Pack Load(const double* p) { return {{p[0], p[1]}}; }
+inline void Store(double* p, Pack a) { p[0] = a.x[0], p[1] = a.x[1]; }
+inline Pack Splat(double a) { return {{a, a}}; }
+inline Pack operator+(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x + y; }); }
+inline Pack operator-(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x - y; }); }
+inline Pack operator*(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x * y; }); }
+inline Pack Min(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x < y ? x : y; }); }
+inline Pack Max(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x > y ? x : y; }); }
+inline Pack Abs(Pack a) { return {{std::abs(a.x[0]), std::abs(a.x[1])}}; }
+inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
+  return Lanewise(m, q, [](double x, double y) { return x >= 0 ? 0.0 : y; });
+}
+inline bool AnyLess(Pack a, Pack b) { return a.x[0] < b.x[0] || a.x[1] < b.x[1]; }
+inline double Low(Pack a) { return a.x[0]; }
+inline double High(Pack a) { return a.x[1]; }
+#endif
+
 struct Affine {
   double c0 = 0, cu = 0, cv = 0;
 };
@@ -405,13 +459,11 @@ struct FrameTriangle {
   // The functions g_j(x) = w_j·x − offset_j of TriangleFunctions (zero for a
   // degenerate triangle): j = 0 the normal (offset at corner 0), 1-3 the
   // inward edge normals, 4-6 the unit edge directions (offsets at corner k).
-  double w[7][3];
-  double offset[7];
-  double Along(int j, const Eigen::Vector3d& x) const { return w[j][0] * x[0] + w[j][1] * x[1] + w[j][2] * x[2]; }
-  // g_j as an affine function of the (u, v) of samples p0 + u·e1 + v·e2.
-  Affine AffineOf(int j, const Eigen::Vector3d& p0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) const {
-    return {Along(j, p0) - offset[j], Along(j, e1), Along(j, e2)};
-  }
+  // Stored component-major (w[a][j] = component a of w_j), padded to 8 with
+  // a zero function, so pairs of functions load as packs.
+  double w[3][8];
+  double offset[8];
+  double Along(int j, const Eigen::Vector3d& x) const { return w[0][j] * x[0] + w[1][j] * x[1] + w[2][j] * x[2]; }
   // False only if no point of the triangle (a, b, c) is within `radius` of
   // this one: PreparedTriangle::MayComeWithin with the offsets precomputed
   // (their rounding, ~1e-16 of the coordinates, is far inside the search's
@@ -441,9 +493,10 @@ std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
                              vertices.row(triangles(t, 2)).transpose());
     const bool flat = f.tri.degenerate();
     auto set = [&f](int j, const Eigen::Vector3d& w, const Eigen::Vector3d& origin) {
-      for (int a = 0; a < 3; ++a) f.w[j][a] = w[a];
+      for (int a = 0; a < 3; ++a) f.w[a][j] = w[a];
       f.offset[j] = w.dot(origin);
     };
+    set(7, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
     set(0, flat ? Eigen::Vector3d::Zero() : f.tri.normal(), f.tri.corner(0));
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d edge = f.tri.corner((k + 1) % 3) - f.tri.corner(k);
@@ -457,79 +510,52 @@ std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
   return out;
 }
 
+// p0, e1 and e2 of the samples of one triangle, each coordinate in every lane.
+struct SampleFrame {
+  Pack p0[3], e1[3], e2[3];
+  SampleFrame(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    for (int a = 0; a < 3; ++a) {
+      p0[a] = Splat(p[a]);
+      e1[a] = Splat(u[a]);
+      e2[a] = Splat(v[a]);
+    }
+  }
+};
+
+// g_j and g_{j+1} of c as affine functions of the (u, v) of the samples
+// p0 + u·e1 + v·e2: (w·p0 − offset, w·e1, w·e2), two functions per pack.
+inline void AffinePair(const FrameTriangle& c, const SampleFrame& x, int j, Affine* first, Affine* second) {
+  const Pack w0 = Load(&c.w[0][j]), w1 = Load(&c.w[1][j]), w2 = Load(&c.w[2][j]);
+  const Pack c0 = (w0 * x.p0[0] + w1 * x.p0[1] + w2 * x.p0[2]) - Load(&c.offset[j]);
+  const Pack cu = w0 * x.e1[0] + w1 * x.e1[1] + w2 * x.e1[2];
+  const Pack cv = w0 * x.e2[0] + w1 * x.e2[1] + w2 * x.e2[2];
+  *first = {Low(c0), Low(cu), Low(cv)};
+  *second = {High(c0), High(cu), High(cv)};
+}
+
 // The plane and edge-line functions h, s_0..2 of c (what the bounds need).
-void PlaneFunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
-                      const Eigen::Vector3d& e2, TriangleFunctions* f) {
-  f->h = c.AffineOf(0, p0, e1, e2);
-  for (int k = 0; k < 3; ++k) f->s[k] = c.AffineOf(1 + k, p0, e1, e2);
+inline void PlaneFunctionsOf(const FrameTriangle& c, const SampleFrame& x, TriangleFunctions* f) {
+  AffinePair(c, x, 0, &f->h, &f->s[0]);
+  AffinePair(c, x, 2, &f->s[1], &f->s[2]);
 }
 
 // The rest: t_0..2 and the edge lengths.
-void EdgeFunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
-                     const Eigen::Vector3d& e2, TriangleFunctions* f) {
-  for (int k = 0; k < 3; ++k) {
-    f->t[k] = c.AffineOf(4 + k, p0, e1, e2);
-    f->len[k] = c.len[k];
-  }
+inline void EdgeFunctionsOf(const FrameTriangle& c, const SampleFrame& x, TriangleFunctions* f) {
+  Affine unused;
+  AffinePair(c, x, 4, &f->t[0], &f->t[1]);
+  AffinePair(c, x, 6, &f->t[2], &unused);
+  for (int k = 0; k < 3; ++k) f->len[k] = c.len[k];
 }
 
 TriangleFunctions FunctionsOf(const FrameTriangle& c, const Eigen::Vector3d& p0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  const SampleFrame x(p0, e1, e2);
   TriangleFunctions f;
-  PlaneFunctionsOf(c, p0, e1, e2, &f);
-  EdgeFunctionsOf(c, p0, e1, e2, &f);
+  PlaneFunctionsOf(c, x, &f);
+  EdgeFunctionsOf(c, x, &f);
   return f;
 }
 
-// Samples are processed in runs of kBlock consecutive ones (generation order).
-constexpr int kBlock = 8;
-
-// Two doubles processed together: SSE2 where the target has it (every
-// x86-64), else plain scalars with the same operations in the same order, so
-// the results are the same bits either way. (Written out because GCC does
-// not if-convert these min/max chains under its default -ftrapping-math.)
-constexpr int kLanes = 2;
-#if defined(__SSE2__)
-struct Pack {
-  __m128d x;
-};
-inline Pack Load(const double* p) { return {_mm_loadu_pd(p)}; }
-inline void Store(double* p, Pack a) { _mm_storeu_pd(p, a.x); }
-inline Pack Splat(double a) { return {_mm_set1_pd(a)}; }
-inline Pack operator+(Pack a, Pack b) { return {_mm_add_pd(a.x, b.x)}; }
-inline Pack operator-(Pack a, Pack b) { return {_mm_sub_pd(a.x, b.x)}; }
-inline Pack operator*(Pack a, Pack b) { return {_mm_mul_pd(a.x, b.x)}; }
-inline Pack Min(Pack a, Pack b) { return {_mm_min_pd(a.x, b.x)}; }  // a < b ? a : b
-inline Pack Max(Pack a, Pack b) { return {_mm_max_pd(a.x, b.x)}; }  // a > b ? a : b
-inline Pack Abs(Pack a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.x)}; }
-// 0 in the lanes where m >= 0, else q.
-inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
-  return {_mm_andnot_pd(_mm_cmpge_pd(m.x, _mm_setzero_pd()), q.x)};
-}
-// a < b in some lane.
-inline bool AnyLess(Pack a, Pack b) { return _mm_movemask_pd(_mm_cmplt_pd(a.x, b.x)) != 0; }
-#else
-struct Pack {
-  double x[kLanes];
-};
-template <typename Op>
-inline Pack Lanewise(Pack a, Pack b, Op op) {
-  return {{op(a.x[0], b.x[0]), op(a.x[1], b.x[1])}};
-}
-inline Pack Load(const double* p) { return {{p[0], p[1]}}; }
-inline void Store(double* p, Pack a) { p[0] = a.x[0], p[1] = a.x[1]; }
-inline Pack Splat(double a) { return {{a, a}}; }
-inline Pack operator+(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x + y; }); }
-inline Pack operator-(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x - y; }); }
-inline Pack operator*(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x * y; }); }
-inline Pack Min(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x < y ? x : y; }); }
-inline Pack Max(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x > y ? x : y; }); }
-inline Pack Abs(Pack a) { return {{std::abs(a.x[0]), std::abs(a.x[1])}}; }
-inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
-  return Lanewise(m, q, [](double x, double y) { return x >= 0 ? 0.0 : y; });
-}
-inline bool AnyLess(Pack a, Pack b) { return a.x[0] < b.x[0] || a.x[1] < b.x[1]; }
-#endif
 
 // The coefficients of a TriangleFunctions as one flat array: c0, cu, cv of
 // h, s_0..2 and t_0..2, then len_0..2.
@@ -834,7 +860,7 @@ class SharedTopologySearch {
     std::vector<Accumulator> sums_ab(num_tris), sums_ba(ba != nullptr ? num_tris : 0);
     std::vector<int32_t> near;
     // Consecutive triangles (in the spatial order) per grid query.
-    constexpr int kCluster = 8;
+    constexpr int kCluster = 4;
     Eigen::Vector3d ca[kCluster][3], cb[kCluster][3];
     double r_ab[kCluster], r_ba[kCluster];
     for (int first = 0; first < num_tris; first += kCluster) {
@@ -885,6 +911,7 @@ class SharedTopologySearch {
     const double r2 = radius * radius;
     candidates_.Clear();
     degenerate_.clear();
+    const SampleFrame x(p0, e1, e2);
     TriangleFunctions f;  // each candidate's, filled before use
     for (int32_t c : near) {
       const FrameTriangle& fc = to[c];
@@ -896,7 +923,7 @@ class SharedTopologySearch {
         degenerate_.push_back(&fc.tri);
         continue;
       }
-      PlaneFunctionsOf(fc, p0, e1, e2, &f);
+      PlaneFunctionsOf(fc, x, &f);
       // The bound of CandidateSet::LowerBounds over the whole triangle (an
       // affine function's extremes are at the corners (0,0), (1,0), (0,1)):
       // a candidate that stays R_t away cannot beat the same-index triangle.
@@ -906,7 +933,7 @@ class SharedTopologySearch {
       double o = 0;
       for (int k = 0; k < 3; ++k) o = std::max(o, -highest(f.s[k]) - slack_);
       if (hlow * hlow + o * o >= r2) continue;
-      EdgeFunctionsOf(fc, p0, e1, e2, &f);
+      EdgeFunctionsOf(fc, x, &f);
       candidates_.Add(f);
     }
     const int num_candidates = candidates_.size();

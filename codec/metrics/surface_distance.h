@@ -237,7 +237,7 @@ struct SurfaceDistance {
 // so it is at most R_t = the largest distance from t's corners to that
 // triangle. Only triangles whose boxes come within R_t of t's box (one
 // TriangleGrid query over the union of both frames' boxes, shared by the two
-// directions and by 8 consecutive triangles of a spatial order) and that no
+// directions and by 4 consecutive triangles of a spatial order) and that no
 // separating direction (t's normal and edge normals, the candidate's plane
 // and edge lines) keeps farther than R_t can hold a nearer point. For each
 // candidate c the signed distance to c's plane, the signed distances to its
