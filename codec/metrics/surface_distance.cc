@@ -598,6 +598,15 @@ inline bool MayImprove(const double* flat, int edge, const double* u, const doub
   return false;
 }
 
+// best[i] = h(sample i)², the squared distance to c's plane: d² when the
+// sample projects inside c.
+inline void PlaneDistances(const SplatFunctions& f, const double* u, const double* v, double* best) {
+  for (int i = 0; i < kBlock; i += kLanes) {
+    const Pack h = f.c[0] + Load(u + i) * f.c[1] + Load(v + i) * f.c[2];
+    Store(best + i, h * h);
+  }
+}
+
 // best[i] = d²(sample i, c) when kSeed, else min(d², best[i]), for the kBlock
 // samples (u[i], v[i]): the formula of TriangleFunctions, branch-free.
 template <bool kSeed>
@@ -954,8 +963,29 @@ class SharedTopologySearch {
         u[i] = u[count - 1];
         v[i] = v[count - 1];
       }
+      double umin = u[0], umax = u[0], vmin = v[0], vmax = v[0];
+      for (int i = 1; i < kBlock; ++i) {
+        umin = std::min(umin, u[i]);
+        umax = std::max(umax, u[i]);
+        vmin = std::min(vmin, v[i]);
+        vmax = std::max(vmax, v[i]);
+      }
       if (own_exact) {
-        ExactDistances<true>(own_f, u, v, best);
+        // Where every s_k of the own triangle is >= 0 over the block's box
+        // (with the slack, so at every sample too), every sample projects
+        // inside it and its distance is |h|: the exact formula's value, bit
+        // for bit, without the edge terms. Most blocks are such.
+        bool inside = true;
+        for (int k = 0; k < 3 && inside; ++k) {
+          const double* g = own_flat + 3 * (1 + k);
+          const double low = g[0] + std::min(g[1] * umin, g[1] * umax) + std::min(g[2] * vmin, g[2] * vmax);
+          inside = low >= slack_;
+        }
+        if (inside) {
+          PlaneDistances(own_f, u, v, best);
+        } else {
+          ExactDistances<true>(own_f, u, v, best);
+        }
       } else {
         for (int i = 0; i < kBlock; ++i) best[i] = own.tri.DistanceSquared(p0 + u[i] * e1 + v[i] * e2);
       }
@@ -965,14 +995,7 @@ class SharedTopologySearch {
         }
       }
       if (num_candidates > 0) {
-        double umin = u[0], umax = u[0], vmin = v[0], vmax = v[0], worst = best[0];
-        for (int i = 1; i < kBlock; ++i) {
-          umin = std::min(umin, u[i]);
-          umax = std::max(umax, u[i]);
-          vmin = std::min(vmin, v[i]);
-          vmax = std::max(vmax, v[i]);
-          worst = std::max(worst, best[i]);
-        }
+        double worst = *std::max_element(best, best + kBlock);
         candidates_.LowerBounds(0.5 * (umin + umax), 0.5 * (vmin + vmax), 0.5 * (umax - umin),
                                 0.5 * (vmax - vmin), slack_, lb_.data());
         for (int k = 0; k < num_candidates; ++k) {
