@@ -58,6 +58,12 @@ struct FamcHead {
   Animation target;           // input minus decoded global motion, frame 0 = reference
   CsrAdjacency vertex_adjacency;
   Partition partition;
+  // What the motion model needs before qAT: the fitted affine motion, the
+  // control frames and the cluster adjacency (a rate-targeted encode runs
+  // EncodeMotion twice).
+  AffineMotion fitted;
+  std::vector<ControlFrame> control;
+  CsrAdjacency cluster_adjacency;
 };
 
 // The per-qAT part: affine motion, weights, prediction and the residual.
@@ -114,19 +120,20 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcOptions& opt
   }
   h.chunks.push_back({ChunkType::kPartition, EncodePartition(h.partition)});
   clock->Lap("segmentation");
+  ASSIGN_OR_RETURN(h.fitted, FitAffineMotion(h.target, h.partition));
+  ASSIGN_OR_RETURN(h.control, ComputeControlFrames(h.reference, h.partition));
+  ASSIGN_OR_RETURN(h.cluster_adjacency, BuildClusterAdjacency(h.partition, h.vertex_adjacency));
+  clock->Lap("affine");
   return h;
 }
 
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options, int qat,
                                   StageClock* clock) {
   FamcMotion m;
-  ASSIGN_OR_RETURN(const AffineMotion fitted, FitAffineMotion(h.target, h.partition));
-  ASSIGN_OR_RETURN(const std::vector<ControlFrame> control, ComputeControlFrames(h.reference, h.partition));
-  ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(fitted, control, qat));
+  ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat));
   m.chunks.push_back({ChunkType::kAffine, std::move(affine.bytes)});
   clock->Lap("affine");
-  ASSIGN_OR_RETURN(const CsrAdjacency cluster_adjacency,
-                   BuildClusterAdjacency(h.partition, h.vertex_adjacency));
+  const CsrAdjacency& cluster_adjacency = h.cluster_adjacency;
   SkinningWeightOptions w_options;
   w_options.ratio_weights = options.ratioWeights;
   ASSIGN_OR_RETURN(const SkinningWeights solved,
@@ -205,8 +212,17 @@ StatusOr<int64_t> ResidualBudget(const FamcOptions& options, FamcResidualMode mo
   return static_cast<int64_t>(budget);
 }
 
+// lift-opt only: `preview` (LiftOptParams), `state` resumed and replaced by
+// this call's rate-control state; `complete` false for a preview that
+// stopped early (empty bytes).
+struct LiftOptResume {
+  bool preview = false;
+  LiftOptRateHint state;
+  bool complete = true;
+};
 StatusOr<ResidualEncoding> EncodeResidual(const FamcOptions& options, FamcResidualMode mode,
-                                          const SignalBlock& residual, const FamcHead& h, int64_t budget) {
+                                          const SignalBlock& residual, const FamcHead& h, int64_t budget,
+                                          LiftOptResume* resume) {
   const Partition& partition = h.partition;
   switch (mode) {
     case FamcResidualMode::kLift: return EncodeLiftResidual(residual, options.qCoord, &h.vertex_adjacency);
@@ -222,7 +238,13 @@ StatusOr<ResidualEncoding> EncodeResidual(const FamcOptions& options, FamcResidu
       p.budget_bytes = budget;
       p.allocate = options.allocate != 0;
       p.spatial = &h.vertex_adjacency;
-      return EncodeLiftOptResidual(residual, p);
+      p.hint = resume->state;
+      p.preview = resume->preview;
+      LiftOptReport report;
+      ASSIGN_OR_RETURN(ResidualEncoding enc, EncodeLiftOptResidual(residual, p, &report));
+      resume->state = report.hint;
+      resume->complete = report.complete;
+      return enc;
     }
   }
   return InternalError("famc encoder: unknown residual mode");
@@ -264,31 +286,35 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
   struct Attempt {
     FamcMotion motion;
     ResidualEncoding residual;
+    int64_t budget = 0;
+    LiftOptResume resume;  // lift-opt: complete = false for a preview
   };
-  auto attempt_at = [&](int qat) -> StatusOr<Attempt> {
+  auto attempt_at = [&](int qat, bool preview) -> StatusOr<Attempt> {
     Attempt a;
     ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, &clock));
     if (f_count > 1) {
-      int64_t budget = 0;
       if (IsRateTargeted(mode)) {
-        ASSIGN_OR_RETURN(budget, ResidualBudget(options, mode, head, a.motion, inputs.container_header_bytes, qat));
+        ASSIGN_OR_RETURN(a.budget, ResidualBudget(options, mode, head, a.motion, inputs.container_header_bytes, qat));
       }
-      ASSIGN_OR_RETURN(a.residual, EncodeResidual(options, mode, a.motion.residual, head, budget));
+      a.resume.preview = preview;
+      ASSIGN_OR_RETURN(a.residual, EncodeResidual(options, mode, a.motion.residual, head, a.budget, &a.resume));
     }
     clock.Lap("residual");
     return a;
   };
   StatusOr<Attempt> best = InternalError("famc encoder: no attempt");
   if (!IsRateTargeted(mode) || options.qAT != 0 || f_count == 1) {
-    best = attempt_at(EffectiveQat(options, mode));
+    best = attempt_at(EffectiveQat(options, mode), false);
   } else {
     // Probe at kProbeQat; a target too low for its side information is
     // retried with coarser motion (kMinProbeQat at the least).
+    // lift-opt previews the probe (LiftOptParams::preview): its error picks
+    // the matched qAT, and it is coded in full only if it stands.
     int probe = kProbeQat;
-    best = attempt_at(probe);
+    best = attempt_at(probe, mode == FamcResidualMode::kLiftOpt);
     while (!best.ok() && best.status().code() == StatusCode::kInvalidArgument && probe - 2 >= kMinProbeQat) {
       probe -= 2;
-      best = attempt_at(probe);
+      best = attempt_at(probe, false);
     }
     if (!best.ok()) return best.status();
     if (probe == kProbeQat) {
@@ -296,12 +322,19 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
       // The matched qAT, or the finest one below it whose side information
       // the target still pays for; none: the probe stands.
       for (int qat = MatchedQatForError(range, error); qat > probe; --qat) {
-        StatusOr<Attempt> matched = attempt_at(qat);
+        StatusOr<Attempt> matched = attempt_at(qat, false);
         if (matched.ok()) {
           best = std::move(matched);
           break;
         }
         if (matched.status().code() != StatusCode::kInvalidArgument) return matched.status();
+      }
+      if (!best->resume.complete) {
+        // The probe stands: code it, resuming the preview's search.
+        best->resume.preview = false;
+        ASSIGN_OR_RETURN(best->residual, EncodeResidual(options, mode, best->motion.residual, head, best->budget,
+                                                        &best->resume));
+        clock.Lap("residual");
       }
     }
   }

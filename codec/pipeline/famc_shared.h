@@ -86,8 +86,9 @@ struct FamcOptions {
 int EffectiveQat(const FamcOptions& options, FamcResidualMode mode);
 
 // The rate-targeted modes have no quantization to match qAT to before their
-// residual is coded, so (qAT = 0) they code once at kProbeQat, measure the
-// RMS error e of the residual they reached, and code again at the qAT the
+// residual is coded, so (qAT = 0) they code once at kProbeQat (lift-opt: a
+// preview, LiftOptParams::preview, completed only if the probe stands),
+// measure the RMS error e of the residual they reached, and code again at the qAT the
 // lift rule gives for that error: lift's error at qCoord bits is
 // e = range / ((2^qCoord - 1)·sqrt(12)), so qCoord_equivalent =
 // log2(range / (e·sqrt(12))), range = mean component range of the residual.

@@ -47,10 +47,9 @@ struct Pass {
 
 // Rounds the steps to what the stream stores (f32), keeps the largest level
 // inside int32 (step >= max|x| / 2^30), marks a subband whose levels would
-// all be 0 as skipped, quantizes and codes.
-Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
-              const std::vector<SubbandMoments>& moments, const std::vector<double>& steps,
-              const CsrAdjacency* spatial) {
+// all be 0 as skipped and quantizes (no entropy coding: bytes empty).
+Pass QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
+                  const std::vector<SubbandMoments>& moments, const std::vector<double>& steps) {
   Pass p;
   const size_t num_subbands = steps.size();
   p.steps.assign(num_subbands, 0.0);
@@ -78,6 +77,14 @@ Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
       p.levels(static_cast<Eigen::Index>(k), c) = p.steps[s] > 0 ? quant[s].QuantizeValue(coeffs(t, c)) : 0;
     }
   }
+  return p;
+}
+
+// QuantizePass, then the step table and the coded levels.
+Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
+              const std::vector<SubbandMoments>& moments, const std::vector<double>& steps,
+              const CsrAdjacency* spatial) {
+  Pass p = QuantizePass(coeffs, band_of_row, moments, steps);
   ByteWriter w;
   for (double step : p.steps) w.PutF32LE(static_cast<float>(step));
   w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands, spatial));
@@ -125,6 +132,9 @@ Status LiftOptParams::Validate() const {
   if (budget_bytes <= 0)
     return InvalidArgumentError("lift-opt residual: budget_bytes " + std::to_string(budget_bytes) +
                                 " must be > 0");
+  for (const double h : {hint.scale, hint.target_ratio})
+    if (!std::isfinite(h) || h < 0)
+      return InvalidArgumentError("lift-opt residual: rate hint " + std::to_string(h) + " must be finite and >= 0");
   return Status::Ok();
 }
 
@@ -207,17 +217,20 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
   const double vertex_ratio = static_cast<double>(cols) / static_cast<double>(probe.cols());
   const bool guess_gain = params.spatial && stride > 1;
   double scale = vertex_ratio * (guess_gain ? SpatialGainGuess(0) : 1.0);
-  bool measured = false;  // scale comes from a full pass
+  bool measured = false;  // scale comes from a full pass (this one's or the hint's)
+  if (params.hint.scale > 0 && stride > 1) scale = params.hint.scale, measured = true;
   auto allocate = [&](double bits) {
     return params.allocate ? AllocateBits(models, bits, tables) : AllocateCommonStep(models, bits, tables);
   };
   std::vector<RatePoint> probe_points;  // (log target, log probe excess)
   std::vector<RatePoint> full_points;   // (log target, log excess) of the full passes
   bool stride_for_scale = false;        // this pass's target came from the probe
-  double target_bits = 8.0 * want;
+  double target_bits = params.hint.target_ratio > 0 ? params.hint.target_ratio * want : 8.0 * want;
+  double best_target = target_bits;
   Pass best;
   Allocation best_alloc;
   bool capped = false;
+  bool preview_stop = false;  // best holds a preview's levels, not coded
   int passes = 0, probe_passes = 0;
   for (int full = 0; full < kLiftOptMaxPasses; ++full) {
     double probe_excess = 0;
@@ -251,6 +264,14 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
     }
     ASSIGN_OR_RETURN(Allocation alloc, allocate(target_bits));
     if (alloc.finest) target_bits = std::min(target_bits, alloc.model_bits);
+    if (params.preview && full == 1) {
+      // The second pass's levels stand for the encode's (header comment).
+      best = QuantizePass(coeffs, band_of_row, moments, alloc.steps);
+      best_alloc = alloc;
+      best_target = target_bits;
+      preview_stop = true;
+      break;
+    }
     Pass p = CodePass(coeffs, band_of_row, moments, alloc.steps, params.spatial);
     ++passes;
     const double size = static_cast<double>(p.bytes.size());
@@ -262,6 +283,7 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
     if (better) {
       best = std::move(p);
       best_alloc = alloc;
+      best_target = target_bits;
       capped = at_cap;
     }
     const double excess = std::max(1.0, size - fixed);
@@ -291,6 +313,9 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
       report->shapes.push_back(m.model.shape);
       report->weights.push_back(m.weight);
     }
+    report->hint.scale = stride > 1 && measured ? scale : 0.0;
+    report->hint.target_ratio = best_target / want;
+    report->complete = !preview_stop;
   }
   ResidualEncoding out;
   out.bytes = std::move(best.bytes);

@@ -24,8 +24,12 @@
 //     whole sequences, 40-1200 kbps).
 //   - A target above what the finest steps cost stands for that cost (the
 //     secant would otherwise stall on the flat part of the curve).
-// The pass closest to the budget is returned. Blocks under 512 vertices
-// are their own probe (full passes, same search). Measured: within 2 %
+// The pass closest to the budget is returned. A preview (LiftOptParams)
+// stops before its second full pass; resumed with its LiftOptReport::hint,
+// the search codes that pass first (the pipeline's probe qAT: one full pass
+// instead of two when the matched qAT replaces it, famc_encoder.cc).
+// Blocks under 512 vertices are their own probe (full passes, same
+// search). Measured: within 2 %
 // on Chicken and Cow (first 100 frames, positions minus their temporal
 // mean) and on synthetic blocks for budgets of 3-180 kB (14-800x the
 // minimum); smaller budgets are not measured (see
@@ -61,6 +65,16 @@ inline constexpr int kLiftOptProbeStride = 8;     // probe = every 8th vertex
 // A full pass this close to the budget (relative) ends the search.
 inline constexpr double kLiftOptSizeTolerance = 0.02;
 
+// Rate-control state of an earlier call on the same residual (a preview,
+// below), to resume its search: the scale it measured and the model target
+// of the pass it would code next. The search then starts there: its first
+// probe pass confirms the target and its first full pass is the preview's
+// second one. Only the number of passes depends on it.
+struct LiftOptRateHint {
+  double scale = 0;         // full / probe coded bytes (beyond the minimum) measured, > 0; 0 = none
+  double target_ratio = 0;  // model target [bits] / coded bytes wanted (budget - minimum), > 0; 0 = none
+};
+
 struct LiftOptParams {
   int64_t budget_bytes = 0;  // target size of the residual payload [bytes], > 0
   bool allocate = true;      // false: one common step for every subband (the ablation of issue 4)
@@ -69,7 +83,14 @@ struct LiftOptParams {
   // must be given the same. The rate-control probe is coded without it (its
   // vertices are not a mesh); the full/probe size ratio absorbs the gain.
   const CsrAdjacency* spatial = nullptr;
-  // budget_bytes > 0 (the minimum for a block size is checked by the encoder).
+  LiftOptRateHint hint;      // LiftOptReport::hint of a preview of the same residual, or none
+  // Preview: stop where the second full pass would be coded and return, with
+  // empty bytes, the reconstruction of the allocation it would code (the
+  // error the encode reaches when that pass meets the budget, as it does on
+  // Chicken and Cow: famc_encoder.cc picks the matched qAT from it without
+  // paying for the pass). A first pass within tolerance is returned whole.
+  bool preview = false;
+  // budget_bytes > 0 and the hint's fields finite and >= 0 (the minimum for a block size is checked by the encoder).
   Status Validate() const;
 };
 
@@ -84,6 +105,8 @@ struct LiftOptReport {
   std::vector<double> steps;       // the transmitted steps, subband order (0 = skipped)
   std::vector<double> shapes;      // estimated GG shape α per subband
   std::vector<double> weights;     // w_i per subband (per-coefficient mean of the band)
+  LiftOptRateHint hint;            // where the search stands: resumes a preview (scale 0 when not measured)
+  bool complete = true;            // false: a preview stopped before its second full pass (empty bytes)
 };
 
 // The smallest payload for N rows: the step table plus the coefficient

@@ -189,6 +189,62 @@ TEST_CASE("lift-opt coder: budgets below the header, bad parameters and bad inpu
   CHECK((big->reconstruction - r).norm() < 1e-2 * r.norm());
 }
 
+// famc_encoder.cc picks its matched qAT from a preview's reconstruction
+// and codes the probe qAT's residual, when it stands, by resuming the
+// preview: both must stand for the plain encode.
+TEST_CASE("lift-opt coder: a preview stands for the encode and resuming it gives the same payload",
+          "[residual]") {
+  const SignalBlock r = SmoothPlusNoise(99, 1000);  // a probe block of every 8th vertex
+  int previews_stopped = 0;
+  for (int64_t budget : {8000, 20000, 50000}) {
+    INFO("budget " << budget);
+    LiftOptParams p;
+    p.budget_bytes = budget;
+    LiftOptReport plain_report;
+    auto plain = EncodeLiftOptResidual(r, p, &plain_report);
+    REQUIRE(plain.ok());
+    p.preview = true;
+    LiftOptReport preview_report;
+    auto preview = EncodeLiftOptResidual(r, p, &preview_report);
+    REQUIRE(preview.ok());
+    if (preview_report.complete) {
+      // The first pass met the budget: the preview is the encode.
+      CHECK(preview->bytes == plain->bytes);
+      CHECK(preview->reconstruction == plain->reconstruction);
+      continue;
+    }
+    ++previews_stopped;
+    CHECK(preview->bytes.empty());
+    CHECK(preview_report.passes == 1);
+    CHECK(preview_report.hint.scale > 0);
+    CHECK(preview_report.hint.target_ratio > 0);
+    p.preview = false;
+    p.hint = preview_report.hint;
+    LiftOptReport resumed_report;
+    auto resumed = EncodeLiftOptResidual(r, p, &resumed_report);
+    REQUIRE(resumed.ok());
+    CHECK(std::abs(static_cast<double>(resumed->bytes.size()) - budget) <= 0.02 * budget);
+    auto dec = DecodeLiftOptResidual(resumed->bytes, 99, 3000, "lift-opt");
+    REQUIRE(dec.ok());
+    CHECK(*dec == resumed->reconstruction);
+    // The plain encode's second pass met the budget: the resumed search
+    // codes that pass first, the preview's reconstruction is its.
+    if (plain_report.passes == 2) {
+      CHECK(resumed_report.passes == 1);
+      CHECK(resumed->bytes == plain->bytes);
+      CHECK(preview->reconstruction == plain->reconstruction);
+    }
+  }
+  CHECK(previews_stopped > 0);  // the case famc_encoder.cc saves a pass on
+  LiftOptParams bad;
+  bad.budget_bytes = 1000;
+  bad.hint.scale = -1;
+  CHECK_FALSE(bad.Validate().ok());
+  bad.hint.scale = 0;
+  bad.hint.target_ratio = NAN;
+  CHECK_FALSE(bad.Validate().ok());
+}
+
 // Budgets just under what the finest steps cost: every target above that
 // cost gives the same (finest) allocation, and the search must still come
 // down to the budget. (On a 1200 kbps Chicken target the search once
