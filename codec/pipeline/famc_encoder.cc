@@ -117,7 +117,7 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcOptions& opt
   return h;
 }
 
-StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options, int qat,
+StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options, int qat, int qweights,
                                   StageClock* clock) {
   FamcMotion m;
   ASSIGN_OR_RETURN(const AffineMotion fitted, FitAffineMotion(h.target, h.partition));
@@ -133,7 +133,7 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options,
                    ComputeSkinningWeights(h.reference, h.target, h.partition, cluster_adjacency,
                                           affine.decoded, w_options));
   ASSIGN_OR_RETURN(EncodedWeights weights,
-                   EncodeWeights(solved, h.partition, cluster_adjacency, options.qWeights));
+                   EncodeWeights(solved, h.partition, cluster_adjacency, qweights));
   m.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
   clock->Lap("weights");
   ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
@@ -267,7 +267,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
   };
   auto attempt_at = [&](int qat) -> StatusOr<Attempt> {
     Attempt a;
-    ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, &clock));
+    ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, EffectiveQweights(options, mode), &clock));
     if (f_count > 1) {
       int64_t budget = 0;
       if (IsRateTargeted(mode)) {

@@ -24,7 +24,7 @@ Status FamcOptions::Validate() const {
   if (clusters < 0 || clusters > 1000000) return RangeError("clusters", clusters, 0, 1000000);
   if (!(globalRMSE > 0 && globalRMSE < 1)) return RangeError("globalRMSE", globalRMSE, 0, 1);
   if (!(ratioWeights >= 0 && ratioWeights <= 1)) return RangeError("ratioWeights", ratioWeights, 0, 1);
-  if (qWeights < 1 || qWeights > 31) return RangeError("qWeights", qWeights, 1, 31);
+  if (qWeights != 0 && (qWeights < 1 || qWeights > 31)) return RangeError("qWeights (0 = matched)", qWeights, 1, 31);
   if (qFrame0 < 4 || qFrame0 > 24) return RangeError("qFrame0", qFrame0, 4, 24);
   if (qGlobal < 4 || qGlobal > 24) return RangeError("qGlobal", qGlobal, 4, 24);
   if (!(target_kbps >= 0 && target_kbps <= 1e9)) return RangeError("target_kbps", target_kbps, 0, 1e9);
@@ -64,12 +64,17 @@ int EffectiveQat(const FamcOptions& options, FamcResidualMode mode) {
   if (options.qAT != 0) return options.qAT;
   switch (mode) {
     case FamcResidualMode::kLift: return std::clamp(options.qCoord + 7, 12, 18);
-    case FamcResidualMode::kDct: return std::clamp(options.qDCT + 7, 10, 16);
+    case FamcResidualMode::kDct: return std::clamp(options.qDCT + 8, 10, 13);
     case FamcResidualMode::kLd: return std::clamp(options.qLD + 7, 12, 18);
     case FamcResidualMode::kPca:
     case FamcResidualMode::kLiftOpt: return kProbeQat;
   }
   return kProbeQat;
+}
+
+int EffectiveQweights(const FamcOptions& options, FamcResidualMode mode) {
+  if (options.qWeights != 0) return options.qWeights;
+  return mode == FamcResidualMode::kDct ? std::clamp(options.qDCT + 7, 10, 12) : 16;
 }
 
 PositionMatrix StaticPrediction(const VertexPositions& frame0, int num_frames) {

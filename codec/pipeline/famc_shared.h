@@ -54,7 +54,8 @@ struct FamcOptions {
   int clusters = 30;          // target cluster count K (>= 1); 0 = use globalRMSE
   double globalRMSE = 0.0025; // threshold mode: affine-fit RMSE / diag0, (0, 1)
   double ratioWeights = 0.05; // weight pruning ratio (dimensionless), [0, 1]
-  int qWeights = 16;          // bits per skinning weight, [1, 31]
+  int qWeights = 0;           // bits per skinning weight, [1, 31]; 0 = matched
+                              // to the residual quantization (EffectiveQweights)
   int qFrame0 = 14;           // bits per coordinate of frame 0, [4, 24]
   int qGlobal = 16;           // bits of the global-motion DCT coefficients, [4, 24]
   // Rate target of pca and lift-opt (the other coders ignore both): the
@@ -78,12 +79,23 @@ struct FamcOptions {
 // temporally white noise, which costs residual bits at every rate; past the
 // match, finer motion costs more than the residual saves. Measured on Cow
 // (30 clusters, whole sequence; best qAT per residual step): lift qCoord
-// 4/6/8/10 -> 12/14/14-16/16; dct qDCT 2/4/6/8 -> 10/12/13-14/14. Hence
-//   lift: clamp(qCoord + 7, 12, 18),  dct: clamp(qDCT + 7, 10, 16);
+// 4/6/8/10 -> 12/14/14-16/16; dct (with the context-coded signs and point
+// differences of the affine chunk) qDCT 3/4/6/8 -> 11/12/12-13/12-13, qAT
+// 15 at qDCT 8 costing 2.4 % more than 12 at equal kg; Chicken prefers the
+// finer end. Hence
+//   lift: clamp(qCoord + 7, 12, 18),  dct: clamp(qDCT + 8, 10, 13);
 //   ld: clamp(qLD + 7, 12, 18) (its bin is lift's step at qCoord = qLD);
 //   pca, lift-opt: kProbeQat, the first of their two passes (below).
 // The chosen value is in the affine chunk, so the decoder does not need it.
 int EffectiveQat(const FamcOptions& options, FamcResidualMode mode);
+
+// The skinning-weight bits the encoder uses: options.qWeights when set, else
+// 16 (the reference's) for every mode but dct, whose coarse steps leave the
+// low weight bits below the residual noise: clamp(qDCT + 7, 10, 12) (Cow,
+// qDCT 3..8: 16 -> 12 bits takes ~2.9 KB off every point at no measurable kg
+// cost, 10 bits a further ~1.7 KB at qDCT 3). The bits are in the weights
+// chunk, so the decoder does not need this.
+int EffectiveQweights(const FamcOptions& options, FamcResidualMode mode);
 
 // The rate-targeted modes have no quantization to match qAT to before their
 // residual is coded, so (qAT = 0) they code once at kProbeQat, measure the

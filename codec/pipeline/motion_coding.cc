@@ -29,6 +29,56 @@ constexpr double kMaxAffineLevel = 1 << 30;
 
 int IdBits(int k) { return static_cast<int>(std::bit_width(static_cast<unsigned>(k - 1))); }
 
+// Affine chunk: control points 1..3 of a cluster may be coded as the
+// difference of their levels from point 0's (motion_coding.h); flag bit
+// 3k + i - 1 of cluster k, point i.
+constexpr int kDiffPoints = 3;
+
+size_t DiffFlagBytes(int k_count) { return (static_cast<size_t>(k_count) * kDiffPoints + 7) / 8; }
+
+bool DiffFlag(std::span<const uint8_t> flags, int k, int i) {
+  const size_t bit = static_cast<size_t>(k) * kDiffPoints + static_cast<size_t>(i - 1);
+  return (flags[bit / 8] >> (bit % 8)) & 1;
+}
+
+// Replaces every flagged point's levels by their difference from point 0's
+// (sign +1) or undoes it (sign -1); false if a result leaves int32.
+bool ApplyPointDifferences(std::span<const uint8_t> flags, int sign, IntSignalBlock* q) {
+  const int k_count = static_cast<int>(q->cols() / 12);
+  for (int k = 0; k < k_count; ++k)
+    for (int i = 1; i <= kDiffPoints; ++i) {
+      if (!DiffFlag(flags, k, i)) continue;
+      for (Eigen::Index t = 0; t < q->rows(); ++t)
+        for (int a = 0; a < 3; ++a) {
+          const int64_t x = int64_t{(*q)(t, 12 * k + 3 * i + a)} - sign * int64_t{(*q)(t, 12 * k + a)};
+          if (x < INT32_MIN || x > INT32_MAX) return false;
+          (*q)(t, 12 * k + 3 * i + a) = static_cast<int32_t>(x);
+        }
+    }
+  return true;
+}
+
+// The encoder's choice: difference coding where it lowers Σ bit_width(|level|)
+// (the cost proxy the spatial prediction of coefficient_coding.cc uses too).
+std::vector<uint8_t> ChoosePointDifferences(const IntSignalBlock& q) {
+  const int k_count = static_cast<int>(q.cols() / 12);
+  std::vector<uint8_t> flags(DiffFlagBytes(k_count), 0);
+  auto width = [](int64_t x) { return static_cast<int64_t>(std::bit_width(static_cast<uint64_t>(x < 0 ? -x : x))); };
+  for (int k = 0; k < k_count; ++k)
+    for (int i = 1; i <= kDiffPoints; ++i) {
+      int64_t raw = 0, diff = 0;
+      for (Eigen::Index t = 0; t < q.rows(); ++t)
+        for (int a = 0; a < 3; ++a) {
+          raw += width(q(t, 12 * k + 3 * i + a));
+          diff += width(int64_t{q(t, 12 * k + 3 * i + a)} - q(t, 12 * k + a));
+        }
+      if (diff >= raw) continue;
+      const size_t bit = static_cast<size_t>(k) * kDiffPoints + static_cast<size_t>(i - 1);
+      flags[bit / 8] = static_cast<uint8_t>(flags[bit / 8] | (1u << (bit % 8)));
+    }
+  return flags;
+}
+
 }  // namespace
 
 StatusOr<EncodedGlobalMotion> EncodeGlobalMotion(const BarycenterTrajectory& g, int bits) {
@@ -176,6 +226,9 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion,
       }
   }
   RETURN_IF_ERROR(plan.Inverse(rec));
+  const std::vector<uint8_t> flags = ChoosePointDifferences(q);
+  if (!ApplyPointDifferences(flags, +1, &q)) return InternalError("affine motion: level difference leaves int32");
+  w.PutBytes(flags);
   w.PutBytes(EncodeCoefficients(q, DctBands(f_count)));
   ControlPointTrajectories decoded_points{k_count, f_count, std::vector<double>(static_cast<size_t>(12) * k_count * f_count)};
   for (int k = 0; k < k_count; ++k)
@@ -210,8 +263,13 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
       return Corrupt(name, "cluster " + std::to_string(i) + ": step is not finite and >= 0");
     steps.push_back(step);
   }
+  std::span<const uint8_t> flags;
+  RETURN_IF_ERROR(r.GetSpan(DiffFlagBytes(k_count), &flags));
+  if (k_count * kDiffPoints % 8 != 0 && (flags.back() >> (k_count * kDiffPoints % 8)) != 0)
+    return Corrupt(name, "byte " + std::to_string(r.position() - 1) + ": padding bits of the point-difference flags are not zero");
   IntSignalBlock q(num_frames, 12 * k_count);
   RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), name, &q));
+  if (!ApplyPointDifferences(flags, -1, &q)) return Corrupt(name, "control-point level outside int32");
   SignalBlock rec(num_frames, 12 * k_count);
   for (int c = 0; c < k_count; ++c)
     for (int t = 0; t < num_frames; ++t)

@@ -20,7 +20,13 @@
 //                  (2^qAT - 1), so the DC (mean displacement), which may be
 //                  much larger, does not coarsen the step (levels |.| <= 2^30).
 //                  Coding the displacement from the frame-0 points (known to
-//                  the decoder) keeps the DC small.
+//                  the decoder) keeps the DC small. Then ceil(3K / 8) flag
+//                  bytes: bit 3k + i - 1 (LSB first; padding bits 0) set =
+//                  the levels of control point i (1..3) of cluster k are
+//                  coded as their difference from point 0's (same step, so
+//                  lossless on the levels); the encoder sets it where that
+//                  lowers Σ bit_width(|level|) (a mostly translating cluster
+//                  moves its 4 points alike; Cow, qAT 10: 40.8 -> 36.3 KB).
 //   weights        u8 bits; f32 min; f32 max; u8 k; arithmetic: per vertex
 //                  the "blended" flag (context = previous flag), then for
 //                  every entry of a blended vertex the signed difference of

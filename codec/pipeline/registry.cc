@@ -37,7 +37,7 @@ void AddFamcMotionParams(std::vector<ParamField<FamcOptions>>* p) {
   p->push_back({"globalRMSE", "fraction of diag0", "segmentation RMSE threshold when clusters=0", 1e-9,
                 0.999999, &FamcOptions::globalRMSE});
   p->push_back({"ratioWeights", "ratio", "skinning-weight pruning ratio", 0, 1, &FamcOptions::ratioWeights});
-  p->push_back({"qWeights", "bits", "skinning-weight quantization", 1, 31, &FamcOptions::qWeights});
+  p->push_back({"qWeights", "bits", "skinning-weight quantization (0: matched to the residual step)", 0, 31, &FamcOptions::qWeights});
   p->push_back({"qFrame0", "bits", "frame-0 quantization per coordinate", 4, 24, &FamcOptions::qFrame0});
   p->push_back({"qGlobal", "bits", "global-motion DCT quantization", 4, 24, &FamcOptions::qGlobal});
 }

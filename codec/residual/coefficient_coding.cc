@@ -48,6 +48,94 @@ int Neighbourhood(const Block& b, const CoefficientBands& bands, Eigen::Index r,
   return std::min(kNeighbourhoods - 1, static_cast<int>(std::bit_width(m)));
 }
 
+// Significance and sign contexts (coefficient_coding.h). Significance of
+// (r, c): per (band, coordinate), the non-zero counts of (r-1, c) with the
+// parent row (0..2), of the vertex's other coordinates coded before (0..2),
+// of its earlier mesh neighbours at row r (0..3) and of all its mesh
+// neighbours at row r-1 (0..4); without an adjacency the previous vertex
+// (r, c-3) and (r-1, c±3) stand in for the mesh neighbours.
+constexpr int kSigLevels[4] = {3, 3, 4, 5};
+constexpr int kSigClasses = kSigLevels[0] * kSigLevels[1] * kSigLevels[2] * kSigLevels[3];
+// Sign of (r, c): per band, the signs (-, 0, +) of the sum of its earlier
+// mesh neighbours at row r (or of (r, c-3)), of (r, c-1) within the vertex
+// and of (r-1, c) in the same band.
+constexpr int kSignClasses = 27;
+
+struct BinContexts {
+  size_t significance;
+  size_t sign;
+};
+
+template <class Block>
+BinContexts BinContextsOf(const Block& b, const CoefficientBands& bands, Eigen::Index r, Eigen::Index c,
+                          const CsrAdjacency* earlier, const CsrAdjacency* spatial) {
+  auto nz = [&](Eigen::Index rr, Eigen::Index cc) { return b(rr, cc) != 0 ? 1 : 0; };
+  auto sgn = [](int64_t x) { return x > 0 ? 2 : x < 0 ? 0 : 1; };
+  const int band = bands.band_of_row[static_cast<size_t>(r)];
+  const bool same_band_above = r > 0 && bands.band_of_row[static_cast<size_t>(r - 1)] == band;
+  const int j = static_cast<int>(c % 3);
+  const int v = static_cast<int>(c / 3);
+  int above = same_band_above ? nz(r - 1, c) : 0;
+  if (!bands.parent_of_row.empty()) {
+    const int parent = bands.parent_of_row[static_cast<size_t>(r)];
+    if (parent >= 0) above += nz(parent, c);
+  }
+  int coords = 0;
+  for (int i = 1; i <= j; ++i) coords += nz(r, c - i);
+  int now = 0, before = 0;
+  int64_t sum = 0;
+  if (earlier) {
+    for (int32_t u : earlier->of(v)) {
+      const int32_t x = b(r, 3 * u + j);
+      now += x != 0;
+      sum += x;
+    }
+    if (r > 0)
+      for (int32_t u : spatial->of(v)) before += nz(r - 1, 3 * u + j);
+  } else {
+    if (c >= 3) {
+      now = nz(r, c - 3);
+      sum = b(r, c - 3);
+    }
+    if (r > 0) {
+      if (c >= 3) before += nz(r - 1, c - 3);
+      if (c + 3 < b.cols()) before += nz(r - 1, c + 3);
+    }
+  }
+  const int f0 = std::min(above, kSigLevels[0] - 1), f1 = std::min(coords, kSigLevels[1] - 1);
+  const int f2 = std::min(now, kSigLevels[2] - 1), f3 = std::min(before, kSigLevels[3] - 1);
+  const size_t sig = static_cast<size_t>(band * 3 + j) * kSigClasses +
+                     static_cast<size_t>(((f0 * kSigLevels[1] + f1) * kSigLevels[2] + f2) * kSigLevels[3] + f3);
+  const int s_left = j > 0 ? sgn(b(r, c - 1)) : 1;
+  const int s_above = same_band_above ? sgn(b(r - 1, c)) : 1;
+  const size_t sign = static_cast<size_t>(band) * kSignClasses + static_cast<size_t>((sgn(sum) * 3 + s_left) * 3 + s_above);
+  return {sig, sign};
+}
+
+// A level: significance bin, UEG of |v| - 1 (binarization.h), sign bin,
+// each with the context given.
+void EncodeLevel(ArithmeticEncoder& enc, ContextModel& sig, ValueContexts& ctx, const UegConfig& cfg,
+                 ContextModel& sign, int32_t value) {
+  enc.EncodeBin(sig, value != 0);
+  if (value == 0) return;
+  const uint32_t magnitude = value < 0 ? 0u - static_cast<uint32_t>(value) : static_cast<uint32_t>(value);
+  EncodeUeg(enc, ctx, cfg, magnitude - 1);
+  enc.EncodeBin(sign, value < 0);
+}
+
+int32_t DecodeLevel(ArithmeticDecoder& dec, ContextModel& sig, ValueContexts& ctx, const UegConfig& cfg,
+                    ContextModel& sign) {
+  if (!dec.DecodeBin(sig)) return 0;
+  const uint64_t magnitude = uint64_t{DecodeUeg(dec, ctx, cfg)} + 1;
+  const bool negative = dec.DecodeBin(sign);
+  // |INT32_MIN| = 2^31 is the only magnitude above INT32_MAX, and only negative.
+  if (magnitude > (uint64_t{1} << 31) || (magnitude == (uint64_t{1} << 31) && !negative)) {
+    dec.ReportCorrupt("coefficient: magnitude does not fit in int32");
+    return 0;
+  }
+  return static_cast<int32_t>(negative ? -static_cast<int64_t>(magnitude) : static_cast<int64_t>(magnitude));
+}
+
 // Spatial prediction (coefficient_coding.h): weights k/4, k in [0, kMaxWeight].
 constexpr int kMaxWeight = 4;
 
@@ -97,6 +185,9 @@ bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdj
   return true;
 }
 
+IntSignalBlock ApplySpatialPrediction(const IntSignalBlock& block, const CoefficientBands& bands,
+                                      const CsrAdjacency& earlier, const std::vector<uint8_t>& weights);
+
 // Chooses the weight of every (band, coordinate) and returns the block of
 // differences, with the weights.
 IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBands& bands,
@@ -123,9 +214,15 @@ IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBa
       if (!overflow[base + static_cast<size_t>(k)] && cost[base + static_cast<size_t>(k)] < cost[base + static_cast<size_t>(best)]) best = k;
     (*weights)[static_cast<size_t>(g)] = static_cast<uint8_t>(best);
   }
+  return ApplySpatialPrediction(block, bands, earlier, *weights);
+}
+
+// `block` minus its spatial predictions with `weights` (no weight leaves int32).
+IntSignalBlock ApplySpatialPrediction(const IntSignalBlock& block, const CoefficientBands& bands,
+                                      const CsrAdjacency& earlier, const std::vector<uint8_t>& weights) {
   IntSignalBlock out = block;
   ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
-    const int k = (*weights)[static_cast<size_t>(band * 3 + j)];
+    const int k = weights[static_cast<size_t>(band * 3 + j)];
     out(r, i) = static_cast<int32_t>(block(r, i) - Prediction(sum, n, k));
     return true;
   });
@@ -201,14 +298,13 @@ CoefficientBands LiftingBands(int n) {
   return b;
 }
 
-std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const CoefficientBands& bands,
-                                        const CsrAdjacency* spatial) {
-  std::vector<uint8_t> weights;
-  IntSignalBlock predicted;
-  const CsrAdjacency earlier_list = spatial ? EarlierNeighbours(*spatial) : CsrAdjacency{};
-  const CsrAdjacency* earlier = spatial ? &earlier_list : nullptr;
-  if (spatial) predicted = PredictSpatially(input, bands, earlier_list, &weights);
-  const IntSignalBlock& block = spatial ? predicted : input;
+namespace {
+
+// The payload of `block` (already spatially predicted with `weights`, empty
+// without an adjacency).
+std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const CoefficientBands& bands,
+                                     const std::vector<uint8_t>& weights, const CsrAdjacency* earlier,
+                                     const CsrAdjacency* spatial) {
   const int classes = bands.num_bands * 3 * kNeighbourhoods;
   // The order k of each class: a UEG-k suffix is cheapest when 2^k is near
   // the typical magnitude of the values that reach it.
@@ -233,13 +329,16 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
     configs.push_back(RiceLevelConfig(k));
   }
   std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
+  std::vector<ContextModel> sig_ctx(static_cast<size_t>(bands.num_bands) * 3 * kSigClasses);
+  std::vector<ContextModel> sign_ctx(static_cast<size_t>(bands.num_bands) * kSignClasses);
   ArithmeticEncoder enc(static_cast<size_t>(block.size() / 4 + 16));
   for (Eigen::Index r = 0; r < block.rows(); ++r) {
     const int band = bands.band_of_row[static_cast<size_t>(r)];
     for (Eigen::Index c = 0; c < block.cols(); ++c) {
       const size_t cls = static_cast<size_t>((band * 3 + static_cast<int>(c % 3)) * kNeighbourhoods +
                                              Neighbourhood(block, bands, r, c, earlier));
-      EncodeSigned(enc, ctx[cls], configs[cls], block(r, c));
+      const BinContexts bc = BinContextsOf(block, bands, r, c, earlier, spatial);
+      EncodeLevel(enc, sig_ctx[bc.significance], ctx[cls], configs[cls], sign_ctx[bc.sign], block(r, c));
     }
   }
   const std::vector<uint8_t> coded = enc.Finish();
@@ -251,6 +350,34 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   w.PutU32LE(static_cast<uint32_t>(coded.size()));
   w.PutBytes(coded);
   return w.Take();
+}
+
+}  // namespace
+
+std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const CoefficientBands& bands,
+                                        const CsrAdjacency* spatial) {
+  if (!spatial) return EncodePredicted(input, bands, {}, nullptr, nullptr);
+  const CsrAdjacency earlier = EarlierNeighbours(*spatial);
+  std::vector<uint8_t> weights;
+  const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
+  std::vector<uint8_t> best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
+  if (std::none_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; })) return best;
+  // The bit-width proxy cannot see what the sign and significance contexts
+  // take from neighbours of equal sign in the sparse bands (coarse levels,
+  // where prediction mostly turns +-1 into 0 and 0 into -+1): the encoder
+  // also tries predicting only the bands below B, B = num_bands - 1, ...
+  // while that shortens the payload, and B = 0 (no prediction); the shortest
+  // payload wins.
+  std::vector<uint8_t> trial = weights;
+  for (int b = bands.num_bands - 1; b >= 1; --b) {
+    for (int j = 0; j < 3; ++j) trial[static_cast<size_t>(b * 3 + j)] = 0;
+    std::vector<uint8_t> bytes = EncodePredicted(ApplySpatialPrediction(input, bands, earlier, trial), bands, trial, &earlier, spatial);
+    if (bytes.size() >= best.size()) break;
+    best = std::move(bytes);
+  }
+  std::vector<uint8_t> plain = EncodePredicted(input, bands, std::vector<uint8_t>(weights.size(), 0), &earlier, spatial);
+  if (plain.size() < best.size()) best = std::move(plain);
+  return best;
 }
 
 Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
@@ -291,6 +418,8 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
   const CsrAdjacency earlier_list = spatial ? EarlierNeighbours(*spatial) : CsrAdjacency{};
   const CsrAdjacency* earlier = spatial ? &earlier_list : nullptr;
   std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
+  std::vector<ContextModel> sig_ctx(static_cast<size_t>(bands.num_bands) * 3 * kSigClasses);
+  std::vector<ContextModel> sign_ctx(static_cast<size_t>(bands.num_bands) * kSignClasses);
   ArithmeticDecoder dec(coded, name);
   IntSignalBlock& b = *out;
   for (Eigen::Index r = 0; r < b.rows(); ++r) {
@@ -298,7 +427,8 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
     for (Eigen::Index c = 0; c < b.cols(); ++c) {
       const size_t cls = static_cast<size_t>((band * 3 + static_cast<int>(c % 3)) * kNeighbourhoods +
                                              Neighbourhood(b, bands, r, c, earlier));
-      b(r, c) = DecodeSigned(dec, ctx[cls], configs[cls]);
+      const BinContexts bc = BinContextsOf(b, bands, r, c, earlier, spatial);
+      b(r, c) = DecodeLevel(dec, sig_ctx[bc.significance], ctx[cls], configs[cls], sign_ctx[bc.sign]);
     }
     // A hostile stream can claim anything; stop early once it has run out
     // (bounded work either way, but this keeps fuzz loops fast).

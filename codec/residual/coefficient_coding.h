@@ -5,11 +5,24 @@
 // A block is N x C (signal_block.h: row r = coefficient r along time, column
 // c = one signal; coordinate = c % 3, since the F x 3V layout interleaves
 // x y z). Every row belongs to a band (frequency band of the DCT, or lifting
-// level); contexts are per (band, coordinate, neighbourhood), where the
-// neighbourhood counts the non-zero coefficients among the already coded
-// (r-1, c) and (r, c-3) ones (0, 1 or 2). Values are coded row by row (row
-// order = band order), each with EncodeSigned (significance, UEG-k of |v|-1,
-// sign in bypass).
+// level). Values are coded row by row (row order = band order), each as a
+// significance bin, UEG of |v| - 1 (RiceLevelConfig) and a sign bin, with
+// three context sets, all from values already coded:
+//   - magnitude: per (band, coordinate, neighbourhood class), the class the
+//     bit width of the summed magnitudes of (r-1, c) (same band), the mean of
+//     the earlier mesh neighbours at row r (else (r, c-3)), the lifting
+//     parent row and the vertex's coordinates coded before;
+//   - significance: per (band, coordinate), the non-zero counts of (r-1, c)
+//     with the parent (0..2), of the vertex's earlier coordinates (0..2), of
+//     its earlier mesh neighbours at row r (0..3) and of all its mesh
+//     neighbours at row r-1 (0..4; row r-1 is complete);
+//   - sign: per band, the signs of the earlier neighbours' sum at row r, of
+//     (r, c-1) and of (r-1, c). Coarse residual levels of a skinning model
+//     are spatially coherent: on Cow at qDCT 3 (qAT 10) these contexts take
+//     the residual payload from 60.0 to 54.7 KB, 50.9 KB with the
+//     unpredicted candidate below (the sign bins were bypass before).
+// Without an adjacency, (r, c-3) and (r-1, c±3) stand in for the mesh
+// neighbours.
 //
 // Spatial prediction (optional, when the caller gives the vertex adjacency;
 // both sides must agree): before coding, column 3v + j of every row r is
@@ -20,7 +33,14 @@
 // decodes the differences, then adds the predictions back in vertex order.
 // Residuals of a skinning model are spatially smooth (the quantization noise
 // of a cluster's affine motion moves all its vertices together), so this
-// takes 6-13 % off the dct and 2-7 % off the lift payload on Chicken and Cow.
+// takes 6-13 % off the dct and 2-7 % off the lift payload on Chicken and Cow
+// at fine steps. In sparse bands (levels mostly 0 and ±1) prediction turns
+// coherent ±1 into scattered ±1/∓1 and the contexts above do better
+// without it, which the bit-width cost cannot see: the encoder also codes
+// the block with the weights of bands >= B set to 0, B = num_bands - 1 down
+// while the payload shrinks, and with all weights 0, and keeps the shortest
+// payload (Cow dct residual: qDCT 3 (qAT 10) 54.7 -> 50.9 KB, all 0; qDCT 5 249.7 ->
+// 243.6 KB, qDCT 6 416.6 -> 408.8 KB, top bands 0; qDCT 8 keeps them all).
 //
 // Payload: (num_bands x 3 x 8) bytes, the Rice split b of each (band,
 // coordinate, neighbourhood) class, chosen by the encoder from the mean magnitude; u32 LE

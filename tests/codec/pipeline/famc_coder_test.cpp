@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -287,6 +288,36 @@ TEST_CASE("famc: qAT 0 is matched to the residual step, an explicit qAT is kept"
   REQUIRE(parsed.ok());
   for (const ParsedChunk& c : parsed->chunks)
     if (c.type == ChunkType::kAffine) CHECK(c.payload[0] == 15);
+}
+
+TEST_CASE("famc: qWeights 0 is matched for dct and 16 for the other modes and an explicit one is kept", "[pipeline]") {
+  CHECK(FamcOptions{}.qWeights == 0);
+  struct Case {
+    FamcResidualMode mode;
+    int qDCT, qWeights, expected;
+  };
+  for (const Case& c : {Case{FamcResidualMode::kDct, 2, 0, 10}, Case{FamcResidualMode::kDct, 8, 0, 12},
+                        Case{FamcResidualMode::kLift, 8, 0, 16}, Case{FamcResidualMode::kPca, 8, 0, 16},
+                        Case{FamcResidualMode::kDct, 8, 14, 14}}) {
+    FamcOptions o;
+    o.qDCT = c.qDCT;
+    o.qWeights = c.qWeights;
+    CHECK(EffectiveQweights(o, c.mode) == c.expected);
+  }
+  FamcOptions bad;
+  bad.qWeights = 32;
+  CHECK_FALSE(bad.Validate().ok());
+  // The weights chunk starts with the bits it was coded at (motion_coding.h).
+  const Animation anim = testing::SmallPartsAnimation(2, 6, false);
+  for (const auto& [coder, bits] : {std::pair<std::string, int>{"dct", 12}, {"lift", 16}}) {
+    auto c = MakeFamc(coder, {{"clusters", "2"}});
+    auto enc = Encode(anim, *c);
+    REQUIRE(enc.ok());
+    auto parsed = ParseStream(enc->bytes, "qw.famc");
+    REQUIRE(parsed.ok());
+    for (const ParsedChunk& ch : parsed->chunks)
+      if (ch.type == ChunkType::kWeights) CHECK(ch.payload[0] == bits);
+  }
 }
 
 }  // namespace

@@ -103,6 +103,55 @@ TEST_CASE("spatial prediction: every truncation of a payload is an error", "[res
   }
 }
 
+// Sparse +-1 levels whose sign is constant over vertical stripes of the grid
+// (coherent) or random (incoherent), same significance map.
+IntSignalBlock SparseSignBlock(int rows, int w, int h, bool coherent, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, 9), coin(0, 1);
+  IntSignalBlock q(rows, 3 * w * h);
+  for (int r = 0; r < rows; ++r)
+    for (int v = 0; v < w * h; ++v)
+      for (int j = 0; j < 3; ++j) {
+        const bool nonzero = pick(rng) < 3;
+        const int random_sign = coin(rng) ? 1 : -1;
+        const int stripe_sign = ((v % w) / 4 + r + j) % 2 ? 1 : -1;
+        q(r, 3 * v + j) = nonzero ? (coherent ? stripe_sign : random_sign) : 0;
+      }
+  return q;
+}
+
+TEST_CASE("coefficient coding: spatially coherent signs cost fewer bytes and round trip", "[residual]") {
+  const int w = 24, h = 24, rows = 20;
+  const CsrAdjacency adj = GridAdjacency(w, h);
+  const CoefficientBands bands = DctBands(rows);
+  const IntSignalBlock coherent = SparseSignBlock(rows, w, h, true, 6);
+  const IntSignalBlock incoherent = SparseSignBlock(rows, w, h, false, 6);
+  const std::vector<uint8_t> a = EncodeCoefficients(coherent, bands, &adj);
+  const std::vector<uint8_t> b = EncodeCoefficients(incoherent, bands, &adj);
+  // Same significance map and magnitudes: bypass signs would cost the same
+  // in both (1 bit per non-zero level, ~1300 bytes); context-coded, the
+  // coherent ones cost far less.
+  CHECK(static_cast<double>(a.size()) < 0.95 * static_cast<double>(b.size()));
+  for (const auto* q : {&coherent, &incoherent}) {
+    IntSignalBlock out(rows, q->cols());
+    REQUIRE(DecodeCoefficients(q == &coherent ? a : b, bands, "coeff", &out, &adj).ok());
+    CHECK(out == *q);
+  }
+}
+
+TEST_CASE("coefficient coding: sparse levels round trip with and without the adjacency", "[residual]") {
+  const int w = 10, h = 8, rows = 33;
+  const CsrAdjacency adj = GridAdjacency(w, h);
+  const IntSignalBlock q = SparseSignBlock(rows, w, h, true, 7);
+  for (const CoefficientBands& bands : {DctBands(rows), LiftingBands(rows)})
+    for (const CsrAdjacency* spatial : {static_cast<const CsrAdjacency*>(nullptr), &adj}) {
+      const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, spatial);
+      IntSignalBlock out(rows, q.cols());
+      REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out, spatial).ok());
+      CHECK(out == q);
+    }
+}
+
 TEST_CASE("spatial prediction: lift-opt with the adjacency round trips and meets its budget", "[residual]") {
   const int w = 30, h = 30, rows = 40;
   const CsrAdjacency adj = GridAdjacency(w, h);
