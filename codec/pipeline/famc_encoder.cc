@@ -127,7 +127,7 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcOptions& opt
   return h;
 }
 
-StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options, int qat,
+StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options, int qat, int qweights,
                                   StageClock* clock) {
   FamcMotion m;
   ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat));
@@ -140,7 +140,7 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options,
                    ComputeSkinningWeights(h.reference, h.target, h.partition, cluster_adjacency,
                                           affine.decoded, w_options));
   ASSIGN_OR_RETURN(EncodedWeights weights,
-                   EncodeWeights(solved, h.partition, cluster_adjacency, options.qWeights));
+                   EncodeWeights(solved, h.partition, cluster_adjacency, qweights));
   m.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
   clock->Lap("weights");
   ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
@@ -291,7 +291,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
   };
   auto attempt_at = [&](int qat, bool preview) -> StatusOr<Attempt> {
     Attempt a;
-    ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, &clock));
+    ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, EffectiveQweights(options, mode), &clock));
     if (f_count > 1) {
       if (IsRateTargeted(mode)) {
         ASSIGN_OR_RETURN(a.budget, ResidualBudget(options, mode, head, a.motion, inputs.container_header_bytes, qat));
