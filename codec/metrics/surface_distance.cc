@@ -244,7 +244,13 @@ TriangleGrid::TriangleGrid(const ConstVertexMap& vertices, const TriangleMatrix&
 
 TriangleGrid::TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
                            const TriangleMatrix& triangles) {
+  Rebuild(frame_a, frame_b, triangles);
+}
+
+void TriangleGrid::Rebuild(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
+                           const TriangleMatrix& triangles) {
   const int num_tris = static_cast<int>(triangles.rows());
+  magnitude_ = 0;
   box_.resize(num_tris);
   first_cell_.assign(3 * static_cast<size_t>(num_tris), 0);
   cell_start_.assign(2, 0);
@@ -287,7 +293,8 @@ TriangleGrid::TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& 
   for (int k = 0; k < 3; ++k) magnitude_ = std::max({magnitude_, std::abs(lo[k]), std::abs(hi[k])});
   const size_t num_cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
   // Two passes (count, then fill) into one CSR array.
-  std::vector<int32_t> last_cell(3 * static_cast<size_t>(num_tris));
+  std::vector<int32_t>& last_cell = last_cell_;
+  last_cell.resize(3 * static_cast<size_t>(num_tris));
   cell_start_.assign(num_cells + 1, 0);
   for (int t = 0; t < num_tris; ++t) {
     for (int k = 0; k < 3; ++k) {
@@ -303,7 +310,8 @@ TriangleGrid::TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& 
   }
   for (size_t c = 0; c < num_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   entries_.resize(cell_start_[num_cells]);
-  std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  std::vector<int32_t>& fill = fill_;
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (int t = 0; t < num_tris; ++t) {
     const int32_t* f = &first_cell_[3 * t];
     const int32_t* l = &last_cell[3 * t];
@@ -483,9 +491,11 @@ struct FrameTriangle {
   }
 };
 
-std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
-                                        const TriangleMatrix& triangles) {
-  std::vector<FrameTriangle> out(triangles.rows());
+// Fills *out_frame (its storage is reused).
+void PrepareFrame(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
+                  std::vector<FrameTriangle>* out_frame) {
+  std::vector<FrameTriangle>& out = *out_frame;
+  out.resize(triangles.rows());
   for (int t = 0; t < static_cast<int>(out.size()); ++t) {
     FrameTriangle& f = out[t];
     f.tri = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
@@ -507,7 +517,6 @@ std::vector<FrameTriangle> PrepareFrame(const ConstVertexMap& vertices,
       f.hi[k] = std::max({f.tri.corner(0)[k], f.tri.corner(1)[k], f.tri.corner(2)[k]});
     }
   }
-  return out;
 }
 
 // p0, e1 and e2 of the samples of one triangle, each coordinate in every lane.
@@ -762,9 +771,14 @@ uint32_t SpreadBits(uint32_t x) {
 
 // Triangle indices sorted by the Morton code of their centroids (10 bits
 // per axis over the centroids' box), ties by index.
-std::vector<int32_t> SpatialOrder(const ConstVertexMap& vertices, const TriangleMatrix& triangles) {
+// *order_out gets them; *centroid_scratch and *keyed_scratch are scratch
+// (their storage is reused).
+void SpatialOrder(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
+                  std::vector<Eigen::Vector3d>* centroid_scratch,
+                  std::vector<std::pair<uint32_t, int32_t>>* keyed_scratch, std::vector<int32_t>* order_out) {
   const int num_tris = static_cast<int>(triangles.rows());
-  std::vector<Eigen::Vector3d> centroid(num_tris);
+  std::vector<Eigen::Vector3d>& centroid = *centroid_scratch;
+  centroid.resize(num_tris);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
   for (int t = 0; t < num_tris; ++t) {
     centroid[t] = (vertices.row(triangles(t, 0)) + vertices.row(triangles(t, 1)) +
@@ -774,7 +788,8 @@ std::vector<int32_t> SpatialOrder(const ConstVertexMap& vertices, const Triangle
   }
   const double size = (hi - lo).maxCoeff();
   const double scale = size > 0 ? 1023.0 / size : 0.0;
-  std::vector<std::pair<uint32_t, int32_t>> keyed(num_tris);
+  std::vector<std::pair<uint32_t, int32_t>>& keyed = *keyed_scratch;
+  keyed.resize(num_tris);
   for (int t = 0; t < num_tris; ++t) {
     uint32_t key = 0;
     for (int k = 0; k < 3; ++k) {
@@ -784,9 +799,8 @@ std::vector<int32_t> SpatialOrder(const ConstVertexMap& vertices, const Triangle
     keyed[t] = {key, t};
   }
   std::sort(keyed.begin(), keyed.end());
-  std::vector<int32_t> order(num_tris);
-  for (int t = 0; t < num_tris; ++t) order[t] = keyed[t].second;
-  return order;
+  order_out->resize(num_tris);
+  for (int t = 0; t < num_tris; ++t) (*order_out)[t] = keyed[t].second;
 }
 
 // The samples of internal::ForEachTriangleUv (the same (u, v), bit for bit)
@@ -840,34 +854,49 @@ struct Accumulator {
 // both directions of a frame pair at once: one grid over the union of each
 // triangle's boxes in the two frames, one query per triangle whose list
 // serves both directions.
+//
+// One instance per thread (ForThisThread) keeps its buffers from one call to
+// the next: the per-frame arrays are megabytes on real meshes, and fresh
+// ones cost a page fault per 4 KiB page on every frame.
 class SharedTopologySearch {
  public:
-  SharedTopologySearch(const ConstVertexMap& a, const ConstVertexMap& b,
-                       const TriangleMatrix& triangles, double step)
-      : a_(a), b_(b), triangles_(triangles), step_(step) {}
+  static SharedTopologySearch& ForThisThread() {
+    static thread_local SharedTopologySearch search;
+    return search;
+  }
 
   // A to B in *ab, and B to A in *ba unless ba is null.
-  void Run(OneSidedSurfaceDistance* ab, OneSidedSurfaceDistance* ba) {
-    const int num_tris = static_cast<int>(triangles_.rows());
+  void Run(const ConstVertexMap& a, const ConstVertexMap& b, const TriangleMatrix& triangles, double step,
+           OneSidedSurfaceDistance* ab, OneSidedSurfaceDistance* ba) {
+    step_ = step;
+    const int num_tris = static_cast<int>(triangles.rows());
     // Work in a spatial order of the triangles (their neighbours are then
     // near in memory, and consecutive triangles share one grid query); the
     // sums are kept per input triangle and added in input order, so the
     // order changes only the speed.
-    const std::vector<int32_t> order = SpatialOrder(a_, triangles_);
-    TriangleMatrix tris(num_tris, 3);
-    for (int p = 0; p < num_tris; ++p) tris.row(p) = triangles_.row(order[p]);
-    const std::vector<FrameTriangle> frame_a = PrepareFrame(a_, tris);
-    const std::vector<FrameTriangle> frame_b = PrepareFrame(b_, tris);
-    const TriangleGrid grid(a_, b_, tris);
+    SpatialOrder(a, triangles, &centroid_, &keyed_, &order_);
+    const std::vector<int32_t>& order = order_;
+    TriangleMatrix& tris = tris_;
+    tris.resize(num_tris, 3);
+    for (int p = 0; p < num_tris; ++p) tris.row(p) = triangles.row(order[p]);
+    PrepareFrame(a, tris, &frame_a_);
+    PrepareFrame(b, tris, &frame_b_);
+    const std::vector<FrameTriangle>& frame_a = frame_a_;
+    const std::vector<FrameTriangle>& frame_b = frame_b_;
+    grid_.Rebuild(a, b, tris);
+    const TriangleGrid& grid = grid_;
     // Slack for rounding (of the samples' functions, of R_t and of the
     // bounds): it only lengthens the candidate lists.
     double extent = 0;
-    for (Eigen::Index i = 0; i < a_.rows(); ++i) {
-      extent = std::max({extent, a_.row(i).cwiseAbs().maxCoeff(), b_.row(i).cwiseAbs().maxCoeff()});
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      extent = std::max({extent, a.row(i).cwiseAbs().maxCoeff(), b.row(i).cwiseAbs().maxCoeff()});
     }
     slack_ = 1e-12 * extent;
-    std::vector<Accumulator> sums_ab(num_tris), sums_ba(ba != nullptr ? num_tris : 0);
-    std::vector<int32_t> near;
+    std::vector<Accumulator>& sums_ab = sums_ab_;
+    std::vector<Accumulator>& sums_ba = sums_ba_;
+    sums_ab.assign(num_tris, Accumulator{});
+    sums_ba.assign(ba != nullptr ? num_tris : 0, Accumulator{});
+    std::vector<int32_t>& near = near_;
     // Consecutive triangles (in the spatial order) per grid query.
     constexpr int kCluster = 4;
     Eigen::Vector3d ca[kCluster][3], cb[kCluster][3];
@@ -879,8 +908,8 @@ class SharedTopologySearch {
       for (int m = 0; m < size; ++m) {
         const int p = first + m;
         for (int c = 0; c < 3; ++c) {
-          ca[m][c] = a_.row(tris(p, c)).transpose();
-          cb[m][c] = b_.row(tris(p, c)).transpose();
+          ca[m][c] = a.row(tris(p, c)).transpose();
+          cb[m][c] = b.row(tris(p, c)).transpose();
           lo = lo.cwiseMin(ca[m][c]).cwiseMin(cb[m][c]);
           hi = hi.cwiseMax(ca[m][c]).cwiseMax(cb[m][c]);
         }
@@ -1029,11 +1058,18 @@ class SharedTopologySearch {
     return std::sqrt(r2) * (1 + 1e-9) + slack_;
   }
 
-  const ConstVertexMap& a_;
-  const ConstVertexMap& b_;
-  const TriangleMatrix& triangles_;
-  const double step_;
+  SharedTopologySearch() = default;
+
+  double step_ = 0;
   double slack_ = 0;
+  // Buffers kept between calls.
+  std::vector<Eigen::Vector3d> centroid_;
+  std::vector<std::pair<uint32_t, int32_t>> keyed_;
+  std::vector<int32_t> order_, near_;
+  TriangleMatrix tris_;
+  std::vector<FrameTriangle> frame_a_, frame_b_;
+  TriangleGrid grid_;
+  std::vector<Accumulator> sums_ab_, sums_ba_;
   BoxColumns boxes_a_, boxes_b_;
   std::vector<double> d2_;
   std::vector<int32_t> candidates_of_;
@@ -1051,7 +1087,7 @@ OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vert
                                                  bool same_topology) {
   OneSidedSurfaceDistance out;
   if (same_topology) {
-    SharedTopologySearch(from_vertices, to_vertices, from_triangles, step).Run(&out, nullptr);
+    SharedTopologySearch::ForThisThread().Run(from_vertices, to_vertices, from_triangles, step, &out, nullptr);
     return out;
   }
   // Consecutive samples are close to each other, so the previous answer is
@@ -1092,7 +1128,8 @@ StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertice
   const bool same_topology = a_triangles.rows() == b_triangles.rows() && a_triangles == b_triangles;
   SurfaceDistance out;
   if (same_topology) {
-    SharedTopologySearch(a_vertices, b_vertices, a_triangles, step).Run(&out.a_to_b, &out.b_to_a);
+    SharedTopologySearch::ForThisThread().Run(a_vertices, b_vertices, a_triangles, step, &out.a_to_b,
+                                              &out.b_to_a);
   } else {
     const TriangleBvh bvh_a(a_vertices, a_triangles);
     const TriangleBvh bvh_b(b_vertices, b_triangles);

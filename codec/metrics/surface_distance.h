@@ -176,6 +176,12 @@ class TriangleGrid {
   // serves the candidate lists of both directions (A to B and B to A).
   TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
                const TriangleMatrix& triangles);
+  // An empty grid (no triangles), for Rebuild.
+  TriangleGrid() = default;
+  // Makes this the grid of the two-frame constructor, reusing the storage
+  // (a grid per frame of an animation allocates once).
+  void Rebuild(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
+               const TriangleMatrix& triangles);
 
   // Appends to `out`, each once, every triangle whose bounding box is within
   // `radius` (input units) of the box [lo, hi] (box-to-box distance <=
@@ -199,6 +205,7 @@ class TriangleGrid {
   std::vector<int32_t> first_cell_;  // 3 per triangle: lowest cell coordinates of its box
   std::vector<int32_t> cell_start_;  // CSR: cell c holds entries [cell_start_[c], cell_start_[c + 1])
   std::vector<int32_t> entries_;     // triangle indices
+  std::vector<int32_t> last_cell_, fill_;  // scratch of Rebuild
 };
 
 // Number of samples the rule above puts on the triangles at `step` (input
