@@ -355,13 +355,13 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
 }  // namespace
 
 std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const CoefficientBands& bands,
-                                        const CsrAdjacency* spatial) {
+                                        const CsrAdjacency* spatial, bool try_weights) {
   if (!spatial) return EncodePredicted(input, bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);
   std::vector<uint8_t> weights;
   const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
   std::vector<uint8_t> best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
-  if (std::none_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; })) return best;
+  if (!try_weights || std::none_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; })) return best;
   // The bit-width proxy cannot see what the sign and significance contexts
   // take from neighbours of equal sign in the sparse bands (coarse levels,
   // where prediction mostly turns +-1 into 0 and 0 into -+1): the encoder

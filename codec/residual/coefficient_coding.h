@@ -93,9 +93,13 @@ int RiceSplitForMean(double mean, int max_split);
 // Codes `block` (N x C, N = bands.band_of_row.size()). With `spatial` (the
 // vertex adjacency of the C / 3 vertices; precondition: C = 3·spatial->size()),
 // spatial prediction as above (a weight whose differences would leave int32
-// is never chosen).
+// is never chosen). `try_weights`: also code the block with the other
+// weight sets above and keep the shortest payload (2-5 codings of the block
+// instead of 1); false keeps the bit-width choice (the rate search of
+// lift-opt, which codes its block several times, and must see the same
+// coder in every pass).
 std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands,
-                                        const CsrAdjacency* spatial = nullptr);
+                                        const CsrAdjacency* spatial = nullptr, bool try_weights = true);
 
 // Decodes into `out`, which the caller has sized N x C (N =
 // bands.band_of_row.size()). kCorruptStream, prefixed with `name`, on a short

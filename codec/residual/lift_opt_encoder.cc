@@ -87,7 +87,8 @@ Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
   Pass p = QuantizePass(coeffs, band_of_row, moments, steps);
   ByteWriter w;
   for (double step : p.steps) w.PutF32LE(static_cast<float>(step));
-  w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands, spatial));
+  // One coding per pass (no weight trials): the rate search compares passes.
+  w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands, spatial, /*try_weights=*/false));
   p.bytes = w.Take();
   return p;
 }
