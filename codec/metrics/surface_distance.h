@@ -249,7 +249,8 @@ struct SurfaceDistance {
 // and edge lines) keeps farther than R_t can hold a nearer point. For each
 // candidate c the signed distance to c's plane, the signed distances to its
 // edge lines and the positions along its edges are affine in (u, v): the
-// exact distance follows from them in closed form (two doubles at a time),
+// exact distance follows from them in closed form (two or four doubles at a
+// time: SurfaceKernel below),
 // and so do lower bounds. Samples go in runs of 8, taken in a compact order
 // (row by row, upward and downward samples of a row interleaved, rows back
 // and forth, so a run covers a small (u, v) box); a run skips c when the
@@ -275,6 +276,23 @@ StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertice
                                                  const ConstVertexMap& b_vertices,
                                                  const TriangleMatrix& b_triangles,
                                                  double step);
+
+namespace internal {
+// The instruction sets the shared-topology kernels are built for. Every one
+// does the same IEEE operations in each lane in the same order (packs of 2
+// or 4 doubles, no fused multiply-add), so all give the same bits (tested).
+// kAuto, what the functions above use, takes AVX2 when the CPU has it.
+enum class SurfaceKernel { kAuto, kBaseline, kAvx2 };
+// False only for kAvx2 on a build (non-GCC or non-x86-64) or CPU without it.
+bool SurfaceKernelAvailable(SurfaceKernel kernel);
+// ComputeSurfaceDistance with the given kernels; Unimplemented when they are
+// not available.
+StatusOr<SurfaceDistance> ComputeSurfaceDistanceWith(SurfaceKernel kernel,
+                                                     const ConstVertexMap& a_vertices,
+                                                     const TriangleMatrix& a_triangles,
+                                                     const ConstVertexMap& b_vertices,
+                                                     const TriangleMatrix& b_triangles, double step);
+}  // namespace internal
 
 // ---------------------------------------------------------------------------
 // Implementation of the inline hot paths and the template.

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "codec/io/animation_io.h"
 #include "codec/metrics/surface_distance.h"
 #include "tests/codec/metrics/metrics_test_util.h"
 
@@ -316,4 +318,75 @@ TEST_CASE("surface_distance: per-frame distances are bit-identical with 1 and 2 
   }
   CHECK(one[0] == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
                                             step)).epsilon(1e-12));
+}
+
+namespace {
+// Every figure of x and y is the same double.
+void CheckSameBits(const SurfaceDistance& x, const SurfaceDistance& y) {
+  CHECK(x.a_to_b.sum_squared == y.a_to_b.sum_squared);
+  CHECK(x.b_to_a.sum_squared == y.b_to_a.sum_squared);
+  CHECK(x.a_to_b.max == y.a_to_b.max);
+  CHECK(x.b_to_a.max == y.b_to_a.max);
+  CHECK(x.a_to_b.num_samples == y.a_to_b.num_samples);
+  CHECK(x.b_to_a.num_samples == y.b_to_a.num_samples);
+  CHECK(x.rms == y.rms);
+}
+}  // namespace
+
+TEST_CASE("surface_distance: the AVX2 and baseline kernels give the same bits", "[metrics]") {
+  // Both builds of the shared-topology kernels do the same operations per
+  // lane, so every figure is bit-identical; checked on meshes with many
+  // candidates per triangle, with zero-area triangles, and against brute
+  // force. Where AVX2 is missing, asking for it is an error, never a silent
+  // fallback.
+  using internal::SurfaceKernel;
+  const Animation a = WavyGrid(9, 8, 1, 0.02, 81);
+  Animation b = famc::testing::AddNoise(a, 0.03, 82);
+  for (int v : {10, 31}) b.vertex(0, v) = b.vertex(0, v + 1);
+  const double step = 0.03;
+  auto run = [&](SurfaceKernel kernel) {
+    return internal::ComputeSurfaceDistanceWith(kernel, a.frame(0), a.triangles(), b.frame(0),
+                                                a.triangles(), step);
+  };
+  auto base = run(SurfaceKernel::kBaseline);
+  REQUIRE(base.ok());
+  CHECK(base->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0),
+                                               a.triangles(), step)).epsilon(1e-12));
+  auto automatic = run(SurfaceKernel::kAuto);
+  REQUIRE(automatic.ok());
+  CheckSameBits(*automatic, *base);
+  if (!internal::SurfaceKernelAvailable(SurfaceKernel::kAvx2)) {
+    WARN("this CPU or build has no AVX2 kernels: only their refusal is checked");
+    CHECK(run(SurfaceKernel::kAvx2).status().code() == StatusCode::kUnimplemented);
+    return;
+  }
+  auto avx2 = run(SurfaceKernel::kAvx2);
+  REQUIRE(avx2.ok());
+  CheckSameBits(*avx2, *base);
+}
+
+TEST_CASE("surface_distance: the AVX2 and baseline kernels agree on Chicken frame 0", "[metrics]") {
+  // Real data, noise like a mid-rate coder's (the benchmark's pair): many
+  // blocks take the own-inside fast path, the rest the candidate search.
+  const std::string path = FAMC_DATA_DIR "/chicken/1.obj";
+  auto anim = ReadAnimation(path);
+  if (!anim.ok()) FAIL("cannot read " << path << " (run scripts/fetch-data.sh): " << anim.status().ToString());
+  const Animation noisy = famc::testing::AddNoise(*anim, 1e-3 * anim->Diagonal0(), 91);
+  const double step = 0.005 * anim->Diagonal0();
+  using internal::SurfaceKernel;
+  auto run = [&](SurfaceKernel kernel) {
+    return internal::ComputeSurfaceDistanceWith(kernel, anim->frame(0), anim->triangles(),
+                                                noisy.frame(0), anim->triangles(), step);
+  };
+  auto base = run(SurfaceKernel::kBaseline);
+  REQUIRE(base.ok());
+  CHECK(base->a_to_b.num_samples > 200000);
+  CHECK(base->rms > 0);
+  if (!internal::SurfaceKernelAvailable(SurfaceKernel::kAvx2)) {
+    WARN("this CPU or build has no AVX2 kernels");
+    return;
+  }
+  auto avx2 = run(SurfaceKernel::kAvx2);
+  REQUIRE(avx2.ok());
+  CheckSameBits(*avx2, *base);
 }
