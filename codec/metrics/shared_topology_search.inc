@@ -103,9 +103,10 @@ inline void AffineLanes(const FrameTriangle& c, const SampleFrame& x, int j, dou
   }
 }
 
-// FrameTriangle::MayComeWithin(other's corners, radius) of `self`, the
-// same tests with the same arithmetic, its four functions in packs: false
-// only if no point of `other` is within `radius` of `self`.
+// PreparedTriangle::MayComeWithin(other's corners, radius) of `self`, with
+// the offsets precomputed (their rounding, ~1e-16 of the coordinates, is far
+// inside the search's slack) and its four functions in packs: false only if
+// no point of `other` is within `radius` of `self`.
 inline bool MayComeWithin(const FrameTriangle& self, const FrameTriangle& other, double radius) {
   if (self.tri.degenerate()) return true;
   Pack px[3][3];

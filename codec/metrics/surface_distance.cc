@@ -420,27 +420,9 @@ struct FrameTriangle {
   // degenerate triangle): j = 0 the normal (offset at corner 0), 1-3 the
   // inward edge normals, 4-6 the unit edge directions (offsets at corner k).
   // Stored component-major (w[a][j] = component a of w_j), padded to 8 with
-  // a zero function, so pairs of functions load as packs.
+  // a zero function, so runs of 2 or 4 functions load as packs.
   double w[3][8];
   double offset[8];
-  double Along(int j, const Eigen::Vector3d& x) const { return w[0][j] * x[0] + w[1][j] * x[1] + w[2][j] * x[2]; }
-  // False only if no point of the triangle (a, b, c) is within `radius` of
-  // this one: PreparedTriangle::MayComeWithin with the offsets precomputed
-  // (their rounding, ~1e-16 of the coordinates, is far inside the search's
-  // slack).
-  bool MayComeWithin(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                     double radius) const {
-    if (tri.degenerate()) return true;
-    const double h0 = Along(0, a) - offset[0], h1 = Along(0, b) - offset[0], h2 = Along(0, c) - offset[0];
-    if (std::min({h0, h1, h2}) > radius || std::max({h0, h1, h2}) < -radius) return false;
-    for (int j = 1; j <= 3; ++j) {
-      if (Along(j, a) - offset[j] < -radius && Along(j, b) - offset[j] < -radius &&
-          Along(j, c) - offset[j] < -radius) {
-        return false;
-      }
-    }
-    return true;
-  }
 };
 
 // Fills *out_frame (its storage is reused).
