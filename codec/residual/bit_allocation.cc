@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -12,35 +14,66 @@ namespace {
 constexpr double kLn2 = 0.69314718055994530942;
 
 // Upper regularised incomplete gamma Q(a, x) = Γ(a, x)/Γ(a), x >= 0, given
-// lgamma(a). Power series of P below x = a + 1, the Legendre continued
-// fraction (modified Lentz evaluation) above; both to ~1e-16 relative.
-double UpperGammaQ(double a, double x, double lgamma_a) {
-  if (x <= 0) return 1.0;
-  const double prefix = std::exp(a * std::log(x) - x - lgamma_a);
-  if (x < a + 1.0) {
-    double term = 1.0 / a, sum = term;
-    for (int n = 1; n < 2000; ++n) {
-      term *= x / (a + n);
-      sum += term;
-      if (term < sum * 1e-17) break;
+// lgamma(a), for the three a[k] of GgTails (increasing) at once. Power
+// series of P below x = a + 1, the Legendre continued fraction (modified
+// Lentz evaluation) above; both to ~1e-16 relative. The three lanes run
+// side by side, each with its own stopping test: their iteration chains
+// overlap instead of following each other (the tables' build is bound by
+// the latency of these divisions).
+void UpperGammaQ3(const double a[3], double x, const double lgamma_a[3], double out[3]) {
+  if (x <= 0) {
+    out[0] = out[1] = out[2] = 1.0;
+    return;
+  }
+  double prefix[3];
+  const double log_x = std::log(x);
+  for (int k = 0; k < 3; ++k) prefix[k] = std::exp(a[k] * log_x - x - lgamma_a[k]);
+  // Lanes below `first_series` take the continued fraction (x >= a + 1).
+  int first_series = 0;
+  while (first_series < 3 && !(x < a[first_series] + 1.0)) ++first_series;
+  {
+    double term[3] = {}, sum[3] = {};
+    bool active[3] = {};
+    for (int k = first_series; k < 3; ++k) term[k] = sum[k] = 1.0 / a[k], active[k] = true;
+    for (int n = 1; n < 2000 && first_series < 3; ++n) {
+      bool any = false;
+      for (int k = first_series; k < 3; ++k) {
+        if (!active[k]) continue;
+        term[k] *= x / (a[k] + n);
+        sum[k] += term[k];
+        active[k] = !(term[k] < sum[k] * 1e-17);
+        any |= active[k];
+      }
+      if (!any) break;
     }
-    return std::max(0.0, 1.0 - prefix * sum);
+    for (int k = first_series; k < 3; ++k) out[k] = std::max(0.0, 1.0 - prefix[k] * sum[k]);
   }
   constexpr double kTiny = 1e-300;
-  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
-  for (int i = 1; i < 2000; ++i) {
-    const double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::abs(d) < kTiny) d = kTiny;
-    c = b + an / c;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::abs(delta - 1.0) < 1e-16) break;
+  double b[3] = {}, c[3] = {}, d[3] = {}, h[3] = {};
+  bool active[3] = {};
+  for (int k = 0; k < first_series; ++k) {
+    b[k] = x + 1.0 - a[k], c[k] = 1.0 / kTiny, d[k] = 1.0 / b[k], h[k] = d[k];
+    active[k] = true;
   }
-  return std::min(1.0, prefix * h);
+  for (int i = 1; i < 2000 && first_series > 0; ++i) {
+    bool any = false;
+    for (int k = 0; k < first_series; ++k) {
+      if (!active[k]) continue;
+      const double an = -i * (i - a[k]);
+      b[k] += 2.0;
+      d[k] = an * d[k] + b[k];
+      if (std::abs(d[k]) < kTiny) d[k] = kTiny;
+      c[k] = b[k] + an / c[k];
+      if (std::abs(c[k]) < kTiny) c[k] = kTiny;
+      d[k] = 1.0 / d[k];
+      const double delta = d[k] * c[k];
+      h[k] *= delta;
+      active[k] = !(std::abs(delta - 1.0) < 1e-16);
+      any |= active[k];
+    }
+    if (!any) break;
+  }
+  for (int k = 0; k < first_series; ++k) out[k] = std::min(1.0, prefix[k] * h[k]);
 }
 
 // Tail moments of the unit-variance GG: T_k(t) = ∫_t^∞ x^k p(x) dx for
@@ -60,7 +93,8 @@ class GgTails {
   }
   void At(double t, double out[3]) const {
     const double y = std::pow(eta_ * t, alpha_);
-    for (int k = 0; k < 3; ++k) out[k] = scale_[k] * UpperGammaQ(a_[k], y, lgamma_[k]);
+    UpperGammaQ3(a_, y, lgamma_, out);
+    for (int k = 0; k < 3; ++k) out[k] *= scale_[k];
   }
 
  private:
@@ -219,50 +253,79 @@ NormalisedRd ExactGgQuantizerRd(double alpha, double u, const DeadZoneShape& sha
   return {std::clamp(distortion, 0.0, 1.0), std::max(0.0, rate)};
 }
 
-StatusOr<GgQuantizerTables> GgQuantizerTables::Build(const DeadZoneShape& shape) {
+struct GgQuantizerTables::Storage {
+  DeadZoneShape shape;
+  int num_shapes = 0;
+  int num_steps = 0;
+  std::vector<double> log_distortion;  // num_shapes x num_steps, ln D̃
+  std::vector<double> rate;            // num_shapes x num_steps, R̃ [bits]
+  std::unique_ptr<std::once_flag[]> filled;  // one per shape row
+
+  // Row a is computed once; every reader of it calls this first (so its
+  // writes happen before the reads). Rows are disjoint: no other sharing.
+  void Ensure(int a) {
+    std::call_once(filled[static_cast<size_t>(a)], [this, a] {
+      const double alpha = kGgMinShape + a * kGgShapeStep;
+      for (int s = 0; s < num_steps; ++s) {
+        const double u = std::exp2(kMinTableLog2Step + static_cast<double>(s) / kTableStepsPerOctave);
+        const NormalisedRd rd = ExactGgQuantizerRd(alpha, u, shape);
+        const size_t cell = static_cast<size_t>(a) * static_cast<size_t>(num_steps) + static_cast<size_t>(s);
+        log_distortion[cell] = std::log(std::max(rd.distortion, 1e-300));
+        rate[cell] = rd.rate;
+      }
+    });
+  }
+};
+
+StatusOr<GgQuantizerTables> GgQuantizerTables::BuildLazy(const DeadZoneShape& shape) {
   RETURN_IF_ERROR(shape.Validate());
   GgQuantizerTables t;
-  t.shape_ = shape;
-  t.num_shapes_ = NumTableShapes();
-  t.num_steps_ = NumTableSteps();
-  const size_t cells = static_cast<size_t>(t.num_shapes_) * static_cast<size_t>(t.num_steps_);
-  t.log_distortion_.resize(cells);
-  t.rate_.resize(cells);
-  // Cells are independent (the same values with any thread count); the
-  // small shapes, with the longest tails, cost the most: dynamic schedule.
-#pragma omp parallel for schedule(dynamic)
-  for (int a = 0; a < t.num_shapes_; ++a) {
-    const double alpha = kGgMinShape + a * kGgShapeStep;
-    for (int s = 0; s < t.num_steps_; ++s) {
-      const double u = std::exp2(kMinTableLog2Step + static_cast<double>(s) / kTableStepsPerOctave);
-      const NormalisedRd rd = ExactGgQuantizerRd(alpha, u, shape);
-      const size_t cell = static_cast<size_t>(a) * static_cast<size_t>(t.num_steps_) + static_cast<size_t>(s);
-      t.log_distortion_[cell] = std::log(std::max(rd.distortion, 1e-300));
-      t.rate_[cell] = rd.rate;
-    }
-  }
+  t.storage_ = std::make_shared<Storage>();
+  Storage& st = *t.storage_;
+  st.shape = shape;
+  st.num_shapes = NumTableShapes();
+  st.num_steps = NumTableSteps();
+  const size_t cells = static_cast<size_t>(st.num_shapes) * static_cast<size_t>(st.num_steps);
+  st.log_distortion.resize(cells);
+  st.rate.resize(cells);
+  st.filled = std::make_unique<std::once_flag[]>(static_cast<size_t>(st.num_shapes));
   return t;
 }
 
+StatusOr<GgQuantizerTables> GgQuantizerTables::Build(const DeadZoneShape& shape) {
+  ASSIGN_OR_RETURN(GgQuantizerTables t, BuildLazy(shape));
+  Storage& st = *t.storage_;
+  // Rows are independent (the same values with any thread count); the
+  // small shapes, with the longest tails, cost the most: dynamic schedule.
+#pragma omp parallel for schedule(dynamic)
+  for (int a = 0; a < st.num_shapes; ++a) st.Ensure(a);
+  return t;
+}
+
+const DeadZoneShape& GgQuantizerTables::shape() const { return storage_->shape; }
+
 NormalisedRd GgQuantizerTables::Evaluate(double alpha, double u) const {
+  Storage& st = *storage_;
   const double fa = (std::clamp(alpha, kGgMinShape, kGgMaxShape) - kGgMinShape) / kGgShapeStep;
-  const int ia = std::clamp(static_cast<int>(std::floor(fa)), 0, num_shapes_ - 2);
+  const int ia = std::clamp(static_cast<int>(std::floor(fa)), 0, st.num_shapes - 2);
+  st.Ensure(ia);
+  st.Ensure(ia + 1);
   const double ta = fa - ia;
   double l = std::max(std::log2(u), static_cast<double>(kMinLog2Step));
   // Below the table: the high-rate law from its first point.
   const double below = std::max(0.0, kMinTableLog2Step - l);
   l = std::clamp(l, static_cast<double>(kMinTableLog2Step), static_cast<double>(kMaxTableLog2Step));
   const double fs = (l - kMinTableLog2Step) * kTableStepsPerOctave;
-  const int is = std::clamp(static_cast<int>(std::floor(fs)), 0, num_steps_ - 2);
+  const int is = std::clamp(static_cast<int>(std::floor(fs)), 0, st.num_steps - 2);
   const double ts = fs - is;
   auto bilinear = [&](const std::vector<double>& v) {
-    const size_t r0 = static_cast<size_t>(ia) * static_cast<size_t>(num_steps_) + static_cast<size_t>(is);
-    const size_t r1 = r0 + static_cast<size_t>(num_steps_);
+    const size_t r0 = static_cast<size_t>(ia) * static_cast<size_t>(st.num_steps) + static_cast<size_t>(is);
+    const size_t r1 = r0 + static_cast<size_t>(st.num_steps);
     return (1 - ta) * ((1 - ts) * v[r0] + ts * v[r0 + 1]) + ta * ((1 - ts) * v[r1] + ts * v[r1 + 1]);
   };
   NormalisedRd rd;
-  rd.distortion = std::min(1.0, std::exp(bilinear(log_distortion_) - 2.0 * kLn2 * below));
-  rd.rate = std::max(0.0, bilinear(rate_)) + below;
+  rd.distortion = std::min(1.0, std::exp(bilinear(st.log_distortion) - 2.0 * kLn2 * below));
+  rd.rate = std::max(0.0, bilinear(st.rate)) + below;
   return rd;
 }
 

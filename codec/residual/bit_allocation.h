@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -105,25 +106,29 @@ struct NormalisedRd {
 NormalisedRd ExactGgQuantizerRd(double alpha, double u, const DeadZoneShape& shape);
 
 // D̃_α(u) and R̃_α(u) tabulated for one dead-zone shape (see the top of the
-// file). Immutable after construction, so safe to share between threads.
+// file). The values are immutable once computed, so the tables are safe to
+// share between threads; copies share one storage.
 class GgQuantizerTables {
  public:
-  // Builds the tables (27 shapes x 97 steps; measured 0.22 s at -O2, ~1.5 s
+  // Builds the tables (27 shapes x 97 steps; measured 0.15 s at -O2, ~1.5 s
   // under ASan: build once and share).
   static StatusOr<GgQuantizerTables> Build(const DeadZoneShape& shape);
+  // The same tables (the same values), each shape's row of 97 steps computed
+  // on the first Evaluate that needs it (thread-safe, once): a process that
+  // meets few shapes pays for those only (Chicken's lift-opt subbands,
+  // α 0.40-0.75: 5 rows, 2/3 of Build's time, since the small shapes with
+  // their long tails cost the most).
+  static StatusOr<GgQuantizerTables> BuildLazy(const DeadZoneShape& shape);
 
-  const DeadZoneShape& shape() const { return shape_; }
+  const DeadZoneShape& shape() const;
   // Interpolated curves: α clamped to the shape grid, u to [2^kMinLog2Step,
   // ∞) (see kMinLog2Step for the extrapolation below the table). u > 0.
   NormalisedRd Evaluate(double alpha, double u) const;
 
  private:
+  struct Storage;  // the cells and a once-flag per shape row (bit_allocation.cc)
   GgQuantizerTables() = default;
-  DeadZoneShape shape_;
-  int num_shapes_ = 0;
-  int num_steps_ = 0;
-  std::vector<double> log_distortion_;  // num_shapes x num_steps, ln D̃
-  std::vector<double> rate_;            // num_shapes x num_steps, R̃ [bits]
+  std::shared_ptr<Storage> storage_;
 };
 
 // One subband as the allocation sees it.

@@ -21,33 +21,6 @@ namespace {
 constexpr int kNeighbourhoods = 8;
 
 
-// Neighbourhood class of value (r, c) from the coded neighbours (r-1, c) (same
-// band only), (r, c-3) (previous vertex) and (r, c-1) (previous coordinate of
-// the same vertex).
-template <class Block>
-int Neighbourhood(const Block& b, const CoefficientBands& bands, Eigen::Index r, Eigen::Index c,
-                  const CsrAdjacency* earlier) {
-  uint64_t m = 0;
-  if (r > 0 && bands.band_of_row[static_cast<size_t>(r - 1)] == bands.band_of_row[static_cast<size_t>(r)])
-    m += static_cast<uint64_t>(std::abs(int64_t{b(r - 1, c)}));
-  const int v = static_cast<int>(c / 3);
-  if (earlier && earlier->degree(v) > 0) {
-    // The mesh neighbours coded before v: their mean magnitude.
-    uint64_t s = 0;
-    for (int32_t u : earlier->of(v)) s += static_cast<uint64_t>(std::abs(int64_t{b(r, 3 * u + c % 3)}));
-    m += (s + static_cast<uint64_t>(earlier->degree(v)) / 2) / static_cast<uint64_t>(earlier->degree(v));
-  } else if (c >= 3) {
-    m += static_cast<uint64_t>(std::abs(int64_t{b(r, c - 3)}));
-  }
-  if (!bands.parent_of_row.empty()) {
-    const int parent = bands.parent_of_row[static_cast<size_t>(r)];
-    if (parent >= 0) m += static_cast<uint64_t>(std::abs(int64_t{b(parent, c)}));
-  }
-  // The other coordinates of the same vertex, when already coded.
-  if (c % 3 != 0) m += static_cast<uint64_t>(std::abs(int64_t{b(r, c - 1)}));
-  return std::min(kNeighbourhoods - 1, static_cast<int>(std::bit_width(m)));
-}
-
 // Significance and sign contexts (coefficient_coding.h). Significance of
 // (r, c): per (band, coordinate), the non-zero counts of (r-1, c) with the
 // parent row (0..2), of the vertex's other coordinates coded before (0..2),
@@ -61,55 +34,119 @@ constexpr int kSigClasses = kSigLevels[0] * kSigLevels[1] * kSigLevels[2] * kSig
 // and of (r-1, c) in the same band.
 constexpr int kSignClasses = 27;
 
-struct BinContexts {
-  size_t significance;
-  size_t sign;
+// The three contexts of one value.
+struct LevelContexts {
+  // Magnitude class: (band·3 + coordinate)·kNeighbourhoods + the class of
+  // the neighbourhood magnitude m, 0 for m = 0, else bit_width(m) capped;
+  // m sums |(r-1, c)| (same band), the rounded mean |.| of the earlier mesh
+  // neighbours at row r (else |(r, c-3)|), |parent| and |(r, c-1)| (same vertex).
+  size_t magnitude = 0;
+  size_t significance = 0;
+  size_t sign = 0;
 };
 
-template <class Block>
-BinContexts BinContextsOf(const Block& b, const CoefficientBands& bands, Eigen::Index r, Eigen::Index c,
-                          const CsrAdjacency* earlier, const CsrAdjacency* spatial) {
-  auto nz = [&](Eigen::Index rr, Eigen::Index cc) { return b(rr, cc) != 0 ? 1 : 0; };
-  auto sgn = [](int64_t x) { return x > 0 ? 2 : x < 0 ? 0 : 1; };
+uint64_t Magnitude(int32_t x) { return static_cast<uint64_t>(std::abs(int64_t{x})); }
+
+// What the mesh neighbours of vertex v hold, per coordinate j: at row r its
+// earlier neighbours (all coded before any coordinate of v), at row r-1 all
+// of them (row r-1 is complete). One walk serves the three coordinates.
+struct MeshNeighbourhood {
+  int degree = 0;              // earlier neighbours
+  uint64_t mean_abs[3] = {};   // their rounded mean |level| (degree > 0)
+  int now[3] = {};             // how many are non-zero
+  int64_t sum[3] = {};         // their sum
+  int before[3] = {};          // non-zero among all neighbours at row r-1
+};
+
+template <bool kBins>
+MeshNeighbourhood MeshNeighbourhoodOf(const int32_t* row, const int32_t* above, const CsrAdjacency& earlier,
+                                      const CsrAdjacency& spatial, int v) {
+  MeshNeighbourhood n;
+  uint64_t abs_sum[3] = {};
+  for (int32_t u : earlier.of(v)) {
+    const int32_t* x = row + 3 * static_cast<size_t>(u);
+    for (int j = 0; j < 3; ++j) {
+      abs_sum[j] += Magnitude(x[j]);
+      if constexpr (kBins) {
+        n.now[j] += x[j] != 0;
+        n.sum[j] += x[j];
+      }
+    }
+  }
+  n.degree = earlier.degree(v);
+  if (n.degree > 0)
+    for (int j = 0; j < 3; ++j)
+      n.mean_abs[j] = (abs_sum[j] + static_cast<uint64_t>(n.degree) / 2) / static_cast<uint64_t>(n.degree);
+  if constexpr (kBins) {
+    if (above)
+      for (int32_t u : spatial.of(v))
+        for (int j = 0; j < 3; ++j) n.before[j] += above[3 * static_cast<size_t>(u) + static_cast<size_t>(j)] != 0;
+  }
+  return n;
+}
+
+// Visits row r of `b` in coding order and calls f(c, contexts) for every
+// value (kBins: LevelContexts) or, without kBins, f(c, magnitude class) for
+// the non-zero values only (the encoder's Rice statistics). Reads `b` as it
+// stands when each context is formed: the decoder's f may write b(r, c)
+// before the next value's contexts are formed. `earlier` and `spatial`:
+// both or neither (EarlierNeighbours of the adjacency, and the adjacency).
+template <bool kBins, class Block, class F>
+void ForEachLevelContext(Block& b, const CoefficientBands& bands, Eigen::Index r, const CsrAdjacency* earlier,
+                         const CsrAdjacency* spatial, F&& f) {
+  const Eigen::Index cols = b.cols();
   const int band = bands.band_of_row[static_cast<size_t>(r)];
   const bool same_band_above = r > 0 && bands.band_of_row[static_cast<size_t>(r - 1)] == band;
-  const int j = static_cast<int>(c % 3);
-  const int v = static_cast<int>(c / 3);
-  int above = same_band_above ? nz(r - 1, c) : 0;
-  if (!bands.parent_of_row.empty()) {
-    const int parent = bands.parent_of_row[static_cast<size_t>(r)];
-    if (parent >= 0) above += nz(parent, c);
+  const int parent = bands.parent_of_row.empty() ? -1 : bands.parent_of_row[static_cast<size_t>(r)];
+  const int32_t* row = b.data() + r * cols;
+  const int32_t* above = r > 0 ? row - cols : nullptr;
+  const int32_t* parent_row = parent >= 0 ? b.data() + parent * cols : nullptr;
+  auto sgn = [](int64_t x) { return x > 0 ? 2 : x < 0 ? 0 : 1; };
+  MeshNeighbourhood mesh;
+  int mesh_vertex = -1;
+  for (Eigen::Index c = 0; c < cols; ++c) {
+    if constexpr (!kBins) {
+      if (row[c] == 0) continue;
+    }
+    const int j = static_cast<int>(c % 3);
+    uint64_t m = 0;
+    int now = 0, before = 0;
+    int64_t sum = 0;
+    if (earlier) {
+      const int v = static_cast<int>(c / 3);
+      if (v != mesh_vertex) mesh = MeshNeighbourhoodOf<kBins>(row, above, *earlier, *spatial, v), mesh_vertex = v;
+      if (mesh.degree > 0)
+        m = mesh.mean_abs[j];
+      else if (c >= 3)
+        m = Magnitude(row[c - 3]);
+      now = mesh.now[j], sum = mesh.sum[j], before = mesh.before[j];
+    } else {
+      if (c >= 3) m = Magnitude(row[c - 3]), now = row[c - 3] != 0, sum = row[c - 3];
+      if (above) before = (c >= 3 && above[c - 3] != 0) + (c + 3 < cols && above[c + 3] != 0);
+    }
+    if (same_band_above) m += Magnitude(above[c]);
+    if (parent_row) m += Magnitude(parent_row[c]);
+    if (j != 0) m += Magnitude(row[c - 1]);
+    const size_t magnitude = static_cast<size_t>((band * 3 + j) * kNeighbourhoods +
+                                                 std::min(kNeighbourhoods - 1, static_cast<int>(std::bit_width(m))));
+    if constexpr (!kBins) {
+      f(c, magnitude);
+    } else {
+      const int up = (same_band_above && above[c] != 0) + (parent_row && parent_row[c] != 0);
+      int coords = 0;
+      for (int i = 1; i <= j; ++i) coords += row[c - i] != 0;
+      const int f0 = std::min(up, kSigLevels[0] - 1), f1 = std::min(coords, kSigLevels[1] - 1);
+      const int f2 = std::min(now, kSigLevels[2] - 1), f3 = std::min(before, kSigLevels[3] - 1);
+      LevelContexts k;
+      k.magnitude = magnitude;
+      k.significance = static_cast<size_t>(band * 3 + j) * kSigClasses +
+                       static_cast<size_t>(((f0 * kSigLevels[1] + f1) * kSigLevels[2] + f2) * kSigLevels[3] + f3);
+      const int s_left = j > 0 ? sgn(row[c - 1]) : 1;
+      const int s_above = same_band_above ? sgn(above[c]) : 1;
+      k.sign = static_cast<size_t>(band) * kSignClasses + static_cast<size_t>((sgn(sum) * 3 + s_left) * 3 + s_above);
+      f(c, k);
+    }
   }
-  int coords = 0;
-  for (int i = 1; i <= j; ++i) coords += nz(r, c - i);
-  int now = 0, before = 0;
-  int64_t sum = 0;
-  if (earlier) {
-    for (int32_t u : earlier->of(v)) {
-      const int32_t x = b(r, 3 * u + j);
-      now += x != 0;
-      sum += x;
-    }
-    if (r > 0)
-      for (int32_t u : spatial->of(v)) before += nz(r - 1, 3 * u + j);
-  } else {
-    if (c >= 3) {
-      now = nz(r, c - 3);
-      sum = b(r, c - 3);
-    }
-    if (r > 0) {
-      if (c >= 3) before += nz(r - 1, c - 3);
-      if (c + 3 < b.cols()) before += nz(r - 1, c + 3);
-    }
-  }
-  const int f0 = std::min(above, kSigLevels[0] - 1), f1 = std::min(coords, kSigLevels[1] - 1);
-  const int f2 = std::min(now, kSigLevels[2] - 1), f3 = std::min(before, kSigLevels[3] - 1);
-  const size_t sig = static_cast<size_t>(band * 3 + j) * kSigClasses +
-                     static_cast<size_t>(((f0 * kSigLevels[1] + f1) * kSigLevels[2] + f2) * kSigLevels[3] + f3);
-  const int s_left = j > 0 ? sgn(b(r, c - 1)) : 1;
-  const int s_above = same_band_above ? sgn(b(r - 1, c)) : 1;
-  const size_t sign = static_cast<size_t>(band) * kSignClasses + static_cast<size_t>((sgn(sum) * 3 + s_left) * 3 + s_above);
-  return {sig, sign};
 }
 
 // A level: significance bin, UEG of |v| - 1 (binarization.h), sign bin,
@@ -157,19 +194,12 @@ int64_t Prediction(int64_t sum, int n, int k) {
   return num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
 }
 
-// Sum of column 3u + j of `row` over the earlier neighbours u of v.
-template <class Row>
-int64_t NeighbourSum(const Row& row, const CsrAdjacency& earlier, int v, int j) {
-  int64_t s = 0;
-  for (int32_t u : earlier.of(v)) s += row[3 * static_cast<size_t>(u) + static_cast<size_t>(j)];
-  return s;
-}
-
 // Visits every (row r, vertex v with earlier neighbours, coordinate j) in
 // coding order and calls f(r, band, j, i = 3v + j, sum of column 3u + j of
 // row r over v's earlier neighbours u, their count), reading `block` as it
 // stands when f runs: an in-place inverse sees the neighbours it has
-// already restored. f returns false to stop; then so does this.
+// already restored (all of v's are, before any coordinate of v: one walk
+// gives the three sums). f returns false to stop; then so does this.
 template <class Block, class F>
 bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdjacency& earlier, F&& f) {
   for (Eigen::Index r = 0; r < block.rows(); ++r) {
@@ -178,8 +208,11 @@ bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdj
     for (int v = 0; v < earlier.size(); ++v) {
       const int n = earlier.degree(v);
       if (n == 0) continue;
+      int64_t sums[3] = {};
+      for (int32_t u : earlier.of(v))
+        for (int j = 0; j < 3; ++j) sums[j] += row[3 * static_cast<size_t>(u) + static_cast<size_t>(j)];
       for (int j = 0; j < 3; ++j)
-        if (!f(r, band, j, 3 * static_cast<Eigen::Index>(v) + j, NeighbourSum(row, earlier, v, j), n)) return false;
+        if (!f(r, band, j, 3 * static_cast<Eigen::Index>(v) + j, sums[j], n)) return false;
     }
   }
   return true;
@@ -310,16 +343,11 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
   // the typical magnitude of the values that reach it.
   std::vector<double> sum(static_cast<size_t>(classes), 0.0);
   std::vector<double> count(static_cast<size_t>(classes), 0.0);
-  for (Eigen::Index r = 0; r < block.rows(); ++r) {
-    const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (Eigen::Index c = 0; c < block.cols(); ++c) {
-      const int32_t v = block(r, c);
-      if (v == 0) continue;
-      const size_t cls = static_cast<size_t>((band * 3 + c % 3) * kNeighbourhoods + Neighbourhood(block, bands, r, c, earlier));
-      sum[cls] += std::abs(static_cast<double>(v)) - 1.0;
+  for (Eigen::Index r = 0; r < block.rows(); ++r)
+    ForEachLevelContext<false>(block, bands, r, earlier, spatial, [&](Eigen::Index c, size_t cls) {
+      sum[cls] += std::abs(static_cast<double>(block(r, c))) - 1.0;
       count[cls] += 1.0;
-    }
-  }
+    });
   std::vector<uint8_t> out;
   std::vector<UegConfig> configs;
   for (int i = 0; i < classes; ++i) {
@@ -332,15 +360,10 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
   std::vector<ContextModel> sig_ctx(static_cast<size_t>(bands.num_bands) * 3 * kSigClasses);
   std::vector<ContextModel> sign_ctx(static_cast<size_t>(bands.num_bands) * kSignClasses);
   ArithmeticEncoder enc(static_cast<size_t>(block.size() / 4 + 16));
-  for (Eigen::Index r = 0; r < block.rows(); ++r) {
-    const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (Eigen::Index c = 0; c < block.cols(); ++c) {
-      const size_t cls = static_cast<size_t>((band * 3 + static_cast<int>(c % 3)) * kNeighbourhoods +
-                                             Neighbourhood(block, bands, r, c, earlier));
-      const BinContexts bc = BinContextsOf(block, bands, r, c, earlier, spatial);
-      EncodeLevel(enc, sig_ctx[bc.significance], ctx[cls], configs[cls], sign_ctx[bc.sign], block(r, c));
-    }
-  }
+  for (Eigen::Index r = 0; r < block.rows(); ++r)
+    ForEachLevelContext<true>(block, bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
+      EncodeLevel(enc, sig_ctx[k.significance], ctx[k.magnitude], configs[k.magnitude], sign_ctx[k.sign], block(r, c));
+    });
   const std::vector<uint8_t> coded = enc.Finish();
   ByteWriter w;
   w.PutBytes(weights);
@@ -423,13 +446,9 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
   ArithmeticDecoder dec(coded, name);
   IntSignalBlock& b = *out;
   for (Eigen::Index r = 0; r < b.rows(); ++r) {
-    const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (Eigen::Index c = 0; c < b.cols(); ++c) {
-      const size_t cls = static_cast<size_t>((band * 3 + static_cast<int>(c % 3)) * kNeighbourhoods +
-                                             Neighbourhood(b, bands, r, c, earlier));
-      const BinContexts bc = BinContextsOf(b, bands, r, c, earlier, spatial);
-      b(r, c) = DecodeLevel(dec, sig_ctx[bc.significance], ctx[cls], configs[cls], sign_ctx[bc.sign]);
-    }
+    ForEachLevelContext<true>(b, bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
+      b(r, c) = DecodeLevel(dec, sig_ctx[k.significance], ctx[k.magnitude], configs[k.magnitude], sign_ctx[k.sign]);
+    });
     // A hostile stream can claim anything; stop early once it has run out
     // (bounded work either way, but this keeps fuzz loops fast).
     if (dec.overrun()) break;

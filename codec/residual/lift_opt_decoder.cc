@@ -24,21 +24,33 @@ StatusOr<SignalBlock> ReconstructLiftOpt(const IntSignalBlock& levels, const Lif
     if (!q.ok()) return CorruptStreamError(name + ": lift-opt residual: " + q.status().message());
     quant.push_back(*q);
   }
-  SignalBlock out = SignalBlock::Zero(rows, cols);
+  // Rows of skipped bands are 0; each coded row is written once (no zero
+  // fill of the whole block first).
+  SignalBlock out(rows, cols);
+  std::vector<bool> written(static_cast<size_t>(rows), false);
   for (size_t k = 0; k < coded.rows.size(); ++k) {
     const Eigen::Index t = coded.rows[k];
-    for (Eigen::Index c = 0; c < cols; ++c) {
-      const int32_t level = levels(static_cast<Eigen::Index>(k), c);
-      const size_t s = static_cast<size_t>(3 * coded.band_index[k] + static_cast<int>(c % 3));
+    written[static_cast<size_t>(t)] = true;
+    const int32_t* in = levels.row(static_cast<Eigen::Index>(k)).data();
+    double* row = out.row(t).data();
+    const size_t base = static_cast<size_t>(3 * coded.band_index[k]);
+    for (int j = 0; j < 3; ++j) {
+      const size_t s = base + static_cast<size_t>(j);
       if (steps[s] > 0) {
-        out(t, c) = quant[s].DequantizeValue(level);
-      } else if (level != 0) {
-        return CorruptStreamError(name + ": lift-opt residual: subband " + std::to_string(s) +
-                                  " is skipped but row " + std::to_string(t) + ", signal " +
-                                  std::to_string(c) + " has level " + std::to_string(level));
+        for (Eigen::Index c = j; c < cols; c += 3) row[c] = quant[s].DequantizeValue(in[c]);
+        continue;
+      }
+      for (Eigen::Index c = j; c < cols; c += 3) {
+        if (in[c] != 0)
+          return CorruptStreamError(name + ": lift-opt residual: subband " + std::to_string(s) +
+                                    " is skipped but row " + std::to_string(t) + ", signal " +
+                                    std::to_string(c) + " has level " + std::to_string(in[c]));
+        row[c] = 0.0;
       }
     }
   }
+  for (int t = 0; t < rows; ++t)
+    if (!written[static_cast<size_t>(t)]) out.row(t).setZero();
   RETURN_IF_ERROR(InverseLiftingReal(out));
   // Huge steps with huge levels can overflow to infinity; never hand that on.
   if (!out.allFinite())

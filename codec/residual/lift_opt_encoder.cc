@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "codec/core/byte_io.h"
 #include "codec/residual/bit_allocation.h"
@@ -14,10 +15,11 @@
 namespace famc {
 namespace {
 
-// Built once, on first use (a function-local static: thread-safe).
+// Built on first use (a function-local static: thread-safe), each shape row
+// when an encode first meets it (BuildLazy).
 const GgQuantizerTables& LiftOptTables() {
   static const GgQuantizerTables tables =
-      GgQuantizerTables::Build({kLiftOptDeadZone, kLiftOptReconstruction}).value();
+      GgQuantizerTables::BuildLazy({kLiftOptDeadZone, kLiftOptReconstruction}).value();
   return tables;
 }
 
@@ -47,12 +49,15 @@ struct Pass {
 
 // Rounds the steps to what the stream stores (f32), keeps the largest level
 // inside int32 (step >= max|x| / 2^30), marks a subband whose levels would
-// all be 0 as skipped and quantizes (no entropy coding: bytes empty).
-Pass QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
-                  const std::vector<SubbandMoments>& moments, const std::vector<double>& steps) {
-  Pass p;
+// all be 0 as skipped and quantizes (no entropy coding: bytes empty). Into
+// `pass`, whose level block keeps its storage when the shape is unchanged (the
+// search's passes reuse two: no fresh pages per pass).
+void QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
+                  const std::vector<SubbandMoments>& moments, const std::vector<double>& steps, Pass* pass) {
+  Pass& p = *pass;
   const size_t num_subbands = steps.size();
   p.steps.assign(num_subbands, 0.0);
+  p.bytes.clear();
   std::vector<bool> band_coded(num_subbands / 3, false);
   std::vector<DeadZoneQuantizer> quant;
   for (size_t s = 0; s < num_subbands; ++s) {
@@ -72,25 +77,31 @@ Pass QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row
   for (size_t k = 0; k < p.coded.rows.size(); ++k) {
     const int t = p.coded.rows[k];
     const size_t base = static_cast<size_t>(3 * band_of_row[static_cast<size_t>(t)]);
-    for (Eigen::Index c = 0; c < cols; ++c) {
-      const size_t s = base + static_cast<size_t>(c % 3);
-      p.levels(static_cast<Eigen::Index>(k), c) = p.steps[s] > 0 ? quant[s].QuantizeValue(coeffs(t, c)) : 0;
+    const double* in = coeffs.row(t).data();
+    int32_t* out = p.levels.row(static_cast<Eigen::Index>(k)).data();
+    // One coordinate (one subband) at a time, its quantizer held locally.
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      const size_t s = base + static_cast<size_t>(j);
+      const DeadZoneQuantizer q = quant[s];
+      if (p.steps[s] > 0)
+        for (Eigen::Index c = j; c < cols; c += 3) out[c] = q.QuantizeValue(in[c]);
+      else
+        for (Eigen::Index c = j; c < cols; c += 3) out[c] = 0;
     }
   }
-  return p;
 }
 
 // QuantizePass, then the step table and the coded levels.
-Pass CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
+void CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
               const std::vector<SubbandMoments>& moments, const std::vector<double>& steps,
-              const CsrAdjacency* spatial) {
-  Pass p = QuantizePass(coeffs, band_of_row, moments, steps);
+              const CsrAdjacency* spatial, Pass* pass) {
+  QuantizePass(coeffs, band_of_row, moments, steps, pass);
+  Pass& p = *pass;
   ByteWriter w;
   for (double step : p.steps) w.PutF32LE(static_cast<float>(step));
   // One coding per pass (no weight trials): the rate search compares passes.
   w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands, spatial, /*try_weights=*/false));
   p.bytes = w.Take();
-  return p;
 }
 
 // One rate-control pass: log model target, log real coded bytes (beyond the
@@ -228,7 +239,8 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
   bool stride_for_scale = false;        // this pass's target came from the probe
   double target_bits = params.hint.target_ratio > 0 ? params.hint.target_ratio * want : 8.0 * want;
   double best_target = target_bits;
-  Pass best;
+  Pass best, current, probe_pass;
+  bool have_best = false;
   Allocation best_alloc;
   bool capped = false;
   bool preview_stop = false;  // best holds a preview's levels, not coded
@@ -256,7 +268,8 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
         // Every target above the finest allocation's model rate gives that
         // allocation: it stands for all of them (else the secant stalls there).
         if (a.finest) target_bits = std::min(target_bits, a.model_bits);
-        probe_excess = std::max(1.0, static_cast<double>(CodePass(probe, band_of_row, moments, a.steps, nullptr).bytes.size()) - fixed);
+        CodePass(probe, band_of_row, moments, a.steps, nullptr, &probe_pass);
+        probe_excess = std::max(1.0, static_cast<double>(probe_pass.bytes.size()) - fixed);
         ++probe_passes;
         probe_points.push_back({std::log(target_bits), std::log(probe_excess)});
         // The finest steps end the search only when they are still too small.
@@ -267,22 +280,23 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, co
     if (alloc.finest) target_bits = std::min(target_bits, alloc.model_bits);
     if (params.preview && full == 1) {
       // The second pass's levels stand for the encode's (header comment).
-      best = QuantizePass(coeffs, band_of_row, moments, alloc.steps);
+      QuantizePass(coeffs, band_of_row, moments, alloc.steps, &best);
       best_alloc = alloc;
       best_target = target_bits;
       preview_stop = true;
       break;
     }
-    Pass p = CodePass(coeffs, band_of_row, moments, alloc.steps, params.spatial);
+    CodePass(coeffs, band_of_row, moments, alloc.steps, params.spatial, &current);
     ++passes;
-    const double size = static_cast<double>(p.bytes.size());
-    const bool better = best.bytes.empty() ||
+    const double size = static_cast<double>(current.bytes.size());
+    const bool better = !have_best ||
                         std::abs(size - budget) < std::abs(static_cast<double>(best.bytes.size()) - budget);
     // The finest steps already fit: more target cannot add anything.
     const bool at_cap = alloc.finest && size < budget;
     const bool close = std::abs(size - budget) <= kLiftOptSizeTolerance * budget || at_cap;
     if (better) {
-      best = std::move(p);
+      std::swap(best, current);
+      have_best = true;
       best_alloc = alloc;
       best_target = target_bits;
       capped = at_cap;

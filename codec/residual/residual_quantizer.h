@@ -162,9 +162,11 @@ class DeadZoneQuantizer {
   int32_t QuantizeValue(double x) const {
     const double a = std::abs(x) * inv_step_;
     if (!(a >= p_.dead_zone)) return 0;
-    const double m = std::floor(a - p_.dead_zone) + 1.0;
-    const int32_t mag = m >= kMaxMagnitude ? std::numeric_limits<int32_t>::max()
-                                           : static_cast<int32_t>(m);
+    // floor(y) + 1 with y = a - z >= 0: below the saturation point the
+    // truncating conversion is that floor (and cheaper than std::floor).
+    const double y = a - p_.dead_zone;
+    const int32_t mag = y >= kMaxMagnitude - 1.0 ? std::numeric_limits<int32_t>::max()
+                                                 : static_cast<int32_t>(y) + 1;
     return x < 0 ? -mag : mag;
   }
   double DequantizeValue(int32_t q) const {

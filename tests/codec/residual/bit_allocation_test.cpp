@@ -1,6 +1,8 @@
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -179,6 +181,38 @@ TEST_CASE("bit allocation: tables follow the exact curves and their limits", "[r
     last_rate = rd.rate, last_d = rd.distortion;
   }
   CHECK_FALSE(GgQuantizerTables::Build({0.2, 0.5}).ok());
+}
+
+TEST_CASE("bit allocation: lazily built tables give the built ones' values", "[residual]") {
+  // BuildLazy computes a shape row on first use; its values must be Build's
+  // exactly (lift-opt's bytes depend on them), from two threads as well.
+  const GgQuantizerTables lazy = GgQuantizerTables::BuildLazy({0.75, 0.4}).value();
+  const GgQuantizerTables copy = lazy;  // copies share the rows
+  const double shapes[] = {0.2, 0.45, 0.77, 2.61, 5.0};
+  const double steps[] = {1e-4, 0.013, 0.11, 0.9, 3.3, 17.0, 100.0};
+  std::vector<NormalisedRd> from_thread(std::size(shapes) * std::size(steps));
+  std::thread other([&] {
+    size_t i = 0;
+    for (double alpha : shapes)
+      for (double u : steps) from_thread[i++] = copy.Evaluate(alpha, u);
+  });
+  for (double alpha : shapes)
+    for (double u : steps) {
+      INFO("alpha " << alpha << " u " << u);
+      const NormalisedRd l = lazy.Evaluate(alpha, u), b = Tables().Evaluate(alpha, u);
+      CHECK(l.distortion == b.distortion);
+      CHECK(l.rate == b.rate);
+    }
+  other.join();
+  size_t i = 0;
+  for (double alpha : shapes)
+    for (double u : steps) {
+      const NormalisedRd b = Tables().Evaluate(alpha, u);
+      CHECK(from_thread[i].distortion == b.distortion);
+      CHECK(from_thread[i].rate == b.rate);
+      ++i;
+    }
+  CHECK_FALSE(GgQuantizerTables::BuildLazy({0.2, 0.5}).ok());
 }
 
 }  // namespace
