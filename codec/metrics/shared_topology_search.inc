@@ -103,10 +103,12 @@ inline void AffineLanes(const FrameTriangle& c, const SampleFrame& x, int j, dou
   }
 }
 
-// PreparedTriangle::MayComeWithin(other's corners, radius) of `self`, with
-// the offsets precomputed (their rounding, ~1e-16 of the coordinates, is far
-// inside the search's slack) and its four functions in packs: false only if
-// no point of `other` is within `radius` of `self`.
+// False only if no point of `other` is within `radius` of `self`, shown by a
+// separating direction of `self`: its normal (both ways) or an inward edge
+// normal. `self` lies in each one's half-space, so if all of other's corners
+// are farther than `radius` beyond it, so is every point of `other`. The
+// four functions go in packs, with the offsets precomputed (their rounding,
+// ~1e-16 of the coordinates, is far inside the search's slack).
 inline bool MayComeWithin(const FrameTriangle& self, const FrameTriangle& other, double radius) {
   if (self.tri.degenerate()) return true;
   Pack px[3][3];

@@ -78,25 +78,6 @@ double PreparedTriangle::DistanceSquared(const Eigen::Vector3d& p) const {
   return DistanceSquaredIfBelow(p, kInf);
 }
 
-bool PreparedTriangle::MayComeWithin(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                     const Eigen::Vector3d& c, double radius) const {
-  if (degenerate_) return true;
-  // Separating directions: the normal (both ways) and the three inward edge
-  // normals. This triangle lies in each one's half-space, so if the other
-  // triangle's corners are all farther than `radius` beyond it, so is every
-  // point of the other triangle.
-  const double h0 = normal_.dot(a - corner_[0]), h1 = normal_.dot(b - corner_[0]),
-               h2 = normal_.dot(c - corner_[0]);
-  if (std::min({h0, h1, h2}) > radius || std::max({h0, h1, h2}) < -radius) return false;
-  for (int k = 0; k < 3; ++k) {
-    if (edge_normal_[k].dot(a - corner_[k]) < -radius && edge_normal_[k].dot(b - corner_[k]) < -radius &&
-        edge_normal_[k].dot(c - corner_[k]) < -radius) {
-      return false;
-    }
-  }
-  return true;
-}
-
 double PointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                     const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   return PreparedTriangle(a, b, c).DistanceSquared(p);

@@ -72,12 +72,6 @@ class PreparedTriangle {
   // exact computation). The search loops prune with it.
   double DistanceSquaredIfBelow(const Eigen::Vector3d& p, double bound) const;
 
-  // False only if no point of the triangle (a, b, c) is within `radius`
-  // (input units) of this one, shown by a separating direction (this
-  // triangle's normal or an edge normal). True means "maybe".
-  bool MayComeWithin(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                     double radius) const;
-
   const Eigen::Vector3d& corner(int k) const { return corner_[k]; }
   // True for a zero-area triangle (then normal() and edge_normal() are unset).
   bool degenerate() const { return degenerate_; }
