@@ -220,9 +220,11 @@ struct LiftOptResume {
   LiftOptRateHint state;
   bool complete = true;
 };
+// consume: lift-opt may transform `residual` in place (the caller needs it
+// no more); the other modes leave it as it is.
 StatusOr<ResidualEncoding> EncodeResidual(const FamcOptions& options, FamcResidualMode mode,
-                                          const SignalBlock& residual, const FamcHead& h, int64_t budget,
-                                          LiftOptResume* resume) {
+                                          SignalBlock& residual, const FamcHead& h, int64_t budget,
+                                          LiftOptResume* resume, bool consume = false) {
   const Partition& partition = h.partition;
   switch (mode) {
     case FamcResidualMode::kLift: return EncodeLiftResidual(residual, options.qCoord, &h.vertex_adjacency);
@@ -241,7 +243,8 @@ StatusOr<ResidualEncoding> EncodeResidual(const FamcOptions& options, FamcResidu
       p.hint = resume->state;
       p.preview = resume->preview;
       LiftOptReport report;
-      ASSIGN_OR_RETURN(ResidualEncoding enc, EncodeLiftOptResidual(residual, p, &report));
+      ASSIGN_OR_RETURN(ResidualEncoding enc, consume ? EncodeLiftOptResidual(std::move(residual), p, &report)
+                                                     : EncodeLiftOptResidual(residual, p, &report));
       resume->state = report.hint;
       resume->complete = report.complete;
       return enc;
@@ -289,7 +292,9 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
     int64_t budget = 0;
     LiftOptResume resume;  // lift-opt: complete = false for a preview
   };
-  auto attempt_at = [&](int qat, bool preview) -> StatusOr<Attempt> {
+  // consume: the attempt's residual is not needed after its coding (a
+  // matched qAT's; the probe's may be coded again, and gives its error).
+  auto attempt_at = [&](int qat, bool preview, bool consume) -> StatusOr<Attempt> {
     Attempt a;
     ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, EffectiveQweights(options, mode), &clock));
     if (f_count > 1) {
@@ -297,24 +302,25 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
         ASSIGN_OR_RETURN(a.budget, ResidualBudget(options, mode, head, a.motion, inputs.container_header_bytes, qat));
       }
       a.resume.preview = preview;
-      ASSIGN_OR_RETURN(a.residual, EncodeResidual(options, mode, a.motion.residual, head, a.budget, &a.resume));
+      ASSIGN_OR_RETURN(a.residual,
+                       EncodeResidual(options, mode, a.motion.residual, head, a.budget, &a.resume, consume));
     }
     clock.Lap("residual");
     return a;
   };
   StatusOr<Attempt> best = InternalError("famc encoder: no attempt");
   if (!IsRateTargeted(mode) || options.qAT != 0 || f_count == 1) {
-    best = attempt_at(EffectiveQat(options, mode), false);
+    best = attempt_at(EffectiveQat(options, mode), false, false);
   } else {
     // Probe at kProbeQat; a target too low for its side information is
     // retried with coarser motion (kMinProbeQat at the least).
     // lift-opt previews the probe (LiftOptParams::preview): its error picks
     // the matched qAT, and it is coded in full only if it stands.
     int probe = kProbeQat;
-    best = attempt_at(probe, mode == FamcResidualMode::kLiftOpt);
+    best = attempt_at(probe, mode == FamcResidualMode::kLiftOpt, false);
     while (!best.ok() && best.status().code() == StatusCode::kInvalidArgument && probe - 2 >= kMinProbeQat) {
       probe -= 2;
-      best = attempt_at(probe, false);
+      best = attempt_at(probe, false, false);
     }
     if (!best.ok()) return best.status();
     if (probe == kProbeQat) {
@@ -322,7 +328,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
       // The matched qAT, or the finest one below it whose side information
       // the target still pays for; none: the probe stands.
       for (int qat = MatchedQatForError(range, error); qat > probe; --qat) {
-        StatusOr<Attempt> matched = attempt_at(qat, false);
+        StatusOr<Attempt> matched = attempt_at(qat, false, true);
         if (matched.ok()) {
           best = std::move(matched);
           break;
@@ -333,7 +339,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions
         // The probe stands: code it, resuming the preview's search.
         best->resume.preview = false;
         ASSIGN_OR_RETURN(best->residual, EncodeResidual(options, mode, best->motion.residual, head, best->budget,
-                                                        &best->resume));
+                                                        &best->resume, /*consume=*/true));
         clock.Lap("residual");
       }
     }

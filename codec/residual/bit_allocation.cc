@@ -260,10 +260,12 @@ struct GgQuantizerTables::Storage {
   std::vector<double> log_distortion;  // num_shapes x num_steps, ln D̃
   std::vector<double> rate;            // num_shapes x num_steps, R̃ [bits]
   std::unique_ptr<std::once_flag[]> filled;  // one per shape row
+  bool complete = false;                      // every row given (FromCells), fixed once shared
 
   // Row a is computed once; every reader of it calls this first (so its
   // writes happen before the reads). Rows are disjoint: no other sharing.
   void Ensure(int a) {
+    if (complete) return;
     std::call_once(filled[static_cast<size_t>(a)], [this, a] {
       const double alpha = kGgMinShape + a * kGgShapeStep;
       for (int s = 0; s < num_steps; ++s) {
@@ -300,6 +302,32 @@ StatusOr<GgQuantizerTables> GgQuantizerTables::Build(const DeadZoneShape& shape)
 #pragma omp parallel for schedule(dynamic)
   for (int a = 0; a < st.num_shapes; ++a) st.Ensure(a);
   return t;
+}
+
+StatusOr<GgQuantizerTables> GgQuantizerTables::FromCells(const DeadZoneShape& shape,
+                                                         std::span<const double> log_distortion,
+                                                         std::span<const double> rate) {
+  ASSIGN_OR_RETURN(GgQuantizerTables t, BuildLazy(shape));
+  Storage& st = *t.storage_;
+  const size_t cells = st.log_distortion.size();
+  if (log_distortion.size() != cells || rate.size() != cells)
+    return InvalidArgumentError("GG tables: " + std::to_string(log_distortion.size()) + " distortion and " +
+                                std::to_string(rate.size()) + " rate cells given, not " + std::to_string(cells) +
+                                " (" + std::to_string(st.num_shapes) + " shapes x " + std::to_string(st.num_steps) +
+                                " steps)");
+  for (size_t i = 0; i < cells; ++i)
+    if (!std::isfinite(log_distortion[i]) || !std::isfinite(rate[i]))
+      return InvalidArgumentError("GG tables: cell " + std::to_string(i) + " is not finite");
+  std::copy(log_distortion.begin(), log_distortion.end(), st.log_distortion.begin());
+  std::copy(rate.begin(), rate.end(), st.rate.begin());
+  st.complete = true;
+  return t;
+}
+
+GgQuantizerTables::Cells GgQuantizerTables::cells() const {
+  Storage& st = *storage_;
+  for (int a = 0; a < st.num_shapes; ++a) st.Ensure(a);
+  return {st.log_distortion, st.rate};
 }
 
 const DeadZoneShape& GgQuantizerTables::shape() const { return storage_->shape; }

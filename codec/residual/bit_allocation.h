@@ -120,6 +120,22 @@ class GgQuantizerTables {
   // their long tails cost the most).
   static StatusOr<GgQuantizerTables> BuildLazy(const DeadZoneShape& shape);
 
+  // Tables from cells computed earlier by Build for the same shape (the
+  // build generates lift-opt's: codec/residual/tools/gg_tables_gen.cc), so a
+  // process pays nothing for them. log_distortion and rate are shape-major
+  // (row a = kGgMinShape + a·kGgShapeStep, column s = log2 u =
+  // kMinTableLog2Step + s / kTableStepsPerOctave), as Cells returns them.
+  // InvalidArgument for a bad shape, a size other than shapes x steps, or a
+  // non-finite cell.
+  static StatusOr<GgQuantizerTables> FromCells(const DeadZoneShape& shape, std::span<const double> log_distortion,
+                                              std::span<const double> rate);
+  struct Cells {
+    std::vector<double> log_distortion;  // ln D̃
+    std::vector<double> rate;            // R̃ [bits per coefficient]
+  };
+  // Every cell (rows not computed yet are computed first).
+  Cells cells() const;
+
   const DeadZoneShape& shape() const;
   // Interpolated curves: α clamped to the shape grid, u to [2^kMinLog2Step,
   // ∞) (see kMinLog2Step for the extrapolation below the table). u > 0.

@@ -53,6 +53,7 @@
 
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
+#include "codec/residual/bit_allocation.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_shared.h"
 #include "codec/residual/signal_block.h"
@@ -109,6 +110,11 @@ struct LiftOptReport {
   bool complete = true;            // false: a preview stopped before its second full pass (empty bytes)
 };
 
+// The curves lift-opt's allocation reads: GgQuantizerTables::Build for
+// {kLiftOptDeadZone, kLiftOptReconstruction}, computed when the project is
+// built (codec/residual/tools/gg_tables_gen.cc), not by the process.
+const GgQuantizerTables& LiftOptGgTables();
+
 // The smallest payload for N rows: the step table plus the coefficient
 // payload of zero coded rows [bytes]. N >= 1.
 int64_t LiftOptMinimumBytes(int rows, bool spatial = false);
@@ -118,6 +124,10 @@ int64_t LiftOptMinimumBytes(int rows, bool spatial = false);
 // `reconstruction`. Deterministic, identical for any OpenMP thread count.
 StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, const LiftOptParams& params);
 StatusOr<ResidualEncoding> EncodeLiftOptResidual(const SignalBlock& residual, const LiftOptParams& params,
+                                                 LiftOptReport* report);
+// The same, transforming `residual` in place instead of a copy of it (left
+// moved-from, whatever the outcome).
+StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& residual, const LiftOptParams& params,
                                                  LiftOptReport* report);
 
 }  // namespace famc

@@ -161,12 +161,13 @@ class DeadZoneQuantizer {
 
   int32_t QuantizeValue(double x) const {
     const double a = std::abs(x) * inv_step_;
-    if (!(a >= p_.dead_zone)) return 0;
-    // floor(y) + 1 with y = a - z >= 0: below the saturation point the
-    // truncating conversion is that floor (and cheaper than std::floor).
+    // floor(y) + 1 with y = a - z >= 0, saturating at 2^31 - 1: y capped at
+    // 2^31 - 2 first (a NaN y takes the cap), then the truncating conversion
+    // is that floor. Without branches (selects): the coders' loops meet
+    // zero-bin and coded values in no predictable order.
     const double y = a - p_.dead_zone;
-    const int32_t mag = y >= kMaxMagnitude - 1.0 ? std::numeric_limits<int32_t>::max()
-                                                 : static_cast<int32_t>(y) + 1;
+    const double capped = y < kMaxMagnitude - 1.0 ? y : kMaxMagnitude - 1.0;
+    const int32_t mag = a >= p_.dead_zone ? static_cast<int32_t>(capped) + 1 : 0;
     return x < 0 ? -mag : mag;
   }
   double DequantizeValue(int32_t q) const {

@@ -114,6 +114,27 @@ TEST_CASE("lift-opt coder: decode equals the encoder reconstruction bit for bit"
   }
 }
 
+TEST_CASE("lift-opt coder: consuming the residual gives the copying encode's stream", "[residual]") {
+  // famc_encoder.cc hands over a residual it needs no more (transformed in
+  // place); the copying overload must code exactly the same, errors included.
+  const SignalBlock r = SmoothPlusNoise(99, 1000);
+  LiftOptParams p;
+  p.budget_bytes = 20000;
+  LiftOptReport copied_report, consumed_report;
+  auto copied = EncodeLiftOptResidual(r, p, &copied_report);
+  SignalBlock handed = r;
+  auto consumed = EncodeLiftOptResidual(std::move(handed), p, &consumed_report);
+  REQUIRE((copied.ok() && consumed.ok()));
+  CHECK(consumed->bytes == copied->bytes);
+  CHECK(consumed->reconstruction == copied->reconstruction);
+  CHECK(consumed_report.passes == copied_report.passes);
+  SignalBlock bad = r;
+  bad(7, 11) = std::nan("");
+  const auto refused = EncodeLiftOptResidual(std::move(bad), p, nullptr);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.status().message().find("(7, 11)") != std::string::npos);
+}
+
 TEST_CASE("lift-opt coder: the stream does not depend on the thread count", "[residual]") {
 #ifdef _OPENMP
   const SignalBlock r = SmoothPlusNoise(99, 300);

@@ -257,6 +257,37 @@ TEST_CASE("residual_quantizer: dead-zone bins, reconstruction rule and monotonic
   }
 }
 
+TEST_CASE("residual_quantizer: dead-zone levels follow the floor rule at bin edges and saturation",
+          "[residual]") {
+  // QuantizeValue computes floor(|x|/Δ - z) + 1 without branches; this is
+  // the rule written out, with std::floor and explicit saturation.
+  for (double step : {0.37, 2.0, 1e-6}) {
+    const double z = 0.75;
+    auto q = DeadZoneQuantizer::Create({step, z, 0.4});
+    REQUIRE(q.ok());
+    auto rule = [&](double x) -> int32_t {
+      const double a = std::abs(x) * (1.0 / step);
+      if (a < z) return 0;
+      const double m = std::floor(a - z) + 1;
+      const int32_t mag = m >= 2147483647.0 ? std::numeric_limits<int32_t>::max() : static_cast<int32_t>(m);
+      return x < 0 ? -mag : mag;
+    };
+    std::vector<double> xs = {0.0, -0.0, 1e300, -1e300, 2147483646.0 * step, 2147483647.5 * step};
+    for (int k = 0; k < 40; ++k) {
+      const double edge = (z + k) * step;  // bin k + 1 starts here
+      for (double x : {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1e308)}) {
+        xs.push_back(x);
+        xs.push_back(-x);
+      }
+    }
+    for (double x : RandomValues(2000, -50.0 * step, 50.0 * step, 9)) xs.push_back(x);
+    for (double x : xs) {
+      INFO("step " << step << " x " << x);
+      REQUIRE(q->QuantizeValue(x) == rule(x));
+    }
+  }
+}
+
 TEST_CASE("residual_quantizer: dead-zone parameters and values are validated", "[residual]") {
   CHECK(DeadZoneParams{}.Validate().ok());
   CHECK_FALSE(DeadZoneQuantizer::Create({0.0, 1.0, 0.5}).ok());
