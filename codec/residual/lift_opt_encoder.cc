@@ -40,13 +40,50 @@ struct Pass {
   LiftOptCodedRows coded;
 };
 
+// `all` without the rows r where keep[r] is 0 (parents not kept become -1).
+LiftOptCodedRows KeepRows(const LiftOptCodedRows& all, const std::vector<char>& keep) {
+  LiftOptCodedRows out;
+  out.bands.num_bands = all.bands.num_bands;
+  std::vector<int> new_index(all.rows.size(), -1);
+  for (size_t k = 0; k < all.rows.size(); ++k) {
+    if (!keep[static_cast<size_t>(all.rows[k])]) continue;
+    new_index[k] = static_cast<int>(out.rows.size());
+    out.rows.push_back(all.rows[k]);
+    out.band_index.push_back(all.band_index[k]);
+    out.bands.band_of_row.push_back(all.bands.band_of_row[k]);
+    const int parent = all.bands.parent_of_row[k];
+    out.bands.parent_of_row.push_back(parent >= 0 ? new_index[static_cast<size_t>(parent)] : -1);
+  }
+  return out;
+}
+
+// The calibration rows (header comment): time windows of
+// kLiftOptCalibrationWindow rows of the finest band, every
+// kLiftOptCalibrationPeriod-th, and in every band the rows whose first
+// finest-band descendant is in one (A_J on H_J's grid), so the windows are
+// aligned across bands and keep their parents.
+std::vector<char> CalibrationRows(int rows, const std::vector<LiftingSubband>& bands) {
+  std::vector<char> keep(static_cast<size_t>(rows), 0);
+  const int levels = static_cast<int>(bands.size()) - 1;
+  for (const LiftingSubband& b : bands) {
+    const int j = b.level == 0 ? levels : b.level;
+    for (int k = 0; k < b.length; ++k) {
+      const int64_t first = j >= 1 ? int64_t{k} << (j - 1) : k;
+      keep[static_cast<size_t>(b.offset + k)] = (first / kLiftOptCalibrationWindow) % kLiftOptCalibrationPeriod == 0;
+    }
+  }
+  return keep;
+}
+
 // Rounds the steps to what the stream stores (f32), keeps the largest level
 // inside int32 (step >= max|x| / 2^30), marks a subband whose levels would
-// all be 0 as skipped and quantizes (no entropy coding: bytes empty). Into
-// `pass`, whose level block keeps its storage when the shape is unchanged (the
-// search's passes reuse two: no fresh pages per pass).
+// all be 0 as skipped and quantizes (no entropy coding: bytes empty) the
+// coded rows, or those of them `keep` marks. Into `pass`, whose level block
+// keeps its storage when the shape is unchanged (the search's passes reuse
+// two: no fresh pages per pass).
 void QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
-                  const std::vector<SubbandMoments>& moments, const std::vector<double>& steps, Pass* pass) {
+                  const std::vector<SubbandMoments>& moments, const std::vector<double>& steps, Pass* pass,
+                  const std::vector<char>* keep = nullptr) {
   Pass& p = *pass;
   const size_t num_subbands = steps.size();
   p.steps.assign(num_subbands, 0.0);
@@ -65,6 +102,7 @@ void QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row
     if (step > 0) band_coded[s / 3] = true;
   }
   p.coded = LiftingCodedBands(static_cast<int>(coeffs.rows()), band_coded);
+  if (keep) p.coded = KeepRows(p.coded, *keep);
   const Eigen::Index cols = coeffs.cols();
   p.levels.resize(static_cast<Eigen::Index>(p.coded.rows.size()), cols);
   for (size_t k = 0; k < p.coded.rows.size(); ++k) {
@@ -97,8 +135,8 @@ void QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row
 // QuantizePass, then the step table and the coded levels.
 void CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
               const std::vector<SubbandMoments>& moments, const std::vector<double>& steps,
-              const CsrAdjacency* spatial, Pass* pass) {
-  QuantizePass(coeffs, band_of_row, moments, steps, pass);
+              const CsrAdjacency* spatial, Pass* pass, const std::vector<char>* keep = nullptr) {
+  QuantizePass(coeffs, band_of_row, moments, steps, pass, keep);
   Pass& p = *pass;
   ByteWriter w;
   for (double step : p.steps) w.PutF32LE(static_cast<float>(step));
@@ -242,15 +280,20 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
   const SignalBlock& probe = stride > 1 ? probe_block : coeffs;
   const double budget = static_cast<double>(params.budget_bytes);
   const double fixed = static_cast<double>(minimum);
+  // The probe is coded without the spatial prediction: no weight bytes.
+  const double probe_fixed = static_cast<double>(LiftOptMinimumBytes(rows, false));
   const double want = std::max(1.0, budget - fixed);  // coded bytes wanted
   // Full coded bytes ≈ scale x probe coded bytes; measured after each full
   // pass. Until then: the vertex ratio, times the gain of the spatial
-  // prediction the probe lacks (SpatialGainGuess).
+  // prediction the probe lacks, guessed (SpatialGainGuess) until the
+  // calibration rows have measured it (header comment).
   const double vertex_ratio = static_cast<double>(cols) / static_cast<double>(probe.cols());
   const bool guess_gain = params.spatial && stride > 1;
   double scale = vertex_ratio * (guess_gain ? SpatialGainGuess(0) : 1.0);
   bool measured = false;  // scale comes from a full pass (this one's or the hint's)
   if (params.hint.scale > 0 && stride > 1) scale = params.hint.scale, measured = true;
+  bool calibrated = false;  // scale comes from the calibration rows
+  double calibrated_scale = 0;
   auto allocate = [&](double bits) {
     return params.allocate ? AllocateBits(models, bits, tables) : AllocateCommonStep(models, bits, tables);
   };
@@ -265,8 +308,33 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
   bool capped = false;
   bool preview_stop = false;  // best holds a preview's levels, not coded
   int passes = 0, probe_passes = 0;
+  double probe_excess = 0;
+  // Searches the probe (cheap) for the target whose scaled size is wanted;
+  // leaves the last probe pass's excess in probe_excess.
+  auto search_probe = [&]() -> Status {
+    double log_want = std::log(want / scale);
+    for (int k = 0; k < kLiftOptMaxProbePasses && probe_passes < 3 * kLiftOptMaxProbePasses; ++k) {
+      if (!probe_points.empty() && guess_gain && !measured && !calibrated) {
+        const double b = 8.0 * std::exp(probe_points.back().log_real) / static_cast<double>(probe.size());
+        scale = vertex_ratio * SpatialGainGuess(b);
+        log_want = std::log(want / scale);
+      }
+      if (!probe_points.empty())
+        target_bits = std::clamp(NextTarget(probe_points, log_want), target_bits / 16, target_bits * 16);
+      ASSIGN_OR_RETURN(const Allocation a, allocate(target_bits));
+      // Every target above the finest allocation's model rate gives that
+      // allocation: it stands for all of them (else the secant stalls there).
+      if (a.finest) target_bits = std::min(target_bits, a.model_bits);
+      CodePass(probe, band_of_row, moments, a.steps, nullptr, &probe_pass);
+      probe_excess = std::max(1.0, static_cast<double>(probe_pass.bytes.size()) - probe_fixed);
+      ++probe_passes;
+      probe_points.push_back({std::log(target_bits), std::log(probe_excess)});
+      // The finest steps end the search only when they are still too small.
+      if (std::abs(std::log(probe_excess) - log_want) < 0.005 || (a.finest && std::log(probe_excess) < log_want)) break;
+    }
+    return Status::Ok();
+  };
   for (int full = 0; full < kLiftOptMaxPasses; ++full) {
-    double probe_excess = 0;
     if (FullPassesBracket(full_points, std::log(want))) {
       // Two full passes bracket the budget (the real size can jump where a
       // band starts being coded): interpolate between them directly.
@@ -274,31 +342,28 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
       stride_for_scale = false;
     } else if (stride > 1) {
       stride_for_scale = true;
-      // Search the probe (cheap) for the target whose scaled size is wanted.
-      double log_want = std::log(want / scale);
-      for (int k = 0; k < kLiftOptMaxProbePasses && probe_passes < 3 * kLiftOptMaxProbePasses; ++k) {
-        if (!probe_points.empty() && guess_gain && !measured) {
-          const double b = 8.0 * std::exp(probe_points.back().log_real) / static_cast<double>(probe.size());
-          scale = vertex_ratio * SpatialGainGuess(b);
-          log_want = std::log(want / scale);
-        }
-        if (!probe_points.empty())
-          target_bits = std::clamp(NextTarget(probe_points, log_want), target_bits / 16, target_bits * 16);
+      RETURN_IF_ERROR(search_probe());
+      if (guess_gain && !measured && !calibrated) {
+        // Once, at the target the guessed gain found: the calibration rows
+        // coded whole (with the spatial prediction) against the probe's
+        // columns of them give the scale; then search again with it.
         ASSIGN_OR_RETURN(const Allocation a, allocate(target_bits));
-        // Every target above the finest allocation's model rate gives that
-        // allocation: it stands for all of them (else the secant stalls there).
-        if (a.finest) target_bits = std::min(target_bits, a.model_bits);
-        CodePass(probe, band_of_row, moments, a.steps, nullptr, &probe_pass);
-        probe_excess = std::max(1.0, static_cast<double>(probe_pass.bytes.size()) - fixed);
-        ++probe_passes;
-        probe_points.push_back({std::log(target_bits), std::log(probe_excess)});
-        // The finest steps end the search only when they are still too small.
-        if (std::abs(std::log(probe_excess) - log_want) < 0.005 || (a.finest && std::log(probe_excess) < log_want)) break;
+        const std::vector<char> keep = CalibrationRows(rows, bands);
+        Pass whole, sampled;
+        CodePass(coeffs, band_of_row, moments, a.steps, params.spatial, &whole, &keep);
+        CodePass(probe, band_of_row, moments, a.steps, nullptr, &sampled, &keep);
+        calibrated_scale = std::max(1.0, static_cast<double>(whole.bytes.size()) - fixed) /
+                           std::max(1.0, static_cast<double>(sampled.bytes.size()) - probe_fixed);
+        scale = calibrated_scale;
+        calibrated = true;
+        RETURN_IF_ERROR(search_probe());
       }
     }
     ASSIGN_OR_RETURN(Allocation alloc, allocate(target_bits));
     if (alloc.finest) target_bits = std::min(target_bits, alloc.model_bits);
-    if (params.preview && full == 1) {
+    // A preview stops before the first full pass whose target rests on a
+    // calibrated scale, or else before the second.
+    if (params.preview && (calibrated || full == 1)) {
       // The second pass's levels stand for the encode's (header comment).
       QuantizePass(coeffs, band_of_row, moments, alloc.steps, &best);
       best_alloc = alloc;
@@ -348,7 +413,8 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
       report->shapes.push_back(m.model.shape);
       report->weights.push_back(m.weight);
     }
-    report->hint.scale = stride > 1 && measured ? scale : 0.0;
+    report->calibrated_scale = calibrated_scale;
+    report->hint.scale = stride > 1 && (measured || calibrated) ? scale : 0.0;
     report->hint.target_ratio = best_target / want;
     report->complete = !preview_stop;
   }

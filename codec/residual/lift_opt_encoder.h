@@ -11,10 +11,23 @@
 //     of a pass, coded without spatial prediction: its vertices are not a
 //     mesh) is coded for candidate targets, secant / regula falsi on
 //     log(real bytes) against log(target), until its size times `scale`
-//     is within 0.5 % of the budget (at most kLiftOptMaxProbePasses). Until
-//     a full pass has measured it, `scale` is the vertex ratio times a
-//     guess of the spatial prediction's gain (0.6-0.92, rising with the
-//     probe's bits per coefficient; lift_opt_encoder.cc);
+//     is within 0.5 % of the budget (at most kLiftOptMaxProbePasses);
+//   - `scale` (full / probe coded bytes, beyond the minimum) is the vertex
+//     ratio without the spatial prediction. With it, the probe lacks the
+//     prediction's gain (full / probe measured 0.56-0.89 x the vertex ratio
+//     on Chicken and Cow, varying with the rate and the motion, so that
+//     no guess lands within 2 %): the search first runs with a guess
+//     (0.6-0.92, rising with the probe's bits per coefficient;
+//     lift_opt_encoder.cc), then, once, codes the calibration rows at the
+//     target found: time windows of kLiftOptCalibrationWindow finest-band
+//     rows, every kLiftOptCalibrationPeriod-th, aligned across the bands
+//     (1/4 of the rows), once whole with the spatial prediction and once
+//     in the probe's columns; their size ratio is the scale the search
+//     runs again with. Measured on the whole Chicken and Cow skinning
+//     residuals (paper ladders, 40-850 kbps): within -3.5..+3 % of the
+//     full / probe ratio the full pass then measures (-10 % on Cow at 40
+//     kbps, where the probe qAT is retried coarser), against -24..+5 % for
+//     the guess alone; a calibration costs about 1/4 of a full pass;
 //   - the whole block is coded at that target; if it is not within
 //     kLiftOptSizeTolerance (2 %) of the budget, scale = full / probe size
 //     is measured and the probe search runs again; once two full passes
@@ -25,9 +38,11 @@
 //   - A target above what the finest steps cost stands for that cost (the
 //     secant would otherwise stall on the flat part of the curve).
 // The pass closest to the budget is returned. A preview (LiftOptParams)
-// stops before its second full pass; resumed with its LiftOptReport::hint,
-// the search codes that pass first (the pipeline's probe qAT: one full pass
-// instead of two when the matched qAT replaces it, famc_encoder.cc).
+// stops before the first full pass whose target rests on a calibrated
+// scale (with the spatial prediction and a probe: before any full pass),
+// else before its second; resumed with its LiftOptReport::hint, the search
+// codes that pass first (the pipeline's probe qAT: no full pass at all when
+// the matched qAT replaces it, famc_encoder.cc).
 // Blocks under 512 vertices are their own probe (full passes, same
 // search). Measured: within 2 %
 // on Chicken and Cow (first 100 frames, positions minus their temporal
@@ -63,6 +78,9 @@ namespace famc {
 inline constexpr int kLiftOptMaxPasses = 4;       // full entropy-coding passes
 inline constexpr int kLiftOptMaxProbePasses = 6;  // probe passes per full pass (18 in all at most)
 inline constexpr int kLiftOptProbeStride = 8;     // probe = every 8th vertex
+// Calibration rows: windows of 16 finest-band rows (32 frames), every 4th.
+inline constexpr int kLiftOptCalibrationWindow = 16;
+inline constexpr int kLiftOptCalibrationPeriod = 4;
 // A full pass this close to the budget (relative) ends the search.
 inline constexpr double kLiftOptSizeTolerance = 0.02;
 
@@ -85,11 +103,12 @@ struct LiftOptParams {
   // vertices are not a mesh); the full/probe size ratio absorbs the gain.
   const CsrAdjacency* spatial = nullptr;
   LiftOptRateHint hint;      // LiftOptReport::hint of a preview of the same residual, or none
-  // Preview: stop where the second full pass would be coded and return, with
-  // empty bytes, the reconstruction of the allocation it would code (the
-  // error the encode reaches when that pass meets the budget, as it does on
-  // Chicken and Cow: famc_encoder.cc picks the matched qAT from it without
-  // paying for the pass). A first pass within tolerance is returned whole.
+  // Preview: stop where the first full pass on a calibrated scale (else the
+  // second full pass) would be coded and return, with empty bytes, the
+  // reconstruction of the allocation it would code (the error the encode
+  // reaches when that pass meets the budget: famc_encoder.cc picks the
+  // matched qAT from it without paying for the pass). A first pass within
+  // tolerance is returned whole.
   bool preview = false;
   // budget_bytes > 0 and the hint's fields finite and >= 0 (the minimum for a block size is checked by the encoder).
   Status Validate() const;
@@ -106,6 +125,7 @@ struct LiftOptReport {
   std::vector<double> steps;       // the transmitted steps, subband order (0 = skipped)
   std::vector<double> shapes;      // estimated GG shape α per subband
   std::vector<double> weights;     // w_i per subband (per-coefficient mean of the band)
+  double calibrated_scale = 0;     // full / probe size from the calibration rows (0: not calibrated)
   LiftOptRateHint hint;            // where the search stands: resumes a preview (scale 0 when not measured)
   bool complete = true;            // false: a preview stopped before its second full pass (empty bytes)
 };

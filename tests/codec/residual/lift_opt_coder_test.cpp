@@ -12,6 +12,7 @@
 #endif
 
 #include "codec/io/obj_sequence.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/lift_opt_decoder.h"
 #include "codec/residual/lift_opt_encoder.h"
 #include "tests/codec/residual/corrupt_payload_for_test.h"
@@ -44,6 +45,19 @@ SignalBlock RealResidualProxy(const std::string& name, int frames) {
   SignalBlock r = anim->positions();
   r.rowwise() -= r.colwise().mean();
   return r;
+}
+
+// Resumes a preview's search (its hint) and checks that the payload meets
+// the budget.
+ResidualEncoding ResumePreview(const SignalBlock& r, LiftOptParams p, const LiftOptReport& preview,
+                               LiftOptReport* report) {
+  p.preview = false;
+  p.hint = preview.hint;
+  auto resumed = EncodeLiftOptResidual(r, p, report);
+  REQUIRE(resumed.ok());
+  const double budget = static_cast<double>(p.budget_bytes);
+  CHECK(std::abs(static_cast<double>(resumed->bytes.size()) - budget) <= 0.02 * budget);
+  return *std::move(resumed);
 }
 
 struct Point {
@@ -176,6 +190,62 @@ TEST_CASE("lift-opt coder: payload within 2 % of the budget on Cow, allocation b
   CheckLadder(RealResidualProxy("cow", 100), {6000, 15000, 35000, 80000, 180000}, 2);
 }
 
+// With the spatial prediction the probe (no mesh) lacks its gain: the
+// calibration rows measure it before the first full pass (header comment),
+// and a preview stops there. On the Chicken proxy with Chicken's own mesh:
+// every payload within 2 % of its budget and decoded to the reconstruction,
+// a resumed preview meets its budget too, and the calibrated scale is
+// within 12 % of the one the full passes measure (measured +0.8, -4.5,
+// -1.6, -9.7, -7.4 %: 100 frames hold one calibration window, on a smooth
+// signal; on the whole sequences' skinning residuals -3.5 to +3 %, see
+// lift_opt_encoder.h). Calibration rows coded without the spatial
+// prediction would give about the vertex ratio, 8: 2-3x off.
+TEST_CASE("lift-opt coder: with the spatial prediction the calibrated scale and a preview stand on Chicken",
+          "[residual]") {
+  const std::string folder = std::string(FAMC_DATA_DIR) + "/chicken";
+  auto files = ListObjSequence(folder);
+  if (!files.ok()) FAIL("cannot list " << folder << " (run scripts/fetch-data.sh): " << files.status().message());
+  files->resize(100);
+  auto anim = ReadObjFrames(*files, "chicken");
+  REQUIRE(anim.ok());
+  SignalBlock r = anim->positions();
+  r.rowwise() -= r.colwise().mean();
+  auto adjacency = BuildVertexAdjacency(anim->triangles(), anim->num_vertices());
+  REQUIRE(adjacency.ok());
+  for (int64_t budget : {6000, 15000, 35000, 80000, 180000}) {
+    INFO("budget " << budget);
+    LiftOptParams p;
+    p.budget_bytes = budget;
+    p.spatial = &*adjacency;
+    LiftOptReport report;
+    auto enc = EncodeLiftOptResidual(r, p, &report);
+    REQUIRE(enc.ok());
+    CHECK(std::abs(static_cast<double>(enc->bytes.size()) - budget) <= 0.02 * budget);
+    REQUIRE(report.calibrated_scale > 0);
+    INFO("calibrated scale " << report.calibrated_scale << ", measured " << report.hint.scale << ", passes "
+                             << report.passes);
+    CHECK(std::abs(report.calibrated_scale / report.hint.scale - 1) < 0.12);
+    auto dec = DecodeLiftOptResidual(enc->bytes, 100, static_cast<int>(r.cols()), "lift-opt", &*adjacency);
+    REQUIRE(dec.ok());
+    CHECK(*dec == enc->reconstruction);
+
+    p.preview = true;
+    LiftOptReport preview_report;
+    auto preview = EncodeLiftOptResidual(r, p, &preview_report);
+    REQUIRE(preview.ok());
+    CHECK_FALSE(preview_report.complete);
+    CHECK(preview->bytes.empty());
+    CHECK(preview_report.passes == 0);  // stopped before its first full pass
+    CHECK(preview_report.hint.scale == preview_report.calibrated_scale);
+    CHECK(preview->reconstruction.rows() == r.rows());
+    LiftOptReport resumed_report;
+    const ResidualEncoding resumed = ResumePreview(r, p, preview_report, &resumed_report);
+    CHECK(resumed_report.calibrated_scale == 0);  // the hint's scale stands
+    CHECK(resumed_report.passes >= 1);
+    CHECK_FALSE(resumed.bytes.empty());
+  }
+}
+
 TEST_CASE("lift-opt coder: budgets below the header, bad parameters and bad input are errors", "[residual]") {
   const SignalBlock r = SmoothPlusNoise(20, 4);
   const int64_t minimum = LiftOptMinimumBytes(20);
@@ -239,20 +309,16 @@ TEST_CASE("lift-opt coder: a preview stands for the encode and resuming it gives
     CHECK(preview_report.passes == 1);
     CHECK(preview_report.hint.scale > 0);
     CHECK(preview_report.hint.target_ratio > 0);
-    p.preview = false;
-    p.hint = preview_report.hint;
     LiftOptReport resumed_report;
-    auto resumed = EncodeLiftOptResidual(r, p, &resumed_report);
-    REQUIRE(resumed.ok());
-    CHECK(std::abs(static_cast<double>(resumed->bytes.size()) - budget) <= 0.02 * budget);
-    auto dec = DecodeLiftOptResidual(resumed->bytes, 99, 3000, "lift-opt");
+    const ResidualEncoding resumed = ResumePreview(r, p, preview_report, &resumed_report);
+    auto dec = DecodeLiftOptResidual(resumed.bytes, 99, 3000, "lift-opt");
     REQUIRE(dec.ok());
-    CHECK(*dec == resumed->reconstruction);
+    CHECK(*dec == resumed.reconstruction);
     // The plain encode's second pass met the budget: the resumed search
     // codes that pass first, the preview's reconstruction is its.
     if (plain_report.passes == 2) {
       CHECK(resumed_report.passes == 1);
-      CHECK(resumed->bytes == plain->bytes);
+      CHECK(resumed.bytes == plain->bytes);
       CHECK(preview->reconstruction == plain->reconstruction);
     }
   }
