@@ -7,7 +7,10 @@
 // (UseRealTime), since the encoder uses every OpenMP thread. The encoder's
 // own stage timings of one run are reported as counters, in seconds.
 // The kg-pca baseline (issue 6) runs here too: Chicken and Dance encode in a
-// few seconds at most, decode well under one.
+// few seconds at most, decode well under one. Issue 4's "lift-opt encode of
+// Chicken within 1.5x of lift": chicken_lift9 against chicken_liftopt334,
+// lift-opt at the 334.21 kbps lift reaches at qCoord 9 (results/paper);
+// run them with OMP_NUM_THREADS=1 for the one-thread comparison.
 //
 //   bench_micro --benchmark_filter=Famc
 #include <benchmark/benchmark.h>
@@ -84,9 +87,12 @@ void BM_FamcDecode(benchmark::State& state, const std::string& sequence, const s
 }
 
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift9, "chicken", "lift:qCoord=9")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcEncode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_kgpca10, "chicken", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
