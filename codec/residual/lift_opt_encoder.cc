@@ -16,12 +16,12 @@
 namespace famc {
 namespace {
 
-// Before a full pass has measured it: the full block (with spatial
-// prediction) codes to about this fraction of vertex ratio x probe size,
-// given the probe's coded bits per coefficient b. Fitted to the Chicken and
-// Cow skinning residuals at 40-1200 kbps (0.61-0.90, rising with the rate;
-// within ~7 % of the measured ratio above 0.1 bit). Only the number of
-// passes depends on it.
+// Before the calibration rows have measured it: the full block (with
+// spatial prediction) codes to about this fraction of vertex ratio x probe
+// size, given the probe's coded bits per coefficient b. Fitted to the
+// Chicken and Cow skinning residuals at 40-1200 kbps (0.61-0.90, rising with
+// the rate; it misses the measured ratio by up to 25 %). It only picks the
+// target the calibration runs at.
 double SpatialGainGuess(double b) { return std::clamp(0.72 + 0.03 * b, 0.6, 0.92); }
 
 DeadZoneQuantizer QuantizerFor(double step) {
@@ -364,7 +364,7 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
     // A preview stops before the first full pass whose target rests on a
     // calibrated scale, or else before the second.
     if (params.preview && (calibrated || full == 1)) {
-      // The second pass's levels stand for the encode's (header comment).
+      // This pass's levels stand for the encode's (header comment).
       QuantizePass(coeffs, band_of_row, moments, alloc.steps, &best);
       best_alloc = alloc;
       best_target = target_bits;
