@@ -40,23 +40,6 @@ struct Pass {
   LiftOptCodedRows coded;
 };
 
-// `all` without the rows r where keep[r] is 0 (parents not kept become -1).
-LiftOptCodedRows KeepRows(const LiftOptCodedRows& all, const std::vector<char>& keep) {
-  LiftOptCodedRows out;
-  out.bands.num_bands = all.bands.num_bands;
-  std::vector<int> new_index(all.rows.size(), -1);
-  for (size_t k = 0; k < all.rows.size(); ++k) {
-    if (!keep[static_cast<size_t>(all.rows[k])]) continue;
-    new_index[k] = static_cast<int>(out.rows.size());
-    out.rows.push_back(all.rows[k]);
-    out.band_index.push_back(all.band_index[k]);
-    out.bands.band_of_row.push_back(all.bands.band_of_row[k]);
-    const int parent = all.bands.parent_of_row[k];
-    out.bands.parent_of_row.push_back(parent >= 0 ? new_index[static_cast<size_t>(parent)] : -1);
-  }
-  return out;
-}
-
 // The calibration rows (header comment): time windows of
 // kLiftOptCalibrationWindow rows of the finest band, every
 // kLiftOptCalibrationPeriod-th, and in every band the rows whose first
@@ -101,8 +84,7 @@ void QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row
     quant.push_back(QuantizerFor(step > 0 ? step : 1.0));
     if (step > 0) band_coded[s / 3] = true;
   }
-  p.coded = LiftingCodedBands(static_cast<int>(coeffs.rows()), band_coded);
-  if (keep) p.coded = KeepRows(p.coded, *keep);
+  p.coded = LiftingCodedBands(static_cast<int>(coeffs.rows()), band_coded, keep);
   const Eigen::Index cols = coeffs.cols();
   p.levels.resize(static_cast<Eigen::Index>(p.coded.rows.size()), cols);
   for (size_t k = 0; k < p.coded.rows.size(); ++k) {

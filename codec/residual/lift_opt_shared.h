@@ -53,16 +53,18 @@ inline int LiftOptNumSubbands(int n) { return 3 * static_cast<int>(LiftingSubban
 inline size_t LiftOptHeaderBytes(int n) { return 4 * static_cast<size_t>(LiftOptNumSubbands(n)); }
 
 // The rows that are coded and their bands: LiftingBands(n) restricted to the
-// rows of the bands b with coded[b] (coded.size() = number of bands). A
-// parent row that is not coded becomes -1. rows[k] = original row of coded
-// row k, band_index[k] its band's index in LiftingSubbands(n) (subband of
-// column c: 3·band_index[k] + c % 3).
+// rows of the bands b with coded[b] (coded.size() = number of bands) and,
+// given `keep` (n entries), to the rows r with keep[r] (the encoder's rate
+// search codes such subsets). A parent row that is not coded becomes -1.
+// rows[k] = original row of coded row k, band_index[k] its band's index in
+// LiftingSubbands(n) (subband of column c: 3·band_index[k] + c % 3).
 struct LiftOptCodedRows {
   std::vector<int> rows;
   std::vector<int> band_index;
   CoefficientBands bands;
 };
-inline LiftOptCodedRows LiftingCodedBands(int n, const std::vector<bool>& coded) {
+inline LiftOptCodedRows LiftingCodedBands(int n, const std::vector<bool>& coded,
+                                          const std::vector<char>* keep = nullptr) {
   const CoefficientBands all = LiftingBands(n);
   const std::vector<LiftingSubband> subbands = LiftingSubbands(n);
   std::vector<int> new_index(static_cast<size_t>(n), -1);
@@ -71,6 +73,7 @@ inline LiftOptCodedRows LiftingCodedBands(int n, const std::vector<bool>& coded)
   for (size_t b = 0; b < subbands.size(); ++b) {
     if (!coded[b]) continue;
     for (int r = subbands[b].offset; r < subbands[b].offset + subbands[b].length; ++r) {
+      if (keep && !(*keep)[static_cast<size_t>(r)]) continue;
       new_index[static_cast<size_t>(r)] = static_cast<int>(out.rows.size());
       out.rows.push_back(r);
       out.band_index.push_back(static_cast<int>(b));
