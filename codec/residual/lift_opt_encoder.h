@@ -116,7 +116,7 @@ struct LiftOptParams {
 
 // What the encoder did (for tests, benchmarks and reports).
 struct LiftOptReport {
-  int passes = 0;                  // full entropy-coding passes run, 1..kLiftOptMaxPasses
+  int passes = 0;                  // full entropy-coding passes run, 1..kLiftOptMaxPasses (a preview: 0 or 1)
   int probe_passes = 0;            // passes on the probe block (1/8 of the vertices)
   int64_t minimum_bytes = 0;       // LiftOptMinimumBytes(N)
   double model_bits = 0;           // model rate of the returned allocation [bits]
@@ -127,7 +127,7 @@ struct LiftOptReport {
   std::vector<double> weights;     // w_i per subband (per-coefficient mean of the band)
   double calibrated_scale = 0;     // full / probe size from the calibration rows (0: not calibrated)
   LiftOptRateHint hint;            // where the search stands: resumes a preview (scale 0 when not measured)
-  bool complete = true;            // false: a preview stopped before its second full pass (empty bytes)
+  bool complete = true;            // false: a preview stopped before a full pass (empty bytes)
 };
 
 // The curves lift-opt's allocation reads: GgQuantizerTables::Build for

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "codec/residual/bit_allocation.h"
 #include "codec/residual/lift_opt_shared.h"
