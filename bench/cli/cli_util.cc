@@ -50,10 +50,8 @@ std::string CoderHelp() {
     const auto params = coder->Params();
     if (params.empty()) text += " (no parameters)";
     for (const ParamInfo& p : params) {
-      text += "\n      " + p.key + " (" + (p.unit.empty() ? "" : p.unit + ", ") + "default " +
-              FormatParamValue(p.default_value, p.integer) + ", range [" +
-              FormatParamValue(p.min_value, p.integer) + ", " +
-              FormatParamValue(p.max_value, p.integer) + "]): " + p.help;
+      text += "\n      " + p.key + " (default " + FormatParamValue(p, p.default_value) + ", allowed " +
+              p.AllowedText() + "): " + p.help;
     }
   }
   return text;

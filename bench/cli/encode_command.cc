@@ -7,6 +7,7 @@
 #include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
 #include "codec/core/file_io.h"
+#include "codec/io/partition_file.h"
 #include "codec/pipeline/pipeline.h"
 
 namespace famc::cli {
@@ -89,7 +90,7 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
                   "(default: the input's, 25 when the format has none)");
   cmd->add_option("--partition", args->partition,
                   "motion partition to use instead of segmenting: one cluster id per line, one "
-                  "line per vertex (the reference software's format; coders dct and lift)");
+                  "line per vertex (the reference software's format; every FAMC coder with a motion model)");
   AddInputFlags(cmd, &args->input_flags);
   return [args] { return RunCommand([&] { return RunEncode(*args); }); };
 }

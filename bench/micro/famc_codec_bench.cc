@@ -6,6 +6,8 @@
 // writing are not included (io_bench.cc measures OBJ reading). Wall time
 // (UseRealTime), since the encoder uses every OpenMP thread. The encoder's
 // own stage timings of one run are reported as counters, in seconds.
+// Every FAMC residual coder has a Chicken encode and decode here (issue 16's
+// "within 5 % of the build before the interface", measured side by side).
 // The kg-pca baseline (issue 6) runs here too: Chicken and Dance encode in a
 // few seconds at most, decode well under one. Issue 4's "lift-opt encode of
 // Chicken within 1.5x of lift": chicken_lift9 against chicken_liftopt334,
@@ -90,10 +92,14 @@ BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift8, "chicken", "lift:qCoord=8")->Uni
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift9, "chicken", "lift:qCoord=9")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_pca150, "chicken", "pca:target_kbps=150")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_ld8, "chicken", "ld:qLD=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcEncode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_pca150, "chicken", "pca:target_kbps=150")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_ld8, "chicken", "ld:qLD=8")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_kgpca10, "chicken", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_FamcEncode, dance_kgpca10, "dance", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);

@@ -118,16 +118,29 @@ Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& 
 
 // Checks one parameter value against the coder's table; `text` gets the
 // canonical value text.
-Status CheckParamValue(const Checker& c, const std::string& path, const Coder& coder,
-                       const std::vector<ParamInfo>& params, const std::string& key,
-                       const FiguresJson& value, std::string* text) {
+// A number is given as a JSON number, a boolean as true/false or a number,
+// an enumeration or a string as a JSON string (an enumeration also by its
+// code).
+Status CheckConfigParam(const Checker& c, const std::string& path, const Coder& coder,
+                        const std::vector<ParamInfo>& params, const std::string& key,
+                        const FiguresJson& value, std::string* text) {
   const ParamInfo* info = FindParam(params, key);
   if (info == nullptr) return c.Error(path, UnknownParamError(coder.name(), key, params).message());
-  double unused = 0;
-  RETURN_IF_ERROR(c.Number(value, path, &unused));
-  auto parsed = ParseParamValue(coder.name(), *info, NumberText(value));
+  std::string given;
+  if (value.is_string() && (info->kind == ParamKind::kString || info->kind == ParamKind::kEnum)) {
+    given = value.get<std::string>();
+  } else if (value.is_boolean() && info->kind == ParamKind::kBoolean) {
+    given = value.get<bool>() ? "1" : "0";
+  } else if (info->kind == ParamKind::kString) {
+    return c.Error(path, "must be a string");
+  } else {
+    double unused = 0;
+    RETURN_IF_ERROR(c.Number(value, path, &unused));
+    given = NumberText(value);
+  }
+  auto parsed = ParseParamValue(coder.name(), *info, given);
   if (!parsed.ok()) return c.Error(path, parsed.status().message());
-  *text = FormatParamValue(*parsed, info->integer);
+  *text = FormatParamValue(*info, *parsed);
   return Status::Ok();
 }
 
@@ -147,10 +160,10 @@ Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& pat
   // accepts exactly what `--set key=value` accepts, with the same messages.
   if (j.contains("params")) {
     const std::string pp = Join(path, "params");
-    if (!j["params"].is_object()) return c.Error(pp, "must be a JSON object {key: number}");
+    if (!j["params"].is_object()) return c.Error(pp, "must be a JSON object {key: value}");
     for (auto it = j["params"].begin(); it != j["params"].end(); ++it) {
       std::string text;
-      RETURN_IF_ERROR(CheckParamValue(c, Join(pp, it.key()), *coder, params, it.key(), *it, &text));
+      RETURN_IF_ERROR(CheckConfigParam(c, Join(pp, it.key()), *coder, params, it.key(), *it, &text));
       spec->params.push_back({it.key(), text});
     }
   }
@@ -168,11 +181,12 @@ Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& pat
       if (p.key == ladder.key)
         return c.Error(Join(Join(path, "params"), p.key), "is also the swept ladder key");
     // An unknown key is reported at the key, a bad value at its index.
-    if (FindParam(params, ladder.key) == nullptr)
-      return c.Error(kp, UnknownParamError(coder->name(), ladder.key, params).message());
+    const ParamInfo* swept = FindParam(params, ladder.key);
+    if (swept == nullptr) return c.Error(kp, UnknownParamError(coder->name(), ladder.key, params).message());
+    if (!swept->numeric()) return c.Error(kp, "is a string parameter: a ladder sweeps a numeric one");
     for (size_t i = 0; i < values.size(); ++i) {
       std::string text;
-      RETURN_IF_ERROR(CheckParamValue(c, Index(kp, i), *coder, params, ladder.key, values[i], &text));
+      RETURN_IF_ERROR(CheckConfigParam(c, Index(kp, i), *coder, params, ladder.key, values[i], &text));
       ladder.values.push_back(std::stod(text));
       ladder.value_texts.push_back(text);
     }

@@ -5,12 +5,10 @@
 #include "codec/core/status.h"
 #include "codec/ld/ld_shared.h"
 #include "codec/mesh/animation.h"
-#include "codec/residual/lift_encoder.h"  // ResidualEncoding
 #include "codec/residual/signal_block.h"
 
 namespace famc {
 
-// signal: N x 3V finite (row = frame, column 3v+j; signal_block.h), N, V >= 1
 // — either the skinning residuals of frames 1..F-1 or raw positions of all
 // frames. triangles: T x 3 in [0, V) (empty: no spatial prediction beyond the
 // base layer's zero). The reconstruction is exactly what DecodeLdResidual

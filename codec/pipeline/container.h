@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "codec/core/params.h"
 #include "codec/core/status.h"
 #include "codec/metrics/rate.h"
 #include "codec/pipeline/stream_ids.h"
@@ -53,12 +54,7 @@ inline constexpr uint32_t kMaxHeaderBody = 1u << 16;
 // Bytes of framing around each chunk payload: type (1) + length (4) + CRC (4).
 inline constexpr size_t kChunkFramingBytes = 9;
 
-// One recorded coder parameter, in its canonical text form ("qCoord", "8").
-struct CoderParamValue {
-  std::string key;
-  std::string value;
-  bool operator==(const CoderParamValue&) const = default;
-};
+// One recorded coder parameter: CoderParamValue (core/params.h).
 
 // The header fields (format version, magic, counts of chunks and the CRC are
 // written and checked by the container itself).

@@ -4,11 +4,6 @@
 #include "codec/keyframe/keyframe_decoder.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/pipeline/motion_coding.h"
-#include "codec/residual/dct_decoder.h"
-#include "codec/ld/ld_decoder.h"
-#include "codec/residual/lift_decoder.h"
-#include "codec/residual/lift_opt_decoder.h"
-#include "codec/residual/pca_decoder.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 
@@ -24,9 +19,9 @@ Status AsCorrupt(const Status& s, const std::string& where) {
 
 }  // namespace
 
-StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode, const FamcOptions& options,
+StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder& residual_decoder,
                                const DecodeInputs& partial) {
-  const bool motion_model = !(mode == FamcResidualMode::kLd && options.skinning == 0);
+  const bool motion_model = residual_decoder.UsesMotionModel();
   static constexpr ChunkType kWithMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
                                               ChunkType::kGlobalMotion, ChunkType::kPartition,
                                               ChunkType::kAffine,       ChunkType::kWeights,
@@ -38,8 +33,8 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode
   } else {
     RETURN_IF_ERROR(CheckChunkTypes(stream, kWithoutMotion));
   }
-  if (!partial.is_default() && mode != FamcResidualMode::kLd)
-    return InternalError(stream.name + ": partial decode of a non-ld stream");
+  if (!partial.is_default() && !residual_decoder.DecodesPartially())
+    return InternalError(stream.name + ": partial decode of a stream whose residual coder has none");
   const StreamHeader& h = stream.header;
   const int f_count = h.num_frames, v_count = h.num_vertices;
   if (f_count < 1 || v_count < 1 || static_cast<int64_t>(f_count) * v_count > kMaxFamcSamples)
@@ -90,27 +85,17 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, FamcResidualMode mode
   if (f_count > 1) {
     const int rows = f_count - 1, cols = 3 * v_count;
     const std::string where = stream.Where(*res);
-    StatusOr<SignalBlock> decoded = InternalError(where + ": unknown residual mode");
-    switch (mode) {
-      case FamcResidualMode::kLift:
-        decoded = DecodeLiftResidual(res->payload, rows, cols, where, &*vertex_adjacency);
-        break;
-      case FamcResidualMode::kDct:
-        decoded = DecodeDctResidual(res->payload, rows, cols, where, &*vertex_adjacency);
-        break;
-      case FamcResidualMode::kPca:
-        decoded = DecodePcaResidual(res->payload, rows, cols, partition.cluster_of_vertex,
-                                    partition.num_clusters, where);
-        break;
-      case FamcResidualMode::kLiftOpt: decoded = DecodeLiftOptResidual(res->payload, rows, cols, where, &*vertex_adjacency); break;
-      case FamcResidualMode::kLd: {
-        LdDecodeOptions ld;
-        ld.max_layers = partial.ld_layers;
-        ld.ip_only = partial.ld_ip_only;
-        decoded = DecodeLdResidual(res->payload, rows, cols, triangles, where, ld);
-        break;
-      }
-    }
+    ResidualContext ctx;
+    ctx.num_vertices = v_count;
+    ctx.num_frames = f_count;
+    ctx.triangles = &triangles;
+    ctx.vertex_adjacency = &*vertex_adjacency;
+    ctx.partition = motion_model ? &partition : nullptr;
+    StatusOr<SignalBlock> decoded = residual_decoder.Decode(res->payload, ctx, where, partial);
+    if (decoded.ok() && (decoded->rows() != rows || decoded->cols() != cols))
+      return InternalError(where + ": the residual decoder returned " + std::to_string(decoded->rows()) + " x " +
+                           std::to_string(decoded->cols()) + ", not " + std::to_string(rows) + " x " +
+                           std::to_string(cols));
     ASSIGN_OR_RETURN(residual, std::move(decoded));
   }
   Animation out = AssembleFamcReconstruction(f0, prediction, residual, g);

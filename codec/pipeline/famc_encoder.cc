@@ -2,20 +2,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <initializer_list>
 #include <cmath>
 #include <string>
+#include <memory>
 #include <utility>
+#include <vector>
 
 #include "codec/keyframe/connectivity_coder.h"
 #include "codec/keyframe/keyframe_encoder.h"
-#include "codec/ld/ld_encoder.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/pipeline/motion_coding.h"
-#include "codec/residual/dct_encoder.h"
-#include "codec/residual/lift_encoder.h"
-#include "codec/residual/lift_opt_encoder.h"
-#include "codec/residual/pca_encoder.h"
-#include "codec/residual/residual_quantizer.h"
+#include "codec/segmentation/motion_segmentation.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 #include "codec/skinning/skinning_weights.h"
@@ -24,8 +22,8 @@ namespace famc {
 namespace {
 
 // Adds the wall time since the last Lap (or construction) to the stage
-// `name`: a stage that runs in both passes of a rate-targeted encode is
-// reported once, with the time of both.
+// `name`: a stage that runs at several qATs (a rate-targeted encode) is
+// reported once, with the time of all.
 class StageClock {
  public:
   explicit StageClock(std::vector<StageTime>* stages) : stages_(stages) {}
@@ -39,6 +37,15 @@ class StageClock {
         return;
       }
     stages_->push_back({name, seconds});
+  }
+  // Lists the stages in this order from the start (zero time), so that
+  // laps in any order keep the report's order.
+  void Reserve(std::initializer_list<const char*> names) {
+    for (const char* name : names) {
+      bool found = false;
+      for (const StageTime& st : *stages_) found = found || st.name == name;
+      if (!found) stages_->push_back({name, 0.0});
+    }
   }
 
  private:
@@ -74,7 +81,7 @@ struct FamcMotion {
 };
 
 // Appends the connectivity and frame-0 chunks; returns decoded frame 0.
-StatusOr<VertexPositions> EncodeKeyChunks(const Animation& animation, const FamcOptions& options,
+StatusOr<VertexPositions> EncodeKeyChunks(const Animation& animation, const FamcMotionOptions& options,
                                           std::vector<Chunk>* chunks) {
   chunks->push_back({ChunkType::kConnectivity, EncodeConnectivity(animation.triangles())});
   KeyframeOptions kf_options;
@@ -85,7 +92,7 @@ StatusOr<VertexPositions> EncodeKeyChunks(const Animation& animation, const Famc
   return std::move(kf.reconstruction);
 }
 
-StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcOptions& options,
+StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOptions& options,
                               const Partition* given_partition, StageClock* clock) {
   const int v_count = animation.num_vertices();
   FamcHead h;
@@ -127,7 +134,7 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcOptions& opt
   return h;
 }
 
-StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options, int qat, int qweights,
+StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
                                   StageClock* clock) {
   FamcMotion m;
   ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat));
@@ -152,19 +159,91 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcOptions& options,
   return m;
 }
 
-LdParams LdParamsOf(const FamcOptions& o) {
-  LdParams p;
-  p.qLD = o.qLD;
-  p.layers = o.ldLayers;
-  p.p_distance = o.ldP;
-  p.b_levels = o.ldB;
-  p.predictor = static_cast<LdPredictor>(o.ldPred);
-  return p;
+// Bytes a rate target counts besides the residual payload
+// (MotionCandidate::side_bytes): header, the framing of every chunk (the
+// residual's too) and the side-information payloads.
+int64_t SideBytes(size_t container_header_bytes, const std::vector<Chunk>& head, const std::vector<Chunk>& motion) {
+  int64_t side = static_cast<int64_t>(container_header_bytes + kChunkFramingBytes * (head.size() + motion.size() + 1));
+  for (const std::vector<Chunk>* list : {&head, &motion})
+    for (const Chunk& c : *list)
+      if (ChunkRateCategory(c.type) != RateCategory::kFrame0) side += static_cast<int64_t>(c.payload.size());
+  return side;
 }
 
-// ld without a motion model (skinning = 0): frame 0, then LD on x_t minus
-// decoded frame 0 (famc_shared.h StaticPrediction).
-StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const FamcOptions& options) {
+// The motion model at every qAT the residual coder asks for.
+class FamcMotionCandidates final : public MotionCandidates {
+ public:
+  FamcMotionCandidates(const FamcHead& head, const FamcMotionOptions& options, int qweights,
+                       size_t container_header_bytes, StageClock* clock)
+      : head_(head), options_(options), qweights_(qweights), header_bytes_(container_header_bytes), clock_(clock) {}
+
+  StatusOr<MotionCandidate*> At(int qat) override {
+    if (qat < kMinQat || qat > kMaxQat)
+      return InternalError("famc encoder: the residual coder asked for qAT " + std::to_string(qat) + " outside [" +
+                           std::to_string(kMinQat) + ", " + std::to_string(kMaxQat) + "]");
+    for (const auto& e : entries_)
+      if (e->candidate.qat == qat) return &e->candidate;
+    clock_->Lap("residual");  // the residual coder's time before this call
+    ASSIGN_OR_RETURN(FamcMotion m, EncodeMotion(head_, options_, qat, qweights_, clock_));
+    auto e = std::make_unique<Entry>();
+    e->candidate.qat = qat;
+    e->candidate.side_bytes = SideBytes(header_bytes_, head_.chunks, m.chunks);
+    e->candidate.residual = std::move(m.residual);
+    e->chunks = std::move(m.chunks);
+    e->prediction = std::move(m.prediction);
+    entries_.push_back(std::move(e));
+    return &entries_.back()->candidate;
+  }
+  void Discard(int qat) override {
+    std::erase_if(entries_, [qat](const std::unique_ptr<Entry>& e) { return e->candidate.qat == qat; });
+  }
+  // The chunks and prediction of a qAT the coder chose (At() was called).
+  StatusOr<FamcMotion> Take(int qat) {
+    for (auto& e : entries_)
+      if (e->candidate.qat == qat) return FamcMotion{std::move(e->chunks), std::move(e->prediction), {}};
+    return InternalError("famc encoder: the residual coder chose qAT " + std::to_string(qat) +
+                         " without coding the motion at it");
+  }
+
+ private:
+  struct Entry {
+    MotionCandidate candidate;
+    std::vector<Chunk> chunks;
+    PositionMatrix prediction;
+  };
+  const FamcHead& head_;
+  const FamcMotionOptions& options_;
+  const int qweights_;
+  const size_t header_bytes_;
+  StageClock* clock_;
+  std::vector<std::unique_ptr<Entry>> entries_;
+};
+
+// Without a motion model: every qAT offers the same static residual,
+// x_t - decoded frame 0 (famc_shared.h StaticPrediction), computed once.
+class StaticMotionCandidates final : public MotionCandidates {
+ public:
+  StaticMotionCandidates(const Animation& animation, const PositionMatrix& prediction, int64_t side_bytes) {
+    const int f_count = animation.num_frames();
+    candidate_.side_bytes = side_bytes;
+    if (f_count > 1)
+      candidate_.residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
+  }
+  StatusOr<MotionCandidate*> At(int qat) override {
+    candidate_.qat = qat;
+    return &candidate_;
+  }
+  void Discard(int) override {}
+
+ private:
+  MotionCandidate candidate_;
+};
+
+// A residual coder without a motion model (UsesMotionModel false): frame 0,
+// then the residual coder on x_t minus decoded frame 0.
+StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const FamcMotionOptions& options,
+                                            const ResidualEncoder& residual, const ResidualContext& ctx,
+                                            size_t container_header_bytes) {
   EncoderOutput out;
   StageClock clock(&out.stages);
   ASSIGN_OR_RETURN(const VertexPositions frame0, EncodeKeyChunks(animation, options, &out.chunks));
@@ -172,186 +251,54 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
   const int f_count = animation.num_frames();
   const PositionMatrix prediction = StaticPrediction(frame0, f_count);
   const BarycenterTrajectory zero = BarycenterTrajectory::Zero(f_count, 3);
-  SignalBlock residual_rec;
-  if (f_count > 1) {
-    const SignalBlock residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
-    ASSIGN_OR_RETURN(ResidualEncoding enc, EncodeLdResidual(residual, animation.triangles(), LdParamsOf(options)));
-    out.chunks.push_back({ChunkType::kResidual, std::move(enc.bytes)});
-    residual_rec = std::move(enc.reconstruction);
-  }
+  StaticMotionCandidates motion(animation, prediction, SideBytes(container_header_bytes, out.chunks, {}));
+  ASSIGN_OR_RETURN(ResidualChoice choice, residual.Encode(ctx, options.qAT, motion));
+  if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
   clock.Lap("residual");
-  out.reconstruction = AssembleFamcReconstruction(frame0, prediction, residual_rec, zero);
+  out.reconstruction = AssembleFamcReconstruction(frame0, prediction, choice.encoding.reconstruction, zero);
   out.reconstruction.set_triangles(animation.triangles());
   out.reconstruction.mutable_metadata() = animation.metadata();
   return out;
 }
 
-// Residual bytes left by a rate target once everything else is counted.
-StatusOr<int64_t> ResidualBudget(const FamcOptions& options, FamcResidualMode mode, const FamcHead& h,
-                                 const FamcMotion& m, size_t container_header_bytes, int qat) {
-  const int v_count = h.target.num_vertices(), f_count = h.target.num_frames();
-  const double target = TargetBytes(options, v_count, f_count);
-  // Header, framing of every chunk (the residual's too), side information.
-  double side = static_cast<double>(container_header_bytes + kChunkFramingBytes * (h.chunks.size() + m.chunks.size() + 1));
-  for (const std::vector<Chunk>* list : {&h.chunks, &m.chunks})
-    for (const Chunk& c : *list)
-      if (ChunkRateCategory(c.type) != RateCategory::kFrame0) side += static_cast<double>(c.payload.size());
-  const double budget = std::floor(target - side);
-  if (budget < 1) {
-    const double kbps_per_byte = 8.0 * kTargetFps / (1024.0 * f_count);
-    const double bpvf_per_byte = 8.0 / (static_cast<double>(v_count) * f_count);
-    return InvalidArgumentError(
-        std::string(mode == FamcResidualMode::kPca ? "pca" : "lift-opt") + ": target " +
-        std::to_string(target * kbps_per_byte) + " kbps (" + std::to_string(target * bpvf_per_byte) +
-        " bpvf, " + std::to_string(static_cast<int64_t>(target)) +
-        " bytes without frame 0) leaves nothing for the residual: the side information (header, global motion, "
-        "partition, affine at qAT=" + std::to_string(qat) + ", weights) alone is " +
-        std::to_string(static_cast<int64_t>(side)) + " bytes (" + std::to_string(side * kbps_per_byte) +
-        " kbps); raise the target or lower clusters/qAT");
-  }
-  return static_cast<int64_t>(budget);
-}
-
-// lift-opt only: `preview` (LiftOptParams), `state` resumed and replaced by
-// this call's rate-control state; `complete` false for a preview that
-// stopped early (empty bytes).
-struct LiftOptResume {
-  bool preview = false;
-  LiftOptRateHint state;
-  bool complete = true;
-};
-// consume: lift-opt may transform `residual` in place (the caller needs it
-// no more); the other modes leave it as it is.
-StatusOr<ResidualEncoding> EncodeResidual(const FamcOptions& options, FamcResidualMode mode,
-                                          SignalBlock& residual, const FamcHead& h, int64_t budget,
-                                          LiftOptResume* resume, bool consume = false) {
-  const Partition& partition = h.partition;
-  switch (mode) {
-    case FamcResidualMode::kLift: return EncodeLiftResidual(residual, options.qCoord, &h.vertex_adjacency);
-    case FamcResidualMode::kDct: return EncodeDctResidual(residual, options.qDCT, &h.vertex_adjacency);
-    case FamcResidualMode::kPca: {
-      PcaParams p;
-      p.budget_bytes = budget;
-      return EncodePcaResidual(residual, partition.cluster_of_vertex, partition.num_clusters, p);
-    }
-    case FamcResidualMode::kLd: return EncodeLdResidual(residual, h.triangles, LdParamsOf(options));
-    case FamcResidualMode::kLiftOpt: {
-      LiftOptParams p;
-      p.budget_bytes = budget;
-      p.allocate = options.allocate != 0;
-      p.spatial = &h.vertex_adjacency;
-      p.hint = resume->state;
-      p.preview = resume->preview;
-      LiftOptReport report;
-      ASSIGN_OR_RETURN(ResidualEncoding enc, consume ? EncodeLiftOptResidual(std::move(residual), p, &report)
-                                                     : EncodeLiftOptResidual(residual, p, &report));
-      resume->state = report.hint;
-      resume->complete = report.complete;
-      return enc;
-    }
-  }
-  return InternalError("famc encoder: unknown residual mode");
-}
-
-// Mean over x, y, z of the residual's component range, and the RMS error of
-// its reconstruction (MatchedQatForError's inputs).
-std::pair<double, double> RangeAndError(const SignalBlock& residual, const SignalBlock& reconstruction) {
-  double range = 0;
-  for (int j = 0; j < 3; ++j) {
-    const StridedValues v = ComponentValues(residual, j);
-    double lo = v[0], hi = v[0];
-    for (size_t i = 1; i < v.count; ++i) {
-      lo = std::min(lo, v[i]);
-      hi = std::max(hi, v[i]);
-    }
-    range += (hi - lo) / 3.0;
-  }
-  const double mse = (reconstruction - residual).squaredNorm() / static_cast<double>(residual.size());
-  return {range, std::sqrt(mse)};
-}
-
 }  // namespace
 
-StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcOptions& options,
-                                   FamcResidualMode mode, const EncodeInputs& inputs) {
+StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionOptions& options,
+                                   const ResidualEncoder& residual, const std::string& coder_name,
+                                   const EncodeInputs& inputs) {
   RETURN_IF_ERROR(options.Validate());
   const int f_count = animation.num_frames();
   const int v_count = animation.num_vertices();
   if (static_cast<int64_t>(f_count) * v_count > kMaxFamcSamples)
     return InvalidArgumentError("famc encoder: V x F = " + std::to_string(int64_t{f_count} * v_count) +
                                 " above the stream limit " + std::to_string(kMaxFamcSamples));
-  if (mode == FamcResidualMode::kLd && options.skinning == 0) return EncodeWithoutMotion(animation, options);
+  ResidualContext ctx;
+  ctx.num_vertices = v_count;
+  ctx.num_frames = f_count;
+  ctx.triangles = &animation.triangles();
+  if (!residual.UsesMotionModel()) {
+    if (inputs.partition)
+      return InvalidArgumentError("coder '" + coder_name + "' without a motion model has no motion partition to give");
+    ASSIGN_OR_RETURN(const CsrAdjacency adjacency, BuildVertexAdjacency(animation.triangles(), v_count));
+    ctx.vertex_adjacency = &adjacency;
+    return EncodeWithoutMotion(animation, options, residual, ctx, inputs.container_header_bytes);
+  }
   EncoderOutput out;
   StageClock clock(&out.stages);
   ASSIGN_OR_RETURN(const FamcHead head, EncodeHead(animation, options, inputs.partition, &clock));
-
-  // One attempt: motion at `qat`, then the residual in what the target leaves.
-  struct Attempt {
-    FamcMotion motion;
-    ResidualEncoding residual;
-    int64_t budget = 0;
-    LiftOptResume resume;  // lift-opt: complete = false for a preview
-  };
-  // consume: the attempt's residual is not needed after its coding (a
-  // matched qAT's; the probe's may be coded again, and gives its error).
-  auto attempt_at = [&](int qat, bool preview, bool consume) -> StatusOr<Attempt> {
-    Attempt a;
-    ASSIGN_OR_RETURN(a.motion, EncodeMotion(head, options, qat, EffectiveQweights(options, mode), &clock));
-    if (f_count > 1) {
-      if (IsRateTargeted(mode)) {
-        ASSIGN_OR_RETURN(a.budget, ResidualBudget(options, mode, head, a.motion, inputs.container_header_bytes, qat));
-      }
-      a.resume.preview = preview;
-      ASSIGN_OR_RETURN(a.residual,
-                       EncodeResidual(options, mode, a.motion.residual, head, a.budget, &a.resume, consume));
-    }
-    clock.Lap("residual");
-    return a;
-  };
-  StatusOr<Attempt> best = InternalError("famc encoder: no attempt");
-  if (!IsRateTargeted(mode) || options.qAT != 0 || f_count == 1) {
-    best = attempt_at(EffectiveQat(options, mode), false, false);
-  } else {
-    // Probe at kProbeQat; a target too low for its side information is
-    // retried with coarser motion (kMinProbeQat at the least).
-    // lift-opt previews the probe (LiftOptParams::preview): its error picks
-    // the matched qAT, and it is coded in full only if it stands.
-    int probe = kProbeQat;
-    best = attempt_at(probe, mode == FamcResidualMode::kLiftOpt, false);
-    while (!best.ok() && best.status().code() == StatusCode::kInvalidArgument && probe - 2 >= kMinProbeQat) {
-      probe -= 2;
-      best = attempt_at(probe, false, false);
-    }
-    if (!best.ok()) return best.status();
-    if (probe == kProbeQat) {
-      const auto [range, error] = RangeAndError(best->motion.residual, best->residual.reconstruction);
-      // The matched qAT, or the finest one below it whose side information
-      // the target still pays for; none: the probe stands.
-      for (int qat = MatchedQatForError(range, error); qat > probe; --qat) {
-        StatusOr<Attempt> matched = attempt_at(qat, false, true);
-        if (matched.ok()) {
-          best = std::move(matched);
-          break;
-        }
-        if (matched.status().code() != StatusCode::kInvalidArgument) return matched.status();
-      }
-      if (!best->resume.complete) {
-        // The probe stands: code it, resuming the preview's search.
-        best->resume.preview = false;
-        ASSIGN_OR_RETURN(best->residual, EncodeResidual(options, mode, best->motion.residual, head, best->budget,
-                                                        &best->resume, /*consume=*/true));
-        clock.Lap("residual");
-      }
-    }
-  }
-  if (!best.ok()) return best.status();
-  FamcMotion& motion = best->motion;
-  ResidualEncoding& enc = best->residual;
+  clock.Reserve({"weights", "prediction", "residual"});
+  ctx.vertex_adjacency = &head.vertex_adjacency;
+  ctx.partition = &head.partition;
+  const int qweights = options.qWeights != 0 ? options.qWeights : residual.MatchedQweights();
+  FamcMotionCandidates motion(head, options, qweights, inputs.container_header_bytes, &clock);
+  ASSIGN_OR_RETURN(ResidualChoice choice, residual.Encode(ctx, options.qAT, motion));
+  clock.Lap("residual");
+  ASSIGN_OR_RETURN(FamcMotion chosen, motion.Take(choice.qat));
   out.chunks = head.chunks;
-  for (Chunk& c : motion.chunks) out.chunks.push_back(std::move(c));
-  if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(enc.bytes)});
+  for (Chunk& c : chosen.chunks) out.chunks.push_back(std::move(c));
+  if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
   out.reconstruction =
-      AssembleFamcReconstruction(head.frame0, motion.prediction, enc.reconstruction, head.barycenters);
+      AssembleFamcReconstruction(head.frame0, chosen.prediction, choice.encoding.reconstruction, head.barycenters);
   out.reconstruction.set_triangles(animation.triangles());
   out.reconstruction.mutable_metadata() = animation.metadata();
   return out;

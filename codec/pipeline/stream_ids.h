@@ -31,6 +31,10 @@ enum class CoderId : uint8_t {
   kDraco = 7,      // baseline, Google Draco per frame
   kKgPca = 8,      // baseline, Karni & Gotsman 2004 trajectory PCA
   kO3dgc = 9,      // baseline, Open3DGC-style dynamic vector coding
+  // Reserved for coders registered outside the built-in registry (a test's
+  // example coder, an experiment before it gets its own id): the container
+  // parses it, the built-in registry decodes no stream that carries it.
+  kUnregistered = 255,
 };
 // One past the largest assigned CoderId (for range checks only).
 inline constexpr uint8_t kCoderIdEnd = 10;
@@ -52,7 +56,9 @@ inline constexpr uint8_t kChunkTypeEnd = 10;
 
 // True for a byte that names an assigned ChunkType.
 inline constexpr bool IsKnownChunkType(uint8_t v) { return v >= 1 && v < kChunkTypeEnd; }
-inline constexpr bool IsKnownCoderId(uint8_t v) { return v < kCoderIdEnd; }
+inline constexpr bool IsKnownCoderId(uint8_t v) {
+  return v < kCoderIdEnd || v == static_cast<uint8_t>(CoderId::kUnregistered);
+}
 
 // Short lowercase name ("connectivity", "frame0", ...) for messages and JSON.
 const char* ChunkTypeName(ChunkType type);

@@ -11,11 +11,6 @@
 
 namespace famc {
 
-struct ResidualEncoding {
-  std::vector<uint8_t> bytes;   // the payload of the residual chunk
-  SignalBlock reconstruction;   // N x 3V, exactly what the decoder returns
-};
-
 // residual: N x 3V (N >= 1, V >= 1), finite. bits in [kMinLiftBits,
 // kMaxLiftBits]. Peak error per coordinate: half a quantization step,
 // (max_j - min_j) / (2 (2^bits - 1)).

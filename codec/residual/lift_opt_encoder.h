@@ -1,54 +1,15 @@
 // `lift-opt` residual encoder (paper §3.2; layout and steps in
 // lift_opt_shared.h; allocation in bit_allocation.h, DESIGN.md §5.2).
 //
-// Rate control. The payload is sized to params.budget_bytes: the model rate
-// of the allocation (zero-order entropy of the quantized symbols) is not what
-// the context-adaptive coefficient coder really produces (it exploits the
-// neighbourhoods: measured 0.3-0.5x the model on Chicken and Cow motion, ~1x
-// on white noise), and the real size jumps where a band starts being coded,
-// so the encoder searches the model target against the real coded size:
-//   - a probe block of every kLiftOptProbeStride-th vertex (1/8 of the cost
-//     of a pass, coded without spatial prediction: its vertices are not a
-//     mesh) is coded for candidate targets, secant / regula falsi on
-//     log(real bytes) against log(target), until its size times `scale`
-//     is within 0.5 % of the budget (at most kLiftOptMaxProbePasses);
-//   - `scale` (full / probe coded bytes, beyond the minimum) is the vertex
-//     ratio without the spatial prediction. With it, the probe lacks the
-//     prediction's gain (full / probe measured 0.56-0.89 x the vertex ratio
-//     on Chicken and Cow, varying with the rate and the motion, so that
-//     no guess lands within 2 %): the search first runs with a guess
-//     (0.6-0.92, rising with the probe's bits per coefficient;
-//     lift_opt_encoder.cc), then, once, codes the calibration rows at the
-//     target found: time windows of kLiftOptCalibrationWindow finest-band
-//     rows, every kLiftOptCalibrationPeriod-th, aligned across the bands
-//     (1/4 of the rows), once whole with the spatial prediction and once
-//     in the probe's columns; their size ratio is the scale the search
-//     runs again with. Measured on the whole Chicken and Cow skinning
-//     residuals (paper ladders, 40-850 kbps): within -3.5..+3 % of the
-//     full / probe ratio the full pass then measures (-10 % on Cow at 40
-//     kbps, where the probe qAT is retried coarser), against -24..+5 % for
-//     the guess alone; a calibration costs about 1/4 of a full pass;
-//   - the whole block is coded at that target; if it is not within
-//     kLiftOptSizeTolerance (2 %) of the budget, scale = full / probe size
-//     is measured and the probe search runs again; once two full passes
-//     bracket the budget (the real size jumps where a band starts being
-//     coded), the next target is interpolated between them instead (at
-//     most kLiftOptMaxPasses full passes; measured 1-2 on Chicken and Cow,
-//     whole sequences, 40-1200 kbps).
-//   - A target above what the finest steps cost stands for that cost (the
-//     secant would otherwise stall on the flat part of the curve).
-// The pass closest to the budget is returned. A preview (LiftOptParams)
-// stops before the first full pass whose target rests on a calibrated
-// scale (with the spatial prediction and a probe: before any full pass),
-// else before its second; resumed with its LiftOptReport::hint, the search
-// codes that pass first (the pipeline's probe qAT: no full pass at all when
-// the matched qAT replaces it, famc_encoder.cc).
-// Blocks under 512 vertices are their own probe (full passes, same
-// search). Measured: within 2 %
-// on Chicken and Cow (first 100 frames, positions minus their temporal
-// mean) and on synthetic blocks for budgets of 3-180 kB (14-800x the
-// minimum); smaller budgets are not measured (see
-// tests/codec/residual/lift_opt_coder_test.cpp).
+// Rate control: the payload is sized to params.budget_bytes by searching
+// the allocation's model target against the real coded size, on a probe
+// block of every kLiftOptProbeStride-th vertex calibrated once against the
+// whole block, then on the whole block (at most kLiftOptMaxPasses full
+// passes); the pass closest to the budget is returned, within
+// kLiftOptSizeTolerance of it where a pass lands there. A preview
+// (LiftOptParams::preview) stops before its final full pass; resumed with its
+// LiftOptReport::hint, the search codes that pass first. The algorithm and
+// the measurements behind its constants: docs/rate_control.md.
 //
 // Limits.
 //   - A budget below LiftOptMinimumBytes(N) (the step table and an empty

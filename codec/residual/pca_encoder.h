@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "codec/core/status.h"
-#include "codec/residual/lift_encoder.h"
+#include "codec/residual/signal_block.h"
 #include "codec/residual/pca_shared.h"
 #include "codec/residual/signal_block.h"
 

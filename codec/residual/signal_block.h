@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 namespace famc {
 
@@ -23,5 +24,12 @@ using SignalBlockRef = Eigen::Ref<SignalBlock, 0, Eigen::OuterStride<>>;
 using IntSignalBlock =
     Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using IntSignalBlockRef = Eigen::Ref<IntSignalBlock, 0, Eigen::OuterStride<>>;
+
+// A coded residual block: the payload of its chunk and, bit for bit, what
+// the decoder rebuilds from it (closed loop, DESIGN.md §4.5).
+struct ResidualEncoding {
+  std::vector<uint8_t> bytes;   // the payload of the residual chunk
+  SignalBlock reconstruction;   // N x 3V, exactly what the decoder returns
+};
 
 }  // namespace famc

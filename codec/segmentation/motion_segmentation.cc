@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,7 +11,6 @@
 #include <utility>
 #include <vector>
 
-#include "codec/core/file_io.h"
 #include "codec/segmentation/affine_fit.h"
 
 namespace famc {
@@ -40,77 +38,6 @@ Status SegmentationOptions::Validate() const {
                                 " must be in [1, 8]");
   }
   return Status::Ok();
-}
-
-Status Partition::Validate(const std::string& what) const {
-  if (num_clusters < 1) {
-    return InvalidArgumentError(what + ": partition has " + std::to_string(num_clusters) +
-                                " clusters, needs >= 1");
-  }
-  std::vector<int> count(static_cast<size_t>(num_clusters), 0);
-  for (int v = 0; v < num_vertices(); ++v) {
-    const int32_t k = cluster_of_vertex[v];
-    if (k < 0 || k >= num_clusters) {
-      return InvalidArgumentError(what + ": vertex " + std::to_string(v) + ": cluster " +
-                                  std::to_string(k) + " out of range [0, " +
-                                  std::to_string(num_clusters) + ")");
-    }
-    ++count[k];
-  }
-  for (int k = 0; k < num_clusters; ++k) {
-    if (count[k] == 0) {
-      return InvalidArgumentError(what + ": cluster " + std::to_string(k) + " has no vertex");
-    }
-  }
-  return Status::Ok();
-}
-
-// First-occurrence order makes the ids a function of the grouping alone, so
-// two partitions that group alike compare equal element by element.
-StatusOr<Partition> MakePartition(const std::vector<int32_t>& labels) {
-  if (labels.empty()) return InvalidArgumentError("partition: no vertices");
-  Partition p;
-  p.cluster_of_vertex.resize(labels.size());
-  std::vector<int32_t> map;
-  for (size_t v = 0; v < labels.size(); ++v) {
-    const int32_t l = labels[v];
-    if (l < 0) {
-      return InvalidArgumentError("partition: vertex " + std::to_string(v) + ": negative label " +
-                                  std::to_string(l));
-    }
-    if (static_cast<size_t>(l) >= map.size()) map.resize(static_cast<size_t>(l) + 1, -1);
-    if (map[l] < 0) map[l] = p.num_clusters++;
-    p.cluster_of_vertex[v] = map[l];
-  }
-  return p;
-}
-
-StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition,
-                                             const CsrAdjacency& vertex_adjacency) {
-  if (vertex_adjacency.size() != partition.num_vertices()) {
-    return InvalidArgumentError("cluster adjacency: adjacency of " +
-                                std::to_string(vertex_adjacency.size()) + " vertices, partition of " +
-                                std::to_string(partition.num_vertices()));
-  }
-  RETURN_IF_ERROR(partition.Validate("cluster adjacency"));
-  const int k_count = partition.num_clusters;
-  std::vector<std::vector<int32_t>> rows(static_cast<size_t>(k_count));
-  for (int v = 0; v < partition.num_vertices(); ++v) {
-    const int32_t a = partition.cluster_of_vertex[v];
-    for (int32_t u : vertex_adjacency.of(v)) {
-      const int32_t b = partition.cluster_of_vertex[u];
-      if (a != b) rows[a].push_back(b);
-    }
-  }
-  CsrAdjacency adj;
-  adj.offsets.assign(static_cast<size_t>(k_count) + 1, 0);
-  for (int k = 0; k < k_count; ++k) {
-    std::sort(rows[k].begin(), rows[k].end());
-    rows[k].erase(std::unique(rows[k].begin(), rows[k].end()), rows[k].end());
-    adj.neighbours.insert(adj.neighbours.end(), rows[k].begin(), rows[k].end());
-    adj.offsets[k + 1] = static_cast<int32_t>(adj.neighbours.size());
-  }
-  return adj;
 }
 
 // Measured on the real residuals (no ridge term), so it is the error a coder
@@ -751,77 +678,6 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
   }
   // Refinement keeps every cluster non-empty; renumber in order of first vertex.
   return MakePartition(partition.cluster_of_vertex);
-}
-
-StatusOr<Partition> ReadPartitionFile(const std::string& path, int num_vertices) {
-  if (num_vertices <= 0) {
-    return InvalidArgumentError(path + ": num_vertices " + std::to_string(num_vertices) +
-                                " must be > 0");
-  }
-  // One pass over the bytes; line numbers count every line, blank or not,
-  // so they match what an editor shows.
-  ASSIGN_OR_RETURN(const auto bytes, ReadFileBytes(path));
-  const char* p = reinterpret_cast<const char*>(bytes.data());
-  const char* end = p + bytes.size();
-  std::vector<int32_t> labels;
-  labels.reserve(static_cast<size_t>(num_vertices));
-  int line = 0;
-  int first_blank = 0;  // a blank line is fine only if nothing follows it
-  while (p < end) {
-    ++line;
-    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
-    if (eol == nullptr) eol = end;
-    const char* b = p;
-    const char* e = eol;
-    while (b < e && (*b == ' ' || *b == '\t')) ++b;
-    while (e > b && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r')) --e;
-    p = eol < end ? eol + 1 : end;
-    if (b == e) {
-      if (first_blank == 0) first_blank = line;
-      continue;
-    }
-    const std::string where = path + ": line " + std::to_string(line);
-    if (first_blank != 0) {
-      return CorruptStreamError(path + ": line " + std::to_string(first_blank) +
-                                ": blank line before the end of the file");
-    }
-    int64_t value = 0;
-    const auto [next, ec] = std::from_chars(b, e, value);
-    if (ec != std::errc() || next != e) {
-      return CorruptStreamError(where + ": '" + std::string(b, e) + "' is not an integer cluster id");
-    }
-    if (value < 0) {
-      return CorruptStreamError(where + ": negative cluster id " + std::to_string(value));
-    }
-    if (value > std::numeric_limits<int32_t>::max() || value >= num_vertices) {
-      return CorruptStreamError(where + ": cluster id " + std::to_string(value) +
-                                " is not below the vertex count " + std::to_string(num_vertices));
-    }
-    if (static_cast<int>(labels.size()) == num_vertices) {
-      return CorruptStreamError(where + ": more ids than the " + std::to_string(num_vertices) +
-                                " vertices");
-    }
-    labels.push_back(static_cast<int32_t>(value));
-  }
-  if (static_cast<int>(labels.size()) != num_vertices) {
-    return CorruptStreamError(path + ": line " + std::to_string(labels.size() + 1) + ": file ends after " +
-                              std::to_string(labels.size()) + " ids, expected " +
-                              std::to_string(num_vertices) + " (one per vertex)");
-  }
-  auto partition = MakePartition(labels);
-  if (!partition.ok()) return partition.status().WithPrefix(path);
-  return partition;
-}
-
-Status WritePartitionFile(const Partition& partition, const std::string& path) {
-  RETURN_IF_ERROR(partition.Validate(path));
-  std::string text;
-  text.reserve(static_cast<size_t>(partition.num_vertices()) * 4);
-  for (int32_t k : partition.cluster_of_vertex) {
-    text += std::to_string(k);
-    text += '\n';
-  }
-  return WriteFileAtomic(path, text);
 }
 
 }  // namespace famc

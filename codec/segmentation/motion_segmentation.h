@@ -55,6 +55,7 @@
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/mesh/animation.h"
+#include "codec/mesh/partition.h"
 
 namespace famc {
 
@@ -83,22 +84,6 @@ struct SegmentationOptions {
   Status Validate() const;
 };
 
-// A cluster id per vertex. Invariant (Validate): num_clusters >= 1, every id
-// in [0, num_clusters), every cluster has at least one vertex.
-struct Partition {
-  int num_clusters = 0;
-  std::vector<int32_t> cluster_of_vertex;  // V entries
-
-  int num_vertices() const { return static_cast<int>(cluster_of_vertex.size()); }
-  // `what` names the partition in the message (a file, "segmentation").
-  Status Validate(const std::string& what) const;
-};
-
-// Partition from arbitrary non-negative labels: ids renumbered compactly
-// 0..K-1 in order of first occurrence (vertex order). Fails on an empty list
-// or a negative label (naming the vertex).
-StatusOr<Partition> MakePartition(const std::vector<int32_t>& labels);
-
 // Segments `animation` (F >= 1, V >= 1; triangles give the adjacency; none is
 // allowed only with target_clusters > 0). Target K larger than V -> V clusters.
 StatusOr<Partition> SegmentMotion(const Animation& animation, const SegmentationOptions& options);
@@ -106,25 +91,9 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const Segmentation
 StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency& vertex_adjacency,
                                   const SegmentationOptions& options);
 
-// Cluster adjacency: clusters a != b are neighbours iff some mesh edge joins
-// a vertex of a and a vertex of b. CSR over K clusters (adjacency.h layout).
-// Fails if the sizes of partition and adjacency differ.
-StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition,
-                                             const CsrAdjacency& vertex_adjacency);
-
 // The global affine-fit RMSE of a partition, relative to diag0 (the quantity
 // global_rmse bounds), with the same ridge. For tests and reports.
 StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& partition,
                                   double ridge = 1e-6);
-
-// The reference software's partition file: one cluster id per line, one line
-// per vertex (blank lines and a final newline are tolerated only at the end).
-// Ids may be any non-negative integers below the vertex count (so a
-// hostile id cannot make us allocate); they are renumbered compactly in order
-// of first vertex. Errors name the file and the line (wrong count,
-// non-integer, negative).
-StatusOr<Partition> ReadPartitionFile(const std::string& path, int num_vertices);
-// Writes the same format atomically (one id per line, '\n').
-Status WritePartitionFile(const Partition& partition, const std::string& path);
 
 }  // namespace famc

@@ -15,6 +15,8 @@
 #include "codec/pipeline/motion_coding.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "codec/residual/dct_coder.h"
+#include "codec/residual/lift_coder.h"
 #include "codec/residual/lift_decoder.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
@@ -71,9 +73,9 @@ TEST_CASE("famc: rigid parts leave residuals at the quantization noise level", "
   const Animation anim = testing::SmallPartsAnimation(3, 16, /*affine=*/false, &labels);
   auto partition = MakePartition(labels);
   REQUIRE(partition.ok());
-  FamcOptions options;
-  options.qCoord = 10;
-  auto out = EncodeFamc(anim, options, FamcResidualMode::kLift, EncodeInputs{.partition = &*partition});
+  const LiftOptions options{.qCoord = 10};
+  auto out = EncodeFamc(anim, FamcMotionOptions{}, *LiftCoderSpec::MakeEncoder(options), "lift",
+                        EncodeInputs{.partition = &*partition});
   REQUIRE(out.ok());
   const Chunk* residual = nullptr;
   for (const Chunk& c : out->chunks)
@@ -101,17 +103,19 @@ TEST_CASE("famc: a given partition of the wrong size is an error", "[pipeline]")
   Partition p;
   p.num_clusters = 1;
   p.cluster_of_vertex.assign(5, 0);
-  auto out = EncodeFamc(anim, FamcOptions{}, FamcResidualMode::kDct, EncodeInputs{.partition = &p});
+  auto out = EncodeFamc(anim, FamcMotionOptions{}, *DctCoderSpec::MakeEncoder({}), "dct",
+                        EncodeInputs{.partition = &p});
   REQUIRE_FALSE(out.ok());
   CHECK(out.status().message().find("partition") != std::string::npos);
 }
 
 TEST_CASE("famc: bad options name the field", "[pipeline]") {
-  FamcOptions o;
-  o.qAT = 2;
-  CHECK(o.Validate().message().find("qAT") != std::string::npos);
   auto coder = CoderRegistry::Builtin().Create("lift");
   REQUIRE(coder.ok());
+  // qAT is 0 (matched) or [4, 24]: one rule, from the table, for --set and Validate.
+  const Status two = (*coder)->Set("qAT", "2");
+  CHECK(two.message() == "coder 'lift': parameter 'qAT': value '2' is outside [4, 24] bits or 0 (matched)");
+  CHECK((*coder)->Set("qAT", "0").ok());
   CHECK_FALSE((*coder)->Set("qCoord", "40").ok());
   CHECK_FALSE((*coder)->Set("qDCT", "8").ok());  // a dct parameter
   CHECK((*coder)->Set("qCoord", "6").ok());
@@ -130,64 +134,8 @@ TEST_CASE("famc: one-frame animations code without a residual chunk", "[pipeline
   }
 }
 
-// Every byte flipped and every truncation, on the container (CRC) and inside
-// each chunk payload (bypassing the CRC, so the chunk decoders see it).
-TEST_CASE("famc: corrupt or truncated streams of every FAMC coder give errors, never crashes", "[pipeline]") {
-  const Animation anim = testing::SmallPartsAnimation(2, 8, true);
-  struct Case {
-    const char* name;
-    FamcResidualMode mode;
-    CoderParamValue rd;
-  };
-  for (const Case& k : {Case{"lift", FamcResidualMode::kLift, {"qCoord", "4"}},
-                        Case{"dct", FamcResidualMode::kDct, {"qDCT", "4"}},
-                        Case{"pca", FamcResidualMode::kPca, {"target_bpvf", "60"}},
-                        Case{"lift-opt", FamcResidualMode::kLiftOpt, {"target_bpvf", "60"}},
-                        Case{"ld", FamcResidualMode::kLd, {"qLD", "6"}}}) {
-    const char* name = k.name;
-    INFO(name);
-    auto coder = MakeFamc(name, {{"clusters", "2"}, k.rd});
-    auto enc = Encode(anim, *coder);
-    REQUIRE(enc.ok());
-    const std::vector<uint8_t>& bytes = enc->bytes;
-    for (size_t n = 0; n < bytes.size(); n += 7)
-      REQUIRE_FALSE(Decode(std::span<const uint8_t>(bytes.data(), n), "cut.famc").ok());
-
-    auto parsed = ParseStream(bytes, "mem.famc");
-    REQUIRE(parsed.ok());
-    const FamcResidualMode mode = k.mode;
-    size_t trials = 0, errors = 0;
-    for (size_t c = 0; c < parsed->chunks.size(); ++c) {
-      std::vector<uint8_t> payload(parsed->chunks[c].payload.begin(), parsed->chunks[c].payload.end());
-      ParsedStream s = *parsed;
-      // Sampled positions keep the loop cheap under ASan: every byte of the
-      // first 6 (the payloads' fixed fields), then about 12 spread over the rest.
-      const size_t stride = std::max<size_t>(1, payload.size() / 12);
-      auto next = [&](size_t n) { return n < 6 ? n + 1 : n + stride; };
-      for (size_t n = 0; n < payload.size(); n = next(n)) {  // truncations
-        s.chunks[c].payload = std::span<const uint8_t>(payload.data(), n);
-        auto d = DecodeFamc(s, mode);
-        ++trials;
-        if (!d.ok()) {
-          ++errors;
-          CHECK(d.status().code() == StatusCode::kCorruptStream);
-        }
-      }
-      for (size_t i = 0; i < payload.size(); i = next(i)) {  // byte flips
-        std::vector<uint8_t> bad = payload;
-        bad[i] ^= 0x5A;
-        s.chunks[c].payload = bad;
-        auto d = DecodeFamc(s, mode);
-        ++trials;
-        if (!d.ok()) ++errors;
-        else CHECK(d->positions().allFinite());
-      }
-    }
-    // Arithmetic-coded payloads can decode a flipped byte into another valid
-    // stream; truncations and most flips must be caught.
-    CHECK(errors > trials * 3 / 4);
-  }
-}
+// Truncated and corrupted streams of every coder: the conformance suite
+// (tests/conformance, one shared helper for every registered coder).
 
 // Raising the residual precision never raises the error and never lowers
 // the bytes, on the first 20 frames of Chicken (a subset: cheap under ASan).
@@ -262,23 +210,12 @@ TEST_CASE("famc: a partition given through Encode is the one the stream carries"
 }
 
 TEST_CASE("famc: qAT 0 is matched to the residual step, an explicit qAT is kept", "[pipeline]") {
-  FamcOptions o;
-  CHECK(o.qAT == 0);
-  o.qCoord = 4;
-  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 12);
-  o.qCoord = 8;
-  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 15);
-  o.qCoord = 20;
-  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 18);
-  o.qDCT = 2;
-  CHECK(EffectiveQat(o, FamcResidualMode::kDct) == 10);
-  o.qDCT = 6;
-  CHECK(EffectiveQat(o, FamcResidualMode::kDct) == 13);
-  o.qAT = 9;
-  CHECK(EffectiveQat(o, FamcResidualMode::kDct) == 9);
-  CHECK(EffectiveQat(o, FamcResidualMode::kLift) == 9);
-  o.qAT = 3;
-  CHECK_FALSE(o.Validate().ok());
+  CHECK(FamcMotionOptions{}.qAT == 0);
+  CHECK(LiftMatchedQat(4) == 12);
+  CHECK(LiftMatchedQat(8) == 15);
+  CHECK(LiftMatchedQat(20) == 18);
+  CHECK(DctMatchedQat(2) == 10);
+  CHECK(DctMatchedQat(6) == 13);
   // The affine chunk starts with the bits it was coded at (motion_coding.h).
   const Animation anim = testing::SmallPartsAnimation(2, 6, false);
   auto coder = MakeFamc("lift", {{"clusters", "2"}, {"qCoord", "8"}});
@@ -288,25 +225,27 @@ TEST_CASE("famc: qAT 0 is matched to the residual step, an explicit qAT is kept"
   REQUIRE(parsed.ok());
   for (const ParsedChunk& c : parsed->chunks)
     if (c.type == ChunkType::kAffine) CHECK(c.payload[0] == 15);
+  // An explicit qAT is what the stream carries, for every coder.
+  for (const char* name : {"lift", "dct"}) {
+    auto fixed = MakeFamc(name, {{"clusters", "2"}, {"qAT", "9"}});
+    auto e = Encode(anim, *fixed);
+    REQUIRE(e.ok());
+    auto p = ParseStream(e->bytes, "qat9.famc");
+    REQUIRE(p.ok());
+    for (const ParsedChunk& c : p->chunks)
+      if (c.type == ChunkType::kAffine) CHECK(c.payload[0] == 9);
+  }
 }
 
 TEST_CASE("famc: qWeights 0 is matched for dct and 16 for the other modes and an explicit one is kept", "[pipeline]") {
-  CHECK(FamcOptions{}.qWeights == 0);
-  struct Case {
-    FamcResidualMode mode;
-    int qDCT, qWeights, expected;
-  };
-  for (const Case& c : {Case{FamcResidualMode::kDct, 2, 0, 10}, Case{FamcResidualMode::kDct, 8, 0, 12},
-                        Case{FamcResidualMode::kLift, 8, 0, 16}, Case{FamcResidualMode::kPca, 8, 0, 16},
-                        Case{FamcResidualMode::kDct, 8, 14, 14}}) {
-    FamcOptions o;
-    o.qDCT = c.qDCT;
-    o.qWeights = c.qWeights;
-    CHECK(EffectiveQweights(o, c.mode) == c.expected);
-  }
-  FamcOptions bad;
-  bad.qWeights = 32;
-  CHECK_FALSE(bad.Validate().ok());
+  CHECK(FamcMotionOptions{}.qWeights == 0);
+  CHECK(DctMatchedQweights(2) == 10);
+  CHECK(DctMatchedQweights(8) == 12);
+  CHECK(LiftCoderSpec::MakeEncoder({})->MatchedQweights() == 16);
+  CHECK(DctCoderSpec::MakeEncoder({.qDCT = 8})->MatchedQweights() == 12);
+  auto dct = MakeFamc("dct", {});
+  CHECK_FALSE(dct->Set("qWeights", "32").ok());
+  CHECK(dct->Set("qWeights", "14").ok());
   // The weights chunk starts with the bits it was coded at (motion_coding.h).
   const Animation anim = testing::SmallPartsAnimation(2, 6, false);
   for (const auto& [coder, bits] : {std::pair<std::string, int>{"dct", 12}, {"lift", 16}}) {

@@ -1,3 +1,5 @@
+#include <string>
+
 #include <catch2/catch.hpp>
 
 #include "codec/pipeline/none_decoder.h"
@@ -13,9 +15,13 @@ namespace {
 // A test-only coder with one integer and one real parameter: none's chunks,
 // positions scaled by `scale` on both sides (so the closed loop only holds
 // when the decoder really received the recorded parameters).
+enum class FakeMode { kPlain = 0, kFancy = 3 };
 struct FakeOptions {
   int bits = 8;         // bits, [1, 16]
   double scale = 1.0;   // dimensionless, [0.125, 4]
+  bool flag = true;
+  FakeMode mode = FakeMode::kPlain;
+  std::string label = "x";
   Status Validate() const {
     if (bits == 13) return InvalidArgumentError("fake: bits must not be 13");
     return Status::Ok();
@@ -32,8 +38,12 @@ std::unique_ptr<Coder> MakeFakeCoder() {
   def.name = "fake";
   def.id = CoderId::kDct;
   def.summary = "test coder";
-  def.params = {{"bits", "bits", "quantization bits", 1, 16, &FakeOptions::bits},
-                {"scale", "", "position scale", 0.125, 4, &FakeOptions::scale}};
+  using O = FakeOptions;
+  def.params = {IntParam<O>("bits", "bits", "quantization bits", 1, 16, &O::bits),
+                RealParam<O>("scale", "", "position scale", 0.125, 4, &O::scale),
+                BoolParam<O>("flag", "a flag", &O::flag),
+                EnumParam<O>("mode", "a mode", {{"plain", 0}, {"fancy", 3}}, &O::mode),
+                StringParam<O>("label", "a label", &O::label)};
   def.encode = [](const Animation& a, const FakeOptions& o, const EncodeInputs&) -> StatusOr<EncoderOutput> {
     ASSIGN_OR_RETURN(EncoderOutput out, EncodeNone(a, NoneOptions{}));
     out.reconstruction = Scaled(std::move(out.reconstruction), o.scale);
@@ -77,7 +87,7 @@ TEST_CASE("registry: none has no parameters, so every --set key is unknown", "[p
 TEST_CASE("registry: unknown key lists the coder's keys, bad values name key and value", "[pipeline]") {
   const CoderRegistry r = TestRegistry();
   auto msg = [&](std::vector<CoderParamValue> s) { return r.Create("fake", s).status().message(); };
-  CHECK(msg({{"bitz", "3"}}) == "coder 'fake': unknown parameter 'bitz' (known parameters: bits, scale)");
+  CHECK(msg({{"bitz", "3"}}) == "coder 'fake': unknown parameter 'bitz' (known parameters: bits, scale, flag, mode, label)");
   CHECK(msg({{"bits", "abc"}}) ==
         "coder 'fake': parameter 'bits': value 'abc' is not an integer (allowed [1, 16] bits)");
   CHECK(msg({{"bits", "8.5"}}) ==
@@ -97,27 +107,53 @@ TEST_CASE("registry: parameter table reports units, defaults and ranges", "[pipe
   auto c = TestRegistry().Create("fake");
   REQUIRE(c.ok());
   const auto params = (*c)->Params();
-  REQUIRE(params.size() == 2);
+  REQUIRE(params.size() == 5);
   CHECK(params[0].key == "bits");
   CHECK(params[0].unit == "bits");
-  CHECK(params[0].integer);
-  CHECK(params[0].default_value == 8);
+  CHECK(params[0].kind == ParamKind::kInteger);
+  CHECK(params[0].default_value.number == 8);
   CHECK(params[0].min_value == 1);
   CHECK(params[0].max_value == 16);
-  CHECK_FALSE(params[1].integer);
-  CHECK(params[1].default_value == 1.0);
+  CHECK(params[1].kind == ParamKind::kReal);
+  CHECK(params[1].default_value.number == 1.0);
+  CHECK(params[2].kind == ParamKind::kBoolean);
+  CHECK(params[2].default_value.number == 1);
+  CHECK(params[3].AllowedText() == "plain (0), fancy (3)");
+  CHECK(params[4].default_value.text == "x");
+}
+
+TEST_CASE("registry: booleans, enumerations and strings parse by name and keep a numeric canonical form",
+          "[pipeline]") {
+  const CoderRegistry r = TestRegistry();
+  auto c = r.Create("fake", {{"flag", "false"}, {"mode", "fancy"}, {"label", "my-run_2"}});
+  REQUIRE(c.ok());
+  CHECK((*c)->Descriptor() == "fake:bits=8,scale=1,flag=0,mode=3,label=my-run_2");
+  auto again = r.FromDescriptor((*c)->Descriptor());
+  REQUIRE(again.ok());
+  CHECK((*again)->Descriptor() == (*c)->Descriptor());
+  // The numeric spelling parses too (descriptors of earlier streams).
+  auto numeric = r.Create("fake", {{"flag", "1"}, {"mode", "3"}});
+  REQUIRE(numeric.ok());
+  CHECK((*numeric)->Descriptor() == "fake:bits=8,scale=1,flag=1,mode=3,label=x");
+  auto msg = [&](std::vector<CoderParamValue> s) { return r.Create("fake", s).status().message(); };
+  CHECK(msg({{"flag", "yes"}}) == "coder 'fake': parameter 'flag': value 'yes' is not a boolean (allowed 0/1 (or "
+                                  "false/true))");
+  CHECK(msg({{"mode", "1"}}) ==
+        "coder 'fake': parameter 'mode': value '1' is not one of the values (allowed plain (0), fancy (3))");
+  CHECK(msg({{"label", "a,b"}}) ==
+        "coder 'fake': parameter 'label': value 'a,b' holds ',' or '=' (allowed any text without ',' or '=')");
 }
 
 TEST_CASE("registry: descriptor lists every parameter and parses back", "[pipeline]") {
   const CoderRegistry r = TestRegistry();
   auto c = r.Create("fake", {{"scale", "0.3"}});
   REQUIRE(c.ok());
-  CHECK((*c)->Descriptor() == "fake:bits=8,scale=0.3");
+  CHECK((*c)->Descriptor() == "fake:bits=8,scale=0.3,flag=1,mode=0,label=x");
   auto back = r.FromDescriptor((*c)->Descriptor());
   REQUIRE(back.ok());
-  CHECK((*back)->Descriptor() == "fake:bits=8,scale=0.3");
+  CHECK((*back)->Descriptor() == "fake:bits=8,scale=0.3,flag=1,mode=0,label=x");
   CHECK((*back)->Values() == (*c)->Values());
-  CHECK(r.FromDescriptor("fake").value()->Descriptor() == "fake:bits=8,scale=1");
+  CHECK(r.FromDescriptor("fake").value()->Descriptor() == "fake:bits=8,scale=1,flag=1,mode=0,label=x");
   CHECK(r.FromDescriptor("none").value()->Descriptor() == "none");
   CHECK_THAT(r.FromDescriptor("fake:bits").status().message(),
              Catch::Contains("'bits' is not of the form key=value"));
@@ -137,13 +173,13 @@ TEST_CASE("registry: the stream header carries the configuration to the decoder"
   const Animation a = famc::testing::MakeTestAnimation(3, 6);
   auto enc = Encode(a, **c);
   REQUIRE(enc.ok());
-  CHECK(enc->descriptor == "fake:bits=5,scale=0.25");
+  CHECK(enc->descriptor == "fake:bits=5,scale=0.25,flag=1,mode=0,label=x");
   auto dec = Decode(enc->bytes, "f.famc", r);
   REQUIRE(dec.ok());
   CHECK(dec->positions() == enc->reconstruction.positions());
   auto info = InspectStream(enc->bytes, "f.famc", r);
   REQUIRE(info.ok());
-  CHECK(info->descriptor == "fake:bits=5,scale=0.25");
+  CHECK(info->descriptor == "fake:bits=5,scale=0.25,flag=1,mode=0,label=x");
   // In the built-in registry id 1 is `dct`: the recorded name 'fake' does not
   // match it, a clear error.
   auto builtin = Decode(enc->bytes, "f.famc");

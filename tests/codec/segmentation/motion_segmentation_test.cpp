@@ -8,6 +8,7 @@
 
 #include "codec/io/obj_sequence.h"
 #include "codec/segmentation/affine_fit.h"
+#include "codec/io/partition_file.h"
 #include "codec/segmentation/motion_segmentation.h"
 #include "tests/codec/segmentation/synthetic_motion.h"
 

@@ -1,0 +1,61 @@
+#include "codec/residual/pca_coder.h"
+
+#include "codec/residual/pca_decoder.h"
+#include "codec/residual/pca_encoder.h"
+
+namespace famc {
+namespace {
+
+class PcaResidualCoder final : public RateTargetedResidualEncoder {
+ public:
+  explicit PcaResidualCoder(const PcaOptions& options) : RateTargetedResidualEncoder(PcaCoderSpec::kName, options) {}
+
+ private:
+  StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
+                                      bool, bool) const override {
+    const Partition& partition = *ctx.partition;
+    ASSIGN_OR_RETURN(PcaResidualEncoder encoder, PcaResidualEncoder::Create(candidate.residual,
+                                                                            partition.cluster_of_vertex,
+                                                                            partition.num_clusters));
+    if (budget_bytes < encoder.side_info_bytes())
+      return RateTargetedResult(BudgetShortfall{
+          budget_bytes, encoder.side_info_bytes(),
+          "pca residual: budget " + std::to_string(budget_bytes) + " bytes below the " +
+              std::to_string(encoder.side_info_bytes()) + " bytes its side information needs"});
+    PcaParams params;
+    params.budget_bytes = budget_bytes;
+    ASSIGN_OR_RETURN(ResidualEncoding encoding, encoder.Encode(params));
+    return RateTargetedResult(RateTargetedCoding{std::move(encoding), {}});
+  }
+};
+
+class PcaResidualDecoder final : public ResidualDecoder {
+ public:
+  StatusOr<SignalBlock> Decode(std::span<const uint8_t> payload, const ResidualContext& ctx, const std::string& where,
+                               const PartialDecode&) const override {
+    if (!ctx.partition) return InternalError(where + ": pca needs the motion partition");
+    return DecodePcaResidual(payload, ctx.num_frames - 1, 3 * ctx.num_vertices, ctx.partition->cluster_of_vertex,
+                             ctx.partition->num_clusters, where);
+  }
+};
+
+}  // namespace
+
+std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() {
+  std::vector<ParamField<PcaOptions>> out;
+  for (auto& f : RateTargetParams())
+    out.push_back(Rebase<PcaOptions, RateTargetOptions>(std::move(f), [](PcaOptions& o) -> RateTargetOptions& {
+      return o;
+    }));
+  return out;
+}
+
+std::unique_ptr<ResidualEncoder> PcaCoderSpec::MakeEncoder(const Options& options) {
+  return std::make_unique<PcaResidualCoder>(options);
+}
+
+std::unique_ptr<ResidualDecoder> PcaCoderSpec::MakeDecoder(const Options&) {
+  return std::make_unique<PcaResidualDecoder>();
+}
+
+}  // namespace famc

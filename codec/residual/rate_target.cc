@@ -1,0 +1,127 @@
+#include "codec/residual/rate_target.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "codec/residual/residual_quantizer.h"
+
+namespace famc {
+
+Status RateTargetOptions::Validate() const {
+  if (target_kbps > 0 && target_bpvf > 0)
+    return InvalidArgumentError("famc options: target_kbps = " + std::to_string(target_kbps) +
+                                " and target_bpvf = " + std::to_string(target_bpvf) +
+                                " are both set; give one rate target");
+  return Status::Ok();
+}
+
+std::vector<ParamField<RateTargetOptions>> RateTargetParams() {
+  using O = RateTargetOptions;
+  return {RealParam<O>("target_kbps", "kbps",
+                       "rate target without frame 0 at 25 fps, 1024-bit kilobits (0: use target_bpvf)", 0,
+                       kMaxTargetKbps, &O::target_kbps),
+          RealParam<O>("target_bpvf", "bpvf", "rate target without frame 0 (0 and target_kbps 0: 2 bpvf)", 0,
+                       kMaxTargetBpvf, &O::target_bpvf)};
+}
+
+double TargetBytes(const RateTargetOptions& target, int num_vertices, int num_frames) {
+  if (target.target_kbps > 0) return target.target_kbps * 1024.0 * num_frames / (8.0 * kTargetFps);
+  const double bpvf = target.target_bpvf > 0 ? target.target_bpvf : kDefaultTargetBpvf;
+  return bpvf * num_vertices * static_cast<double>(num_frames) / 8.0;
+}
+
+int MatchedQatForError(double residual_range, double rms_error) {
+  if (!(residual_range > 0) || !(rms_error > 0)) return 18;  // nothing left to match: finest
+  const double q = std::log2(residual_range / (rms_error * std::sqrt(12.0)));
+  return std::clamp(static_cast<int>(std::lround(q)) + 7, 12, 18);
+}
+
+std::pair<double, double> RangeAndError(const SignalBlock& residual, const SignalBlock& reconstruction) {
+  double range = 0;
+  for (int j = 0; j < 3; ++j) {
+    const StridedValues v = ComponentValues(residual, j);
+    double lo = v[0], hi = v[0];
+    for (size_t i = 1; i < v.count; ++i) {
+      lo = std::min(lo, v[i]);
+      hi = std::max(hi, v[i]);
+    }
+    range += (hi - lo) / 3.0;
+  }
+  const double mse = (reconstruction - residual).squaredNorm() / static_cast<double>(residual.size());
+  return {range, std::sqrt(mse)};
+}
+
+std::variant<int64_t, BudgetShortfall> RateTargetedResidualEncoder::Budget(const ResidualContext& ctx,
+                                                                         const MotionCandidate& candidate) const {
+  const int v_count = ctx.num_vertices, f_count = ctx.num_frames;
+  const double target = TargetBytes(target_, v_count, f_count);
+  const double side = static_cast<double>(candidate.side_bytes);
+  const double budget = std::floor(target - side);
+  if (budget >= 1) return static_cast<int64_t>(budget);
+  const double kbps_per_byte = 8.0 * kTargetFps / (1024.0 * f_count);
+  const double bpvf_per_byte = 8.0 / (static_cast<double>(v_count) * f_count);
+  BudgetShortfall s;
+  s.budget_bytes = static_cast<int64_t>(budget);
+  s.needed_bytes = candidate.side_bytes;
+  s.message = coder_name_ + ": target " + std::to_string(target * kbps_per_byte) + " kbps (" +
+              std::to_string(target * bpvf_per_byte) + " bpvf, " + std::to_string(static_cast<int64_t>(target)) +
+              " bytes without frame 0) leaves nothing for the residual: the side information (header, global "
+              "motion, partition, affine at qAT=" +
+              std::to_string(candidate.qat) + ", weights) alone is " + std::to_string(static_cast<int64_t>(side)) +
+              " bytes (" + std::to_string(side * kbps_per_byte) + " kbps); raise the target or lower clusters/qAT";
+  return s;
+}
+
+StatusOr<RateTargetedResult> RateTargetedResidualEncoder::Attempt(MotionCandidate& candidate,
+                                                                  const ResidualContext& ctx, bool may_preview,
+                                                                  bool consume) const {
+  auto budget = Budget(ctx, candidate);
+  if (auto* s = std::get_if<BudgetShortfall>(&budget)) return RateTargetedResult(std::move(*s));
+  return CodeAt(candidate, ctx, std::get<int64_t>(budget), may_preview, consume);
+}
+
+StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualContext& ctx, int qat_option,
+                                                             MotionCandidates& motion) const {
+  RETURN_IF_ERROR(target_.Validate());
+  const auto done = [](int qat, RateTargetedCoding&& c) { return ResidualChoice{qat, std::move(c.encoding)}; };
+  if (qat_option != 0 || ctx.num_frames == 1) {
+    const int qat = qat_option != 0 ? qat_option : kProbeQat;
+    ASSIGN_OR_RETURN(MotionCandidate * c, motion.At(qat));
+    if (ctx.num_frames == 1) return ResidualChoice{qat, {}};
+    ASSIGN_OR_RETURN(RateTargetedResult r, Attempt(*c, ctx, /*may_preview=*/false, /*consume=*/true));
+    if (auto* s = std::get_if<BudgetShortfall>(&r)) return InvalidArgumentError(s->message);
+    return done(qat, std::get<RateTargetedCoding>(std::move(r)));
+  }
+  // 1. The probe, coarser while its side information does not fit.
+  int probe = kProbeQat;
+  ASSIGN_OR_RETURN(MotionCandidate * probe_motion, motion.At(probe));
+  ASSIGN_OR_RETURN(RateTargetedResult best, Attempt(*probe_motion, ctx, Previews(), /*consume=*/false));
+  while (std::holds_alternative<BudgetShortfall>(best) && probe - 2 >= kMinProbeQat) {
+    motion.Discard(probe);
+    probe -= 2;
+    ASSIGN_OR_RETURN(probe_motion, motion.At(probe));
+    ASSIGN_OR_RETURN(best, Attempt(*probe_motion, ctx, /*may_preview=*/false, /*consume=*/false));
+  }
+  if (auto* s = std::get_if<BudgetShortfall>(&best)) return InvalidArgumentError(s->message);
+  RateTargetedCoding& probe_coding = std::get<RateTargetedCoding>(best);
+  if (probe != kProbeQat) return done(probe, std::move(probe_coding));
+  // 2. The matched qAT, or the finest below it that the target pays for.
+  const auto [range, error] = RangeAndError(probe_motion->residual, probe_coding.encoding.reconstruction);
+  for (int qat = MatchedQatForError(range, error); qat > probe; --qat) {
+    ASSIGN_OR_RETURN(MotionCandidate * c, motion.At(qat));
+    ASSIGN_OR_RETURN(RateTargetedResult matched, Attempt(*c, ctx, /*may_preview=*/false, /*consume=*/true));
+    if (auto* coded = std::get_if<RateTargetedCoding>(&matched)) {
+      motion.Discard(probe);
+      return done(qat, std::move(*coded));
+    }
+    motion.Discard(qat);
+  }
+  // 3. The probe stands.
+  if (probe_coding.finish) {
+    ASSIGN_OR_RETURN(ResidualEncoding finished, probe_coding.finish());
+    return ResidualChoice{probe, std::move(finished)};
+  }
+  return done(probe, std::move(probe_coding));
+}
+
+}  // namespace famc

@@ -1,0 +1,17 @@
+#include "codec/residual/residual_coder.h"
+
+namespace famc {
+
+StatusOr<ResidualChoice> QuantizedResidualEncoder::Encode(const ResidualContext& ctx, int qat_option,
+                                                          MotionCandidates& motion) const {
+  const int qat = qat_option != 0 ? qat_option : MatchedQat();
+  ASSIGN_OR_RETURN(MotionCandidate * candidate, motion.At(qat));
+  ResidualChoice choice;
+  choice.qat = qat;
+  if (ctx.num_frames > 1) {
+    ASSIGN_OR_RETURN(choice.encoding, EncodeBlock(candidate->residual, ctx));
+  }
+  return choice;
+}
+
+}  // namespace famc
