@@ -1,12 +1,13 @@
 // The kernels of the shared-topology search (SharedTopologySearch and what
-// it calls), compiled once per instruction set by surface_distance.cc, each
-// time inside its own namespace: with FAMC_SURFACE_AVX2 defined, packs are
-// four doubles (AVX2, in a region compiled for it); else two (SSE2, which
-// every x86-64 has; plain scalars elsewhere). Every lane does the same IEEE
-// operations in the same order whatever the width (no fused multiply-add:
-// FMA is not enabled), so every path gives the same bits; a test checks it.
-// Needs, from the includer: kBlock, kNumCoefficients (the flat layout of a
-// candidate's functions), FrameTriangle, PrepareFrame, SpatialOrder,
+// it calls), compiled once per instruction set by shared_topology_search.cc,
+// each time inside its own namespace: with FAMC_SURFACE_AVX2 defined, packs
+// are four doubles (AVX2, in a region compiled for it); else two (SSE2,
+// which every x86-64 has; plain scalars elsewhere). Every lane does the same
+// IEEE operations in the same order whatever the width (no fused
+// multiply-add: FMA is not enabled), so every path gives the same bits; a
+// test checks it.
+// Needs, from the includer: kInf, kBlock, kNumCoefficients (the flat layout
+// of a candidate's functions), FrameTriangle, PrepareFrame, SpatialOrder,
 // ForEachTriangleUvCompact, Accumulator. Not a header: no include guard.
 //
 // (Written with intrinsics because GCC does not if-convert these min/max
@@ -326,10 +327,9 @@ class BoxColumns {
   std::array<std::vector<double>, 6> col_;  // lo x, y, z, hi x, y, z
 };
 
-// The shared-topology search of the header (SampledDistanceToSurface), for
-// both directions of a frame pair at once: one grid over the union of each
-// triangle's boxes in the two frames, one query per triangle whose list
-// serves both directions.
+// The search of shared_topology_search.h, for both directions of a frame
+// pair at once: one grid over the union of each triangle's boxes in the two
+// frames, one query per triangle whose list serves both directions.
 //
 // One instance per thread (ForThisThread) keeps its buffers from one call to
 // the next: the per-frame arrays are megabytes on real meshes, and fresh

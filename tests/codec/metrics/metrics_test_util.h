@@ -10,6 +10,7 @@
 
 #include "codec/mesh/animation.h"
 #include "codec/metrics/surface_distance.h"
+#include "codec/metrics/triangle_geometry.h"
 
 namespace famc::testing {
 

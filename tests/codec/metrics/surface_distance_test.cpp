@@ -7,6 +7,8 @@
 
 #include "codec/io/animation_io.h"
 #include "codec/metrics/surface_distance.h"
+#include "codec/metrics/triangle_geometry.h"
+#include "codec/metrics/triangle_index.h"
 #include "tests/codec/metrics/metrics_test_util.h"
 
 using namespace famc;
