@@ -4,7 +4,7 @@
 
 #include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
-#include "bench/runner/sweep.h"
+#include "bench/runner/merge.h"
 
 namespace famc::cli {
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <tuple>
 
 #include "codec/core/file_io.h"
@@ -410,6 +411,27 @@ void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
   };
   std::stable_sort(points->begin(), points->end(),
                    [&](const PointResult& a, const PointResult& b) { return key(a) < key(b); });
+}
+
+std::string PointIdentity(const std::string& sequence, const std::string& descriptor) {
+  return sequence + "\n" + descriptor;
+}
+
+std::vector<SequenceResult> UsedSequences(const SweepConfig& config,
+                                          const std::map<std::string, SequenceResult>& known,
+                                          const std::vector<PointResult>& points) {
+  std::set<std::string> used;
+  for (const PointResult& p : points) used.insert(p.sequence);
+  std::vector<SequenceResult> out;
+  for (const SequenceSpec& s : config.sequences) {
+    auto it = known.find(s.name);
+    if (used.erase(s.name) && it != known.end()) out.push_back(it->second);
+  }
+  for (const std::string& name : used) {  // not in the config (a forced merge): by name
+    auto it = known.find(name);
+    if (it != known.end()) out.push_back(it->second);
+  }
+  return out;
 }
 
 }  // namespace famc

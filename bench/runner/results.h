@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -78,7 +79,7 @@ struct SequenceResult {
   std::string path;  // SequenceSpec::path ("" when given by data name)
   std::optional<std::pair<int, int>> frames;  // [first, end) as configured; nullopt = all
   // SHA-256 of the frames used: F x V x 3 float64 little-endian positions,
-  // then T x 3 int32 little-endian triangles (InputSha256 in sweep.h).
+  // then T x 3 int32 little-endian triangles (InputSha256 in sequence_input.h).
   std::string input_sha256;
   AnimationFacts facts;  // of the frames used (facts.source = the file read)
 };
@@ -112,5 +113,16 @@ bool SameFigures(const PointResult& a, const PointResult& b);
 // `config` (a forced merge of different configs) go after the others,
 // ordered by sequence, label, descriptor.
 void SortPoints(const SweepConfig& config, std::vector<PointResult>* points);
+
+// The key of a point's identity (sequence, descriptor), for sets and maps:
+// equal exactly when both parts are.
+std::string PointIdentity(const std::string& sequence, const std::string& descriptor);
+
+// The entries of `known` (by name) of the sequences that `points` use: in
+// `config` sequence order, then those not in `config` (a forced merge) by
+// name. Used names missing from `known` are left out.
+std::vector<SequenceResult> UsedSequences(const SweepConfig& config,
+                                          const std::map<std::string, SequenceResult>& known,
+                                          const std::vector<PointResult>& points);
 
 }  // namespace famc

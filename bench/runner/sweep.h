@@ -1,7 +1,8 @@
 // The experiment runner (DESIGN.md §10, issue 5 §1-3): a config's points,
-// each run as Encode -> bytes -> Decode(bytes) -> ComputeDistortion(input,
-// decoded) + ComputeRate, written to a results file (results.h) after every
-// finished point; and the merge of shard outputs.
+// each run by RunPoint (point_runner.h: Encode -> bytes -> Decode(bytes) ->
+// ComputeDistortion(input, decoded) + ComputeRate) on a pool of worker
+// threads, written to a results file (results.h) after every finished point.
+// Shard outputs are combined by MergeResultsFiles (merge.h).
 //
 // Guarantees:
 //  - The output is rewritten atomically after each point, sorted in results
@@ -21,12 +22,9 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
-#include <vector>
 
 #include "bench/runner/config.h"
-#include "bench/runner/results.h"
 #include "codec/core/status.h"
-#include "codec/mesh/animation.h"
 
 namespace famc {
 
@@ -73,31 +71,5 @@ Status ParseShard(const std::string& text, int* index, int* count);
 bool GlobMatch(const std::string& pattern, const std::string& text);
 // "SEQ/LABEL" filter; "" matches everything. Precondition: a valid filter.
 bool MatchFilter(const std::string& filter, const std::string& sequence, const std::string& label);
-
-// SHA-256 of F x V x 3 float64 little-endian positions (frame-major, Animation
-// layout), then T x 3 int32 little-endian triangles: the input_sha256 of a sequence.
-std::string InputSha256(const Animation& animation);
-
-// The file or folder of a sequence: `path` as given, or for a `data` name the
-// folder <data_dir>/<data>, or the only .md2/.pc2/.mdd file in it when the
-// folder holds no .obj files (faerie/faerie.md2).
-StatusOr<std::string> ResolveSequencePath(const SequenceSpec& spec, const std::string& data_dir);
-
-struct MergeOptions {
-  std::vector<std::string> inputs;  // results files, >= 1
-  std::string output_path;          // the merged results file
-  // Merge even if config_sha256, git_commit or git_dirty differ (each input
-  // is recorded in provenance.merged_from either way).
-  bool force = false;
-  Status Validate() const;
-};
-
-// Reads every input, checks they agree (config_sha256, git_commit, git_dirty;
-// errors name both files and the field), unions sequences (same name must
-// have the same input_sha256) and points (a point in two files must have the
-// same figures), sorts them, sets provenance.shard = "merged" and writes the
-// output atomically. Returns the merged results.
-StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options,
-                                        const CoderRegistry& registry = CoderRegistry::Builtin());
 
 }  // namespace famc

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "bench/runner/merge.h"
 #include "bench/runner/sha256.h"
 #include "bench/runner/sweep.h"
 #include "codec/core/file_io.h"

@@ -1,0 +1,31 @@
+// The merge of results files (DESIGN.md §10), e.g. the shard outputs of one
+// sweep (sweep.h), into one results file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bench/runner/results.h"
+#include "codec/core/status.h"
+#include "codec/pipeline/registry.h"
+
+namespace famc {
+
+struct MergeOptions {
+  std::vector<std::string> inputs;  // results files, >= 1
+  std::string output_path;          // the merged results file
+  // Merge even if config_sha256, git_commit or git_dirty differ (each input
+  // is recorded in provenance.merged_from either way).
+  bool force = false;
+  Status Validate() const;
+};
+
+// Reads every input, checks they agree (config_sha256, git_commit, git_dirty;
+// errors name both files and the field), unions sequences (same name must
+// have the same input_sha256) and points (a point in two files must have the
+// same figures), sorts them, sets provenance.shard = "merged" and writes the
+// output atomically. Returns the merged results.
+StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options,
+                                        const CoderRegistry& registry = CoderRegistry::Builtin());
+
+}  // namespace famc

@@ -1,0 +1,94 @@
+#include "bench/runner/point_runner.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "codec/metrics/distortion.h"
+#include "codec/metrics/rate.h"
+#include "codec/pipeline/pipeline.h"
+
+namespace famc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Process-wide: with --jobs > 1 the points running together share the figure.
+uint64_t PeakRssBytes() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return static_cast<uint64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+}  // namespace
+
+StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input, const SweepConfig& config,
+                               const CoderRegistry& registry) {
+  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.Create(plan.coder, plan.settings));
+  DistortionOptions distortion_options;
+  distortion_options.surface = config.metrics.surface;
+  distortion_options.surface_step_fraction = config.metrics.surface_step;
+  RateOptions rate_options;
+  rate_options.fps = config.fps;
+
+  PointResult point;
+  point.sequence = plan.sequence;
+  point.label = plan.label;
+  point.coder = plan.coder;
+  point.descriptor = coder->Descriptor();
+  for (const CoderParamValue& v : coder->Values()) point.params.emplace_back(v.key, std::stod(v.value));
+  point.swept = plan.swept;
+
+  const int warmup = config.repetitions > 1 ? 1 : 0;
+  std::vector<double> encode_s, decode_s, metrics_s;
+  std::vector<std::string> stage_names;
+  std::vector<std::vector<double>> stage_s;
+  std::vector<uint8_t> first_bytes;
+  const std::string stream_name = plan.sequence + "/" + point.descriptor;
+  for (int run = 0; run < warmup + config.repetitions; ++run) {
+    auto t0 = Clock::now();
+    ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(input, *coder));
+    const double encode_seconds = Since(t0);
+    t0 = Clock::now();
+    ASSIGN_OR_RETURN(const Animation decoded, Decode(encoded.bytes, stream_name, registry));
+    const double decode_seconds = Since(t0);
+    t0 = Clock::now();
+    ASSIGN_OR_RETURN(point.distortion, ComputeDistortion(input, decoded, distortion_options));
+    ASSIGN_OR_RETURN(point.rate, ComputeRate(encoded.stream_bytes, input.num_vertices(), input.num_frames(),
+                                             rate_options));
+    const double metrics_seconds = Since(t0);
+    // Repetitions time the same work: a coder whose stream changes between
+    // runs would make the figures depend on the repetition count.
+    if (run == 0) first_bytes = encoded.bytes;
+    else if (encoded.bytes != first_bytes)
+      return InternalError(stream_name + ": the stream differs between repetitions (non-deterministic encoder)");
+    if (run < warmup) continue;
+    encode_s.push_back(encode_seconds);
+    decode_s.push_back(decode_seconds);
+    metrics_s.push_back(metrics_seconds);
+    for (const StageTime& st : encoded.stages) {
+      size_t k = 0;
+      while (k < stage_names.size() && stage_names[k] != st.name) ++k;
+      if (k == stage_names.size()) {
+        stage_names.push_back(st.name);
+        stage_s.emplace_back();
+      }
+      stage_s[k].push_back(st.seconds);
+    }
+  }
+  point.timings.repetitions = config.repetitions;
+  point.timings.encode_seconds = Pool(encode_s);
+  point.timings.decode_seconds = Pool(decode_s);
+  point.timings.metrics_seconds = Pool(metrics_s);
+  for (size_t k = 0; k < stage_names.size(); ++k) point.timings.stages.push_back({stage_names[k], Pool(stage_s[k])});
+  point.peak_rss_bytes = PeakRssBytes();
+  return point;
+}
+
+}  // namespace famc
