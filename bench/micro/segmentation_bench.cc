@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/micro/synthetic_motion.h"
 #include "codec/io/animation_io.h"
 #include "codec/segmentation/motion_segmentation.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
 
 namespace {
 

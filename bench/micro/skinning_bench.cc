@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "bench/micro/synthetic_motion.h"
 #include "codec/io/animation_io.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/segmentation/motion_segmentation.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 #include "codec/skinning/skinning_weights.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
 
 namespace {
 

@@ -7,9 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
 #include "codec/mesh/animation.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
 
 namespace famc::testing {
 

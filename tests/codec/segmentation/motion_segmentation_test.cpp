@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
 #include "codec/segmentation/affine_fit.h"
 #include "codec/segmentation/motion_segmentation.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
 
 using namespace famc;
 

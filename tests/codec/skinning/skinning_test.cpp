@@ -6,13 +6,13 @@
 #include <random>
 #include <vector>
 
+#include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/segmentation/motion_segmentation.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 #include "codec/skinning/skinning_weights.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
 
 using namespace famc;
 

@@ -1,10 +1,13 @@
-// Test-only synthetic animations for the motion-model tests (segmentation and
-// skinning): a closed tube along x whose vertices belong to parts that move
-// with their own rigid or affine transforms, or blend two bones (linear blend
-// skinning). Deterministic (fixed formulas, no random engine state shared).
+// Synthetic animations for the motion-model micro-benchmarks and tests
+// (segmentation, skinning, the FAMC coder): a closed tube along x whose
+// vertices belong to parts that move with their own rigid or affine
+// transforms, or blend two bones (linear blend skinning), and the score of a
+// partition against the generating parts. Deterministic (fixed formulas, no
+// random engine state shared). Header-only: no library links it.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -76,15 +79,22 @@ inline Animation BuildAnimation(const std::vector<Eigen::Vector3d>& points,
   return anim;
 }
 
+// An animation of `frames` frames over the triangles of `tube` (positions
+// still to be set), its frame-0 positions in *points, and a 0 label per vertex.
+inline Animation TubeAnimation(const Tube& tube, int frames, std::vector<Eigen::Vector3d>* points,
+                               std::vector<int32_t>* labels) {
+  std::vector<Eigen::Vector3i> triangles;
+  MakeTube(tube, points, &triangles);
+  labels->assign(points->size(), 0);
+  return BuildAnimation(*points, triangles, frames);
+}
+
 // Parts of equal length along x moving with PartTransform: hard assignment.
 // `labels` receives the generating part of every vertex.
 inline Animation PiecewiseAffineTube(const Tube& tube, int parts, int frames, bool affine,
                                      std::vector<int32_t>* labels) {
   std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3i> triangles;
-  MakeTube(tube, &points, &triangles);
-  Animation anim = BuildAnimation(points, triangles, frames);
-  labels->assign(points.size(), 0);
+  Animation anim = TubeAnimation(tube, frames, &points, labels);
   for (size_t v = 0; v < points.size(); ++v) {
     const int ring = static_cast<int>(v) / tube.around;
     (*labels)[v] = std::min(parts - 1, ring * parts / tube.along);
@@ -106,10 +116,7 @@ inline Animation PiecewiseAffineTube(const Tube& tube, int parts, int frames, bo
 inline Animation BlendedTube(const Tube& tube, int frames, double blend,
                              std::vector<int32_t>* labels) {
   std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3i> triangles;
-  MakeTube(tube, &points, &triangles);
-  Animation anim = BuildAnimation(points, triangles, frames);
-  labels->assign(points.size(), 0);
+  Animation anim = TubeAnimation(tube, frames, &points, labels);
   const double mid = 0.5 * tube.length;
   const double half = 0.5 * blend * tube.length;
   for (int t = 0; t < frames; ++t) {
