@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
 #include "codec/segmentation/affine_fit.h"
 #include "codec/io/partition_file.h"
 #include "codec/segmentation/motion_segmentation.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
 
 using namespace famc;
 
