@@ -1,6 +1,6 @@
 #include "codec/baselines/o3dgc_decoder.h"
 
-#include "codec/baselines/quant_zstd_shared.h"
+#include "codec/baselines/quant_grid.h"
 #include "codec/core/byte_io.h"
 
 namespace famc {

@@ -1,6 +1,6 @@
 #include "codec/baselines/o3dgc_encoder.h"
 
-#include "codec/baselines/quant_zstd_shared.h"
+#include "codec/baselines/quant_grid.h"
 #include "codec/core/byte_io.h"
 #include "codec/keyframe/connectivity_coder.h"
 

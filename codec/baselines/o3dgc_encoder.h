@@ -8,7 +8,7 @@
 namespace famc {
 
 // Quantizes every coordinate to options.q bits on the grid of the whole
-// sequence's bounding box (QuantGrid, the same grid as quant-zstd), codes
+// sequence's bounding box (QuantGrid of quant_grid.h, as quant-zstd), codes
 // frame 0's indices on their own and the 5/3 lifting coefficients of every
 // vertex coordinate's trajectory k_t − k_0 (t = 1..F−1), and writes the three
 // payloads of o3dgc_shared.h. The reconstruction is the grid value of every

@@ -7,9 +7,10 @@
 //      to q bits: k = (x − min_d)·(2^q − 1)/(max_d − min_d) rounded.
 //      Here the dimensions are the axes x, y, z and the range is the whole
 //      sequence's bounding box (Open3DGC's "max per separate dimension"),
-//      i.e. exactly QuantGrid of quant-zstd: at equal q both coders decode
-//      the same positions, so they compare on bytes alone. (Open3DGC sends
-//      min/max as float32; we send the f64 box, 48 bytes.)
+//      i.e. exactly quant-zstd's grid (QuantGrid, quant_grid.h): at equal
+//      q both coders decode the same positions, so they compare on bytes
+//      alone. (Open3DGC sends min/max as float32; we send the f64 box, 48
+//      bytes.)
 //   2. An integer 5/3 (LeGall) lifting along the vector index (time here),
 //      one signal per vertex coordinate: predict odd samples from the mean of
 //      their two even neighbours, update evens by a quarter of the two

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "codec/baselines/quant_grid.h"
 #include "codec/core/byte_io.h"
 
 namespace famc {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "codec/baselines/quant_grid.h"
 #include "codec/core/byte_io.h"
 #include "codec/keyframe/connectivity_coder.h"
 

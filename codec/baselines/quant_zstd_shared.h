@@ -1,9 +1,10 @@
 // The `quant-zstd` baseline (issue 6): what a pragmatic engineer does first.
 //
 // Positions are quantized to `q` bits per axis on ONE uniform grid spanning
-// the bounding box of the whole sequence (all frames), so a decoded
-// coordinate is min_c + k·step_c with step_c = (max_c − min_c)/(2^q − 1) and
-// the error per coordinate is at most step_c / 2. Frame 0's grid indices are
+// the bounding box of the whole sequence (all frames; QuantGrid of
+// quant_grid.h, shared with o3dgc), so a decoded coordinate is
+// min_c + k·step_c with step_c = (max_c − min_c)/(2^q − 1) and the error per
+// coordinate is at most step_c / 2. Frame 0's grid indices are
 // differenced along the vertex order; frames 1..F−1 are per-vertex temporal
 // differences k_t(v) − k_{t−1}(v). Both are zig-zag mapped and compressed
 // with libzstd (ZSTD_compress at `level`).
@@ -24,8 +25,9 @@
 // Chunks (rate categories in brackets, stream_ids.h):
 //   kConnectivity [frame0]  codec/keyframe/connectivity_coder.h
 //   kFrame0       [frame0]  6 x f64: the grid box min_x min_y min_z max_x
-//                           max_y max_z (side info every frame needs, sent
-//                           once here), then a plane block of 1 row:
+//                           max_y max_z (quant_grid.h WriteGridBox; side
+//                           info every frame needs, sent once here), then a
+//                           plane block of 1 row:
 //                           zigzag(k_0(v) − k_0(v−1)), k_0(−1) = 0
 //   kResidual     [residual] a plane block of F−1 rows:
 //                           zigzag(k_t(v) − k_{t−1}(v)), t = 1..F−1
@@ -38,17 +40,12 @@
 //   `order`.
 #pragma once
 
-#include <Eigen/Core>
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "codec/core/byte_io.h"
 #include "codec/core/status.h"
-#include "codec/mesh/animation.h"
 
 namespace famc {
 
@@ -62,43 +59,6 @@ struct QuantZstdOptions {
   int level = 19;  // zstd compression level (ZSTD_compress), [1, 22]
   Status Validate() const;
 };
-
-// The uniform grid of one stream: box of the whole sequence, 2^bits levels
-// per axis. Encoder and decoder dequantize with the same function, so the
-// encoder's reconstruction is the decoder's output bit for bit.
-struct QuantGrid {
-  Eigen::Vector3d min = Eigen::Vector3d::Zero();  // box corner, same unit as positions
-  Eigen::Vector3d max = Eigen::Vector3d::Zero();
-  int bits = 10;                                  // q
-
-  int64_t MaxIndex() const { return (int64_t{1} << bits) - 1; }
-  // Grid spacing along axis c (0 for a flat axis).
-  double Step(int c) const { return (max[c] - min[c]) / static_cast<double>(MaxIndex()); }
-  double Dequantize(int c, int64_t k) const { return min[c] + static_cast<double>(k) * Step(c); }
-  // Nearest grid index of coordinate x along axis c, clamped to [0, MaxIndex()]
-  // (0 on a flat axis).
-  int64_t Quantize(int c, double x) const {
-    const double step = Step(c);
-    return step > 0 ? std::clamp<int64_t>(std::llround((x - min[c]) / step), 0, MaxIndex()) : 0;
-  }
-};
-
-// The grid of a whole sequence: its bounding box at `bits` levels per axis.
-// kInvalidArgument "<coder>: the sequence's bounding box along axis c is not
-// finite" when an extent overflows. Used by quant-zstd and o3dgc, which
-// share this grid.
-StatusOr<QuantGrid> SequenceGrid(const Animation& animation, int bits, const std::string& coder);
-// Every coordinate's grid index, k[(f·V + v)·3 + c] (the Animation's layout),
-// into `indices`; returns the reconstruction (grid values, the input's
-// triangles and metadata): exactly what the decoders rebuild from the indices.
-Animation QuantizeToGrid(const Animation& animation, const QuantGrid& grid,
-                         std::vector<int64_t>* indices);
-// The grid's box as 6 x f64 LE: min_x min_y min_z max_x max_y max_z.
-void WriteGridBox(const QuantGrid& grid, ByteWriter* writer);
-// Reads WriteGridBox's 48 bytes into a grid of `bits` levels; kCorruptStream
-// (through `reader`, so the message names its chunk and byte) unless every
-// axis is a finite interval with a finite step.
-StatusOr<QuantGrid> ReadGridBox(ByteReader* reader, int bits);
 
 // Value order inside a plane block (see the layout above).
 enum class PlaneOrder : uint8_t { kFrameMajor = 0, kVertexMajor = 1 };
