@@ -1,6 +1,7 @@
 # The codec, one library per pipeline stage (STYLE.md "The house");
 # dependencies point one way: core <- mesh <- stages <- pipeline.
 add_subdirectory(core)
+add_subdirectory(linalg)
 add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(entropy)
@@ -16,5 +17,5 @@ add_subdirectory(pipeline)
 # The codec as one target.
 add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
-  famc_core famc_mesh famc_io famc_entropy famc_metrics famc_keyframe
+  famc_core famc_linalg famc_mesh famc_io famc_entropy famc_metrics famc_keyframe
   famc_segmentation famc_skinning famc_residual famc_ld famc_baselines famc_pipeline)

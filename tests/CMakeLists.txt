@@ -3,6 +3,7 @@ add_library(famc_catch_main STATIC catch_main.cpp)
 target_link_libraries(famc_catch_main PUBLIC Catch2::Catch2 famc_options)
 
 add_subdirectory(codec/core)
+add_subdirectory(codec/linalg)
 add_subdirectory(codec/mesh)
 add_subdirectory(codec/io)
 add_subdirectory(codec/entropy)

@@ -19,7 +19,7 @@
 
 #include "codec/io/animation_io.h"
 #include "codec/residual/pca_decoder.h"
-#include "codec/residual/pca_decomposition.h"
+#include "codec/linalg/pca_decomposition.h"
 #include "codec/residual/pca_encoder.h"
 
 namespace famc {

@@ -1,12 +1,12 @@
 #include "codec/baselines/kg_pca_encoder.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "codec/core/byte_io.h"
 #include "codec/keyframe/connectivity_coder.h"
+#include "codec/linalg/pca_decomposition.h"
 
 namespace famc {
 namespace {
@@ -47,28 +47,22 @@ Eigen::MatrixXd LowerGram(const RowMatrix& rows) {
 
 // The principal directions of the centred N x D matrix y: eigenvalues
 // (descending, >= 0: the squared singular values s_i²) and the first
-// `wanted` unit basis vectors (rows), through the smaller Gram matrix.
+// `wanted` unit basis vectors (rows), through the smaller Gram matrix
+// (codec/linalg/pca_decomposition.h SolveGram).
 struct Principal {
   Eigen::VectorXd eigenvalues;
   RowMatrix basis;  // wanted x D
-  int rank = 0;     // s_i > 1e-6 · s_0
+  int rank = 0;     // s_i > kPcaRankTolerance · s_0
 };
 
-Principal EigenDecompose(const RowMatrix& y, Eigen::MatrixXd* vectors, bool* temporal_side) {
+StatusOr<Principal> EigenDecompose(const RowMatrix& y, Eigen::MatrixXd* vectors, bool* temporal_side) {
   *temporal_side = y.rows() <= y.cols();
   const Eigen::MatrixXd g = *temporal_side ? LowerGram(y) : LowerGram(RowMatrix(y.transpose()));
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g, Eigen::ComputeEigenvectors);
-  const Eigen::Index m = g.rows();
+  ASSIGN_OR_RETURN(GramEigen eig, SolveGram(g));
   Principal p;
-  p.eigenvalues.resize(m);
-  vectors->resize(m, m);
-  for (Eigen::Index i = 0; i < m; ++i) {  // the solver sorts ascending
-    p.eigenvalues(i) = std::max(0.0, eig.eigenvalues()(m - 1 - i));
-    vectors->col(i) = eig.eigenvectors().col(m - 1 - i);
-  }
-  const double tol = 1e-6 * std::sqrt(p.eigenvalues(0));
-  for (Eigen::Index i = 0; i < m; ++i)
-    if (std::sqrt(p.eigenvalues(i)) > tol && p.eigenvalues(i) > 0) ++p.rank;
+  p.eigenvalues = std::move(eig.eigenvalues);
+  p.rank = eig.rank;
+  *vectors = std::move(eig.vectors);
   return p;
 }
 
@@ -95,12 +89,8 @@ void ComputeBasis(const RowMatrix& y, const Eigen::MatrixXd& vectors, bool tempo
   } else {
     for (int i = 0; i < wanted; ++i) p->basis.row(i) = vectors.col(i).transpose();
   }
-  // Eigenvector signs are arbitrary: the largest |entry| is made positive.
-  for (int i = 0; i < wanted; ++i) {
-    Eigen::Index at = 0;
-    p->basis.row(i).cwiseAbs().maxCoeff(&at);
-    if (p->basis(i, at) < 0) p->basis.row(i) *= -1.0;
-  }
+  for (int i = 0; i < wanted; ++i)
+    if (NeedsSignFlip(p->basis.row(i))) p->basis.row(i) *= -1.0;
 }
 
 // LPC coefficients of order m for series c (least squares over every
@@ -204,7 +194,7 @@ StatusOr<BaselineEncoded> EncodeKgPca(const Animation& animation, const KgPcaOpt
   for (int t = 0; t < n; ++t) y.row(t) -= mean;
   Eigen::MatrixXd vectors;
   bool temporal_side = false;
-  Principal pca = EigenDecompose(y, &vectors, &temporal_side);
+  ASSIGN_OR_RETURN(Principal pca, EigenDecompose(y, &vectors, &temporal_side));
   const int m_count = static_cast<int>(pca.eigenvalues.size());
   std::vector<double> tail(m_count + 1, 0.0);  // tail[i] = Σ_{k>=i} s_k²
   for (int i = m_count - 1; i >= 0; --i) tail[i] = tail[i + 1] + pca.eigenvalues(i);

@@ -10,8 +10,9 @@
 // and b̂_i the quantized unit basis vectors (principal directions of X − 1Mᵀ),
 //   x̂_t = M̂ + Σ_{i<r} ĉ_i(t) b̂_i                                  (1)
 // where ĉ_i(t) are the decoded coefficients. The PCA goes through the Gram
-// matrix of the smaller side (N x N or D x D), eigenvector signs fixed (largest
-// |entry| of b_i > 0). The encoder projects X − 1M̂ᵀ on the QUANTIZED basis
+// matrix of the smaller side (N x N or D x D; the eigen-solve and the sign
+// convention of codec/linalg/pca_decomposition.h, largest |entry| of
+// b_i > 0). The encoder projects X − 1M̂ᵀ on the QUANTIZED basis
 // (least squares, (B̂B̂ᵀ)⁻¹B̂x), then codes each coefficient series with
 // closed-loop LPC of order m: prediction p(t) = Σ_{k=1..m} â_k ĉ(t−k) from the
 // DECODED past (samples before t = 1 count as 0), â_k = a_k / 2^12 fitted by

@@ -10,8 +10,8 @@
 
 #include "codec/core/byte_io.h"
 #include "codec/entropy/arithmetic_encoder.h"
+#include "codec/linalg/pca_decomposition.h"
 #include "codec/residual/coefficient_coding.h"
-#include "codec/residual/pca_decomposition.h"
 
 namespace famc {
 namespace {

@@ -1,12 +1,12 @@
-// The per-cluster PCA (Gram matrix in the smaller dimension) against its slow
-// oracle, Eigen::JacobiSVD (STYLE.md lesson 10).
+// The PCA of pca and kg-pca (Gram matrix in the smaller dimension) against its
+// slow oracle, Eigen::JacobiSVD (STYLE.md lesson 10).
 #include <Eigen/SVD>
 #include <cmath>
 #include <random>
 
 #include <catch2/catch.hpp>
 
-#include "codec/residual/pca_decomposition.h"
+#include "codec/linalg/pca_decomposition.h"
 
 namespace famc {
 namespace {
@@ -68,7 +68,7 @@ void CheckAgainstSvd(const Eigen::MatrixXd& x, int expected_rank, int check) {
   CHECK((pca->temporal.leftCols(rk).transpose() * pca->temporal.leftCols(rk) - Eigen::MatrixXd::Identity(rk, rk)).norm() < 1e-6);
 }
 
-TEST_CASE("pca decomposition: full-rank random matrices match JacobiSVD, tall and wide", "[residual]") {
+TEST_CASE("pca decomposition: full-rank random matrices match JacobiSVD, tall and wide", "[linalg]") {
   SECTION("tall: N > D (Gram matrix of the spatial side)") { CheckAgainstSvd(RandomMatrix(60, 21, 1), 21, 21); }
   SECTION("wide: N < D (Gram matrix of the temporal side)") { CheckAgainstSvd(RandomMatrix(17, 90, 2), 17, 17); }
   SECTION("square") { CheckAgainstSvd(RandomMatrix(30, 30, 3), 30, 10); }
@@ -78,7 +78,7 @@ TEST_CASE("pca decomposition: full-rank random matrices match JacobiSVD, tall an
   }
 }
 
-TEST_CASE("pca decomposition: rank-deficient matrices give the rank and its subspace", "[residual]") {
+TEST_CASE("pca decomposition: rank-deficient matrices give the rank and its subspace", "[linalg]") {
   SECTION("tall, rank 4") { CheckAgainstSvd(LowRank(80, 33, 4, 10), 4, 4); }
   SECTION("wide, rank 5") { CheckAgainstSvd(LowRank(25, 120, 5, 20), 5, 5); }
   SECTION("beyond the rank the recovered side is zero") {
@@ -95,7 +95,7 @@ TEST_CASE("pca decomposition: rank-deficient matrices give the rank and its subs
   }
 }
 
-TEST_CASE("pca decomposition: signs are deterministic, bad input is an error", "[residual]") {
+TEST_CASE("pca decomposition: signs are deterministic, bad input is an error", "[linalg]") {
   const Eigen::MatrixXd x = RandomMatrix(20, 12, 7);
   auto a = DecomposePca(x), b = DecomposePca(-x);
   REQUIRE(a.ok());
@@ -112,6 +112,33 @@ TEST_CASE("pca decomposition: signs are deterministic, bad input is an error", "
   Eigen::MatrixXd bad = x;
   bad(3, 4) = NAN;
   CHECK(DecomposePca(bad).status().code() == StatusCode::kInvalidArgument);
+}
+
+TEST_CASE("pca decomposition: the Gram solve orders, clamps and counts like DecomposePca", "[linalg]") {
+  // The upper triangle is not read: only the lower one carries G.
+  Eigen::MatrixXd g(3, 3);
+  g << 1.0, 99.0, 99.0,
+       0.0, 4.0, 99.0,
+       0.0, 0.0, 0.0;
+  auto eig = SolveGram(g);
+  REQUIRE(eig.ok());
+  CHECK(eig->eigenvalues(0) == Approx(4.0));
+  CHECK(eig->eigenvalues(1) == Approx(1.0));
+  CHECK(eig->eigenvalues(2) >= 0.0);  // clamped, a zero may come out slightly negative
+  CHECK(eig->rank == 2);
+  CHECK(std::abs(eig->vectors(1, 0)) == Approx(1.0));
+  // What DecomposePca reports is the solve of its own Gram matrix.
+  const Eigen::MatrixXd x = RandomMatrix(40, 9, 11);
+  const Eigen::MatrixXd xtx = x.transpose() * x;
+  auto solved = SolveGram(xtx);
+  auto pca = DecomposePca(x);
+  REQUIRE((solved.ok() && pca.ok()));
+  CHECK(solved->rank == pca->rank);
+  for (int i = 0; i < 9; ++i) CHECK(std::sqrt(solved->eigenvalues(i)) == Approx(pca->singular_values(i)).epsilon(1e-9));
+  // The sign rule: the first entry of largest magnitude decides.
+  CHECK(NeedsSignFlip(Eigen::Vector3d(0.5, -2.0, 2.0)));
+  CHECK_FALSE(NeedsSignFlip(Eigen::Vector3d(0.5, 2.0, -2.0)));
+  CHECK_FALSE(NeedsSignFlip(Eigen::RowVector2d(-1.0, 3.0)));
 }
 
 }  // namespace

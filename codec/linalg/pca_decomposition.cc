@@ -1,9 +1,31 @@
-#include "codec/residual/pca_decomposition.h"
+#include "codec/linalg/pca_decomposition.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace famc {
+
+StatusOr<GramEigen> SolveGram(const Eigen::MatrixXd& lower_gram) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(lower_gram, Eigen::ComputeEigenvectors);
+  if (eig.info() != Eigen::Success) return InternalError("pca decomposition: eigen solver did not converge");
+  const Eigen::Index m = lower_gram.rows();
+  GramEigen out;
+  out.eigenvalues.resize(m);
+  out.vectors.resize(m, m);
+  // The solver sorts ascending; the coders want the most significant first.
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const Eigen::Index src = m - 1 - i;
+    out.eigenvalues(i) = std::max(0.0, eig.eigenvalues()(src));
+    out.vectors.col(i) = eig.eigenvectors().col(src);
+  }
+  const double tol = kPcaRankTolerance * std::sqrt(out.eigenvalues(0));
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double s = std::sqrt(out.eigenvalues(i));
+    if (s > tol && s > 0) ++out.rank;
+  }
+  return out;
+}
 
 StatusOr<PcaDecomposition> DecomposePca(const Eigen::Ref<const Eigen::MatrixXd>& x) {
   const Eigen::Index n = x.rows(), d = x.cols();
@@ -18,38 +40,26 @@ StatusOr<PcaDecomposition> DecomposePca(const Eigen::Ref<const Eigen::MatrixXd>&
     gram.selfadjointView<Eigen::Lower>().rankUpdate(x.transpose());
   else
     gram.selfadjointView<Eigen::Lower>().rankUpdate(x);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gram, Eigen::ComputeEigenvectors);
-  if (eig.info() != Eigen::Success) return InternalError("pca decomposition: eigen solver did not converge");
+  ASSIGN_OR_RETURN(GramEigen eig, SolveGram(gram));
 
   PcaDecomposition out;
   out.singular_values.resize(m);
-  Eigen::MatrixXd gram_side(spatial_gram ? d : n, m);
-  // The solver sorts ascending; the coder wants the most significant first.
-  for (Eigen::Index i = 0; i < m; ++i) {
-    const Eigen::Index src = m - 1 - i;
-    out.singular_values(i) = std::sqrt(std::max(0.0, eig.eigenvalues()(src)));
-    gram_side.col(i) = eig.eigenvectors().col(src);
-  }
-  const double tol = kPcaRankTolerance * out.singular_values(0);
+  for (Eigen::Index i = 0; i < m; ++i) out.singular_values(i) = std::sqrt(eig.eigenvalues(i));
+  out.rank = eig.rank;
+  Eigen::MatrixXd gram_side = std::move(eig.vectors);
   // Recovered side: X·S_i/s_i (or Xᵀ·T_i/s_i); below the tolerance there is
   // no stable direction, and the coder never keeps such a component.
   Eigen::MatrixXd other = spatial_gram ? Eigen::MatrixXd(x * gram_side) : Eigen::MatrixXd(x.transpose() * gram_side);
   for (Eigen::Index i = 0; i < m; ++i) {
-    const double s = out.singular_values(i);
-    if (s > tol && s > 0) {
-      other.col(i) /= s;
-      ++out.rank;
-    } else {
+    if (i < out.rank)
+      other.col(i) /= out.singular_values(i);
+    else
       other.col(i).setZero();
-    }
   }
   out.spatial = spatial_gram ? std::move(gram_side) : std::move(other);
   out.temporal = spatial_gram ? std::move(other) : std::move(gram_side);
-  // Eigen's sign of an eigenvector is arbitrary: fix it so streams are stable.
   for (Eigen::Index i = 0; i < m; ++i) {
-    Eigen::Index at = 0;
-    out.spatial.col(i).cwiseAbs().maxCoeff(&at);
-    if (out.spatial(at, i) < 0) {
+    if (NeedsSignFlip(out.spatial.col(i))) {
       out.spatial.col(i) *= -1.0;
       out.temporal.col(i) *= -1.0;
     }
