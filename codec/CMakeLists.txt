@@ -9,6 +9,7 @@ add_subdirectory(metrics)
 add_subdirectory(keyframe)
 add_subdirectory(segmentation)
 add_subdirectory(skinning)
+add_subdirectory(rate)
 add_subdirectory(residual)
 add_subdirectory(ld)
 add_subdirectory(baselines)
@@ -18,4 +19,4 @@ add_subdirectory(pipeline)
 add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
   famc_core famc_linalg famc_mesh famc_io famc_entropy famc_metrics famc_keyframe
-  famc_segmentation famc_skinning famc_residual famc_ld famc_baselines famc_pipeline)
+  famc_segmentation famc_skinning famc_rate famc_residual famc_ld famc_baselines famc_pipeline)

@@ -1,5 +1,5 @@
-// Speed of the lift-opt bit allocation and encoder (codec/residual
-// bit_allocation.h, lift_opt_encoder.h).
+// Speed of the lift-opt bit allocation and encoder (codec/rate/
+// bit_allocation.h, codec/residual/lift_opt_encoder.h).
 //   - BM_AllocateBits: one Lagrangian allocation (bisection on λ) against
 //     the number of subbands S = 3·(J+1) of a length-N lifting transform,
 //     N = 16 .. 4096 (Complexity fit over S; O(S) expected: each λ solves
@@ -17,7 +17,7 @@
 #include <random>
 #include <vector>
 
-#include "codec/residual/bit_allocation.h"
+#include "codec/rate/bit_allocation.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_encoder.h"
 #include "codec/residual/lifting_transform.h"

@@ -1,9 +1,9 @@
-famc_add_library(famc_residual famc_linalg famc_entropy famc_mesh OpenMP::OpenMP_CXX)
+famc_add_library(famc_residual famc_rate famc_linalg famc_entropy famc_mesh OpenMP::OpenMP_CXX)
 
 # lift-opt's generalized-Gaussian quantizer tables, computed once when the
-# project is built (by the same code, bit_allocation.cc) instead of in every
-# encoding process: tools/gg_tables_gen.cc writes them as exact C++ arrays.
-add_executable(famc_gg_tables_gen tools/gg_tables_gen.cc bit_allocation.cc)
+# project is built (by the same code, codec/rate/gg_model.cc) instead of in
+# every encoding process: tools/gg_tables_gen.cc writes them as exact C++ arrays.
+add_executable(famc_gg_tables_gen tools/gg_tables_gen.cc "${PROJECT_SOURCE_DIR}/codec/rate/gg_model.cc")
 target_link_libraries(famc_gg_tables_gen PRIVATE famc_options famc_core Eigen3::Eigen OpenMP::OpenMP_CXX)
 set(famc_generated "${CMAKE_CURRENT_BINARY_DIR}/generated")
 set(famc_gg_tables "${famc_generated}/codec/residual/lift_opt_gg_tables.inc")

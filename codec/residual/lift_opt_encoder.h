@@ -68,7 +68,7 @@
 
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
-#include "codec/residual/bit_allocation.h"
+#include "codec/rate/gg_model.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_shared.h"
 #include "codec/residual/signal_block.h"

@@ -1,4 +1,4 @@
-// Writes lift-opt's generalized-Gaussian quantizer tables (bit_allocation.h
+// Writes lift-opt's generalized-Gaussian quantizer tables (codec/rate/gg_model.h
 // GgQuantizerTables::Build for lift-opt's dead zone and offset) as C++
 // arrays, exactly (hexadecimal floating point), so the encoder does not
 // compute them at run time (GgQuantizerTables::FromCells). Run by the build
@@ -10,7 +10,7 @@
 #include <system_error>
 #include <vector>
 
-#include "codec/residual/bit_allocation.h"
+#include "codec/rate/gg_model.h"
 #include "codec/residual/lift_opt_shared.h"
 
 namespace {

@@ -250,6 +250,21 @@ TEST_CASE("lifting: synthesis energies approach DESIGN.md's interior values", "[
   CHECK_FALSE(ComputeLiftingEnergies(kMaxEnergyLength + 1).ok());
 }
 
+TEST_CASE("lifting: the weights of a long signal match DESIGN.md 5.1 in the interior", "[residual]") {
+  const int n = 1024;  // long enough: H4 has 64 coefficients, its middle is far from both borders
+  auto e = ComputeLiftingEnergies(n);
+  REQUIRE(e.ok());
+  const std::vector<LiftingSubband> bands = LiftingSubbands(n);
+  const double expected[] = {0.6733, 0.9760, 1.8781, 3.7449};  // H1..H4
+  for (int j = 1; j <= 4; ++j) {
+    const LiftingSubband& b = bands[bands.size() - static_cast<size_t>(j)];  // H1 is last
+    REQUIRE(b.level == j);
+    const double interior = e->per_coefficient[static_cast<size_t>(b.offset + b.length / 2)];
+    INFO("H" << j);
+    CHECK(std::abs(interior - expected[j - 1]) < 1e-3);
+  }
+}
+
 TEST_CASE("lifting: interior low-band energy after J levels is about 1.6406 * 2^(J-1)",
           "[residual]") {
   // The full transform always ends with a 4..6-sample low band (all border),
