@@ -6,6 +6,7 @@ add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(entropy)
 add_subdirectory(metrics)
+add_subdirectory(signal)
 add_subdirectory(keyframe)
 add_subdirectory(segmentation)
 add_subdirectory(skinning)
@@ -18,5 +19,5 @@ add_subdirectory(pipeline)
 # The codec as one target.
 add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
-  famc_core famc_linalg famc_mesh famc_io famc_entropy famc_metrics famc_keyframe
+  famc_core famc_linalg famc_mesh famc_io famc_entropy famc_metrics famc_signal famc_keyframe
   famc_segmentation famc_skinning famc_rate famc_residual famc_ld famc_baselines famc_pipeline)

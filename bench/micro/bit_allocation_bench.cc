@@ -20,7 +20,7 @@
 #include "codec/rate/bit_allocation.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_encoder.h"
-#include "codec/residual/lifting_transform.h"
+#include "codec/signal/lifting_transform.h"
 
 namespace famc {
 namespace {

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <random>
 
-#include "codec/residual/dct_transform.h"
-#include "codec/residual/lifting_transform.h"
+#include "codec/signal/dct_transform.h"
+#include "codec/signal/lifting_transform.h"
 
 namespace famc {
 namespace {

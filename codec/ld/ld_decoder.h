@@ -8,7 +8,7 @@
 #include "codec/core/status.h"
 #include "codec/ld/ld_shared.h"
 #include "codec/mesh/animation.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

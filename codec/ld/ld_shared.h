@@ -71,8 +71,8 @@
 #include "codec/core/status.h"
 #include "codec/entropy/binarization.h"
 #include "codec/ld/ld_layers.h"
-#include "codec/residual/coefficient_coding.h"  // RiceLevelConfig: levels binarized as by dct and lift
-#include "codec/residual/signal_block.h"
+#include "codec/signal/coefficient_coding.h"  // RiceLevelConfig: levels binarized as by the other coders
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -3,7 +3,7 @@
 #include "codec/keyframe/connectivity_coder.h"
 #include "codec/keyframe/keyframe_decoder.h"
 #include "codec/mesh/adjacency.h"
-#include "codec/pipeline/motion_coding.h"
+#include "codec/skinning/motion_coding.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 

@@ -29,7 +29,7 @@
 #include "codec/core/params.h"
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 #include "codec/skinning/prediction.h"
 
 namespace famc {

@@ -1,4 +1,4 @@
-famc_add_library(famc_residual famc_rate famc_linalg famc_entropy famc_mesh OpenMP::OpenMP_CXX)
+famc_add_library(famc_residual famc_signal famc_rate famc_linalg famc_entropy famc_mesh OpenMP::OpenMP_CXX)
 
 # lift-opt's generalized-Gaussian quantizer tables, computed once when the
 # project is built (by the same code, codec/rate/gg_model.cc) instead of in

@@ -8,7 +8,7 @@
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/residual/dct_shared.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -3,9 +3,9 @@
 #include <vector>
 
 #include "codec/core/byte_io.h"
-#include "codec/residual/coefficient_coding.h"
-#include "codec/residual/lifting_transform.h"
-#include "codec/residual/residual_quantizer.h"
+#include "codec/signal/coefficient_coding.h"
+#include "codec/signal/lifting_transform.h"
+#include "codec/signal/residual_quantizer.h"
 
 namespace famc {
 

@@ -1,5 +1,5 @@
 // `lift-opt` residual encoder (paper §3.2; layout and steps in
-// lift_opt_shared.h; allocation in bit_allocation.h, DESIGN.md §5.2).
+// lift_opt_shared.h; allocation in codec/rate/bit_allocation.h, DESIGN.md §5.2).
 //
 // Rate control: the payload is sized to params.budget_bytes by searching
 // the allocation's model target against the real coded size, on a probe
@@ -32,7 +32,7 @@
 #include "codec/rate/gg_model.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_shared.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -32,8 +32,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "codec/residual/coefficient_coding.h"
-#include "codec/residual/lifting_transform.h"
+#include "codec/signal/coefficient_coding.h"
+#include "codec/signal/lifting_transform.h"
 
 namespace famc {
 

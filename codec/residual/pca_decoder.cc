@@ -5,7 +5,7 @@
 
 #include "codec/core/byte_io.h"
 #include "codec/entropy/arithmetic_decoder.h"
-#include "codec/residual/coefficient_coding.h"
+#include "codec/signal/coefficient_coding.h"
 
 namespace famc {
 namespace {

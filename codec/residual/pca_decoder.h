@@ -7,7 +7,7 @@
 
 #include "codec/core/status.h"
 #include "codec/residual/pca_shared.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

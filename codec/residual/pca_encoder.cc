@@ -11,7 +11,7 @@
 #include "codec/core/byte_io.h"
 #include "codec/entropy/arithmetic_encoder.h"
 #include "codec/linalg/pca_decomposition.h"
-#include "codec/residual/coefficient_coding.h"
+#include "codec/signal/coefficient_coding.h"
 
 namespace famc {
 namespace {

@@ -1,5 +1,5 @@
 // `pca` residual encoder (paper §3.1, DESIGN.md §5; layout in pca_shared.h,
-// decomposition in pca_decomposition.h). Cluster k's component i has energy
+// decomposition in codec/linalg/pca_decomposition.h). Cluster k's component i has energy
 // s_i², a unit eigenvector e_i (3·V_k values) and coefficients c_i = s_i·T_i
 // (N values); r_k components are kept, ê_i and ĉ_i each with its own step.
 //
@@ -27,9 +27,9 @@
 #include <vector>
 
 #include "codec/core/status.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 #include "codec/residual/pca_shared.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -4,7 +4,7 @@
 #include <bit>
 #include <cstdlib>
 
-#include "codec/residual/coefficient_coding.h"
+#include "codec/signal/coefficient_coding.h"
 
 namespace famc {
 

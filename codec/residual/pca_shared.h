@@ -38,8 +38,8 @@
 
 #include "codec/core/status.h"
 #include "codec/entropy/binarization.h"
-#include "codec/residual/residual_quantizer.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/residual_quantizer.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

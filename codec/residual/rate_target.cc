@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "codec/residual/residual_quantizer.h"
+#include "codec/signal/residual_quantizer.h"
 
 namespace famc {
 

@@ -24,7 +24,7 @@
 #include "codec/mesh/adjacency.h"
 #include "codec/mesh/animation.h"
 #include "codec/mesh/partition.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -26,7 +26,7 @@
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
 #include "codec/segmentation/affine_fit.h"
-#include "codec/segmentation/motion_segmentation.h"
+#include "codec/mesh/partition.h"
 
 namespace famc {
 

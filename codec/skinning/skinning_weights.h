@@ -30,7 +30,7 @@
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/mesh/animation.h"
-#include "codec/segmentation/motion_segmentation.h"
+#include "codec/mesh/partition.h"
 #include "codec/skinning/affine_motion.h"
 
 namespace famc {

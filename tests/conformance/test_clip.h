@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "codec/mesh/animation.h"
-#include "tests/codec/segmentation/synthetic_motion.h"
+#include "bench/micro/synthetic_motion.h"
 
 namespace famc::testing {
 

@@ -13,7 +13,7 @@
 
 #include "codec/io/obj_sequence.h"
 #include "codec/mesh/animation.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 namespace ld_test {

@@ -12,7 +12,7 @@
 #include "codec/metrics/distortion.h"
 #include "codec/pipeline/famc_decoder.h"
 #include "codec/pipeline/famc_encoder.h"
-#include "codec/pipeline/motion_coding.h"
+#include "codec/skinning/motion_coding.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
 #include "codec/residual/dct_coder.h"

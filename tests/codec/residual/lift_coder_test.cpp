@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "codec/residual/coefficient_coding.h"
+#include "codec/signal/coefficient_coding.h"
 #include "codec/residual/lift_decoder.h"
 #include "codec/residual/lift_encoder.h"
 

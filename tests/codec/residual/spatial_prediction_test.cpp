@@ -9,7 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "codec/mesh/adjacency.h"
-#include "codec/residual/coefficient_coding.h"
+#include "codec/signal/coefficient_coding.h"
 #include "codec/residual/lift_opt_decoder.h"
 #include "codec/residual/lift_opt_encoder.h"
 

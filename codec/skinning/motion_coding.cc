@@ -1,4 +1,4 @@
-#include "codec/pipeline/motion_coding.h"
+#include "codec/skinning/motion_coding.h"
 
 #include <algorithm>
 #include <bit>
@@ -8,9 +8,9 @@
 #include "codec/entropy/arithmetic_decoder.h"
 #include "codec/entropy/arithmetic_encoder.h"
 #include "codec/entropy/binarization.h"
-#include "codec/residual/coefficient_coding.h"
-#include "codec/residual/dct_transform.h"
-#include "codec/residual/residual_quantizer.h"
+#include "codec/signal/coefficient_coding.h"
+#include "codec/signal/dct_transform.h"
+#include "codec/signal/residual_quantizer.h"
 
 namespace famc {
 namespace {

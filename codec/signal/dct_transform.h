@@ -19,7 +19,7 @@
 // 1..130 and 400).
 //
 // Shape: blocks are N x C, row t = time t, column c = one signal
-// (codec/residual/signal_block.h; the F x 3V residual matrix as it is).
+// (codec/signal/signal_block.h; the F x 3V residual matrix as it is).
 //
 // Threads: the signals of a block are cut into fixed groups of
 // kDctColumnGroup columns, spread over OpenMP threads. The result does not
@@ -32,7 +32,7 @@
 #include <memory>
 
 #include "codec/core/status.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "codec/residual/residual_quantizer.h"
+#include "codec/signal/residual_quantizer.h"
 
 using namespace famc;
 

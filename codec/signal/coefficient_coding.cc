@@ -1,4 +1,4 @@
-#include "codec/residual/coefficient_coding.h"
+#include "codec/signal/coefficient_coding.h"
 
 #include <algorithm>
 #include <bit>
@@ -10,7 +10,7 @@
 #include "codec/entropy/arithmetic_decoder.h"
 #include "codec/entropy/arithmetic_encoder.h"
 #include "codec/entropy/binarization.h"
-#include "codec/residual/lifting_transform.h"
+#include "codec/signal/lifting_transform.h"
 
 namespace famc {
 namespace {

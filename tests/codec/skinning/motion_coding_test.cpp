@@ -1,4 +1,4 @@
-// The affine-motion chunk (motion_coding.h): control points 1..3 coded as
+// The affine-motion chunk (codec/skinning/motion_coding.h): control points 1..3 coded as
 // level differences from point 0 where that is cheaper, lossless on the
 // levels, and a corrupt flag byte or a cut payload is an error.
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "codec/pipeline/motion_coding.h"
+#include "codec/skinning/motion_coding.h"
 
 namespace famc {
 namespace {

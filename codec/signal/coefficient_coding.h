@@ -1,6 +1,7 @@
 // Entropy coding of a block of integer transform coefficients, shared by the
-// `dct` and `lift` residual coders and by the motion side information
-// (DESIGN.md §5, §6): one routine, so every coder uses the same binarization.
+// residual coders (dct, lift, lift-opt; ld binarizes as they do) and by the
+// motion side information (DESIGN.md §5, §6): one routine, so every coder
+// uses the same binarization.
 //
 // A block is N x C (signal_block.h: row r = coefficient r along time, column
 // c = one signal; coordinate = c % 3, since the F x 3V layout interleaves
@@ -56,7 +57,7 @@
 #include "codec/core/status.h"
 #include "codec/entropy/binarization.h"
 #include "codec/mesh/adjacency.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

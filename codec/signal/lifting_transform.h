@@ -42,7 +42,7 @@
 // Real-valued version (lift-opt): the same steps without rounding.
 //
 // Shape: blocks are N x C, row t = time t, one signal per column
-// (codec/residual/signal_block.h; the F x 3V residual matrix as it is). Work
+// (codec/signal/signal_block.h; the F x 3V residual matrix as it is). Work
 // is O(N·C), spread over OpenMP threads by fixed column groups; every column
 // is computed independently, so results do not depend on the thread count.
 #pragma once
@@ -50,7 +50,7 @@
 #include <vector>
 
 #include "codec/core/status.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -1,4 +1,4 @@
-#include "codec/residual/residual_quantizer.h"
+#include "codec/signal/residual_quantizer.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "codec/residual/lifting_transform.h"
-#include "tests/codec/residual/lifting_for_test.h"
+#include "codec/signal/lifting_transform.h"
+#include "tests/codec/signal/lifting_for_test.h"
 
 using namespace famc;
 

@@ -1,4 +1,4 @@
-#include "codec/residual/dct_transform.h"
+#include "codec/signal/dct_transform.h"
 
 #include <algorithm>
 #include <cmath>

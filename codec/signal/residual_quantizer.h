@@ -31,7 +31,7 @@
 #include <string>
 
 #include "codec/core/status.h"
-#include "codec/residual/signal_block.h"
+#include "codec/signal/signal_block.h"
 
 namespace famc {
 

@@ -4,7 +4,7 @@
 // the chunk payload and the values the decoder will rebuild from it, so the
 // FAMC encoder can predict from exactly those (closed loop, §4.5).
 //
-// Payloads (little-endian; "coefficients" = residual/coefficient_coding.h
+// Payloads (little-endian; "coefficients" = codec/signal/coefficient_coding.h
 // with DctBands of the trajectory length):
 //   global motion  u8 bits; 3 x f64 max|c|_j; coefficients of the F x 3
 //                  orthonormal DCT of the barycenters (one FamcDctQuantizer
@@ -41,7 +41,7 @@
 
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
-#include "codec/segmentation/motion_segmentation.h"
+#include "codec/mesh/partition.h"
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 #include "codec/skinning/skinning_weights.h"

@@ -4,8 +4,8 @@
 #include <random>
 #include <vector>
 
-#include "codec/residual/dct_transform.h"
-#include "tests/codec/residual/dct_for_test.h"
+#include "codec/signal/dct_transform.h"
+#include "tests/codec/signal/dct_for_test.h"
 
 using namespace famc;
 

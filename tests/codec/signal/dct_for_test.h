@@ -1,5 +1,5 @@
 // Test-only slow oracle of the orthonormal DCT (STYLE.md lesson 10): the
-// O(N²) definition of codec/residual/dct_transform.h evaluated in long
+// O(N²) definition of codec/signal/dct_transform.h evaluated in long
 // double, one signal at a time.
 #pragma once
 

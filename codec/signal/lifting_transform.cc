@@ -1,4 +1,4 @@
-#include "codec/residual/lifting_transform.h"
+#include "codec/signal/lifting_transform.h"
 
 #include <algorithm>
 #include <cstdint>

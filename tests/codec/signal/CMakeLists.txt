@@ -1,0 +1,1 @@
+famc_add_test_dir(test_signal famc_signal famc_rate)
