@@ -3,10 +3,11 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "bench/cli/commands.h"
 #include "bench/runner/bdrate.h"
@@ -66,8 +67,7 @@ Status RunBdrate(const BdrateArgs& args) {
     results.push_back(std::move(r));
   }
 
-  const std::string quality_unit =
-      kind == ValueKind::kError ? "dB of -10*log10(error)" : "units of the value column";
+  const std::string quality_unit = kind == ValueKind::kError ? "dB of -10*log10(error)" : "units of the value column";
   std::set<std::string> printed;
   for (size_t i = 0; i < methods.size(); ++i) {
     for (const std::string& w : results[i].warnings) {
@@ -110,18 +110,17 @@ Status RunBdrate(const BdrateArgs& args) {
             << (kind == ValueKind::kError ? " (lower is better; Q = -10*log10(error))\n"
                                           : " (higher is better; Q = value)\n")
             << "BD-quality in " << quality_unit << "\n\n";
-  std::printf("%-7s %12s %12s %10s %13s\n", "method", "BD-rate[%]", "BD-quality", "Q-overlap",
-              "rate-overlap");
+  std::printf("%-7s %12s %12s %10s %13s\n", "method", "BD-rate[%]", "BD-quality", "Q-overlap", "rate-overlap");
   std::fflush(stdout);
   for (size_t i = 0; i < methods.size(); ++i) {
     const BdResult& r = results[i];
-    std::printf("%-7s %12s %12s %9s%% %12s%%\n", BdMethodName(methods[i]),
-                Fixed(r.bd_rate_percent, "%+.4f").c_str(), Fixed(r.bd_quality, "%+.4f").c_str(),
-                Fixed(100 * r.overlap_fraction, "%.1f").c_str(),
+    std::printf("%-7s %12s %12s %9s%% %12s%%\n", BdMethodName(methods[i]), Fixed(r.bd_rate_percent, "%+.4f").c_str(),
+                Fixed(r.bd_quality, "%+.4f").c_str(), Fixed(100 * r.overlap_fraction, "%.1f").c_str(),
                 Fixed(100 * r.rate_overlap_fraction, "%.1f").c_str());
   }
-  std::printf("\nBD-rate < 0: the test needs fewer bits for the same quality; "
-              "BD-quality > 0: the test is better at the same rate.\n");
+  std::printf(
+      "\nBD-rate < 0: the test needs fewer bits for the same quality; "
+      "BD-quality > 0: the test is better at the same rate.\n");
   std::fflush(stdout);
   return Status::Ok();
 }
@@ -130,23 +129,20 @@ Status RunBdrate(const BdrateArgs& args) {
 
 CommandRunner AddBdrateCommand(CLI::App& app) {
   auto args = std::make_shared<BdrateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "bdrate",
-      "Bjontegaard delta rate (BD-rate, %) and delta quality of TEST against ANCHOR (DESIGN.md "
-      "section 8). Each CSV has a header line, then one 'rate,value' point a line (any order, "
-      "blank lines ignored); both files must use the same rate unit (kbps, bpvf, bytes).");
-  cmd->add_option("anchor", args->anchor, "CSV of the anchor (reference) curve")
-      ->required()
-      ->type_name("ANCHOR.csv");
+  CLI::App* cmd =
+      app.add_subcommand("bdrate",
+                         "Bjontegaard delta rate (BD-rate, %) and delta quality of TEST against ANCHOR (DESIGN.md "
+                         "section 8). Each CSV has a header line, then one 'rate,value' point a line (any order, "
+                         "blank lines ignored); both files must use the same rate unit (kbps, bpvf, bytes).");
+  cmd->add_option("anchor", args->anchor, "CSV of the anchor (reference) curve")->required()->type_name("ANCHOR.csv");
   cmd->add_option("test", args->test, "CSV of the tested curve")->required()->type_name("TEST.csv");
   // --quality is the default; it exists so scripts can say so explicitly.
   CLI::Option* quality = cmd->add_flag(
-      "--quality", args->quality,
-      "the value column is a quality, higher is better (PSNR in dB, ...); the default");
-  CLI::Option* error = cmd->add_flag(
-      "--error", args->error,
-      "the value column is an error, lower is better and > 0 (KG, RMSE, Da); it is mapped to "
-      "Q = -10*log10(error), and BD-quality is then in dB of that Q (+1 = 0.794x the error)");
+      "--quality", args->quality, "the value column is a quality, higher is better (PSNR in dB, ...); the default");
+  CLI::Option* error =
+      cmd->add_flag("--error", args->error,
+                    "the value column is an error, lower is better and > 0 (KG, RMSE, Da); it is mapped to "
+                    "Q = -10*log10(error), and BD-quality is then in dB of that Q (+1 = 0.794x the error)");
   error->excludes(quality);
   cmd->add_option("--method", args->methods,
                   "curve fit: pchip (piecewise cubic Hermite, JCT-VC/JVET, the default; >= 2 "

@@ -36,19 +36,15 @@ StatusOr<bool> RunCheck(const CheckArgs& args) {
 
 CommandRunner AddCheckCommand(CLI::App& app) {
   auto args = std::make_shared<CheckArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "check",
-      "Regression gate: compares a results file with a reference one. Every reference point "
-      "(sequence, descriptor) must be in NEW with bytes and distortion within the tolerances, "
-      "both ways (a large improvement fails too: regenerate the reference); each label's "
-      "BD-rate against the anchor may not lose more than a margin. Exit 0: all within "
-      "tolerances; 1: a table of the failed checks; 2: bad input.");
-  cmd->add_option("results", args->results, "the new results JSON")
-      ->required()
-      ->type_name("NEW.json");
-  cmd->add_option("--against", args->reference, "the reference results JSON")
-      ->required()
-      ->type_name("REFERENCE.json");
+  CLI::App* cmd =
+      app.add_subcommand("check",
+                         "Regression gate: compares a results file with a reference one. Every reference point "
+                         "(sequence, descriptor) must be in NEW with bytes and distortion within the tolerances, "
+                         "both ways (a large improvement fails too: regenerate the reference); each label's "
+                         "BD-rate against the anchor may not lose more than a margin. Exit 0: all within "
+                         "tolerances; 1: a table of the failed checks; 2: bad input.");
+  cmd->add_option("results", args->results, "the new results JSON")->required()->type_name("NEW.json");
+  cmd->add_option("--against", args->reference, "the reference results JSON")->required()->type_name("REFERENCE.json");
   cmd->add_option("--tolerances", args->tolerances,
                   "tolerance JSON, every key optional (defaults): {\"bytes_rel\": 0.02, "
                   "\"distortion_rel\": 0.02, \"distortion_metrics\": [\"kg\", \"da_vertex\"], "

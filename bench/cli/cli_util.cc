@@ -37,8 +37,10 @@ std::string FormatName(const std::string& path) {
 }
 
 void PrintFigures(const FiguresJson& figures, bool as_json) {
-  if (as_json) std::cout << figures.dump(2) << "\n";
-  else std::cout << FiguresText(figures);
+  if (as_json)
+    std::cout << figures.dump(2) << "\n";
+  else
+    std::cout << FiguresText(figures);
 }
 
 std::string CoderHelp() {

@@ -2,8 +2,9 @@
 // command has, loading any input (a .famc is decoded), and printing figures.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "bench/runner/figures_json.h"
 #include "codec/core/status.h"

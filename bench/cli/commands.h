@@ -8,8 +8,9 @@
 // AtomicFileWriter).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 #include "codec/core/status.h"
 

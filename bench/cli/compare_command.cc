@@ -32,8 +32,10 @@ Status RunCompare(const CompareArgs& args) {
   options.warn_overlap_below = args.min_overlap;
   ASSIGN_OR_RETURN(const ResultsTable table, ReadResultsFiles(args.results));
   ASSIGN_OR_RETURN(const CompareReport report, Compare(table, options));
-  if (args.json) PrintFigures(ToJson(report), /*as_json=*/true);
-  else std::cout << CompareText(report);
+  if (args.json)
+    PrintFigures(ToJson(report), /*as_json=*/true);
+  else
+    std::cout << CompareText(report);
   return Status::Ok();
 }
 
@@ -41,19 +43,18 @@ Status RunCompare(const CompareArgs& args) {
 
 CommandRunner AddCompareCommand(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "compare",
-      "BD-rate table of results files (famcbench sweep output): per sequence, the BD-rate (%) "
-      "of every label's RD curve against the anchor label's, with the overlap of their quality "
-      "ranges, and the mean over sequences (DESIGN.md section 8). Cells that cannot be computed "
-      "say why (no overlap, too few points, metric not computed).");
+  CLI::App* cmd =
+      app.add_subcommand("compare",
+                         "BD-rate table of results files (famcbench sweep output): per sequence, the BD-rate (%) "
+                         "of every label's RD curve against the anchor label's, with the overlap of their quality "
+                         "ranges, and the mean over sequences (DESIGN.md section 8). Cells that cannot be computed "
+                         "say why (no overlap, too few points, metric not computed).");
   cmd->add_option("results", args->results,
                   "results JSON file(s); several are read as one table (a curve may not be split "
                   "over two files)")
       ->required()
       ->type_name("RESULTS.json");
-  cmd->add_option("--anchor", args->anchor,
-                  "label of the anchor curve (default: the results' config \"anchor\")")
+  cmd->add_option("--anchor", args->anchor, "label of the anchor curve (default: the results' config \"anchor\")")
       ->type_name("LABEL");
   cmd->add_option("--metric", args->metric,
                   "error axis, lower is better, mapped to Q = -10*log10(error): da_vertex "

@@ -17,8 +17,7 @@ Status RunConvert(const ConvertArgs& args) {
   ASSIGN_OR_RETURN(const AnimationFormat out_format, FormatFromPath(args.output));
   if (out_format == AnimationFormat::kFamc)
     return InvalidArgumentError(args.output + ": use `famcbench encode --coder none` to write a .famc stream");
-  if (out_format == AnimationFormat::kMd2)
-    return InvalidArgumentError(args.output + ": MD2 is read-only");
+  if (out_format == AnimationFormat::kMd2) return InvalidArgumentError(args.output + ": MD2 is read-only");
   ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.input, args.input_flags));
   return WriteAnimation(animation, args.output);
 }
@@ -27,10 +26,9 @@ Status RunConvert(const ConvertArgs& args) {
 
 CommandRunner AddConvertCommand(CLI::App& app) {
   auto args = std::make_shared<ConvertArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "convert", "Convert an animation between formats (positions are written as float32)");
-  cmd->add_option("IN", args->input,
-                  "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file, or .famc: decoded)")
+  CLI::App* cmd =
+      app.add_subcommand("convert", "Convert an animation between formats (positions are written as float32)");
+  cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file, or .famc: decoded)")
       ->required();
   cmd->add_option("OUT", args->output,
                   "output: .pc2, .mdd, or an OBJ printf pattern such as out/f_%04d.obj "

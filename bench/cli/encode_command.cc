@@ -18,7 +18,7 @@ struct EncodeArgs {
   std::string output;
   std::string coder;
   std::vector<std::string> settings;
-  double fps = 0;  // 0: the input's own (25 unless the format records one)
+  double fps = 0;         // 0: the input's own (25 unless the format records one)
   std::string partition;  // --partition FILE; empty: the coder segments
   InputFlags input_flags;
 };
@@ -33,8 +33,7 @@ Status RunEncode(const EncodeArgs& args) {
     ASSIGN_OR_RETURN(CoderParamValue kv, ParseKeyValue(s));
     settings.push_back(std::move(kv));
   }
-  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder,
-                   CoderRegistry::Builtin().Create(args.coder, settings));
+  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, CoderRegistry::Builtin().Create(args.coder, settings));
   if (args.fps < 0 || !std::isfinite(args.fps))
     return InvalidArgumentError("--fps " + std::to_string(args.fps) + ": must be > 0");
 
@@ -52,20 +51,18 @@ Status RunEncode(const EncodeArgs& args) {
   }
   const auto start = std::chrono::steady_clock::now();
   ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(animation, *coder, inputs));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RateOptions rate_options;
   rate_options.fps = animation.metadata().fps;
   ASSIGN_OR_RETURN(const RateFigures rate,
-                   ComputeRate(encoded.stream_bytes, animation.num_vertices(),
-                               animation.num_frames(), rate_options));
+                   ComputeRate(encoded.stream_bytes, animation.num_vertices(), animation.num_frames(), rate_options));
   RETURN_IF_ERROR(WriteFileAtomic(args.output, encoded.bytes));
   char line[512];
   std::snprintf(line, sizeof(line),
                 "%s: %llu bytes, %.3f kbps (%.3f with frame 0), %.4f bpvf, coder %s, "
                 "encode %.3f s\n",
-                args.output.c_str(), static_cast<unsigned long long>(rate.bytes), rate.kbps,
-                rate.kbps_with_frame0, rate.bpvf, encoded.descriptor.c_str(), seconds);
+                args.output.c_str(), static_cast<unsigned long long>(rate.bytes), rate.kbps, rate.kbps_with_frame0,
+                rate.bpvf, encoded.descriptor.c_str(), seconds);
   std::cout << line;
   return Status::Ok();
 }
@@ -74,13 +71,12 @@ Status RunEncode(const EncodeArgs& args) {
 
 CommandRunner AddEncodeCommand(CLI::App& app) {
   auto args = std::make_shared<EncodeArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "encode", "Encode an animation into a .famc stream and print bytes, kbps and encode time");
-  cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file)")
+  CLI::App* cmd =
+      app.add_subcommand("encode", "Encode an animation into a .famc stream and print bytes, kbps and encode time");
+  cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file)")->required();
+  cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically)")->required();
+  cmd->add_option("--coder", args->coder, "coder name (required); the coders and their parameters:" + CoderHelp())
       ->required();
-  cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically)")
-      ->required();
-  cmd->add_option("--coder", args->coder, "coder name (required); the coders and their parameters:" + CoderHelp())->required();
   cmd->add_option("--set", args->settings,
                   "coder parameter key=value, repeatable (units, defaults and ranges: the "
                   "coder's parameter table; unknown keys are errors)")

@@ -20,15 +20,13 @@ Status RunInfo(const InfoArgs& args) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(args.path));
   FiguresJson out;
   if (format == AnimationFormat::kFamc) {
-    if (!args.input.mesh.empty())
-      return InvalidArgumentError(args.path + ": --mesh does not apply to a .famc stream");
+    if (!args.input.mesh.empty()) return InvalidArgumentError(args.path + ": --mesh does not apply to a .famc stream");
     ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(args.path));
     ASSIGN_OR_RETURN(const StreamInfo info, InspectStream(bytes, args.path));
     RateOptions rate_options;
     rate_options.fps = info.header.fps;
     ASSIGN_OR_RETURN(const RateFigures rate,
-                     ComputeRate(info.stream_bytes, info.header.num_vertices,
-                                 info.header.num_frames, rate_options));
+                     ComputeRate(info.stream_bytes, info.header.num_vertices, info.header.num_frames, rate_options));
     out["file"] = args.path;
     out["stream"] = ToJson(info);
     out["rate"] = ToJson(rate);
@@ -44,13 +42,12 @@ Status RunInfo(const InfoArgs& args) {
 
 CommandRunner AddInfoCommand(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "info",
-      "Describe an animation (format, V, F, triangles, bounding boxes of frame 0 and of all "
-      "frames, frame 0's diagonal) or a .famc stream (header, coder descriptor, bytes per "
-      "chunk and per category, rate figures with and without frame 0)");
-  cmd->add_option("FILE", args->path,
-                  "animation (.pc2, .mdd, .md2, OBJ folder/pattern/file) or .famc stream")
+  CLI::App* cmd =
+      app.add_subcommand("info",
+                         "Describe an animation (format, V, F, triangles, bounding boxes of frame 0 and of all "
+                         "frames, frame 0's diagonal) or a .famc stream (header, coder descriptor, bytes per "
+                         "chunk and per category, rate figures with and without frame 0)");
+  cmd->add_option("FILE", args->path, "animation (.pc2, .mdd, .md2, OBJ folder/pattern/file) or .famc stream")
       ->required();
   cmd->add_flag("--json", args->json, "print JSON instead of key: value lines (default: off)");
   AddInputFlags(cmd, &args->input);

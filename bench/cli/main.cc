@@ -1,9 +1,10 @@
 // famcbench: the command-line front end. Each subcommand lives in its own
 // file and registers itself through commands.h.
-#include <CLI/CLI.hpp>
 #include <iostream>
 #include <utility>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "bench/cli/commands.h"
 

@@ -37,8 +37,7 @@ Status RunMetrics(const MetricsArgs& args) {
     RateOptions rate_options;
     rate_options.fps = info.header.fps;
     ASSIGN_OR_RETURN(const RateFigures rate,
-                     ComputeRate(info.stream_bytes, info.header.num_vertices,
-                                 info.header.num_frames, rate_options));
+                     ComputeRate(info.stream_bytes, info.header.num_vertices, info.header.num_frames, rate_options));
     out["coder"] = info.descriptor;
     out["rate"] = ToJson(rate);
   } else {
@@ -49,8 +48,7 @@ Status RunMetrics(const MetricsArgs& args) {
     ASSIGN_OR_RETURN(decoded, LoadAnimation(args.decoded, decoded_flags));
   }
   auto distortion = ComputeDistortion(original, decoded, options);
-  if (!distortion.ok())
-    return distortion.status().WithPrefix(args.original + " vs " + args.decoded);
+  if (!distortion.ok()) return distortion.status().WithPrefix(args.original + " vs " + args.decoded);
   out["distortion"] = ToJson(*distortion);
   PrintFigures(out, args.json);
   return Status::Ok();
@@ -60,10 +58,10 @@ Status RunMetrics(const MetricsArgs& args) {
 
 CommandRunner AddMetricsCommand(CLI::App& app) {
   auto args = std::make_shared<MetricsArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "metrics",
-      "Distortion of DECODED against ORIGINAL (KG, RMSE, Da, max error, per frame); when "
-      "DECODED is a .famc stream it is decoded first and its rate figures are printed too");
+  CLI::App* cmd =
+      app.add_subcommand("metrics",
+                         "Distortion of DECODED against ORIGINAL (KG, RMSE, Da, max error, per frame); when "
+                         "DECODED is a .famc stream it is decoded first and its rate figures are printed too");
   cmd->add_option("ORIGINAL", args->original, "original animation")->required();
   cmd->add_option("DECODED", args->decoded, "decoded animation or .famc stream")->required();
   cmd->add_flag("--json", args->json, "print JSON instead of key: value lines (default: off)");

@@ -1,10 +1,9 @@
 // famcbench sweep CONFIG -o RESULTS: runs a config's RD points (bench/runner/sweep.h).
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <unistd.h>
 
 #include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
@@ -41,8 +40,10 @@ int RunSweepCommand(const SweepArgs& args) {
   options.jobs = args.jobs;
   options.resume = args.resume;
   options.filter = args.filter;
-  if (!args.data_dir.empty()) options.data_dir = args.data_dir;
-  else if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0') options.data_dir = env;
+  if (!args.data_dir.empty())
+    options.data_dir = args.data_dir;
+  else if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0')
+    options.data_dir = env;
   if (Status s = ParseShard(args.shard, &options.shard_index, &options.shard_count); !s.ok()) return ReportError(s);
   options.progress = &std::cerr;
   options.progress_interactive = ::isatty(STDERR_FILENO) == 1;

@@ -11,11 +11,11 @@
 //     Wall-clock time (OpenMP threads in the lifting); the encoder's tables
 //     are built before the timed loop.
 //   bench_micro --benchmark_filter='AllocateBits|EncodeLift'
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/rate/bit_allocation.h"
 #include "codec/residual/lift_encoder.h"
@@ -50,7 +50,8 @@ void BM_AllocateBits(benchmark::State& state) {
     for (int j = 0; j < 3; ++j) {
       // Coarse bands: larger, smoother; fine bands: small and peaky.
       const double sigma = std::pow(0.6, static_cast<double>(bands.size() - b)) * (1 + j);
-      models.push_back({int64_t{bands[b].length} * 3030, e.per_subband[b], {0.5 + 0.1 * static_cast<double>(b), sigma}});
+      models.push_back(
+          {int64_t{bands[b].length} * 3030, e.per_subband[b], {0.5 + 0.1 * static_cast<double>(b), sigma}});
       total += models.back().count;
     }
   (void)Tables();
@@ -62,7 +63,11 @@ void BM_AllocateBits(benchmark::State& state) {
   state.SetComplexityN(static_cast<int64_t>(models.size()));
   state.counters["subbands"] = static_cast<double>(models.size());
 }
-BENCHMARK(BM_AllocateBits)->RangeMultiplier(2)->Range(16, 4096)->Unit(benchmark::kMicrosecond)->Complexity(benchmark::oN);
+BENCHMARK(BM_AllocateBits)
+    ->RangeMultiplier(2)
+    ->Range(16, 4096)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity(benchmark::oN);
 
 // Chicken-sized residual block: 399 frames x 3030 vertices.
 const SignalBlock& ChickenBlock() {

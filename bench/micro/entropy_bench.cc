@@ -2,11 +2,11 @@
 // coder"): >= 50 M context-coded bins/s for encode and for decode.
 // Items = bins (or values for the signed-value benchmarks).
 //   bench_micro --benchmark_filter=Entropy
-#include <benchmark/benchmark.h>
-
 #include <cstdint>
 #include <random>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/entropy/arithmetic_decoder.h"
 #include "codec/entropy/arithmetic_encoder.h"

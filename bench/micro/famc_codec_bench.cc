@@ -15,13 +15,13 @@
 // run them with OMP_NUM_THREADS=1 for the one-thread comparison.
 //
 //   bench_micro --benchmark_filter=Famc
-#include <benchmark/benchmark.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/io/animation_io.h"
 #include "codec/pipeline/pipeline.h"
@@ -35,8 +35,7 @@ const famc::Animation& Sequence(const std::string& name) {
   const std::string path = std::string(FAMC_DATA_DIR) + "/" + name;
   auto anim = famc::ReadAnimation(path);
   if (!anim.ok()) {
-    std::fprintf(stderr, "famc_codec_bench: cannot read %s: %s\n", path.c_str(),
-                 anim.status().ToString().c_str());
+    std::fprintf(stderr, "famc_codec_bench: cannot read %s: %s\n", path.c_str(), anim.status().ToString().c_str());
     std::exit(2);
   }
   return loaded.emplace(name, std::move(anim).value()).first->second;
@@ -88,22 +87,57 @@ void BM_FamcDecode(benchmark::State& state, const std::string& sequence, const s
   state.counters["stream_bytes"] = static_cast<double>(s->bytes.size());
 }
 
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift9, "chicken", "lift:qCoord=9")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_pca150, "chicken", "pca:target_kbps=150")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_ld8, "chicken", "ld:qLD=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcDecode, chicken_lift8, "chicken", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_FamcDecode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift8, "chicken", "lift:qCoord=8")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift9, "chicken", "lift:qCoord=9")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_dct6, "chicken", "dct:qDCT=6")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_pca150, "chicken", "pca:target_kbps=150")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_ld8, "chicken", "ld:qLD=8")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, dance_lift8, "dance", "lift:qCoord=8")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_lift8, "chicken", "lift:qCoord=8")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_liftopt334, "chicken", "lift-opt:target_kbps=334.21")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_dct6, "chicken", "dct:qDCT=6")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_FamcDecode, chicken_pca150, "chicken", "pca:target_kbps=150")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_pca150, "chicken", "pca:target_kbps=150")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, chicken_ld8, "chicken", "ld:qLD=8")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, dance_lift8, "dance", "lift:qCoord=8")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_FamcEncode, chicken_kgpca10, "chicken", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcEncode, dance_kgpca10, "dance", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_FamcDecode, chicken_kgpca10, "chicken", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_FamcEncode, chicken_kgpca10, "chicken", "kg-pca:q=10")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcEncode, dance_kgpca10, "dance", "kg-pca:q=10")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_FamcDecode, chicken_kgpca10, "chicken", "kg-pca:q=10")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_FamcDecode, dance_kgpca10, "dance", "kg-pca:q=10")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -2,10 +2,10 @@
 // MB/s of OBJ text for the whole Chicken sequence (400 files, ~104 MB) on the
 // 2-core team machine, Release build. Bytes/s counts the OBJ text read.
 //   bench_micro --benchmark_filter=Obj
-#include <benchmark/benchmark.h>
-
 #include <filesystem>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/io/obj_sequence.h"
 

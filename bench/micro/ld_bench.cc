@@ -8,10 +8,10 @@
 //   bench_micro --benchmark_filter='Ld'
 // Args: sequence (0 Chicken, 1 Cow), predictor (0 delta, 1 linear,
 // 2 rotation-invariant), qLD.
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/io/animation_io.h"
 #include "codec/ld/ld_decoder.h"
@@ -86,8 +86,14 @@ void RdLadder(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_LdEncode)->Apply(RdLadder)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
-BENCHMARK(BM_LdDecode)->Args({0, 0, 10})->Args({0, 1, 10})->Args({0, 2, 10})->Args({1, 1, 10})
-    ->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_LdDecode)
+    ->Args({0, 0, 10})
+    ->Args({0, 1, 10})
+    ->Args({0, 2, 10})
+    ->Args({1, 1, 10})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 BENCHMARK(BM_LdLayers)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -2,12 +2,12 @@
 // da_surface: the whole Chicken (3030 V, 5664 T, 400 F), decoded = original +
 // small noise, under 10 s on the 2-core team machine (Release, OpenMP):
 //   bench_micro --benchmark_filter=Surface
-#include <benchmark/benchmark.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/io/animation_io.h"
 #include "codec/metrics/distortion.h"
@@ -28,8 +28,7 @@ const ChickenPair& Chicken() {
     const std::string path = std::string(FAMC_DATA_DIR) + "/chicken";
     auto anim = famc::ReadAnimation(path);
     if (!anim.ok()) {
-      std::fprintf(stderr, "metrics_bench: cannot read %s: %s\n", path.c_str(),
-                   anim.status().ToString().c_str());
+      std::fprintf(stderr, "metrics_bench: cannot read %s: %s\n", path.c_str(), anim.status().ToString().c_str());
       std::exit(2);
     }
     ChickenPair p{*anim, *anim};
@@ -66,8 +65,8 @@ void BM_SurfaceDistanceChickenOneFrame(benchmark::State& state) {
   const double step = 0.005 * c.original.Diagonal0();
   int64_t samples = 0;
   for (auto _ : state) {
-    auto d = famc::ComputeSurfaceDistance(c.original.frame(0), c.original.triangles(),
-                                          c.decoded.frame(0), c.original.triangles(), step);
+    auto d = famc::ComputeSurfaceDistance(c.original.frame(0), c.original.triangles(), c.decoded.frame(0),
+                                          c.original.triangles(), step);
     if (!d.ok()) {
       state.SkipWithError(d.status().ToString().c_str());
       return;

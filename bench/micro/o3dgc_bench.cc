@@ -1,9 +1,9 @@
 // Micro-benchmarks of the o3dgc baseline at the size of Chicken
 // (3030 V x 400 F): the 5/3 lifting alone, and the whole encode / decode
 // through the pipeline (quantization, lifting, arithmetic coding, container).
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/baselines/o3dgc_shared.h"
 #include "codec/pipeline/pipeline.h"
@@ -14,8 +14,8 @@ famc::Animation MakeWalk(int frames, int vertices) {
   famc::Animation a(frames, vertices);
   for (int f = 0; f < frames; ++f)
     for (int v = 0; v < vertices; ++v)
-      a.vertex(f, v) = Eigen::Vector3d(0.001 * v + 0.01 * f, std::sin(0.01 * v + 0.05 * f),
-                                       0.2 * std::cos(0.003 * v * f));
+      a.vertex(f, v) =
+          Eigen::Vector3d(0.001 * v + 0.01 * f, std::sin(0.01 * v + 0.05 * f), 0.2 * std::cos(0.003 * v * f));
   famc::TriangleMatrix t(vertices - 2, 3);
   for (int i = 0; i + 2 < vertices; ++i) t.row(i) << i, i + 1, i + 2;
   a.set_triangles(t);
@@ -23,8 +23,7 @@ famc::Animation MakeWalk(int frames, int vertices) {
 }
 
 const famc::Coder& O3dgcCoder() {
-  static const std::unique_ptr<famc::Coder> coder =
-      std::move(famc::CoderRegistry::Builtin().Create("o3dgc")).value();
+  static const std::unique_ptr<famc::Coder> coder = std::move(famc::CoderRegistry::Builtin().Create("o3dgc")).value();
   return *coder;
 }
 

@@ -10,16 +10,16 @@
 //   BM_PcaEncode / BM_PcaDecode: a Chicken-sized block (399 x 9090, 30
 //     clusters of 101 vertices) at a few budgets.
 //   bench_micro --benchmark_filter=Pca
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include <benchmark/benchmark.h>
+
 #include "codec/io/animation_io.h"
-#include "codec/residual/pca_decoder.h"
 #include "codec/linalg/pca_decomposition.h"
+#include "codec/residual/pca_decoder.h"
 #include "codec/residual/pca_encoder.h"
 
 namespace famc {
@@ -36,8 +36,8 @@ SignalBlock MakeResidual(int frames, int cols) {
   SignalBlock r(frames, cols);
   for (int f = 0; f < frames; ++f)
     for (int c = 0; c < cols; ++c)
-      r(f, c) = 0.5 * std::sin(0.11 * f + 0.05 * (c / 3) + c % 3) + 0.2 * std::sin(0.37 * f * (1 + c % 3) + 0.3 * (c / 3)) +
-                0.01 * g(rng);
+      r(f, c) = 0.5 * std::sin(0.11 * f + 0.05 * (c / 3) + c % 3) +
+                0.2 * std::sin(0.37 * f * (1 + c % 3) + 0.3 * (c / 3)) + 0.01 * g(rng);
   return r;
 }
 
@@ -54,11 +54,20 @@ void Decomposition(benchmark::State& state, int64_t complexity_n) {
 void BM_PcaDecomposition_BelowN(benchmark::State& s) { Decomposition(s, s.range(0)); }
 void BM_PcaDecomposition_AboveN(benchmark::State& s) { Decomposition(s, s.range(0)); }
 BENCHMARK(BM_PcaDecomposition_BelowN)
-    ->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Arg(399)
-    ->Unit(benchmark::kMillisecond)->Complexity(benchmark::oNCubed);
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(120)
+    ->Arg(240)
+    ->Arg(399)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oNCubed);
 BENCHMARK(BM_PcaDecomposition_AboveN)
-    ->Arg(399)->Arg(750)->Arg(1500)->Arg(3000)
-    ->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+    ->Arg(399)
+    ->Arg(750)
+    ->Arg(1500)
+    ->Arg(3000)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity(benchmark::oN);
 
 std::vector<int32_t> Partition() {
   std::vector<int32_t> p(kVertices);

@@ -1,8 +1,8 @@
 // Micro-benchmarks of the container and the none coder: the harness's own
 // cost per encode/decode, at the size of Chicken (3030 V x 400 F).
-#include <benchmark/benchmark.h>
-
 #include <cmath>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/pipeline/pipeline.h"
 
@@ -20,8 +20,7 @@ famc::Animation MakeAnimation(int frames, int vertices) {
 }
 
 const famc::Coder& NoneCoder() {
-  static const std::unique_ptr<famc::Coder> coder =
-      std::move(famc::CoderRegistry::Builtin().Create("none")).value();
+  static const std::unique_ptr<famc::Coder> coder = std::move(famc::CoderRegistry::Builtin().Create("none")).value();
   return *coder;
 }
 

@@ -5,10 +5,10 @@
 // Complexity fits: over F at V = 3030 (lifting O(F), DCT O(F log F)) and over
 // V at F = 400 (both O(V)). Wall-clock time (OpenMP threads).
 //   bench_micro --benchmark_filter='Lift|Dct'
-#include <benchmark/benchmark.h>
-
 #include <cstdint>
 #include <random>
+
+#include <benchmark/benchmark.h>
 
 #include "codec/signal/dct_transform.h"
 #include "codec/signal/lifting_transform.h"
@@ -54,23 +54,32 @@ void RunTransform(benchmark::State& state, Make make, Run run, int64_t n) {
 }
 
 void LiftIntForward(benchmark::State& state, int64_t n) {
-  RunTransform<IntSignalBlock>(state, MakeInt, [](IntSignalBlock& b) { return ForwardLiftingInt(b); }, n);
+  RunTransform<IntSignalBlock>(
+      state, MakeInt, [](IntSignalBlock& b) { return ForwardLiftingInt(b); }, n);
 }
 void LiftIntInverse(benchmark::State& state, int64_t n) {
   RunTransform<IntSignalBlock>(
-      state, [](int f, int v) { IntSignalBlock b = MakeInt(f, v); (void)ForwardLiftingInt(b); return b; },
+      state,
+      [](int f, int v) {
+        IntSignalBlock b = MakeInt(f, v);
+        (void)ForwardLiftingInt(b);
+        return b;
+      },
       [](IntSignalBlock& b) { return InverseLiftingInt(b); }, n);
 }
 void LiftRealForward(benchmark::State& state, int64_t n) {
-  RunTransform<SignalBlock>(state, MakeReal, [](SignalBlock& b) { return ForwardLiftingReal(b); }, n);
+  RunTransform<SignalBlock>(
+      state, MakeReal, [](SignalBlock& b) { return ForwardLiftingReal(b); }, n);
 }
 void DctForward(benchmark::State& state, int64_t n) {
   auto plan = DctPlan::Create(static_cast<int>(state.range(0)));
-  RunTransform<SignalBlock>(state, MakeReal, [&](SignalBlock& b) { return plan->Forward(b); }, n);
+  RunTransform<SignalBlock>(
+      state, MakeReal, [&](SignalBlock& b) { return plan->Forward(b); }, n);
 }
 void DctInverse(benchmark::State& state, int64_t n) {
   auto plan = DctPlan::Create(static_cast<int>(state.range(0)));
-  RunTransform<SignalBlock>(state, MakeReal, [&](SignalBlock& b) { return plan->Inverse(b); }, n);
+  RunTransform<SignalBlock>(
+      state, MakeReal, [&](SignalBlock& b) { return plan->Inverse(b); }, n);
 }
 
 // Families over F (V = 3030) and over V (F = 400) for the complexity fits,

@@ -3,10 +3,10 @@
 // full Chicken / Dance sequences to 30 clusters. Release build:
 //   bench_micro --benchmark_filter=Segment
 // Targets: Chicken (3030 V, 400 F) to 20-30 clusters well under 1.5 s.
-#include <benchmark/benchmark.h>
-
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "bench/micro/synthetic_motion.h"
 #include "codec/io/animation_io.h"
@@ -42,7 +42,10 @@ void BM_SegmentFrames(benchmark::State& state) {
   Run(anim, 20, state);
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_SegmentFrames)->RangeMultiplier(2)->Range(25, 400)->Complexity(benchmark::oN)
+BENCHMARK(BM_SegmentFrames)
+    ->RangeMultiplier(2)
+    ->Range(25, 400)
+    ->Complexity(benchmark::oN)
     ->Unit(benchmark::kMillisecond);
 
 // Over V at F = 50.
@@ -51,7 +54,10 @@ void BM_SegmentVertices(benchmark::State& state) {
   Run(anim, 20, state);
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_SegmentVertices)->RangeMultiplier(2)->Range(600, 9600)->Complexity(benchmark::oNLogN)
+BENCHMARK(BM_SegmentVertices)
+    ->RangeMultiplier(2)
+    ->Range(600, 9600)
+    ->Complexity(benchmark::oNLogN)
     ->Unit(benchmark::kMillisecond);
 
 void BM_SegmentSequence(benchmark::State& state, const std::string& name) {
@@ -71,8 +77,12 @@ void BM_SegmentSequence(benchmark::State& state, const std::string& name) {
   state.counters["F"] = cached.num_frames();
 }
 BENCHMARK_CAPTURE(BM_SegmentSequence, chicken, std::string("chicken"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK_CAPTURE(BM_SegmentSequence, dance, std::string("dance"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace

@@ -3,10 +3,10 @@
 // motion model (segmentation to 30 clusters + affine fit + control points +
 // weights + quantization + prediction) on full Chicken and Dance. Release:
 //   bench_micro --benchmark_filter='Weights|MotionModel'
-#include <benchmark/benchmark.h>
-
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "bench/micro/synthetic_motion.h"
 #include "codec/io/animation_io.h"
@@ -44,8 +44,7 @@ Setup MakeSetup(int rings, int frames) {
 
 void RunWeights(const Setup& s, benchmark::State& state) {
   for (auto _ : state) {
-    auto w = famc::ComputeSkinningWeights(s.anim.frame(0), s.anim, s.partition,
-                                          s.cluster_adjacency, s.motion);
+    auto w = famc::ComputeSkinningWeights(s.anim.frame(0), s.anim, s.partition, s.cluster_adjacency, s.motion);
     if (!w.ok()) {
       state.SkipWithError(w.status().ToString().c_str());
       return;
@@ -58,14 +57,20 @@ void BM_WeightsFrames(benchmark::State& state) {
   RunWeights(MakeSetup(50, static_cast<int>(state.range(0))), state);
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_WeightsFrames)->RangeMultiplier(2)->Range(25, 400)->Complexity(benchmark::oN)
+BENCHMARK(BM_WeightsFrames)
+    ->RangeMultiplier(2)
+    ->Range(25, 400)
+    ->Complexity(benchmark::oN)
     ->Unit(benchmark::kMillisecond);
 
 void BM_WeightsVertices(benchmark::State& state) {
   RunWeights(MakeSetup(static_cast<int>(state.range(0)) / 24, 50), state);
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_WeightsVertices)->RangeMultiplier(2)->Range(600, 9600)->Complexity(benchmark::oN)
+BENCHMARK(BM_WeightsVertices)
+    ->RangeMultiplier(2)
+    ->Range(600, 9600)
+    ->Complexity(benchmark::oN)
     ->Unit(benchmark::kMillisecond);
 
 // The whole motion model on a real sequence; counters give the stage split.
@@ -110,8 +115,12 @@ void BM_MotionModel(benchmark::State& state, const std::string& name) {
   state.counters["F"] = anim.num_frames();
 }
 BENCHMARK_CAPTURE(BM_MotionModel, chicken, std::string("chicken"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK_CAPTURE(BM_MotionModel, dance, std::string("dance"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace

@@ -6,11 +6,12 @@
 // random engine state shared). Header-only: no library links it.
 #pragma once
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "codec/mesh/animation.h"
 
@@ -25,8 +26,7 @@ struct Tube {
 };
 
 // Frame-0 positions (V x 3) and triangles of a tube; vertex = ring * around + i.
-inline void MakeTube(const Tube& tube, std::vector<Eigen::Vector3d>* points,
-                     std::vector<Eigen::Vector3i>* triangles) {
+inline void MakeTube(const Tube& tube, std::vector<Eigen::Vector3d>* points, std::vector<Eigen::Vector3i>* triangles) {
   const int base = static_cast<int>(points->size());
   for (int r = 0; r < tube.along; ++r) {
     const double x = tube.length * r / (tube.along - 1);
@@ -51,8 +51,7 @@ inline void MakeTube(const Tube& tube, std::vector<Eigen::Vector3d>* points,
 
 // A per-part, per-frame transform: rotation about an axis through `pivot`,
 // translation, and (if affine) a scale/shear that grows with time.
-inline Eigen::Matrix<double, 3, 4> PartTransform(int part, int frame, bool affine,
-                                                 const Eigen::Vector3d& pivot) {
+inline Eigen::Matrix<double, 3, 4> PartTransform(int part, int frame, bool affine, const Eigen::Vector3d& pivot) {
   const double s = 0.05 * frame;
   const Eigen::Vector3d axis =
       Eigen::Vector3d(std::sin(1.3 * part + 0.2), std::cos(0.7 * part), 0.5 + 0.3 * part).normalized();
@@ -113,8 +112,7 @@ inline Animation PiecewiseAffineTube(const Tube& tube, int parts, int frames, bo
 // Two bones meeting at the middle of the tube; weights ramp linearly from
 // bone 0 to bone 1 over the middle `blend` fraction of the length (linear
 // blend skinning). `labels`: the bone with the larger weight.
-inline Animation BlendedTube(const Tube& tube, int frames, double blend,
-                             std::vector<int32_t>* labels) {
+inline Animation BlendedTube(const Tube& tube, int frames, double blend, std::vector<int32_t>* labels) {
   std::vector<Eigen::Vector3d> points;
   Animation anim = TubeAnimation(tube, frames, &points, labels);
   const double mid = 0.5 * tube.length;

@@ -28,8 +28,8 @@ struct PreparedCurve {
 StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind, BdMethod method,
                                 const std::string& name) {
   if (points.size() < MinPointsFor(method)) {
-    return InvalidArgumentError(name + ": " + std::to_string(points.size()) +
-                                " RD points, the " + BdMethodName(method) + " BD fit needs at least " +
+    return InvalidArgumentError(name + ": " + std::to_string(points.size()) + " RD points, the " +
+                                BdMethodName(method) + " BD fit needs at least " +
                                 std::to_string(MinPointsFor(method)));
   }
   for (size_t i = 0; i < points.size(); ++i) {
@@ -47,8 +47,7 @@ StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind,
   // or index; stable so equal rates report in input order.
   std::vector<size_t> order(points.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return points[a].rate < points[b].rate; });
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return points[a].rate < points[b].rate; });
   PreparedCurve c;
   for (size_t k = 0; k < order.size(); ++k) {
     const RdPoint& p = points[order[k]];
@@ -56,8 +55,8 @@ StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind,
     const double q = QualityOf(p.value, kind);
     if (k > 0) {
       const RdPoint& prev = points[order[k - 1]];
-      const std::string both = DescribePoint(name, points, order[k]) + " and " +
-                               DescribePoint(name, points, order[k - 1]);
+      const std::string both =
+          DescribePoint(name, points, order[k]) + " and " + DescribePoint(name, points, order[k - 1]);
       if (p.rate == prev.rate && p.value == prev.value) {
         return InvalidArgumentError("duplicate RD point: " + both);
       }
@@ -65,10 +64,9 @@ StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind,
         return InvalidArgumentError("two RD points with the same rate: " + both);
       }
       if (!(q > c.quality.back())) {
-        return InvalidArgumentError(
-            "non-monotone RD points: " + both + ": sorted by rate, the " +
-            (kind == ValueKind::kError ? "error must decrease" : "quality must increase") +
-            " strictly with the rate");
+        return InvalidArgumentError("non-monotone RD points: " + both + ": sorted by rate, the " +
+                                    (kind == ValueKind::kError ? "error must decrease" : "quality must increase") +
+                                    " strictly with the rate");
       }
     }
     c.log_rate.push_back(std::log10(p.rate));
@@ -79,9 +77,12 @@ StatusOr<PreparedCurve> Prepare(std::span<const RdPoint> points, ValueKind kind,
 
 StatusOr<PiecewiseCubic> Fit(BdMethod method, std::span<const double> x, std::span<const double> y) {
   switch (method) {
-    case BdMethod::kPchip: return FitPchip(x, y);
-    case BdMethod::kCubic: return FitCubicLeastSquares(x, y);
-    case BdMethod::kAkima: return FitAkima(x, y);
+    case BdMethod::kPchip:
+      return FitPchip(x, y);
+    case BdMethod::kCubic:
+      return FitCubicLeastSquares(x, y);
+    case BdMethod::kAkima:
+      return FitAkima(x, y);
   }
   return InternalError("unknown BdMethod");
 }
@@ -120,9 +121,12 @@ std::string Percent(double fraction) { return Num(100 * fraction, "%.1f") + " %"
 
 const char* BdMethodName(BdMethod method) {
   switch (method) {
-    case BdMethod::kPchip: return "pchip";
-    case BdMethod::kCubic: return "cubic";
-    case BdMethod::kAkima: return "akima";
+    case BdMethod::kPchip:
+      return "pchip";
+    case BdMethod::kCubic:
+      return "cubic";
+    case BdMethod::kAkima:
+      return "akima";
   }
   return "?";
 }
@@ -131,22 +135,20 @@ StatusOr<BdMethod> ParseBdMethod(std::string_view name) {
   for (BdMethod m : {BdMethod::kPchip, BdMethod::kCubic, BdMethod::kAkima}) {
     if (name == BdMethodName(m)) return m;
   }
-  return InvalidArgumentError("unknown BD method \"" + std::string(name) +
-                              "\" (expected pchip, cubic or akima)");
+  return InvalidArgumentError("unknown BD method \"" + std::string(name) + "\" (expected pchip, cubic or akima)");
 }
 
 size_t MinPointsFor(BdMethod method) { return method == BdMethod::kCubic ? 4 : 2; }
 
 Status BdOptions::Validate() const {
   if (!(warn_overlap_below >= 0 && warn_overlap_below <= 1)) {
-    return InvalidArgumentError("BdOptions.warn_overlap_below must be in [0, 1], got " +
-                                Num(warn_overlap_below));
+    return InvalidArgumentError("BdOptions.warn_overlap_below must be in [0, 1], got " + Num(warn_overlap_below));
   }
   return Status::Ok();
 }
 
-StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<const RdPoint> test,
-                                 ValueKind kind, BdMethod method, const BdOptions& options) {
+StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<const RdPoint> test, ValueKind kind,
+                                 BdMethod method, const BdOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   ASSIGN_OR_RETURN(const PreparedCurve a, Prepare(anchor, kind, method, options.anchor_name));
   ASSIGN_OR_RETURN(const PreparedCurve t, Prepare(test, kind, method, options.test_name));
@@ -157,10 +159,10 @@ StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<cons
   // overlap one curve would be extrapolated, which BD never does.
   const AxisOverlap q = Overlap(a.quality, t.quality);
   if (!(q.hi > q.lo)) {
-    return InvalidArgumentError(
-        "BD-rate undefined: the quality ranges do not overlap (" + options.anchor_name + ": Q " +
-        Num(a.quality.front()) + " .. " + Num(a.quality.back()) + ", " + options.test_name +
-        ": Q " + Num(t.quality.front()) + " .. " + Num(t.quality.back()) + ")");
+    return InvalidArgumentError("BD-rate undefined: the quality ranges do not overlap (" + options.anchor_name +
+                                ": Q " + Num(a.quality.front()) + " .. " + Num(a.quality.back()) + ", " +
+                                options.test_name + ": Q " + Num(t.quality.front()) + " .. " + Num(t.quality.back()) +
+                                ")");
   }
   r.overlap_fraction = q.fraction;
   ASSIGN_OR_RETURN(const PiecewiseCubic fa, Fit(method, a.quality, a.log_rate));
@@ -169,9 +171,8 @@ StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<cons
   const double mean_dx = (ft.Integrate(q.lo, q.hi) - fa.Integrate(q.lo, q.hi)) / (q.hi - q.lo);
   r.bd_rate_percent = (std::pow(10.0, mean_dx) - 1) * 100;
   if (q.fraction < options.warn_overlap_below) {
-    r.warnings.push_back("quality ranges overlap by only " + Percent(q.fraction) +
-                         " of their union (below " + Percent(options.warn_overlap_below) +
-                         "): BD-rate rests on part of the curves");
+    r.warnings.push_back("quality ranges overlap by only " + Percent(q.fraction) + " of their union (below " +
+                         Percent(options.warn_overlap_below) + "): BD-rate rests on part of the curves");
   }
   for (const auto& [f, name] : {std::pair{&fa, &options.anchor_name}, std::pair{&ft, &options.test_name}}) {
     if (!RisesOn(*f, q.lo, q.hi)) {
@@ -195,8 +196,7 @@ StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<cons
   ASSIGN_OR_RETURN(const PiecewiseCubic gt, Fit(method, t.log_rate, t.quality));
   r.bd_quality = (gt.Integrate(x.lo, x.hi) - ga.Integrate(x.lo, x.hi)) / (x.hi - x.lo);
   if (x.fraction < options.warn_overlap_below) {
-    r.warnings.push_back("rate ranges overlap by only " + Percent(x.fraction) +
-                         " of their union (log10 axis; below " +
+    r.warnings.push_back("rate ranges overlap by only " + Percent(x.fraction) + " of their union (log10 axis; below " +
                          Percent(options.warn_overlap_below) + "): BD-quality rests on part of the curves");
   }
   for (const auto& [g, name] : {std::pair{&ga, &options.anchor_name}, std::pair{&gt, &options.test_name}}) {
@@ -220,8 +220,7 @@ StatusOr<BdAverage> AverageBdRates(std::span<const SequenceBdResult> per_sequenc
                                   "\" appears twice (average one BD figure per sequence)");
     }
     if (!std::isfinite(s.result.bd_rate_percent)) {
-      return InvalidArgumentError("BD average: sequence \"" + s.sequence +
-                                  "\" has a non-finite BD-rate");
+      return InvalidArgumentError("BD average: sequence \"" + s.sequence + "\" has a non-finite BD-rate");
     }
     sum_rate += s.result.bd_rate_percent;
     sum_quality += s.result.bd_quality;  // NaN propagates, as documented

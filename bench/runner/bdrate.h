@@ -63,9 +63,8 @@ struct BdResult {
 // MinPointsFor(method) points; non-finite numbers, rate <= 0, error <= 0;
 // duplicates, equal rates, or points not strictly monotone together (higher
 // rate = strictly higher quality / lower error); disjoint Q ranges.
-StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<const RdPoint> test,
-                                 ValueKind kind, BdMethod method,
-                                 const BdOptions& options = {});
+StatusOr<BdResult> ComputeBdRate(std::span<const RdPoint> anchor, std::span<const RdPoint> test, ValueKind kind,
+                                 BdMethod method, const BdOptions& options = {});
 
 // One sequence's BD figures, for averaging.
 struct SequenceBdResult {
@@ -74,9 +73,9 @@ struct SequenceBdResult {
 };
 
 struct BdAverage {
-  double bd_rate_percent = 0;  // %, arithmetic mean of the per-sequence BD-rates
-  double bd_quality = 0;       // mean of the per-sequence BD-qualities; NaN if any is NaN
-  size_t sequences = 0;        // how many sequences were averaged
+  double bd_rate_percent = 0;         // %, arithmetic mean of the per-sequence BD-rates
+  double bd_quality = 0;              // mean of the per-sequence BD-qualities; NaN if any is NaN
+  size_t sequences = 0;               // how many sequences were averaged
   std::vector<std::string> warnings;  // every sequence's warnings, "<sequence>: <warning>"
 };
 

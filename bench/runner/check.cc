@@ -52,14 +52,18 @@ Figure FigureOf(const ResultPoint& p, const char* group, const char* key) {
 }
 
 // Compares one figure both ways (STYLE.md lesson 11).
-void CheckRelative(const ResultPoint& ref, const ResultPoint& now, const char* group,
-                   const char* key, double tolerance, CheckReport* report) {
+void CheckRelative(const ResultPoint& ref, const ResultPoint& now, const char* group, const char* key, double tolerance,
+                   CheckReport* report) {
   const Figure r = FigureOf(ref, group, key);
   const Figure n = FigureOf(now, group, key);
-  CheckFailure f{ref.sequence, ref.descriptor, std::string(group) + "." + key,
+  CheckFailure f{ref.sequence,
+                 ref.descriptor,
+                 std::string(group) + "." + key,
                  r.present ? Format("%.6g", r.value) : "null",
                  n.present ? Format("%.6g", n.value) : "null",
-                 "", "+-" + Format("%.2f %%", 100 * tolerance), ""};
+                 "",
+                 "+-" + Format("%.2f %%", 100 * tolerance),
+                 ""};
   if (!r.present && !n.present) return;  // not computed in either (e.g. da_surface)
   if (r.present != n.present) {
     f.hint = "computed in one file only";
@@ -77,8 +81,8 @@ void CheckRelative(const ResultPoint& ref, const ResultPoint& now, const char* g
 // BD-rates go through Compare() with the reference's anchor on both files,
 // so the gate and the published table compute the same number. Cells the
 // reference cannot compute (no overlap, one point) constrain nothing.
-void CheckBdRates(const ResultsTable& now, const ResultsTable& reference,
-                  const CheckTolerances& t, CheckReport* report) {
+void CheckBdRates(const ResultsTable& now, const ResultsTable& reference, const CheckTolerances& t,
+                  CheckReport* report) {
   const std::optional<std::string> anchor = reference.anchor ? reference.anchor : now.anchor;
   if (!anchor) {
     report->notes.push_back("BD-rates not checked: neither file's config names an anchor");
@@ -100,16 +104,19 @@ void CheckBdRates(const ResultsTable& now, const ResultsTable& reference,
   for (const BdCell& rc : ref->cells) {
     if (!rc.ok()) continue;  // nothing to keep
     ++report->bd_rates_checked;
-    CheckFailure f{rc.sequence, rc.label + " vs " + *anchor, figure,
-                   Format("%+.3f %%", rc.result.bd_rate_percent), "n/a", "", limit, ""};
+    CheckFailure f{rc.sequence, rc.label + " vs " + *anchor,
+                   figure,      Format("%+.3f %%", rc.result.bd_rate_percent),
+                   "n/a",       "",
+                   limit,       ""};
     const BdCell* nc = nullptr;
     if (cur.ok()) {
       for (const BdCell& c : cur->cells)
         if (c.sequence == rc.sequence && c.label == rc.label) nc = &c;
     }
     if (nc == nullptr || !nc->ok()) {
-      f.hint = "NEW cannot compute it: " +
-               (nc ? nc->reason : cur.ok() ? "label or sequence missing" : cur.status().message());
+      f.hint = "NEW cannot compute it: " + (nc         ? nc->reason
+                                            : cur.ok() ? "label or sequence missing"
+                                                       : cur.status().message());
       report->failures.push_back(std::move(f));
       continue;
     }
@@ -126,19 +133,17 @@ void CheckBdRates(const ResultsTable& now, const ResultsTable& reference,
 
 Status CheckTolerances::Validate() const {
   auto bad = [](const char* key, double v, const char* range) {
-    return InvalidArgumentError(std::string("tolerances: ") + key + " = " + Format("%g", v) +
-                                " must be in " + range);
+    return InvalidArgumentError(std::string("tolerances: ") + key + " = " + Format("%g", v) + " must be in " + range);
   };
   if (!(bytes_rel >= 0 && bytes_rel < 1)) return bad("bytes_rel", bytes_rel, "[0, 1)");
-  if (!(distortion_rel >= 0 && distortion_rel < 1))
-    return bad("distortion_rel", distortion_rel, "[0, 1)");
+  if (!(distortion_rel >= 0 && distortion_rel < 1)) return bad("distortion_rel", distortion_rel, "[0, 1)");
   if (!(bd_rate_margin_pct >= 0 && std::isfinite(bd_rate_margin_pct)))
     return bad("bd_rate_margin_pct", bd_rate_margin_pct, "[0, inf)");
   std::set<ErrorMetric> seen;
   for (ErrorMetric m : distortion_metrics)
     if (!seen.insert(m).second)
-      return InvalidArgumentError(std::string("tolerances: distortion_metrics lists \"") +
-                                  ErrorMetricName(m) + "\" twice");
+      return InvalidArgumentError(std::string("tolerances: distortion_metrics lists \"") + ErrorMetricName(m) +
+                                  "\" twice");
   return Status::Ok();
 }
 
@@ -146,8 +151,7 @@ Status CheckTolerances::Validate() const {
 // key is an error naming it: a typo must not silently keep a default.
 StatusOr<CheckTolerances> ParseTolerances(const std::string& text, const std::string& source) {
   ASSIGN_OR_RETURN(const Json root, ParseJsonText(text, source));
-  if (!root.is_object())
-    return InvalidArgumentError(source + ": expected a JSON object, got " + root.type_name());
+  if (!root.is_object()) return InvalidArgumentError(source + ": expected a JSON object, got " + root.type_name());
   CheckTolerances t;
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string& key = it.key();
@@ -160,13 +164,11 @@ StatusOr<CheckTolerances> ParseTolerances(const std::string& text, const std::st
     } else if (key == "bd_rate_margin_pct") {
       ASSIGN_OR_RETURN(t.bd_rate_margin_pct, TolNumber(v, where));
     } else if (key == "require_all_points") {
-      if (!v.is_boolean())
-        return InvalidArgumentError(where + ": expected true or false, got " + v.type_name());
+      if (!v.is_boolean()) return InvalidArgumentError(where + ": expected true or false, got " + v.type_name());
       t.require_all_points = v.get<bool>();
     } else if (key == "distortion_metrics") {
       if (!v.is_array())
-        return InvalidArgumentError(where + ": expected an array of metric names, got " +
-                                    v.type_name());
+        return InvalidArgumentError(where + ": expected an array of metric names, got " + v.type_name());
       t.distortion_metrics.clear();
       for (size_t i = 0; i < v.size(); ++i) {
         const std::string at = where + "[" + std::to_string(i) + "]";
@@ -208,8 +210,7 @@ StatusOr<CheckTolerances> ReadTolerances(const std::string& path) {
   return ParseTolerances(std::string(bytes.begin(), bytes.end()), path);
 }
 
-StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& reference,
-                            const CheckTolerances& tolerances) {
+StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& reference, const CheckTolerances& tolerances) {
   RETURN_IF_ERROR(tolerances.Validate());
   CheckReport report;
   report.new_source = now.source;
@@ -222,8 +223,8 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
       const std::string& a = reference.input_sha256[i];
       const std::string& b = now.input_sha256[j];
       if (now.sequences[j] == reference.sequences[i] && !a.empty() && !b.empty() && a != b)
-        report.failures.push_back({reference.sequences[i], "(sequence)", "input_sha256",
-                                   a.substr(0, 12) + "..", b.substr(0, 12) + "..", "", "equal",
+        report.failures.push_back({reference.sequences[i], "(sequence)", "input_sha256", a.substr(0, 12) + "..",
+                                   b.substr(0, 12) + "..", "", "equal",
                                    "different input data: regenerate the reference"});
     }
   }
@@ -231,25 +232,22 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
     const ResultPoint* cur = now.Find(ref.sequence, ref.descriptor);
     if (cur == nullptr) {
       if (tolerances.require_all_points)
-        report.failures.push_back({ref.sequence, ref.descriptor, "point", "present", "missing",
-                                   "", "require_all_points", "the sweep did not produce it"});
+        report.failures.push_back({ref.sequence, ref.descriptor, "point", "present", "missing", "",
+                                   "require_all_points", "the sweep did not produce it"});
       else
-        report.notes.push_back("not in NEW (require_all_points is false): " + ref.sequence +
-                               " " + ref.descriptor);
+        report.notes.push_back("not in NEW (require_all_points is false): " + ref.sequence + " " + ref.descriptor);
       continue;
     }
     ++report.points_checked;
     CheckRelative(ref, *cur, "rate", "bytes", tolerances.bytes_rel, &report);
     for (ErrorMetric m : tolerances.distortion_metrics)
-      CheckRelative(ref, *cur, "distortion", ErrorMetricName(m), tolerances.distortion_rel,
-                    &report);
+      CheckRelative(ref, *cur, "distortion", ErrorMetricName(m), tolerances.distortion_rel, &report);
   }
   // New points (a ladder grew) are not failures, but say they went unchecked.
   size_t only_new = 0;
   for (const ResultPoint& p : now.points) only_new += reference.Find(p.sequence, p.descriptor) == nullptr;
   if (only_new)
-    report.notes.push_back(std::to_string(only_new) +
-                           " point(s) of NEW are not in the reference (not checked)");
+    report.notes.push_back(std::to_string(only_new) + " point(s) of NEW are not in the reference (not checked)");
   CheckBdRates(now, reference, tolerances, &report);
   return report;
 }
@@ -258,19 +256,18 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
 // table lists every failed check so one run shows all that moved.
 std::string CheckText(const CheckReport& r) {
   std::string out;
-  const std::string counts = "checked " + std::to_string(r.points_checked) + " points, " +
-                             std::to_string(r.bd_rates_checked) + " BD-rates";
+  const std::string counts =
+      "checked " + std::to_string(r.points_checked) + " points, " + std::to_string(r.bd_rates_checked) + " BD-rates";
   if (r.ok()) {
     out = counts + ": all within tolerances\n";
   } else {
     std::vector<std::vector<std::string>> rows = {
         {"sequence", "point", "figure", "reference", "new", "change", "limit", "hint"}};
     for (const CheckFailure& f : r.failures)
-      rows.push_back({f.sequence, f.point, f.figure, f.reference, f.value, f.change, f.limit,
-                      f.hint});
+      rows.push_back({f.sequence, f.point, f.figure, f.reference, f.value, f.change, f.limit, f.hint});
     out = "famcbench check: " + r.new_source + " against " + r.reference_source + "\n\n" +
-          AlignedTable(rows, /*right_align=*/false, /*rule_above_last=*/false) + "\n" + counts +
-          ": " + std::to_string(r.failures.size()) + " check(s) failed\n";
+          AlignedTable(rows, /*right_align=*/false, /*rule_above_last=*/false) + "\n" + counts + ": " +
+          std::to_string(r.failures.size()) + " check(s) failed\n";
   }
   for (const std::string& n : r.notes) out += "note: " + n + "\n";
   return out;

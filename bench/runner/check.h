@@ -35,8 +35,8 @@ struct CheckTolerances {
   double bytes_rel = 0.02;       // relative, both ways: |bytes_new/bytes_ref - 1| <= 2 %
   double distortion_rel = 0.02;  // relative, both ways, for each of distortion_metrics
   std::vector<ErrorMetric> distortion_metrics = {ErrorMetric::kKg, ErrorMetric::kDaVertex};
-  double bd_rate_margin_pct = 1.0;  // percentage points a BD-rate may lose (new - ref)
-  bool require_all_points = true;   // a reference point missing from NEW fails
+  double bd_rate_margin_pct = 1.0;                 // percentage points a BD-rate may lose (new - ref)
+  bool require_all_points = true;                  // a reference point missing from NEW fails
   ErrorMetric bd_metric = ErrorMetric::kDaVertex;  // error axis of the BD-rate check
   RateAxis bd_rate_axis = RateAxis::kKbps;         // rate axis of the BD-rate check
   BdMethod bd_method = BdMethod::kPchip;           // curve fit of the BD-rate check
@@ -73,8 +73,7 @@ struct CheckReport {
 
 // Runs every check. Errors (not failures): invalid tolerances, or a BD
 // computation error that is not about the curves (invalid options).
-StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& reference,
-                            const CheckTolerances& tolerances);
+StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& reference, const CheckTolerances& tolerances);
 
 // The console form: when ok, "checked 42 points, 6 BD-rates: all within
 // tolerances" (and notes); else a table with a row per failure (sequence,

@@ -27,8 +27,7 @@ std::pair<double, double> QRange(const std::vector<RdPoint>& curve) {
 }
 
 // Names a curve in BdRate messages the way a user finds it in the file.
-std::string CurveName(const ResultsTable& table, const std::string& sequence,
-                      const std::string& label) {
+std::string CurveName(const ResultsTable& table, const std::string& sequence, const std::string& label) {
   return table.source + ": sequence \"" + sequence + "\" label \"" + label + "\"";
 }
 
@@ -41,8 +40,7 @@ struct AnchorCurve {
 
 // Loaded once per sequence: its problems (no points, a null metric) make
 // every cell of the row n/a with the same reason.
-AnchorCurve LoadAnchor(const ResultsTable& table, const std::string& sequence,
-                       const CompareOptions& o) {
+AnchorCurve LoadAnchor(const ResultsTable& table, const std::string& sequence, const CompareOptions& o) {
   AnchorCurve a;
   const auto points = table.CurvePoints(sequence, o.anchor);
   if (points.empty()) {
@@ -59,18 +57,16 @@ AnchorCurve LoadAnchor(const ResultsTable& table, const std::string& sequence,
   a.curve = std::move(curve).value();
   if (a.curve.size() < MinPointsFor(o.method)) {
     a.why = BdUnavailable::kTooFewPoints;
-    a.reason = "anchor \"" + o.anchor + "\" has " + std::to_string(a.curve.size()) +
-               " point(s) on \"" + sequence + "\", " + BdMethodName(o.method) + " needs " +
-               std::to_string(MinPointsFor(o.method));
+    a.reason = "anchor \"" + o.anchor + "\" has " + std::to_string(a.curve.size()) + " point(s) on \"" + sequence +
+               "\", " + BdMethodName(o.method) + " needs " + std::to_string(MinPointsFor(o.method));
   }
   return a;
 }
 
 // The checks run cheapest-first so the reason names the first real cause:
 // anchor, then this curve's points, figures, point count, overlap, fit.
-BdCell ComputeCell(const ResultsTable& table, const std::string& sequence,
-                   const std::string& label, const AnchorCurve& anchor,
-                   const CompareOptions& o) {
+BdCell ComputeCell(const ResultsTable& table, const std::string& sequence, const std::string& label,
+                   const AnchorCurve& anchor, const CompareOptions& o) {
   BdCell cell;
   cell.sequence = sequence;
   cell.label = label;
@@ -83,26 +79,23 @@ BdCell ComputeCell(const ResultsTable& table, const std::string& sequence,
   };
   if (anchor.why != BdUnavailable::kNone) return unavailable(anchor.why, anchor.reason);
   if (points.empty())
-    return unavailable(BdUnavailable::kNoPoints,
-                       "\"" + label + "\" has no points on sequence \"" + sequence + "\"");
+    return unavailable(BdUnavailable::kNoPoints, "\"" + label + "\" has no points on sequence \"" + sequence + "\"");
   auto curve = CurveOf(points, o.rate, o.metric);
   if (!curve.ok()) return unavailable(BdUnavailable::kMissingFigure, curve.status().message());
   if (curve->size() < MinPointsFor(o.method))
     return unavailable(BdUnavailable::kTooFewPoints,
-                       "\"" + label + "\" has " + std::to_string(curve->size()) +
-                           " point(s) on \"" + sequence + "\", " + BdMethodName(o.method) +
-                           " needs " + std::to_string(MinPointsFor(o.method)));
+                       "\"" + label + "\" has " + std::to_string(curve->size()) + " point(s) on \"" + sequence +
+                           "\", " + BdMethodName(o.method) + " needs " + std::to_string(MinPointsFor(o.method)));
   // Disjoint Q ranges are a finding about the coders (one is far better or
   // worse), so they get their own cell text rather than a refusal message.
   const auto [alo, ahi] = QRange(anchor.curve);
   const auto [tlo, thi] = QRange(*curve);
   if (std::isfinite(alo) && std::isfinite(ahi) && std::isfinite(tlo) && std::isfinite(thi) &&
       std::max(alo, tlo) >= std::min(ahi, thi)) {
-    return unavailable(BdUnavailable::kNoOverlap,
-                       "Q = -10 log10(" + std::string(ErrorMetricName(o.metric)) + ") ranges " +
-                           Format("%.2f", alo) + " .. " + Format("%.2f", ahi) + " dB (anchor) and " +
-                           Format("%.2f", tlo) + " .. " + Format("%.2f", thi) + " dB (\"" + label +
-                           "\") do not overlap");
+    return unavailable(BdUnavailable::kNoOverlap, "Q = -10 log10(" + std::string(ErrorMetricName(o.metric)) +
+                                                      ") ranges " + Format("%.2f", alo) + " .. " + Format("%.2f", ahi) +
+                                                      " dB (anchor) and " + Format("%.2f", tlo) + " .. " +
+                                                      Format("%.2f", thi) + " dB (\"" + label + "\") do not overlap");
   }
   BdOptions bd;
   bd.anchor_name = CurveName(table, sequence, o.anchor);
@@ -118,8 +111,7 @@ BdCell ComputeCell(const ResultsTable& table, const std::string& sequence,
 // concern BD-quality, which the table does not show (they are in the notes).
 std::string CellText(const BdCell& c, double warn_overlap_below) {
   if (!c.ok()) return std::string("n/a (") + BdUnavailableName(c.unavailable) + ")";
-  return Format("%+.1f %%", c.result.bd_rate_percent) +
-         Format(" (%.0f %%)", 100 * c.result.overlap_fraction) +
+  return Format("%+.1f %%", c.result.bd_rate_percent) + Format(" (%.0f %%)", 100 * c.result.overlap_fraction) +
          (c.result.overlap_fraction < warn_overlap_below ? " !" : "");
 }
 
@@ -140,13 +132,20 @@ Status CompareOptions::Validate() const {
 
 const char* BdUnavailableName(BdUnavailable why) {
   switch (why) {
-    case BdUnavailable::kNone: return "computed";
-    case BdUnavailable::kNoOverlap: return "no overlap";
-    case BdUnavailable::kTooFewPoints: return "too few points";
-    case BdUnavailable::kNoAnchor: return "no anchor points";
-    case BdUnavailable::kNoPoints: return "no points";
-    case BdUnavailable::kMissingFigure: return "figure missing";
-    case BdUnavailable::kRefused: return "curves refused";
+    case BdUnavailable::kNone:
+      return "computed";
+    case BdUnavailable::kNoOverlap:
+      return "no overlap";
+    case BdUnavailable::kTooFewPoints:
+      return "too few points";
+    case BdUnavailable::kNoAnchor:
+      return "no anchor points";
+    case BdUnavailable::kNoPoints:
+      return "no points";
+    case BdUnavailable::kMissingFigure:
+      return "figure missing";
+    case BdUnavailable::kRefused:
+      return "curves refused";
   }
   return "unknown";
 }
@@ -161,7 +160,8 @@ StatusOr<CompareReport> Compare(const ResultsTable& table, const CompareOptions&
     if (!table.anchor)
       return InvalidArgumentError(table.source +
                                   ": no --anchor given and the results' config has no "
-                                  "\"anchor\" (labels: " + Join(table.labels) + ")");
+                                  "\"anchor\" (labels: " +
+                                  Join(table.labels) + ")");
     o.anchor = *table.anchor;
   }
   if (std::find(table.labels.begin(), table.labels.end(), o.anchor) == table.labels.end())
@@ -172,13 +172,11 @@ StatusOr<CompareReport> Compare(const ResultsTable& table, const CompareOptions&
   for (const std::string& l : table.labels)
     if (l != o.anchor) report.labels.push_back(l);
   if (report.labels.empty())
-    return InvalidArgumentError(table.source + ": only the anchor \"" + o.anchor +
-                                "\" has points; nothing to compare");
+    return InvalidArgumentError(table.source + ": only the anchor \"" + o.anchor + "\" has points; nothing to compare");
 
   for (const std::string& seq : report.sequences) {
     const AnchorCurve anchor = LoadAnchor(table, seq, o);
-    for (const std::string& label : report.labels)
-      report.cells.push_back(ComputeCell(table, seq, label, anchor, o));
+    for (const std::string& label : report.labels) report.cells.push_back(ComputeCell(table, seq, label, anchor, o));
   }
   // Averages only over complete rows of a column: a mean over fewer
   // sequences than another label's would not be comparable with it.
@@ -189,8 +187,10 @@ StatusOr<CompareReport> Compare(const ResultsTable& table, const CompareOptions&
     std::string missing;
     for (size_t s = 0; s < report.sequences.size(); ++s) {
       const BdCell& c = report.cell(s, l);
-      if (c.ok()) per_sequence.push_back({c.sequence, c.result});
-      else missing += (missing.empty() ? "" : ", ") + c.sequence;
+      if (c.ok())
+        per_sequence.push_back({c.sequence, c.result});
+      else
+        missing += (missing.empty() ? "" : ", ") + c.sequence;
     }
     if (!missing.empty()) {
       avg.reason = "n/a on " + missing;
@@ -211,11 +211,11 @@ StatusOr<CompareReport> Compare(const ResultsTable& table, const CompareOptions&
 std::string CompareText(const CompareReport& r) {
   const CompareOptions& o = r.options;
   std::string out = "BD-rate against \"" + r.anchor + "\" (" + r.source + ")\n" +
-                    "error: " + ErrorMetricName(o.metric) + " (Q = -10 log10(error)), rate: " +
-                    RateAxisName(o.rate) + ", fit: " + BdMethodName(o.method) + "\n" +
+                    "error: " + ErrorMetricName(o.metric) + " (Q = -10 log10(error)), rate: " + RateAxisName(o.rate) +
+                    ", fit: " + BdMethodName(o.method) + "\n" +
                     "cells: BD-rate (overlap of the Q ranges); negative = fewer bits than the "
-                    "anchor; ! = Q overlap under " + Format("%.0f %%", 100 * o.warn_overlap_below) +
-                    "\n\n";
+                    "anchor; ! = Q overlap under " +
+                    Format("%.0f %%", 100 * o.warn_overlap_below) + "\n\n";
   // Column 0 holds sequence names, then one column per label; cells are
   // ASCII only so byte widths align the columns.
   std::vector<std::vector<std::string>> rows;

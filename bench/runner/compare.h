@@ -31,13 +31,13 @@ struct CompareOptions {
 
 // Why a cell has no BD-rate.
 enum class BdUnavailable {
-  kNone,            // computed
-  kNoOverlap,       // the two curves' Q ranges are disjoint
-  kTooFewPoints,    // fewer points than MinPointsFor(method), on either curve
-  kNoAnchor,        // the anchor has no points on this sequence
-  kNoPoints,        // this label has no points on this sequence
-  kMissingFigure,   // a point lacks the rate or metric figure (e.g. da_surface null)
-  kRefused,         // ComputeBdRate refused the curves (not monotone, duplicate rates, ...)
+  kNone,           // computed
+  kNoOverlap,      // the two curves' Q ranges are disjoint
+  kTooFewPoints,   // fewer points than MinPointsFor(method), on either curve
+  kNoAnchor,       // the anchor has no points on this sequence
+  kNoPoints,       // this label has no points on this sequence
+  kMissingFigure,  // a point lacks the rate or metric figure (e.g. da_surface null)
+  kRefused,        // ComputeBdRate refused the curves (not monotone, duplicate rates, ...)
 };
 
 // "no overlap", "too few points", ... (the short cell text).
@@ -72,9 +72,7 @@ struct CompareReport {
   std::vector<BdCell> cells;           // sequences x labels, row-major
   std::vector<LabelAverage> averages;  // one per label, in column order
 
-  const BdCell& cell(size_t sequence, size_t label) const {
-    return cells[sequence * labels.size() + label];
-  }
+  const BdCell& cell(size_t sequence, size_t label) const { return cells[sequence * labels.size() + label]; }
 };
 
 // The table for `table`. Errors (kInvalidArgument): invalid options, no

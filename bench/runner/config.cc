@@ -11,9 +11,7 @@
 namespace famc {
 namespace {
 
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
+std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 std::string Index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 // Validation context: every error starts with the source and the JSON path.
@@ -25,8 +23,7 @@ class Checker {
     return InvalidArgumentError(source_ + ": " + (path.empty() ? "" : path + ": ") + message);
   }
 
-  Status Object(const FiguresJson& j, const std::string& path,
-                const std::vector<std::string>& allowed) const {
+  Status Object(const FiguresJson& j, const std::string& path, const std::vector<std::string>& allowed) const {
     if (!j.is_object()) return Error(path.empty() ? "(top level)" : path, "must be a JSON object");
     for (auto it = j.begin(); it != j.end(); ++it) {
       bool known = false;
@@ -40,8 +37,8 @@ class Checker {
     return Status::Ok();
   }
 
-  Status String(const FiguresJson& obj, const std::string& path, const std::string& key,
-                bool required, std::string* out) const {
+  Status String(const FiguresJson& obj, const std::string& path, const std::string& key, bool required,
+                std::string* out) const {
     if (!obj.contains(key)) return required ? Error(Join(path, key), "required key is missing") : Status::Ok();
     const FiguresJson& v = obj[key];
     if (!v.is_string()) return Error(Join(path, key), "must be a string");
@@ -57,13 +54,12 @@ class Checker {
     return Status::Ok();
   }
 
-  Status Integer(const FiguresJson& v, const std::string& path, long long lo, long long hi,
-                 int* out) const {
+  Status Integer(const FiguresJson& v, const std::string& path, long long lo, long long hi, int* out) const {
     if (!v.is_number_integer()) return Error(path, "must be an integer");
     const long long x = v.get<long long>();
     if (x < lo || x > hi)
-      return Error(path, "value " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "]");
+      return Error(
+          path, "value " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     *out = static_cast<int>(x);
     return Status::Ok();
   }
@@ -91,8 +87,7 @@ bool ValidName(const std::string& s) { return !s.empty() && s.find('/') == std::
 
 // frames is [first, end): end exclusive like every range in the codebase, so
 // [0, 100] is 100 frames and two shards of one sequence tile without overlap.
-Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& path,
-                     SequenceSpec* s) {
+Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& path, SequenceSpec* s) {
   RETURN_IF_ERROR(c.Object(j, path, {"name", "data", "path", "frames"}));
   RETURN_IF_ERROR(c.String(j, path, "name", true, &s->name));
   if (!ValidName(s->name)) return c.Error(Join(path, "name"), "must not contain '/'");
@@ -109,8 +104,9 @@ Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& 
     int first = 0, end = 0;
     RETURN_IF_ERROR(c.Integer(f[0], Index(fp, 0), 0, 1 << 30, &first));
     RETURN_IF_ERROR(c.Integer(f[1], Index(fp, 1), 1, 1 << 30, &end));
-    if (end <= first) return c.Error(fp, "end (" + std::to_string(end) + ") must be greater than first (" +
-                                             std::to_string(first) + ")");
+    if (end <= first)
+      return c.Error(fp,
+                     "end (" + std::to_string(end) + ") must be greater than first (" + std::to_string(first) + ")");
     s->frames = std::make_pair(first, end);
   }
   return Status::Ok();
@@ -122,8 +118,8 @@ Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& 
 // an enumeration or a string as a JSON string (an enumeration also by its
 // code).
 Status CheckConfigParam(const Checker& c, const std::string& path, const Coder& coder,
-                        const std::vector<ParamInfo>& params, const std::string& key,
-                        const FiguresJson& value, std::string* text) {
+                        const std::vector<ParamInfo>& params, const std::string& key, const FiguresJson& value,
+                        std::string* text) {
   const ParamInfo* info = FindParam(params, key);
   if (info == nullptr) return c.Error(path, UnknownParamError(coder.name(), key, params).message());
   std::string given;
@@ -144,8 +140,8 @@ Status CheckConfigParam(const Checker& c, const std::string& path, const Coder& 
   return Status::Ok();
 }
 
-Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& path,
-                  const CoderRegistry& registry, CoderSpec* spec) {
+Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& path, const CoderRegistry& registry,
+                  CoderSpec* spec) {
   RETURN_IF_ERROR(c.Object(j, path, {"coder", "label", "params", "ladder"}));
   RETURN_IF_ERROR(c.String(j, path, "coder", true, &spec->coder));
   auto made = registry.Create(spec->coder);
@@ -178,8 +174,7 @@ Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& pat
     const FiguresJson& values = l.begin().value();
     if (!values.is_array() || values.empty()) return c.Error(kp, "must be a non-empty list of numbers");
     for (const auto& p : spec->params)
-      if (p.key == ladder.key)
-        return c.Error(Join(Join(path, "params"), p.key), "is also the swept ladder key");
+      if (p.key == ladder.key) return c.Error(Join(Join(path, "params"), p.key), "is also the swept ladder key");
     // An unknown key is reported at the key, a bad value at its index.
     const ParamInfo* swept = FindParam(params, ladder.key);
     if (swept == nullptr) return c.Error(kp, UnknownParamError(coder->name(), ladder.key, params).message());
@@ -207,13 +202,12 @@ StatusOr<FiguresJson> ParseJsonText(const std::string& text, const std::string& 
 
 // Keys are checked in file order of importance: the top-level object first,
 // then each list element, so the first error a user sees is the outermost.
-StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& source,
-                                  const CoderRegistry& registry) {
+StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& source, const CoderRegistry& registry) {
   const Checker c(source);
   SweepConfig config;
   config.json = json;
-  RETURN_IF_ERROR(c.Object(json, "", {"name", "description", "fps", "threads", "repetitions", "metrics",
-                                      "anchor", "sequences", "coders"}));
+  RETURN_IF_ERROR(c.Object(
+      json, "", {"name", "description", "fps", "threads", "repetitions", "metrics", "anchor", "sequences", "coders"}));
   RETURN_IF_ERROR(c.String(json, "", "name", true, &config.name));
   RETURN_IF_ERROR(c.String(json, "", "description", false, &config.description));
   if (json.contains("fps")) {
@@ -254,8 +248,8 @@ StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& so
     const std::string path = Index("coders", i);
     RETURN_IF_ERROR(ParseCoder(c, json["coders"][i], path, registry, &spec));
     if (!labels.insert(spec.label).second)
-      return c.Error(Join(path, "label"), "duplicate label '" + spec.label +
-                                              "' (give each use of a coder its own \"label\")");
+      return c.Error(Join(path, "label"),
+                     "duplicate label '" + spec.label + "' (give each use of a coder its own \"label\")");
     config.coders.push_back(std::move(spec));
   }
   RETURN_IF_ERROR(c.String(json, "", "anchor", false, &config.anchor));
@@ -267,8 +261,7 @@ StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& so
   return config;
 }
 
-StatusOr<SweepConfig> ReadConfig(const std::string& path, const CoderRegistry& registry,
-                                 std::string* file_bytes) {
+StatusOr<SweepConfig> ReadConfig(const std::string& path, const CoderRegistry& registry, std::string* file_bytes) {
   ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
   std::string text(bytes.begin(), bytes.end());
   ASSIGN_OR_RETURN(const FiguresJson json, ParseJsonText(text, path));
@@ -306,8 +299,8 @@ StatusOr<std::vector<PlannedPoint>> PlanPoints(const SweepConfig& config, const 
         p.descriptor = (*coder)->Descriptor();
         for (const PlannedPoint& q : plan) {
           if (q.sequence_index == s && q.descriptor == p.descriptor)
-            return InvalidArgumentError(where + ": the same coder descriptor as an earlier point (" +
-                                        q.label + ", " + p.descriptor + "): each point must differ");
+            return InvalidArgumentError(where + ": the same coder descriptor as an earlier point (" + q.label + ", " +
+                                        p.descriptor + "): each point must differ");
         }
         plan.push_back(std::move(p));
       }

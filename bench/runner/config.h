@@ -34,8 +34,8 @@ struct SequenceSpec {
 
 // The swept parameter of a coder: one key, its values in config order.
 struct LadderSpec {
-  std::string key;             // a key of the coder's Params()
-  std::vector<double> values;  // non-empty, each valid for the coder
+  std::string key;                       // a key of the coder's Params()
+  std::vector<double> values;            // non-empty, each valid for the coder
   std::vector<std::string> value_texts;  // the same values as canonical text (FormatParamValue)
 };
 
@@ -59,7 +59,7 @@ struct SweepConfig {
   int threads = 0;          // OpenMP threads per point; 0 = unset (all cores, omp_get_num_procs)
   int repetitions = 1;      // timed runs per point (a warm-up run precedes them when > 1), >= 1
   MetricsSpec metrics;
-  std::string anchor;       // label of the BD-rate anchor curve, or "" (none named)
+  std::string anchor;                   // label of the BD-rate anchor curve, or "" (none named)
   std::vector<SequenceSpec> sequences;  // non-empty
   std::vector<CoderSpec> coders;        // non-empty
   FiguresJson json;                     // the config as read (results "config")
@@ -71,8 +71,7 @@ StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& so
 
 // Reads and parses a config file; `*file_bytes` (if given) receives the
 // bytes read, for config_sha256. Bad JSON names the file and byte offset.
-StatusOr<SweepConfig> ReadConfig(const std::string& path,
-                                 const CoderRegistry& registry = CoderRegistry::Builtin(),
+StatusOr<SweepConfig> ReadConfig(const std::string& path, const CoderRegistry& registry = CoderRegistry::Builtin(),
                                  std::string* file_bytes = nullptr);
 
 // Parses JSON text; errors name `source` and the byte offset.
@@ -81,15 +80,15 @@ StatusOr<FiguresJson> ParseJsonText(const std::string& text, const std::string& 
 // One (sequence, coder label, ladder value) of a sweep, in the order of the
 // results file: config sequence order, then coder order, then ladder order.
 struct PlannedPoint {
-  size_t index = 0;           // position in the full plan (what --shard splits)
-  size_t sequence_index = 0;  // into SweepConfig::sequences
-  size_t coder_index = 0;     // into SweepConfig::coders
-  size_t ladder_index = 0;    // into the coder's ladder values (0 without ladder)
-  std::string sequence;       // sequence name
-  std::string label;          // coder label
-  std::string coder;          // registry name
-  std::string descriptor;     // Coder::Descriptor(): every parameter
-  std::vector<CoderParamValue> settings;  // fixed params then the swept one, as text
+  size_t index = 0;                                     // position in the full plan (what --shard splits)
+  size_t sequence_index = 0;                            // into SweepConfig::sequences
+  size_t coder_index = 0;                               // into SweepConfig::coders
+  size_t ladder_index = 0;                              // into the coder's ladder values (0 without ladder)
+  std::string sequence;                                 // sequence name
+  std::string label;                                    // coder label
+  std::string coder;                                    // registry name
+  std::string descriptor;                               // Coder::Descriptor(): every parameter
+  std::vector<CoderParamValue> settings;                // fixed params then the swept one, as text
   std::optional<std::pair<std::string, double>> swept;  // (key, value), nullopt without ladder
 };
 

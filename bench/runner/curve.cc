@@ -35,24 +35,17 @@ std::string Num(double v) {
 
 }  // namespace
 
-const char* ValueKindName(ValueKind kind) {
-  return kind == ValueKind::kError ? "error" : "quality";
-}
+const char* ValueKindName(ValueKind kind) { return kind == ValueKind::kError ? "error" : "quality"; }
 
-double QualityOf(double value, ValueKind kind) {
-  return kind == ValueKind::kError ? -10.0 * std::log10(value) : value;
-}
+double QualityOf(double value, ValueKind kind) { return kind == ValueKind::kError ? -10.0 * std::log10(value) : value; }
 
-std::string DescribePoint(const std::string& source, std::span<const RdPoint> points,
-                          size_t index) {
+std::string DescribePoint(const std::string& source, std::span<const RdPoint> points, size_t index) {
   const RdPoint& p = points[index];
-  const std::string where = p.line > 0 ? " line " + std::to_string(p.line)
-                                       : " point #" + std::to_string(index);
+  const std::string where = p.line > 0 ? " line " + std::to_string(p.line) : " point #" + std::to_string(index);
   return source + where + ": (rate " + Num(p.rate) + ", value " + Num(p.value) + ")";
 }
 
-StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::string& source,
-                                          ValueKind kind) {
+StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::string& source, ValueKind kind) {
   std::vector<RdPoint> points;
   bool header_seen = false;
   int line_no = 0;
@@ -67,8 +60,7 @@ StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::st
     const std::string where = source + " line " + std::to_string(line_no);
     // Parse once; the header check and the point check share the result.
     const size_t comma = line.find(',');
-    const bool two_fields = comma != std::string_view::npos &&
-                            line.find(',', comma + 1) == std::string_view::npos;
+    const bool two_fields = comma != std::string_view::npos && line.find(',', comma + 1) == std::string_view::npos;
     double rate = 0, value = 0;
     const bool numeric = two_fields && ParseDouble(Trim(line.substr(0, comma)), &rate) &&
                          ParseDouble(Trim(line.substr(comma + 1)), &value);
@@ -77,7 +69,8 @@ StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::st
       // silently drop a point, so refuse.
       header_seen = true;
       if (numeric) {
-        return InvalidArgumentError(where + ": expected a header line (e.g. \"rate,value\"), got "
+        return InvalidArgumentError(where +
+                                    ": expected a header line (e.g. \"rate,value\"), got "
                                     "two numbers");
       }
       continue;
@@ -90,16 +83,17 @@ StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::st
       return InvalidArgumentError(where + ": not a pair of numbers: \"" + std::string(line) + "\"");
     }
     if (!std::isfinite(rate) || !std::isfinite(value)) {
-      return InvalidArgumentError(where + ": rate and value must be finite, got \"" +
-                                  std::string(line) + "\"");
+      return InvalidArgumentError(where + ": rate and value must be finite, got \"" + std::string(line) + "\"");
     }
     if (!(rate > 0)) {
       return InvalidArgumentError(where + ": rate must be > 0, got " + Num(rate));
     }
     // Only error values go through a logarithm; a quality may be <= 0.
     if (kind == ValueKind::kError && !(value > 0)) {
-      return InvalidArgumentError(where + ": an error value must be > 0 (it is mapped to "
-                                  "-10*log10(error)), got " + Num(value));
+      return InvalidArgumentError(where +
+                                  ": an error value must be > 0 (it is mapped to "
+                                  "-10*log10(error)), got " +
+                                  Num(value));
     }
     points.push_back({rate, value, line_no});
   }

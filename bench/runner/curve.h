@@ -31,8 +31,7 @@ struct RdPoint {
 // CRLF allowed); blank lines ignored. A bad line, NaN/inf, rate <= 0, error
 // <= 0 (kError) or no point at all is refused naming file and line. Points
 // keep file order and their line numbers.
-StatusOr<std::vector<RdPoint>> ReadRdCsv(const std::string& path,
-                                         ValueKind kind = ValueKind::kQuality);
+StatusOr<std::vector<RdPoint>> ReadRdCsv(const std::string& path, ValueKind kind = ValueKind::kQuality);
 
 // The same parser on text already in memory; `source` names it in messages.
 StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::string& source,
@@ -44,7 +43,6 @@ double QualityOf(double value, ValueKind kind);
 
 // "<source> line 4: (rate 2486.44, value 36.845)", or "<source> point #3: ..."
 // (0-based index) for a point without a line.
-std::string DescribePoint(const std::string& source, std::span<const RdPoint> points,
-                          size_t index);
+std::string DescribePoint(const std::string& source, std::span<const RdPoint> points, size_t index);
 
 }  // namespace famc

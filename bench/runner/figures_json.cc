@@ -41,8 +41,7 @@ void Flatten(const nlohmann::ordered_json& j, const std::string& prefix, size_t 
         lo = std::min(lo, e.get<double>());
         hi = std::max(hi, e.get<double>());
       }
-      value = std::to_string(j.size()) + " values, " + Number(lo) + " .. " + Number(hi) +
-              " (--json for all)";
+      value = std::to_string(j.size()) + " values, " + Number(lo) + " .. " + Number(hi) + " (--json for all)";
     }
   } else if (j.is_string()) {
     value = j.get<std::string>();
@@ -99,8 +98,7 @@ nlohmann::ordered_json ToJson(const Distortion& d) {
 
 nlohmann::ordered_json ToJson(const StreamBytes& b) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (int c = 0; c < kNumRateCategories; ++c)
-    j[RateCategoryName(static_cast<RateCategory>(c))] = b.by_category[c];
+  for (int c = 0; c < kNumRateCategories; ++c) j[RateCategoryName(static_cast<RateCategory>(c))] = b.by_category[c];
   return j;
 }
 

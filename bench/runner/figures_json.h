@@ -21,8 +21,9 @@
 //                diag0 (input units)
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "codec/mesh/animation.h"
 #include "codec/metrics/distortion.h"

@@ -8,25 +8,22 @@
 namespace famc {
 namespace {
 
-Status CheckKnots(std::span<const double> x, std::span<const double> y, size_t min_points,
-                  const char* what) {
+Status CheckKnots(std::span<const double> x, std::span<const double> y, size_t min_points, const char* what) {
   if (x.size() != y.size()) {
-    return InvalidArgumentError(std::string(what) + ": " + std::to_string(x.size()) +
-                                " abscissae but " + std::to_string(y.size()) + " values");
+    return InvalidArgumentError(std::string(what) + ": " + std::to_string(x.size()) + " abscissae but " +
+                                std::to_string(y.size()) + " values");
   }
   if (x.size() < min_points) {
-    return InvalidArgumentError(std::string(what) + ": needs at least " +
-                                std::to_string(min_points) + " points, got " +
+    return InvalidArgumentError(std::string(what) + ": needs at least " + std::to_string(min_points) + " points, got " +
                                 std::to_string(x.size()));
   }
   for (size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      return InvalidArgumentError(std::string(what) + ": point " + std::to_string(i) +
-                                  " is not finite");
+      return InvalidArgumentError(std::string(what) + ": point " + std::to_string(i) + " is not finite");
     }
     if (i > 0 && !(x[i] > x[i - 1])) {
-      return InvalidArgumentError(std::string(what) + ": abscissae must increase strictly (point " +
-                                  std::to_string(i) + ")");
+      return InvalidArgumentError(std::string(what) + ": abscissae must increase strictly (point " + std::to_string(i) +
+                                  ")");
     }
   }
   return Status::Ok();
@@ -50,13 +47,12 @@ double PchipEndSlope(double h0, double h1, double m0, double m1) {
 
 }  // namespace
 
-StatusOr<PiecewiseCubic> PiecewiseCubic::Hermite(std::span<const double> x,
-                                                 std::span<const double> y,
+StatusOr<PiecewiseCubic> PiecewiseCubic::Hermite(std::span<const double> x, std::span<const double> y,
                                                  std::span<const double> d) {
   RETURN_IF_ERROR(CheckKnots(x, y, 2, "Hermite interpolant"));
   if (d.size() != x.size()) {
-    return InvalidArgumentError("Hermite interpolant: " + std::to_string(d.size()) +
-                                " derivatives for " + std::to_string(x.size()) + " knots");
+    return InvalidArgumentError("Hermite interpolant: " + std::to_string(d.size()) + " derivatives for " +
+                                std::to_string(x.size()) + " knots");
   }
   // Each piece uses u = (t - x_k) / h in [0, 1]; the Hermite basis expanded
   // in powers of u gives the coefficients below.
@@ -68,8 +64,7 @@ StatusOr<PiecewiseCubic> PiecewiseCubic::Hermite(std::span<const double> x,
     Piece p;
     p.origin = x[k];
     p.scale = h;
-    p.coef = {y[k], h * d[k], 3 * dy - 2 * h * d[k] - h * d[k + 1],
-              -2 * dy + h * d[k] + h * d[k + 1]};
+    p.coef = {y[k], h * d[k], 3 * dy - 2 * h * d[k] - h * d[k + 1], -2 * dy + h * d[k] + h * d[k + 1]};
     f.pieces_.push_back(p);
   }
   return f;
@@ -77,8 +72,8 @@ StatusOr<PiecewiseCubic> PiecewiseCubic::Hermite(std::span<const double> x,
 
 StatusOr<PiecewiseCubic> PiecewiseCubic::SinglePiece(double lo, double hi, const Piece& piece) {
   if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
-    return InvalidArgumentError("cubic piece: empty or non-finite interval [" + std::to_string(lo) +
-                                ", " + std::to_string(hi) + "]");
+    return InvalidArgumentError("cubic piece: empty or non-finite interval [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
   }
   if (!(piece.scale > 0)) return InvalidArgumentError("cubic piece: scale must be > 0");
   PiecewiseCubic f;
@@ -114,8 +109,7 @@ double PiecewiseCubic::Integrate(double a, double b) const {
   double total = 0;
   for (size_t k = 0; k < pieces_.size(); ++k) {
     const double lo = k == 0 ? -std::numeric_limits<double>::infinity() : breaks_[k];
-    const double hi = k + 1 == pieces_.size() ? std::numeric_limits<double>::infinity()
-                                              : breaks_[k + 1];
+    const double hi = k + 1 == pieces_.size() ? std::numeric_limits<double>::infinity() : breaks_[k + 1];
     const double from = std::max(a, lo);
     const double to = std::min(b, hi);
     if (!(to > from)) continue;
@@ -194,8 +188,7 @@ StatusOr<PiecewiseCubic> FitAkima(std::span<const double> x, std::span<const dou
   return PiecewiseCubic::Hermite(x, y, d);
 }
 
-StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x,
-                                              std::span<const double> y) {
+StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x, std::span<const double> y) {
   if (x.size() != y.size()) {
     return InvalidArgumentError("cubic fit: " + std::to_string(x.size()) + " abscissae but " +
                                 std::to_string(y.size()) + " values");
@@ -238,7 +231,7 @@ StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x,
       return InvalidArgumentError("cubic fit: needs at least 4 distinct abscissae");
     }
     const double alpha = col[j] > 0 ? -norm : norm;
-    col[j] -= alpha;  // v = x - alpha e_j, stored in place
+    col[j] -= alpha;                         // v = x - alpha e_j, stored in place
     const double vtv = -2 * alpha * col[j];  // |v|^2 = 2 norm (norm + |x_j|)
     r_diag[j] = alpha;
     auto reflect = [&](double* target) {

@@ -17,17 +17,16 @@ namespace famc {
 class PiecewiseCubic {
  public:
   struct Piece {
-    double origin = 0;                 // t at u = 0 (same unit as t)
-    double scale = 1;                  // t units per unit of u, > 0
-    std::array<double, 4> coef{};      // c0..c3 in the power basis of u
+    double origin = 0;             // t at u = 0 (same unit as t)
+    double scale = 1;              // t units per unit of u, > 0
+    std::array<double, 4> coef{};  // c0..c3 in the power basis of u
   };
 
   PiecewiseCubic() = default;
 
   // Cubic Hermite interpolant of values y and slopes d (dy/dt) at strictly
   // increasing knots x (all of one size >= 2).
-  static StatusOr<PiecewiseCubic> Hermite(std::span<const double> x,
-                                          std::span<const double> y,
+  static StatusOr<PiecewiseCubic> Hermite(std::span<const double> x, std::span<const double> y,
                                           std::span<const double> d);
 
   // A single cubic valid on [lo, hi] (lo < hi), in u = (t - origin) / scale.
@@ -64,7 +63,6 @@ StatusOr<PiecewiseCubic> FitAkima(std::span<const double> x, std::span<const dou
 // Least-squares cubic (VCEG-M33, numpy.polyfit(x, y, 3)) as one piece on
 // [min x, max x], by Householder QR in u = (x - mid) / half_range (raw Q near
 // 40 dB would be ill conditioned). x in any order, >= 4 distinct values.
-StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x,
-                                              std::span<const double> y);
+StatusOr<PiecewiseCubic> FitCubicLeastSquares(std::span<const double> x, std::span<const double> y);
 
 }  // namespace famc

@@ -28,7 +28,7 @@ StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const Coder
   out.provenance.merged_from.clear();
   out.config = files[0].config;
   std::map<std::string, std::pair<size_t, size_t>> seen;  // identity -> (file, point)
-  std::map<std::string, size_t> sequence_file;             // name -> file it came from
+  std::map<std::string, size_t> sequence_file;            // name -> file it came from
   for (size_t i = 0; i < files.size(); ++i) {
     const Provenance& p = files[i].provenance;
     const Provenance& p0 = files[0].provenance;
@@ -52,8 +52,8 @@ StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const Coder
       }
       for (const SequenceResult& t : out.sequences)
         if (t.name == s.name && t.input_sha256 != s.input_sha256)
-          return InvalidArgumentError("merge: sequence '" + s.name + "' has input_sha256 " + t.input_sha256 +
-                                      " in " + options.inputs[it->second] + " but " + s.input_sha256 + " in " +
+          return InvalidArgumentError("merge: sequence '" + s.name + "' has input_sha256 " + t.input_sha256 + " in " +
+                                      options.inputs[it->second] + " but " + s.input_sha256 + " in " +
                                       options.inputs[i]);
     }
     for (size_t k = 0; k < files[i].points.size(); ++k) {
@@ -65,9 +65,9 @@ StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const Coder
         out.points.push_back(point);
       } else if (!SameFigures(files[it->second.first].points[it->second.second], point)) {
         return InvalidArgumentError("merge: point (" + point.sequence + ", " + point.descriptor + ") is in " +
-                                    options.inputs[it->second.first] + " (points[" +
-                                    std::to_string(it->second.second) + "]) and " + options.inputs[i] +
-                                    " (points[" + std::to_string(k) + "]) with different figures");
+                                    options.inputs[it->second.first] + " (points[" + std::to_string(it->second.second) +
+                                    "]) and " + options.inputs[i] + " (points[" + std::to_string(k) +
+                                    "]) with different figures");
       }
     }
   }

@@ -1,11 +1,10 @@
 #include "bench/runner/point_runner.h"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <sys/resource.h>
 #include <vector>
 
 #include "codec/metrics/distortion.h"
@@ -60,12 +59,13 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
     const double decode_seconds = Since(t0);
     t0 = Clock::now();
     ASSIGN_OR_RETURN(point.distortion, ComputeDistortion(input, decoded, distortion_options));
-    ASSIGN_OR_RETURN(point.rate, ComputeRate(encoded.stream_bytes, input.num_vertices(), input.num_frames(),
-                                             rate_options));
+    ASSIGN_OR_RETURN(point.rate,
+                     ComputeRate(encoded.stream_bytes, input.num_vertices(), input.num_frames(), rate_options));
     const double metrics_seconds = Since(t0);
     // Repetitions time the same work: a coder whose stream changes between
     // runs would make the figures depend on the repetition count.
-    if (run == 0) first_bytes = encoded.bytes;
+    if (run == 0)
+      first_bytes = encoded.bytes;
     else if (encoded.bytes != first_bytes)
       return InternalError(stream_name + ": the stream differs between repetitions (non-deterministic encoder)");
     if (run < warmup) continue;

@@ -50,8 +50,7 @@ Provenance CurrentProvenance() {
       p.git_commit = out;
       // Untracked files count as dirty too (a new source file changes the
       // build), except under results/, where sweeps write their outputs.
-      if (RunCapture(git + "status --porcelain -- . ':(exclude)results' 2>/dev/null", &out))
-        p.git_dirty = !out.empty();
+      if (RunCapture(git + "status --porcelain -- . ':(exclude)results' 2>/dev/null", &out)) p.git_dirty = !out.empty();
     }
   }
   return p;

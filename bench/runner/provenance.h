@@ -21,16 +21,16 @@ struct MergedFrom {
 };
 
 struct Provenance {
-  std::string git_commit = "unknown";  // 40 hex digits of HEAD, or "unknown" (no git / no checkout)
-  bool git_dirty = false;              // `git status --porcelain` printed anything outside results/
-  std::string compiler;                // "GNU 12.2.0" (CMake compiler id and version)
-  std::string flags;                   // CMAKE_CXX_FLAGS + build-type flags (+ sanitizer flags)
-  std::string build_type;              // CMAKE_BUILD_TYPE, "Release"
-  int threads = 1;                     // OpenMP threads per point
-  std::string date;                    // UTC start of the run, "2026-12-13T18:00:00Z"
-  std::string config_path;             // as given on the command line
-  std::string config_sha256;           // SHA-256 of the config file's bytes, 64 hex digits
-  std::string shard = "1/1";           // "i/N" of --shard, or "merged"
+  std::string git_commit = "unknown";   // 40 hex digits of HEAD, or "unknown" (no git / no checkout)
+  bool git_dirty = false;               // `git status --porcelain` printed anything outside results/
+  std::string compiler;                 // "GNU 12.2.0" (CMake compiler id and version)
+  std::string flags;                    // CMAKE_CXX_FLAGS + build-type flags (+ sanitizer flags)
+  std::string build_type;               // CMAKE_BUILD_TYPE, "Release"
+  int threads = 1;                      // OpenMP threads per point
+  std::string date;                     // UTC start of the run, "2026-12-13T18:00:00Z"
+  std::string config_path;              // as given on the command line
+  std::string config_sha256;            // SHA-256 of the config file's bytes, 64 hex digits
+  std::string shard = "1/1";            // "i/N" of --shard, or "merged"
   std::vector<MergedFrom> merged_from;  // inputs of `merge` (empty otherwise)
   bool operator==(const Provenance&) const = default;
 };

@@ -18,9 +18,8 @@ namespace {
 using Json = FiguresJson;
 
 constexpr RateAxis kRateAxes[] = {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes};
-constexpr ErrorMetric kErrorMetrics[] = {ErrorMetric::kDaVertex, ErrorMetric::kKg,
-                                         ErrorMetric::kKgVertexMean, ErrorMetric::kRmseRel,
-                                         ErrorMetric::kDaSurface};
+constexpr ErrorMetric kErrorMetrics[] = {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kKgVertexMean,
+                                         ErrorMetric::kRmseRel, ErrorMetric::kDaSurface};
 
 // "string", "number", ... as nlohmann names them, for "expected X, got Y".
 std::string TypeOf(const Json& j) { return j.type_name(); }
@@ -81,8 +80,8 @@ StatusOr<ResultPoint> ParsePoint(const Json& j, const std::string& where) {
   for (ErrorMetric m : kErrorMetrics) {
     const auto it = distortion->find(ErrorMetricName(m));
     if (it != distortion->end())
-      RETURN_IF_ERROR(Expect(it->is_number() || it->is_null(),
-                             where + ".distortion." + ErrorMetricName(m), "a number or null", *it));
+      RETURN_IF_ERROR(Expect(it->is_number() || it->is_null(), where + ".distortion." + ErrorMetricName(m),
+                             "a number or null", *it));
   }
   p.json = j;
   return p;
@@ -96,10 +95,9 @@ StatusOr<double> NumberAt(const ResultPoint& point, const char* group, const cha
   const auto it = obj.find(key);
   if (it == obj.end()) return InvalidArgumentError(where + ": missing");
   if (it->is_null()) {
-    return InvalidArgumentError(where + ": null (not computed by the sweep" +
-                                std::string(std::string_view(key) == "da_surface"
-                                                ? "; set metrics.surface in the config)"
-                                                : ")"));
+    return InvalidArgumentError(
+        where + ": null (not computed by the sweep" +
+        std::string(std::string_view(key) == "da_surface" ? "; set metrics.surface in the config)" : ")"));
   }
   RETURN_IF_ERROR(Expect(it->is_number(), where, "a number", *it));
   const double v = it->get<double>();
@@ -111,20 +109,28 @@ StatusOr<double> NumberAt(const ResultPoint& point, const char* group, const cha
 
 const char* RateAxisName(RateAxis axis) {
   switch (axis) {
-    case RateAxis::kKbps: return "kbps";
-    case RateAxis::kBpvf: return "bpvf";
-    case RateAxis::kBytes: return "bytes";
+    case RateAxis::kKbps:
+      return "kbps";
+    case RateAxis::kBpvf:
+      return "bpvf";
+    case RateAxis::kBytes:
+      return "bytes";
   }
   return "unknown";
 }
 
 const char* ErrorMetricName(ErrorMetric metric) {
   switch (metric) {
-    case ErrorMetric::kDaVertex: return "da_vertex";
-    case ErrorMetric::kKg: return "kg";
-    case ErrorMetric::kKgVertexMean: return "kg_vertex_mean";
-    case ErrorMetric::kRmseRel: return "rmse_rel";
-    case ErrorMetric::kDaSurface: return "da_surface";
+    case ErrorMetric::kDaVertex:
+      return "da_vertex";
+    case ErrorMetric::kKg:
+      return "kg";
+    case ErrorMetric::kKgVertexMean:
+      return "kg_vertex_mean";
+    case ErrorMetric::kRmseRel:
+      return "rmse_rel";
+    case ErrorMetric::kDaSurface:
+      return "da_surface";
   }
   return "unknown";
 }
@@ -132,8 +138,7 @@ const char* ErrorMetricName(ErrorMetric metric) {
 StatusOr<RateAxis> ParseRateAxis(std::string_view name) {
   for (RateAxis a : kRateAxes)
     if (name == RateAxisName(a)) return a;
-  return InvalidArgumentError("unknown rate axis \"" + std::string(name) +
-                              "\" (known: kbps, bpvf, bytes)");
+  return InvalidArgumentError("unknown rate axis \"" + std::string(name) + "\" (known: kbps, bpvf, bytes)");
 }
 
 StatusOr<ErrorMetric> ParseErrorMetric(std::string_view name) {
@@ -145,15 +150,13 @@ StatusOr<ErrorMetric> ParseErrorMetric(std::string_view name) {
 
 // Linear scans: a results file holds at most a few hundred points, and the
 // lookups keep file order, which the curves and messages rely on.
-const ResultPoint* ResultsTable::Find(std::string_view sequence,
-                                      std::string_view descriptor) const {
+const ResultPoint* ResultsTable::Find(std::string_view sequence, std::string_view descriptor) const {
   for (const ResultPoint& p : points)
     if (p.sequence == sequence && p.descriptor == descriptor) return &p;
   return nullptr;
 }
 
-std::vector<const ResultPoint*> ResultsTable::CurvePoints(std::string_view sequence,
-                                                          std::string_view label) const {
+std::vector<const ResultPoint*> ResultsTable::CurvePoints(std::string_view sequence, std::string_view label) const {
   std::vector<const ResultPoint*> out;
   for (const ResultPoint& p : points)
     if (p.sequence == sequence && p.label == label) out.push_back(&p);
@@ -166,11 +169,11 @@ StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& 
   ASSIGN_OR_RETURN(const Json* schema, ObjectAt(root, "schema", source + ": "));
   ASSIGN_OR_RETURN(const std::string schema_name, StringAt(*schema, "name", source + ": schema"));
   if (schema_name != "famcbench-results")
-    return InvalidArgumentError(source + ": schema.name is \"" + schema_name +
-                                "\", expected \"famcbench-results\"");
+    return InvalidArgumentError(source + ": schema.name is \"" + schema_name + "\", expected \"famcbench-results\"");
   const auto version = schema->find("version");
   if (version == schema->end() || !version->is_number_integer() || *version != 1)
-    return InvalidArgumentError(source + ": schema.version must be 1 (the version this "
+    return InvalidArgumentError(source +
+                                ": schema.version must be 1 (the version this "
                                 "famcbench reads)");
 
   ResultsTable table;
@@ -195,9 +198,8 @@ StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& 
     ASSIGN_OR_RETURN(std::string name, StringAt((*sequences)[i], "name", where));
     table.sequences.push_back(std::move(name));
     const auto sha = (*sequences)[i].find("input_sha256");
-    table.input_sha256.push_back(sha != (*sequences)[i].end() && sha->is_string()
-                                     ? sha->get<std::string>()
-                                     : std::string());
+    table.input_sha256.push_back(sha != (*sequences)[i].end() && sha->is_string() ? sha->get<std::string>()
+                                                                                  : std::string());
   }
 
   const auto points = root.find("points");
@@ -211,13 +213,11 @@ StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& 
     const std::string where = source + ": points[" + std::to_string(i) + "]";
     ASSIGN_OR_RETURN(ResultPoint p, ParsePoint((*points)[i], where));
     if (!known.count(p.sequence))
-      return InvalidArgumentError(where + ".sequence: \"" + p.sequence +
-                                  "\" is not in the file's \"sequences\"");
+      return InvalidArgumentError(where + ".sequence: \"" + p.sequence + "\" is not in the file's \"sequences\"");
     const auto [it, fresh] = seen.emplace(std::make_pair(p.sequence, p.descriptor), i);
     if (!fresh)
-      return InvalidArgumentError(where + ": the same (sequence, descriptor) as points[" +
-                                  std::to_string(it->second) + "]: " + p.sequence + ", " +
-                                  p.descriptor);
+      return InvalidArgumentError(where + ": the same (sequence, descriptor) as points[" + std::to_string(it->second) +
+                                  "]: " + p.sequence + ", " + p.descriptor);
     // Labels in order of first appearance = the config's coder order, since
     // the runner writes points sorted that way.
     bool new_label = true;
@@ -259,29 +259,25 @@ StatusOr<ResultsTable> ReadResultsFiles(std::span<const std::string> paths) {
     // silently pool points of different builds into one curve.
     for (ResultPoint& p : t.points) {
       if (const ResultPoint* twin = all.Find(p.sequence, p.descriptor))
-        return InvalidArgumentError(p.source + ": the same (sequence, descriptor) as " +
-                                    twin->source + ": " + p.sequence + ", " + p.descriptor);
+        return InvalidArgumentError(p.source + ": the same (sequence, descriptor) as " + twin->source + ": " +
+                                    p.sequence + ", " + p.descriptor);
       const auto [it, fresh] = curve_file.emplace(std::make_pair(p.sequence, p.label), path);
       if (!fresh && it->second != path)
-        return InvalidArgumentError(p.source + ": curve (sequence \"" + p.sequence +
-                                    "\", label \"" + p.label + "\") is also in " + it->second +
-                                    "; give one of them another label");
+        return InvalidArgumentError(p.source + ": curve (sequence \"" + p.sequence + "\", label \"" + p.label +
+                                    "\") is also in " + it->second + "; give one of them another label");
       all.points.push_back(std::move(p));
     }
   }
   return all;
 }
 
-StatusOr<double> RateOf(const ResultPoint& point, RateAxis axis) {
-  return NumberAt(point, "rate", RateAxisName(axis));
-}
+StatusOr<double> RateOf(const ResultPoint& point, RateAxis axis) { return NumberAt(point, "rate", RateAxisName(axis)); }
 
 StatusOr<double> ErrorOf(const ResultPoint& point, ErrorMetric metric) {
   return NumberAt(point, "distortion", ErrorMetricName(metric));
 }
 
-StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> points, RateAxis axis,
-                                       ErrorMetric metric) {
+StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> points, RateAxis axis, ErrorMetric metric) {
   std::vector<RdPoint> curve;
   for (const ResultPoint* p : points) {
     RdPoint rd;
@@ -292,8 +288,7 @@ StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> point
   return curve;
 }
 
-std::string AlignedTable(const std::vector<std::vector<std::string>>& rows, bool right_align,
-                         bool rule_above_last) {
+std::string AlignedTable(const std::vector<std::vector<std::string>>& rows, bool right_align, bool rule_above_last) {
   std::vector<size_t> width;
   for (const auto& row : rows) {
     if (width.size() < row.size()) width.resize(row.size(), 0);

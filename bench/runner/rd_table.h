@@ -59,18 +59,17 @@ struct ResultPoint {
 
 // Everything `compare` and `check` need from one or more results files.
 struct ResultsTable {
-  std::string source;                  // the file name(s), ", "-joined, for messages
-  std::optional<std::string> anchor;   // the config's "anchor" label (first file that has one)
-  std::vector<std::string> sequences;  // sequence names, in file order (first appearance)
+  std::string source;                     // the file name(s), ", "-joined, for messages
+  std::optional<std::string> anchor;      // the config's "anchor" label (first file that has one)
+  std::vector<std::string> sequences;     // sequence names, in file order (first appearance)
   std::vector<std::string> input_sha256;  // per sequence: its "input_sha256", "" if absent
-  std::vector<std::string> labels;     // labels, in order of first appearance in "points"
-  std::vector<ResultPoint> points;     // in file order, files in the order given
+  std::vector<std::string> labels;        // labels, in order of first appearance in "points"
+  std::vector<ResultPoint> points;        // in file order, files in the order given
 
   // The point with this identity, or nullptr.
   const ResultPoint* Find(std::string_view sequence, std::string_view descriptor) const;
   // The points of one curve, in file order (empty if none).
-  std::vector<const ResultPoint*> CurvePoints(std::string_view sequence,
-                                              std::string_view label) const;
+  std::vector<const ResultPoint*> CurvePoints(std::string_view sequence, std::string_view label) const;
 };
 
 // Parses results JSON text; `source` (the file name) prefixes every message.
@@ -96,14 +95,12 @@ StatusOr<double> ErrorOf(const ResultPoint& point, ErrorMetric metric);
 
 // The (rate, error) curve of `points`, in their order (RdPoint::line 0, so
 // BD messages name a point by its index in `points`). Fails like RateOf/ErrorOf.
-StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> points, RateAxis axis,
-                                       ErrorMetric metric);
+StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> points, RateAxis axis, ErrorMetric metric);
 
 // Console tables of the analysis commands: `rows` (row 0 the header) as
 // columns two spaces apart, column 0 left-aligned, the others right-aligned
 // when `right_align`; a dashed rule under the header and above the last row
 // when `rule_above_last`. Widths count bytes (the cells are ASCII).
-std::string AlignedTable(const std::vector<std::vector<std::string>>& rows, bool right_align,
-                         bool rule_above_last);
+std::string AlignedTable(const std::vector<std::vector<std::string>>& rows, bool right_align, bool rule_above_last);
 
 }  // namespace famc

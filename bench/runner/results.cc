@@ -50,9 +50,12 @@ class Reader {
   }
   // null reads as NaN (how NaN is written).
   Status Number(const Json& v, const std::string& path, double* out) const {
-    if (v.is_null()) *out = std::numeric_limits<double>::quiet_NaN();
-    else if (v.is_number()) *out = v.get<double>();
-    else return Error(path, "must be a number or null");
+    if (v.is_null())
+      *out = std::numeric_limits<double>::quiet_NaN();
+    else if (v.is_number())
+      *out = v.get<double>();
+    else
+      return Error(path, "must be a number or null");
     return Status::Ok();
   }
   Status Number(const Json& obj, const std::string& path, const std::string& key, double* out) const {
@@ -84,8 +87,7 @@ class Reader {
     *out = v->get<bool>();
     return Status::Ok();
   }
-  Status Numbers(const Json& obj, const std::string& path, const std::string& key,
-                 std::vector<double>* out) const {
+  Status Numbers(const Json& obj, const std::string& path, const std::string& key, std::vector<double>* out) const {
     const Json* a = nullptr;
     RETURN_IF_ERROR(Array(obj, path, key, &a));
     out->assign(a->size(), 0.0);
@@ -137,30 +139,28 @@ Status ReadRate(const Reader& r, const Json& j, const std::string& at, RateFigur
   for (int c = 0; c < kNumRateCategories; ++c)
     RETURN_IF_ERROR(r.Unsigned(*chunks, Reader::Key(at, "bytes_by_chunk"),
                                RateCategoryName(static_cast<RateCategory>(c)), &rate->bytes_by_chunk[c]));
-  const std::pair<const char*, double*> numbers[] = {
-      {"bpvf", &rate->bpvf},
-      {"kbps", &rate->kbps},
-      {"kbps_1000", &rate->kbps_1000},
-      {"bpvf_with_frame0", &rate->bpvf_with_frame0},
-      {"kbps_with_frame0", &rate->kbps_with_frame0},
-      {"kbps_1000_with_frame0", &rate->kbps_1000_with_frame0},
-      {"fps", &rate->fps}};
+  const std::pair<const char*, double*> numbers[] = {{"bpvf", &rate->bpvf},
+                                                     {"kbps", &rate->kbps},
+                                                     {"kbps_1000", &rate->kbps_1000},
+                                                     {"bpvf_with_frame0", &rate->bpvf_with_frame0},
+                                                     {"kbps_with_frame0", &rate->kbps_with_frame0},
+                                                     {"kbps_1000_with_frame0", &rate->kbps_1000_with_frame0},
+                                                     {"fps", &rate->fps}};
   for (const auto& [key, out] : numbers) RETURN_IF_ERROR(r.Number(j, at, key, out));
   return Status::Ok();
 }
 
 Status ReadDistortion(const Reader& r, const Json& j, const std::string& at, Distortion* d) {
-  const std::pair<const char*, double*> numbers[] = {
-      {"kg", &d->kg},
-      {"kg_vertex_mean", &d->kg_vertex_mean},
-      {"kg_denominator", &d->kg_denominator},
-      {"kg_vertex_mean_denominator", &d->kg_vertex_mean_denominator},
-      {"rmse", &d->rmse},
-      {"rmse_rel", &d->rmse_rel},
-      {"da_vertex", &d->da_vertex},
-      {"da_surface", &d->da_surface},
-      {"max_err", &d->max_err},
-      {"diag0", &d->diag0}};
+  const std::pair<const char*, double*> numbers[] = {{"kg", &d->kg},
+                                                     {"kg_vertex_mean", &d->kg_vertex_mean},
+                                                     {"kg_denominator", &d->kg_denominator},
+                                                     {"kg_vertex_mean_denominator", &d->kg_vertex_mean_denominator},
+                                                     {"rmse", &d->rmse},
+                                                     {"rmse_rel", &d->rmse_rel},
+                                                     {"da_vertex", &d->da_vertex},
+                                                     {"da_surface", &d->da_surface},
+                                                     {"max_err", &d->max_err},
+                                                     {"diag0", &d->diag0}};
   for (const auto& [key, out] : numbers) RETURN_IF_ERROR(r.Number(j, at, key, out));
   RETURN_IF_ERROR(r.Numbers(j, at, "per_frame_rmse", &d->per_frame_rmse));
   return r.Numbers(j, at, "per_frame_surface_rms", &d->per_frame_surface_rms);
@@ -180,8 +180,8 @@ Status ReadFacts(const Reader& r, const Json& j, const std::string& at, Animatio
 
 Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, Provenance* p) {
   const std::pair<const char*, std::string*> strings[] = {
-      {"git_commit", &p->git_commit}, {"compiler", &p->compiler},       {"flags", &p->flags},
-      {"build_type", &p->build_type}, {"date", &p->date},               {"config_path", &p->config_path},
+      {"git_commit", &p->git_commit},       {"compiler", &p->compiler}, {"flags", &p->flags},
+      {"build_type", &p->build_type},       {"date", &p->date},         {"config_path", &p->config_path},
       {"config_sha256", &p->config_sha256}, {"shard", &p->shard}};
   for (const auto& [key, out] : strings) RETURN_IF_ERROR(r.String(j, at, key, out));
   RETURN_IF_ERROR(r.Bool(j, at, "git_dirty", &p->git_dirty));
@@ -272,15 +272,24 @@ PooledSeconds Pool(std::vector<double> samples) {
 }
 
 Json ToJson(const Provenance& p) {
-  Json j = {{"git_commit", p.git_commit}, {"git_dirty", p.git_dirty},   {"compiler", p.compiler},
-            {"flags", p.flags},           {"build_type", p.build_type}, {"threads", p.threads},
-            {"date", p.date},             {"config_path", p.config_path},
-            {"config_sha256", p.config_sha256}, {"shard", p.shard}};
+  Json j = {{"git_commit", p.git_commit},
+            {"git_dirty", p.git_dirty},
+            {"compiler", p.compiler},
+            {"flags", p.flags},
+            {"build_type", p.build_type},
+            {"threads", p.threads},
+            {"date", p.date},
+            {"config_path", p.config_path},
+            {"config_sha256", p.config_sha256},
+            {"shard", p.shard}};
   if (!p.merged_from.empty()) {
     Json list = Json::array();
     for (const MergedFrom& m : p.merged_from)
-      list.push_back({{"file", m.file}, {"git_commit", m.git_commit}, {"git_dirty", m.git_dirty},
-                      {"config_sha256", m.config_sha256}, {"shard", m.shard}});
+      list.push_back({{"file", m.file},
+                      {"git_commit", m.git_commit},
+                      {"git_dirty", m.git_dirty},
+                      {"config_sha256", m.config_sha256},
+                      {"shard", m.shard}});
     j["merged_from"] = list;
   }
   return j;
@@ -346,9 +355,9 @@ StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& s
     return r.Error("schema.name", "'" + name + "' is not a " + kResultsSchemaName + " file");
   RETURN_IF_ERROR(r.Int(*part, "schema", "version", &version));
   if (version != kResultsSchemaVersion)
-    return Status(StatusCode::kUnsupportedVersion,
-                  source + ": schema.version " + std::to_string(version) + " (this build reads " +
-                      std::to_string(kResultsSchemaVersion) + ")");
+    return Status(StatusCode::kUnsupportedVersion, source + ": schema.version " + std::to_string(version) +
+                                                       " (this build reads " + std::to_string(kResultsSchemaVersion) +
+                                                       ")");
   ResultsFile out;
   RETURN_IF_ERROR(r.Object(json, "", "provenance", &part));
   RETURN_IF_ERROR(ReadProvenance(r, *part, "provenance", &out.provenance));
@@ -402,7 +411,8 @@ void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
       if (config.coders[i].label != p.label) continue;
       k = i;
       const auto& ladder = config.coders[i].ladder;
-      if (!ladder) l = p.swept ? kAfter : 0;
+      if (!ladder)
+        l = p.swept ? kAfter : 0;
       else if (p.swept && p.swept->first == ladder->key)
         for (size_t v = 0; v < ladder->values.size(); ++v)
           if (ladder->values[v] == p.swept->second) l = v;
@@ -417,8 +427,7 @@ std::string PointIdentity(const std::string& sequence, const std::string& descri
   return sequence + "\n" + descriptor;
 }
 
-std::vector<SequenceResult> UsedSequences(const SweepConfig& config,
-                                          const std::map<std::string, SequenceResult>& known,
+std::vector<SequenceResult> UsedSequences(const SweepConfig& config, const std::map<std::string, SequenceResult>& known,
                                           const std::vector<PointResult>& points) {
   std::set<std::string> used;
   for (const PointResult& p : points) used.insert(p.sequence);

@@ -52,31 +52,31 @@ struct StageSeconds {
 };
 
 struct PointTimings {
-  int repetitions = 1;             // timed runs pooled below
-  PooledSeconds encode_seconds;    // Encode(): the whole encoder
-  PooledSeconds decode_seconds;    // Decode() from the bytes
-  PooledSeconds metrics_seconds;   // ComputeDistortion + ComputeRate
+  int repetitions = 1;               // timed runs pooled below
+  PooledSeconds encode_seconds;      // Encode(): the whole encoder
+  PooledSeconds decode_seconds;      // Decode() from the bytes
+  PooledSeconds metrics_seconds;     // ComputeDistortion + ComputeRate
   std::vector<StageSeconds> stages;  // encoder stages, in the order they ran
   bool operator==(const PointTimings&) const = default;
 };
 
 struct PointResult {
-  std::string sequence;    // SequenceSpec::name
-  std::string label;       // CoderSpec::label
-  std::string coder;       // registry name
-  std::string descriptor;  // Coder::Descriptor(): every parameter; reproduces the point
-  std::vector<std::pair<std::string, double>> params;    // every parameter, table order
+  std::string sequence;                                 // SequenceSpec::name
+  std::string label;                                    // CoderSpec::label
+  std::string coder;                                    // registry name
+  std::string descriptor;                               // Coder::Descriptor(): every parameter; reproduces the point
+  std::vector<std::pair<std::string, double>> params;   // every parameter, table order
   std::optional<std::pair<std::string, double>> swept;  // (key, value); nullopt without ladder
-  RateFigures rate;        // from the stream's bytes
-  Distortion distortion;   // input vs Decode(bytes), never the encoder's reconstruction
+  RateFigures rate;                                     // from the stream's bytes
+  Distortion distortion;                                // input vs Decode(bytes), never the encoder's reconstruction
   PointTimings timings;
   uint64_t peak_rss_bytes = 0;  // process peak resident set (getrusage ru_maxrss) after the point, bytes
 };
 
 struct SequenceResult {
-  std::string name;  // SequenceSpec::name
-  std::string data;  // SequenceSpec::data ("" when given by path)
-  std::string path;  // SequenceSpec::path ("" when given by data name)
+  std::string name;                           // SequenceSpec::name
+  std::string data;                           // SequenceSpec::data ("" when given by path)
+  std::string path;                           // SequenceSpec::path ("" when given by data name)
   std::optional<std::pair<int, int>> frames;  // [first, end) as configured; nullopt = all
   // SHA-256 of the frames used: F x V x 3 float64 little-endian positions,
   // then T x 3 int32 little-endian triangles (InputSha256 in sequence_input.h).
@@ -121,8 +121,7 @@ std::string PointIdentity(const std::string& sequence, const std::string& descri
 // The entries of `known` (by name) of the sequences that `points` use: in
 // `config` sequence order, then those not in `config` (a forced merge) by
 // name. Used names missing from `known` are left out.
-std::vector<SequenceResult> UsedSequences(const SweepConfig& config,
-                                          const std::map<std::string, SequenceResult>& known,
+std::vector<SequenceResult> UsedSequences(const SweepConfig& config, const std::map<std::string, SequenceResult>& known,
                                           const std::vector<PointResult>& points);
 
 }  // namespace famc

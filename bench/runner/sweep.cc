@@ -1,7 +1,5 @@
 #include "bench/runner/sweep.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -13,6 +11,8 @@
 #include <set>
 #include <span>
 #include <thread>
+
+#include <omp.h>
 
 #include "bench/runner/point_runner.h"
 #include "bench/runner/provenance.h"
@@ -31,8 +31,10 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 std::string ClockText(double seconds) {  // "1:02:03" or "2:03"
   const long s = static_cast<long>(seconds + 0.5);
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
-  else std::snprintf(buf, sizeof(buf), "%ld:%02ld", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%ld:%02ld", s / 60, s % 60);
   return buf;
 }
 
@@ -47,7 +49,8 @@ std::string ShortName(const PlannedPoint& p) {
 Status SweepOptions::Validate() const {
   if (config_path.empty()) return InvalidArgumentError("sweep: no config file given");
   if (output_path.empty()) return InvalidArgumentError("sweep: no output file given (-o)");
-  if (jobs < 1 || jobs > 256) return InvalidArgumentError("sweep: --jobs " + std::to_string(jobs) + " is outside [1, 256]");
+  if (jobs < 1 || jobs > 256)
+    return InvalidArgumentError("sweep: --jobs " + std::to_string(jobs) + " is outside [1, 256]");
   if (shard_count < 1 || shard_index < 1 || shard_index > shard_count)
     return InvalidArgumentError("sweep: --shard " + std::to_string(shard_index) + "/" + std::to_string(shard_count) +
                                 " needs 1 <= i <= N");
@@ -60,8 +63,7 @@ Status ParseShard(const std::string& text, int* index, int* count) {
   const size_t slash = text.find('/');
   int i = 0, n = 0;
   char tail = 0;
-  if (slash == std::string::npos || std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 ||
-      i > n)
+  if (slash == std::string::npos || std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n)
     return InvalidArgumentError("--shard '" + text + "': expected i/N with 1 <= i <= N (e.g. 2/4)");
   *index = i;
   *count = n;
@@ -121,8 +123,8 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   results.provenance = CurrentProvenance();
   results.provenance.threads = config.threads > 0 ? config.threads : omp_get_num_procs();
   results.provenance.config_path = options.config_path;
-  results.provenance.config_sha256 = Sha256Hex(
-      std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(config_bytes.data()), config_bytes.size()));
+  results.provenance.config_sha256 =
+      Sha256Hex(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(config_bytes.data()), config_bytes.size()));
   results.provenance.shard = std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
   results.config = config.json;
 
@@ -155,8 +157,10 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   }
   std::vector<const PlannedPoint*> todo;
   for (const PlannedPoint* p : selected) {
-    if (present.count(PointIdentity(p->sequence, p->descriptor))) ++summary.already_present;
-    else todo.push_back(p);
+    if (present.count(PointIdentity(p->sequence, p->descriptor)))
+      ++summary.already_present;
+    else
+      todo.push_back(p);
   }
 
   // Sequences, read once each; a resumed file's inputs must be unchanged.

@@ -29,15 +29,15 @@
 namespace famc {
 
 struct SweepOptions {
-  std::string config_path;     // the config file (configs/README.md)
-  std::string output_path;     // the results file (results/README.md)
-  std::string data_dir = "data";  // folder that "data" sequence names are looked up in
-  int jobs = 1;                // points run at once (std::thread workers), [1, 256];
-                               // each point uses the config's `threads` OpenMP threads
-  int shard_index = 1;         // run only points with plan index % shard_count == shard_index - 1
-  int shard_count = 1;         // 1 <= shard_index <= shard_count
-  bool resume = false;         // continue an existing output instead of refusing it
-  std::string filter;          // "SEQ/LABEL" with '*' wildcards ("cow100/*"); "" = every point
+  std::string config_path;            // the config file (configs/README.md)
+  std::string output_path;            // the results file (results/README.md)
+  std::string data_dir = "data";      // folder that "data" sequence names are looked up in
+  int jobs = 1;                       // points run at once (std::thread workers), [1, 256];
+                                      // each point uses the config's `threads` OpenMP threads
+  int shard_index = 1;                // run only points with plan index % shard_count == shard_index - 1
+  int shard_count = 1;                // 1 <= shard_index <= shard_count
+  bool resume = false;                // continue an existing output instead of refusing it
+  std::string filter;                 // "SEQ/LABEL" with '*' wildcards ("cow100/*"); "" = every point
   std::ostream* progress = nullptr;   // progress stream (stderr in the CLI); nullptr = silent
   bool progress_interactive = false;  // one updating line (a terminal) instead of a line per point
   // Cancellation: once *cancel is true no new point starts; running points
@@ -62,8 +62,7 @@ struct SweepSummary {
 
 // Runs the sweep. On a failed point, the points finished before it are saved
 // and the error says how many and that --resume continues.
-StatusOr<SweepSummary> RunSweep(const SweepOptions& options,
-                                const CoderRegistry& registry = CoderRegistry::Builtin());
+StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry& registry = CoderRegistry::Builtin());
 
 // "i/N" with 1 <= i <= N. Errors name the text.
 Status ParseShard(const std::string& text, int* index, int* count);

@@ -35,10 +35,10 @@ struct BaselineEncoded {
 // (views into the parsed stream), each with its "<file>: chunk i (type) at
 // byte n" prefix for error messages.
 struct BaselineChunks {
-  int num_vertices = 0;    // V from the header, >= 1
-  int num_frames = 0;      // F from the header, >= 1
-  int num_triangles = 0;   // T from the header, >= 0
-  double fps = 25.0;       // frames per second from the header
+  int num_vertices = 0;                                     // V from the header, >= 1
+  int num_frames = 0;                                       // F from the header, >= 1
+  int num_triangles = 0;                                    // T from the header, >= 0
+  double fps = 25.0;                                        // frames per second from the header
   std::span<const uint8_t> connectivity, frame0, residual;  // residual empty when F = 1
   std::string where_connectivity, where_frame0, where_residual;
 };
@@ -54,13 +54,11 @@ Status CheckBaselineSize(const Animation& animation, const std::string& coder);
 // Checks V, F >= 1, T >= 0 and V·F <= kMaxBaselineSamples (kCorruptStream
 // naming `coder`), then decodes the connectivity chunk. Shared first step of
 // every baseline decoder.
-StatusOr<TriangleMatrix> DecodeBaselineConnectivity(const BaselineChunks& chunks,
-                                                    const std::string& coder);
+StatusOr<TriangleMatrix> DecodeBaselineConnectivity(const BaselineChunks& chunks, const std::string& coder);
 
 // OK when lo <= value <= hi, else kInvalidArgument
 // "<coder>: <field> = <value> outside [lo, hi]": the check every baseline
 // options struct's Validate() makes per field.
-Status CheckBaselineRange(const std::string& coder, const std::string& field, int value, int lo,
-                          int hi);
+Status CheckBaselineRange(const std::string& coder, const std::string& field, int value, int lo, int hi);
 
 }  // namespace famc

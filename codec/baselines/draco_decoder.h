@@ -21,7 +21,6 @@ StatusOr<Animation> DecodeDraco(const BaselineChunks& chunks, const DracoOptions
 // Decodes one frame's Draco buffer into frame `frame` of `out` (V = its
 // num_vertices()). `where` prefixes errors. Shared with the encoder, which
 // decodes its own buffers to build the exact reconstruction.
-Status DecodeDracoFrame(std::span<const uint8_t> bytes, int frame, const std::string& where,
-                        Animation* out);
+Status DecodeDracoFrame(std::span<const uint8_t> bytes, int frame, const std::string& where, Animation* out);
 
 }  // namespace famc

@@ -1,9 +1,9 @@
 #include "codec/baselines/draco_encoder.h"
 
+#include <cmath>
+
 #include <draco/compression/encode.h>
 #include <draco/point_cloud/point_cloud.h>
-
-#include <cmath>
 
 #include "codec/baselines/draco_decoder.h"
 #include "codec/core/byte_io.h"
@@ -19,8 +19,7 @@ StatusOr<std::unique_ptr<draco::PointCloud>> FrameCloud(const Animation& a, int 
   auto pc = std::make_unique<draco::PointCloud>();
   pc->set_num_points(v_count);
   draco::GeometryAttribute ga;
-  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false,
-          sizeof(float) * 3, 0);
+  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, sizeof(float) * 3, 0);
   const int att_id = pc->AddAttribute(ga, /*identity_mapping=*/true, v_count);
   draco::PointAttribute* att = pc->attribute(att_id);
   for (int v = 0; v < v_count; ++v) {
@@ -28,9 +27,8 @@ StatusOr<std::unique_ptr<draco::PointCloud>> FrameCloud(const Animation& a, int 
     for (int c = 0; c < 3; ++c) {
       p[c] = static_cast<float>(a.vertex(f, v)[c]);
       if (!std::isfinite(p[c]))
-        return InvalidArgumentError("draco: frame " + std::to_string(f) + ", vertex " +
-                                    std::to_string(v) + ": coordinate " +
-                                    std::to_string(a.vertex(f, v)[c]) +
+        return InvalidArgumentError("draco: frame " + std::to_string(f) + ", vertex " + std::to_string(v) +
+                                    ": coordinate " + std::to_string(a.vertex(f, v)[c]) +
                                     " is outside the float32 range");
     }
     att->SetAttributeValue(draco::AttributeValueIndex(v), p);
@@ -66,10 +64,8 @@ StatusOr<BaselineEncoded> EncodeDraco(const Animation& animation, const DracoOpt
     draco::EncoderBuffer buffer;
     const draco::Status s = encoder.EncodePointCloudToBuffer(*pc, &buffer);
     if (!s.ok())
-      return InternalError("draco: frame " + std::to_string(f) + ": encoder failed: " +
-                           s.error_msg_string());
-    const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(buffer.data()),
-                                         buffer.size());
+      return InternalError("draco: frame " + std::to_string(f) + ": encoder failed: " + s.error_msg_string());
+    const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(buffer.data()), buffer.size());
     RETURN_IF_ERROR(DecodeDracoFrame(bytes, f, "draco encoder", &out.reconstruction));
     if (f == 0) {
       out.frame0.assign(bytes.begin(), bytes.end());

@@ -62,8 +62,7 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
     DecodeKgPcaSeries(dec, ctx, KgPcaContexts::kFrame0, k0);
     RETURN_IF_ERROR(dec.Finish());
   }
-  if (!UndoMeshDeltas(k0, adjacency))
-    return CorruptStreamError(chunks.where_frame0 + ": a frame-0 level exceeds 2^30");
+  if (!UndoMeshDeltas(k0, adjacency)) return CorruptStreamError(chunks.where_frame0 + ": a frame-0 level exceeds 2^30");
 
   // The residual chunk's header and sizes, all checked before any allocation
   // of F's size.
@@ -76,8 +75,8 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
     RETURN_IF_ERROR(ReadStep(res, "coefficient step", &step_c));
     RETURN_IF_ERROR(res.GetU32LE(&r));
     if (r > static_cast<uint32_t>(std::min(n, d)))
-      return res.Error("component count " + std::to_string(r) + " above min(F−1, 3V) = " +
-                       std::to_string(std::min(n, d)));
+      return res.Error("component count " + std::to_string(r) +
+                       " above min(F−1, 3V) = " + std::to_string(std::min(n, d)));
     RETURN_IF_ERROR(res.GetU8(&order));
     if (order > kKgPcaMaxOrder) return res.Error("LPC order " + std::to_string(order) + " above 8");
     RETURN_IF_ERROR(res.GetU8(&mean_mode));
@@ -85,8 +84,8 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
     RETURN_IF_ERROR(GetStream(res, false, &mean_bytes));
     RETURN_IF_ERROR(GetStream(res, true, &comp_bytes));
     RETURN_IF_ERROR(CheckPlausible(chunks.where_residual, d, mean_bytes.size(), "mean values"));
-    RETURN_IF_ERROR(CheckPlausible(chunks.where_residual, int64_t{r} * (d + n + order + 1),
-                                   comp_bytes.size(), "component values"));
+    RETURN_IF_ERROR(
+        CheckPlausible(chunks.where_residual, int64_t{r} * (d + n + order + 1), comp_bytes.size(), "component values"));
   }
 
   Animation out(f_count, v_count);
@@ -104,8 +103,7 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
     if (mean_mode == 0 && !UndoMeshDeltas(k, adjacency))
       return CorruptStreamError(chunks.where_residual + ": a mean-shape level exceeds 2^30");
     std::vector<double> mean_hat(d);
-    for (int j = 0; j < d; ++j)
-      mean_hat[j] = KgPcaSample(mean_mode == 0 ? origin[j % 3] : x0[j], k[j], step_m);
+    for (int j = 0; j < d; ++j) mean_hat[j] = KgPcaSample(mean_mode == 0 ? origin[j % 3] : x0[j], k[j], step_m);
 
     // r·(D + N) was checked against the component stream's size above.
     std::vector<double> basis(static_cast<size_t>(r) * d), coefs(static_cast<size_t>(r) * n);
@@ -133,7 +131,8 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
       const std::span<int64_t> basis_levels = std::span(levels).first(d);
       DecodeKgPcaSeries(dec, ctx, KgPcaKind(differenced ? KgPcaContexts::kBasisDelta : KgPcaContexts::kBasis, c),
                         basis_levels);
-      if (differenced && !UndoMeshDeltas(basis_levels, adjacency)) dec.ReportCorrupt("kg-pca: a basis level exceeds 2^30");
+      if (differenced && !UndoMeshDeltas(basis_levels, adjacency))
+        dec.ReportCorrupt("kg-pca: a basis level exceeds 2^30");
       for (int j = 0; j < d; ++j) basis[static_cast<size_t>(i) * d + j] = KgPcaSample(0.0, levels[j], step);
       DecodeKgPcaSeries(dec, ctx, KgPcaKind(KgPcaContexts::kCoef, c), std::span(levels).first(n));
       double* hat = coefs.data() + static_cast<size_t>(i) * n;

@@ -1,8 +1,9 @@
 #include "codec/baselines/kg_pca_encoder.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Cholesky>
 
 #include "codec/core/byte_io.h"
 #include "codec/keyframe/connectivity_coder.h"
@@ -66,8 +67,7 @@ StatusOr<Principal> EigenDecompose(const RowMatrix& y, Eigen::MatrixXd* vectors,
   return p;
 }
 
-void ComputeBasis(const RowMatrix& y, const Eigen::MatrixXd& vectors, bool temporal_side, int wanted,
-                  Principal* p) {
+void ComputeBasis(const RowMatrix& y, const Eigen::MatrixXd& vectors, bool temporal_side, int wanted, Principal* p) {
   const Eigen::Index n = y.rows(), d = y.cols();
   p->basis = RowMatrix::Zero(wanted, d);
   if (temporal_side) {
@@ -128,8 +128,8 @@ double CostProxy(std::span<const int64_t> levels) {
 }
 
 Status TooFine(int q, const char* what) {
-  return InvalidArgumentError("kg-pca: q = " + std::to_string(q) + " too fine for this sequence: a " +
-                              what + " level exceeds 2^30");
+  return InvalidArgumentError("kg-pca: q = " + std::to_string(q) + " too fine for this sequence: a " + what +
+                              " level exceeds 2^30");
 }
 
 // An arithmetic stream with its u32 length (a cut payload then fails the
@@ -141,12 +141,10 @@ void PutStream(ByteWriter& w, std::span<const uint8_t> stream) {
 
 }  // namespace
 
-StatusOr<BaselineEncoded> EncodeKgPca(const Animation& animation, const KgPcaOptions& options,
-                                      KgPcaStats* stats) {
+StatusOr<BaselineEncoded> EncodeKgPca(const Animation& animation, const KgPcaOptions& options, KgPcaStats* stats) {
   RETURN_IF_ERROR(options.Validate());
   RETURN_IF_ERROR(CheckBaselineSize(animation, "kg-pca"));
-  if (!animation.positions().allFinite())
-    return InvalidArgumentError("kg-pca: the animation has non-finite positions");
+  if (!animation.positions().allFinite()) return InvalidArgumentError("kg-pca: the animation has non-finite positions");
   const int f_count = animation.num_frames(), v_count = animation.num_vertices();
   const int n = f_count - 1, d = 3 * v_count;
   const BoundingBox box0 = animation.FrameBoundingBox(0);

@@ -45,8 +45,7 @@ UegConfig KgPcaUeg(uint32_t rice) {
 // The Rice split goes first so the decoder can validate it before the
 // levels; contexts follow the previous level's magnitude (fields are smooth
 // over the vertex order and over time, so magnitudes cluster).
-void EncodeKgPcaSeries(ArithmeticEncoder& enc, KgPcaContexts& ctx, int kind,
-                       std::span<const int64_t> levels) {
+void EncodeKgPcaSeries(ArithmeticEncoder& enc, KgPcaContexts& ctx, int kind, std::span<const int64_t> levels) {
   const uint32_t rice = ChooseRice(levels);
   EncodeUeg(enc, ctx.rice[kind], KgPcaUeg(0), rice);
   const UegConfig cfg = KgPcaUeg(rice);
@@ -99,7 +98,8 @@ std::vector<int64_t> MeshDeltas(std::span<const int64_t> k, const CsrAdjacency& 
   std::vector<int64_t> d(k.size());
   const int v_count = static_cast<int>(k.size() / 3);
   for (int v = 0; v < v_count; ++v)
-    for (int c = 0; c < 3; ++c) d[3 * static_cast<size_t>(v) + c] = k[3 * static_cast<size_t>(v) + c] - MeshPrediction(k, adjacency, v, c);
+    for (int c = 0; c < 3; ++c)
+      d[3 * static_cast<size_t>(v) + c] = k[3 * static_cast<size_t>(v) + c] - MeshPrediction(k, adjacency, v, c);
   return d;
 }
 
@@ -114,8 +114,8 @@ bool UndoMeshDeltas(std::span<int64_t> d, const CsrAdjacency& adjacency) {
   return true;
 }
 
-void KgPcaReconstruct(std::span<const double> mean, std::span<const double> basis,
-                      std::span<const double> coefs, int n, int d, int r, double* out) {
+void KgPcaReconstruct(std::span<const double> mean, std::span<const double> basis, std::span<const double> coefs, int n,
+                      int d, int r, double* out) {
   // One frame per iteration and the components in order: every position is
   // summed the same way whatever the thread count.
 #pragma omp parallel for schedule(static)

@@ -130,9 +130,7 @@ struct KgPcaOptions {
   Status Validate() const;
 };
 
-inline double KgPcaBasisStep(int g) {
-  return std::exp2(static_cast<double>(g) / kKgPcaStepsPerOctave);
-}
+inline double KgPcaBasisStep(int g) { return std::exp2(static_cast<double>(g) / kKgPcaStepsPerOctave); }
 
 // The LPC prediction of sample n of a coefficient series from its decoded
 // samples c[0..n−1] (earlier ones count as 0) with integer coefficients lpc
@@ -172,8 +170,7 @@ UegConfig KgPcaUeg(uint32_t rice);
 
 // Codes one level series of `kind` (Rice split, then the levels). Every
 // |level| <= kKgPcaMaxLevel (precondition).
-void EncodeKgPcaSeries(ArithmeticEncoder& enc, KgPcaContexts& ctx, int kind,
-                       std::span<const int64_t> levels);
+void EncodeKgPcaSeries(ArithmeticEncoder& enc, KgPcaContexts& ctx, int kind, std::span<const int64_t> levels);
 // Decodes `out.size()` levels; a Rice split above kKgPcaMaxRice or a level
 // above kKgPcaMaxLevel is reported through dec.ReportCorrupt (dec.Finish()
 // then fails).
@@ -192,7 +189,7 @@ bool UndoMeshDeltas(std::span<int64_t> d, const CsrAdjacency& adjacency);
 // (D values), the basis (r x D, row-major) and the coefficient series (r x N,
 // row-major: row i = ĉ_i(1..F−1)). Parallel over frames with a fixed summation order, so the
 // result does not depend on the thread count; encoder and decoder both call it.
-void KgPcaReconstruct(std::span<const double> mean, std::span<const double> basis,
-                      std::span<const double> coefs, int n, int d, int r, double* out);
+void KgPcaReconstruct(std::span<const double> mean, std::span<const double> basis, std::span<const double> coefs, int n,
+                      int d, int r, double* out);
 
 }  // namespace famc

@@ -10,14 +10,13 @@ namespace {
 // (kO3dgcMaxValuesPerByte): the check that comes before any allocation.
 Status CheckValueCount(size_t bytes, int64_t values, const std::string& where) {
   if (values <= (static_cast<int64_t>(bytes) + 8) * kO3dgcMaxValuesPerByte) return Status::Ok();
-  return CorruptStreamError(where + ": " + std::to_string(bytes) + " bytes cannot hold the " +
-                            std::to_string(values) + " values the header declares");
+  return CorruptStreamError(where + ": " + std::to_string(bytes) + " bytes cannot hold the " + std::to_string(values) +
+                            " values the header declares");
 }
 
 Status IndexError(const std::string& where, int64_t frame, size_t i, int64_t k, const QuantGrid& g) {
-  return CorruptStreamError(where + ": frame " + std::to_string(frame) + ", vertex " +
-                            std::to_string(i / 3) + ": grid index " + std::to_string(k) +
-                            " outside [0, " + std::to_string(g.MaxIndex()) + "]");
+  return CorruptStreamError(where + ": frame " + std::to_string(frame) + ", vertex " + std::to_string(i / 3) +
+                            ": grid index " + std::to_string(k) + " outside [0, " + std::to_string(g.MaxIndex()) + "]");
 }
 
 }  // namespace
@@ -36,8 +35,8 @@ StatusOr<Animation> DecodeO3dgc(const BaselineChunks& chunks, const O3dgcOptions
   RETURN_IF_ERROR(CheckValueCount(stream0.size(), static_cast<int64_t>(per_frame), chunks.where_frame0));
   const int n = f_count - 1;
   if (n > 0)
-    RETURN_IF_ERROR(CheckValueCount(chunks.residual.size(), static_cast<int64_t>(per_frame) * n,
-                                    chunks.where_residual));
+    RETURN_IF_ERROR(
+        CheckValueCount(chunks.residual.size(), static_cast<int64_t>(per_frame) * n, chunks.where_residual));
 
   Animation out(f_count, v_count);
   double* dst = out.mutable_positions().data();
@@ -63,9 +62,8 @@ StatusOr<Animation> DecodeO3dgc(const BaselineChunks& chunks, const O3dgcOptions
     for (size_t i = 0; i < per_frame && !dec.overrun(); ++i) {
       for (int p = 0; p < n; ++p) r[p] = DecodeSigned(dec, ctx[bands[p] * 3 + i % 3], cfg);
       if (!Lift53Inverse(r, options.levels, &scratch))
-        return CorruptStreamError(chunks.where_residual + ": vertex " + std::to_string(i / 3) +
-                                  " axis " + std::to_string(i % 3) +
-                                  ": lifting value beyond 2^30");
+        return CorruptStreamError(chunks.where_residual + ": vertex " + std::to_string(i / 3) + " axis " +
+                                  std::to_string(i % 3) + ": lifting value beyond 2^30");
       for (int t = 0; t < n; ++t) {
         const int64_t k = k0[i] + r[t];
         if (k < 0 || k > grid.MaxIndex()) return IndexError(chunks.where_residual, t + 1, i, k, grid);

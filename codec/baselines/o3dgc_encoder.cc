@@ -40,11 +40,9 @@ StatusOr<BaselineEncoded> EncodeO3dgc(const Animation& animation, const O3dgcOpt
     for (size_t i = 0; i < per_frame; ++i) {
       for (int t = 0; t < n; ++t) r[t] = k[(t + 1) * per_frame + i] - k[i];
       if (!Lift53Forward(r, options.levels, &scratch))
-        return InvalidArgumentError("o3dgc: vertex " + std::to_string(i / 3) + " axis " +
-                                    std::to_string(i % 3) +
+        return InvalidArgumentError("o3dgc: vertex " + std::to_string(i / 3) + " axis " + std::to_string(i % 3) +
                                     ": a lifting value exceeds 2^30 (use fewer levels)");
-      for (int p = 0; p < n; ++p)
-        EncodeSigned(enc, ctx[bands[p] * 3 + i % 3], cfg, static_cast<int32_t>(r[p]));
+      for (int p = 0; p < n; ++p) EncodeSigned(enc, ctx[bands[p] * 3 + i % 3], cfg, static_cast<int32_t>(r[p]));
     }
     out.residual = enc.Finish();
   }

@@ -7,13 +7,12 @@ StatusOr<QuantGrid> SequenceGrid(const Animation& animation, int bits, const std
   const QuantGrid grid{box.min, box.max, bits};
   for (int c = 0; c < 3; ++c)
     if (!std::isfinite(grid.Step(c)))
-      return InvalidArgumentError(coder + ": the sequence's bounding box along axis " +
-                                  std::to_string(c) + " is not finite");
+      return InvalidArgumentError(coder + ": the sequence's bounding box along axis " + std::to_string(c) +
+                                  " is not finite");
   return grid;
 }
 
-Animation QuantizeToGrid(const Animation& animation, const QuantGrid& grid,
-                         std::vector<int64_t>* indices) {
+Animation QuantizeToGrid(const Animation& animation, const QuantGrid& grid, std::vector<int64_t>* indices) {
   Animation rec(animation.num_frames(), animation.num_vertices());
   rec.set_triangles(animation.triangles());
   rec.mutable_metadata() = animation.metadata();
@@ -41,8 +40,8 @@ StatusOr<QuantGrid> ReadGridBox(ByteReader* reader, int bits) {
   for (int c = 0; c < 3; ++c)
     if (!std::isfinite(grid.min[c]) || !std::isfinite(grid.max[c]) || grid.max[c] < grid.min[c] ||
         !std::isfinite(grid.Step(c)))
-      return reader->Error("grid box axis " + std::to_string(c) + " [" + std::to_string(grid.min[c]) +
-                           ", " + std::to_string(grid.max[c]) + "] is not a finite interval");
+      return reader->Error("grid box axis " + std::to_string(c) + " [" + std::to_string(grid.min[c]) + ", " +
+                           std::to_string(grid.max[c]) + "] is not a finite interval");
   return grid;
 }
 

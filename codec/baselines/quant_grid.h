@@ -8,12 +8,13 @@
 // parameter.
 #pragma once
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "codec/core/byte_io.h"
 #include "codec/core/status.h"
@@ -27,7 +28,7 @@ namespace famc {
 struct QuantGrid {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();  // box corner, same unit as positions
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
-  int bits = 10;                                  // q
+  int bits = 10;  // q
 
   int64_t MaxIndex() const { return (int64_t{1} << bits) - 1; }
   // Grid spacing along axis c (0 for a flat axis).
@@ -48,8 +49,7 @@ StatusOr<QuantGrid> SequenceGrid(const Animation& animation, int bits, const std
 // Every coordinate's grid index, k[(f·V + v)·3 + c] (the Animation's layout),
 // into `indices`; returns the reconstruction (grid values, the input's
 // triangles and metadata): exactly what the decoders rebuild from the indices.
-Animation QuantizeToGrid(const Animation& animation, const QuantGrid& grid,
-                         std::vector<int64_t>* indices);
+Animation QuantizeToGrid(const Animation& animation, const QuantGrid& grid, std::vector<int64_t>* indices);
 // The grid's box as 6 x f64 LE: min_x min_y min_z max_x max_y max_z.
 void WriteGridBox(const QuantGrid& grid, ByteWriter* writer);
 // Reads WriteGridBox's 48 bytes into a grid of `bits` levels; kCorruptStream

@@ -11,17 +11,15 @@ namespace {
 // Adds decoded differences to the grid indices `base` (`values.size()` of
 // them, 3 per vertex, rows of V vertices starting at frame `first_frame`);
 // every sum must stay on the grid.
-Status Accumulate(std::span<const int64_t> base, std::span<const uint32_t> values,
-                  const QuantGrid& grid, int first_frame, int v_count, const std::string& where,
-                  int64_t* out) {
+Status Accumulate(std::span<const int64_t> base, std::span<const uint32_t> values, const QuantGrid& grid,
+                  int first_frame, int v_count, const std::string& where, int64_t* out) {
   for (size_t i = 0; i < values.size(); ++i) {
     out[i] = base[i] + UnZigZag(values[i]);
     if (out[i] < 0 || out[i] > grid.MaxIndex()) {
       const size_t vertex = i / 3;
-      return CorruptStreamError(where + ": frame " + std::to_string(first_frame + vertex / v_count) +
-                                ", vertex " + std::to_string(vertex % v_count) + ": grid index " +
-                                std::to_string(out[i]) + " outside [0, " +
-                                std::to_string(grid.MaxIndex()) + "]");
+      return CorruptStreamError(where + ": frame " + std::to_string(first_frame + vertex / v_count) + ", vertex " +
+                                std::to_string(vertex % v_count) + ": grid index " + std::to_string(out[i]) +
+                                " outside [0, " + std::to_string(grid.MaxIndex()) + "]");
     }
   }
   return Status::Ok();
@@ -48,20 +46,18 @@ StatusOr<Animation> DecodeQuantZstd(const BaselineChunks& chunks, const QuantZst
   // of F's size is allocated.
   std::vector<uint32_t> values;
   if (f_count > 1) {
-    ASSIGN_OR_RETURN(values, DecodePlaneBlock(chunks.residual, f_count - 1, v_count, limit,
-                                              chunks.where_residual));
+    ASSIGN_OR_RETURN(values, DecodePlaneBlock(chunks.residual, f_count - 1, v_count, limit, chunks.where_residual));
   }
   std::vector<int64_t> k(per_frame * f_count);
   // Frame 0 is differenced along the vertex order: add vertex by vertex.
   for (size_t i = 0; i < per_frame; ++i) {
     k[i] = (i >= 3 ? k[i - 3] : 0) + UnZigZag(values0[i]);
     if (k[i] < 0 || k[i] > grid.MaxIndex())
-      return CorruptStreamError(chunks.where_frame0 + ": vertex " + std::to_string(i / 3) +
-                                ": grid index " + std::to_string(k[i]) + " outside [0, " +
-                                std::to_string(grid.MaxIndex()) + "]");
+      return CorruptStreamError(chunks.where_frame0 + ": vertex " + std::to_string(i / 3) + ": grid index " +
+                                std::to_string(k[i]) + " outside [0, " + std::to_string(grid.MaxIndex()) + "]");
   }
-  RETURN_IF_ERROR(Accumulate(std::span(k).first(values.size()), values, grid, 1, v_count,
-                             chunks.where_residual, k.data() + per_frame));
+  RETURN_IF_ERROR(Accumulate(std::span(k).first(values.size()), values, grid, 1, v_count, chunks.where_residual,
+                             k.data() + per_frame));
 
   Animation out(f_count, v_count);
   double* dst = out.mutable_positions().data();

@@ -9,8 +9,7 @@
 
 namespace famc {
 
-StatusOr<BaselineEncoded> EncodeQuantZstd(const Animation& animation,
-                                          const QuantZstdOptions& options) {
+StatusOr<BaselineEncoded> EncodeQuantZstd(const Animation& animation, const QuantZstdOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   const int f_count = animation.num_frames(), v_count = animation.num_vertices();
   RETURN_IF_ERROR(CheckBaselineSize(animation, "quant-zstd"));

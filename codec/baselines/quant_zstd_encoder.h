@@ -14,7 +14,6 @@ namespace famc {
 // coordinate (error per coordinate <= QuantGrid::Step(c) / 2).
 // Fails (kInvalidArgument) on invalid options, V·F > kMaxBaselineSamples or a
 // box whose extent is not finite. Precondition: animation.Validate() is OK.
-StatusOr<BaselineEncoded> EncodeQuantZstd(const Animation& animation,
-                                          const QuantZstdOptions& options);
+StatusOr<BaselineEncoded> EncodeQuantZstd(const Animation& animation, const QuantZstdOptions& options);
 
 }  // namespace famc

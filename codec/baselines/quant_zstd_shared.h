@@ -64,24 +64,20 @@ struct QuantZstdOptions {
 enum class PlaneOrder : uint8_t { kFrameMajor = 0, kVertexMajor = 1 };
 
 // Zig-zag map of a signed difference (0, −1, 1, −2, ... -> 0, 1, 2, 3, ...).
-inline uint32_t ZigZag(int64_t d) {
-  return static_cast<uint32_t>(d >= 0 ? 2 * d : -2 * d - 1);
-}
+inline uint32_t ZigZag(int64_t d) { return static_cast<uint32_t>(d >= 0 ? 2 * d : -2 * d - 1); }
 inline int64_t UnZigZag(uint32_t z) {
   return (z & 1u) ? -static_cast<int64_t>(z >> 1) - 1 : static_cast<int64_t>(z >> 1);
 }
 
 // Encodes values[(r·V + v)·3 + c] (R rows of V vertices, 3 axes) as a plane
 // block, trying both orders and keeping the smaller.
-std::vector<uint8_t> EncodePlaneBlock(std::span<const uint32_t> values, int rows, int vertices,
-                                      int level);
+std::vector<uint8_t> EncodePlaneBlock(std::span<const uint32_t> values, int rows, int vertices, int level);
 
 // Decodes a plane block of `rows` x `vertices` x 3 values from `bytes`, all
 // of which it must use. Every value must be below
 // `limit`. Errors (kCorruptStream) start with `where`. The zstd frame's
 // declared size is checked against 3·w·R·V before anything is allocated.
-StatusOr<std::vector<uint32_t>> DecodePlaneBlock(std::span<const uint8_t> bytes, int rows,
-                                                 int vertices, uint32_t limit,
+StatusOr<std::vector<uint32_t>> DecodePlaneBlock(std::span<const uint8_t> bytes, int rows, int vertices, uint32_t limit,
                                                  const std::string& where);
 
 }  // namespace famc

@@ -37,18 +37,16 @@ std::vector<uint8_t> BitWriter::Take() {
 }
 
 Status BitReader::Error(const std::string& what) const {
-  return CorruptStreamError(name_ + ": at bit " + std::to_string(bit_pos_) + " (byte " +
-                            std::to_string(bit_pos_ / 8) + "): " + what);
+  return CorruptStreamError(name_ + ": at bit " + std::to_string(bit_pos_) + " (byte " + std::to_string(bit_pos_ / 8) +
+                            "): " + what);
 }
 
 Status BitReader::GetBits(int n, uint64_t* value) {
   if (n < 0 || n > 64) {
-    return InvalidArgumentError(name_ + ": GetBits: n = " + std::to_string(n) +
-                                " outside 0..64");
+    return InvalidArgumentError(name_ + ": GetBits: n = " + std::to_string(n) + " outside 0..64");
   }
   if (static_cast<size_t>(n) > bits_left()) {
-    return Error("truncated: need " + std::to_string(n) + " bits, " +
-                 std::to_string(bits_left()) + " left");
+    return Error("truncated: need " + std::to_string(n) + " bits, " + std::to_string(bits_left()) + " left");
   }
   // Byte-wise gather: the bound was checked once above, so the loop only
   // touches bytes inside the span, and the position moves only on success.
@@ -73,8 +71,7 @@ Status BitReader::GetBits(int n, uint64_t* value) {
 
 Status BitReader::GetBits(int n, uint32_t* value) {
   if (n > 32) {
-    return InvalidArgumentError(name_ + ": GetBits: n = " + std::to_string(n) +
-                                " outside 0..32 for a 32-bit value");
+    return InvalidArgumentError(name_ + ": GetBits: n = " + std::to_string(n) + " outside 0..32 for a 32-bit value");
   }
   uint64_t v = 0;
   RETURN_IF_ERROR(GetBits(n, &v));

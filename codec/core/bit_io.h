@@ -43,15 +43,14 @@ class BitWriter {
 
  private:
   std::vector<uint8_t> bytes_;
-  uint32_t pending_ = 0;      // the low pending_bits_ bits are not yet a byte
-  int pending_bits_ = 0;      // 0..7
+  uint32_t pending_ = 0;  // the low pending_bits_ bits are not yet a byte
+  int pending_bits_ = 0;  // 0..7
 };
 
 class BitReader {
  public:
   // `name` (a file or chunk name) starts every error message.
-  BitReader(std::span<const uint8_t> data, std::string name)
-      : data_(data), name_(std::move(name)) {}
+  BitReader(std::span<const uint8_t> data, std::string name) : data_(data), name_(std::move(name)) {}
 
   // Reads n bits (0 <= n <= 64), MSB first, into *value (as its low bits).
   // Past the end: kCorruptStream, *value and the position unchanged.

@@ -42,8 +42,7 @@ Status ByteReader::Error(const std::string& what) const {
 
 Status ByteReader::Need(size_t n) const {
   if (n > remaining()) {
-    return Error("truncated: need " + std::to_string(n) + " bytes, " +
-                 std::to_string(remaining()) + " left");
+    return Error("truncated: need " + std::to_string(n) + " bytes, " + std::to_string(remaining()) + " left");
   }
   return Status::Ok();
 }

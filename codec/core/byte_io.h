@@ -49,8 +49,7 @@ class ByteWriter {
 
 class ByteReader {
  public:
-  ByteReader(std::span<const uint8_t> data, std::string name)
-      : data_(data), name_(std::move(name)) {}
+  ByteReader(std::span<const uint8_t> data, std::string name) : data_(data), name_(std::move(name)) {}
 
   size_t position() const { return pos_; }
   size_t size() const { return data_.size(); }

@@ -1,11 +1,10 @@
 #include "codec/core/file_io.h"
 
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <unistd.h>
 
 namespace famc {
 namespace {

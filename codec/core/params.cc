@@ -18,15 +18,18 @@ std::string Where(const std::string& coder, const ParamInfo& info) {
 
 std::string ParamInfo::AllowedText() const {
   switch (kind) {
-    case ParamKind::kBoolean: return "0/1 (or false/true)";
-    case ParamKind::kString: return "any text without ',' or '='";
+    case ParamKind::kBoolean:
+      return "0/1 (or false/true)";
+    case ParamKind::kString:
+      return "any text without ',' or '='";
     case ParamKind::kEnum: {
       std::string s;
       for (const EnumName& e : enum_names) s += (s.empty() ? "" : ", ") + e.name + " (" + std::to_string(e.code) + ")";
       return s;
     }
     case ParamKind::kInteger:
-    case ParamKind::kReal: break;
+    case ParamKind::kReal:
+      break;
   }
   // Appended piecewise: `"[" + std::string` trips GCC 12's -Wrestrict false positive.
   std::string s = "[";
@@ -85,14 +88,20 @@ StatusOr<ParamValue> ParseParamValue(const std::string& coder, const ParamInfo& 
 Status CheckParamValue(const std::string& coder, const ParamInfo& info, const ParamValue& value) {
   bool ok = true;
   switch (info.kind) {
-    case ParamKind::kString: ok = value.text.find_first_of(",=") == std::string::npos; break;
-    case ParamKind::kBoolean: ok = value.number == 0 || value.number == 1; break;
+    case ParamKind::kString:
+      ok = value.text.find_first_of(",=") == std::string::npos;
+      break;
+    case ParamKind::kBoolean:
+      ok = value.number == 0 || value.number == 1;
+      break;
     case ParamKind::kEnum:
       ok = false;
       for (const EnumName& e : info.enum_names) ok = ok || value.number == e.code;
       break;
     case ParamKind::kInteger:
-    case ParamKind::kReal: ok = std::isfinite(value.number) && InRange(info, value.number); break;
+    case ParamKind::kReal:
+      ok = std::isfinite(value.number) && InRange(info, value.number);
+      break;
   }
   if (ok) return Status::Ok();
   return InvalidArgumentError(Where(coder, info) + ": value '" + FormatParamValue(info, value) + "' is outside " +

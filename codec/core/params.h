@@ -57,9 +57,9 @@ struct ParamValue {
 
 // Description of one parameter (for --help, configs and errors).
 struct ParamInfo {
-  std::string key;    // as typed after --set, e.g. "qCoord"
-  std::string unit;   // e.g. "bits", "kbps", "frames"; empty for booleans and strings
-  std::string help;   // one line
+  std::string key;   // as typed after --set, e.g. "qCoord"
+  std::string unit;  // e.g. "bits", "kbps", "frames"; empty for booleans and strings
+  std::string help;  // one line
   ParamKind kind = ParamKind::kInteger;
   ParamValue default_value;  // the options struct's in-class default
   double min_value = 0;      // kInteger, kReal: allowed range, inclusive
@@ -79,8 +79,7 @@ struct ParamInfo {
 // Parses `text` as a value of `info` and checks it against the allowed
 // values. Errors (kInvalidArgument) name the coder, the key, the value and
 // the allowed values.
-StatusOr<ParamValue> ParseParamValue(const std::string& coder, const ParamInfo& info,
-                                     std::string_view text);
+StatusOr<ParamValue> ParseParamValue(const std::string& coder, const ParamInfo& info, std::string_view text);
 // Checks a value already in typed form (an options struct filled in code).
 Status CheckParamValue(const std::string& coder, const ParamInfo& info, const ParamValue& value);
 // The canonical text of a value of `info` (the header comment).
@@ -100,18 +99,18 @@ struct ParamField {
 
 // Builders, one per kind. `member` may point into Options or one of its bases.
 template <class Options, class Owner>
-ParamField<Options> IntParam(std::string key, std::string unit, std::string help, int min_value,
-                             int max_value, int Owner::*member) {
+ParamField<Options> IntParam(std::string key, std::string unit, std::string help, int min_value, int max_value,
+                             int Owner::*member) {
   ParamField<Options> f;
-  f.info = {std::move(key), std::move(unit), std::move(help), ParamKind::kInteger, {}, double(min_value),
-            double(max_value)};
+  f.info = {std::move(key),    std::move(unit),  std::move(help), ParamKind::kInteger, {},
+            double(min_value), double(max_value)};
   f.get = [member](const Options& o) { return ParamValue{double(o.*member), {}}; };
   f.set = [member](Options& o, const ParamValue& v) { o.*member = static_cast<int>(v.number); };
   return f;
 }
 template <class Options, class Owner>
-ParamField<Options> RealParam(std::string key, std::string unit, std::string help, double min_value,
-                              double max_value, double Owner::*member) {
+ParamField<Options> RealParam(std::string key, std::string unit, std::string help, double min_value, double max_value,
+                              double Owner::*member) {
   ParamField<Options> f;
   f.info = {std::move(key), std::move(unit), std::move(help), ParamKind::kReal, {}, min_value, max_value};
   f.get = [member](const Options& o) { return ParamValue{o.*member, {}}; };
@@ -128,8 +127,7 @@ ParamField<Options> BoolParam(std::string key, std::string help, bool Owner::*me
 }
 // Enum: an enum class field; `names` lists every value with its code.
 template <class Options, class Owner, class E>
-ParamField<Options> EnumParam(std::string key, std::string help, std::vector<EnumName> names,
-                              E Owner::*member) {
+ParamField<Options> EnumParam(std::string key, std::string help, std::vector<EnumName> names, E Owner::*member) {
   ParamField<Options> f;
   f.info = {std::move(key), "", std::move(help), ParamKind::kEnum, {}, 0, 0};
   f.info.enum_names = std::move(names);

@@ -4,13 +4,20 @@ namespace famc {
 
 const char* StatusCodeName(StatusCode code) {
   switch (code) {
-    case StatusCode::kOk: return "ok";
-    case StatusCode::kInvalidArgument: return "invalid argument";
-    case StatusCode::kCorruptStream: return "corrupt input";
-    case StatusCode::kUnsupportedVersion: return "unsupported version";
-    case StatusCode::kIoError: return "i/o error";
-    case StatusCode::kUnimplemented: return "not implemented";
-    case StatusCode::kInternal: return "internal error";
+    case StatusCode::kOk:
+      return "ok";
+    case StatusCode::kInvalidArgument:
+      return "invalid argument";
+    case StatusCode::kCorruptStream:
+      return "corrupt input";
+    case StatusCode::kUnsupportedVersion:
+      return "unsupported version";
+    case StatusCode::kIoError:
+      return "i/o error";
+    case StatusCode::kUnimplemented:
+      return "not implemented";
+    case StatusCode::kInternal:
+      return "internal error";
   }
   return "unknown";
 }

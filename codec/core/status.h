@@ -31,8 +31,7 @@ const char* StatusCodeName(StatusCode code);
 class [[nodiscard]] Status {
  public:
   Status() = default;  // OK
-  Status(StatusCode code, std::string message)
-      : code_(code), message_(std::move(message)) {}
+  Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
 
   static Status Ok() { return Status(); }
 
@@ -55,24 +54,12 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-inline Status InvalidArgumentError(std::string m) {
-  return Status(StatusCode::kInvalidArgument, std::move(m));
-}
-inline Status CorruptStreamError(std::string m) {
-  return Status(StatusCode::kCorruptStream, std::move(m));
-}
-inline Status UnsupportedVersionError(std::string m) {
-  return Status(StatusCode::kUnsupportedVersion, std::move(m));
-}
-inline Status IoError(std::string m) {
-  return Status(StatusCode::kIoError, std::move(m));
-}
-inline Status UnimplementedError(std::string m) {
-  return Status(StatusCode::kUnimplemented, std::move(m));
-}
-inline Status InternalError(std::string m) {
-  return Status(StatusCode::kInternal, std::move(m));
-}
+inline Status InvalidArgumentError(std::string m) { return Status(StatusCode::kInvalidArgument, std::move(m)); }
+inline Status CorruptStreamError(std::string m) { return Status(StatusCode::kCorruptStream, std::move(m)); }
+inline Status UnsupportedVersionError(std::string m) { return Status(StatusCode::kUnsupportedVersion, std::move(m)); }
+inline Status IoError(std::string m) { return Status(StatusCode::kIoError, std::move(m)); }
+inline Status UnimplementedError(std::string m) { return Status(StatusCode::kUnimplemented, std::move(m)); }
+inline Status InternalError(std::string m) { return Status(StatusCode::kInternal, std::move(m)); }
 
 // Either a value of type T or a non-OK Status.
 template <typename T>
@@ -93,9 +80,18 @@ class [[nodiscard]] StatusOr {
   const Status& status() const { return status_; }
 
   // Precondition: ok().
-  const T& value() const& { assert(ok()); return *value_; }
-  T& value() & { assert(ok()); return *value_; }
-  T&& value() && { assert(ok()); return std::move(*value_); }
+  const T& value() const& {
+    assert(ok());
+    return *value_;
+  }
+  T& value() & {
+    assert(ok());
+    return *value_;
+  }
+  T&& value() && {
+    assert(ok());
+    return std::move(*value_);
+  }
 
   const T& operator*() const& { return value(); }
   T& operator*() & { return value(); }
@@ -113,17 +109,16 @@ class [[nodiscard]] StatusOr {
 #define FAMC_STATUS_CONCAT_(a, b) FAMC_STATUS_CONCAT_INNER_(a, b)
 
 // Returns from the enclosing function when `expr` (a Status) is not OK.
-#define RETURN_IF_ERROR(expr)                         \
-  do {                                                \
-    ::famc::Status famc_status_tmp_ = (expr);         \
+#define RETURN_IF_ERROR(expr)                            \
+  do {                                                   \
+    ::famc::Status famc_status_tmp_ = (expr);            \
     if (!famc_status_tmp_.ok()) return famc_status_tmp_; \
   } while (0)
 
 // ASSIGN_OR_RETURN(lhs, expr): evaluates `expr` (a StatusOr<T>); on error
 // returns its Status, else moves the value into `lhs` (which may declare a
 // variable: ASSIGN_OR_RETURN(auto anim, ReadAnimation(path))).
-#define ASSIGN_OR_RETURN(lhs, expr) \
-  ASSIGN_OR_RETURN_IMPL_(FAMC_STATUS_CONCAT_(famc_statusor_, __LINE__), lhs, expr)
+#define ASSIGN_OR_RETURN(lhs, expr) ASSIGN_OR_RETURN_IMPL_(FAMC_STATUS_CONCAT_(famc_statusor_, __LINE__), lhs, expr)
 #define ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
   auto tmp = (expr);                           \
   if (!tmp.ok()) return tmp.status();          \

@@ -31,9 +31,8 @@ Status ArithmeticDecoder::Finish() const {
     what = "stream not fully consumed (trailing bytes, or fewer bins decoded than coded)";
   }
   if (what == nullptr) return Status::Ok();
-  return CorruptStreamError(name_ + ": arithmetic stream: " + what + " (byte " +
-                            std::to_string(pos_) + " of " + std::to_string(data_.size()) +
-                            detail + ")");
+  return CorruptStreamError(name_ + ": arithmetic stream: " + what + " (byte " + std::to_string(pos_) + " of " +
+                            std::to_string(data_.size()) + detail + ")");
 }
 
 }  // namespace famc

@@ -99,9 +99,7 @@ class ArithmeticDecoder {
       range_ <<= 8;
     }
   }
-  size_t ExpectedVirtualBytes() const {
-    return data_.empty() ? kDecoderLookaheadBytes : kDecoderLookaheadBytes - 1;
-  }
+  size_t ExpectedVirtualBytes() const { return data_.empty() ? kDecoderLookaheadBytes : kDecoderLookaheadBytes - 1; }
   uint32_t NextByte() {
     if (pos_ < data_.size()) return data_[pos_++];
     ++virtual_bytes_;

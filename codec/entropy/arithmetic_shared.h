@@ -59,8 +59,7 @@ class ContextModel {
   // P(bin = 1) = 1/2.
   constexpr ContextModel() = default;
   // P(bin = 1) = p1 / 2^15, clamped to [1, 2^15 - 1].
-  explicit constexpr ContextModel(uint32_t p1)
-      : fast_(Clamp(p1)), slow_(Clamp(p1)) {}
+  explicit constexpr ContextModel(uint32_t p1) : fast_(Clamp(p1)), slow_(Clamp(p1)) {}
 
   // The model probability of a 1 for the next bin, in units of 2^-15;
   // always in [1, 2^15 - 1].
@@ -69,10 +68,8 @@ class ContextModel {
   // The two-rate shift update (see the file comment).
   void Update(bool bin) {
     const uint32_t f = fast_, s = slow_;
-    fast_ = static_cast<uint16_t>(bin ? f + ((kProbOne - f) >> kFastRateShift)
-                                      : f - (f >> kFastRateShift));
-    slow_ = static_cast<uint16_t>(bin ? s + ((kProbOne - s) >> kSlowRateShift)
-                                      : s - (s >> kSlowRateShift));
+    fast_ = static_cast<uint16_t>(bin ? f + ((kProbOne - f) >> kFastRateShift) : f - (f >> kFastRateShift));
+    slow_ = static_cast<uint16_t>(bin ? s + ((kProbOne - s) >> kSlowRateShift) : s - (s >> kSlowRateShift));
   }
 
   friend bool operator==(const ContextModel&, const ContextModel&) = default;
@@ -91,8 +88,7 @@ class ContextModel {
 class ContextSet {
  public:
   ContextSet() = default;
-  explicit ContextSet(size_t count, uint32_t p1 = kProbHalf)
-      : models_(count, ContextModel(p1)) {}
+  explicit ContextSet(size_t count, uint32_t p1 = kProbHalf) : models_(count, ContextModel(p1)) {}
 
   ContextModel& operator[](size_t i) {
     assert(i < models_.size());

@@ -65,7 +65,7 @@ struct UegConfig {
 // Value-initialized to P(1) = 1/2; coders keep one per context class, e.g.
 // std::vector<ValueContexts>(levels * 3).
 struct ValueContexts {
-  ContextModel significance;                           // signed values only
+  ContextModel significance;                            // signed values only
   std::array<ContextModel, kMaxPrefixContexts> prefix;  // unary prefix bins
 };
 
@@ -73,8 +73,7 @@ struct ValueContexts {
 
 // Precondition (both sides): cfg.Validate().ok(), checked by assert only
 // (hot path): a coder validates a config read from a stream before use.
-inline void EncodeUeg(ArithmeticEncoder& enc, ValueContexts& ctx, const UegConfig& cfg,
-                      uint32_t value) {
+inline void EncodeUeg(ArithmeticEncoder& enc, ValueContexts& ctx, const UegConfig& cfg, uint32_t value) {
   assert(cfg.Validate().ok());
   const uint32_t low = value & ((uint32_t{1} << cfg.rice_bits) - 1u);
   value >>= cfg.rice_bits;
@@ -135,12 +134,10 @@ inline uint32_t DecodeUeg(ArithmeticDecoder& dec, ValueContexts& ctx, const UegC
 
 // ---- signed: significance + UEG-k of |v| - 1 + sign -----------------------
 
-inline void EncodeSigned(ArithmeticEncoder& enc, ValueContexts& ctx, const UegConfig& cfg,
-                         int32_t value) {
+inline void EncodeSigned(ArithmeticEncoder& enc, ValueContexts& ctx, const UegConfig& cfg, int32_t value) {
   enc.EncodeBin(ctx.significance, value != 0);
   if (value == 0) return;
-  const uint32_t magnitude = value < 0 ? 0u - static_cast<uint32_t>(value)
-                                       : static_cast<uint32_t>(value);
+  const uint32_t magnitude = value < 0 ? 0u - static_cast<uint32_t>(value) : static_cast<uint32_t>(value);
   EncodeUeg(enc, ctx, cfg, magnitude - 1);
   enc.EncodeBypass(value < 0);
 }
@@ -154,8 +151,7 @@ inline int32_t DecodeSigned(ArithmeticDecoder& dec, ValueContexts& ctx, const Ue
     dec.ReportCorrupt("signed value: magnitude does not fit in int32");
     return 0;
   }
-  return static_cast<int32_t>(negative ? -static_cast<int64_t>(magnitude)
-                                       : static_cast<int64_t>(magnitude));
+  return static_cast<int32_t>(negative ? -static_cast<int64_t>(magnitude) : static_cast<int64_t>(magnitude));
 }
 
 }  // namespace famc

@@ -21,9 +21,8 @@ constexpr const char* kKnownFormats =
 Status AttachMesh(const std::string& mesh_path, const std::string& cache_path, Animation* animation) {
   ASSIGN_OR_RETURN(const ObjMesh mesh, ReadObjFile(mesh_path));
   if (mesh.num_vertices() != animation->num_vertices()) {
-    return InvalidArgumentError(mesh_path + ": companion mesh has " +
-                                std::to_string(mesh.num_vertices()) + " vertices, but " +
-                                cache_path + " has " + std::to_string(animation->num_vertices()));
+    return InvalidArgumentError(mesh_path + ": companion mesh has " + std::to_string(mesh.num_vertices()) +
+                                " vertices, but " + cache_path + " has " + std::to_string(animation->num_vertices()));
   }
   animation->set_triangles(mesh.ToTriangleMatrix());
   return Status::Ok();
@@ -33,11 +32,16 @@ Status AttachMesh(const std::string& mesh_path, const std::string& cache_path, A
 
 const char* AnimationFormatName(AnimationFormat format) {
   switch (format) {
-    case AnimationFormat::kObjSequence: return "obj";
-    case AnimationFormat::kPc2: return "pc2";
-    case AnimationFormat::kMdd: return "mdd";
-    case AnimationFormat::kMd2: return "md2";
-    case AnimationFormat::kFamc: return "famc";
+    case AnimationFormat::kObjSequence:
+      return "obj";
+    case AnimationFormat::kPc2:
+      return "pc2";
+    case AnimationFormat::kMdd:
+      return "mdd";
+    case AnimationFormat::kMd2:
+      return "md2";
+    case AnimationFormat::kFamc:
+      return "famc";
   }
   return "unknown";
 }
@@ -55,8 +59,7 @@ StatusOr<AnimationFormat> FormatFromPath(const std::string& path) {
   if (ext == ".md2") return AnimationFormat::kMd2;
   if (ext == ".famc") return AnimationFormat::kFamc;
   return InvalidArgumentError(path + ": unknown animation format" +
-                              (ext.empty() ? std::string(" (no extension)") : " '" + ext + "'") +
-                              "; " + kKnownFormats);
+                              (ext.empty() ? std::string(" (no extension)") : " '" + ext + "'") + "; " + kKnownFormats);
 }
 
 Status ReadOptions::Validate() const {
@@ -95,7 +98,8 @@ StatusOr<Animation> ReadAnimation(const std::string& path, const ReadOptions& op
       break;
     }
     case AnimationFormat::kFamc:
-      return InvalidArgumentError(path + ": a .famc bitstream is read by the decoder "
+      return InvalidArgumentError(path +
+                                  ": a .famc bitstream is read by the decoder "
                                   "(famcbench decode), not as an input animation");
   }
   // The readers already check what their format can get wrong; Validate is
@@ -108,14 +112,18 @@ StatusOr<Animation> ReadAnimation(const std::string& path, const ReadOptions& op
 Status WriteAnimation(const Animation& animation, const std::string& path) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   switch (format) {
-    case AnimationFormat::kObjSequence: return WriteObjSequence(animation, path);
-    case AnimationFormat::kPc2: return WritePc2(animation, path);
-    case AnimationFormat::kMdd: return WriteMdd(animation, path);
+    case AnimationFormat::kObjSequence:
+      return WriteObjSequence(animation, path);
+    case AnimationFormat::kPc2:
+      return WritePc2(animation, path);
+    case AnimationFormat::kMdd:
+      return WriteMdd(animation, path);
     // MD2 would quantize every frame to 8 bits: not a faithful output format.
     case AnimationFormat::kMd2:
       return InvalidArgumentError(path + ": MD2 is read-only here; write .pc2, .mdd or an OBJ pattern");
     case AnimationFormat::kFamc:
-      return InvalidArgumentError(path + ": .famc bitstreams are written by the encoder "
+      return InvalidArgumentError(path +
+                                  ": .famc bitstreams are written by the encoder "
                                   "(famcbench encode), not by WriteAnimation");
   }
   return InternalError(path + ": unhandled format");

@@ -25,8 +25,9 @@ const char* AnimationFormatName(AnimationFormat format);
 StatusOr<AnimationFormat> FormatFromPath(const std::string& path);
 
 struct ReadOptions {
-  std::string mesh_path;             // companion OBJ giving triangles to PC2/MDD input ("" = none)
-  bool mdd_skip_rest_block = false;  // accept an MDD with the extra rest-pose block (old Blender exporters) by dropping that block
+  std::string mesh_path;  // companion OBJ giving triangles to PC2/MDD input ("" = none)
+  bool mdd_skip_rest_block =
+      false;  // accept an MDD with the extra rest-pose block (old Blender exporters) by dropping that block
   // mesh_path, when set, must be a .obj file (existence is checked on read).
   Status Validate() const;
 };

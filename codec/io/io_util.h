@@ -19,16 +19,15 @@ enum class Endian { kLittle, kBig };
 // `count_b` records of `record_bytes` each, computed without overflow: returns
 // false when the product does not fit in 64 bits (then no file can match, and
 // a hostile header is rejected before anything is allocated from it).
-bool CheckedFileSize(uint64_t head, uint64_t count_a, uint64_t count_b, uint64_t record_bytes,
-                     uint64_t* size);
+bool CheckedFileSize(uint64_t head, uint64_t count_a, uint64_t count_b, uint64_t record_bytes, uint64_t* size);
 
 // Reads `num_frames` x `num_vertices` x 3 float32 (frame-major, x y z per
 // vertex) from `reader` into rows [first_row, first_row + num_frames) of
 // `positions` (F x 3V, see animation.h). Every value must be finite; the
 // error names the file, the frame (numbered from `first_frame_number`) and the
 // vertex. Precondition: the caller checked that the bytes are there.
-Status ReadFloatFrames(ByteReader& reader, Endian endian, int num_frames, int num_vertices,
-                       int first_row, int first_frame_number, PositionMatrix* positions);
+Status ReadFloatFrames(ByteReader& reader, Endian endian, int num_frames, int num_vertices, int first_row,
+                       int first_frame_number, PositionMatrix* positions);
 
 // Checks that every coordinate fits in a float32 (|x| <= FLT_MAX), because
 // PC2 and MDD store float32. The error names `path`, the frame and the vertex.

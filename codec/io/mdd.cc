@@ -8,23 +8,20 @@
 
 namespace famc {
 
-StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& name,
-                             bool skip_rest_block) {
+StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& name, bool skip_rest_block) {
   ByteReader reader(bytes, name);
   int32_t num_frames = 0, num_points = 0;
   if (bytes.size() < 8) {
-    return CorruptStreamError(name + ": truncated MDD header: file has " +
-                              std::to_string(bytes.size()) + " bytes, the header needs 8");
+    return CorruptStreamError(name + ": truncated MDD header: file has " + std::to_string(bytes.size()) +
+                              " bytes, the header needs 8");
   }
   RETURN_IF_ERROR(reader.GetI32BE(&num_frames));
   RETURN_IF_ERROR(reader.GetI32BE(&num_points));
   if (num_frames <= 0) {
-    return CorruptStreamError(name + ": MDD header: frame count " + std::to_string(num_frames) +
-                              " must be > 0");
+    return CorruptStreamError(name + ": MDD header: frame count " + std::to_string(num_frames) + " must be > 0");
   }
   if (num_points <= 0) {
-    return CorruptStreamError(name + ": MDD header: point count " + std::to_string(num_points) +
-                              " must be > 0");
+    return CorruptStreamError(name + ": MDD header: point count " + std::to_string(num_points) + " must be > 0");
   }
   const auto f64 = static_cast<uint64_t>(num_frames);
   const auto v64 = static_cast<uint64_t>(num_points);
@@ -38,21 +35,19 @@ StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& 
   if (!fits || expected != bytes.size()) {
     if (rest_fits && with_rest == bytes.size()) {
       if (!skip_rest_block) {
-        return CorruptStreamError(
-            name + ": file has " + std::to_string(bytes.size()) + " bytes = 8 + 4*" +
-            std::to_string(num_frames) + " + 12*" + std::to_string(num_points) + "*(" +
-            std::to_string(num_frames) + "+1): it has one extra rest-pose block of " +
-            std::to_string(num_points) +
-            " points, as old Blender exporters wrote; use --mdd-skip-rest-block to drop it");
+        return CorruptStreamError(name + ": file has " + std::to_string(bytes.size()) + " bytes = 8 + 4*" +
+                                  std::to_string(num_frames) + " + 12*" + std::to_string(num_points) + "*(" +
+                                  std::to_string(num_frames) + "+1): it has one extra rest-pose block of " +
+                                  std::to_string(num_points) +
+                                  " points, as old Blender exporters wrote; use --mdd-skip-rest-block to drop it");
       }
       has_rest_block = true;
     } else {
       return CorruptStreamError(
           name + ": file has " + std::to_string(bytes.size()) + " bytes, but the MDD header (" +
           std::to_string(num_frames) + " frames, " + std::to_string(num_points) + " points) implies " +
-          (fits ? std::to_string(expected) : std::string("more than 2^64")) + " = 8 + 4*" +
-          std::to_string(num_frames) + " + 12*" + std::to_string(num_points) + "*" +
-          std::to_string(num_frames));
+          (fits ? std::to_string(expected) : std::string("more than 2^64")) + " = 8 + 4*" + std::to_string(num_frames) +
+          " + 12*" + std::to_string(num_points) + "*" + std::to_string(num_frames));
     }
   }
   std::vector<float> times(static_cast<size_t>(num_frames));
@@ -65,8 +60,8 @@ StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& 
   // Blender's exporter put the rest pose before frame 0.
   if (has_rest_block) RETURN_IF_ERROR(reader.Skip(12 * static_cast<size_t>(num_points)));
   PositionMatrix positions(num_frames, 3 * static_cast<Eigen::Index>(num_points));
-  RETURN_IF_ERROR(io_internal::ReadFloatFrames(reader, io_internal::Endian::kBig, num_frames,
-                                               num_points, 0, 0, &positions));
+  RETURN_IF_ERROR(
+      io_internal::ReadFloatFrames(reader, io_internal::Endian::kBig, num_frames, num_points, 0, 0, &positions));
   AnimationMetadata metadata;
   metadata.source = name;
   // The average step over the whole clip, not t1 - t0: exporters round each

@@ -28,8 +28,7 @@ namespace famc {
 // Checks: F > 0, V > 0, the size against the header (both numbers named;
 // overflow-safe and before any allocation), finite times and coordinates.
 // skip_rest_block: accept the rest-pose variant by dropping its first block.
-StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& name,
-                             bool skip_rest_block = false);
+StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& name, bool skip_rest_block = false);
 
 // Reads a .mdd file (ParseMdd on its bytes; metadata.source = path).
 StatusOr<Animation> ReadMdd(const std::string& path, bool skip_rest_block = false);

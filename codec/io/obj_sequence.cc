@@ -1,7 +1,5 @@
 #include "codec/io/obj_sequence.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -12,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <unistd.h>
 #include <utility>
 
 #include "codec/core/file_io.h"
@@ -89,15 +88,13 @@ std::string FormatPattern(const ParsedPattern& p, int64_t number, bool with_fold
 
 // Parses one frame into `mesh` and copies its positions into `row` after
 // checking it against frame 0.
-Status ReadFrameInto(const std::string& path, const ObjMesh& first, const std::string& first_path,
-                     ObjMesh* mesh, double* row) {
+Status ReadFrameInto(const std::string& path, const ObjMesh& first, const std::string& first_path, ObjMesh* mesh,
+                     double* row) {
   ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
-  RETURN_IF_ERROR(ParseObj(
-      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path, mesh));
+  RETURN_IF_ERROR(ParseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path, mesh));
   if (mesh->num_vertices() != first.num_vertices()) {
-    return CorruptStreamError(path + ": has " + std::to_string(mesh->num_vertices()) +
-                              " vertices, frame 0 (" + first_path + ") has " +
-                              std::to_string(first.num_vertices()));
+    return CorruptStreamError(path + ": has " + std::to_string(mesh->num_vertices()) + " vertices, frame 0 (" +
+                              first_path + ") has " + std::to_string(first.num_vertices()));
   }
   if (mesh->triangles != first.triangles) {
     const int common = std::min(mesh->num_triangles(), first.num_triangles());
@@ -107,8 +104,8 @@ Status ReadFrameInto(const std::string& path, const ObjMesh& first, const std::s
       ++t;
     }
     if (t == common) {
-      return CorruptStreamError(path + ": face list differs from frame 0 (" + first_path + "): " +
-                                std::to_string(mesh->num_triangles()) + " triangles here, " +
+      return CorruptStreamError(path + ": face list differs from frame 0 (" + first_path +
+                                "): " + std::to_string(mesh->num_triangles()) + " triangles here, " +
                                 std::to_string(first.num_triangles()) + " in frame 0");
     }
     // Appends rather than "(" + ... because GCC 12 -O2 warns falsely
@@ -123,10 +120,9 @@ Status ReadFrameInto(const std::string& path, const ObjMesh& first, const std::s
       return s;
     };
     return CorruptStreamError(path + ": line " + std::to_string(mesh->triangle_lines[t]) +
-                              ": face list differs from frame 0 (" + first_path + "): triangle " +
-                              std::to_string(t) + " is " + tri(mesh->triangles, t) + " here, " +
-                              tri(first.triangles, t) + " in frame 0 (line " +
-                              std::to_string(first.triangle_lines[t]) + ")");
+                              ": face list differs from frame 0 (" + first_path + "): triangle " + std::to_string(t) +
+                              " is " + tri(mesh->triangles, t) + " here, " + tri(first.triangles, t) +
+                              " in frame 0 (line " + std::to_string(first.triangle_lines[t]) + ")");
   }
   std::copy(mesh->positions.begin(), mesh->positions.end(), row);
   return Status::Ok();
@@ -170,8 +166,9 @@ Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
           return LineError(name, line, "coordinate '" + Token(start, eol) + "' is out of double range");
         }
         if (ec != std::errc() || (ptr < eol && !IsBlank(*ptr))) {
-          return LineError(name, line, start < eol ? "bad coordinate '" + Token(start, eol) + "'"
-                                                   : "a 'v' line needs 3 coordinates");
+          return LineError(
+              name, line,
+              start < eol ? "bad coordinate '" + Token(start, eol) + "'" : "a 'v' line needs 3 coordinates");
         }
         if (!std::isfinite(value)) {
           return LineError(name, line, "coordinate '" + Token(start, eol) + "' is not finite");
@@ -198,9 +195,9 @@ Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
         } else if (index < 0) {
           v = defined + index;
           if (v < 0) {
-            return LineError(name, line, "relative vertex index " + std::to_string(index) +
-                                             " refers before the first vertex (" +
-                                             std::to_string(defined) + " defined so far)");
+            return LineError(name, line,
+                             "relative vertex index " + std::to_string(index) + " refers before the first vertex (" +
+                                 std::to_string(defined) + " defined so far)");
           }
         } else {
           return LineError(name, line, "vertex index 0 is not valid (OBJ indices start at 1)");
@@ -212,8 +209,8 @@ Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
         q = SkipToken(ptr, eol);  // the /vt/vn part
       }
       if (polygon.size() < 3) {
-        return LineError(name, line, "face with " + std::to_string(polygon.size()) +
-                                         " vertices (a face needs at least 3)");
+        return LineError(name, line,
+                         "face with " + std::to_string(polygon.size()) + " vertices (a face needs at least 3)");
       }
       for (size_t i = 1; i + 1 < polygon.size(); ++i) {
         mesh->triangles.insert(mesh->triangles.end(), {polygon[0], polygon[i], polygon[i + 1]});
@@ -227,9 +224,8 @@ Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
   for (size_t i = 0; i < mesh->triangles.size(); ++i) {
     if (mesh->triangles[i] >= num_vertices) {
       return LineError(name, mesh->triangle_lines[i / 3],
-                       "vertex index " + std::to_string(mesh->triangles[i] + 1) +
-                           " out of range: the file has " + std::to_string(num_vertices) +
-                           " vertices");
+                       "vertex index " + std::to_string(mesh->triangles[i] + 1) + " out of range: the file has " +
+                           std::to_string(num_vertices) + " vertices");
     }
   }
   return Status::Ok();
@@ -238,8 +234,7 @@ Status ParseObj(std::string_view text, const std::string& name, ObjMesh* mesh) {
 StatusOr<ObjMesh> ReadObjFile(const std::string& path) {
   ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
   ObjMesh mesh;
-  RETURN_IF_ERROR(ParseObj(
-      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path, &mesh));
+  RETURN_IF_ERROR(ParseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path, &mesh));
   return mesh;
 }
 
@@ -279,7 +274,8 @@ bool IsFramePattern(const std::string& path) {
 StatusOr<std::string> FormatFramePath(const std::string& pattern, int64_t number) {
   ParsedPattern p;
   if (!ParsePattern(pattern, &p)) {
-    return InvalidArgumentError(pattern + ": not a frame pattern (need exactly one %d-style "
+    return InvalidArgumentError(pattern +
+                                ": not a frame pattern (need exactly one %d-style "
                                 "integer conversion in the file name)");
   }
   return FormatPattern(p, number, true);
@@ -314,8 +310,7 @@ StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_
   std::vector<std::pair<int64_t, std::string>> numbered;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.size() <= p.prefix.size() + p.suffix.size() || !name.starts_with(p.prefix) ||
-        !name.ends_with(p.suffix)) {
+    if (name.size() <= p.prefix.size() + p.suffix.size() || !name.starts_with(p.prefix) || !name.ends_with(p.suffix)) {
       continue;
     }
     const std::string_view middle =
@@ -324,8 +319,7 @@ StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_
     const size_t first_digit = middle.find_first_not_of(" +");
     if (first_digit == std::string_view::npos) continue;
     int64_t number = 0;
-    const auto [ptr, rc] =
-        std::from_chars(middle.data() + first_digit, middle.data() + middle.size(), number);
+    const auto [ptr, rc] = std::from_chars(middle.data() + first_digit, middle.data() + middle.size(), number);
     if (rc != std::errc() || ptr != middle.data() + middle.size()) continue;
     // Exact match only: with "%d", "01.obj" is not frame 1.
     if (FormatPattern(p, number, false) != name || !entry.is_regular_file(ec)) continue;
@@ -358,12 +352,11 @@ StatusOr<Animation> ReadObjFrames(const std::vector<std::string>& files, const s
 #pragma omp parallel
   {
     ObjMesh mesh;  // per thread, so its buffers are reused frame after frame
-    // Dynamic: file sizes and the page cache make frame times uneven.
+                   // Dynamic: file sizes and the page cache make frame times uneven.
 #pragma omp for schedule(dynamic, 1)
     for (int f = 1; f < num_frames; ++f) {
       if (f > first_bad.load(std::memory_order_relaxed)) continue;
-      Status s = ReadFrameInto(files[static_cast<size_t>(f)], first, files[0], &mesh,
-                               positions.data() + f * cols);
+      Status s = ReadFrameInto(files[static_cast<size_t>(f)], first, files[0], &mesh, positions.data() + f * cols);
       if (!s.ok()) {
         status[static_cast<size_t>(f)] = std::move(s);
         int current = first_bad.load();
@@ -452,9 +445,8 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern) 
     const std::string& temp = temps[static_cast<size_t>(f)];
     std::FILE* file = std::fopen(temp.c_str(), "wb");
     if (file == nullptr) {
-      status[static_cast<size_t>(f)] = IoError(targets[static_cast<size_t>(f)] +
-                                               ": cannot create temporary file " + temp + ": " +
-                                               std::strerror(errno));
+      status[static_cast<size_t>(f)] = IoError(targets[static_cast<size_t>(f)] + ": cannot create temporary file " +
+                                               temp + ": " + std::strerror(errno));
       continue;
     }
     const bool wrote = std::fwrite(text.data(), 1, text.size(), file) == text.size();

@@ -11,8 +11,7 @@ namespace famc {
 
 StatusOr<Partition> ReadPartitionFile(const std::string& path, int num_vertices) {
   if (num_vertices <= 0) {
-    return InvalidArgumentError(path + ": num_vertices " + std::to_string(num_vertices) +
-                                " must be > 0");
+    return InvalidArgumentError(path + ": num_vertices " + std::to_string(num_vertices) + " must be > 0");
   }
   // One pass over the bytes; line numbers count every line, blank or not,
   // so they match what an editor shows.
@@ -50,19 +49,18 @@ StatusOr<Partition> ReadPartitionFile(const std::string& path, int num_vertices)
       return CorruptStreamError(where + ": negative cluster id " + std::to_string(value));
     }
     if (value > std::numeric_limits<int32_t>::max() || value >= num_vertices) {
-      return CorruptStreamError(where + ": cluster id " + std::to_string(value) +
-                                " is not below the vertex count " + std::to_string(num_vertices));
+      return CorruptStreamError(where + ": cluster id " + std::to_string(value) + " is not below the vertex count " +
+                                std::to_string(num_vertices));
     }
     if (static_cast<int>(labels.size()) == num_vertices) {
-      return CorruptStreamError(where + ": more ids than the " + std::to_string(num_vertices) +
-                                " vertices");
+      return CorruptStreamError(where + ": more ids than the " + std::to_string(num_vertices) + " vertices");
     }
     labels.push_back(static_cast<int32_t>(value));
   }
   if (static_cast<int>(labels.size()) != num_vertices) {
     return CorruptStreamError(path + ": line " + std::to_string(labels.size() + 1) + ": file ends after " +
-                              std::to_string(labels.size()) + " ids, expected " +
-                              std::to_string(num_vertices) + " (one per vertex)");
+                              std::to_string(labels.size()) + " ids, expected " + std::to_string(num_vertices) +
+                              " (one per vertex)");
   }
   auto partition = MakePartition(labels);
   if (!partition.ok()) return partition.status().WithPrefix(path);

@@ -16,9 +16,8 @@ constexpr char kMagic[12] = {'P', 'O', 'I', 'N', 'T', 'C', 'A', 'C', 'H', 'E', '
 
 StatusOr<Animation> ParsePc2(std::span<const uint8_t> bytes, const std::string& name) {
   if (bytes.size() < static_cast<size_t>(kPc2HeaderBytes)) {
-    return CorruptStreamError(name + ": truncated PC2 header: file has " +
-                              std::to_string(bytes.size()) + " bytes, the header needs " +
-                              std::to_string(kPc2HeaderBytes));
+    return CorruptStreamError(name + ": truncated PC2 header: file has " + std::to_string(bytes.size()) +
+                              " bytes, the header needs " + std::to_string(kPc2HeaderBytes));
   }
   if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     return CorruptStreamError(name + ": not a PC2 file: the first 12 bytes are not \"POINTCACHE2\\0\"");
@@ -33,16 +32,13 @@ StatusOr<Animation> ParsePc2(std::span<const uint8_t> bytes, const std::string& 
   RETURN_IF_ERROR(reader.GetF32LE(&sample_rate));
   RETURN_IF_ERROR(reader.GetI32LE(&num_samples));
   if (version != 1) {
-    return UnsupportedVersionError(name + ": PC2 version " + std::to_string(version) +
-                                   ", only version 1 is read");
+    return UnsupportedVersionError(name + ": PC2 version " + std::to_string(version) + ", only version 1 is read");
   }
   if (num_points <= 0) {
-    return CorruptStreamError(name + ": PC2 header: numPoints " + std::to_string(num_points) +
-                              " must be > 0");
+    return CorruptStreamError(name + ": PC2 header: numPoints " + std::to_string(num_points) + " must be > 0");
   }
   if (num_samples <= 0) {
-    return CorruptStreamError(name + ": PC2 header: numSamples " + std::to_string(num_samples) +
-                              " must be > 0");
+    return CorruptStreamError(name + ": PC2 header: numSamples " + std::to_string(num_samples) + " must be > 0");
   }
   // The size check comes before the allocation: the header alone must not be
   // able to ask for memory the file does not back.
@@ -50,19 +46,19 @@ StatusOr<Animation> ParsePc2(std::span<const uint8_t> bytes, const std::string& 
   const bool fits = io_internal::CheckedFileSize(kPc2HeaderBytes, static_cast<uint64_t>(num_points),
                                                  static_cast<uint64_t>(num_samples), 12, &expected);
   if (!fits || expected != bytes.size()) {
-    return CorruptStreamError(
-        name + ": file has " + std::to_string(bytes.size()) + " bytes, but the PC2 header (numPoints " +
-        std::to_string(num_points) + ", numSamples " + std::to_string(num_samples) + ") implies " +
-        (fits ? std::to_string(expected) : std::string("more than 2^64")) + " = 32 + 12*" +
-        std::to_string(num_points) + "*" + std::to_string(num_samples));
+    return CorruptStreamError(name + ": file has " + std::to_string(bytes.size()) +
+                              " bytes, but the PC2 header (numPoints " + std::to_string(num_points) + ", numSamples " +
+                              std::to_string(num_samples) + ") implies " +
+                              (fits ? std::to_string(expected) : std::string("more than 2^64")) + " = 32 + 12*" +
+                              std::to_string(num_points) + "*" + std::to_string(num_samples));
   }
   if (!std::isfinite(start_frame)) {
     return CorruptStreamError(name + ": PC2 header: startFrame is not finite");
   }
   // 3·P fits in Eigen::Index because 12·P·S <= the real file size.
   PositionMatrix positions(num_samples, 3 * static_cast<Eigen::Index>(num_points));
-  RETURN_IF_ERROR(io_internal::ReadFloatFrames(reader, io_internal::Endian::kLittle, num_samples,
-                                               num_points, 0, 0, &positions));
+  RETURN_IF_ERROR(
+      io_internal::ReadFloatFrames(reader, io_internal::Endian::kLittle, num_samples, num_points, 0, 0, &positions));
   AnimationMetadata metadata;
   metadata.source = name;
   metadata.start_frame = start_frame;

@@ -46,8 +46,8 @@ StatusOr<TriangleMatrix> DecodeConnectivity(std::span<const uint8_t> bytes, int 
     return r.Error("triangle count " + std::to_string(count) + " differs from the header's " +
                    std::to_string(expected_triangles));
   if (num_vertices <= 0 || expected_triangles > kMaxTrianglesPerVertex * num_vertices)
-    return r.Error("triangle count " + std::to_string(count) + " exceeds " +
-                   std::to_string(kMaxTrianglesPerVertex) + " per vertex");
+    return r.Error("triangle count " + std::to_string(count) + " exceeds " + std::to_string(kMaxTrianglesPerVertex) +
+                   " per vertex");
   std::span<const uint8_t> coded;
   RETURN_IF_ERROR(r.GetSpan(r.remaining(), &coded));
   TriangleMatrix tris(static_cast<Eigen::Index>(count), 3);
@@ -61,9 +61,8 @@ StatusOr<TriangleMatrix> DecodeConnectivity(std::span<const uint8_t> bytes, int 
     const int64_t i2 = i0 + DecodeSigned(dec, ctx[2], cfg);
     for (int64_t i : {i0, i1, i2}) {
       if (i < 0 || i >= num_vertices)
-        return CorruptStreamError(name + ": triangle " + std::to_string(t) + ": vertex index " +
-                                  std::to_string(i) + " outside [0, " +
-                                  std::to_string(num_vertices) + ")");
+        return CorruptStreamError(name + ": triangle " + std::to_string(t) + ": vertex index " + std::to_string(i) +
+                                  " outside [0, " + std::to_string(num_vertices) + ")");
     }
     tris(t, 0) = static_cast<int32_t>(i0);
     tris(t, 1) = static_cast<int32_t>(i1);

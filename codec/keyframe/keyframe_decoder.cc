@@ -9,8 +9,7 @@
 namespace famc {
 
 StatusOr<FramePositions> DecodeKeyframe(std::span<const uint8_t> bytes, int num_vertices,
-                                        const TriangleMatrix& triangles,
-                                        const std::string& name) {
+                                        const TriangleMatrix& triangles, const std::string& name) {
   if (num_vertices <= 0) return CorruptStreamError(name + ": no vertices");
   ByteReader r(bytes, name);
   uint8_t bits;
@@ -40,15 +39,13 @@ StatusOr<FramePositions> DecodeKeyframe(std::span<const uint8_t> bytes, int num_
   keyframe_internal::ResidualContexts ctx;
   ArithmeticDecoder dec(coded, name + " (residuals)");
   for (const PredictionStep& s : plan) {
-    Eigen::Vector3i pred = s.c >= 0 ? Eigen::Vector3i(q[s.a] + q[s.b] - q[s.c])
-                                    : (s.a >= 0 ? q[s.a] : centre);
+    Eigen::Vector3i pred = s.c >= 0 ? Eigen::Vector3i(q[s.a] + q[s.b] - q[s.c]) : (s.a >= 0 ? q[s.a] : centre);
     const int kind = s.Kind();
     for (int a = 0; a < 3; ++a) {
       const int64_t value = int64_t{pred[a]} + DecodeSigned(dec, ctx.at(kind, a), cfg[a]);
       if (value < 0 || value >= limit) {
-        return CorruptStreamError(name + ": vertex " + std::to_string(s.vertex) +
-                                  ": quantized coordinate off the " + std::to_string(bits) +
-                                  "-bit grid");
+        return CorruptStreamError(name + ": vertex " + std::to_string(s.vertex) + ": quantized coordinate off the " +
+                                  std::to_string(bits) + "-bit grid");
       }
       q[s.vertex][a] = static_cast<int>(value);
     }

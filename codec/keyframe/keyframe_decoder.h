@@ -14,7 +14,6 @@ namespace famc {
 // A malformed payload (bad bits or step, values off the grid, trailing or
 // missing bytes) is a kCorruptStream error.
 StatusOr<FramePositions> DecodeKeyframe(std::span<const uint8_t> bytes, int num_vertices,
-                                        const TriangleMatrix& triangles,
-                                        const std::string& name);
+                                        const TriangleMatrix& triangles, const std::string& name);
 
 }  // namespace famc

@@ -8,8 +8,7 @@
 
 namespace famc {
 
-StatusOr<EncodedKeyframe> EncodeKeyframe(const FramePositions& positions,
-                                         const TriangleMatrix& triangles,
+StatusOr<EncodedKeyframe> EncodeKeyframe(const FramePositions& positions, const TriangleMatrix& triangles,
                                          const KeyframeOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   const int V = static_cast<int>(positions.rows());
@@ -52,8 +51,7 @@ StatusOr<EncodedKeyframe> EncodeKeyframe(const FramePositions& positions,
   }
   mean_abs /= static_cast<double>(plan.size());
   std::array<int, 3> k{};
-  for (int a = 0; a < 3; ++a)
-    k[a] = std::clamp(static_cast<int>(std::floor(std::log2(mean_abs[a] + 1.0))) - 1, 0, 20);
+  for (int a = 0; a < 3; ++a) k[a] = std::clamp(static_cast<int>(std::floor(std::log2(mean_abs[a] + 1.0))) - 1, 0, 20);
 
   ByteWriter w;
   w.PutU8(static_cast<uint8_t>(grid.quant_bits));

@@ -18,15 +18,14 @@
 namespace famc {
 
 struct EncodedKeyframe {
-  std::vector<uint8_t> bytes;    // the payload above
-  FramePositions reconstruction; // V x 3, exactly what the decoder produces
+  std::vector<uint8_t> bytes;     // the payload above
+  FramePositions reconstruction;  // V x 3, exactly what the decoder produces
   KeyframeGrid grid;
 };
 
 // positions: V x 3 (row v = vertex v), finite. triangles: T x 3, valid for V
 // (may be empty). Fails on a bad option or non-finite input.
-StatusOr<EncodedKeyframe> EncodeKeyframe(const FramePositions& positions,
-                                         const TriangleMatrix& triangles,
+StatusOr<EncodedKeyframe> EncodeKeyframe(const FramePositions& positions, const TriangleMatrix& triangles,
                                          const KeyframeOptions& options);
 
 }  // namespace famc

@@ -9,17 +9,13 @@ namespace famc {
 
 Status KeyframeOptions::Validate() const {
   if (quant_bits < 4 || quant_bits > 24)
-    return InvalidArgumentError("qFrame0 = " + std::to_string(quant_bits) +
-                                " bits: allowed range is [4, 24]");
+    return InvalidArgumentError("qFrame0 = " + std::to_string(quant_bits) + " bits: allowed range is [4, 24]");
   return Status::Ok();
 }
 
-Eigen::Vector3d KeyframeGrid::Reconstruct(const Eigen::Vector3i& q) const {
-  return origin + q.cast<double>() * step;
-}
+Eigen::Vector3d KeyframeGrid::Reconstruct(const Eigen::Vector3i& q) const { return origin + q.cast<double>() * step; }
 
-std::vector<PredictionStep> PlanKeyframeTraversal(const TriangleMatrix& triangles,
-                                                  int num_vertices) {
+std::vector<PredictionStep> PlanKeyframeTraversal(const TriangleMatrix& triangles, int num_vertices) {
   std::vector<PredictionStep> steps;
   steps.reserve(static_cast<size_t>(num_vertices));
   std::vector<char> coded(static_cast<size_t>(num_vertices), 0);
@@ -52,18 +48,22 @@ std::vector<PredictionStep> PlanKeyframeTraversal(const TriangleMatrix& triangle
           for (int i = 0; i < 3; ++i) {
             const int32_t pv = triangles(p, i);
             const bool shared = pv == tv[0] || pv == tv[1] || pv == tv[2];
-            if (!shared) opp = pv;
-            else if (ea < 0) ea = pv;
-            else if (pv != ea) eb = pv;
+            if (!shared)
+              opp = pv;
+            else if (ea < 0)
+              ea = pv;
+            else if (pv != ea)
+              eb = pv;
           }
         }
         for (int i = 0; i < 3; ++i) {
           const int32_t v = tv[i];
           if (coded[v]) continue;
           PredictionStep s{v};
-          if (ea >= 0 && eb >= 0 && opp >= 0 && v != ea && v != eb && coded[ea] && coded[eb] &&
-              coded[opp]) {
-            s.a = ea; s.b = eb; s.c = opp;
+          if (ea >= 0 && eb >= 0 && opp >= 0 && v != ea && v != eb && coded[ea] && coded[eb] && coded[opp]) {
+            s.a = ea;
+            s.b = eb;
+            s.c = opp;
           } else {
             for (int j = 0; j < 3 && s.a < 0; ++j)
               if (tv[j] != v && coded[tv[j]]) s.a = tv[j];

@@ -19,9 +19,10 @@
 //   - the very first vertex by the grid centre 2^(quant_bits-1).
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
@@ -40,7 +41,7 @@ struct KeyframeOptions {
 struct KeyframeGrid {
   int quant_bits = 14;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // input units
-  double step = 1.0;                                  // input units, > 0
+  double step = 1.0;                                 // input units, > 0
   // origin + q * step, per axis.
   Eigen::Vector3d Reconstruct(const Eigen::Vector3i& q) const;
 };
@@ -59,7 +60,6 @@ struct PredictionStep {
 // The coding order of all `num_vertices` vertices (each exactly once) with
 // their predictors. Depends only on the triangles, so the decoder rebuilds it.
 // Precondition: triangles are valid for num_vertices (checked by the caller).
-std::vector<PredictionStep> PlanKeyframeTraversal(const TriangleMatrix& triangles,
-                                                  int num_vertices);
+std::vector<PredictionStep> PlanKeyframeTraversal(const TriangleMatrix& triangles, int num_vertices);
 
 }  // namespace famc

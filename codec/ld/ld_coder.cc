@@ -44,10 +44,10 @@ class LdResidualDecoder final : public ResidualDecoder {
 
 Status LdOptions::Validate() const {
   if (params.p_distance > (1 << std::clamp(params.b_levels, 0, 30)))
-    return InvalidArgumentError("famc options: ldP = " + std::to_string(params.p_distance) + " needs ldB >= " +
-                                std::to_string(static_cast<int>(std::ceil(std::log2(params.p_distance)))) +
-                                " (B frames between two P frames fit ldB bisection levels), ldB = " +
-                                std::to_string(params.b_levels));
+    return InvalidArgumentError(
+        "famc options: ldP = " + std::to_string(params.p_distance) +
+        " needs ldB >= " + std::to_string(static_cast<int>(std::ceil(std::log2(params.p_distance)))) +
+        " (B frames between two P frames fit ldB bisection levels), ldB = " + std::to_string(params.b_levels));
   return Status::Ok();
 }
 
@@ -62,13 +62,13 @@ std::vector<ParamField<LdOptions>> LdCoderSpec::Params() {
       IntParam<LdParams>("ldP", "frames", "distance between I/P frames (1: all P)", 1, kMaxLdP, &LdParams::p_distance),
       IntParam<LdParams>("ldB", "levels", "hierarchical B levels between P frames (ldP <= 2^ldB)", 0, kMaxLdBLevels,
                          &LdParams::b_levels),
-      EnumParam<LdParams>("ldPred", "predictor",
-                          {{"delta", 0}, {"linear", 1}, {"rotation-invariant", 2}}, &LdParams::predictor),
+      EnumParam<LdParams>("ldPred", "predictor", {{"delta", 0}, {"linear", 1}, {"rotation-invariant", 2}},
+                          &LdParams::predictor),
   };
   std::vector<ParamField<O>> out;
   for (auto& f : ld) out.push_back(Rebase<O, LdParams>(std::move(f), [](O& o) -> LdParams& { return o.params; }));
-  out.push_back(BoolParam<O>("skinning", "1: on the skinning residuals, 0: no motion model (x_t - frame 0)",
-                             &O::skinning));
+  out.push_back(
+      BoolParam<O>("skinning", "1: on the skinning residuals, 0: no motion model (x_t - frame 0)", &O::skinning));
   return out;
 }
 

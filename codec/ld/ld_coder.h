@@ -17,8 +17,8 @@ namespace famc {
 inline constexpr int kMaxLdP = 65536;  // largest ldP [frames]
 
 struct LdOptions {
-  LdParams params;        // qLD, ldLayers, ldP, ldB, ldPred (ranges in the table)
-  bool skinning = true;   // on the skinning residuals; false: no motion model, x_t - frame 0
+  LdParams params;       // qLD, ldLayers, ldP, ldB, ldPred (ranges in the table)
+  bool skinning = true;  // on the skinning residuals; false: no motion model, x_t - frame 0
   // The cross-field rule: ldP <= 2^ldB.
   Status Validate() const;
 };

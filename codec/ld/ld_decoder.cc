@@ -68,9 +68,8 @@ Status ReadHeader(ByteReader& r, const std::string& name, LdHeader* h) {
   return Status::Ok();
 }
 
-Status DecodeStream(std::span<const uint8_t> bytes, const std::string& where, const LdLayers& layers,
-                    const LdHeader& h, const std::vector<PlannedFrame>& frames, int temporal_class, int l,
-                    IntSignalBlock* levels) {
+Status DecodeStream(std::span<const uint8_t> bytes, const std::string& where, const LdLayers& layers, const LdHeader& h,
+                    const std::vector<PlannedFrame>& frames, int temporal_class, int l, IntSignalBlock* levels) {
   const LdLayer& layer = layers.layers[static_cast<size_t>(l)];
   std::vector<ValueContexts> ctx(ld_internal::kStreamContexts);
   ArithmeticDecoder dec(bytes, where);

@@ -68,8 +68,8 @@ StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const Tri
   for (Eigen::Index r = 0; r < signal.rows(); ++r)
     for (Eigen::Index c = 0; c < signal.cols(); ++c)
       if (!std::isfinite(signal(r, c)))
-        return InvalidArgumentError("ld residual: value (row " + std::to_string(r) + ", column " +
-                                    std::to_string(c) + ") is not finite");
+        return InvalidArgumentError("ld residual: value (row " + std::to_string(r) + ", column " + std::to_string(c) +
+                                    ") is not finite");
   const int rows = static_cast<int>(signal.rows());
   const int num_vertices = static_cast<int>(signal.cols() / 3);
   ASSIGN_OR_RETURN(const LdLayers layers, BuildLdLayers(triangles, num_vertices, params.layers));

@@ -42,8 +42,7 @@ const std::vector<PolygonTriangulation>& TriangulationsOf(int k) {
 
 class DecimationMesh {
  public:
-  DecimationMesh(const TriangleMatrix& triangles, int num_vertices)
-      : incident_(static_cast<size_t>(num_vertices)) {
+  DecimationMesh(const TriangleMatrix& triangles, int num_vertices) : incident_(static_cast<size_t>(num_vertices)) {
     for (Eigen::Index t = 0; t < triangles.rows(); ++t)
       AddTriangle({triangles(t, 0), triangles(t, 1), triangles(t, 2)});
   }
@@ -153,7 +152,8 @@ class DecimationMesh {
       if (alive_[t]) alive.push_back(static_cast<int32_t>(t));
     TriangleMatrix out(static_cast<Eigen::Index>(alive.size()), 3);
     for (size_t i = 0; i < alive.size(); ++i)
-      for (int c = 0; c < 3; ++c) out(static_cast<Eigen::Index>(i), c) = tris_[static_cast<size_t>(alive[i])][static_cast<size_t>(c)];
+      for (int c = 0; c < 3; ++c)
+        out(static_cast<Eigen::Index>(i), c) = tris_[static_cast<size_t>(alive[i])][static_cast<size_t>(c)];
     return out;
   }
 
@@ -178,7 +178,7 @@ class DecimationMesh {
 
   std::vector<Tri> tris_;
   std::vector<uint8_t> alive_;
-  std::vector<std::vector<int32_t>> incident_;  // alive triangles of each vertex
+  std::vector<std::vector<int32_t>> incident_;     // alive triangles of each vertex
   std::vector<std::pair<int32_t, int32_t>> next_;  // scratch of ClosedRing
   std::vector<int32_t> scratch_;                   // scratch of Valence
 };
@@ -229,8 +229,8 @@ StatusOr<LdLayers> BuildLdLayers(const TriangleMatrix& triangles, int num_vertic
     for (int c = 0; c < 3; ++c)
       if (triangles(t, c) < 0 || triangles(t, c) >= num_vertices)
         return InvalidArgumentError("ld layers: triangle " + std::to_string(t) + " has vertex index " +
-                                    std::to_string(triangles(t, c)) + " outside [0, " +
-                                    std::to_string(num_vertices) + ")");
+                                    std::to_string(triangles(t, c)) + " outside [0, " + std::to_string(num_vertices) +
+                                    ")");
   DecimationMesh mesh(triangles, num_vertices);
   std::vector<int> round_of_vertex(static_cast<size_t>(num_vertices), 0);
   std::vector<LdLayer> rounds;  // finest first
@@ -267,7 +267,8 @@ StatusOr<LdLayers> BuildLdLayers(const TriangleMatrix& triangles, int num_vertic
   ASSIGN_OR_RETURN(const CsrAdjacency adj, BuildVertexAdjacency(base_mesh, num_vertices));
   out.layers.push_back(BaseLayer(adj, out.layer_of_vertex));
   for (int l = 1; l <= removed; ++l) out.layers.push_back(std::move(rounds[static_cast<size_t>(removed - l)]));
-  for (int k = 0; k < removed; ++k) out.coarse_meshes.push_back(std::move(meshes_after[static_cast<size_t>(removed - 1 - k)]));
+  for (int k = 0; k < removed; ++k)
+    out.coarse_meshes.push_back(std::move(meshes_after[static_cast<size_t>(removed - 1 - k)]));
   return out;
 }
 

@@ -5,13 +5,12 @@
 #include <cmath>
 #include <cstdlib>
 
-
 namespace famc {
 
 Status LdParams::Validate() const {
   if (qLD < kMinLdBits || qLD > kMaxLdBits)
-    return InvalidArgumentError("ld: qLD " + std::to_string(qLD) + " outside [" + std::to_string(kMinLdBits) +
-                                ", " + std::to_string(kMaxLdBits) + "]");
+    return InvalidArgumentError("ld: qLD " + std::to_string(qLD) + " outside [" + std::to_string(kMinLdBits) + ", " +
+                                std::to_string(kMaxLdBits) + "]");
   if (layers < 1 || layers > kMaxLdLayers)
     return InvalidArgumentError("ld: layers " + std::to_string(layers) + " outside [1, " +
                                 std::to_string(kMaxLdLayers) + "]");
@@ -19,9 +18,9 @@ Status LdParams::Validate() const {
     return InvalidArgumentError("ld: b_levels " + std::to_string(b_levels) + " outside [0, " +
                                 std::to_string(kMaxLdBLevels) + "]");
   if (p_distance < 1 || p_distance > (1 << b_levels))
-    return InvalidArgumentError("ld: p_distance " + std::to_string(p_distance) + " outside [1, 2^b_levels = " +
-                                std::to_string(1 << b_levels) + "] (the B frames between two P frames must fit " +
-                                std::to_string(b_levels) + " bisection levels)");
+    return InvalidArgumentError(
+        "ld: p_distance " + std::to_string(p_distance) + " outside [1, 2^b_levels = " + std::to_string(1 << b_levels) +
+        "] (the B frames between two P frames must fit " + std::to_string(b_levels) + " bisection levels)");
   if (predictor != LdPredictor::kDelta && predictor != LdPredictor::kLinear &&
       predictor != LdPredictor::kRotationInvariant)
     return InvalidArgumentError("ld: predictor " + std::to_string(static_cast<int>(predictor)) +

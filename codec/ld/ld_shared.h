@@ -80,7 +80,7 @@ namespace famc {
 // the payload: frozen, never renumbered.
 enum class LdPredictor { kDelta = 0, kLinear = 1, kRotationInvariant = 2 };
 
-inline constexpr int kMinLdBits = 1;      // qLD range [bits]
+inline constexpr int kMinLdBits = 1;  // qLD range [bits]
 inline constexpr int kMaxLdBits = 24;
 inline constexpr int kMaxLdBLevels = 16;  // largest b_levels
 inline constexpr uint8_t kLdVersion = 1;  // payload format version (first byte)
@@ -112,7 +112,7 @@ inline constexpr int kMaxLdRice = 15;  // a Rice split is stored in a nibble
 struct PlannedFrame {
   int row = 0;
   FrameType type = FrameType::kI;
-  int ref0 = -1, ref1 = -1;  // reference rows (-1: none)
+  int ref0 = -1, ref1 = -1;                 // reference rows (-1: none)
   int anchor_before = 0, anchor_after = 0;  // enclosing anchors (B frames; interpolation)
 };
 

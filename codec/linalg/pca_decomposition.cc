@@ -1,8 +1,9 @@
 #include "codec/linalg/pca_decomposition.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 namespace famc {
 

@@ -58,7 +58,7 @@ struct PcaDecomposition {
   // Unit columns within the rank; beyond it, 0 on the recovered side.
   Eigen::MatrixXd spatial;   // D x m, column i = eigenvector S_i in R^D
   Eigen::MatrixXd temporal;  // N x m, column i = T_i in R^N
-  int rank = 0;  // number of s_i > kPcaRankTolerance · s_0
+  int rank = 0;              // number of s_i > kPcaRankTolerance · s_0
 };
 
 // x: N x D, N, D >= 1, finite (else InvalidArgument). The coefficients of

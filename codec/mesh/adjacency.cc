@@ -10,16 +10,14 @@ namespace {
 
 Status CheckTriangles(const TriangleMatrix& triangles, int num_vertices) {
   if (num_vertices <= 0) {
-    return InvalidArgumentError("adjacency: num_vertices " + std::to_string(num_vertices) +
-                                " must be > 0");
+    return InvalidArgumentError("adjacency: num_vertices " + std::to_string(num_vertices) + " must be > 0");
   }
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
     for (int c = 0; c < 3; ++c) {
       const int32_t v = triangles(t, c);
       if (v < 0 || v >= num_vertices) {
-        return InvalidArgumentError("adjacency: triangle " + std::to_string(t) + ": vertex index " +
-                                    std::to_string(v) + " out of range [0, " +
-                                    std::to_string(num_vertices) + ")");
+        return InvalidArgumentError("adjacency: triangle " + std::to_string(t) + ": vertex index " + std::to_string(v) +
+                                    " out of range [0, " + std::to_string(num_vertices) + ")");
       }
     }
   }
@@ -86,9 +84,8 @@ StatusOr<CsrAdjacency> BuildTriangleAdjacency(const TriangleMatrix& triangles, i
       edges.push_back({std::min(a, b), std::max(a, b), static_cast<int32_t>(t)});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return std::tie(x.lo, x.hi, x.tri) < std::tie(y.lo, y.hi, y.tri);
-  });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& x, const Edge& y) { return std::tie(x.lo, x.hi, x.tri) < std::tie(y.lo, y.hi, y.tri); });
   std::vector<std::pair<int32_t, int32_t>> pairs;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;

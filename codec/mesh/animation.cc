@@ -7,11 +7,8 @@ namespace famc {
 Animation::Animation(int num_frames, int num_vertices)
     : positions_(PositionMatrix::Zero(num_frames, 3 * static_cast<Eigen::Index>(num_vertices))) {}
 
-Animation::Animation(PositionMatrix positions, TriangleMatrix triangles,
-                     AnimationMetadata metadata)
-    : positions_(std::move(positions)),
-      triangles_(std::move(triangles)),
-      metadata_(std::move(metadata)) {}
+Animation::Animation(PositionMatrix positions, TriangleMatrix triangles, AnimationMetadata metadata)
+    : positions_(std::move(positions)), triangles_(std::move(triangles)), metadata_(std::move(metadata)) {}
 
 BoundingBox Animation::FrameBoundingBox(int f) const {
   BoundingBox box;
@@ -33,14 +30,13 @@ BoundingBox Animation::BoundingBoxAllFrames() const {
 
 Status Animation::Validate(const std::string& what) const {
   if (num_frames() <= 0) return InvalidArgumentError(what + ": no frames");
-  if (positions_.cols() % 3 != 0 || num_vertices() <= 0)
-    return InvalidArgumentError(what + ": no vertices");
+  if (positions_.cols() % 3 != 0 || num_vertices() <= 0) return InvalidArgumentError(what + ": no vertices");
   for (int f = 0; f < num_frames(); ++f) {
     const double* row = positions_.data() + Offset(f, 0);
     for (Eigen::Index i = 0; i < positions_.cols(); ++i) {
       if (!std::isfinite(row[i])) {
-        return InvalidArgumentError(what + ": frame " + std::to_string(f) + ", vertex " +
-                                    std::to_string(i / 3) + ": coordinate is not finite");
+        return InvalidArgumentError(what + ": frame " + std::to_string(f) + ", vertex " + std::to_string(i / 3) +
+                                    ": coordinate is not finite");
       }
     }
   }
@@ -49,8 +45,7 @@ Status Animation::Validate(const std::string& what) const {
     for (int c = 0; c < 3; ++c) {
       const int32_t idx = triangles_(t, c);
       if (idx < 0 || idx >= v) {
-        return InvalidArgumentError(what + ": triangle " + std::to_string(t) +
-                                    ": vertex index " + std::to_string(idx) +
+        return InvalidArgumentError(what + ": triangle " + std::to_string(t) + ": vertex index " + std::to_string(idx) +
                                     " out of range [0, " + std::to_string(v) + ")");
       }
     }

@@ -15,26 +15,25 @@
 // Frame 0 is the reference frame of the skinning model (paper eq. 1, chi_1^v).
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "codec/core/status.h"
 
 namespace famc {
 
 // F x 3V, row f = frame f as x0 y0 z0 x1 y1 z1 ...
-using PositionMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using PositionMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 // T x 3, 0-based vertex indices.
-using TriangleMatrix =
-    Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using TriangleMatrix = Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 // Optional facts about where an animation came from.
 struct AnimationMetadata {
-  std::string source;       // file or folder it was read from ("" if made in code)
-  double fps = 25.0;        // frames per second used for kbps figures
-  double start_frame = 0;   // first frame number in the source (PC2 startFrame)
+  std::string source;      // file or folder it was read from ("" if made in code)
+  double fps = 25.0;       // frames per second used for kbps figures
+  double start_frame = 0;  // first frame number in the source (PC2 startFrame)
 };
 
 struct BoundingBox {
@@ -48,8 +47,7 @@ class Animation {
   Animation() = default;
   // Zero positions for `num_frames` x `num_vertices`, no triangles.
   Animation(int num_frames, int num_vertices);
-  Animation(PositionMatrix positions, TriangleMatrix triangles,
-            AnimationMetadata metadata = {});
+  Animation(PositionMatrix positions, TriangleMatrix triangles, AnimationMetadata metadata = {});
 
   int num_frames() const { return static_cast<int>(positions_.rows()); }
   int num_vertices() const { return static_cast<int>(positions_.cols() / 3); }
@@ -66,14 +64,9 @@ class Animation {
 
   // Frame f as a V x 3 row-major view (row v = vertex v).
   using FrameMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
-  using ConstFrameMap =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
-  ConstFrameMap frame(int f) const {
-    return ConstFrameMap(positions_.data() + Offset(f, 0), num_vertices(), 3);
-  }
-  FrameMap frame(int f) {
-    return FrameMap(positions_.data() + Offset(f, 0), num_vertices(), 3);
-  }
+  using ConstFrameMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+  ConstFrameMap frame(int f) const { return ConstFrameMap(positions_.data() + Offset(f, 0), num_vertices(), 3); }
+  FrameMap frame(int f) { return FrameMap(positions_.data() + Offset(f, 0), num_vertices(), 3); }
 
   const PositionMatrix& positions() const { return positions_; }
   PositionMatrix& mutable_positions() { return positions_; }

@@ -6,16 +6,14 @@ namespace famc {
 
 Status Partition::Validate(const std::string& what) const {
   if (num_clusters < 1) {
-    return InvalidArgumentError(what + ": partition has " + std::to_string(num_clusters) +
-                                " clusters, needs >= 1");
+    return InvalidArgumentError(what + ": partition has " + std::to_string(num_clusters) + " clusters, needs >= 1");
   }
   std::vector<int> count(static_cast<size_t>(num_clusters), 0);
   for (int v = 0; v < num_vertices(); ++v) {
     const int32_t k = cluster_of_vertex[v];
     if (k < 0 || k >= num_clusters) {
-      return InvalidArgumentError(what + ": vertex " + std::to_string(v) + ": cluster " +
-                                  std::to_string(k) + " out of range [0, " +
-                                  std::to_string(num_clusters) + ")");
+      return InvalidArgumentError(what + ": vertex " + std::to_string(v) + ": cluster " + std::to_string(k) +
+                                  " out of range [0, " + std::to_string(num_clusters) + ")");
     }
     ++count[k];
   }
@@ -37,8 +35,7 @@ StatusOr<Partition> MakePartition(const std::vector<int32_t>& labels) {
   for (size_t v = 0; v < labels.size(); ++v) {
     const int32_t l = labels[v];
     if (l < 0) {
-      return InvalidArgumentError("partition: vertex " + std::to_string(v) + ": negative label " +
-                                  std::to_string(l));
+      return InvalidArgumentError("partition: vertex " + std::to_string(v) + ": negative label " + std::to_string(l));
     }
     if (static_cast<size_t>(l) >= map.size()) map.resize(static_cast<size_t>(l) + 1, -1);
     if (map[l] < 0) map[l] = p.num_clusters++;
@@ -47,12 +44,10 @@ StatusOr<Partition> MakePartition(const std::vector<int32_t>& labels) {
   return p;
 }
 
-StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition,
-                                             const CsrAdjacency& vertex_adjacency) {
+StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition, const CsrAdjacency& vertex_adjacency) {
   if (vertex_adjacency.size() != partition.num_vertices()) {
-    return InvalidArgumentError("cluster adjacency: adjacency of " +
-                                std::to_string(vertex_adjacency.size()) + " vertices, partition of " +
-                                std::to_string(partition.num_vertices()));
+    return InvalidArgumentError("cluster adjacency: adjacency of " + std::to_string(vertex_adjacency.size()) +
+                                " vertices, partition of " + std::to_string(partition.num_vertices()));
   }
   RETURN_IF_ERROR(partition.Validate("cluster adjacency"));
   const int k_count = partition.num_clusters;

@@ -32,7 +32,6 @@ StatusOr<Partition> MakePartition(const std::vector<int32_t>& labels);
 // Cluster adjacency: clusters a != b are neighbours iff some mesh edge joins
 // a vertex of a and a vertex of b. CSR over K clusters (adjacency.h layout).
 // Fails if the sizes of partition and adjacency differ.
-StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition,
-                                             const CsrAdjacency& vertex_adjacency);
+StatusOr<CsrAdjacency> BuildClusterAdjacency(const Partition& partition, const CsrAdjacency& vertex_adjacency);
 
 }  // namespace famc

@@ -27,8 +27,7 @@ double OrderedSum(const std::vector<double>& v) {
 
 Status DistortionOptions::Validate() const {
   if (!(surface_step_fraction >= 1e-4 && surface_step_fraction <= 1.0)) {
-    return InvalidArgumentError("distortion options: surface_step_fraction = " +
-                                std::to_string(surface_step_fraction) +
+    return InvalidArgumentError("distortion options: surface_step_fraction = " + std::to_string(surface_step_fraction) +
                                 " must be in [1e-4, 1] (fraction of frame 0's bbox diagonal)");
   }
   return Status::Ok();
@@ -37,13 +36,11 @@ Status DistortionOptions::Validate() const {
 StatusOr<Distortion> ComputeDistortion(const Animation& original, const Animation& decoded,
                                        const DistortionOptions& options) {
   RETURN_IF_ERROR(options.Validate());
-  if (original.num_frames() != decoded.num_frames() ||
-      original.num_vertices() != decoded.num_vertices()) {
-    return InvalidArgumentError(
-        "distortion: original has " + std::to_string(original.num_frames()) + " frames x " +
-        std::to_string(original.num_vertices()) + " vertices, decoded has " +
-        std::to_string(decoded.num_frames()) + " frames x " +
-        std::to_string(decoded.num_vertices()) + " vertices");
+  if (original.num_frames() != decoded.num_frames() || original.num_vertices() != decoded.num_vertices()) {
+    return InvalidArgumentError("distortion: original has " + std::to_string(original.num_frames()) + " frames x " +
+                                std::to_string(original.num_vertices()) + " vertices, decoded has " +
+                                std::to_string(decoded.num_frames()) + " frames x " +
+                                std::to_string(decoded.num_vertices()) + " vertices");
   }
   RETURN_IF_ERROR(original.Validate("original"));
   RETURN_IF_ERROR(decoded.Validate("decoded"));
@@ -67,8 +64,7 @@ StatusOr<Distortion> ComputeDistortion(const Animation& original, const Animatio
   // frames in order, independently of threading.
   const Eigen::RowVectorXd vertex_mean = original.positions().colwise().mean();
 
-  std::vector<double> sq_err(num_frames), max2(num_frames), den_centroid(num_frames),
-      den_vertex(num_frames);
+  std::vector<double> sq_err(num_frames), max2(num_frames), den_centroid(num_frames), den_vertex(num_frames);
 #pragma omp parallel for schedule(static)
   for (int f = 0; f < num_frames; ++f) {
     const auto a = original.frame(f);
@@ -113,8 +109,7 @@ StatusOr<Distortion> ComputeDistortion(const Animation& original, const Animatio
   out.per_frame_surface_rms.assign(num_frames, 0.0);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int f = 0; f < num_frames; ++f) {
-    StatusOr<SurfaceDistance> d =
-        ComputeSurfaceDistance(original.frame(f), tris_a, decoded.frame(f), tris_b, step);
+    StatusOr<SurfaceDistance> d = ComputeSurfaceDistance(original.frame(f), tris_a, decoded.frame(f), tris_b, step);
     if (d.ok()) {
       out.per_frame_surface_rms[f] = d->rms;
     } else {

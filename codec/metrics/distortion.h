@@ -49,18 +49,18 @@ struct DistortionOptions {
 };
 
 struct Distortion {
-  double kg = 0;              // percent: 100·‖A−Â‖_F / ‖A − E(A)‖_F, E(A) = frame centroids
-  double kg_vertex_mean = 0;  // percent: same with E(A) = each vertex's temporal mean
-  double kg_denominator = 0;  // ‖A − E(A)‖_F (frame centroid), input units; Chicken ~730.1
+  double kg = 0;                          // percent: 100·‖A−Â‖_F / ‖A − E(A)‖_F, E(A) = frame centroids
+  double kg_vertex_mean = 0;              // percent: same with E(A) = each vertex's temporal mean
+  double kg_denominator = 0;              // ‖A − E(A)‖_F (frame centroid), input units; Chicken ~730.1
   double kg_vertex_mean_denominator = 0;  // ‖A − E(A)‖_F (vertex mean), input units; Chicken ~4556.8
-  double rmse = 0;            // sqrt(Σ‖a−â‖² / (V·F)), input units
-  double rmse_rel = 0;        // rmse / diag0 (dimensionless)
-  double da_vertex = 0;       // mean over frames of per-frame vertex RMSE / diag0 (dimensionless)
-  double da_surface = 0;      // mean over frames of symmetric RMS surface distance / diag0
-                              // (dimensionless; NaN if not computed)
-  double max_err = 0;         // largest vertex distance over all frames (L∞), input units
-  double diag0 = 0;           // frame 0's bounding-box diagonal of the ORIGINAL, input units
-  std::vector<double> per_frame_rmse;         // F values, input units
+  double rmse = 0;                        // sqrt(Σ‖a−â‖² / (V·F)), input units
+  double rmse_rel = 0;                    // rmse / diag0 (dimensionless)
+  double da_vertex = 0;                   // mean over frames of per-frame vertex RMSE / diag0 (dimensionless)
+  double da_surface = 0;                  // mean over frames of symmetric RMS surface distance / diag0
+                                          // (dimensionless; NaN if not computed)
+  double max_err = 0;                     // largest vertex distance over all frames (L∞), input units
+  double diag0 = 0;                       // frame 0's bounding-box diagonal of the ORIGINAL, input units
+  std::vector<double> per_frame_rmse;     // F values, input units
   std::vector<double> per_frame_surface_rms;  // F values of S_f, input units (empty if not computed)
 };
 

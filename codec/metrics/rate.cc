@@ -8,13 +8,20 @@ namespace famc {
 
 const char* RateCategoryName(RateCategory c) {
   switch (c) {
-    case RateCategory::kHeader: return "header";
-    case RateCategory::kFrame0: return "frame0";
-    case RateCategory::kGlobalMotion: return "global_motion";
-    case RateCategory::kPartition: return "partition";
-    case RateCategory::kAffine: return "affine";
-    case RateCategory::kWeights: return "weights";
-    case RateCategory::kResidual: return "residual";
+    case RateCategory::kHeader:
+      return "header";
+    case RateCategory::kFrame0:
+      return "frame0";
+    case RateCategory::kGlobalMotion:
+      return "global_motion";
+    case RateCategory::kPartition:
+      return "partition";
+    case RateCategory::kAffine:
+      return "affine";
+    case RateCategory::kWeights:
+      return "weights";
+    case RateCategory::kResidual:
+      return "residual";
   }
   return "unknown";
 }
@@ -38,8 +45,7 @@ StatusOr<RateFigures> ComputeRate(const StreamBytes& bytes, int num_vertices, in
   RETURN_IF_ERROR(options.Validate());
   if (num_vertices <= 0 || num_frames <= 0) {
     return InvalidArgumentError("rate: need num_vertices > 0 and num_frames > 0, got V = " +
-                                std::to_string(num_vertices) + ", F = " +
-                                std::to_string(num_frames));
+                                std::to_string(num_vertices) + ", F = " + std::to_string(num_frames));
   }
   // Checked sum: a corrupt size table must not wrap around to a small rate.
   uint64_t total = 0;

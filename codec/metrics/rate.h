@@ -60,8 +60,8 @@ struct RateOptions {
 };
 
 struct RateFigures {
-  uint64_t bytes = 0;         // whole stream, bytes
-  uint64_t bytes_frame0 = 0;  // frame-0 category, bytes
+  uint64_t bytes = 0;                                         // whole stream, bytes
+  uint64_t bytes_frame0 = 0;                                  // frame-0 category, bytes
   std::array<uint64_t, kNumRateCategories> bytes_by_chunk{};  // bytes, index = RateCategory
   // Without frame 0 (FAMC-comparable).
   double bpvf = 0;       // bits / (V·F)
@@ -71,7 +71,7 @@ struct RateFigures {
   double bpvf_with_frame0 = 0;       // bits / (V·F)
   double kbps_with_frame0 = 0;       // 1024-bit kilobits per second
   double kbps_1000_with_frame0 = 0;  // 1000-bit kilobits per second
-  double fps = 25.0;  // the frame rate the kbps figures assume, Hz
+  double fps = 25.0;                 // the frame rate the kbps figures assume, Hz
 };
 
 // Rate figures of a stream of `bytes` for an animation of `num_vertices` x

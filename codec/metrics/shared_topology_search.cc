@@ -62,8 +62,7 @@ void PrepareFrame(const ConstVertexMap& vertices, const TriangleMatrix& triangle
   out.resize(triangles.rows());
   for (int t = 0; t < static_cast<int>(out.size()); ++t) {
     FrameTriangle& f = out[t];
-    f.tri = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
-                             vertices.row(triangles(t, 1)).transpose(),
+    f.tri = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(), vertices.row(triangles(t, 1)).transpose(),
                              vertices.row(triangles(t, 2)).transpose());
     const bool flat = f.tri.degenerate();
     auto set = [&f](int j, const Eigen::Vector3d& w, const Eigen::Vector3d& origin) {
@@ -104,8 +103,9 @@ void SpatialOrder(const ConstVertexMap& vertices, const TriangleMatrix& triangle
   centroid.resize(num_tris);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
   for (int t = 0; t < num_tris; ++t) {
-    centroid[t] = (vertices.row(triangles(t, 0)) + vertices.row(triangles(t, 1)) +
-                   vertices.row(triangles(t, 2))).transpose() / 3.0;
+    centroid[t] =
+        (vertices.row(triangles(t, 0)) + vertices.row(triangles(t, 1)) + vertices.row(triangles(t, 2))).transpose() /
+        3.0;
     lo = lo.cwiseMin(centroid[t]);
     hi = hi.cwiseMax(centroid[t]);
   }
@@ -208,13 +208,10 @@ bool CpuHasAvx2() {
 
 }  // namespace
 
-bool internal::SurfaceKernelAvailable(SurfaceKernel kernel) {
-  return kernel != SurfaceKernel::kAvx2 || CpuHasAvx2();
-}
+bool internal::SurfaceKernelAvailable(SurfaceKernel kernel) { return kernel != SurfaceKernel::kAvx2 || CpuHasAvx2(); }
 
-void internal::SharedTopologySurfaceDistance(SurfaceKernel kernel, const ConstVertexMap& a,
-                                             const ConstVertexMap& b, const TriangleMatrix& triangles,
-                                             double step, OneSidedSurfaceDistance* ab,
+void internal::SharedTopologySurfaceDistance(SurfaceKernel kernel, const ConstVertexMap& a, const ConstVertexMap& b,
+                                             const TriangleMatrix& triangles, double step, OneSidedSurfaceDistance* ab,
                                              OneSidedSurfaceDistance* ba) {
   if (kernel == SurfaceKernel::kAuto) kernel = CpuHasAvx2() ? SurfaceKernel::kAvx2 : SurfaceKernel::kBaseline;
 #if FAMC_SURFACE_HAS_AVX2

@@ -46,9 +46,7 @@ inline Pack operator*(Pack a, Pack b) { return {_mm_mul_pd(a.x, b.x)}; }
 inline Pack Min(Pack a, Pack b) { return {_mm_min_pd(a.x, b.x)}; }  // a < b ? a : b
 inline Pack Max(Pack a, Pack b) { return {_mm_max_pd(a.x, b.x)}; }  // a > b ? a : b
 inline Pack Abs(Pack a) { return {_mm_andnot_pd(_mm_set1_pd(-0.0), a.x)}; }
-inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
-  return {_mm_andnot_pd(_mm_cmpge_pd(m.x, _mm_setzero_pd()), q.x)};
-}
+inline Pack ZeroWhereNonNegative(Pack m, Pack q) { return {_mm_andnot_pd(_mm_cmpge_pd(m.x, _mm_setzero_pd()), q.x)}; }
 inline int LessMask(Pack a, Pack b) { return _mm_movemask_pd(_mm_cmplt_pd(a.x, b.x)); }
 #else
 constexpr int kLanes = 2;
@@ -62,11 +60,21 @@ inline Pack Lanewise(Pack a, Pack b, Op op) {
 inline Pack Load(const double* p) { return {{p[0], p[1]}}; }
 inline void Store(double* p, Pack a) { p[0] = a.x[0], p[1] = a.x[1]; }
 inline Pack Splat(double a) { return {{a, a}}; }
-inline Pack operator+(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x + y; }); }
-inline Pack operator-(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x - y; }); }
-inline Pack operator*(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x * y; }); }
-inline Pack Min(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x < y ? x : y; }); }
-inline Pack Max(Pack a, Pack b) { return Lanewise(a, b, [](double x, double y) { return x > y ? x : y; }); }
+inline Pack operator+(Pack a, Pack b) {
+  return Lanewise(a, b, [](double x, double y) { return x + y; });
+}
+inline Pack operator-(Pack a, Pack b) {
+  return Lanewise(a, b, [](double x, double y) { return x - y; });
+}
+inline Pack operator*(Pack a, Pack b) {
+  return Lanewise(a, b, [](double x, double y) { return x * y; });
+}
+inline Pack Min(Pack a, Pack b) {
+  return Lanewise(a, b, [](double x, double y) { return x < y ? x : y; });
+}
+inline Pack Max(Pack a, Pack b) {
+  return Lanewise(a, b, [](double x, double y) { return x > y ? x : y; });
+}
 inline Pack Abs(Pack a) { return {{std::abs(a.x[0]), std::abs(a.x[1])}}; }
 inline Pack ZeroWhereNonNegative(Pack m, Pack q) {
   return Lanewise(m, q, [](double x, double y) { return x >= 0 ? 0.0 : y; });
@@ -152,8 +160,7 @@ inline void EdgeFunctionsOf(const FrameTriangle& c, const SampleFrame& x, double
 // per sample, h² + max(0, −s_edge)² (the bound of CandidateSet::LowerBounds
 // at a point) already reaches best[i]. Lowered by `slack` for rounding.
 // `flat`: c's coefficients (kNumCoefficients).
-inline bool MayImprove(const double* flat, int edge, const double* u, const double* v,
-                       const double* best, Pack slack) {
+inline bool MayImprove(const double* flat, int edge, const double* u, const double* v, const double* best, Pack slack) {
   const Pack zero = Splat(0.0);
   const int j = 3 + 3 * edge;
   const Pack h0 = Splat(flat[0]), hu = Splat(flat[1]), hv = Splat(flat[2]);
@@ -255,10 +262,9 @@ class CandidateSet {
     const Pack puc = Splat(uc), pvc = Splat(vc), pwu = Splat(wu), pwv = Splat(wv);
     for (int k = 0; k < size_; k += kLanes) {
       const Pack hc = Load(c[0] + k) + puc * Load(c[1] + k) + pvc * Load(c[2] + k);
-      const Pack hlow =
-          Max(Abs(hc) - (Load(c[3] + k) * pwu + Load(c[4] + k) * pwv) - pslack, zero);
-      const Pack smax = Load(c[5] + k) + puc * Load(c[6] + k) + pvc * Load(c[7] + k) +
-                        (Load(c[8] + k) * pwu + Load(c[9] + k) * pwv);
+      const Pack hlow = Max(Abs(hc) - (Load(c[3] + k) * pwu + Load(c[4] + k) * pwv) - pslack, zero);
+      const Pack smax =
+          Load(c[5] + k) + puc * Load(c[6] + k) + pvc * Load(c[7] + k) + (Load(c[8] + k) * pwu + Load(c[9] + k) * pwv);
       const Pack o = Max(zero - smax - pslack, zero);
       Store(lb + k, hlow * hlow + o * o);
     }
@@ -300,8 +306,8 @@ class BoxColumns {
   }
   // *out = the ids[i] != self whose box is within `radius` of t's box
   // (box-to-box distance), in list order; *d2 is scratch.
-  void Near(const FrameTriangle& t, double radius, const std::vector<int32_t>& ids, int self,
-            std::vector<double>* d2, std::vector<int32_t>* out) const {
+  void Near(const FrameTriangle& t, double radius, const std::vector<int32_t>& ids, int self, std::vector<double>* d2,
+            std::vector<int32_t>* out) const {
     const int num = static_cast<int>(ids.size());
     d2->resize(col_[0].size());
     double* dist = d2->data();
@@ -309,9 +315,8 @@ class BoxColumns {
     for (int i = 0; i < num; i += kLanes) {
       Pack sum = zero;
       for (int k = 0; k < 3; ++k) {
-        const Pack gap = Max(Max(Load(col_[k].data() + i) - Splat(t.hi[k]),
-                                 Splat(t.lo[k]) - Load(col_[3 + k].data() + i)),
-                             zero);
+        const Pack gap =
+            Max(Max(Load(col_[k].data() + i) - Splat(t.hi[k]), Splat(t.lo[k]) - Load(col_[3 + k].data() + i)), zero);
         sum = sum + gap * gap;
       }
       Store(dist + i, sum);
@@ -419,8 +424,8 @@ class SharedTopologySearch {
   // the other frame: t's counterpart and the others listed in `near` (those
   // whose boxes come within `radius` of t's).
   void Triangle(int t, const FrameTriangle& self, const Eigen::Vector3d (&from)[3],
-                const std::vector<FrameTriangle>& to,
-                const std::vector<int32_t>& near, double radius, Accumulator* acc) {
+                const std::vector<FrameTriangle>& to, const std::vector<int32_t>& near, double radius,
+                Accumulator* acc) {
     const Eigen::Vector3d p0 = from[0], e1 = from[1] - from[0], e2 = from[2] - from[0];
     const double r2 = radius * radius;
     candidates_.Clear();
@@ -503,8 +508,8 @@ class SharedTopologySearch {
       }
       if (num_candidates > 0) {
         double worst = *std::max_element(best, best + kBlock);
-        candidates_.LowerBounds(0.5 * (umin + umax), 0.5 * (vmin + vmax), 0.5 * (umax - umin),
-                                0.5 * (vmax - vmin), slack_, lb_.data());
+        candidates_.LowerBounds(0.5 * (umin + umax), 0.5 * (vmin + vmax), 0.5 * (umax - umin), 0.5 * (vmax - vmin),
+                                slack_, lb_.data());
         // The block's worst distance only falls: a bound that reaches it
         // rules the candidate out for every sample of the block. The masks
         // (bound below the worst at the start of a pack) find the few
@@ -560,4 +565,3 @@ class SharedTopologySearch {
   std::vector<const PreparedTriangle*> degenerate_;
   std::vector<double> lb_;
 };
-

@@ -8,15 +8,13 @@
 
 namespace famc {
 
-double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
-                           double step) {
+double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix& triangles, double step) {
   double total = 0;
   for (int t = 0; t < static_cast<int>(triangles.rows()); ++t) {
     const Eigen::Vector3d p0 = vertices.row(triangles(t, 0)).transpose();
     const Eigen::Vector3d e1 = vertices.row(triangles(t, 1)).transpose() - p0;
     const Eigen::Vector3d e2 = vertices.row(triangles(t, 2)).transpose() - p0;
-    const double longest =
-        std::sqrt(std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()}));
+    const double longest = std::sqrt(std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()}));
     const double n = internal::SubdivisionCount(longest, step);
     total += n * n;
   }
@@ -25,13 +23,12 @@ double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix&
 
 OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vertices,
                                                  const TriangleMatrix& from_triangles,
-                                                 const ConstVertexMap& to_vertices,
-                                                 const TriangleBvh& to, double step,
+                                                 const ConstVertexMap& to_vertices, const TriangleBvh& to, double step,
                                                  bool same_topology) {
   OneSidedSurfaceDistance out;
   if (same_topology) {
-    internal::SharedTopologySurfaceDistance(internal::SurfaceKernel::kAuto, from_vertices, to_vertices,
-                                            from_triangles, step, &out, nullptr);
+    internal::SharedTopologySurfaceDistance(internal::SurfaceKernel::kAuto, from_vertices, to_vertices, from_triangles,
+                                            step, &out, nullptr);
     return out;
   }
   // Consecutive samples are close to each other, so the previous answer is
@@ -49,39 +46,33 @@ OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vert
   return out;
 }
 
-StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertices,
-                                                 const TriangleMatrix& a_triangles,
-                                                 const ConstVertexMap& b_vertices,
-                                                 const TriangleMatrix& b_triangles,
+StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertices, const TriangleMatrix& a_triangles,
+                                                 const ConstVertexMap& b_vertices, const TriangleMatrix& b_triangles,
                                                  double step) {
-  return internal::ComputeSurfaceDistanceWith(internal::SurfaceKernel::kAuto, a_vertices, a_triangles,
-                                              b_vertices, b_triangles, step);
+  return internal::ComputeSurfaceDistanceWith(internal::SurfaceKernel::kAuto, a_vertices, a_triangles, b_vertices,
+                                              b_triangles, step);
 }
 
-StatusOr<SurfaceDistance> internal::ComputeSurfaceDistanceWith(SurfaceKernel kernel,
-                                                               const ConstVertexMap& a_vertices,
+StatusOr<SurfaceDistance> internal::ComputeSurfaceDistanceWith(SurfaceKernel kernel, const ConstVertexMap& a_vertices,
                                                                const TriangleMatrix& a_triangles,
                                                                const ConstVertexMap& b_vertices,
-                                                               const TriangleMatrix& b_triangles,
-                                                               double step) {
+                                                               const TriangleMatrix& b_triangles, double step) {
   if (!SurfaceKernelAvailable(kernel)) {
     return UnimplementedError("surface distance: the AVX2 kernels are not built for, or not run by, this CPU");
   }
   if (!std::isfinite(step) || step <= 0) {
-    return InvalidArgumentError("surface distance: sampling step " + std::to_string(step) +
-                                " must be finite and > 0");
+    return InvalidArgumentError("surface distance: sampling step " + std::to_string(step) + " must be finite and > 0");
   }
   if (a_triangles.rows() == 0 || b_triangles.rows() == 0) {
-    return InvalidArgumentError(std::string("surface distance: mesh ") +
-                                (a_triangles.rows() == 0 ? "A" : "B") + " has no triangles");
+    return InvalidArgumentError(std::string("surface distance: mesh ") + (a_triangles.rows() == 0 ? "A" : "B") +
+                                " has no triangles");
   }
   const double na = CountSurfaceSamples(a_vertices, a_triangles, step);
   const double nb = CountSurfaceSamples(b_vertices, b_triangles, step);
   if (!(na <= kMaxSurfaceSamples) || !(nb <= kMaxSurfaceSamples)) {
-    return InvalidArgumentError("surface distance: " + std::to_string(std::max(na, nb)) +
-                                " samples on one mesh exceed the limit of " +
-                                std::to_string(static_cast<int64_t>(kMaxSurfaceSamples)) +
-                                " (raise the sampling step)");
+    return InvalidArgumentError(
+        "surface distance: " + std::to_string(std::max(na, nb)) + " samples on one mesh exceed the limit of " +
+        std::to_string(static_cast<int64_t>(kMaxSurfaceSamples)) + " (raise the sampling step)");
   }
   const bool same_topology = a_triangles.rows() == b_triangles.rows() && a_triangles == b_triangles;
   SurfaceDistance out;

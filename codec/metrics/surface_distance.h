@@ -32,10 +32,11 @@
 // brute-force minimum over all triangles, up to rounding (tested to 1e-12).
 #pragma once
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+
+#include <Eigen/Core>
 
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
@@ -45,21 +46,19 @@ namespace famc {
 
 // Number of samples the rule above puts on the triangles at `step` (input
 // units), as a double so that absurd inputs cannot overflow.
-double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
-                           double step);
+double CountSurfaceSamples(const ConstVertexMap& vertices, const TriangleMatrix& triangles, double step);
 
 // Calls fn(sample, triangle_index) for every sample of the rule above, in
 // triangle order, then grid order (upward sub-triangles row by row, then
 // downward ones). Precondition: step > 0 and finite, finite coordinates.
 template <typename Fn>
-void ForEachSurfaceSample(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
-                          double step, Fn&& fn);
+void ForEachSurfaceSample(const ConstVertexMap& vertices, const TriangleMatrix& triangles, double step, Fn&& fn);
 
 // One direction of the distance: samples of one mesh against the other.
 struct OneSidedSurfaceDistance {
   double sum_squared = 0;  // Σ d², input units²
   int64_t num_samples = 0;
-  double max = 0;          // largest sampled distance (sampled one-sided Hausdorff), input units
+  double max = 0;  // largest sampled distance (sampled one-sided Hausdorff), input units
 };
 
 // Both directions for one frame pair, as defined at the top of this file.
@@ -77,8 +76,7 @@ struct SurfaceDistance {
 // brute-force minimum up to rounding; the result does not depend on threads.
 OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vertices,
                                                  const TriangleMatrix& from_triangles,
-                                                 const ConstVertexMap& to_vertices,
-                                                 const TriangleBvh& to, double step,
+                                                 const ConstVertexMap& to_vertices, const TriangleBvh& to, double step,
                                                  bool same_topology);
 
 // Symmetric RMS surface distance between mesh A and mesh B at sampling `step`
@@ -86,10 +84,8 @@ OneSidedSurfaceDistance SampledDistanceToSurface(const ConstVertexMap& from_vert
 // finite and > 0, or more than kMaxSurfaceSamples samples on either mesh.
 // Single-threaded: callers parallelise over frames.
 inline constexpr double kMaxSurfaceSamples = 1 << 26;  // per mesh per frame (~67 M)
-StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertices,
-                                                 const TriangleMatrix& a_triangles,
-                                                 const ConstVertexMap& b_vertices,
-                                                 const TriangleMatrix& b_triangles,
+StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertices, const TriangleMatrix& a_triangles,
+                                                 const ConstVertexMap& b_vertices, const TriangleMatrix& b_triangles,
                                                  double step);
 
 namespace internal {
@@ -102,8 +98,7 @@ enum class SurfaceKernel { kAuto, kBaseline, kAvx2 };
 bool SurfaceKernelAvailable(SurfaceKernel kernel);
 // ComputeSurfaceDistance with the given kernels; Unimplemented when they are
 // not available.
-StatusOr<SurfaceDistance> ComputeSurfaceDistanceWith(SurfaceKernel kernel,
-                                                     const ConstVertexMap& a_vertices,
+StatusOr<SurfaceDistance> ComputeSurfaceDistanceWith(SurfaceKernel kernel, const ConstVertexMap& a_vertices,
                                                      const TriangleMatrix& a_triangles,
                                                      const ConstVertexMap& b_vertices,
                                                      const TriangleMatrix& b_triangles, double step);
@@ -121,8 +116,7 @@ inline double SubdivisionCount(double longest, double step) {
 
 // n of the sampling rule for triangle t (corner p0, edges e1 = p1 − p0, e2 = p2 − p0).
 inline int TriangleSubdivision(const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double step) {
-  const double longest =
-      std::sqrt(std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()}));
+  const double longest = std::sqrt(std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()}));
   return static_cast<int>(SubdivisionCount(longest, step));
 }
 
@@ -141,15 +135,14 @@ void ForEachTriangleUv(int n, Fn&& fn) {
 
 // fn(sample, u, v) for the n² samples of one triangle (corner p0, edges e1, e2).
 template <typename Fn>
-void ForEachTriangleSample(const Eigen::Vector3d& p0, const Eigen::Vector3d& e1,
-                           const Eigen::Vector3d& e2, int n, Fn&& fn) {
+void ForEachTriangleSample(const Eigen::Vector3d& p0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, int n,
+                           Fn&& fn) {
   ForEachTriangleUv(n, [&](double u, double v) { fn(Eigen::Vector3d(p0 + u * e1 + v * e2), u, v); });
 }
 }  // namespace internal
 
 template <typename Fn>
-void ForEachSurfaceSample(const ConstVertexMap& vertices, const TriangleMatrix& triangles,
-                          double step, Fn&& fn) {
+void ForEachSurfaceSample(const ConstVertexMap& vertices, const TriangleMatrix& triangles, double step, Fn&& fn) {
   for (int t = 0; t < static_cast<int>(triangles.rows()); ++t) {
     const Eigen::Vector3d p0 = vertices.row(triangles(t, 0)).transpose();
     const Eigen::Vector3d e1 = vertices.row(triangles(t, 1)).transpose() - p0;

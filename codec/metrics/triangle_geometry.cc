@@ -1,16 +1,15 @@
 #include "codec/metrics/triangle_geometry.h"
 
-#include <Eigen/Geometry>  // cross()
-
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>  // cross()
 
 namespace famc {
 
 namespace {
 
-double PointSegmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                   const Eigen::Vector3d& b) {
+double PointSegmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const Eigen::Vector3d ap = p - a;
   const double len2 = ab.squaredNorm();
@@ -21,8 +20,7 @@ double PointSegmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector
 
 }  // namespace
 
-PreparedTriangle::PreparedTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                   const Eigen::Vector3d& c)
+PreparedTriangle::PreparedTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
     : corner_{a, b, c} {
   const Eigen::Vector3d ab = b - a, ac = c - a;
   const Eigen::Vector3d n = ab.cross(ac);
@@ -44,8 +42,8 @@ double PreparedTriangle::EdgesDistanceSquared(const Eigen::Vector3d& p) const {
                    PointSegmentDistanceSquared(p, corner_[2], corner_[0])});
 }
 
-double PointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+double PointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
   return PreparedTriangle(a, b, c).DistanceSquared(p);
 }
 

@@ -3,9 +3,10 @@
 // one-off form of the same computation.
 #pragma once
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <limits>
+
+#include <Eigen/Core>
 
 namespace famc {
 
@@ -51,12 +52,11 @@ class PreparedTriangle {
 
 // Squared Euclidean distance from p to the nearest point of the closed
 // triangle (a, b, c): PreparedTriangle(a, b, c).DistanceSquared(p).
-double PointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+double PointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c);
 
 // Inline: the search loops call it once per candidate triangle and sample.
-inline double PreparedTriangle::DistanceSquaredIfBelow(const Eigen::Vector3d& p,
-                                                       double bound) const {
+inline double PreparedTriangle::DistanceSquaredIfBelow(const Eigen::Vector3d& p, double bound) const {
   if (degenerate_) return EdgesDistanceSquared(p);
   const double h = normal_.dot(p - corner_[0]);
   const double h2 = h * h;

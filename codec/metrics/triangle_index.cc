@@ -44,8 +44,9 @@ TriangleBvh::TriangleBvh(const ConstVertexMap& vertices, const TriangleMatrix& t
 
   std::vector<Eigen::Vector3d> centroid(num_tris);
   for (int t = 0; t < num_tris; ++t) {
-    centroid[t] = (vertices.row(triangles(t, 0)) + vertices.row(triangles(t, 1)) +
-                   vertices.row(triangles(t, 2))).transpose() / 3.0;
+    centroid[t] =
+        (vertices.row(triangles(t, 0)) + vertices.row(triangles(t, 1)) + vertices.row(triangles(t, 2))).transpose() /
+        3.0;
   }
   std::vector<int32_t> order(num_tris);
   std::iota(order.begin(), order.end(), 0);
@@ -56,7 +57,10 @@ TriangleBvh::TriangleBvh(const ConstVertexMap& vertices, const TriangleMatrix& t
     const int id = static_cast<int>(nodes_.size());
     nodes_.push_back(Node{});
     Node node{};
-    for (int k = 0; k < 3; ++k) { node.lo[k] = kInf; node.hi[k] = -kInf; }
+    for (int k = 0; k < 3; ++k) {
+      node.lo[k] = kInf;
+      node.hi[k] = -kInf;
+    }
     Eigen::Vector3d clo = Eigen::Vector3d::Constant(kInf);
     Eigen::Vector3d chi = Eigen::Vector3d::Constant(-kInf);
     for (int i = begin; i < end; ++i) {
@@ -82,11 +86,10 @@ TriangleBvh::TriangleBvh(const ConstVertexMap& vertices, const TriangleMatrix& t
     (chi - clo).maxCoeff(&axis);
     const int mid = begin + count / 2;
     // Ties broken by index so the tree is the same with every std library.
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                     [&](int32_t x, int32_t y) {
-                       const double cx = centroid[x][axis], cy = centroid[y][axis];
-                       return cx < cy || (cx == cy && x < y);
-                     });
+    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](int32_t x, int32_t y) {
+      const double cx = centroid[x][axis], cy = centroid[y][axis];
+      return cx < cy || (cx == cy && x < y);
+    });
     self(self, begin, mid);  // left child lands at id + 1
     node.count = 0;
     node.first = self(self, mid, end);
@@ -101,8 +104,7 @@ TriangleBvh::TriangleBvh(const ConstVertexMap& vertices, const TriangleMatrix& t
   for (int s = 0; s < num_tris; ++s) {
     const int t = order[s];
     position_of_[t] = s;
-    tri_[s] = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(),
-                               vertices.row(triangles(t, 1)).transpose(),
+    tri_[s] = PreparedTriangle(vertices.row(triangles(t, 0)).transpose(), vertices.row(triangles(t, 1)).transpose(),
                                vertices.row(triangles(t, 2)).transpose());
     for (int k = 0; k < 3; ++k) {
       box_[s].lo[k] = std::min({tri_[s].corner(0)[k], tri_[s].corner(1)[k], tri_[s].corner(2)[k]});
@@ -121,7 +123,10 @@ TriangleBvh::Nearest TriangleBvh::Query(const Eigen::Vector3d& p, int hint) cons
   }
   // Stack of (node, lower bound). Each pop pushes at most two entries and the
   // depth is ~log2(T), so 128 entries cover any mesh that fits in memory.
-  struct Entry { int node; double bound; };
+  struct Entry {
+    int node;
+    double bound;
+  };
   std::array<Entry, 128> stack;
   int top = 0;
   stack[top++] = {0, BoxDistanceSquared(p, nodes_[0].lo, nodes_[0].hi)};
@@ -153,14 +158,13 @@ TriangleBvh::Nearest TriangleBvh::Query(const Eigen::Vector3d& p, int hint) cons
   return best;
 }
 
-double TriangleBvh::BoxDistanceSquaredToTriangleBox(int t, const Eigen::Vector3d& lo,
-                                                    const Eigen::Vector3d& hi) const {
+double TriangleBvh::BoxDistanceSquaredToTriangleBox(int t, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
   const Box& b = box_[position_of_[t]];
   return BoxBoxDistanceSquared(b.lo, b.hi, lo, hi);
 }
 
-void TriangleBvh::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                                 double radius, std::vector<int32_t>* out) const {
+void TriangleBvh::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double radius,
+                                 std::vector<int32_t>* out) const {
   if (nodes_.empty()) return;
   const double r2 = radius * radius;
   std::array<int, 128> stack;
@@ -246,8 +250,7 @@ void TriangleGrid::Rebuild(const ConstVertexMap& frame_a, const ConstVertexMap& 
     const int32_t* l = &last_cell[3 * t];
     for (int z = f[2]; z <= l[2]; ++z)
       for (int y = f[1]; y <= l[1]; ++y)
-        for (int x = f[0]; x <= l[0]; ++x)
-          ++cell_start_[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x + 1];
+        for (int x = f[0]; x <= l[0]; ++x) ++cell_start_[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x + 1];
   }
   for (size_t c = 0; c < num_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   entries_.resize(cell_start_[num_cells]);
@@ -258,8 +261,7 @@ void TriangleGrid::Rebuild(const ConstVertexMap& frame_a, const ConstVertexMap& 
     const int32_t* l = &last_cell[3 * t];
     for (int z = f[2]; z <= l[2]; ++z)
       for (int y = f[1]; y <= l[1]; ++y)
-        for (int x = f[0]; x <= l[0]; ++x)
-          entries_[fill[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x]++] = t;
+        for (int x = f[0]; x <= l[0]; ++x) entries_[fill[(static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x]++] = t;
   }
 }
 
@@ -271,8 +273,8 @@ int TriangleGrid::CellOf(int k, double x) const {
   return c >= dims_[k] - 1 ? dims_[k] - 1 : static_cast<int>(c);
 }
 
-void TriangleGrid::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                                  double radius, std::vector<int32_t>* out) const {
+void TriangleGrid::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double radius,
+                                  std::vector<int32_t>* out) const {
   if (box_.empty()) return;
   const double r2 = radius * radius;
   // The cell range is widened (relative 1e-9, and 1e-12 x the coordinates'
@@ -294,8 +296,7 @@ void TriangleGrid::CollectNearBox(const Eigen::Vector3d& lo, const Eigen::Vector
           const int32_t t = entries_[e];
           const int32_t* f = &first_cell_[3 * static_cast<size_t>(t)];
           // Reported once: in the first cell shared by its range and the query's.
-          if (std::max(f[0], q0[0]) != x || std::max(f[1], q0[1]) != y ||
-              std::max(f[2], q0[2]) != z) {
+          if (std::max(f[0], q0[0]) != x || std::max(f[1], q0[1]) != y || std::max(f[2], q0[2]) != z) {
             continue;
           }
           if (BoxBoxDistanceSquared(box_[t].lo, box_[t].hi, lo, hi) <= r2) out->push_back(t);

@@ -4,9 +4,10 @@
 // Both copy what they need: their inputs may go away.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "codec/mesh/animation.h"
 #include "codec/metrics/triangle_geometry.h"
@@ -16,8 +17,7 @@ namespace famc {
 // V x 3 vertex positions of one frame (row v = vertex v), e.g.
 // Animation::frame(f) of a const or non-const Animation (binds without a copy
 // to any row-major V x 3 block).
-using ConstVertexMap =
-    Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+using ConstVertexMap = Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
 
 // A bounding-volume hierarchy over the triangles of one mesh frame, for
 // nearest-point and box-proximity queries. Built by median splits along the
@@ -61,7 +61,9 @@ class TriangleBvh {
     int32_t first;        // leaf: first slot in tri_; inner: index of the right child
     int32_t count;        // leaf: number of triangles (> 0); inner: 0 (left child = this + 1)
   };
-  struct Box { double lo[3], hi[3]; };
+  struct Box {
+    double lo[3], hi[3];
+  };
 
   std::vector<Node> nodes_;
   std::vector<PreparedTriangle> tri_;  // by slot (leaf order)
@@ -83,14 +85,12 @@ class TriangleGrid {
   // The same over two frames of one topology: triangle t's box is the union
   // of its boxes in frame_a and frame_b (both V x 3, finite), so one query
   // serves the candidate lists of both directions (A to B and B to A).
-  TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
-               const TriangleMatrix& triangles);
+  TriangleGrid(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b, const TriangleMatrix& triangles);
   // An empty grid (no triangles), for Rebuild.
   TriangleGrid() = default;
   // Makes this the grid of the two-frame constructor, reusing the storage
   // (a grid per frame of an animation allocates once).
-  void Rebuild(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b,
-               const TriangleMatrix& triangles);
+  void Rebuild(const ConstVertexMap& frame_a, const ConstVertexMap& frame_b, const TriangleMatrix& triangles);
 
   // Appends to `out`, each once, every triangle whose bounding box is within
   // `radius` (input units) of the box [lo, hi] (box-to-box distance <=
@@ -102,7 +102,9 @@ class TriangleGrid {
   int num_triangles() const { return static_cast<int>(box_.size()); }
 
  private:
-  struct Box { double lo[3], hi[3]; };
+  struct Box {
+    double lo[3], hi[3];
+  };
   // Cell coordinate of x along axis k (clamped to the grid).
   int CellOf(int k, double x) const;
 
@@ -110,10 +112,10 @@ class TriangleGrid {
   double inv_cell_ = 1;
   double magnitude_ = 0;  // largest |coordinate| of the triangles' boxes
   int dims_[3] = {0, 0, 0};
-  std::vector<Box> box_;             // by triangle
-  std::vector<int32_t> first_cell_;  // 3 per triangle: lowest cell coordinates of its box
-  std::vector<int32_t> cell_start_;  // CSR: cell c holds entries [cell_start_[c], cell_start_[c + 1])
-  std::vector<int32_t> entries_;     // triangle indices
+  std::vector<Box> box_;                   // by triangle
+  std::vector<int32_t> first_cell_;        // 3 per triangle: lowest cell coordinates of its box
+  std::vector<int32_t> cell_start_;        // CSR: cell c holds entries [cell_start_[c], cell_start_[c + 1])
+  std::vector<int32_t> entries_;           // triangle indices
   std::vector<int32_t> last_cell_, fill_;  // scratch of Rebuild
 };
 

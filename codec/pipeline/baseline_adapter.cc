@@ -14,15 +14,13 @@ StatusOr<EncoderOutput> BaselineOutput(StatusOr<BaselineEncoded> encoded) {
 }
 
 StatusOr<BaselineChunks> BaselineInput(const ParsedStream& stream) {
-  static constexpr ChunkType kAllowed[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
-                                           ChunkType::kResidual};
+  static constexpr ChunkType kAllowed[] = {ChunkType::kConnectivity, ChunkType::kFrame0, ChunkType::kResidual};
   RETURN_IF_ERROR(CheckChunkTypes(stream, kAllowed));
   const StreamHeader& h = stream.header;
   ASSIGN_OR_RETURN(const ParsedChunk* conn, FindChunk(stream, ChunkType::kConnectivity, true));
   ASSIGN_OR_RETURN(const ParsedChunk* frame0, FindChunk(stream, ChunkType::kFrame0, true));
   ASSIGN_OR_RETURN(const ParsedChunk* res, FindChunk(stream, ChunkType::kResidual, h.num_frames > 1));
-  if (h.num_frames == 1 && res)
-    return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
+  if (h.num_frames == 1 && res) return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
   BaselineChunks c;
   c.num_vertices = h.num_vertices;
   c.num_frames = h.num_frames;

@@ -17,10 +17,9 @@ StatusOr<BaselineChunks> BaselineInput(const ParsedStream& stream);
 
 // A baseline coder from its definition and its plain-type encode/decode.
 template <class Options>
-std::unique_ptr<Coder> MakeBaselineCoder(
-    CoderDefinition<Options> def,
-    StatusOr<BaselineEncoded> (*encode)(const Animation&, const Options&),
-    StatusOr<Animation> (*decode)(const BaselineChunks&, const Options&)) {
+std::unique_ptr<Coder> MakeBaselineCoder(CoderDefinition<Options> def,
+                                         StatusOr<BaselineEncoded> (*encode)(const Animation&, const Options&),
+                                         StatusOr<Animation> (*decode)(const BaselineChunks&, const Options&)) {
   def.encode = [encode](const Animation& a, const Options& o, const EncodeInputs&) {
     return BaselineOutput(encode(a, o));
   };

@@ -29,11 +29,11 @@
 #include <string_view>
 #include <vector>
 
+#include "codec/core/params.h"
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
-#include "codec/pipeline/container.h"
-#include "codec/core/params.h"
 #include "codec/mesh/partition.h"
+#include "codec/pipeline/container.h"
 #include "codec/pipeline/stream_ids.h"
 #include "codec/residual/residual_coder.h"
 
@@ -99,8 +99,7 @@ class Coder {
   // chunks and checks every chunk size against the header before allocating.
   // A given partition (inputs.partition) is refused with kInvalidArgument by
   // coders whose UsesPartition() is false.
-  virtual StatusOr<EncoderOutput> Encode(const Animation& animation,
-                                         const EncodeInputs& inputs = {}) const = 0;
+  virtual StatusOr<EncoderOutput> Encode(const Animation& animation, const EncodeInputs& inputs = {}) const = 0;
   virtual StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs = {}) const = 0;
 
   virtual std::unique_ptr<Coder> Clone() const = 0;
@@ -123,8 +122,8 @@ struct CoderDefinition {
   std::string name;
   CoderId id = CoderId::kNone;
   std::string summary;
-  std::vector<ParamField<Options>> params;  // in descriptor order
-  bool uses_partition = false;  // accepts EncodeInputs::partition
+  std::vector<ParamField<Options>> params;     // in descriptor order
+  bool uses_partition = false;                 // accepts EncodeInputs::partition
   std::vector<CoderParamValue> test_settings;  // Coder::TestSettings
   std::function<StatusOr<EncoderOutput>(const Animation&, const Options&, const EncodeInputs&)> encode;
   std::function<StatusOr<Animation>(const ParsedStream&, const Options&)> decode;
@@ -133,8 +132,7 @@ struct CoderDefinition {
 };
 
 // Unknown-key error shared by every coder: lists the known keys.
-Status UnknownParamError(const std::string& coder, std::string_view key,
-                         const std::vector<ParamInfo>& params);
+Status UnknownParamError(const std::string& coder, std::string_view key, const std::vector<ParamInfo>& params);
 
 // The Coder built from a CoderDefinition: holds typed options and maps the
 // text boundary onto them through the parameter table.
@@ -164,7 +162,8 @@ class TypedCoder final : public Coder {
 
   std::vector<CoderParamValue> Values() const override {
     std::vector<CoderParamValue> out;
-    for (const auto& f : shared_->table.fields()) out.push_back({f.info.key, FormatParamValue(f.info, f.get(options_))});
+    for (const auto& f : shared_->table.fields())
+      out.push_back({f.info.key, FormatParamValue(f.info, f.get(options_))});
     return out;
   }
 

@@ -19,17 +19,13 @@ Status CheckHeaderRanges(const StreamHeader& h) {
   if (h.num_vertices < 1) return InvalidArgumentError("stream header: V must be >= 1");
   if (h.num_frames < 1) return InvalidArgumentError("stream header: F must be >= 1");
   if (h.num_triangles < 0) return InvalidArgumentError("stream header: T must be >= 0");
-  if (!std::isfinite(h.fps) || h.fps <= 0)
-    return InvalidArgumentError("stream header: fps must be finite and > 0");
-  if (!IsKnownCoderId(static_cast<uint8_t>(h.coder_id)))
-    return InvalidArgumentError("stream header: unknown coder id");
+  if (!std::isfinite(h.fps) || h.fps <= 0) return InvalidArgumentError("stream header: fps must be finite and > 0");
+  if (!IsKnownCoderId(static_cast<uint8_t>(h.coder_id))) return InvalidArgumentError("stream header: unknown coder id");
   if (h.coder_name.empty() || h.coder_name.size() > kMaxTextBytes)
-    return InvalidArgumentError("stream header: coder name must have 1.." +
-                                std::to_string(kMaxTextBytes) + " bytes");
+    return InvalidArgumentError("stream header: coder name must have 1.." + std::to_string(kMaxTextBytes) + " bytes");
   for (const auto& p : h.coder_params) {
     if (p.key.empty() || p.key.size() > kMaxTextBytes || p.value.size() > kMaxTextBytes)
-      return InvalidArgumentError("stream header: coder parameter '" + p.key +
-                                  "': key or value length out of range");
+      return InvalidArgumentError("stream header: coder parameter '" + p.key + "': key or value length out of range");
   }
   return Status::Ok();
 }
@@ -37,12 +33,11 @@ Status CheckHeaderRanges(const StreamHeader& h) {
 }  // namespace
 
 std::string ParsedStream::Where(const ParsedChunk& chunk) const {
-  return name + ": chunk " + std::to_string(chunk.index) + " (" + ChunkTypeName(chunk.type) +
-         ") at byte " + std::to_string(chunk.offset);
+  return name + ": chunk " + std::to_string(chunk.index) + " (" + ChunkTypeName(chunk.type) + ") at byte " +
+         std::to_string(chunk.offset);
 }
 
-StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header,
-                                               const std::vector<Chunk>& chunks) {
+StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header, const std::vector<Chunk>& chunks) {
   RETURN_IF_ERROR(CheckHeaderRanges(header));
   ByteWriter body;
   body.PutU32LE(static_cast<uint32_t>(header.num_vertices));
@@ -100,8 +95,7 @@ StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::st
 
   // Magic first, so that a non-famc file says so rather than "bad CRC".
   std::span<const uint8_t> magic;
-  if (bytes.size() < sizeof(kStreamMagic) ||
-      std::memcmp(bytes.data(), kStreamMagic, sizeof(kStreamMagic)) != 0) {
+  if (bytes.size() < sizeof(kStreamMagic) || std::memcmp(bytes.data(), kStreamMagic, sizeof(kStreamMagic)) != 0) {
     return CorruptStreamError(name + ": at byte 0: bad magic (not a famc stream)");
   }
   RETURN_IF_ERROR(r.GetSpan(sizeof(kStreamMagic), &magic));
@@ -109,15 +103,13 @@ StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::st
   RETURN_IF_ERROR(r.GetU16LE(&version));
   if (version != kFormatVersion) {
     return UnsupportedVersionError(name + ": at byte 4: format version " + std::to_string(version) +
-                                   " (this build reads version " +
-                                   std::to_string(kFormatVersion) + ")");
+                                   " (this build reads version " + std::to_string(kFormatVersion) + ")");
   }
   s.header.format_version = version;
   uint32_t body_len;
   RETURN_IF_ERROR(r.GetU32LE(&body_len));
   if (body_len > kMaxHeaderBody)
-    return r.Error("header length " + std::to_string(body_len) + " exceeds " +
-                   std::to_string(kMaxHeaderBody));
+    return r.Error("header length " + std::to_string(body_len) + " exceeds " + std::to_string(kMaxHeaderBody));
   std::span<const uint8_t> body;
   RETURN_IF_ERROR(r.GetSpan(body_len, &body));
   uint32_t stored_crc;
@@ -172,12 +164,10 @@ StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::st
     const std::string where = "chunk " + std::to_string(i);
     uint8_t type;
     uint32_t len;
-    if (!r.GetU8(&type).ok() || !r.GetU32LE(&len).ok())
-      return r.Error(where + ": truncated chunk framing");
+    if (!r.GetU8(&type).ok() || !r.GetU32LE(&len).ok()) return r.Error(where + ": truncated chunk framing");
     if (len > r.remaining() || r.remaining() - len < 4)
-      return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where +
-                                ": payload length " + std::to_string(len) +
-                                " exceeds the " + std::to_string(r.remaining()) + " bytes left");
+      return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where + ": payload length " +
+                                std::to_string(len) + " exceeds the " + std::to_string(r.remaining()) + " bytes left");
     ParsedChunk c;
     c.index = static_cast<size_t>(i);
     c.offset = start;
@@ -186,17 +176,17 @@ StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::st
     RETURN_IF_ERROR(r.GetU32LE(&crc));
     // CRC before the type check: a flipped type byte reads as corruption.
     if (Crc32(bytes.subspan(start, 5 + static_cast<size_t>(len))) != crc)
-      return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where +
-                                " (" + (IsKnownChunkType(type) ? ChunkTypeName(static_cast<ChunkType>(type))
-                                        : "type " + std::to_string(type)) + "): CRC mismatch");
+      return CorruptStreamError(
+          name + ": at byte " + std::to_string(start) + ": " + where + " (" +
+          (IsKnownChunkType(type) ? ChunkTypeName(static_cast<ChunkType>(type)) : "type " + std::to_string(type)) +
+          "): CRC mismatch");
     if (!IsKnownChunkType(type))
-      return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where +
-                                ": unknown chunk type " + std::to_string(type));
+      return CorruptStreamError(name + ": at byte " + std::to_string(start) + ": " + where + ": unknown chunk type " +
+                                std::to_string(type));
     c.type = static_cast<ChunkType>(type);
     s.chunks.push_back(c);
   }
-  if (!r.AtEnd())
-    return r.Error(std::to_string(r.remaining()) + " trailing bytes after the last chunk");
+  if (!r.AtEnd()) return r.Error(std::to_string(r.remaining()) + " trailing bytes after the last chunk");
   return s;
 }
 
@@ -217,8 +207,7 @@ Status CheckChunkTypes(const ParsedStream& stream, std::span<const ChunkType> al
     bool ok = false;
     for (ChunkType a : allowed) ok = ok || a == c.type;
     if (!ok)
-      return CorruptStreamError(stream.Where(c) + ": chunk type not used by coder '" +
-                                stream.header.coder_name + "'");
+      return CorruptStreamError(stream.Where(c) + ": chunk type not used by coder '" + stream.header.coder_name + "'");
     const auto t = static_cast<uint8_t>(c.type);
     if (seen[t]) return CorruptStreamError(stream.Where(c) + ": duplicate chunk");
     seen[t] = true;
@@ -233,8 +222,7 @@ StatusOr<const ParsedChunk*> FindChunk(const ParsedStream& stream, ChunkType typ
     if (found) return CorruptStreamError(stream.Where(c) + ": duplicate chunk");
     found = &c;
   }
-  if (!found && required)
-    return CorruptStreamError(stream.name + ": missing " + ChunkTypeName(type) + " chunk");
+  if (!found && required) return CorruptStreamError(stream.name + ": missing " + ChunkTypeName(type) + " chunk");
   return found;
 }
 

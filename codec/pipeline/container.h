@@ -59,14 +59,14 @@ inline constexpr size_t kChunkFramingBytes = 9;
 // The header fields (format version, magic, counts of chunks and the CRC are
 // written and checked by the container itself).
 struct StreamHeader {
-  uint16_t format_version = kFormatVersion;  // as read from the stream
-  int32_t num_vertices = 0;                  // V, >= 1
-  int32_t num_frames = 0;                    // F, >= 1
-  int32_t num_triangles = 0;                 // T, >= 0
-  double fps = 25.0;                         // frames per second, finite, > 0
-  CoderId coder_id = CoderId::kNone;         // which coder wrote the chunks
-  std::string coder_name;                    // registry name of that coder
-  std::vector<CoderParamValue> coder_params; // every parameter of the coder
+  uint16_t format_version = kFormatVersion;   // as read from the stream
+  int32_t num_vertices = 0;                   // V, >= 1
+  int32_t num_frames = 0;                     // F, >= 1
+  int32_t num_triangles = 0;                  // T, >= 0
+  double fps = 25.0;                          // frames per second, finite, > 0
+  CoderId coder_id = CoderId::kNone;          // which coder wrote the chunks
+  std::string coder_name;                     // registry name of that coder
+  std::vector<CoderParamValue> coder_params;  // every parameter of the coder
 };
 
 // A chunk as an encoder produces it.
@@ -85,10 +85,10 @@ struct ParsedChunk {
 };
 
 struct ParsedStream {
-  std::string name;            // file name used in every error message
+  std::string name;  // file name used in every error message
   StreamHeader header;
-  size_t header_bytes = 0;     // 10 + H + 4
-  size_t total_bytes = 0;      // size of the whole stream
+  size_t header_bytes = 0;  // 10 + H + 4
+  size_t total_bytes = 0;   // size of the whole stream
   std::vector<ParsedChunk> chunks;
 
   // "<name>: chunk 2 (raw_positions) at byte 1234" for coder error messages.
@@ -97,8 +97,7 @@ struct ParsedStream {
 
 // Serializes the header and the chunks. Fails (kInvalidArgument) on a header
 // field outside its documented range or a payload longer than UINT32_MAX.
-StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header,
-                                               const std::vector<Chunk>& chunks);
+StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header, const std::vector<Chunk>& chunks);
 
 // Parses and checks a whole stream (see the layout above). `bytes` must
 // outlive the result (chunk payloads are views into it). `name` (usually the
@@ -116,7 +115,6 @@ StreamBytes CountStreamBytes(const ParsedStream& stream);
 Status CheckChunkTypes(const ParsedStream& stream, std::span<const ChunkType> allowed);
 // The unique chunk of `type`, or nullptr when absent and !required. Fails if
 // it is required and absent, or if there are several.
-StatusOr<const ParsedChunk*> FindChunk(const ParsedStream& stream, ChunkType type,
-                                       bool required);
+StatusOr<const ParsedChunk*> FindChunk(const ParsedStream& stream, ChunkType type, bool required);
 
 }  // namespace famc

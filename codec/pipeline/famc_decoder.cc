@@ -3,8 +3,8 @@
 #include "codec/keyframe/connectivity_coder.h"
 #include "codec/keyframe/keyframe_decoder.h"
 #include "codec/mesh/adjacency.h"
-#include "codec/skinning/motion_coding.h"
 #include "codec/skinning/affine_motion.h"
+#include "codec/skinning/motion_coding.h"
 #include "codec/skinning/prediction.h"
 
 namespace famc {
@@ -22,12 +22,10 @@ Status AsCorrupt(const Status& s, const std::string& where) {
 StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder& residual_decoder,
                                const DecodeInputs& partial) {
   const bool motion_model = residual_decoder.UsesMotionModel();
-  static constexpr ChunkType kWithMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
-                                              ChunkType::kGlobalMotion, ChunkType::kPartition,
-                                              ChunkType::kAffine,       ChunkType::kWeights,
+  static constexpr ChunkType kWithMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0, ChunkType::kGlobalMotion,
+                                              ChunkType::kPartition,    ChunkType::kAffine, ChunkType::kWeights,
                                               ChunkType::kResidual};
-  static constexpr ChunkType kWithoutMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0,
-                                                 ChunkType::kResidual};
+  static constexpr ChunkType kWithoutMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0, ChunkType::kResidual};
   if (motion_model) {
     RETURN_IF_ERROR(CheckChunkTypes(stream, kWithMotion));
   } else {
@@ -43,13 +41,11 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder
   ASSIGN_OR_RETURN(const ParsedChunk* conn, FindChunk(stream, ChunkType::kConnectivity, true));
   ASSIGN_OR_RETURN(const ParsedChunk* frame0, FindChunk(stream, ChunkType::kFrame0, true));
   ASSIGN_OR_RETURN(const ParsedChunk* res, FindChunk(stream, ChunkType::kResidual, f_count > 1));
-  if (f_count == 1 && res)
-    return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
+  if (f_count == 1 && res) return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
 
   ASSIGN_OR_RETURN(TriangleMatrix triangles,
                    DecodeConnectivity(conn->payload, v_count, h.num_triangles, stream.Where(*conn)));
-  ASSIGN_OR_RETURN(const FramePositions f0,
-                   DecodeKeyframe(frame0->payload, v_count, triangles, stream.Where(*frame0)));
+  ASSIGN_OR_RETURN(const FramePositions f0, DecodeKeyframe(frame0->payload, v_count, triangles, stream.Where(*frame0)));
   auto vertex_adjacency = BuildVertexAdjacency(triangles, v_count);
   RETURN_IF_ERROR(AsCorrupt(vertex_adjacency.status(), stream.Where(*conn)));
 
@@ -99,8 +95,7 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder
     ASSIGN_OR_RETURN(residual, std::move(decoded));
   }
   Animation out = AssembleFamcReconstruction(f0, prediction, residual, g);
-  if (!out.positions().allFinite())
-    return CorruptStreamError(stream.name + ": decoded positions are not finite");
+  if (!out.positions().allFinite()) return CorruptStreamError(stream.name + ": decoded positions are not finite");
   out.set_triangles(std::move(triangles));
   out.mutable_metadata().fps = h.fps;
   return out;

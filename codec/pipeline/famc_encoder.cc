@@ -2,19 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
-#include <initializer_list>
 #include <cmath>
-#include <string>
+#include <initializer_list>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "codec/keyframe/connectivity_coder.h"
 #include "codec/keyframe/keyframe_encoder.h"
 #include "codec/mesh/adjacency.h"
-#include "codec/skinning/motion_coding.h"
 #include "codec/segmentation/motion_segmentation.h"
 #include "codec/skinning/affine_motion.h"
+#include "codec/skinning/motion_coding.h"
 #include "codec/skinning/prediction.h"
 #include "codec/skinning/skinning_weights.h"
 
@@ -53,16 +53,15 @@ class StageClock {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-
 // What every pass shares: frame 0, global motion, the motion model's target
 // and the partition (the segmentation runs once per encode).
 struct FamcHead {
   std::vector<Chunk> chunks;  // connectivity, frame 0, global motion, partition
   TriangleMatrix triangles;
-  VertexPositions frame0;     // decoded
+  VertexPositions frame0;            // decoded
   BarycenterTrajectory barycenters;  // decoded
   VertexPositions reference;
-  Animation target;           // input minus decoded global motion, frame 0 = reference
+  Animation target;  // input minus decoded global motion, frame 0 = reference
   CsrAdjacency vertex_adjacency;
   Partition partition;
   // What the motion model needs before qAT: the fitted affine motion, the
@@ -77,7 +76,7 @@ struct FamcHead {
 struct FamcMotion {
   std::vector<Chunk> chunks;  // affine, weights
   PositionMatrix prediction;
-  SignalBlock residual;       // (F-1) x 3V; empty when F = 1
+  SignalBlock residual;  // (F-1) x 3V; empty when F = 1
 };
 
 // Appends the connectivity and frame-0 chunks; returns decoded frame 0.
@@ -86,8 +85,8 @@ StatusOr<VertexPositions> EncodeKeyChunks(const Animation& animation, const Famc
   chunks->push_back({ChunkType::kConnectivity, EncodeConnectivity(animation.triangles())});
   KeyframeOptions kf_options;
   kf_options.quant_bits = options.qFrame0;
-  ASSIGN_OR_RETURN(EncodedKeyframe kf, EncodeKeyframe(FramePositions(animation.frame(0)),
-                                                      animation.triangles(), kf_options));
+  ASSIGN_OR_RETURN(EncodedKeyframe kf,
+                   EncodeKeyframe(FramePositions(animation.frame(0)), animation.triangles(), kf_options));
   chunks->push_back({ChunkType::kFrame0, std::move(kf.bytes)});
   return std::move(kf.reconstruction);
 }
@@ -114,8 +113,7 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
   ASSIGN_OR_RETURN(h.vertex_adjacency, BuildVertexAdjacency(animation.triangles(), v_count));
   if (given_partition) {
     if (given_partition->num_vertices() != v_count)
-      return InvalidArgumentError("famc encoder: partition has " +
-                                  std::to_string(given_partition->num_vertices()) +
+      return InvalidArgumentError("famc encoder: partition has " + std::to_string(given_partition->num_vertices()) +
                                   " vertices, the animation " + std::to_string(v_count));
     RETURN_IF_ERROR(given_partition->Validate("partition"));
     h.partition = *given_partition;
@@ -143,18 +141,15 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& op
   const CsrAdjacency& cluster_adjacency = h.cluster_adjacency;
   SkinningWeightOptions w_options;
   w_options.ratio_weights = options.ratioWeights;
-  ASSIGN_OR_RETURN(const SkinningWeights solved,
-                   ComputeSkinningWeights(h.reference, h.target, h.partition, cluster_adjacency,
-                                          affine.decoded, w_options));
-  ASSIGN_OR_RETURN(EncodedWeights weights,
-                   EncodeWeights(solved, h.partition, cluster_adjacency, qweights));
+  ASSIGN_OR_RETURN(const SkinningWeights solved, ComputeSkinningWeights(h.reference, h.target, h.partition,
+                                                                        cluster_adjacency, affine.decoded, w_options));
+  ASSIGN_OR_RETURN(EncodedWeights weights, EncodeWeights(solved, h.partition, cluster_adjacency, qweights));
   m.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
   clock->Lap("weights");
   ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
   const int f_count = h.target.num_frames();
   // Residuals of frames 1..F-1 (famc_shared.h).
-  if (f_count > 1)
-    m.residual = h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1);
+  if (f_count > 1) m.residual = h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1);
   clock->Lap("prediction");
   return m;
 }
@@ -266,6 +261,8 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
 StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionOptions& options,
                                    const ResidualEncoder& residual, const std::string& coder_name,
                                    const EncodeInputs& inputs) {
+  // The table's ranges hold for options filled in code too.
+  RETURN_IF_ERROR(ParamTable<FamcMotionOptions>(FamcMotionParams()).Check("famc", options));
   RETURN_IF_ERROR(options.Validate());
   const int f_count = animation.num_frames();
   const int v_count = animation.num_vertices();

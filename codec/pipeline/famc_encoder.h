@@ -15,7 +15,8 @@
 namespace famc {
 
 // Encodes `animation` (Animation::Validate OK; triangles needed unless
-// options.clusters > 0) with `residual` as the residual coder; `coder_name`
+// options.clusters > 0; options within FamcMotionParams' ranges, else
+// kInvalidArgument naming the key) with `residual` as the residual coder; `coder_name`
 // names it in messages. When inputs.partition is given (e.g. from
 // ReadPartitionFile, the reference's --partition) it replaces the motion
 // segmentation; it must have V entries, and a residual coder without a motion

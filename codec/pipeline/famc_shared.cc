@@ -8,9 +8,10 @@ namespace famc {
 std::vector<ParamField<FamcMotionOptions>> FamcMotionParams() {
   using O = FamcMotionOptions;
   return {
-      WithSentinel(IntParam<O>("qAT", "bits", "control-point trajectory DCT quantization (0: chosen by the residual coder)",
-                               kMinQat, kMaxQat, &O::qAT),
-                   0, "matched"),
+      WithSentinel(
+          IntParam<O>("qAT", "bits", "control-point trajectory DCT quantization (0: chosen by the residual coder)",
+                      kMinQat, kMaxQat, &O::qAT),
+          0, "matched"),
       IntParam<O>("clusters", "count", "target cluster count K (0: stop by globalRMSE)", 0, kMaxClusters, &O::clusters),
       RealParam<O>("globalRMSE", "fraction of diag0", "segmentation RMSE threshold when clusters=0", 1e-9, 0.999999,
                    &O::globalRMSE),
@@ -30,16 +31,14 @@ PositionMatrix StaticPrediction(const VertexPositions& frame0, int num_frames) {
   return p;
 }
 
-VertexPositions FamcReferenceFrame(const VertexPositions& frame0,
-                                   const BarycenterTrajectory& barycenters) {
+VertexPositions FamcReferenceFrame(const VertexPositions& frame0, const BarycenterTrajectory& barycenters) {
   VertexPositions r = frame0;
   r.rowwise() -= barycenters.row(0);
   return r;
 }
 
 Animation AssembleFamcReconstruction(const VertexPositions& frame0, const PositionMatrix& prediction,
-                                     const SignalBlock& residual,
-                                     const BarycenterTrajectory& barycenters) {
+                                     const SignalBlock& residual, const BarycenterTrajectory& barycenters) {
   const int f_count = static_cast<int>(prediction.rows());
   const int v_count = static_cast<int>(frame0.rows());
   Animation out(f_count, v_count);

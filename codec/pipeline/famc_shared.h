@@ -40,15 +40,15 @@ namespace famc {
 inline constexpr int kMinQat = 4, kMaxQat = 24;  // bits of the affine DCT coefficients
 inline constexpr int kMaxClusters = 1000000;
 struct FamcMotionOptions {
-  int qAT = 0;                // bits of the control-point DCT coefficients, [kMinQat, kMaxQat];
-                              // 0 = chosen by the residual coder (its matched rule or rate control)
-  int clusters = 30;          // target cluster count K, [0, kMaxClusters]; 0 = use globalRMSE
-  double globalRMSE = 0.0025; // threshold mode: affine-fit RMSE / diag0, (0, 1)
-  double ratioWeights = 0.05; // weight pruning ratio (dimensionless), [0, 1]
-  int qWeights = 0;           // bits per skinning weight, [1, 31]; 0 = the residual coder's
-                              // ResidualEncoder::MatchedQweights
-  int qFrame0 = 14;           // bits per coordinate of frame 0, [4, 24]
-  int qGlobal = 16;           // bits of the global-motion DCT coefficients, [4, 24]
+  int qAT = 0;                 // bits of the control-point DCT coefficients, [kMinQat, kMaxQat];
+                               // 0 = chosen by the residual coder (its matched rule or rate control)
+  int clusters = 30;           // target cluster count K, [0, kMaxClusters]; 0 = use globalRMSE
+  double globalRMSE = 0.0025;  // threshold mode: affine-fit RMSE / diag0, (0, 1)
+  double ratioWeights = 0.05;  // weight pruning ratio (dimensionless), [0, 1]
+  int qWeights = 0;            // bits per skinning weight, [1, 31]; 0 = the residual coder's
+                               // ResidualEncoder::MatchedQweights
+  int qFrame0 = 14;            // bits per coordinate of frame 0, [4, 24]
+  int qGlobal = 16;            // bits of the global-motion DCT coefficients, [4, 24]
   Status Validate() const { return Status::Ok(); }  // no cross-field rule
 };
 
@@ -65,8 +65,7 @@ inline constexpr int64_t kMaxFamcSamples = int64_t{1} << 28;
 // row 0 = frame0. prediction: F x 3V; residual: (F-1) x 3V (ignored if F = 1);
 // frame0: V x 3.
 Animation AssembleFamcReconstruction(const VertexPositions& frame0, const PositionMatrix& prediction,
-                                     const SignalBlock& residual,
-                                     const BarycenterTrajectory& barycenters);
+                                     const SignalBlock& residual, const BarycenterTrajectory& barycenters);
 
 // The prediction without a motion model (ResidualEncoder::UsesMotionModel
 // false, e.g. ld with skinning = 0): frame 0 in
@@ -74,7 +73,6 @@ Animation AssembleFamcReconstruction(const VertexPositions& frame0, const Positi
 PositionMatrix StaticPrediction(const VertexPositions& frame0, int num_frames);
 
 // R = frame0 - barycenters.row(0), per vertex.
-VertexPositions FamcReferenceFrame(const VertexPositions& frame0,
-                                   const BarycenterTrajectory& barycenters);
+VertexPositions FamcReferenceFrame(const VertexPositions& frame0, const BarycenterTrajectory& barycenters);
 
 }  // namespace famc

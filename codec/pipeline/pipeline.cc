@@ -2,10 +2,8 @@
 
 namespace famc {
 
-StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
-                               const EncodeInputs& inputs) {
-  const std::string what =
-      animation.metadata().source.empty() ? "animation" : animation.metadata().source;
+StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs) {
+  const std::string what = animation.metadata().source.empty() ? "animation" : animation.metadata().source;
   RETURN_IF_ERROR(animation.Validate(what));
   RETURN_IF_ERROR(coder.Validate());
   StreamHeader header;
@@ -65,8 +63,7 @@ StatusOr<StreamInfo> InspectStream(std::span<const uint8_t> bytes, const std::st
   info.descriptor = coder->Descriptor();
   info.total_bytes = stream.total_bytes;
   info.header_bytes = stream.header_bytes;
-  for (const ParsedChunk& c : stream.chunks)
-    info.chunks.push_back({c.index, c.type, c.offset, c.payload.size()});
+  for (const ParsedChunk& c : stream.chunks) info.chunks.push_back({c.index, c.type, c.offset, c.payload.size()});
   info.stream_bytes = CountStreamBytes(stream);
   return info;
 }

@@ -22,36 +22,35 @@
 namespace famc {
 
 struct EncodedStream {
-  std::vector<uint8_t> bytes;   // the whole .famc stream
-  Animation reconstruction;     // what Decode(bytes) returns, bit for bit
-  StreamBytes stream_bytes;     // bytes per rate category; sums to bytes.size()
-  std::string descriptor;       // the coder's full descriptor (Coder::Descriptor)
+  std::vector<uint8_t> bytes;     // the whole .famc stream
+  Animation reconstruction;       // what Decode(bytes) returns, bit for bit
+  StreamBytes stream_bytes;       // bytes per rate category; sums to bytes.size()
+  std::string descriptor;         // the coder's full descriptor (Coder::Descriptor)
   std::vector<StageTime> stages;  // the encoder's stage timings (EncoderOutput)
 };
 
 // One chunk as `info` lists it.
 struct ChunkInfo {
-  size_t index = 0;           // position in the stream, 0-based
+  size_t index = 0;  // position in the stream, 0-based
   ChunkType type = ChunkType::kCoderData;
-  size_t offset = 0;          // byte offset of the chunk's type byte
-  size_t payload_bytes = 0;   // payload length (framing excluded)
+  size_t offset = 0;         // byte offset of the chunk's type byte
+  size_t payload_bytes = 0;  // payload length (framing excluded)
 };
 
 struct StreamInfo {
   StreamHeader header;
-  std::string descriptor;     // rebuilt from the header's coder name + params
-  size_t total_bytes = 0;     // whole stream
-  size_t header_bytes = 0;    // container header incl. its CRC
+  std::string descriptor;   // rebuilt from the header's coder name + params
+  size_t total_bytes = 0;   // whole stream
+  size_t header_bytes = 0;  // container header incl. its CRC
   std::vector<ChunkInfo> chunks;
-  StreamBytes stream_bytes;   // per rate category
+  StreamBytes stream_bytes;  // per rate category
 };
 
 // Encodes `animation` (validated first; errors name metadata().source or
 // "animation") with a configured coder. The header records V, F, T,
 // metadata().fps and the coder's id, name and every parameter.
 // `inputs` (coder.h) may give a motion partition (checked against V).
-StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
-                               const EncodeInputs& inputs = {});
+StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs = {});
 
 // Decodes a stream from its bytes alone. `name_for_errors` (usually the file
 // name) starts every error message. The coder is found by the header's coder
@@ -60,8 +59,7 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder,
 // coder's output agrees with the header's V, F, T. `partial` asks for a
 // partial decode of a scalable stream (coder.h DecodeInputs).
 StatusOr<Animation> Decode(std::span<const uint8_t> bytes, const std::string& name_for_errors,
-                           const CoderRegistry& registry = CoderRegistry::Builtin(),
-                           const DecodeInputs& partial = {});
+                           const CoderRegistry& registry = CoderRegistry::Builtin(), const DecodeInputs& partial = {});
 
 // Parses the container only (no decoding): header, descriptor, chunk list,
 // bytes per category. Fails like ParseStream, and if the header names no

@@ -29,11 +29,9 @@ Status CoderRegistry::Register(CoderFactory factory) {
   std::unique_ptr<Coder> probe = factory();
   if (!probe) return InvalidArgumentError("coder registry: factory returned no coder");
   for (const Entry& e : entries_) {
-    if (e.name == probe->name())
-      return InvalidArgumentError("coder registry: name '" + e.name + "' registered twice");
+    if (e.name == probe->name()) return InvalidArgumentError("coder registry: name '" + e.name + "' registered twice");
     if (e.id == probe->id())
-      return InvalidArgumentError("coder registry: coder id " +
-                                  std::to_string(static_cast<int>(e.id)) + " of '" +
+      return InvalidArgumentError("coder registry: coder id " + std::to_string(static_cast<int>(e.id)) + " of '" +
                                   probe->name() + "' already used by '" + e.name + "'");
   }
   entries_.push_back({probe->name(), probe->id(), std::move(factory)});
@@ -51,12 +49,11 @@ StatusOr<std::unique_ptr<Coder>> CoderRegistry::Create(std::string_view name) co
     if (e.name == name) return e.factory();
   std::string known;
   for (const Entry& e : entries_) known += (known.empty() ? "" : ", ") + e.name;
-  return InvalidArgumentError("unknown coder '" + std::string(name) + "' (known coders: " +
-                              known + ")");
+  return InvalidArgumentError("unknown coder '" + std::string(name) + "' (known coders: " + known + ")");
 }
 
-StatusOr<std::unique_ptr<Coder>> CoderRegistry::Create(
-    std::string_view name, const std::vector<CoderParamValue>& settings) const {
+StatusOr<std::unique_ptr<Coder>> CoderRegistry::Create(std::string_view name,
+                                                       const std::vector<CoderParamValue>& settings) const {
   ASSIGN_OR_RETURN(std::unique_ptr<Coder> coder, Create(name));
   for (const CoderParamValue& s : settings) RETURN_IF_ERROR(coder->Set(s.key, s.value));
   RETURN_IF_ERROR(coder->Validate());
@@ -93,9 +90,8 @@ StatusOr<std::unique_ptr<Coder>> CoderRegistry::FromStreamHeader(const ParsedStr
   auto coder = CreateById(h.coder_id);
   if (!coder.ok()) return CorruptStreamError(stream.name + ": header: " + coder.status().message());
   if ((*coder)->name() != h.coder_name)
-    return CorruptStreamError(stream.name + ": header: coder id " +
-                              std::to_string(static_cast<int>(h.coder_id)) + " is '" +
-                              (*coder)->name() + "' but the recorded name is '" + h.coder_name + "'");
+    return CorruptStreamError(stream.name + ": header: coder id " + std::to_string(static_cast<int>(h.coder_id)) +
+                              " is '" + (*coder)->name() + "' but the recorded name is '" + h.coder_name + "'");
   for (const CoderParamValue& p : h.coder_params) {
     const Status s = (*coder)->Set(p.key, p.value);
     if (!s.ok()) return CorruptStreamError(stream.name + ": header: " + s.message());

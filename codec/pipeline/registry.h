@@ -40,8 +40,7 @@ class CoderRegistry {
   // known names.
   StatusOr<std::unique_ptr<Coder>> Create(std::string_view name) const;
   // Create(name), then Set() every setting in order, then Validate().
-  StatusOr<std::unique_ptr<Coder>> Create(std::string_view name,
-                                          const std::vector<CoderParamValue>& settings) const;
+  StatusOr<std::unique_ptr<Coder>> Create(std::string_view name, const std::vector<CoderParamValue>& settings) const;
   // The coder that writes `id`, default-configured; kCorruptStream if none.
   StatusOr<std::unique_ptr<Coder>> CreateById(CoderId id) const;
 

@@ -21,12 +21,12 @@ inline constexpr uint8_t kStreamMagic[4] = {'F', 'A', 'M', 'C'};
 
 // Which coder wrote the stream. Stored as one byte in the header.
 enum class CoderId : uint8_t {
-  kNone = 0,     // raw float32 positions (harness overhead, STYLE.md lesson 7)
-  kDct = 1,      // FAMC DCT (DESIGN.md §5)
-  kLift = 2,     // FAMC Lift
-  kLd = 3,       // FAMC layered decomposition
-  kPca = 4,      // PCA-FAMC (paper §3.1)
-  kLiftOpt = 5,  // optimized lifting (paper §3.2)
+  kNone = 0,       // raw float32 positions (harness overhead, STYLE.md lesson 7)
+  kDct = 1,        // FAMC DCT (DESIGN.md §5)
+  kLift = 2,       // FAMC Lift
+  kLd = 3,         // FAMC layered decomposition
+  kPca = 4,        // PCA-FAMC (paper §3.1)
+  kLiftOpt = 5,    // optimized lifting (paper §3.2)
   kQuantZstd = 6,  // baseline, quantized temporal differences + zstd
   kDraco = 7,      // baseline, Google Draco per frame
   kKgPca = 8,      // baseline, Karni & Gotsman 2004 trajectory PCA
@@ -41,15 +41,15 @@ inline constexpr uint8_t kCoderIdEnd = 10;
 
 // What a chunk's payload holds. Stored as one byte before every chunk.
 enum class ChunkType : uint8_t {
-  kConnectivity = 1,     // triangle list (T x 3 vertex indices)
-  kFrame0 = 2,           // positions of frame 0 (the key frame, §4.7)
-  kGlobalMotion = 3,     // per-frame barycenter trajectory (§4.1)
-  kPartition = 4,        // cluster id per vertex (§4.2)
-  kAffine = 5,           // per-cluster affine motion per frame (§4.3)
-  kWeights = 6,          // skinning weights (§4.4)
-  kResidual = 7,         // coded residual trajectories (§5)
-  kRawPositions = 8,     // frames 1..F-1 as raw float32 (the none coder)
-  kCoderData = 9,        // coder-private side information (steps, tables, ...)
+  kConnectivity = 1,  // triangle list (T x 3 vertex indices)
+  kFrame0 = 2,        // positions of frame 0 (the key frame, §4.7)
+  kGlobalMotion = 3,  // per-frame barycenter trajectory (§4.1)
+  kPartition = 4,     // cluster id per vertex (§4.2)
+  kAffine = 5,        // per-cluster affine motion per frame (§4.3)
+  kWeights = 6,       // skinning weights (§4.4)
+  kResidual = 7,      // coded residual trajectories (§5)
+  kRawPositions = 8,  // frames 1..F-1 as raw float32 (the none coder)
+  kCoderData = 9,     // coder-private side information (steps, tables, ...)
 };
 // One past the largest assigned ChunkType; 0 is never a valid type.
 inline constexpr uint8_t kChunkTypeEnd = 10;

@@ -141,22 +141,21 @@ Allocation ForLambda(std::span<const SubbandModel> subbands, const std::vector<C
 
 }  // namespace
 
-Allocation AllocateForLambda(std::span<const SubbandModel> subbands, double lambda,
-                             const GgQuantizerTables& tables) {
+Allocation AllocateForLambda(std::span<const SubbandModel> subbands, double lambda, const GgQuantizerTables& tables) {
   return ForLambda(subbands, SampleCurves(subbands, tables), lambda, tables);
 }
 
 StatusOr<Allocation> AllocateBits(std::span<const SubbandModel> subbands, double target_bits,
                                   const GgQuantizerTables& tables) {
   RETURN_IF_ERROR(ValidateSubbands(subbands, target_bits, "bit allocation"));
-  const auto [emin, emax] = ActiveRange(
-      subbands, [](const SubbandModel& s) { return s.weight * s.model.sigma * s.model.sigma; });
+  const auto [emin, emax] =
+      ActiveRange(subbands, [](const SubbandModel& s) { return s.weight * s.model.sigma * s.model.sigma; });
   if (emax == 0) return Totals(subbands, std::vector<double>(subbands.size(), 0.0), tables);
   // μ = λ/(wσ²) spans the slopes of the curves: ~1e-7 at the finest step,
   // and every subband is skipped well before μ = 1e4.
   const std::vector<Curves> curves = SampleCurves(subbands, tables);
-  return BisectRate([&](double lambda) { return ForLambda(subbands, curves, lambda, tables); },
-                    emin * 1e-12, emax * 1e4, target_bits);
+  return BisectRate([&](double lambda) { return ForLambda(subbands, curves, lambda, tables); }, emin * 1e-12,
+                    emax * 1e4, target_bits);
 }
 
 StatusOr<Allocation> AllocateCommonStep(std::span<const SubbandModel> subbands, double target_bits,

@@ -43,8 +43,7 @@ struct Allocation {
 // The Lagrangian optimum for one λ > 0: each subband on its own, the best
 // of a grid of 32 steps per octave refined to the vertex of the parabola
 // through its neighbours (so steps and rate move continuously with λ).
-Allocation AllocateForLambda(std::span<const SubbandModel> subbands, double lambda,
-                             const GgQuantizerTables& tables);
+Allocation AllocateForLambda(std::span<const SubbandModel> subbands, double lambda, const GgQuantizerTables& tables);
 
 // Bisection on log λ (60 halvings) for the allocation with the largest model
 // rate <= target_bits. A target above the rate of the finest steps

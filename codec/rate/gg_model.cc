@@ -103,15 +103,12 @@ class GgTails {
 double EntropyTerm(double p) { return p > 0 ? -p * std::log2(p) : 0.0; }
 
 int NumTableSteps() { return (kMaxTableLog2Step - kMinTableLog2Step) * kTableStepsPerOctave + 1; }
-int NumTableShapes() {
-  return static_cast<int>(std::lround((kGgMaxShape - kGgMinShape) / kGgShapeStep)) + 1;
-}
+int NumTableShapes() { return static_cast<int>(std::lround((kGgMaxShape - kGgMinShape) / kGgShapeStep)) + 1; }
 
 }  // namespace
 
 double GgAbsMomentRatio(double alpha) {
-  return std::exp(std::lgamma(2.0 / alpha) -
-                  0.5 * (std::lgamma(1.0 / alpha) + std::lgamma(3.0 / alpha)));
+  return std::exp(std::lgamma(2.0 / alpha) - 0.5 * (std::lgamma(1.0 / alpha) + std::lgamma(3.0 / alpha)));
 }
 
 double EstimateGgShape(double ratio) {
@@ -147,8 +144,7 @@ Status DeadZoneShape::Validate() const {
   if (!(dead_zone >= 0.5 && dead_zone <= 16.0))
     return InvalidArgumentError("dead zone: dead_zone " + std::to_string(dead_zone) + " outside [0.5, 16]");
   if (!(reconstruction >= 0.0 && reconstruction <= 1.0))
-    return InvalidArgumentError("dead zone: reconstruction " + std::to_string(reconstruction) +
-                                " outside [0, 1]");
+    return InvalidArgumentError("dead zone: reconstruction " + std::to_string(reconstruction) + " outside [0, 1]");
   return Status::Ok();
 }
 
@@ -183,10 +179,10 @@ struct GgQuantizerTables::Storage {
   DeadZoneShape shape;
   int num_shapes = 0;
   int num_steps = 0;
-  std::vector<double> log_distortion;  // num_shapes x num_steps, ln D̃
-  std::vector<double> rate;            // num_shapes x num_steps, R̃ [bits]
+  std::vector<double> log_distortion;        // num_shapes x num_steps, ln D̃
+  std::vector<double> rate;                  // num_shapes x num_steps, R̃ [bits]
   std::unique_ptr<std::once_flag[]> filled;  // one per shape row
-  bool complete = false;                      // every row given (FromCells), fixed once shared
+  bool complete = false;                     // every row given (FromCells), fixed once shared
 
   // Row a is computed once; every reader of it calls this first (so its
   // writes happen before the reads). Rows are disjoint: no other sharing.
@@ -238,8 +234,8 @@ StatusOr<GgQuantizerTables> GgQuantizerTables::FromCells(const DeadZoneShape& sh
   const size_t cells = st.log_distortion.size();
   if (log_distortion.size() != cells || rate.size() != cells)
     return InvalidArgumentError("GG tables: " + std::to_string(log_distortion.size()) + " distortion and " +
-                                std::to_string(rate.size()) + " rate cells given, not " + std::to_string(cells) +
-                                " (" + std::to_string(st.num_shapes) + " shapes x " + std::to_string(st.num_steps) +
+                                std::to_string(rate.size()) + " rate cells given, not " + std::to_string(cells) + " (" +
+                                std::to_string(st.num_shapes) + " shapes x " + std::to_string(st.num_steps) +
                                 " steps)");
   for (size_t i = 0; i < cells; ++i)
     if (!std::isfinite(log_distortion[i]) || !std::isfinite(rate[i]))

@@ -60,10 +60,10 @@ double EstimateGgShape(double ratio);
 
 // Sums over one subband's coefficients, to fit its model.
 struct SubbandMoments {
-  int64_t count = 0;    // coefficients
-  double sum_abs = 0;   // Σ |x|
-  double sum_sq = 0;    // Σ x²
-  double max_abs = 0;   // max |x|
+  int64_t count = 0;   // coefficients
+  double sum_abs = 0;  // Σ |x|
+  double sum_sq = 0;   // Σ x²
+  double max_abs = 0;  // max |x|
   void Add(double x);
 };
 
@@ -120,7 +120,7 @@ class GgQuantizerTables {
   // InvalidArgument for a bad shape, a size other than shapes x steps, or a
   // non-finite cell.
   static StatusOr<GgQuantizerTables> FromCells(const DeadZoneShape& shape, std::span<const double> log_distortion,
-                                              std::span<const double> rate);
+                                               std::span<const double> rate);
   struct Cells {
     std::vector<double> log_distortion;  // ln D̃
     std::vector<double> rate;            // R̃ [bits per coefficient]

@@ -13,7 +13,7 @@
 namespace famc {
 
 struct DctOptions {
-  int qDCT = 8;  // bits of the DCT coefficient quantizer, [kMinDctBits, kMaxDctBits]
+  int qDCT = 8;                                     // bits of the DCT coefficient quantizer, [kMinDctBits, kMaxDctBits]
   Status Validate() const { return Status::Ok(); }  // no cross-field rule
 };
 

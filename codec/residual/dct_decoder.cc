@@ -10,10 +10,9 @@
 
 namespace famc {
 
-StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                        const std::string& name, const CsrAdjacency* spatial) {
-  if (rows < 1 || cols < 3 || cols % 3 != 0)
-    return InternalError(name + ": dct residual: bad block shape");
+StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows, int cols, const std::string& name,
+                                        const CsrAdjacency* spatial) {
+  if (rows < 1 || cols < 3 || cols % 3 != 0) return InternalError(name + ": dct residual: bad block shape");
   ByteReader r(bytes, name);
   uint8_t bits = 0;
   RETURN_IF_ERROR(r.GetU8(&bits));
@@ -36,9 +35,9 @@ StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows
     for (Eigen::Index t = 0; t < rows; ++t)
       for (Eigen::Index c = j; c < cols; c += 3) {
         if (std::abs(int64_t{q(t, c)}) > qu.max_level())
-          return CorruptStreamError(name + ": frequency " + std::to_string(t) + ", signal " +
-                                    std::to_string(c) + ": level " + std::to_string(q(t, c)) +
-                                    " beyond +-" + std::to_string(qu.max_level()));
+          return CorruptStreamError(name + ": frequency " + std::to_string(t) + ", signal " + std::to_string(c) +
+                                    ": level " + std::to_string(q(t, c)) + " beyond +-" +
+                                    std::to_string(qu.max_level()));
         out(t, c) = qu.DequantizeValue(q(t, c));
       }
   }

@@ -15,7 +15,7 @@ namespace famc {
 // Decodes an N x C block (C a multiple of 3; the caller has bounded N·C).
 // kCorruptStream prefixed with `name` for any malformed payload. `spatial`:
 // what the encoder was given.
-StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                        const std::string& name, const CsrAdjacency* spatial = nullptr);
+StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows, int cols, const std::string& name,
+                                        const CsrAdjacency* spatial = nullptr);
 
 }  // namespace famc

@@ -9,8 +9,7 @@
 
 namespace famc {
 
-StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits,
-                                             const CsrAdjacency* spatial) {
+StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
   if (bits < kMinDctBits || bits > kMaxDctBits)
     return InvalidArgumentError("dct residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinDctBits) + ", " + std::to_string(kMaxDctBits) + "]");

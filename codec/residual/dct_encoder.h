@@ -5,7 +5,6 @@
 #include "codec/mesh/adjacency.h"
 #include "codec/residual/dct_shared.h"
 #include "codec/signal/signal_block.h"
-#include "codec/signal/signal_block.h"
 
 namespace famc {
 

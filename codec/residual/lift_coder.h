@@ -13,7 +13,7 @@
 namespace famc {
 
 struct LiftOptions {
-  int qCoord = 8;  // bits per quantized residual, [kMinLiftBits, kMaxLiftBits]
+  int qCoord = 8;                                   // bits per quantized residual, [kMinLiftBits, kMaxLiftBits]
   Status Validate() const { return Status::Ok(); }  // no cross-field rule
 };
 

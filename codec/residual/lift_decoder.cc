@@ -9,10 +9,9 @@
 
 namespace famc {
 
-StatusOr<SignalBlock> DecodeLiftResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                         const std::string& name, const CsrAdjacency* spatial) {
-  if (rows < 1 || cols < 3 || cols % 3 != 0)
-    return InternalError(name + ": lift residual: bad block shape");
+StatusOr<SignalBlock> DecodeLiftResidual(std::span<const uint8_t> bytes, int rows, int cols, const std::string& name,
+                                         const CsrAdjacency* spatial) {
+  if (rows < 1 || cols < 3 || cols % 3 != 0) return InternalError(name + ": lift residual: bad block shape");
   if (spatial && 3 * spatial->size() != cols) return InternalError(name + ": lift residual: adjacency size");
   ByteReader r(bytes, name);
   uint8_t bits = 0;
@@ -43,9 +42,9 @@ StatusOr<SignalBlock> DecodeLiftResidual(std::span<const uint8_t> bytes, int row
       for (Eigen::Index c = j; c < cols; c += 3) {
         const int64_t level = int64_t{q(t, c)} + zero;
         if (level < 0 || level > qu.max_level())
-          return CorruptStreamError(name + ": frame row " + std::to_string(t) + ", signal " +
-                                    std::to_string(c) + ": level " + std::to_string(level) +
-                                    " outside [0, " + std::to_string(qu.max_level()) + "]");
+          return CorruptStreamError(name + ": frame row " + std::to_string(t) + ", signal " + std::to_string(c) +
+                                    ": level " + std::to_string(level) + " outside [0, " +
+                                    std::to_string(qu.max_level()) + "]");
         out(t, c) = qu.DequantizeValue(static_cast<int32_t>(level));
       }
   }

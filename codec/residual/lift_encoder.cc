@@ -9,8 +9,7 @@
 
 namespace famc {
 
-StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits,
-                                              const CsrAdjacency* spatial) {
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
   if (bits < kMinLiftBits || bits > kMaxLiftBits)
     return InvalidArgumentError("lift residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinLiftBits) + ", " + std::to_string(kMaxLiftBits) + "]");
@@ -34,8 +33,8 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
       for (Eigen::Index c = j; c < residual.cols(); c += 3) {
         const double x = residual(r, c);
         if (!std::isfinite(x))
-          return InvalidArgumentError("lift residual: value (" + std::to_string(r) + ", " +
-                                      std::to_string(c) + ") is not finite");
+          return InvalidArgumentError("lift residual: value (" + std::to_string(r) + ", " + std::to_string(c) +
+                                      ") is not finite");
         const int32_t level = quant.QuantizeValue(x);
         out.reconstruction(r, c) = quant.DequantizeValue(level);
         q(r, c) = level - zero;

@@ -60,8 +60,8 @@ class LiftOptResidualDecoder final : public ResidualDecoder {
 std::vector<ParamField<LiftOptOptions>> LiftOptCoderSpec::Params() {
   std::vector<ParamField<LiftOptOptions>> out;
   for (auto& f : RateTargetParams())
-    out.push_back(Rebase<LiftOptOptions, RateTargetOptions>(
-        std::move(f), [](LiftOptOptions& o) -> RateTargetOptions& { return o; }));
+    out.push_back(Rebase<LiftOptOptions, RateTargetOptions>(std::move(f),
+                                                            [](LiftOptOptions& o) -> RateTargetOptions& { return o; }));
   out.push_back(BoolParam<LiftOptOptions>("allocate", "1: model-based step per subband, 0: one common step (ablation)",
                                           &LiftOptOptions::allocate));
   return out;

@@ -43,8 +43,8 @@ StatusOr<SignalBlock> ReconstructLiftOpt(const IntSignalBlock& levels, const Lif
       for (Eigen::Index c = j; c < cols; c += 3) {
         if (in[c] != 0)
           return CorruptStreamError(name + ": lift-opt residual: subband " + std::to_string(s) +
-                                    " is skipped but row " + std::to_string(t) + ", signal " +
-                                    std::to_string(c) + " has level " + std::to_string(in[c]));
+                                    " is skipped but row " + std::to_string(t) + ", signal " + std::to_string(c) +
+                                    " has level " + std::to_string(in[c]));
         row[c] = 0.0;
       }
     }
@@ -53,15 +53,13 @@ StatusOr<SignalBlock> ReconstructLiftOpt(const IntSignalBlock& levels, const Lif
     if (!written[static_cast<size_t>(t)]) out.row(t).setZero();
   RETURN_IF_ERROR(InverseLiftingReal(out));
   // Huge steps with huge levels can overflow to infinity; never hand that on.
-  if (!out.allFinite())
-    return CorruptStreamError(name + ": lift-opt residual: reconstruction is not finite");
+  if (!out.allFinite()) return CorruptStreamError(name + ": lift-opt residual: reconstruction is not finite");
   return out;
 }
 
-StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                            const std::string& name, const CsrAdjacency* spatial) {
-  if (rows < 1 || cols < 3 || cols % 3 != 0)
-    return InternalError(name + ": lift-opt residual: bad block shape");
+StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols, const std::string& name,
+                                            const CsrAdjacency* spatial) {
+  if (rows < 1 || cols < 3 || cols % 3 != 0) return InternalError(name + ": lift-opt residual: bad block shape");
   const int num_subbands = LiftOptNumSubbands(rows);
   if (bytes.size() < LiftOptHeaderBytes(rows))
     return CorruptStreamError(name + ": lift-opt residual: " + std::to_string(bytes.size()) +
@@ -76,9 +74,8 @@ StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int 
     RETURN_IF_ERROR(r.GetF32LE(&f));
     const double step = f;
     if (!(step == 0 || (step >= kLiftOptMinStep && step <= kLiftOptMaxStep)))
-      return CorruptStreamError(name + ": byte " + std::to_string(at) + ": lift-opt subband " +
-                                std::to_string(s) + ": step " + std::to_string(step) +
-                                " is neither 0 (skipped) nor in [1e-30, 1e30]");
+      return CorruptStreamError(name + ": byte " + std::to_string(at) + ": lift-opt subband " + std::to_string(s) +
+                                ": step " + std::to_string(step) + " is neither 0 (skipped) nor in [1e-30, 1e30]");
     steps.push_back(step);
     if (step > 0) band_coded[static_cast<size_t>(s / 3)] = true;
   }

@@ -21,8 +21,8 @@ namespace famc {
 // subband, a bad coefficient payload (truncated, trailing bytes) or a
 // non-finite reconstruction. `spatial`: what the encoder was given
 // (LiftOptParams::spatial).
-StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols,
-                                            const std::string& name, const CsrAdjacency* spatial = nullptr);
+StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int rows, int cols, const std::string& name,
+                                            const CsrAdjacency* spatial = nullptr);
 
 // Steps 5 of lift_opt_shared.h, shared with the encoder so that its
 // reconstruction is the decoder's bit for bit: levels (coded.rows.size() x
@@ -31,7 +31,6 @@ StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int 
 // kCorruptStream prefixed with `name` for a non-zero level in a skipped
 // subband or a non-finite result.
 StatusOr<SignalBlock> ReconstructLiftOpt(const IntSignalBlock& levels, const LiftOptCodedRows& coded,
-                                         const std::vector<double>& steps, int rows, int cols,
-                                         const std::string& name);
+                                         const std::vector<double>& steps, int rows, int cols, const std::string& name);
 
 }  // namespace famc

@@ -63,7 +63,7 @@ struct LiftOptParams {
   // must be given the same. The rate-control probe is coded without it (its
   // vertices are not a mesh); the full/probe size ratio absorbs the gain.
   const CsrAdjacency* spatial = nullptr;
-  LiftOptRateHint hint;      // LiftOptReport::hint of a preview of the same residual, or none
+  LiftOptRateHint hint;  // LiftOptReport::hint of a preview of the same residual, or none
   // Preview: stop where the first full pass on a calibrated scale (else the
   // second full pass) would be coded and return, with empty bytes, the
   // reconstruction of the allocation it would code (the error the encode
@@ -77,18 +77,18 @@ struct LiftOptParams {
 
 // What the encoder did (for tests, benchmarks and reports).
 struct LiftOptReport {
-  int passes = 0;                  // full entropy-coding passes run, 1..kLiftOptMaxPasses (a preview: 0 or 1)
-  int probe_passes = 0;            // passes on the probe block (1/8 of the vertices)
-  int64_t minimum_bytes = 0;       // LiftOptMinimumBytes(N)
-  double model_bits = 0;           // model rate of the returned allocation [bits]
-  double lambda = 0;               // its multiplier (0 with allocate = false)
-  bool capped = false;             // the finest steps were reached (budget above near-lossless)
-  std::vector<double> steps;       // the transmitted steps, subband order (0 = skipped)
-  std::vector<double> shapes;      // estimated GG shape α per subband
-  std::vector<double> weights;     // w_i per subband (per-coefficient mean of the band)
-  double calibrated_scale = 0;     // full / probe size from the calibration rows (0: not calibrated)
-  LiftOptRateHint hint;            // where the search stands: resumes a preview (scale 0 when not measured)
-  bool complete = true;            // false: a preview stopped before a full pass (empty bytes)
+  int passes = 0;               // full entropy-coding passes run, 1..kLiftOptMaxPasses (a preview: 0 or 1)
+  int probe_passes = 0;         // passes on the probe block (1/8 of the vertices)
+  int64_t minimum_bytes = 0;    // LiftOptMinimumBytes(N)
+  double model_bits = 0;        // model rate of the returned allocation [bits]
+  double lambda = 0;            // its multiplier (0 with allocate = false)
+  bool capped = false;          // the finest steps were reached (budget above near-lossless)
+  std::vector<double> steps;    // the transmitted steps, subband order (0 = skipped)
+  std::vector<double> shapes;   // estimated GG shape α per subband
+  std::vector<double> weights;  // w_i per subband (per-coefficient mean of the band)
+  double calibrated_scale = 0;  // full / probe size from the calibration rows (0: not calibrated)
+  LiftOptRateHint hint;         // where the search stands: resumes a preview (scale 0 when not measured)
+  bool complete = true;         // false: a preview stopped before a full pass (empty bytes)
 };
 
 // The curves lift-opt's allocation reads: GgQuantizerTables::Build for

@@ -14,14 +14,14 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
   StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
                                       bool, bool) const override {
     const Partition& partition = *ctx.partition;
-    ASSIGN_OR_RETURN(PcaResidualEncoder encoder, PcaResidualEncoder::Create(candidate.residual,
-                                                                            partition.cluster_of_vertex,
-                                                                            partition.num_clusters));
+    ASSIGN_OR_RETURN(
+        PcaResidualEncoder encoder,
+        PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex, partition.num_clusters));
     if (budget_bytes < encoder.side_info_bytes())
-      return RateTargetedResult(BudgetShortfall{
-          budget_bytes, encoder.side_info_bytes(),
-          "pca residual: budget " + std::to_string(budget_bytes) + " bytes below the " +
-              std::to_string(encoder.side_info_bytes()) + " bytes its side information needs"});
+      return RateTargetedResult(BudgetShortfall{budget_bytes, encoder.side_info_bytes(),
+                                                "pca residual: budget " + std::to_string(budget_bytes) +
+                                                    " bytes below the " + std::to_string(encoder.side_info_bytes()) +
+                                                    " bytes its side information needs"});
     PcaParams params;
     params.budget_bytes = budget_bytes;
     ASSIGN_OR_RETURN(ResidualEncoding encoding, encoder.Encode(params));
@@ -44,9 +44,8 @@ class PcaResidualDecoder final : public ResidualDecoder {
 std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() {
   std::vector<ParamField<PcaOptions>> out;
   for (auto& f : RateTargetParams())
-    out.push_back(Rebase<PcaOptions, RateTargetOptions>(std::move(f), [](PcaOptions& o) -> RateTargetOptions& {
-      return o;
-    }));
+    out.push_back(
+        Rebase<PcaOptions, RateTargetOptions>(std::move(f), [](PcaOptions& o) -> RateTargetOptions& { return o; }));
   return out;
 }
 

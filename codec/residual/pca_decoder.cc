@@ -43,8 +43,8 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
                               std::to_string(kPcaFormatVersion));
   RETURN_IF_ERROR(r.GetU32LE(&length));
   if (length != r.remaining())
-    return CorruptStreamError(name + ": byte 1: pca residual announces " + std::to_string(length) +
-                              " coded bytes, " + std::to_string(r.remaining()) + " follow (truncated or padded)");
+    return CorruptStreamError(name + ": byte 1: pca residual announces " + std::to_string(length) + " coded bytes, " +
+                              std::to_string(r.remaining()) + " follow (truncated or padded)");
   // Counts, steps and splits are checked as they arrive, before anything is
   // allocated from them: a hostile count is bounded by min(3V_k, N).
   ArithmeticDecoder dec(bytes.subspan(kPcaHeaderBytes), name);

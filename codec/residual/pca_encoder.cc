@@ -122,7 +122,7 @@ class StepTable {
 
 struct Cluster {
   std::vector<int> columns;
-  Eigen::MatrixXd x;             // N x D_k, the cluster's residuals
+  Eigen::MatrixXd x;  // N x D_k, the cluster's residuals
   PcaDecomposition pca;
   Eigen::MatrixXd coefficients;  // N x rank, column i = s_i T_i
   std::vector<StepTable> eigen_tables, coef_tables;
@@ -138,8 +138,8 @@ struct ClusterChoice {
 };
 
 // Best grid index within the window around `center` for J = w·D + λ·R.
-int BestStep(StepTable& table, int center, double weight, double lambda, std::vector<int32_t>& scratch,
-             double* cost, const RdPoint** point) {
+int BestStep(StepTable& table, int center, double weight, double lambda, std::vector<int32_t>& scratch, double* cost,
+             const RdPoint** point) {
   int best = table.Clamp(center);
   *cost = std::numeric_limits<double>::infinity();
   for (int g = table.Clamp(center - kStepWindow); g <= table.Clamp(center + kStepWindow); ++g) {
@@ -298,7 +298,8 @@ std::vector<uint8_t> CodePass(const std::vector<Cluster>& clusters, const std::v
   const int k_count = static_cast<int>(clusters.size());
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < k_count; ++k)
-    (*codes)[static_cast<size_t>(k)] = QuantizeCluster(clusters[static_cast<size_t>(k)], choices[static_cast<size_t>(k)]);
+    (*codes)[static_cast<size_t>(k)] =
+        QuantizeCluster(clusters[static_cast<size_t>(k)], choices[static_cast<size_t>(k)]);
   return WritePayload(*codes);
 }
 
@@ -349,7 +350,8 @@ std::vector<ClusterChoice> SearchLambda(std::vector<Cluster>& clusters, double t
 }  // namespace
 
 Status PcaParams::Validate() const {
-  if (budget_bytes <= 0) return InvalidArgumentError("pca: budget_bytes " + std::to_string(budget_bytes) + " must be > 0");
+  if (budget_bytes <= 0)
+    return InvalidArgumentError("pca: budget_bytes " + std::to_string(budget_bytes) + " must be > 0");
   if (!(tolerance > 0 && tolerance <= 0.5))
     return InvalidArgumentError("pca: tolerance " + std::to_string(tolerance) + " outside (0, 0.5]");
   if (max_coding_passes < 1 || max_coding_passes > 16)
@@ -373,8 +375,9 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
   if (residual.rows() < 1 || residual.cols() > std::numeric_limits<int>::max())
     return InvalidArgumentError("pca residual: block must be N x 3V with N >= 1");
   if (!residual.allFinite()) return InvalidArgumentError("pca residual: the residual has non-finite values");
-  ASSIGN_OR_RETURN(std::vector<std::vector<int>> columns,
-                   PcaClusterColumns(cluster_of_vertex, num_clusters, static_cast<int>(residual.cols()), "pca residual"));
+  ASSIGN_OR_RETURN(
+      std::vector<std::vector<int>> columns,
+      PcaClusterColumns(cluster_of_vertex, num_clusters, static_cast<int>(residual.cols()), "pca residual"));
   auto state = std::make_unique<State>();
   const Eigen::Index n = residual.rows();
   state->rows = n;

@@ -27,7 +27,6 @@
 #include <vector>
 
 #include "codec/core/status.h"
-#include "codec/signal/signal_block.h"
 #include "codec/residual/pca_shared.h"
 #include "codec/signal/signal_block.h"
 

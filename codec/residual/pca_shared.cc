@@ -18,9 +18,10 @@ DeadZoneQuantizer PcaQuantizer(int index) {
   return *DeadZoneQuantizer::Create(p);
 }
 
-StatusOr<std::vector<std::vector<int>>> PcaClusterColumns(std::span<const int32_t> cluster_of_vertex,
-                                                          int num_clusters, int cols, const std::string& name) {
-  if (num_clusters < 1) return InvalidArgumentError(name + ": " + std::to_string(num_clusters) + " clusters, need >= 1");
+StatusOr<std::vector<std::vector<int>>> PcaClusterColumns(std::span<const int32_t> cluster_of_vertex, int num_clusters,
+                                                          int cols, const std::string& name) {
+  if (num_clusters < 1)
+    return InvalidArgumentError(name + ": " + std::to_string(num_clusters) + " clusters, need >= 1");
   if (cols < 3 || cols % 3 != 0 || static_cast<size_t>(cols / 3) != cluster_of_vertex.size())
     return InvalidArgumentError(name + ": partition has " + std::to_string(cluster_of_vertex.size()) +
                                 " vertices, the block " + std::to_string(cols) + " columns");
@@ -94,9 +95,10 @@ ValueContexts& PcaLevelContext(PcaContexts& ctx, int kind, int component, int ri
   if (j >= 1) m += static_cast<uint64_t>(std::abs(int64_t{levels[j - 1]}));
   if (j >= 2) m += static_cast<uint64_t>(std::abs(int64_t{levels[j - 2]}));
   const int nbr = std::min(PcaContexts::kNeighbourhoods - 1, static_cast<int>(std::bit_width(m >> rice_bits)));
-  const int cls = std::min(PcaContexts::kComponentClasses - 1,
-                           static_cast<int>(std::bit_width(static_cast<unsigned>(component))));
-  return ctx.levels[static_cast<size_t>((kind * PcaContexts::kComponentClasses + cls) * PcaContexts::kNeighbourhoods + nbr)];
+  const int cls =
+      std::min(PcaContexts::kComponentClasses - 1, static_cast<int>(std::bit_width(static_cast<unsigned>(component))));
+  return ctx
+      .levels[static_cast<size_t>((kind * PcaContexts::kComponentClasses + cls) * PcaContexts::kNeighbourhoods + nbr)];
 }
 
 }  // namespace famc

@@ -85,8 +85,8 @@ struct PcaClusterCode {
 // Columns of each cluster (ascending 3v + j), from cluster_of_vertex (V
 // entries in [0, num_clusters), every cluster non-empty; V = cols / 3).
 // InvalidArgument naming the vertex or the empty cluster, prefixed `name`.
-StatusOr<std::vector<std::vector<int>>> PcaClusterColumns(std::span<const int32_t> cluster_of_vertex,
-                                                          int num_clusters, int cols, const std::string& name);
+StatusOr<std::vector<std::vector<int>>> PcaClusterColumns(std::span<const int32_t> cluster_of_vertex, int num_clusters,
+                                                          int cols, const std::string& name);
 
 // Writes X̂_k into the columns `columns` of every row of *out (rows x cols,
 // the caller sized it): out(t, columns[c]) = Σ_i ĉ_i(t)·ê_i(c), summed in
@@ -106,11 +106,10 @@ struct PcaContexts {
   static constexpr int kComponentClasses = 6;
   // Neighbourhood classes of the two previous levels' magnitude.
   static constexpr int kNeighbourhoods = 4;
-  ValueContexts count;   // r_k
-  ValueContexts step;    // step-index differences
-  ValueContexts rice;    // Rice splits
-  std::vector<ValueContexts> levels =
-      std::vector<ValueContexts>(2 * kComponentClasses * kNeighbourhoods);
+  ValueContexts count;  // r_k
+  ValueContexts step;   // step-index differences
+  ValueContexts rice;   // Rice splits
+  std::vector<ValueContexts> levels = std::vector<ValueContexts>(2 * kComponentClasses * kNeighbourhoods);
 };
 // Binarization of the side information (counts, step differences, splits).
 UegConfig PcaSideConfig();

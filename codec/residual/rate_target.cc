@@ -9,9 +9,8 @@ namespace famc {
 
 Status RateTargetOptions::Validate() const {
   if (target_kbps > 0 && target_bpvf > 0)
-    return InvalidArgumentError("famc options: target_kbps = " + std::to_string(target_kbps) +
-                                " and target_bpvf = " + std::to_string(target_bpvf) +
-                                " are both set; give one rate target");
+    return InvalidArgumentError("famc options: target_kbps = " + std::to_string(target_kbps) + " and target_bpvf = " +
+                                std::to_string(target_bpvf) + " are both set; give one rate target");
   return Status::Ok();
 }
 
@@ -52,7 +51,7 @@ std::pair<double, double> RangeAndError(const SignalBlock& residual, const Signa
 }
 
 std::variant<int64_t, BudgetShortfall> RateTargetedResidualEncoder::Budget(const ResidualContext& ctx,
-                                                                         const MotionCandidate& candidate) const {
+                                                                           const MotionCandidate& candidate) const {
   const int v_count = ctx.num_vertices, f_count = ctx.num_frames;
   const double target = TargetBytes(target_, v_count, f_count);
   const double side = static_cast<double>(candidate.side_bytes);

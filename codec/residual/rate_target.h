@@ -80,8 +80,7 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
  public:
   RateTargetedResidualEncoder(std::string coder_name, RateTargetOptions target)
       : coder_name_(std::move(coder_name)), target_(target) {}
-  StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option,
-                                  MotionCandidates& motion) const final;
+  StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option, MotionCandidates& motion) const final;
 
  protected:
   // Codes candidate.residual ((F-1) x 3V, F >= 2) in at most about

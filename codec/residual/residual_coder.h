@@ -40,11 +40,11 @@ struct PartialDecode {
 // What both sides know when the residual is coded. The residual block is
 // (F-1) x 3V (frames 1..F-1, famc_shared.h); F = 1 has no residual.
 struct ResidualContext {
-  int num_vertices = 0;                          // V
-  int num_frames = 0;                            // F
-  const TriangleMatrix* triangles = nullptr;     // T x 3, always given
+  int num_vertices = 0;                            // V
+  int num_frames = 0;                              // F
+  const TriangleMatrix* triangles = nullptr;       // T x 3, always given
   const CsrAdjacency* vertex_adjacency = nullptr;  // of the triangles, always given
-  const Partition* partition = nullptr;          // the motion partition; nullptr without a motion model
+  const Partition* partition = nullptr;            // the motion partition; nullptr without a motion model
 };
 
 // The explicit "the rate target cannot pay for this": a rate-targeted coder
@@ -127,8 +127,7 @@ class ResidualDecoder {
 // user's qAT or at the coder's matched one, then one coding of the residual.
 class QuantizedResidualEncoder : public ResidualEncoder {
  public:
-  StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option,
-                                  MotionCandidates& motion) const final;
+  StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option, MotionCandidates& motion) const final;
 
  protected:
   // The qAT matched to the residual quantization (famc_shared.h: the affine

@@ -1,9 +1,10 @@
 #include "codec/segmentation/affine_fit.h"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <Eigen/Cholesky>
 
 namespace famc {
 
@@ -33,23 +34,21 @@ Affine3x4 SolveAffine(const Eigen::Matrix4d& gram, const Affine3x4& moment, doub
   return llt.solve(moment.transpose()).transpose();
 }
 
-StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation,
-                                                      const std::vector<int32_t>& labels,
+StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation, const std::vector<int32_t>& labels,
                                                       int num_clusters, double lambda) {
   const int num_frames = animation.num_frames();
   const int num_vertices = animation.num_vertices();
   if (static_cast<int>(labels.size()) != num_vertices) {
-    return InvalidArgumentError("affine fit: " + std::to_string(labels.size()) +
-                                " labels for " + std::to_string(num_vertices) + " vertices");
+    return InvalidArgumentError("affine fit: " + std::to_string(labels.size()) + " labels for " +
+                                std::to_string(num_vertices) + " vertices");
   }
   if (num_clusters < 1 || num_frames < 1 || !(lambda > 0.0)) {
     return InvalidArgumentError("affine fit: needs clusters >= 1, frames >= 1, lambda > 0");
   }
   for (int v = 0; v < num_vertices; ++v) {
     if (labels[v] < 0 || labels[v] >= num_clusters) {
-      return InvalidArgumentError("affine fit: vertex " + std::to_string(v) + ": cluster " +
-                                  std::to_string(labels[v]) + " out of range [0, " +
-                                  std::to_string(num_clusters) + ")");
+      return InvalidArgumentError("affine fit: vertex " + std::to_string(v) + ": cluster " + std::to_string(labels[v]) +
+                                  " out of range [0, " + std::to_string(num_clusters) + ")");
     }
   }
   // Per-frame barycenters: centring keeps sum |x|^2 - tr(...) well conditioned.
@@ -75,8 +74,8 @@ StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation
   for (int t = 0; t < num_frames; ++t) {
     const auto frame = animation.frame(t);
     for (int v = 0; v < num_vertices; ++v) {
-      const double h[4] = {frame0(v, 0) - centre[0].x(), frame0(v, 1) - centre[0].y(),
-                           frame0(v, 2) - centre[0].z(), 1.0};
+      const double h[4] = {frame0(v, 0) - centre[0].x(), frame0(v, 1) - centre[0].y(), frame0(v, 2) - centre[0].z(),
+                           1.0};
       double* m = moment.data() + (static_cast<size_t>(labels[v]) * num_frames + t) * 12;
       for (int r = 0; r < 3; ++r) {
         const double x = frame(v, r) - centre[t][r];

@@ -21,9 +21,10 @@
 // the regularised errors of clusters add up and merge costs compare fairly.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
@@ -60,8 +61,7 @@ Affine3x4 SolveAffine(const Eigen::Matrix4d& gram, const Affine3x4& moment, doub
 // without vertices gets the identity. Accumulation is parallel over frames,
 // each (cluster, frame) summed over vertices in vertex order: deterministic.
 // Fails on a size mismatch or a label out of range (naming the vertex).
-StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation,
-                                                      const std::vector<int32_t>& labels,
+StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation, const std::vector<int32_t>& labels,
                                                       int num_clusters, double lambda);
 
 }  // namespace famc

@@ -1,6 +1,5 @@
 #include "codec/segmentation/motion_segmentation.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -10,6 +9,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Cholesky>
 
 #include "codec/segmentation/affine_fit.h"
 
@@ -26,31 +27,28 @@ Status SegmentationOptions::Validate() const {
   }
   RETURN_IF_ERROR(AffineFitOptions{ridge}.Validate().WithPrefix("segmentation"));
   if (refine_iterations < 0 || refine_iterations > 100) {
-    return InvalidArgumentError("segmentation: refine_iterations " +
-                                std::to_string(refine_iterations) + " must be in [0, 100]");
+    return InvalidArgumentError("segmentation: refine_iterations " + std::to_string(refine_iterations) +
+                                " must be in [0, 100]");
   }
   if (cross_component_candidates < 1 || cross_component_candidates > 64) {
     return InvalidArgumentError("segmentation: cross_component_candidates " +
                                 std::to_string(cross_component_candidates) + " must be in [1, 64]");
   }
   if (!(overshoot >= 1.0 && overshoot <= 8.0)) {
-    return InvalidArgumentError("segmentation: overshoot " + std::to_string(overshoot) +
-                                " must be in [1, 8]");
+    return InvalidArgumentError("segmentation: overshoot " + std::to_string(overshoot) + " must be in [1, 8]");
   }
   return Status::Ok();
 }
 
 // Measured on the real residuals (no ridge term), so it is the error a coder
 // would actually see from hard-assigned affine prediction.
-StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& partition,
-                                  double ridge) {
+StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& partition, double ridge) {
   RETURN_IF_ERROR(partition.Validate("fit rmse"));
   const AffineFitOptions fit{ridge};
   RETURN_IF_ERROR(fit.Validate());
   const double diag0 = animation.Diagonal0();
-  ASSIGN_OR_RETURN(auto transforms,
-                   FitClusterTransforms(animation, partition.cluster_of_vertex,
-                                        partition.num_clusters, RidgeLambda(fit, diag0)));
+  ASSIGN_OR_RETURN(auto transforms, FitClusterTransforms(animation, partition.cluster_of_vertex, partition.num_clusters,
+                                                         RidgeLambda(fit, diag0)));
   const int num_frames = animation.num_frames();
   const int num_vertices = animation.num_vertices();
   std::vector<double> per_frame(static_cast<size_t>(num_frames), 0.0);
@@ -58,8 +56,7 @@ StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& p
   for (int t = 0; t < num_frames; ++t) {
     double sum = 0.0;
     for (int v = 0; v < num_vertices; ++v) {
-      const Affine3x4& a =
-          transforms[static_cast<size_t>(partition.cluster_of_vertex[v]) * num_frames + t];
+      const Affine3x4& a = transforms[static_cast<size_t>(partition.cluster_of_vertex[v]) * num_frames + t];
       const Eigen::Vector3d p = a.leftCols<3>() * animation.vertex(0, v) + a.col(3);
       sum += (p - animation.vertex(t, v)).squaredNorm();
     }
@@ -77,8 +74,8 @@ namespace {
 struct Trajectories {
   int num_vertices = 0;
   int num_frames = 0;
-  std::vector<double> x;   // V x F x 3
-  std::vector<double> h;   // V x 4: centred frame-0 position, 1
+  std::vector<double> x;  // V x F x 3
+  std::vector<double> h;  // V x 4: centred frame-0 position, 1
   const double* of(int v) const { return x.data() + static_cast<size_t>(v) * num_frames * 3; }
   const double* hom(int v) const { return h.data() + static_cast<size_t>(v) * 4; }
 };
@@ -112,15 +109,15 @@ Trajectories CentredTrajectories(const Animation& animation) {
 // clusters of F x 12 doubles each, Chicken would need 116 MB up front.
 struct Cluster {
   int32_t count = 1;
-  int32_t vertex = -1;          // the vertex while count == 1
+  int32_t vertex = -1;  // the vertex while count == 1
   uint32_t version = 0;
   bool alive = true;
-  double sum_sq = 0.0;          // sum over members and frames of |x|^2
-  double error = 0.0;           // regularised fit error E
+  double sum_sq = 0.0;                          // sum over members and frames of |x|^2
+  double error = 0.0;                           // regularised fit error E
   Eigen::Matrix4d s = Eigen::Matrix4d::Zero();  // sum h h^T
   Eigen::Matrix4d g = Eigen::Matrix4d::Zero();  // sum_t M_t^T M_t
-  std::vector<double> m;        // F x 12 (3x4 row-major); empty while count == 1
-  std::vector<int32_t> neighbours;  // sorted candidate clusters
+  std::vector<double> m;                        // F x 12 (3x4 row-major); empty while count == 1
+  std::vector<int32_t> neighbours;              // sorted candidate clusters
 };
 
 struct Candidate {
@@ -143,8 +140,7 @@ class Merger {
  public:
   // Clusters from labels in [0, num_clusters) (every cluster non-empty); a
   // single-vertex cluster keeps the rank-1 shortcut (no stored moments).
-  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels,
-         int num_clusters)
+  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels, int num_clusters)
       : tr_(tr), lambda_(lambda) {
     const int nv = tr.num_vertices, nf = tr.num_frames;
     clusters_.resize(static_cast<size_t>(num_clusters));
@@ -168,8 +164,7 @@ class Merger {
       if (c.count == 1) {
         c.g = c.s * c.sum_sq;
       } else {
-        const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> m(
-            c.m.data(), 3 * nf, 4);
+        const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> m(c.m.data(), 3 * nf, 4);
         c.g = m.transpose() * m;
       }
       c.error = FitError(c.s, c.g, c.sum_sq);
@@ -189,8 +184,7 @@ class Merger {
     }
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-    pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
-                               [](const auto& p) { return p.first == p.second; }),
+    pairs.erase(std::remove_if(pairs.begin(), pairs.end(), [](const auto& p) { return p.first == p.second; }),
                 pairs.end());
     for (const auto& [a, b] : pairs) {
       clusters_[a].neighbours.push_back(b);
@@ -289,10 +283,9 @@ class Merger {
 
     // Neighbour lists: a takes b's; every neighbour of b now points at a.
     std::vector<int32_t> merged_nb;
-    std::set_union(ca.neighbours.begin(), ca.neighbours.end(), cb.neighbours.begin(),
-                   cb.neighbours.end(), std::back_inserter(merged_nb));
-    merged_nb.erase(std::remove_if(merged_nb.begin(), merged_nb.end(),
-                                   [&](int32_t c) { return c == a || c == b; }),
+    std::set_union(ca.neighbours.begin(), ca.neighbours.end(), cb.neighbours.begin(), cb.neighbours.end(),
+                   std::back_inserter(merged_nb));
+    merged_nb.erase(std::remove_if(merged_nb.begin(), merged_nb.end(), [&](int32_t c) { return c == a || c == b; }),
                     merged_nb.end());
     for (int32_t c : cb.neighbours) {
       if (c == a) continue;
@@ -426,13 +419,12 @@ class Merger {
 
 // One refinement pass (see the header, step 5). Returns the number of moves.
 // allow_empty: clusters every vertex leaves disappear (ids then compacted).
-StatusOr<int> RefinePass(const Animation& animation, const CsrAdjacency& adj, double lambda,
-                         bool allow_empty, Partition* partition) {
+StatusOr<int> RefinePass(const Animation& animation, const CsrAdjacency& adj, double lambda, bool allow_empty,
+                         Partition* partition) {
   const int nf = animation.num_frames();
   const int nv = animation.num_vertices();
   const int kc = partition->num_clusters;
-  ASSIGN_OR_RETURN(auto transforms,
-                   FitClusterTransforms(animation, partition->cluster_of_vertex, kc, lambda));
+  ASSIGN_OR_RETURN(auto transforms, FitClusterTransforms(animation, partition->cluster_of_vertex, kc, lambda));
   const std::vector<int32_t>& label = partition->cluster_of_vertex;
   std::vector<int32_t> proposal(label);
 #pragma omp parallel for schedule(dynamic, 64)
@@ -531,8 +523,7 @@ std::vector<int32_t> Components(const CsrAdjacency& adj, int* count) {
 // Linking every vertex (not just one pair per component) lets each part of a
 // component merge with whatever piece it actually moves with.
 // (brute force, O(V^2) but only when there are several components).
-std::vector<std::pair<int32_t, int32_t>> ProximityLinks(const Trajectories& tr,
-                                                        const std::vector<int32_t>& comp) {
+std::vector<std::pair<int32_t, int32_t>> ProximityLinks(const Trajectories& tr, const std::vector<int32_t>& comp) {
   const int nv = tr.num_vertices;
   std::vector<int32_t> nearest(static_cast<size_t>(nv), -1);
 #pragma omp parallel for schedule(dynamic, 32)
@@ -542,8 +533,8 @@ std::vector<std::pair<int32_t, int32_t>> ProximityLinks(const Trajectories& tr,
     for (int u = 0; u < nv; ++u) {
       if (comp[u] == comp[v]) continue;
       const double* hu = tr.hom(u);
-      const double d = (hv[0] - hu[0]) * (hv[0] - hu[0]) + (hv[1] - hu[1]) * (hv[1] - hu[1]) +
-                       (hv[2] - hu[2]) * (hv[2] - hu[2]);
+      const double d =
+          (hv[0] - hu[0]) * (hv[0] - hu[0]) + (hv[1] - hu[1]) * (hv[1] - hu[1]) + (hv[2] - hu[2]) * (hv[2] - hu[2]);
       if (d < best) {
         best = d;
         nearest[v] = u;
@@ -558,8 +549,8 @@ std::vector<std::pair<int32_t, int32_t>> ProximityLinks(const Trajectories& tr,
 }
 
 struct MergeGoal {
-  int target = 0;           // clusters to stop at (0: threshold)
-  double limit = 0.0;       // threshold on the total regularised error
+  int target = 0;      // clusters to stop at (0: threshold)
+  double limit = 0.0;  // threshold on the total regularised error
   bool nearest_fallback = false;
   int nearest_candidates = 4;
 };
@@ -579,8 +570,8 @@ void RunMerges(const MergeGoal& goal, Merger* merger) {
 }
 
 // Candidate pairs between the clusters of `labels` from vertex-level pairs.
-std::vector<std::pair<int32_t, int32_t>> ClusterPairs(
-    const std::vector<std::pair<int32_t, int32_t>>& vertex_pairs, const std::vector<int32_t>& labels) {
+std::vector<std::pair<int32_t, int32_t>> ClusterPairs(const std::vector<std::pair<int32_t, int32_t>>& vertex_pairs,
+                                                      const std::vector<int32_t>& labels) {
   std::vector<std::pair<int32_t, int32_t>> out;
   out.reserve(vertex_pairs.size());
   for (const auto& [u, v] : vertex_pairs) {
@@ -598,9 +589,8 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
   const int nf = animation.num_frames();
   if (nv <= 0 || nf <= 0) return InvalidArgumentError("segmentation: empty animation");
   if (vertex_adjacency.size() != nv) {
-    return InvalidArgumentError("segmentation: adjacency of " +
-                                std::to_string(vertex_adjacency.size()) + " vertices for " +
-                                std::to_string(nv));
+    return InvalidArgumentError("segmentation: adjacency of " + std::to_string(vertex_adjacency.size()) +
+                                " vertices for " + std::to_string(nv));
   }
   const bool by_count = options.target_clusters > 0;
   if (!by_count && !options.link_components && vertex_adjacency.neighbours.empty() && nv > 1) {
@@ -644,8 +634,7 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
     merger.Seed(graph);
     MergeGoal first = goal;
     if (by_count && options.refine_iterations > 0) {
-      first.target = static_cast<int>(std::min<double>(
-          nv, std::ceil(options.overshoot * options.target_clusters)));
+      first.target = static_cast<int>(std::min<double>(nv, std::ceil(options.overshoot * options.target_clusters)));
     } else if (by_count) {
       first.target = options.target_clusters;
     }

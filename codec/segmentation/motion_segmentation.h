@@ -93,7 +93,6 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
 
 // The global affine-fit RMSE of a partition, relative to diag0 (the quantity
 // global_rmse bounds), with the same ridge. For tests and reports.
-StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& partition,
-                                  double ridge = 1e-6);
+StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& partition, double ridge = 1e-6);
 
 }  // namespace famc

@@ -20,7 +20,6 @@ namespace {
 // UEG order suited to big values.
 constexpr int kNeighbourhoods = 8;
 
-
 // Significance and sign contexts (coefficient_coding.h). Significance of
 // (r, c): per (band, coordinate), the non-zero counts of (r-1, c) with the
 // parent row (0..2), of the vertex's other coordinates coded before (0..2),
@@ -51,11 +50,11 @@ uint64_t Magnitude(int32_t x) { return static_cast<uint64_t>(std::abs(int64_t{x}
 // earlier neighbours (all coded before any coordinate of v), at row r-1 all
 // of them (row r-1 is complete). One walk serves the three coordinates.
 struct MeshNeighbourhood {
-  int degree = 0;              // earlier neighbours
-  uint64_t mean_abs[3] = {};   // their rounded mean |level| (degree > 0)
-  int now[3] = {};             // how many are non-zero
-  int64_t sum[3] = {};         // their sum
-  int before[3] = {};          // non-zero among all neighbours at row r-1
+  int degree = 0;             // earlier neighbours
+  uint64_t mean_abs[3] = {};  // their rounded mean |level| (degree > 0)
+  int now[3] = {};            // how many are non-zero
+  int64_t sum[3] = {};        // their sum
+  int before[3] = {};         // non-zero among all neighbours at row r-1
 };
 
 template <bool kBins>
@@ -223,8 +222,8 @@ IntSignalBlock ApplySpatialPrediction(const IntSignalBlock& block, const Coeffic
 
 // Chooses the weight of every (band, coordinate) and returns the block of
 // differences, with the weights.
-IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBands& bands,
-                                const CsrAdjacency& earlier, std::vector<uint8_t>* weights) {
+IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBands& bands, const CsrAdjacency& earlier,
+                                std::vector<uint8_t>* weights) {
   const int groups = bands.num_bands * 3;
   // cost[g][k]: Σ bit_width(|difference|); overflow[g][k]: a difference leaves int32.
   std::vector<uint64_t> cost(static_cast<size_t>(groups) * (kMaxWeight + 1), 0);
@@ -244,7 +243,9 @@ IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBa
     const size_t base = static_cast<size_t>(g) * (kMaxWeight + 1);
     int best = 0;
     for (int k = 1; k <= kMaxWeight; ++k)
-      if (!overflow[base + static_cast<size_t>(k)] && cost[base + static_cast<size_t>(k)] < cost[base + static_cast<size_t>(best)]) best = k;
+      if (!overflow[base + static_cast<size_t>(k)] &&
+          cost[base + static_cast<size_t>(k)] < cost[base + static_cast<size_t>(best)])
+        best = k;
     (*weights)[static_cast<size_t>(g)] = static_cast<uint8_t>(best);
   }
   return ApplySpatialPrediction(block, bands, earlier, *weights);
@@ -351,7 +352,8 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
   std::vector<uint8_t> out;
   std::vector<UegConfig> configs;
   for (int i = 0; i < classes; ++i) {
-    const double mean = count[static_cast<size_t>(i)] > 0 ? sum[static_cast<size_t>(i)] / count[static_cast<size_t>(i)] : 0.0;
+    const double mean =
+        count[static_cast<size_t>(i)] > 0 ? sum[static_cast<size_t>(i)] / count[static_cast<size_t>(i)] : 0.0;
     const int k = RiceSplitForMean(mean, kMaxCoefficientOrder);
     out.push_back(static_cast<uint8_t>(k));
     configs.push_back(RiceLevelConfig(k));
@@ -394,17 +396,19 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   std::vector<uint8_t> trial = weights;
   for (int b = bands.num_bands - 1; b >= 1; --b) {
     for (int j = 0; j < 3; ++j) trial[static_cast<size_t>(b * 3 + j)] = 0;
-    std::vector<uint8_t> bytes = EncodePredicted(ApplySpatialPrediction(input, bands, earlier, trial), bands, trial, &earlier, spatial);
+    std::vector<uint8_t> bytes =
+        EncodePredicted(ApplySpatialPrediction(input, bands, earlier, trial), bands, trial, &earlier, spatial);
     if (bytes.size() >= best.size()) break;
     best = std::move(bytes);
   }
-  std::vector<uint8_t> plain = EncodePredicted(input, bands, std::vector<uint8_t>(weights.size(), 0), &earlier, spatial);
+  std::vector<uint8_t> plain =
+      EncodePredicted(input, bands, std::vector<uint8_t>(weights.size(), 0), &earlier, spatial);
   if (plain.size() < best.size()) best = std::move(plain);
   return best;
 }
 
-Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
-                          const std::string& name, IntSignalBlock* out, const CsrAdjacency* spatial) {
+Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands, const std::string& name,
+                          IntSignalBlock* out, const CsrAdjacency* spatial) {
   const int classes = bands.num_bands * 3 * kNeighbourhoods;
   const size_t weight_bytes = spatial ? static_cast<size_t>(bands.num_bands) * 3 : 0;
   if (bytes.size() < weight_bytes + static_cast<size_t>(classes) + 4)
@@ -423,8 +427,7 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
   RETURN_IF_ERROR(reader.GetU32LE(&coded_size));
   if (coded_size != reader.remaining())
     return CorruptStreamError(name + ": coefficient payload announces " + std::to_string(coded_size) +
-                              " coded bytes, " + std::to_string(reader.remaining()) +
-                              " follow (truncated or padded)");
+                              " coded bytes, " + std::to_string(reader.remaining()) + " follow (truncated or padded)");
   RETURN_IF_ERROR(reader.GetSpan(reader.remaining(), &coded));
   if (static_cast<size_t>(out->rows()) != bands.band_of_row.size())
     return InternalError(name + ": coefficient block has the wrong number of rows");

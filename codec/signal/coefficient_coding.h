@@ -107,8 +107,7 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const Coeff
 // payload, a Rice split above kMaxCoefficientOrder or a bad arithmetic stream
 // (truncated, trailing bytes, impossible value).
 // `spatial` must be what the encoder was given (nullptr or the same adjacency).
-Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands,
-                          const std::string& name, IntSignalBlock* out,
-                          const CsrAdjacency* spatial = nullptr);
+Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands, const std::string& name,
+                          IntSignalBlock* out, const CsrAdjacency* spatial = nullptr);
 
 }  // namespace famc

@@ -20,9 +20,7 @@ struct Cpx {
 };
 inline Cpx Add(Cpx a, Cpx b) { return {a.re + b.re, a.im + b.im}; }
 inline Cpx Sub(Cpx a, Cpx b) { return {a.re - b.re, a.im - b.im}; }
-inline Cpx Mul(Cpx a, Cpx b) {
-  return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re};
-}
+inline Cpx Mul(Cpx a, Cpx b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
 inline Cpx Scale(Cpx a, double s) { return {a.re * s, a.im * s}; }
 // a * (-i)
 inline Cpx MulMinusI(Cpx a) { return {a.im, -a.re}; }
@@ -60,10 +58,19 @@ class StockhamFft {
   explicit StockhamFft(int n) : n_(n) {
     std::vector<int> radices;
     int rest = n;
-    while (rest % 4 == 0) { radices.push_back(4); rest /= 4; }
-    while (rest % 2 == 0) { radices.push_back(2); rest /= 2; }
+    while (rest % 4 == 0) {
+      radices.push_back(4);
+      rest /= 4;
+    }
+    while (rest % 2 == 0) {
+      radices.push_back(2);
+      rest /= 2;
+    }
     for (int p = 3; p <= kMaxDirectPrime; p += 2) {
-      while (rest % p == 0) { radices.push_back(p); rest /= p; }
+      while (rest % p == 0) {
+        radices.push_back(p);
+        rest /= p;
+      }
     }
     int n_cur = n;
     for (int p : radices) {
@@ -73,8 +80,7 @@ class StockhamFft {
       pass.twiddle.resize(static_cast<size_t>(pass.m) * p);
       for (int j = 0; j < pass.m; ++j) {
         for (int t = 0; t < p; ++t) {
-          pass.twiddle[static_cast<size_t>(j) * p + t] =
-              Root(static_cast<int64_t>(j) * t, n_cur);
+          pass.twiddle[static_cast<size_t>(j) * p + t] = Root(static_cast<int64_t>(j) * t, n_cur);
         }
       }
       if (p > 5) {
@@ -101,11 +107,21 @@ class StockhamFft {
     size_t s = static_cast<size_t>(batch);
     for (const FftPass& pass : passes_) {
       switch (pass.radix) {
-        case 2: Pass2(pass, s, x, y); break;
-        case 3: Pass3(pass, s, x, y); break;
-        case 4: Pass4(pass, s, x, y); break;
-        case 5: Pass5(pass, s, x, y); break;
-        default: PassGeneric(pass, s, x, y); break;
+        case 2:
+          Pass2(pass, s, x, y);
+          break;
+        case 3:
+          Pass3(pass, s, x, y);
+          break;
+        case 4:
+          Pass4(pass, s, x, y);
+          break;
+        case 5:
+          Pass5(pass, s, x, y);
+          break;
+        default:
+          PassGeneric(pass, s, x, y);
+          break;
       }
       std::swap(x, y);
       s *= static_cast<size_t>(pass.radix);
@@ -160,8 +176,7 @@ class StockhamFft {
   static void Pass4(const FftPass& p, size_t s, const Cpx* x, Cpx* y) {
     const size_t m = static_cast<size_t>(p.m);
     for (size_t j = 0; j < m; ++j) {
-      const Cpx w1 = p.twiddle[j * 4 + 1], w2 = p.twiddle[j * 4 + 2],
-                w3 = p.twiddle[j * 4 + 3];
+      const Cpx w1 = p.twiddle[j * 4 + 1], w2 = p.twiddle[j * 4 + 2], w3 = p.twiddle[j * 4 + 3];
       const Cpx* x0 = x + s * j;
       const Cpx* x1 = x + s * (j + m);
       const Cpx* x2 = x + s * (j + 2 * m);
@@ -343,13 +358,12 @@ struct DctPlan::Impl {
 
   int n;
   AnyLengthDft dft;
-  std::vector<double> fwd_a, fwd_b;          // s(k)·cos(θk)/2, s(k)·sin(θk)/2
-  std::vector<double> cos_t, sin_t;          // cos, sin of θk = πk/(2n)
-  std::vector<double> inv_gain;              // 1 / (s(k)·n)
+  std::vector<double> fwd_a, fwd_b;  // s(k)·cos(θk)/2, s(k)·sin(θk)/2
+  std::vector<double> cos_t, sin_t;  // cos, sin of θk = πk/(2n)
+  std::vector<double> inv_gain;      // 1 / (s(k)·n)
 };
 
-void DctPlan::Impl::ForwardGroup(SignalBlockRef& block, int c0, int width, Cpx* b0,
-                                 Cpx* b1) const {
+void DctPlan::Impl::ForwardGroup(SignalBlockRef& block, int c0, int width, Cpx* b0, Cpx* b1) const {
   const int pairs = (width + 1) / 2;
   const size_t bp = static_cast<size_t>(pairs);
   // Columns 2q, 2q+1 of the group are the real and imaginary parts of
@@ -376,8 +390,7 @@ void DctPlan::Impl::ForwardGroup(SignalBlockRef& block, int c0, int width, Cpx* 
   }
 }
 
-void DctPlan::Impl::InverseGroup(SignalBlockRef& block, int c0, int width, Cpx* b0,
-                                 Cpx* b1) const {
+void DctPlan::Impl::InverseGroup(SignalBlockRef& block, int c0, int width, Cpx* b0, Cpx* b1) const {
   const int pairs = (width + 1) / 2;
   const size_t bp = static_cast<size_t>(pairs);
   // Build conj(Z/n), Z = V1 + i·V2, V[k] = e^{iθk}·(Y[k] - i·Y[n-k]), Y[n] = 0,
@@ -414,8 +427,7 @@ void DctPlan::Impl::InverseGroup(SignalBlockRef& block, int c0, int width, Cpx* 
 
 StatusOr<DctPlan> DctPlan::Create(int n) {
   if (n < 1 || n > kMaxLength) {
-    return InvalidArgumentError("DCT length " + std::to_string(n) + " outside [1, " +
-                                std::to_string(kMaxLength) + "]");
+    return InvalidArgumentError("DCT length " + std::to_string(n) + " outside [1, " + std::to_string(kMaxLength) + "]");
   }
   return DctPlan(std::make_shared<const Impl>(n));
 }
@@ -425,12 +437,10 @@ int DctPlan::length() const { return impl_->n; }
 namespace {
 
 template <typename GroupFn>
-Status RunGroups(const char* what, int n, SignalBlockRef& block, int buffer_rows,
-                 GroupFn fn) {
+Status RunGroups(const char* what, int n, SignalBlockRef& block, int buffer_rows, GroupFn fn) {
   if (block.rows() != n) {
-    return InvalidArgumentError(std::string(what) + ": block has " +
-                                std::to_string(block.rows()) + " rows, plan length is " +
-                                std::to_string(n));
+    return InvalidArgumentError(std::string(what) + ": block has " + std::to_string(block.rows()) +
+                                " rows, plan length is " + std::to_string(n));
   }
   const int cols = static_cast<int>(block.cols());
   const int groups = (cols + kDctColumnGroup - 1) / kDctColumnGroup;
@@ -453,17 +463,13 @@ Status RunGroups(const char* what, int n, SignalBlockRef& block, int buffer_rows
 Status DctPlan::Forward(SignalBlockRef block) const {
   const Impl& impl = *impl_;
   return RunGroups("DCT forward", impl.n, block, impl.dft.buffer_rows(),
-                   [&](int c0, int width, Cpx* b0, Cpx* b1) {
-                     impl.ForwardGroup(block, c0, width, b0, b1);
-                   });
+                   [&](int c0, int width, Cpx* b0, Cpx* b1) { impl.ForwardGroup(block, c0, width, b0, b1); });
 }
 
 Status DctPlan::Inverse(SignalBlockRef block) const {
   const Impl& impl = *impl_;
   return RunGroups("DCT inverse", impl.n, block, impl.dft.buffer_rows(),
-                   [&](int c0, int width, Cpx* b0, Cpx* b1) {
-                     impl.InverseGroup(block, c0, width, b0, b1);
-                   });
+                   [&](int c0, int width, Cpx* b0, Cpx* b1) { impl.InverseGroup(block, c0, width, b0, b1); });
 }
 
 Status ForwardDct(SignalBlockRef block) {

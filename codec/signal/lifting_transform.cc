@@ -75,8 +75,7 @@ std::vector<int> LevelLengths(int n) {
 template <typename Ops, bool kForward>
 void PredictRow(typename Ops::T* d, const typename Ops::T* e0, const int64_t* c, int w) {
   using T = typename Ops::T;
-  const T c0 = static_cast<T>(c[0]), c1 = static_cast<T>(c[1]), c2 = static_cast<T>(c[2]),
-          c3 = static_cast<T>(c[3]);
+  const T c0 = static_cast<T>(c[0]), c1 = static_cast<T>(c[1]), c2 = static_cast<T>(c[2]), c3 = static_cast<T>(c[3]);
   const T* e1 = e0 + w;
   const T* e2 = e1 + w;
   const T* e3 = e2 + w;
@@ -132,7 +131,8 @@ void ForwardLevel(int len, typename Ops::T* s, typename Ops::T* tmp, int w) {
   const int ne = (len + 1) / 2, no = len / 2;
   const size_t row = static_cast<size_t>(w) * sizeof(T);
   for (int k = 0; k < ne; ++k) std::memcpy(tmp + static_cast<size_t>(k) * w, s + static_cast<size_t>(2 * k) * w, row);
-  for (int k = 0; k < no; ++k) std::memcpy(tmp + static_cast<size_t>(ne + k) * w, s + static_cast<size_t>(2 * k + 1) * w, row);
+  for (int k = 0; k < no; ++k)
+    std::memcpy(tmp + static_cast<size_t>(ne + k) * w, s + static_cast<size_t>(2 * k + 1) * w, row);
   std::memcpy(s, tmp, row * len);
   PredictAll<Ops, true>(s, ne, no, w);
   UpdateAll<Ops, true>(s, ne, w);
@@ -146,7 +146,8 @@ void InverseLevel(int len, typename Ops::T* s, typename Ops::T* tmp, int w) {
   UpdateAll<Ops, false>(s, ne, w);
   PredictAll<Ops, false>(s, ne, no, w);
   for (int k = 0; k < ne; ++k) std::memcpy(tmp + static_cast<size_t>(2 * k) * w, s + static_cast<size_t>(k) * w, row);
-  for (int k = 0; k < no; ++k) std::memcpy(tmp + static_cast<size_t>(2 * k + 1) * w, s + static_cast<size_t>(ne + k) * w, row);
+  for (int k = 0; k < no; ++k)
+    std::memcpy(tmp + static_cast<size_t>(2 * k + 1) * w, s + static_cast<size_t>(ne + k) * w, row);
   std::memcpy(s, tmp, row * len);
 }
 
@@ -174,11 +175,15 @@ bool IntGroup(const std::vector<int>& lengths, bool forward, int n, int w, Scrat
     }
     if (wide) {
       if (MaxAbs(g.s64.data(), used) > std::numeric_limits<int32_t>::max()) return false;
-      if (forward) ForwardLevel<Int64Ops>(len, g.s64.data(), g.t64.data(), w);
-      else InverseLevel<Int64Ops>(len, g.s64.data(), g.t64.data(), w);
+      if (forward)
+        ForwardLevel<Int64Ops>(len, g.s64.data(), g.t64.data(), w);
+      else
+        InverseLevel<Int64Ops>(len, g.s64.data(), g.t64.data(), w);
     } else {
-      if (forward) ForwardLevel<Int32Ops>(len, g.s32.data(), g.t32.data(), w);
-      else InverseLevel<Int32Ops>(len, g.s32.data(), g.t32.data(), w);
+      if (forward)
+        ForwardLevel<Int32Ops>(len, g.s32.data(), g.t32.data(), w);
+      else
+        InverseLevel<Int32Ops>(len, g.s32.data(), g.t32.data(), w);
     }
   }
   if (wide) {
@@ -221,7 +226,10 @@ bool RunGroups(Ref& block, bool forward) {
       const int c0 = grp * kLiftColumnGroup;
       const int w = std::min(kLiftColumnGroup, cols - c0);
       Scalar* s = nullptr;
-      if constexpr (std::is_integral_v<Scalar>) s = g.s32.data(); else s = g.sd.data();
+      if constexpr (std::is_integral_v<Scalar>)
+        s = g.s32.data();
+      else
+        s = g.sd.data();
       for (int t = 0; t < n; ++t) std::memcpy(s + static_cast<size_t>(t) * w, &block(t, c0), w * sizeof(Scalar));
       if constexpr (std::is_integral_v<Scalar>) {
         if (!IntGroup(lengths, forward, n, w, g)) {
@@ -230,8 +238,10 @@ bool RunGroups(Ref& block, bool forward) {
         }
       } else {
         for (size_t i = 0; i < lengths.size(); ++i) {
-          if (forward) ForwardLevel<RealOps>(lengths[i], s, g.td.data(), w);
-          else InverseLevel<RealOps>(lengths[lengths.size() - 1 - i], s, g.td.data(), w);
+          if (forward)
+            ForwardLevel<RealOps>(lengths[i], s, g.td.data(), w);
+          else
+            InverseLevel<RealOps>(lengths[lengths.size() - 1 - i], s, g.td.data(), w);
         }
       }
       for (int t = 0; t < n; ++t) std::memcpy(&block(t, c0), s + static_cast<size_t>(t) * w, w * sizeof(Scalar));
@@ -260,8 +270,7 @@ std::vector<LiftingSubband> LiftingSubbands(int n) {
 Status ForwardLiftingInt(IntSignalBlockRef block) {
   RETURN_IF_ERROR(CheckRows(block, "lifting forward"));
   if (!RunGroups(block, /*forward=*/true)) {
-    return InvalidArgumentError("lifting forward: a coefficient of the " +
-                                std::to_string(block.rows()) +
+    return InvalidArgumentError("lifting forward: a coefficient of the " + std::to_string(block.rows()) +
                                 "-row block does not fit in 32 bits (input too large)");
   }
   return Status::Ok();
@@ -270,8 +279,7 @@ Status ForwardLiftingInt(IntSignalBlockRef block) {
 Status InverseLiftingInt(IntSignalBlockRef block) {
   RETURN_IF_ERROR(CheckRows(block, "lifting inverse"));
   if (!RunGroups(block, /*forward=*/false)) {
-    return CorruptStreamError("lifting inverse: a sample of the " +
-                              std::to_string(block.rows()) +
+    return CorruptStreamError("lifting inverse: a sample of the " + std::to_string(block.rows()) +
                               "-row block does not fit in 32 bits (corrupt coefficients)");
   }
   return Status::Ok();
@@ -291,8 +299,8 @@ Status InverseLiftingReal(SignalBlockRef block) {
 
 StatusOr<LiftingEnergies> ComputeLiftingEnergies(int n) {
   if (n < 1 || n > kMaxEnergyLength) {
-    return InvalidArgumentError("lifting energies: length " + std::to_string(n) +
-                                " outside [1, " + std::to_string(kMaxEnergyLength) + "]");
+    return InvalidArgumentError("lifting energies: length " + std::to_string(n) + " outside [1, " +
+                                std::to_string(kMaxEnergyLength) + "]");
   }
   LiftingEnergies out;
   out.per_coefficient.assign(n, 0.0);

@@ -9,16 +9,14 @@ namespace {
 
 Status CheckBits(const char* what, int bits) {
   if (bits < kMinQuantBits || bits > kMaxQuantBits) {
-    return InvalidArgumentError(std::string(what) + ": bits " + std::to_string(bits) +
-                                " outside [" + std::to_string(kMinQuantBits) + ", " +
-                                std::to_string(kMaxQuantBits) + "]");
+    return InvalidArgumentError(std::string(what) + ": bits " + std::to_string(bits) + " outside [" +
+                                std::to_string(kMinQuantBits) + ", " + std::to_string(kMaxQuantBits) + "]");
   }
   return Status::Ok();
 }
 
 Status NotFinite(const char* what, size_t i) {
-  return InvalidArgumentError(std::string(what) + ": value " + std::to_string(i) +
-                              " is not finite");
+  return InvalidArgumentError(std::string(what) + ": value " + std::to_string(i) + " is not finite");
 }
 
 }  // namespace
@@ -94,8 +92,8 @@ StatusOr<FamcLiftQuantizer> FamcLiftQuantizer::FitZeroOnGrid(StridedValues value
 StatusOr<FamcLiftQuantizer> FamcLiftQuantizer::FromParameters(double min, double max, int bits) {
   RETURN_IF_ERROR(CheckBits("FAMC Lift quantizer", bits));
   if (!std::isfinite(min) || !std::isfinite(max) || min > max) {
-    return InvalidArgumentError("FAMC Lift quantizer: range [" + std::to_string(min) + ", " +
-                                std::to_string(max) + "] is not finite with min <= max");
+    return InvalidArgumentError("FAMC Lift quantizer: range [" + std::to_string(min) + ", " + std::to_string(max) +
+                                "] is not finite with min <= max");
   }
   // (max - min) must be finite too, or the step would be infinite.
   if (!std::isfinite(max - min)) {
@@ -106,16 +104,14 @@ StatusOr<FamcLiftQuantizer> FamcLiftQuantizer::FromParameters(double min, double
 
 Status DeadZoneParams::Validate() const {
   if (!std::isfinite(step) || !(step > 0)) {
-    return InvalidArgumentError("dead-zone quantizer: step " + std::to_string(step) +
-                                " must be finite and > 0");
+    return InvalidArgumentError("dead-zone quantizer: step " + std::to_string(step) + " must be finite and > 0");
   }
   if (!(dead_zone >= 0.5 && dead_zone <= 16)) {
-    return InvalidArgumentError("dead-zone quantizer: dead_zone " + std::to_string(dead_zone) +
-                                " outside [0.5, 16]");
+    return InvalidArgumentError("dead-zone quantizer: dead_zone " + std::to_string(dead_zone) + " outside [0.5, 16]");
   }
   if (!(reconstruction >= 0 && reconstruction <= 1)) {
-    return InvalidArgumentError("dead-zone quantizer: reconstruction " +
-                                std::to_string(reconstruction) + " outside [0, 1]");
+    return InvalidArgumentError("dead-zone quantizer: reconstruction " + std::to_string(reconstruction) +
+                                " outside [0, 1]");
   }
   // A subnormal step would make 1/step infinite and every level saturate.
   if (!std::isfinite(1.0 / step)) {

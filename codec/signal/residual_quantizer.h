@@ -82,9 +82,7 @@ class FamcDctQuantizer {
   double step() const { return step_; }
   int32_t max_level() const { return levels_; }
 
-  int32_t QuantizeValue(double c) const {
-    return quantizer_internal::RoundClamp(c * scale_, -levels_, levels_);
-  }
+  int32_t QuantizeValue(double c) const { return quantizer_internal::RoundClamp(c * scale_, -levels_, levels_); }
   double DequantizeValue(int32_t q) const { return q * step_; }
 
  private:
@@ -122,9 +120,7 @@ class FamcLiftQuantizer {
   double step() const { return step_; }  // 0 when max == min
   int32_t max_level() const { return levels_; }
 
-  int32_t QuantizeValue(double x) const {
-    return quantizer_internal::RoundClamp((x - min_) * scale_, 0, levels_);
-  }
+  int32_t QuantizeValue(double x) const { return quantizer_internal::RoundClamp((x - min_) * scale_, 0, levels_); }
   double DequantizeValue(int32_t q) const { return min_ + q * step_; }
 
  private:
@@ -211,8 +207,8 @@ Status QuantizeAll(const Quantizer& q, StridedValues values, std::span<int32_t> 
     // Only the dead-zone quantizer can saturate (the FAMC ones clamp to
     // their own range by design, max_level() <= 2^30 - 1).
     if (out[i] == std::numeric_limits<int32_t>::max() || out[i] == -std::numeric_limits<int32_t>::max()) {
-      return InvalidArgumentError("quantize: value " + std::to_string(i) + " (" +
-                                  std::to_string(v) + ") reaches the largest int32 level");
+      return InvalidArgumentError("quantize: value " + std::to_string(i) + " (" + std::to_string(v) +
+                                  ") reaches the largest int32 level");
     }
   }
   return Status::Ok();
@@ -221,8 +217,8 @@ Status QuantizeAll(const Quantizer& q, StridedValues values, std::span<int32_t> 
 template <typename Quantizer>
 Status DequantizeAll(const Quantizer& q, std::span<const int32_t> levels, std::span<double> out) {
   if (out.size() != levels.size()) {
-    return InvalidArgumentError("dequantize: " + std::to_string(levels.size()) +
-                                " levels but " + std::to_string(out.size()) + " outputs");
+    return InvalidArgumentError("dequantize: " + std::to_string(levels.size()) + " levels but " +
+                                std::to_string(out.size()) + " outputs");
   }
   for (size_t i = 0; i < levels.size(); ++i) out[i] = q.DequantizeValue(levels[i]);
   return Status::Ok();

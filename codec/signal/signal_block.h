@@ -9,27 +9,26 @@
 // (`m.middleRows(f0, n)`, one segment of DESIGN.md §4.6).
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace famc {
 
 // N x C doubles, row t = time t.
-using SignalBlock =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using SignalBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using SignalBlockRef = Eigen::Ref<SignalBlock, 0, Eigen::OuterStride<>>;
 
 // N x C integers (quantized residuals, lifting coefficients), row t = time t.
-using IntSignalBlock =
-    Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using IntSignalBlock = Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using IntSignalBlockRef = Eigen::Ref<IntSignalBlock, 0, Eigen::OuterStride<>>;
 
 // A coded residual block: the payload of its chunk and, bit for bit, what
 // the decoder rebuilds from it (closed loop, DESIGN.md §4.5).
 struct ResidualEncoding {
-  std::vector<uint8_t> bytes;   // the payload of the residual chunk
-  SignalBlock reconstruction;   // N x 3V, exactly what the decoder returns
+  std::vector<uint8_t> bytes;  // the payload of the residual chunk
+  SignalBlock reconstruction;  // N x 3V, exactly what the decoder returns
 };
 
 }  // namespace famc

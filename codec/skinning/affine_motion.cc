@@ -20,17 +20,16 @@ AffineMotion AffineMotion::Identity(int num_clusters, int num_frames) {
 Status AffineMotion::Validate(const std::string& what) const {
   if (num_clusters < 1 || num_frames < 1 ||
       coefficients.size() != 12 * static_cast<size_t>(num_clusters) * static_cast<size_t>(num_frames)) {
-    return InvalidArgumentError(what + ": affine motion of " + std::to_string(num_clusters) +
-                                " clusters x " + std::to_string(num_frames) + " frames has " +
-                                std::to_string(coefficients.size()) + " coefficients");
+    return InvalidArgumentError(what + ": affine motion of " + std::to_string(num_clusters) + " clusters x " +
+                                std::to_string(num_frames) + " frames has " + std::to_string(coefficients.size()) +
+                                " coefficients");
   }
   // Name the first bad (cluster, frame): a decoded stream is checked here.
   for (size_t i = 0; i < coefficients.size(); ++i) {
     if (!std::isfinite(coefficients[i])) {
       const size_t kt = i / 12;
-      return InvalidArgumentError(what + ": cluster " + std::to_string(kt / num_frames) +
-                                  ", frame " + std::to_string(kt % num_frames) +
-                                  ": non-finite transform coefficient");
+      return InvalidArgumentError(what + ": cluster " + std::to_string(kt / num_frames) + ", frame " +
+                                  std::to_string(kt % num_frames) + ": non-finite transform coefficient");
     }
   }
   return Status::Ok();
@@ -44,15 +43,13 @@ StatusOr<AffineMotion> FitAffineMotion(const Animation& animation, const Partiti
   RETURN_IF_ERROR(partition.Validate("affine motion"));
   const double lambda = RidgeLambda(options, animation.Diagonal0());
   ASSIGN_OR_RETURN(const auto transforms,
-                   FitClusterTransforms(animation, partition.cluster_of_vertex,
-                                        partition.num_clusters, lambda));
+                   FitClusterTransforms(animation, partition.cluster_of_vertex, partition.num_clusters, lambda));
   AffineMotion motion;
   motion.num_clusters = partition.num_clusters;
   motion.num_frames = animation.num_frames();
   motion.coefficients.resize(transforms.size() * 12);
   for (size_t i = 0; i < transforms.size(); ++i) {
-    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(motion.coefficients.data() + 12 * i) =
-        transforms[i];
+    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(motion.coefficients.data() + 12 * i) = transforms[i];
   }
   return motion;
 }
@@ -69,15 +66,13 @@ Status ControlFrameOptions::Validate() const {
   return Status::Ok();
 }
 
-StatusOr<std::vector<ControlFrame>> ComputeControlFrames(ConstVertexPositionsRef frame0,
-                                                         const Partition& partition,
+StatusOr<std::vector<ControlFrame>> ComputeControlFrames(ConstVertexPositionsRef frame0, const Partition& partition,
                                                          const ControlFrameOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   RETURN_IF_ERROR(partition.Validate("control points"));
   const int nv = static_cast<int>(frame0.rows());
   if (nv != partition.num_vertices()) {
-    return InvalidArgumentError("control points: " + std::to_string(nv) +
-                                " frame-0 vertices, partition of " +
+    return InvalidArgumentError("control points: " + std::to_string(nv) + " frame-0 vertices, partition of " +
                                 std::to_string(partition.num_vertices()));
   }
   const int kc = partition.num_clusters;
@@ -101,8 +96,7 @@ StatusOr<std::vector<ControlFrame>> ComputeControlFrames(ConstVertexPositionsRef
   double diag = (hi - lo).norm();
   if (!(diag > 0.0)) diag = 1.0;  // a single point: unit extents
   for (int k = 0; k < kc; ++k) {
-    const double floor = std::max(options.relative_floor * extent[k].maxCoeff(),
-                                  options.absolute_floor * diag);
+    const double floor = std::max(options.relative_floor * extent[k].maxCoeff(), options.absolute_floor * diag);
     frames[k].extent = extent[k].cwiseMax(floor);
   }
   return frames;
@@ -111,9 +105,8 @@ StatusOr<std::vector<ControlFrame>> ComputeControlFrames(ConstVertexPositionsRef
 StatusOr<ControlPointTrajectories> AffineToControlPoints(const AffineMotion& motion,
                                                          const std::vector<ControlFrame>& frames) {
   if (static_cast<int>(frames.size()) != motion.num_clusters) {
-    return InvalidArgumentError("control points: " + std::to_string(frames.size()) +
-                                " control frames for " + std::to_string(motion.num_clusters) +
-                                " clusters");
+    return InvalidArgumentError("control points: " + std::to_string(frames.size()) + " control frames for " +
+                                std::to_string(motion.num_clusters) + " clusters");
   }
   ControlPointTrajectories out;
   out.num_clusters = motion.num_clusters;
@@ -135,9 +128,8 @@ StatusOr<ControlPointTrajectories> AffineToControlPoints(const AffineMotion& mot
 StatusOr<AffineMotion> ControlPointsToAffine(const ControlPointTrajectories& points,
                                              const std::vector<ControlFrame>& frames) {
   if (static_cast<int>(frames.size()) != points.num_clusters) {
-    return InvalidArgumentError("control points: " + std::to_string(frames.size()) +
-                                " control frames for " + std::to_string(points.num_clusters) +
-                                " clusters");
+    return InvalidArgumentError("control points: " + std::to_string(frames.size()) + " control frames for " +
+                                std::to_string(points.num_clusters) + " clusters");
   }
   AffineMotion out;
   out.num_clusters = points.num_clusters;

@@ -20,13 +20,14 @@
 // (decoded) frame 0 and partition.
 #pragma once
 
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "codec/core/status.h"
 #include "codec/mesh/animation.h"
-#include "codec/segmentation/affine_fit.h"
 #include "codec/mesh/partition.h"
+#include "codec/segmentation/affine_fit.h"
 
 namespace famc {
 
@@ -83,8 +84,7 @@ struct ControlFrame {
 };
 
 // One ControlFrame per cluster from frame-0 positions (V x 3) and a partition.
-StatusOr<std::vector<ControlFrame>> ComputeControlFrames(ConstVertexPositionsRef frame0,
-                                                         const Partition& partition,
+StatusOr<std::vector<ControlFrame>> ComputeControlFrames(ConstVertexPositionsRef frame0, const Partition& partition,
                                                          const ControlFrameOptions& options = {});
 
 // K x F x 4 control points. Storage cluster-major like AffineMotion: the 4

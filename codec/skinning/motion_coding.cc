@@ -15,9 +15,7 @@
 namespace famc {
 namespace {
 
-Status Corrupt(const std::string& name, const std::string& what) {
-  return CorruptStreamError(name + ": " + what);
-}
+Status Corrupt(const std::string& name, const std::string& what) { return CorruptStreamError(name + ": " + what); }
 
 // Frame-0 control point i (0..3) of a cluster, coordinate `axis`.
 double ControlPoint0(const ControlFrame& f, int i, int axis) {
@@ -154,8 +152,7 @@ std::vector<uint8_t> EncodePartition(const Partition& p) {
   return w.Take();
 }
 
-StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vertices,
-                                    const std::string& name) {
+StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vertices, const std::string& name) {
   ByteReader r(bytes, name);
   uint64_t k = 0;
   RETURN_IF_ERROR(r.GetVarint(&k));
@@ -187,8 +184,8 @@ StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vert
   return p;
 }
 
-StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion,
-                                           const std::vector<ControlFrame>& frames, int bits) {
+StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std::vector<ControlFrame>& frames,
+                                           int bits) {
   if (bits < 4 || bits > 24) return InvalidArgumentError("affine motion: bits outside [4, 24]");
   const int k_count = motion.num_clusters, f_count = motion.num_frames;
   ASSIGN_OR_RETURN(const ControlPointTrajectories points, AffineToControlPoints(motion, frames));
@@ -230,21 +227,22 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion,
   if (!ApplyPointDifferences(flags, +1, &q)) return InternalError("affine motion: level difference leaves int32");
   w.PutBytes(flags);
   w.PutBytes(EncodeCoefficients(q, DctBands(f_count)));
-  ControlPointTrajectories decoded_points{k_count, f_count, std::vector<double>(static_cast<size_t>(12) * k_count * f_count)};
+  ControlPointTrajectories decoded_points{k_count, f_count,
+                                          std::vector<double>(static_cast<size_t>(12) * k_count * f_count)};
   for (int k = 0; k < k_count; ++k)
     for (int t = 0; t < f_count; ++t)
       for (int i = 0; i < 4; ++i)
         for (int a = 0; a < 3; ++a)
-          decoded_points.point(k, t, i)[a] = rec(t, 12 * k + 3 * i + a) + ControlPoint0(frames[static_cast<size_t>(k)], i, a);
+          decoded_points.point(k, t, i)[a] =
+              rec(t, 12 * k + 3 * i + a) + ControlPoint0(frames[static_cast<size_t>(k)], i, a);
   EncodedAffine out;
   out.bytes = w.Take();
   ASSIGN_OR_RETURN(out.decoded, ControlPointsToAffine(decoded_points, frames));
   return out;
 }
 
-StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
-                                          const std::vector<ControlFrame>& frames, int num_frames,
-                                          const std::string& name) {
+StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const std::vector<ControlFrame>& frames,
+                                          int num_frames, const std::string& name) {
   ByteReader r(bytes, name);
   uint8_t bits = 0;
   RETURN_IF_ERROR(r.GetU8(&bits));
@@ -252,8 +250,8 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
   uint64_t k = 0;
   RETURN_IF_ERROR(r.GetVarint(&k));
   if (k != frames.size())
-    return Corrupt(name, "cluster count " + std::to_string(k) + " differs from the partition's " +
-                             std::to_string(frames.size()));
+    return Corrupt(
+        name, "cluster count " + std::to_string(k) + " differs from the partition's " + std::to_string(frames.size()));
   const int k_count = static_cast<int>(k);
   std::vector<double> steps;
   for (int i = 0; i < k_count; ++i) {
@@ -266,7 +264,8 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
   std::span<const uint8_t> flags;
   RETURN_IF_ERROR(r.GetSpan(DiffFlagBytes(k_count), &flags));
   if (k_count * kDiffPoints % 8 != 0 && (flags.back() >> (k_count * kDiffPoints % 8)) != 0)
-    return Corrupt(name, "byte " + std::to_string(r.position() - 1) + ": padding bits of the point-difference flags are not zero");
+    return Corrupt(
+        name, "byte " + std::to_string(r.position() - 1) + ": padding bits of the point-difference flags are not zero");
   IntSignalBlock q(num_frames, 12 * k_count);
   RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), name, &q));
   if (!ApplyPointDifferences(flags, -1, &q)) return Corrupt(name, "control-point level outside int32");
@@ -280,7 +279,8 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
       }
   ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(num_frames));
   RETURN_IF_ERROR(plan.Inverse(rec));
-  ControlPointTrajectories pts{k_count, num_frames, std::vector<double>(static_cast<size_t>(12) * k_count * num_frames)};
+  ControlPointTrajectories pts{k_count, num_frames,
+                               std::vector<double>(static_cast<size_t>(12) * k_count * num_frames)};
   for (int c = 0; c < k_count; ++c)
     for (int t = 0; t < num_frames; ++t)
       for (int i = 0; i < 4; ++i)
@@ -362,8 +362,7 @@ StatusOr<EncodedWeights> EncodeWeights(const SkinningWeights& weights, const Par
 }
 
 StatusOr<SkinningWeights> DecodeWeights(std::span<const uint8_t> bytes, const Partition& partition,
-                                        const CsrAdjacency& cluster_adjacency,
-                                        const std::string& name) {
+                                        const CsrAdjacency& cluster_adjacency, const std::string& name) {
   ByteReader r(bytes, name);
   uint8_t bits = 0, k = 0;
   float lo = 0, hi = 0;
@@ -394,7 +393,8 @@ StatusOr<SkinningWeights> DecodeWeights(std::span<const uint8_t> bytes, const Pa
   for (int v = 0; v < v_count && !dec.overrun(); ++v) {
     if (!blended[static_cast<size_t>(v)]) continue;
     for (int e = 0; e < layout.count(v); ++e) {
-      const int64_t code = int64_t{DecodeSigned(dec, code_ctx[e == 0 ? 0 : 1], cfg)} + PredictedCode(q, e == 0 ? 1.0 : 0.0);
+      const int64_t code =
+          int64_t{DecodeSigned(dec, code_ctx[e == 0 ? 0 : 1], cfg)} + PredictedCode(q, e == 0 ? 1.0 : 0.0);
       if (code < 0 || code > max_code) {
         dec.ReportCorrupt("weights: code out of range");
         break;

@@ -59,19 +59,17 @@ StatusOr<BarycenterTrajectory> DecodeGlobalMotion(std::span<const uint8_t> bytes
 
 std::vector<uint8_t> EncodePartition(const Partition& partition);
 // Errors: K outside [1, V], an id >= K, an empty cluster, bad arithmetic stream.
-StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vertices,
-                                    const std::string& name);
+StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vertices, const std::string& name);
 
 struct EncodedAffine {
   std::vector<uint8_t> bytes;
   AffineMotion decoded;  // K x F transforms rebuilt from the decoded points
 };
 // motion: K x F; frames: K control frames from the DECODED reference frame.
-StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion,
-                                           const std::vector<ControlFrame>& frames, int bits);
-StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes,
-                                          const std::vector<ControlFrame>& frames, int num_frames,
-                                          const std::string& name);
+StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std::vector<ControlFrame>& frames,
+                                           int bits);
+StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const std::vector<ControlFrame>& frames,
+                                          int num_frames, const std::string& name);
 
 struct EncodedWeights {
   std::vector<uint8_t> bytes;
@@ -82,7 +80,6 @@ struct EncodedWeights {
 StatusOr<EncodedWeights> EncodeWeights(const SkinningWeights& weights, const Partition& partition,
                                        const CsrAdjacency& cluster_adjacency, int bits);
 StatusOr<SkinningWeights> DecodeWeights(std::span<const uint8_t> bytes, const Partition& partition,
-                                        const CsrAdjacency& cluster_adjacency,
-                                        const std::string& name);
+                                        const CsrAdjacency& cluster_adjacency, const std::string& name);
 
 }  // namespace famc

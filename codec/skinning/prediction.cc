@@ -52,8 +52,8 @@ namespace {
 Status ShiftFrames(const BarycenterTrajectory& barycenters, double sign, Animation* animation) {
   const int nf = animation->num_frames();
   if (barycenters.rows() != nf) {
-    return InvalidArgumentError("global motion: " + std::to_string(barycenters.rows()) +
-                                " barycenters for " + std::to_string(nf) + " frames");
+    return InvalidArgumentError("global motion: " + std::to_string(barycenters.rows()) + " barycenters for " +
+                                std::to_string(nf) + " frames");
   }
 #pragma omp parallel for schedule(static)
   for (int t = 0; t < nf; ++t) {

@@ -1,11 +1,12 @@
 #include "codec/skinning/skinning_weights.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
 
 namespace famc {
 
@@ -22,8 +23,8 @@ Status SkinningWeightOptions::Validate() const {
 }
 
 Status SkinningWeights::Validate(const std::string& what, int num_clusters) const {
-  if (offsets.size() < 2 || offsets[0] != 0 ||
-      static_cast<size_t>(offsets.back()) != clusters.size() || clusters.size() != weights.size()) {
+  if (offsets.size() < 2 || offsets[0] != 0 || static_cast<size_t>(offsets.back()) != clusters.size() ||
+      clusters.size() != weights.size()) {
     return InvalidArgumentError(what + ": inconsistent skinning weight arrays");
   }
   for (int v = 0; v < num_vertices(); ++v) {
@@ -32,8 +33,8 @@ Status SkinningWeights::Validate(const std::string& what, int num_clusters) cons
     }
     for (int i = offsets[v]; i < offsets[v + 1]; ++i) {
       if (clusters[i] < 0 || clusters[i] >= num_clusters || !std::isfinite(weights[i])) {
-        return InvalidArgumentError(what + ": vertex " + std::to_string(v) +
-                                    ": bad entry (cluster " + std::to_string(clusters[i]) + ")");
+        return InvalidArgumentError(what + ": vertex " + std::to_string(v) + ": bad entry (cluster " +
+                                    std::to_string(clusters[i]) + ")");
       }
     }
   }
@@ -50,16 +51,14 @@ SkinningWeights HardAssignmentWeights(const Partition& partition) {
   return w;
 }
 
-StatusOr<SkinningWeights> MakeWeightLayout(const Partition& partition,
-                                           const CsrAdjacency& cluster_adjacency,
+StatusOr<SkinningWeights> MakeWeightLayout(const Partition& partition, const CsrAdjacency& cluster_adjacency,
                                            const std::vector<uint8_t>& blended) {
   const int nv = partition.num_vertices();
   if (static_cast<int>(blended.size()) != nv || cluster_adjacency.size() != partition.num_clusters) {
     return InvalidArgumentError("skinning layout: " + std::to_string(blended.size()) +
-                                " flags and a cluster adjacency of " +
-                                std::to_string(cluster_adjacency.size()) + " for " +
-                                std::to_string(nv) + " vertices, " +
-                                std::to_string(partition.num_clusters) + " clusters");
+                                " flags and a cluster adjacency of " + std::to_string(cluster_adjacency.size()) +
+                                " for " + std::to_string(nv) + " vertices, " + std::to_string(partition.num_clusters) +
+                                " clusters");
   }
   SkinningWeights w;
   w.offsets.reserve(static_cast<size_t>(nv) + 1);
@@ -79,26 +78,20 @@ StatusOr<SkinningWeights> MakeWeightLayout(const Partition& partition,
   return w;
 }
 
-StatusOr<SkinningWeights> ComputeSkinningWeights(ConstVertexPositionsRef frame0,
-                                                 const Animation& target,
-                                                 const Partition& partition,
-                                                 const CsrAdjacency& cluster_adjacency,
-                                                 const AffineMotion& motion,
-                                                 const SkinningWeightOptions& options) {
+StatusOr<SkinningWeights> ComputeSkinningWeights(ConstVertexPositionsRef frame0, const Animation& target,
+                                                 const Partition& partition, const CsrAdjacency& cluster_adjacency,
+                                                 const AffineMotion& motion, const SkinningWeightOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   RETURN_IF_ERROR(partition.Validate("skinning weights"));
   RETURN_IF_ERROR(motion.Validate("skinning weights"));
   const int nv = partition.num_vertices();
   const int nf = target.num_frames();
   if (frame0.rows() != nv || target.num_vertices() != nv || motion.num_frames != nf ||
-      motion.num_clusters != partition.num_clusters ||
-      cluster_adjacency.size() != partition.num_clusters) {
-    return InvalidArgumentError("skinning weights: sizes disagree (frame 0 " +
-                                std::to_string(frame0.rows()) + " vertices, target " +
-                                std::to_string(target.num_vertices()) + " x " + std::to_string(nf) +
-                                " frames, partition " + std::to_string(nv) + " vertices, motion " +
-                                std::to_string(motion.num_clusters) + " x " +
-                                std::to_string(motion.num_frames) + ")");
+      motion.num_clusters != partition.num_clusters || cluster_adjacency.size() != partition.num_clusters) {
+    return InvalidArgumentError("skinning weights: sizes disagree (frame 0 " + std::to_string(frame0.rows()) +
+                                " vertices, target " + std::to_string(target.num_vertices()) + " x " +
+                                std::to_string(nf) + " frames, partition " + std::to_string(nv) + " vertices, motion " +
+                                std::to_string(motion.num_clusters) + " x " + std::to_string(motion.num_frames) + ")");
   }
   // Solve every vertex with its full candidate list first; pruning needs the
   // largest gain over all vertices, so the layout is decided afterwards.
@@ -156,8 +149,7 @@ StatusOr<SkinningWeights> ComputeSkinningWeights(ConstVertexPositionsRef frame0,
   ASSIGN_OR_RETURN(SkinningWeights out, MakeWeightLayout(partition, cluster_adjacency, blended));
   for (int v = 0; v < nv; ++v) {
     if (!blended[v]) continue;
-    std::copy_n(full.weights.begin() + full.offsets[v], out.count(v),
-                out.weights.begin() + out.offsets[v]);
+    std::copy_n(full.weights.begin() + full.offsets[v], out.count(v), out.weights.begin() + out.offsets[v]);
   }
   return out;
 }
@@ -178,9 +170,8 @@ Status QuantizedWeights::Validate(const std::string& what) const {
   const uint32_t limit = uint32_t{1} << bits;
   for (size_t i = 0; i < codes.size(); ++i) {
     if (codes[i] >= limit) {
-      return InvalidArgumentError(what + ": weight code " + std::to_string(i) + " = " +
-                                  std::to_string(codes[i]) + " needs more than " +
-                                  std::to_string(bits) + " bits");
+      return InvalidArgumentError(what + ": weight code " + std::to_string(i) + " = " + std::to_string(codes[i]) +
+                                  " needs more than " + std::to_string(bits) + " bits");
     }
   }
   return Status::Ok();
@@ -212,8 +203,7 @@ StatusOr<QuantizedWeights> QuantizeWeights(const SkinningWeights& weights, int b
     if (!weights.blended(v)) continue;
     for (double w : weights.weights_of(v)) {
       if (!std::isfinite(w)) {
-        return InvalidArgumentError("weight quantizer: vertex " + std::to_string(v) +
-                                    ": non-finite weight");
+        return InvalidArgumentError("weight quantizer: vertex " + std::to_string(v) + ": non-finite weight");
       }
       lo = std::min(lo, w);
       hi = std::max(hi, w);
@@ -237,8 +227,7 @@ StatusOr<QuantizedWeights> QuantizeWeights(const SkinningWeights& weights, int b
   return q;
 }
 
-StatusOr<SkinningWeights> DequantizeWeights(const SkinningWeights& layout,
-                                            const QuantizedWeights& quantized) {
+StatusOr<SkinningWeights> DequantizeWeights(const SkinningWeights& layout, const QuantizedWeights& quantized) {
   RETURN_IF_ERROR(quantized.Validate("weight dequantizer"));
   SkinningWeights out = layout;
   size_t next = 0;
@@ -256,8 +245,8 @@ StatusOr<SkinningWeights> DequantizeWeights(const SkinningWeights& layout,
     }
   }
   if (next != quantized.codes.size()) {
-    return InvalidArgumentError("weight dequantizer: " + std::to_string(quantized.codes.size()) +
-                                " codes for " + std::to_string(next) + " blended weights");
+    return InvalidArgumentError("weight dequantizer: " + std::to_string(quantized.codes.size()) + " codes for " +
+                                std::to_string(next) + " blended weights");
   }
   return out;
 }

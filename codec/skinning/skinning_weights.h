@@ -72,8 +72,7 @@ SkinningWeights HardAssignmentWeights(const Partition& partition);
 // The layout both sides derive: vertex v with blended[v] != 0 gets its own
 // cluster and the cluster's neighbours (weights 0, to be filled), others the
 // single entry (own, 1.0). blended has V entries.
-StatusOr<SkinningWeights> MakeWeightLayout(const Partition& partition,
-                                           const CsrAdjacency& cluster_adjacency,
+StatusOr<SkinningWeights> MakeWeightLayout(const Partition& partition, const CsrAdjacency& cluster_adjacency,
                                            const std::vector<uint8_t>& blended);
 
 // Solves the weights (see the header comment). frame0: V x 3 reference
@@ -81,12 +80,9 @@ StatusOr<SkinningWeights> MakeWeightLayout(const Partition& partition,
 // input animation, global motion removed if the caller predicts without it);
 // motion: the decoded transforms (K x F). Parallel over vertices,
 // deterministic. Cost O(V F J^2), J = candidates per vertex.
-StatusOr<SkinningWeights> ComputeSkinningWeights(ConstVertexPositionsRef frame0,
-                                                 const Animation& target,
-                                                 const Partition& partition,
-                                                 const CsrAdjacency& cluster_adjacency,
-                                                 const AffineMotion& motion,
-                                                 const SkinningWeightOptions& options = {});
+StatusOr<SkinningWeights> ComputeSkinningWeights(ConstVertexPositionsRef frame0, const Animation& target,
+                                                 const Partition& partition, const CsrAdjacency& cluster_adjacency,
+                                                 const AffineMotion& motion, const SkinningWeightOptions& options = {});
 
 // Quantized weights of the blended vertices, in CSR order of their entries.
 struct QuantizedWeights {
@@ -106,7 +102,6 @@ struct QuantizedWeights {
 StatusOr<QuantizedWeights> QuantizeWeights(const SkinningWeights& weights, int bits = 16);
 // Fills the blended vertices' weights of `layout` from the codes (as many
 // codes as blended entries, else an error).
-StatusOr<SkinningWeights> DequantizeWeights(const SkinningWeights& layout,
-                                            const QuantizedWeights& quantized);
+StatusOr<SkinningWeights> DequantizeWeights(const SkinningWeights& layout, const QuantizedWeights& quantized);
 
 }  // namespace famc

@@ -56,8 +56,10 @@ inline void ExpectCorruptionsRejected(const Coder& coder, const std::vector<uint
       s.chunks[c].payload = bad;
       auto d = coder.Decode(s);
       ++trials;
-      if (!d.ok()) ++errors;
-      else CHECK(d->positions().allFinite());
+      if (!d.ok())
+        ++errors;
+      else
+        CHECK(d->positions().allFinite());
     }
   }
   CHECK(static_cast<double>(errors) >= flips_caught * static_cast<double>(trials));

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/mesh/animation.h"
 #include "bench/micro/synthetic_motion.h"
+#include "codec/mesh/animation.h"
 
 namespace famc::testing {
 

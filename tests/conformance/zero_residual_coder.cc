@@ -28,8 +28,8 @@ class ZeroResidualDecoder final : public ResidualDecoder {
 }  // namespace
 
 std::vector<ParamField<ZeroResidualOptions>> ZeroResidualCoderSpec::Params() {
-  return {IntParam<ZeroResidualOptions>("zqAT", "bits", "qAT asked of the motion model", 4, 24,
-                                        &ZeroResidualOptions::qat)};
+  return {
+      IntParam<ZeroResidualOptions>("zqAT", "bits", "qAT asked of the motion model", 4, 24, &ZeroResidualOptions::qat)};
 }
 
 std::unique_ptr<ResidualEncoder> ZeroResidualCoderSpec::MakeEncoder(const Options& options) {

@@ -1,13 +1,13 @@
 // `famcbench compare`, `famcbench check` (the real binary, FAMC_CLI_PATH) and
 // scripts/plot_rd.py on the hand-made fixture
 // tests/bench/runner/testdata/results_small.json and doctored copies of it.
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "tests/bench/cli/scratch_dir.h"
 
@@ -49,7 +49,8 @@ TEST_CASE("analysis_cli: compare prints the BD-rate table of every sequence", "[
   CHECK_THAT(r.out, Catch::Contains("-10.0 % (100 %)"));
   CHECK_THAT(r.out, Catch::Contains("n/a (no overlap)"));
 
-  r = d.Famcbench("compare '" + kFixture + "' --anchor dct --metric kg --rate bpvf --method "
+  r = d.Famcbench("compare '" + kFixture +
+                  "' --anchor dct --metric kg --rate bpvf --method "
                   "akima --json");
   REQUIRE(r.exit_status == 0);
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -94,20 +95,17 @@ TEST_CASE("analysis_cli: check passes on the reference, fails on doctored bytes"
   }
   // A wider tolerance lets the 5 % through.
   const std::string tol = d.Write("tol.json", "{\"bytes_rel\": 0.06}");
-  r = d.Famcbench("check '" + DoctoredBytes(d, 1.05) + "' --against '" + kFixture +
-                  "' --tolerances '" + tol + "'");
+  r = d.Famcbench("check '" + DoctoredBytes(d, 1.05) + "' --against '" + kFixture + "' --tolerances '" + tol + "'");
   CHECK(r.exit_status == 0);
 }
 
 TEST_CASE("analysis_cli: check exits 2 on an unknown tolerance key or a bad file", "[cli]") {
   AnalysisDir d;
   const std::string tol = d.Write("tol.json", "{\"bytes_rel\": 0.02, \"byte_rel\": 0.1}");
-  RunResult r = d.Famcbench("check '" + kFixture + "' --against '" + kFixture +
-                            "' --tolerances '" + tol + "'");
+  RunResult r = d.Famcbench("check '" + kFixture + "' --against '" + kFixture + "' --tolerances '" + tol + "'");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("tol.json: byte_rel: unknown tolerance key"));
-  r = d.Famcbench("check '" + d.Write("trunc.json", "{\"points\": [") + "' --against '" +
-                  kFixture + "'");
+  r = d.Famcbench("check '" + d.Write("trunc.json", "{\"points\": [") + "' --against '" + kFixture + "'");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("trunc.json: invalid JSON"));
   r = d.Famcbench("check '" + kFixture + "'");  // --against is required
@@ -119,12 +117,13 @@ TEST_CASE("analysis_cli: plot_rd.py renders every plot of the fixture", "[cli]")
   const RunResult probe = d.Exec("/usr/bin/python3", "-c 'import matplotlib, numpy'");
   INFO(probe.err);
   if (probe.exit_status != 0)
-    FAIL("/usr/bin/python3 with matplotlib and numpy is needed (scripts/install-deps.sh "
-         "installs python3-matplotlib python3-numpy)");
+    FAIL(
+        "/usr/bin/python3 with matplotlib and numpy is needed (scripts/install-deps.sh "
+        "installs python3-matplotlib python3-numpy)");
   const std::string script = FAMC_SOURCE_DIR "/scripts/plot_rd.py";
-  RunResult r = d.Exec("/usr/bin/python3", "'" + script + "' '" + kFixture + "' -o '" +
-                                               d.Path("plots") + "' --formats png,svg " +
-                                               "--per-frame lift=4 --per-frame dct=dct:qCoord=8,qAT=12");
+  RunResult r =
+      d.Exec("/usr/bin/python3", "'" + script + "' '" + kFixture + "' -o '" + d.Path("plots") + "' --formats png,svg " +
+                                     "--per-frame lift=4 --per-frame dct=dct:qCoord=8,qAT=12");
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
   for (const char* seq : {"cow100", "chicken40"}) {
@@ -141,12 +140,11 @@ TEST_CASE("analysis_cli: plot_rd.py renders every plot of the fixture", "[cli]")
   CHECK(fs::exists(fs::path(d.Path("plots")) / "cow100_rd_da_surface.png"));
   CHECK_FALSE(fs::exists(fs::path(d.Path("plots")) / "chicken40_rd_da_surface.png"));
 
-  r = d.Exec("/usr/bin/python3", "'" + script + "' '" + d.Write("bad.json", "{\"schema\": {}}") +
-                                     "' -o '" + d.Path("p2") + "'");
+  r = d.Exec("/usr/bin/python3",
+             "'" + script + "' '" + d.Write("bad.json", "{\"schema\": {}}") + "' -o '" + d.Path("p2") + "'");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("bad.json: schema.name"));
-  r = d.Exec("/usr/bin/python3", "'" + script + "' '" + kFixture + "' -o '" + d.Path("p3") +
-                                     "' --per-frame lift=99");
+  r = d.Exec("/usr/bin/python3", "'" + script + "' '" + kFixture + "' -o '" + d.Path("p3") + "' --per-frame lift=99");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("--per-frame lift=99: no such point"));
 }

@@ -1,11 +1,11 @@
 // Runs the real famcbench binary (FAMC_CLI_PATH) on CSV files written to a
 // temporary folder and checks its output and exit status.
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "tests/bench/cli/scratch_dir.h"
 
@@ -38,15 +38,14 @@ TEST_CASE("bdrate_cli: golden curves print the DESIGN.md values", "[cli]") {
   RunResult r = d.Run("'" + a + "' '" + t + "'");
   INFO(r.out << r.err);
   CHECK(r.exit_status == 0);
-  CHECK_THAT(r.out, Catch::Contains("pchip") && Catch::Contains("-4.4175") &&
-                        Catch::Contains("+0.1197") && Catch::Contains("95.8%"));
+  CHECK_THAT(r.out, Catch::Contains("pchip") && Catch::Contains("-4.4175") && Catch::Contains("+0.1197") &&
+                        Catch::Contains("95.8%"));
   CHECK_THAT(r.out, !Catch::Contains("cubic"));  // pchip only by default
   CHECK(r.err.empty());
 
   r = d.Run("'" + a + "' '" + t + "' --method all");
   CHECK(r.exit_status == 0);
-  CHECK_THAT(r.out, Catch::Contains("-4.4175") && Catch::Contains("-4.4205") &&
-                        Catch::Contains("-4.4252"));
+  CHECK_THAT(r.out, Catch::Contains("-4.4175") && Catch::Contains("-4.4205") && Catch::Contains("-4.4252"));
 
   r = d.Run("--method cubic --method akima '" + a + "' '" + t + "' --json");
   INFO(r.out << r.err);
@@ -108,8 +107,7 @@ TEST_CASE("bdrate_cli: bad input exits 2 naming the file and line", "[cli]") {
   const std::string nm = d.Write("nm.csv", "rate,psnr\n100,30\n200,31\n300,30.5\n400,33\n");
   r = d.Run("'" + a + "' '" + nm + "'");
   CHECK(r.exit_status == 2);
-  CHECK_THAT(r.err, Catch::Contains("non-monotone") && Catch::Contains("nm.csv line 4") &&
-                        Catch::Contains("rate 300"));
+  CHECK_THAT(r.err, Catch::Contains("non-monotone") && Catch::Contains("nm.csv line 4") && Catch::Contains("rate 300"));
   // A non-positive error under --error.
   const std::string zero = d.Write("zero.csv", "rate,kg\n100,0.5\n200,0\n");
   r = d.Run("--error '" + zero + "' '" + zero + "'");
@@ -129,8 +127,8 @@ TEST_CASE("bdrate_cli: help explains every option", "[cli]") {
   BdrateCliDir d;
   const RunResult r = d.Run("--help");
   CHECK(r.exit_status == 0);
-  for (const char* opt : {"--error", "--quality", "--method", "--json", "--min-overlap", "pchip",
-                          "cubic", "akima", "all", "-10*log10(error)"}) {
+  for (const char* opt : {"--error", "--quality", "--method", "--json", "--min-overlap", "pchip", "cubic", "akima",
+                          "all", "-10*log10(error)"}) {
     CHECK_THAT(r.out, Catch::Contains(opt));
   }
 }

@@ -1,10 +1,6 @@
 // End-to-end tests of the famcbench binary (FAMC_CLI_PATH): each test writes
 // small synthetic inputs into a fresh temporary folder and runs the real
 // command with stdout/stderr redirected to files.
-#include <catch2/catch.hpp>
-
-#include <sys/wait.h>
-
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -12,10 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 #include <vector>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 
@@ -62,8 +61,7 @@ class TempDir {
 
 // Runs `famcbench <args>` inside `dir` (paths in args are relative to it).
 RunResult Run(const TempDir& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.path().string() + "' && '" FAMC_CLI_PATH "' " + args +
-                          " > .stdout 2> .stderr";
+  const std::string cmd = "cd '" + dir.path().string() + "' && '" FAMC_CLI_PATH "' " + args + " > .stdout 2> .stderr";
   const int raw = std::system(cmd.c_str());
   RunResult r;
   r.exit_status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -194,9 +192,8 @@ TEST_CASE("cli: encode, info, decode and metrics of a PC2 with the none coder", 
   RunResult r = Run(dir, "encode in.pc2 -o s.famc --coder none --mesh mesh.obj --fps 30");
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
-  CHECK_THAT(r.out, Catch::StartsWith("s.famc: ") && Catch::Contains(" bytes, ") &&
-                        Catch::Contains(" kbps") && Catch::Contains("coder none") &&
-                        Catch::Contains("encode "));
+  CHECK_THAT(r.out, Catch::StartsWith("s.famc: ") && Catch::Contains(" bytes, ") && Catch::Contains(" kbps") &&
+                        Catch::Contains("coder none") && Catch::Contains("encode "));
   const auto stream_size = fs::file_size(dir / "s.famc");
 
   r = Run(dir, "info s.famc --json");
@@ -266,8 +263,7 @@ TEST_CASE("cli: OBJ sequence through encode, decode to an OBJ pattern, convert a
   CHECK(JsonNumber(r.out, "/distortion/kg") < 1e-4);
   r = Run(dir, "info b.pc2");
   REQUIRE(r.exit_status == 0);
-  CHECK_THAT(r.out, Catch::Contains("animation.format: pc2\n") &&
-                        Catch::Contains("animation.num_vertices: 6\n"));
+  CHECK_THAT(r.out, Catch::Contains("animation.format: pc2\n") && Catch::Contains("animation.num_vertices: 6\n"));
 }
 
 TEST_CASE("cli: --help of every command explains its options", "[cli]") {
@@ -397,12 +393,12 @@ TEST_CASE("cli: encode --partition uses the given motion partition, bad files ex
   REQUIRE(Run(dir, "decode given.famc -o given.pc2").exit_status == 0);
   for (const char* f : {"given.famc", "own.famc", "given.pc2"}) fs::remove(dir / f);
 
-  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder lift --partition short.txt",
-                 "out.famc", {"short.txt"});
-  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder dct --partition bad.txt",
-                 "out.famc", {"bad.txt", "line 4"});
-  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder lift --partition nofile.txt",
-                 "out.famc", {"nofile.txt"});
+  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder lift --partition short.txt", "out.famc",
+                 {"short.txt"});
+  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder dct --partition bad.txt", "out.famc",
+                 {"bad.txt", "line 4"});
+  ExpectBadInput(dir, "encode in.pc2 --mesh mesh.obj -o out.famc --coder lift --partition nofile.txt", "out.famc",
+                 {"nofile.txt"});
   ExpectBadInput(dir, "encode in.pc2 -o out.famc --coder none --partition two.txt", "out.famc",
                  {"coder 'none' has no motion partition"});
 }

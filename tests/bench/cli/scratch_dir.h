@@ -3,14 +3,13 @@
 // stderr captured into files inside it.
 #pragma once
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace famc::test {
 
@@ -49,8 +48,8 @@ class ScratchDir {
   }
   // Runs `'program' args` through the shell (args are shell text: quote paths).
   RunResult Exec(const std::string& program, const std::string& args) const {
-    const std::string cmd = "'" + program + "' " + args + " > '" + Path("stdout.txt") + "' 2> '" +
-                            Path("stderr.txt") + "'";
+    const std::string cmd =
+        "'" + program + "' " + args + " > '" + Path("stdout.txt") + "' 2> '" + Path("stderr.txt") + "'";
     const int raw = std::system(cmd.c_str());
     RunResult r;
     r.exit_status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

@@ -1,18 +1,17 @@
 // End-to-end tests of `famcbench sweep` and `famcbench merge` (FAMC_CLI_PATH)
 // on slices of the Faerie MD2 model: exit statuses, refusing to overwrite,
 // progress lines, and a SIGINT that keeps the finished points for --resume.
-#include <catch2/catch.hpp>
-
+#include <chrono>
 #include <fcntl.h>
+#include <filesystem>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/wait.h>
-
-#include <chrono>
-#include <filesystem>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <sys/wait.h>
 #include <thread>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "tests/bench/cli/scratch_dir.h"
 
@@ -31,8 +30,10 @@ std::string Config(const std::string& ladder, int end = 24) {
   INFO("the Faerie model is missing: run scripts/fetch-data.sh faerie (looked for " << kFaerie << ")");
   REQUIRE(fs::exists(kFaerie));
   return R"({"name": "cli", "threads": 1,
-    "sequences": [{"name": "faerie", "path": ")" + kFaerie + R"(", "frames": [0, )" + std::to_string(end) + R"(]}],
-    "coders": [{"coder": "none"}, {"coder": "lift", "params": {"clusters": 4}, "ladder": {"qCoord": )" + ladder + "}}]}";
+    "sequences": [{"name": "faerie", "path": ")" +
+         kFaerie + R"(", "frames": [0, )" + std::to_string(end) + R"(]}],
+    "coders": [{"coder": "none"}, {"coder": "lift", "params": {"clusters": 4}, "ladder": {"qCoord": )" +
+         ladder + "}}]}";
 }
 
 RunResult Sweep(const ScratchDir& dir, const std::string& args) { return dir.Exec(FAMC_CLI_PATH, "sweep " + args); }
@@ -144,8 +145,8 @@ TEST_CASE("merge cli: shards merge and different configs exit 2 naming the field
 
   const std::string other = dir.Write("d.json", Config("[5]"));
   REQUIRE(Sweep(dir, "'" + other + "' -o '" + dir.Path("d_out.json") + "'").exit_status == 0);
-  m = dir.Exec(FAMC_CLI_PATH, "merge '" + dir.Path("all.json") + "' '" + dir.Path("d_out.json") + "' -o '" +
-                                  dir.Path("x.json") + "'");
+  m = dir.Exec(FAMC_CLI_PATH,
+               "merge '" + dir.Path("all.json") + "' '" + dir.Path("d_out.json") + "' -o '" + dir.Path("x.json") + "'");
   CHECK(m.exit_status == 2);
   CHECK_THAT(m.err, Catch::Contains("provenance.config_sha256"));
   CHECK_FALSE(fs::exists(dir.Path("x.json")));

@@ -1,32 +1,30 @@
-#include <catch2/catch.hpp>
+#include "bench/runner/bdrate.h"
 
 #include <cmath>
 #include <vector>
 
-#include "bench/runner/bdrate.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
 namespace {
 
 // DESIGN.md §8 golden curves (x265 presets, kbps and PSNR dB).
-const std::vector<RdPoint> kAnchor = {
-    {9487.76, 40.037}, {4593.60, 38.615}, {2486.44, 36.845}, {1358.24, 34.851}};
-const std::vector<RdPoint> kTest = {
-    {9787.80, 40.121}, {4469.00, 38.651}, {2451.52, 36.970}, {1356.24, 34.987}};
+const std::vector<RdPoint> kAnchor = {{9487.76, 40.037}, {4593.60, 38.615}, {2486.44, 36.845}, {1358.24, 34.851}};
+const std::vector<RdPoint> kTest = {{9787.80, 40.121}, {4469.00, 38.651}, {2451.52, 36.970}, {1356.24, 34.987}};
 
 constexpr BdMethod kAllMethods[] = {BdMethod::kPchip, BdMethod::kCubic, BdMethod::kAkima};
 
-BdResult MustCompute(std::span<const RdPoint> a, std::span<const RdPoint> t, ValueKind kind,
-                     BdMethod m, const BdOptions& o = {}) {
+BdResult MustCompute(std::span<const RdPoint> a, std::span<const RdPoint> t, ValueKind kind, BdMethod m,
+                     const BdOptions& o = {}) {
   auto r = ComputeBdRate(a, t, kind, m, o);
   INFO(r.status().ToString());
   REQUIRE(r.ok());
   return *r;
 }
 
-std::string ErrorOf(std::span<const RdPoint> a, std::span<const RdPoint> t, ValueKind kind,
-                    BdMethod m, const BdOptions& o = {}) {
+std::string ErrorOf(std::span<const RdPoint> a, std::span<const RdPoint> t, ValueKind kind, BdMethod m,
+                    const BdOptions& o = {}) {
   auto r = ComputeBdRate(a, t, kind, m, o);
   REQUIRE_FALSE(r.ok());
   return r.status().message();
@@ -80,8 +78,7 @@ TEST_CASE("bdrate: test rates scaled by 0.9 give -10 percent for every method", 
   }
 }
 
-TEST_CASE("bdrate: an error metric equals its -10 log10 quality curve and is affine invariant",
-          "[runner]") {
+TEST_CASE("bdrate: an error metric equals its -10 log10 quality curve and is affine invariant", "[runner]") {
   // RMSE-like errors: err = 10^(-PSNR/10), so -10 log10(err) is the PSNR.
   auto as_error = [](std::vector<RdPoint> c, double a, double b) {
     for (RdPoint& p : c) p.value = std::pow(10.0, -(p.value - a) / b);
@@ -117,10 +114,8 @@ TEST_CASE("bdrate: an error metric equals its -10 log10 quality curve and is aff
 
 TEST_CASE("bdrate: refuses too few points per method", "[runner]") {
   const std::vector<RdPoint> three(kAnchor.begin(), kAnchor.begin() + 3);
-  const std::string msg = ErrorOf(three, kTest, ValueKind::kQuality, BdMethod::kCubic,
-                                  {.anchor_name = "a.csv"});
-  CHECK_THAT(msg, Catch::Contains("a.csv") && Catch::Contains("3 RD points") &&
-                      Catch::Contains("at least 4"));
+  const std::string msg = ErrorOf(three, kTest, ValueKind::kQuality, BdMethod::kCubic, {.anchor_name = "a.csv"});
+  CHECK_THAT(msg, Catch::Contains("a.csv") && Catch::Contains("3 RD points") && Catch::Contains("at least 4"));
   CHECK(ComputeBdRate(three, kTest, ValueKind::kQuality, BdMethod::kPchip).ok());
   const std::vector<RdPoint> one(kAnchor.begin(), kAnchor.begin() + 1);
   CHECK_THAT(ErrorOf(kAnchor, one, ValueKind::kQuality, BdMethod::kAkima),
@@ -132,8 +127,7 @@ TEST_CASE("bdrate: refuses too few points per method", "[runner]") {
 TEST_CASE("bdrate: refuses non-monotone and duplicate points, naming the point", "[runner]") {
   const BdOptions names{.anchor_name = "anchor.csv", .test_name = "test.csv"};
   // Point of line 4 has a higher rate than line 5 but a lower PSNR.
-  std::vector<RdPoint> bad = {{9487.76, 40.037, 2}, {4593.60, 38.615, 3}, {2486.44, 34.0, 4},
-                              {1358.24, 34.851, 5}};
+  std::vector<RdPoint> bad = {{9487.76, 40.037, 2}, {4593.60, 38.615, 3}, {2486.44, 34.0, 4}, {1358.24, 34.851, 5}};
   for (BdMethod m : kAllMethods) {
     const std::string msg = ErrorOf(bad, kTest, ValueKind::kQuality, m, names);
     CHECK_THAT(msg, Catch::Contains("non-monotone") && Catch::Contains("anchor.csv line 4") &&
@@ -151,8 +145,7 @@ TEST_CASE("bdrate: refuses non-monotone and duplicate points, naming the point",
   CHECK_THAT(ErrorOf(same_rate, kTest, ValueKind::kQuality, BdMethod::kPchip),
              Catch::Contains("same rate") && Catch::Contains("anchor point #2"));
   std::vector<RdPoint> zero_err = {{100, 0.5}, {200, 0.0}};
-  CHECK_THAT(ErrorOf(good_err, zero_err, ValueKind::kError, BdMethod::kPchip),
-             Catch::Contains("must be > 0"));
+  CHECK_THAT(ErrorOf(good_err, zero_err, ValueKind::kError, BdMethod::kPchip), Catch::Contains("must be > 0"));
   std::vector<RdPoint> nan_rate = {{NAN, 30}, {200, 31}};
   CHECK_THAT(ErrorOf(nan_rate, kTest, ValueKind::kQuality, BdMethod::kPchip), Catch::Contains("finite"));
 }
@@ -169,13 +162,11 @@ TEST_CASE("bdrate: overlap fraction and its warning below 75 percent", "[runner]
   CHECK(warned);
   // The golden pair overlaps by 95.8 %: no warning; a threshold of 0.99 adds one.
   CHECK(MustCompute(kAnchor, kTest, ValueKind::kQuality, BdMethod::kPchip).warnings.empty());
-  CHECK_FALSE(MustCompute(kAnchor, kTest, ValueKind::kQuality, BdMethod::kPchip,
-                          {.warn_overlap_below = 0.99})
+  CHECK_FALSE(MustCompute(kAnchor, kTest, ValueKind::kQuality, BdMethod::kPchip, {.warn_overlap_below = 0.99})
                   .warnings.empty());
   // Disjoint quality ranges: BD-rate undefined.
   const std::vector<RdPoint> far = {{100, 50}, {200, 51}};
-  CHECK_THAT(ErrorOf(kAnchor, far, ValueKind::kQuality, BdMethod::kPchip),
-             Catch::Contains("do not overlap"));
+  CHECK_THAT(ErrorOf(kAnchor, far, ValueKind::kQuality, BdMethod::kPchip), Catch::Contains("do not overlap"));
   // Disjoint rate ranges with overlapping qualities: BD-rate is defined,
   // BD-quality is NaN and says why.
   std::vector<RdPoint> cheap = kAnchor;
@@ -221,8 +212,7 @@ TEST_CASE("bdrate: per-sequence average never pools points", "[runner]") {
   REQUIRE(avg.ok());
   CHECK(avg->sequences == 2);
   CHECK(avg->bd_rate_percent == Approx((seqs[0].result.bd_rate_percent - 20.0) / 2).epsilon(1e-12));
-  CHECK(avg->bd_quality ==
-        Approx((seqs[0].result.bd_quality + seqs[1].result.bd_quality) / 2).epsilon(1e-12));
+  CHECK(avg->bd_quality == Approx((seqs[0].result.bd_quality + seqs[1].result.bd_quality) / 2).epsilon(1e-12));
   seqs.push_back({"cow", seqs[1].result});
   auto twice = AverageBdRates(seqs);
   REQUIRE_FALSE(twice.ok());

@@ -1,14 +1,15 @@
 // The regression gate (bench/runner/check.h) on the hand-made fixture
 // testdata/results_small.json and doctored copies of it.
-#include <catch2/catch.hpp>
+#include "bench/runner/check.h"
 
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 
-#include "bench/runner/check.h"
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
 #include "bench/runner/rd_table.h"
 
 namespace famc {
@@ -30,8 +31,7 @@ ResultsTable Table(const nlohmann::json& j, const std::string& name) {
 }
 
 // Checks a copy of the fixture changed by `doctor` against the fixture.
-CheckReport CheckDoctored(const std::function<void(nlohmann::json&)>& doctor,
-                          const CheckTolerances& tolerances = {}) {
+CheckReport CheckDoctored(const std::function<void(nlohmann::json&)>& doctor, const CheckTolerances& tolerances = {}) {
   const nlohmann::json reference = FixtureJson();
   nlohmann::json now = reference;
   doctor(now);
@@ -42,8 +42,7 @@ CheckReport CheckDoctored(const std::function<void(nlohmann::json&)>& doctor,
 }
 
 // The point of `label` at qCoord `q` on `sequence`.
-nlohmann::json& PointOf(nlohmann::json& j, const std::string& sequence, const std::string& label,
-                        int q) {
+nlohmann::json& PointOf(nlohmann::json& j, const std::string& sequence, const std::string& label, int q) {
   for (auto& p : j["points"])
     if (p["sequence"] == sequence && p["label"] == label && p["params"]["qCoord"] == q) return p;
   FAIL("no such point");
@@ -149,8 +148,8 @@ TEST_CASE("check: a BD-rate lost by more than the margin fails; a gain does not"
 }
 
 TEST_CASE("check: a different input (input_sha256) fails", "[runner]") {
-  const CheckReport r = CheckDoctored(
-      [](nlohmann::json& j) { j["sequences"][1]["input_sha256"] = std::string(64, 'f'); });
+  const CheckReport r =
+      CheckDoctored([](nlohmann::json& j) { j["sequences"][1]["input_sha256"] = std::string(64, 'f'); });
   REQUIRE(r.failures.size() == 1);
   CHECK(r.failures[0].sequence == "chicken40");
   CHECK(r.failures[0].figure == "input_sha256");

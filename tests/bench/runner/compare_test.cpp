@@ -3,18 +3,18 @@
 // is "lift" (the anchor) with every rate x 0.9, "pca" has errors 1000x
 // smaller (disjoint quality ranges), "none" has one point, and sequence
 // chicken40 has da_surface null.
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
+#include "bench/runner/compare.h"
 
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
-#include "bench/runner/compare.h"
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
 #include "bench/runner/rd_table.h"
 
 namespace famc {
@@ -51,8 +51,7 @@ CompareReport Run(const ResultsTable& t, CompareOptions o = {}) {
   return *r;
 }
 
-TEST_CASE("compare: rates x 0.9 of the anchor give BD-rate -10 % on every sequence",
-          "[runner]") {
+TEST_CASE("compare: rates x 0.9 of the anchor give BD-rate -10 % on every sequence", "[runner]") {
   auto table = ReadResults(kFixture);
   REQUIRE(table.ok());
   REQUIRE(table->anchor == std::optional<std::string>("lift"));
@@ -83,8 +82,7 @@ TEST_CASE("compare: rates x 0.9 of the anchor give BD-rate -10 % on every sequen
   }
 }
 
-TEST_CASE("compare: disjoint quality ranges and one-point curves are n/a with the reason",
-          "[runner]") {
+TEST_CASE("compare: disjoint quality ranges and one-point curves are n/a with the reason", "[runner]") {
   const CompareReport r = Run(*ReadResults(kFixture));
   const size_t pca = Col(r, "pca"), none = Col(r, "none");
   for (size_t s = 0; s < 2; ++s) {
@@ -114,14 +112,12 @@ TEST_CASE("compare: disjoint quality ranges and one-point curves are n/a with th
 
   const FiguresJson j = ToJson(r);
   CHECK(j["anchor"] == "lift");
-  CHECK(j["sequences"][0]["results"][Col(r, "dct")]["bd_rate_percent"].get<double>() ==
-        Approx(-10.0).margin(1e-6));
+  CHECK(j["sequences"][0]["results"][Col(r, "dct")]["bd_rate_percent"].get<double>() == Approx(-10.0).margin(1e-6));
   CHECK(j["sequences"][0]["results"][pca]["unavailable"] == "no overlap");
   CHECK(j["averages"][pca]["unavailable"] == "n/a");
 }
 
-TEST_CASE("compare: a metric the sweep did not compute is n/a on that sequence only",
-          "[runner]") {
+TEST_CASE("compare: a metric the sweep did not compute is n/a on that sequence only", "[runner]") {
   CompareOptions o;
   o.metric = ErrorMetric::kDaSurface;
   const CompareReport r = Run(*ReadResults(kFixture), o);
@@ -134,9 +130,10 @@ TEST_CASE("compare: a metric the sweep did not compute is n/a on that sequence o
   CHECK_THAT(r.averages[dct].reason, Catch::Contains("chicken40"));
 }
 
-TEST_CASE("compare: a non-monotone curve is refused naming the curve; --anchor overrides the "
-          "config",
-          "[runner]") {
+TEST_CASE(
+    "compare: a non-monotone curve is refused naming the curve; --anchor overrides the "
+    "config",
+    "[runner]") {
   nlohmann::json j = FixtureJson();
   // dct's second point on cow100 (qCoord 5) gets the error of its first.
   int seen = 0;
@@ -155,8 +152,7 @@ TEST_CASE("compare: a non-monotone curve is refused naming the curve; --anchor o
   const CompareReport flipped = Run(*ReadResults(kFixture), o);
   CHECK(flipped.anchor == "dct");
   // lift needs 1/0.9 the rate of dct: +11.1 %.
-  CHECK(flipped.cell(1, Col(flipped, "lift")).result.bd_rate_percent ==
-        Approx(100.0 / 9).margin(1e-6));
+  CHECK(flipped.cell(1, Col(flipped, "lift")).result.bd_rate_percent == Approx(100.0 / 9).margin(1e-6));
 }
 
 TEST_CASE("compare: errors name the file and the key", "[runner]") {
@@ -199,8 +195,7 @@ TEST_CASE("compare: errors name the file and the key", "[runner]") {
   CHECK(ReadResults("/nonexistent/r.json").status().code() == StatusCode::kIoError);
 }
 
-TEST_CASE("rd_table: two files read as one table; split curves and twin points refused",
-          "[runner]") {
+TEST_CASE("rd_table: two files read as one table; split curves and twin points refused", "[runner]") {
   const fs::path dir = fs::temp_directory_path() / ("famc_rd_table_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const nlohmann::json all = FixtureJson();
@@ -247,12 +242,10 @@ TEST_CASE("rd_table: two files read as one table; split curves and twin points r
   fs::remove_all(dir);
 }
 
-TEST_CASE("rd_table: rate axis and metric names round-trip; unknown ones list the known",
-          "[runner]") {
-  for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes})
-    CHECK(*ParseRateAxis(RateAxisName(a)) == a);
-  for (ErrorMetric m : {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kKgVertexMean,
-                        ErrorMetric::kRmseRel, ErrorMetric::kDaSurface})
+TEST_CASE("rd_table: rate axis and metric names round-trip; unknown ones list the known", "[runner]") {
+  for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes}) CHECK(*ParseRateAxis(RateAxisName(a)) == a);
+  for (ErrorMetric m : {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kKgVertexMean, ErrorMetric::kRmseRel,
+                        ErrorMetric::kDaSurface})
     CHECK(*ParseErrorMetric(ErrorMetricName(m)) == m);
   CHECK_THAT(ParseRateAxis("kbit").status().message(), Catch::Contains("kbps, bpvf, bytes"));
   CHECK_THAT(ParseErrorMetric("psnr").status().message(), Catch::Contains("da_vertex, kg"));

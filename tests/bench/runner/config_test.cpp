@@ -1,10 +1,10 @@
 // Sweep config validation (bench/runner/config.h): every error names the
 // config and the JSON path of the bad key.
-#include <catch2/catch.hpp>
+#include "bench/runner/config.h"
 
 #include <string>
 
-#include "bench/runner/config.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
@@ -167,4 +167,20 @@ TEST_CASE("config: points are planned in sequence then coder then ladder order",
   CHECK_FALSE((*plan)[0].swept.has_value());
   CHECK((*plan)[5].sequence == "b");
   CHECK((*plan)[9].label == "dct8");
+}
+
+TEST_CASE("config: booleans and enumerations by name give the canonical text of --set", "[runner]") {
+  FiguresJson j = Base();
+  j["coders"].push_back(FiguresJson::parse(
+      R"({"coder": "ld", "params": {"ldPred": "rotation-invariant", "skinning": false}, "ladder": {"ldB": [2, 3]}})"));
+  auto c = ParseConfig(j, "cfg.json");
+  INFO(c.status().ToString());
+  REQUIRE(c.ok());
+  const CoderSpec& ld = c->coders.back();
+  REQUIRE(ld.params.size() == 2);
+  CHECK(ld.params[0].value == "2");
+  CHECK(ld.params[1].value == "0");
+  j["coders"].back()["params"]["ldPred"] = "curly";
+  CHECK_THAT(ErrorOf(j), Catch::Contains("coders[3].params.ldPred: coder 'ld': parameter 'ldPred': value 'curly' is "
+                                         "not one of the values"));
 }

@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
+#include "bench/runner/curve.h"
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
-#include "bench/runner/curve.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
@@ -38,8 +38,7 @@ TEST_CASE("curve: refuses bad lines naming file and line", "[runner]") {
   CHECK_THAT(MessageOf("rate,value\n100,30\n\n200,31,5\n"), Catch::Contains("c.csv line 4"));
   CHECK_THAT(MessageOf("rate,value\n100,3O\n"),
              Catch::Contains("c.csv line 2") && Catch::Contains("not a pair of numbers"));
-  CHECK_THAT(MessageOf("rate,value\n100,nan\n"),
-             Catch::Contains("c.csv line 2") && Catch::Contains("finite"));
+  CHECK_THAT(MessageOf("rate,value\n100,nan\n"), Catch::Contains("c.csv line 2") && Catch::Contains("finite"));
   CHECK_THAT(MessageOf("rate,value\ninf,30\n"), Catch::Contains("finite"));
   CHECK_THAT(MessageOf("rate,value\n100,30\n0,31\n"),
              Catch::Contains("c.csv line 3") && Catch::Contains("rate must be > 0"));
@@ -48,8 +47,7 @@ TEST_CASE("curve: refuses bad lines naming file and line", "[runner]") {
              Catch::Contains("c.csv line 3") && Catch::Contains("error value must be > 0"));
   // A zero quality is fine (only errors go through a logarithm).
   CHECK(ParseRdCsv("rate,value\n100,0\n", "c.csv").ok());
-  CHECK_THAT(MessageOf("100,30\n200,31\n"),
-             Catch::Contains("c.csv line 1") && Catch::Contains("header"));
+  CHECK_THAT(MessageOf("100,30\n200,31\n"), Catch::Contains("c.csv line 1") && Catch::Contains("header"));
   CHECK_THAT(MessageOf("\n\n"), Catch::Contains("empty"));
   CHECK_THAT(MessageOf("rate,value\n\n"), Catch::Contains("no RD point"));
   CHECK_THAT(MessageOf("rate,value\n100,\n"), Catch::Contains("c.csv line 2"));
@@ -59,9 +57,7 @@ TEST_CASE("curve: reads a file and names a missing one", "[runner]") {
   const auto dir = std::filesystem::temp_directory_path() / "famc_curve_test";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "anchor.csv").string();
-  {
-    std::ofstream(path) << "rate,kg\n100,0.5\n200,0.25\n";
-  }
+  { std::ofstream(path) << "rate,kg\n100,0.5\n200,0.25\n"; }
   auto r = ReadRdCsv(path, ValueKind::kError);
   REQUIRE(r.ok());
   CHECK(r->size() == 2);

@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
+#include "bench/runner/interpolation.h"
 
 #include <cmath>
 #include <random>
 #include <vector>
 
-#include "bench/runner/interpolation.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
@@ -22,8 +22,7 @@ double SimpsonIntegral(const PiecewiseCubic& f, double a, double b, int panels =
 
 // Slow oracle for the cubic fit: the least-squares solution makes the
 // residual orthogonal to 1, x, x^2, x^3 (normal equations).
-void CheckNormalEquations(const PiecewiseCubic& f, const std::vector<double>& x,
-                          const std::vector<double>& y) {
+void CheckNormalEquations(const PiecewiseCubic& f, const std::vector<double>& x, const std::vector<double>& y) {
   for (int k = 0; k < 4; ++k) {
     double dot = 0, scale = 0;
     for (size_t i = 0; i < x.size(); ++i) {
@@ -165,8 +164,7 @@ TEST_CASE("interpolation: analytic integral agrees with Simpson on every fit", "
     // Panels aligned with no break: the per-panel error is only rounding,
     // but a panel that straddles a break sees a non-smooth integrand; 20000
     // panels keep that below 1e-9.
-    for (auto [a, b] : {std::pair{0.0, 6.0}, std::pair{0.3, 4.05}, std::pair{1.6, 1.9},
-                        std::pair{-0.5, 6.5}}) {
+    for (auto [a, b] : {std::pair{0.0, 6.0}, std::pair{0.3, 4.05}, std::pair{1.6, 1.9}, std::pair{-0.5, 6.5}}) {
       CHECK(f->Integrate(a, b) == Approx(SimpsonIntegral(*f, a, b)).margin(1e-9));
       CHECK(f->Integrate(b, a) == Approx(-f->Integrate(a, b)).margin(1e-15));
     }

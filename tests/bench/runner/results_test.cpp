@@ -1,15 +1,15 @@
 // The results schema (bench/runner/results.h): write -> read -> equal, and
 // reading errors that name the file and the key.
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
+#include "bench/runner/results.h"
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <unistd.h>
 
-#include "bench/runner/results.h"
+#include <catch2/catch.hpp>
+
 #include "bench/runner/sha256.h"
 #include "codec/core/file_io.h"
 
@@ -184,8 +184,8 @@ TEST_CASE("results: SortPoints follows the config order of sequences then coders
       "coders": [{"coder": "lift", "ladder": {"qCoord": [7, 5]}}, {"coder": "none"}]})"),
                             "cfg.json");
   REQUIRE(config.ok());
-  std::vector<PointResult> points = {MakePoint("a", "lift", 5), MakePoint("z", "none", 0),
-                                     MakePoint("z", "lift", 5), MakePoint("z", "lift", 7)};
+  std::vector<PointResult> points = {MakePoint("a", "lift", 5), MakePoint("z", "none", 0), MakePoint("z", "lift", 5),
+                                     MakePoint("z", "lift", 7)};
   points[1].swept.reset();
   SortPoints(*config, &points);
   CHECK(points[0].sequence == "z");

@@ -2,18 +2,18 @@
 // model with the none and lift coders: interrupted + resumed, --jobs 2,
 // shards + merge, each equal to one uninterrupted run (figures compared,
 // timings and memory not); existing outputs are never overwritten.
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
+#include "bench/runner/sweep.h"
 
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
 
 #include "bench/runner/merge.h"
 #include "bench/runner/sha256.h"
-#include "bench/runner/sweep.h"
 #include "codec/core/file_io.h"
 #include "tests/bench/cli/scratch_dir.h"
 
@@ -34,8 +34,10 @@ std::string WriteConfig(const ScratchDir& dir, const std::string& name = "cfg.js
   REQUIRE(fs::exists(kFaerie));
   const std::string path = dir.Path(name);
   std::ofstream(path) << R"({"name": "t", "threads": 1)" << extra << R"(,
-    "sequences": [{"name": "f0", "path": ")" << kFaerie << R"(", "frames": [0, 16]},
-                  {"name": "f1", "path": ")" << kFaerie << R"(", "frames": [16, 32]}],
+    "sequences": [{"name": "f0", "path": ")"
+                      << kFaerie << R"(", "frames": [0, 16]},
+                  {"name": "f1", "path": ")"
+                      << kFaerie << R"(", "frames": [16, 32]}],
     "coders": [{"coder": "none"}, {"coder": "lift", "params": {"clusters": 4}, "ladder": {"qCoord": [4, 6]}}]})";
   return path;
 }

@@ -3,8 +3,6 @@
 // corrupt-stream sweep every coder must survive.
 #pragma once
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +10,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 #include "codec/baselines/baseline_stream.h"
 #include "codec/io/animation_io.h"

@@ -1,6 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "codec/baselines/draco_decoder.h"
 #include "codec/baselines/draco_encoder.h"
@@ -63,8 +63,7 @@ TEST_CASE("draco: decoded vertex i is original vertex i (correspondence kept)", 
   Animation a(F, V);
   for (int f = 0; f < F; ++f)
     for (int v = 0; v < V; ++v)
-      a.vertex(f, v) = v % 10 == 9 ? Eigen::Vector3d(a.vertex(f, v - 1))
-                                   : Eigen::Vector3d(u(rng), u(rng), u(rng));
+      a.vertex(f, v) = v % 10 == 9 ? Eigen::Vector3d(a.vertex(f, v - 1)) : Eigen::Vector3d(u(rng), u(rng), u(rng));
   const auto rt = EncodeDecode(a, *BaselineCoder("draco", {{"qp", "16"}}));
   CHECK(WorstRatio(a, rt.decoded, 16) <= 1.0);
   // The check is sharp: swapping two decoded vertices breaks it.
@@ -73,8 +72,7 @@ TEST_CASE("draco: decoded vertex i is original vertex i (correspondence kept)", 
   CHECK(WorstRatio(a, swapped, 16) > 100.0);
 }
 
-TEST_CASE("draco: faerie round trip and the qp ladder (error never up, bytes never down)",
-          "[baselines]") {
+TEST_CASE("draco: faerie round trip and the qp ladder (error never up, bytes never down)", "[baselines]") {
   const Animation a = famc::testing::LoadFaerie();
   double last_err = 1e300;
   size_t last_bytes = 0;

@@ -1,6 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "codec/baselines/o3dgc_decoder.h"
 #include "codec/baselines/o3dgc_encoder.h"
@@ -81,14 +81,12 @@ TEST_CASE("o3dgc: 5/3 lifting bands, constants and linear ramps", "[baselines]")
   CHECK_FALSE(Lift53Inverse(big, 0, &scratch));
 }
 
-TEST_CASE("o3dgc: synthetic round trip within half a grid step, same grid as quant-zstd",
-          "[baselines]") {
+TEST_CASE("o3dgc: synthetic round trip within half a grid step, same grid as quant-zstd", "[baselines]") {
   const Animation a = famc::testing::MakeTestAnimation(9, 40);
   const auto o3dgc = famc::testing::CheckGridCoderRoundTrips(a, "o3dgc");
   // The transform is lossless, so the decoded positions are quant-zstd's grid values.
   const auto qz = famc::testing::CheckGridCoderRoundTrips(a, "quant-zstd");
-  for (size_t i = 0; i < o3dgc.size(); ++i)
-    CHECK(o3dgc[i].decoded.positions() == qz[i].decoded.positions());
+  for (size_t i = 0; i < o3dgc.size(); ++i) CHECK(o3dgc[i].decoded.positions() == qz[i].decoded.positions());
   // Fewer levels and a short escape give other bytes, the same positions.
   const auto full = EncodeDecode(a, *BaselineCoder("o3dgc"));
   const auto one = EncodeDecode(a, *BaselineCoder("o3dgc", {{"levels", "1"}, {"escape", "1"}}));
@@ -118,8 +116,7 @@ TEST_CASE("o3dgc: one frame, no triangles, a flat axis, a static sequence", "[ba
   CHECK(values / st.encoded.stream_bytes[RateCategory::kResidual] > 100);
 }
 
-TEST_CASE("o3dgc: faerie round trip and the q ladder (error never up, bytes never down)",
-          "[baselines]") {
+TEST_CASE("o3dgc: faerie round trip and the q ladder (error never up, bytes never down)", "[baselines]") {
   const Animation a = famc::testing::LoadFaerie();
   double last_err = 1e300;
   size_t last_bytes = 0;
@@ -136,8 +133,7 @@ TEST_CASE("o3dgc: faerie round trip and the q ladder (error never up, bytes neve
   // The temporal transform pays: a single lifting level costs more than the full pyramid.
   const auto full = EncodeDecode(a, *BaselineCoder("o3dgc"));
   const auto one = EncodeDecode(a, *BaselineCoder("o3dgc", {{"levels", "1"}}));
-  CHECK(full.encoded.stream_bytes[RateCategory::kResidual] <
-        one.encoded.stream_bytes[RateCategory::kResidual]);
+  CHECK(full.encoded.stream_bytes[RateCategory::kResidual] < one.encoded.stream_bytes[RateCategory::kResidual]);
 }
 
 TEST_CASE("o3dgc: corrupt streams give errors", "[baselines]") {
@@ -176,8 +172,8 @@ TEST_CASE("o3dgc: corrupt streams give errors", "[baselines]") {
   }
   SECTION("flipped bytes anywhere never crash; grid indices stay checked") {
     // From byte 48 of frame 0 on: a flipped box is the "infinite box" case above.
-    famc::testing::CheckPayloadFlipsNeverCrash(*enc, a, [&](const BaselineChunks& c) { return DecodeO3dgc(c, o); },
-                                               48);
+    famc::testing::CheckPayloadFlipsNeverCrash(
+        *enc, a, [&](const BaselineChunks& c) { return DecodeO3dgc(c, o); }, 48);
   }
 }
 
@@ -191,8 +187,7 @@ TEST_CASE("o3dgc: invalid and unknown parameters are refused naming the key", "[
   famc::testing::CheckRefused(*coder, "escape", "0");
   famc::testing::CheckRefused(*coder, "escape", "33");
   famc::testing::CheckRefused(*coder, "level", "3");
-  for (auto [field, o] : {std::pair{"q", O3dgcOptions{.q = 30}},
-                          std::pair{"levels", O3dgcOptions{.levels = 99}},
+  for (auto [field, o] : {std::pair{"q", O3dgcOptions{.q = 30}}, std::pair{"levels", O3dgcOptions{.levels = 99}},
                           std::pair{"escape", O3dgcOptions{.escape = -2}}}) {
     const Status s = o.Validate();
     INFO(field);

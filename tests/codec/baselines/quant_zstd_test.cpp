@@ -11,8 +11,7 @@ using famc::testing::ChunksOf;
 using famc::testing::EncodeDecode;
 using famc::testing::GridErrorInSteps;
 
-TEST_CASE("quant-zstd: synthetic round trip within half a grid step, frame 0 in the frame0 category",
-          "[baselines]") {
+TEST_CASE("quant-zstd: synthetic round trip within half a grid step, frame 0 in the frame0 category", "[baselines]") {
   const Animation a = famc::testing::MakeTestAnimation(9, 40);
   famc::testing::CheckGridCoderRoundTrips(a, "quant-zstd");
   // The error really is quantization: q = 24 is far finer than q = 6.
@@ -34,8 +33,7 @@ TEST_CASE("quant-zstd: one frame, no triangles, a flat axis", "[baselines]") {
     for (int v = 0; v < 6; ++v) CHECK(rt.decoded.vertex(f, v).z() == 2.5);
 }
 
-TEST_CASE("quant-zstd: faerie round trip and the q ladder (error never up, bytes never down)",
-          "[baselines]") {
+TEST_CASE("quant-zstd: faerie round trip and the q ladder (error never up, bytes never down)", "[baselines]") {
   const Animation a = famc::testing::LoadFaerie();
   double last_err = 1e300;
   size_t last_bytes = 0;

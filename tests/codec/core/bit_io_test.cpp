@@ -1,11 +1,11 @@
-#include <catch2/catch.hpp>
+#include "codec/core/bit_io.h"
 
 #include <cstdint>
 #include <random>
 #include <utility>
 #include <vector>
 
-#include "codec/core/bit_io.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 

@@ -1,9 +1,9 @@
-#include <catch2/catch.hpp>
-
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "codec/core/byte_io.h"
 #include "codec/core/crc32.h"
@@ -57,29 +57,51 @@ TEST_CASE("byte_io: round trip of every type", "[core]") {
   w.PutString("famc");
   const std::vector<uint64_t> vs = {0, 1, 127, 128, 300, 1ull << 35, std::numeric_limits<uint64_t>::max()};
   for (uint64_t v : vs) w.PutVarint(v);
-  const std::vector<int64_t> ss = {0, -1, 1, -64, 64, std::numeric_limits<int64_t>::min(),
-                                   std::numeric_limits<int64_t>::max()};
+  const std::vector<int64_t> ss = {
+      0, -1, 1, -64, 64, std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::max()};
   for (int64_t v : ss) w.PutSignedVarint(v);
   const auto bytes = w.Take();
   CHECK(bytes[15] == 0xFB);  // -5 little-endian low byte
   CHECK(bytes[19] == 0x01);  // big-endian high byte first
 
   ByteReader r(bytes, "test");
-  uint8_t u8; uint16_t u16; uint32_t u32; uint64_t u64; int32_t i32; float f; double d;
-  REQUIRE(r.GetU8(&u8).ok()); CHECK(u8 == 0xAB);
-  REQUIRE(r.GetU16LE(&u16).ok()); CHECK(u16 == 0x1234);
-  REQUIRE(r.GetU32LE(&u32).ok()); CHECK(u32 == 0xDEADBEEF);
-  REQUIRE(r.GetU64LE(&u64).ok()); CHECK(u64 == 0x0123456789ABCDEFull);
-  REQUIRE(r.GetI32LE(&i32).ok()); CHECK(i32 == -5);
-  REQUIRE(r.GetU32BE(&u32).ok()); CHECK(u32 == 0x01020304u);
-  REQUIRE(r.GetF32LE(&f).ok()); CHECK(f == 1.5f);
-  REQUIRE(r.GetF32BE(&f).ok()); CHECK(f == -2.25f);
-  REQUIRE(r.GetF64LE(&d).ok()); CHECK(d == 3.141592653589793);
+  uint8_t u8;
+  uint16_t u16;
+  uint32_t u32;
+  uint64_t u64;
+  int32_t i32;
+  float f;
+  double d;
+  REQUIRE(r.GetU8(&u8).ok());
+  CHECK(u8 == 0xAB);
+  REQUIRE(r.GetU16LE(&u16).ok());
+  CHECK(u16 == 0x1234);
+  REQUIRE(r.GetU32LE(&u32).ok());
+  CHECK(u32 == 0xDEADBEEF);
+  REQUIRE(r.GetU64LE(&u64).ok());
+  CHECK(u64 == 0x0123456789ABCDEFull);
+  REQUIRE(r.GetI32LE(&i32).ok());
+  CHECK(i32 == -5);
+  REQUIRE(r.GetU32BE(&u32).ok());
+  CHECK(u32 == 0x01020304u);
+  REQUIRE(r.GetF32LE(&f).ok());
+  CHECK(f == 1.5f);
+  REQUIRE(r.GetF32BE(&f).ok());
+  CHECK(f == -2.25f);
+  REQUIRE(r.GetF64LE(&d).ok());
+  CHECK(d == 3.141592653589793);
   std::string s;
-  REQUIRE(r.GetString(&s).ok()); CHECK(s == "famc");
-  for (uint64_t v : vs) { REQUIRE(r.GetVarint(&u64).ok()); CHECK(u64 == v); }
+  REQUIRE(r.GetString(&s).ok());
+  CHECK(s == "famc");
+  for (uint64_t v : vs) {
+    REQUIRE(r.GetVarint(&u64).ok());
+    CHECK(u64 == v);
+  }
   int64_t i64;
-  for (int64_t v : ss) { REQUIRE(r.GetSignedVarint(&i64).ok()); CHECK(i64 == v); }
+  for (int64_t v : ss) {
+    REQUIRE(r.GetSignedVarint(&i64).ok());
+    CHECK(i64 == v);
+  }
   CHECK(r.AtEnd());
   const Status past = r.GetU8(&u8);
   CHECK(past.code() == StatusCode::kCorruptStream);
@@ -95,9 +117,11 @@ TEST_CASE("byte_io: every truncation of a record fails cleanly", "[core]") {
   const auto bytes = w.Take();
   for (size_t n = 0; n < bytes.size(); ++n) {
     ByteReader r(std::span<const uint8_t>(bytes.data(), n), "cut");
-    uint32_t a; uint64_t b; std::string c; double d;
-    const bool ok = r.GetU32LE(&a).ok() && r.GetVarint(&b).ok() && r.GetString(&c).ok() &&
-                    r.GetF64LE(&d).ok();
+    uint32_t a;
+    uint64_t b;
+    std::string c;
+    double d;
+    const bool ok = r.GetU32LE(&a).ok() && r.GetVarint(&b).ok() && r.GetString(&c).ok() && r.GetF64LE(&d).ok();
     CHECK_FALSE(ok);
   }
 }

@@ -1,9 +1,9 @@
-#include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 #include "codec/entropy/arithmetic_decoder.h"
 #include "codec/entropy/arithmetic_encoder.h"
@@ -24,8 +24,7 @@ constexpr uint8_t kBypass = 0xFF;
 // Encodes `bins` with `num_contexts` fresh contexts; adds the ideal code
 // length of the model (oracle) to *ideal_bits and checks, bin by bin, that
 // the coder's model probability is the oracle's.
-std::vector<uint8_t> EncodeAll(const std::vector<Bin>& bins, size_t num_contexts,
-                               double* ideal_bits) {
+std::vector<uint8_t> EncodeAll(const std::vector<Bin>& bins, size_t num_contexts, double* ideal_bits) {
   ArithmeticEncoder enc;
   ContextSet ctx(num_contexts);
   std::vector<testing::OracleContext> oracle(num_contexts);
@@ -48,8 +47,8 @@ std::vector<uint8_t> EncodeAll(const std::vector<Bin>& bins, size_t num_contexts
 
 // Decodes `bins.size()` bins with the same schedule; returns the number of
 // bins that differ, and the decoder's Finish() status in *status.
-size_t DecodeAndCount(const std::vector<uint8_t>& bytes, const std::vector<Bin>& bins,
-                      size_t num_contexts, Status* status) {
+size_t DecodeAndCount(const std::vector<uint8_t>& bytes, const std::vector<Bin>& bins, size_t num_contexts,
+                      Status* status) {
   ArithmeticDecoder dec(bytes, "test stream");
   ContextSet ctx(num_contexts);
   size_t wrong = 0;
@@ -96,13 +95,11 @@ TEST_CASE("arithmetic_coder: empty stream round trip", "[entropy]") {
   CHECK(dec1.Finish().ok());
 }
 
-TEST_CASE("arithmetic_coder: 4M skewed and random bins within 0.1% of the model's ideal length",
-          "[entropy]") {
+TEST_CASE("arithmetic_coder: 4M skewed and random bins within 0.1% of the model's ideal length", "[entropy]") {
   // 12 stationary contexts with P(1) from 0.01 to 0.99 (3M bins), 4 contexts
   // whose P(1) drifts between 0.02 and 0.6 (1M bins), all interleaved at
   // random, plus a bypass bin after about every 8th context bin.
-  const std::vector<double> p_stationary = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3,
-                                            0.4,  0.5,  0.7,  0.9, 0.97, 0.99};
+  const std::vector<double> p_stationary = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 0.9, 0.97, 0.99};
   constexpr size_t kStationary = 3'000'000, kDrifting = 1'000'000;
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -130,8 +127,7 @@ TEST_CASE("arithmetic_coder: 4M skewed and random bins within 0.1% of the model'
   CHECK(status.ok());
 }
 
-TEST_CASE("arithmetic_coder: very skewed single context within 0.1% of the ideal length",
-          "[entropy]") {
+TEST_CASE("arithmetic_coder: very skewed single context within 0.1% of the ideal length", "[entropy]") {
   // p = 0.001 codes at ~0.01 bit/bin: the regime where a range coder's
   // rounding and the termination overhead show most.
   for (const double p : {0.001, 0.999}) {
@@ -148,8 +144,7 @@ TEST_CASE("arithmetic_coder: very skewed single context within 0.1% of the ideal
   }
 }
 
-TEST_CASE("arithmetic_coder: many short streams round trip and terminate exactly",
-          "[entropy]") {
+TEST_CASE("arithmetic_coder: many short streams round trip and terminate exactly", "[entropy]") {
   std::mt19937_64 rng(5);
   for (int s = 0; s < 3000; ++s) {
     const size_t n = rng() % 200;
@@ -175,16 +170,14 @@ TEST_CASE("arithmetic_coder: many short streams round trip and terminate exactly
   }
 }
 
-TEST_CASE("arithmetic_coder: bypass bits equal single bypass bins and cost 1 bit each",
-          "[entropy]") {
+TEST_CASE("arithmetic_coder: bypass bits equal single bypass bins and cost 1 bit each", "[entropy]") {
   std::mt19937_64 rng(3);
   ArithmeticEncoder a, b;
   std::vector<std::pair<uint32_t, int>> fields;
   size_t total_bits = 0;
   for (int i = 0; i < 20000; ++i) {
     const int n = static_cast<int>(rng() % 33);
-    const uint32_t v = n == 32 ? static_cast<uint32_t>(rng())
-                               : static_cast<uint32_t>(rng()) & ((1u << n) - 1);
+    const uint32_t v = n == 32 ? static_cast<uint32_t>(rng()) : static_cast<uint32_t>(rng()) & ((1u << n) - 1);
     fields.emplace_back(v, n);
     total_bits += static_cast<size_t>(n);
     a.EncodeBypassBits(v, n);
@@ -216,8 +209,7 @@ TEST_CASE("arithmetic_decoder: truncated streams are reported as corrupt", "[ent
     INFO("cut " << cut << " of " << full.size());
     CHECK_FALSE(status.ok());
     CHECK(status.code() == StatusCode::kCorruptStream);
-    CHECK(status.message().find("test stream: arithmetic stream: read past the end") !=
-          std::string::npos);
+    CHECK(status.message().find("test stream: arithmetic stream: read past the end") != std::string::npos);
   }
 
   // Context-coded streams: what garbage decodes to changes how far the
@@ -242,8 +234,7 @@ TEST_CASE("arithmetic_decoder: truncated streams are reported as corrupt", "[ent
   CHECK(caught >= tried * 9 / 10);
 }
 
-TEST_CASE("arithmetic_decoder: random garbage never crashes and overrun is reported",
-          "[entropy]") {
+TEST_CASE("arithmetic_decoder: random garbage never crashes and overrun is reported", "[entropy]") {
   std::mt19937_64 rng(17);
   for (int s = 0; s < 400; ++s) {
     std::vector<uint8_t> garbage(rng() % 100);

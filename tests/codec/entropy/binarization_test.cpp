@@ -1,11 +1,11 @@
-#include <catch2/catch.hpp>
+#include "codec/entropy/binarization.h"
 
 #include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
 
-#include "codec/entropy/binarization.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
@@ -13,8 +13,19 @@ namespace {
 
 // Values that hit every branch of UEG-k with cut-off c and order k.
 std::vector<uint32_t> EdgeValues(uint32_t c, uint32_t k, std::mt19937_64& rng) {
-  std::vector<uint32_t> v = {0, 1, 2, 3, c, c + 1, c + 2, 1000, 65535, 65536,
-                             (1u << 31) - 1, 1u << 31, std::numeric_limits<uint32_t>::max(),
+  std::vector<uint32_t> v = {0,
+                             1,
+                             2,
+                             3,
+                             c,
+                             c + 1,
+                             c + 2,
+                             1000,
+                             65535,
+                             65536,
+                             (1u << 31) - 1,
+                             1u << 31,
+                             std::numeric_limits<uint32_t>::max(),
                              std::numeric_limits<uint32_t>::max() - 1};
   if (c > 0) v.push_back(c - 1);
   for (uint32_t j = 0; j < 6; ++j) {  // EG-k group boundaries above the cut-off
@@ -26,8 +37,7 @@ std::vector<uint32_t> EdgeValues(uint32_t c, uint32_t k, std::mt19937_64& rng) {
   }
   for (int i = 0; i < 40; ++i) {  // random magnitudes of random bit lengths
     const int bits = static_cast<int>(rng() % 33);
-    v.push_back(bits == 32 ? static_cast<uint32_t>(rng())
-                           : static_cast<uint32_t>(rng() & ((uint64_t{1} << bits) - 1)));
+    v.push_back(bits == 32 ? static_cast<uint32_t>(rng()) : static_cast<uint32_t>(rng() & ((uint64_t{1} << bits) - 1)));
   }
   return v;
 }
@@ -67,9 +77,14 @@ TEST_CASE("binarization: UEG-k round trip over orders, cut-offs and magnitudes",
 
 TEST_CASE("binarization: signed values round trip incl. int32 extremes", "[entropy]") {
   std::mt19937_64 rng(2);
-  for (const UegConfig cfg : {UegConfig{}, UegConfig{0, 0, 1}, UegConfig{2, 4, 3},
-                              UegConfig{31, 32, 16}}) {
-    std::vector<int32_t> values = {0, 1, -1, 2, -2, 100, -100,
+  for (const UegConfig cfg : {UegConfig{}, UegConfig{0, 0, 1}, UegConfig{2, 4, 3}, UegConfig{31, 32, 16}}) {
+    std::vector<int32_t> values = {0,
+                                   1,
+                                   -1,
+                                   2,
+                                   -2,
+                                   100,
+                                   -100,
                                    std::numeric_limits<int32_t>::max(),
                                    std::numeric_limits<int32_t>::min(),
                                    std::numeric_limits<int32_t>::max() - 1,
@@ -123,8 +138,7 @@ TEST_CASE("binarization: hostile UEG-k codes are errors, not loops or UB", "[ent
     const Status s = dec.Finish();
     REQUIRE_FALSE(s.ok());
     CHECK(s.code() == StatusCode::kCorruptStream);
-    CHECK(s.message().find("eg-prefix: arithmetic stream: UEG-k: Exp-Golomb prefix") !=
-          std::string::npos);
+    CHECK(s.message().find("eg-prefix: arithmetic stream: UEG-k: Exp-Golomb prefix") != std::string::npos);
   }
   SECTION("a value above 2^32 - 1 after the cut-off") {
     ArithmeticEncoder enc;
@@ -174,8 +188,7 @@ TEST_CASE("binarization: UegConfig validation names the field", "[entropy]") {
   CHECK(k.code() == StatusCode::kInvalidArgument);
   CHECK(k.message() == "UegConfig.k = 32 outside 0..31");
   CHECK(UegConfig{0, 33, 6}.Validate().message() == "UegConfig.cutoff = 33 outside 0..32");
-  CHECK(UegConfig{0, 12, 0}.Validate().message() ==
-        "UegConfig.prefix_contexts = 0 outside 1..16");
+  CHECK(UegConfig{0, 12, 0}.Validate().message() == "UegConfig.prefix_contexts = 0 outside 1..16");
   CHECK_FALSE(UegConfig{0, 12, 17}.Validate().ok());
   CHECK(UegConfig{0, 12, 6, 31}.Validate().ok());
   CHECK(UegConfig{0, 12, 6, 32}.Validate().message() == "UegConfig.rice_bits = 32 outside 0..31");

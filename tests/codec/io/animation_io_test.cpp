@@ -1,14 +1,15 @@
+#include "codec/io/animation_io.h"
+
 #include <catch2/catch.hpp>
 
-#include "codec/io/animation_io.h"
 #include "codec/io/obj_sequence.h"
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;
+using Catch::Matchers::Contains;
 using famc::testing::SmallAnimation;
 using famc::testing::TempDir;
 using famc::testing::WriteText;
-using Catch::Matchers::Contains;
 
 TEST_CASE("animation_io: format from extension, folder or pattern", "[io]") {
   TempDir dir;
@@ -53,8 +54,7 @@ TEST_CASE("animation_io: a companion mesh gives triangles to a point cache", "[i
   options.mesh_path = dir / "small.obj";
   const auto wrong = ReadAnimation(dir / "a.pc2", options);
   REQUIRE_FALSE(wrong.ok());
-  CHECK_THAT(wrong.status().message(), Contains("small.obj") && Contains("3 vertices") &&
-                                           Contains("a.pc2 has 5"));
+  CHECK_THAT(wrong.status().message(), Contains("small.obj") && Contains("3 vertices") && Contains("a.pc2 has 5"));
   options.mesh_path = dir / "mesh.txt";
   CHECK_THAT(options.Validate().message(), Contains("mesh_path") && Contains("mesh.txt"));
   options.mesh_path = dir / "mesh.obj";

@@ -2,17 +2,16 @@
 // synthetic animations, raw file writers for hand-made (bad) fixtures.
 #pragma once
 
-#include <catch2/catch.hpp>
-
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <catch2/catch.hpp>
 
 #include "codec/core/byte_io.h"
 #include "codec/mesh/animation.h"

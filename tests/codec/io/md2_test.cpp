@@ -1,15 +1,16 @@
-#include <catch2/catch.hpp>
+#include "codec/io/md2.h"
 
 #include <cstring>
 #include <limits>
 
+#include <catch2/catch.hpp>
+
 #include "codec/core/file_io.h"
-#include "codec/io/md2.h"
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;
-using famc::testing::RequireData;
 using Catch::Matchers::Contains;
+using famc::testing::RequireData;
 
 namespace {
 
@@ -27,8 +28,7 @@ void PutI32At(std::vector<uint8_t>* b, size_t at, int32_t v) { std::memcpy(b->da
 
 // Byte offset of header field k (0 = skinwidth ... 14 = ofs_end).
 constexpr size_t Field(int k) { return 8 + 4 * static_cast<size_t>(k); }
-constexpr int kFrameSize = 2, kNumXyz = 4, kNumTris = 6, kNumFrames = 8, kOfsTris = 11,
-              kOfsFrames = 12, kOfsEnd = 14;
+constexpr int kFrameSize = 2, kNumXyz = 4, kNumTris = 6, kNumFrames = 8, kOfsTris = 11, kOfsFrames = 12, kOfsEnd = 14;
 
 std::string ParseError(const std::vector<uint8_t>& bytes) {
   const auto r = ParseMd2(bytes, "bad.md2");
@@ -56,9 +56,9 @@ TEST_CASE("md2: faerie.md2 has 366 vertices, 654 triangles, 198 frames", "[io][d
     const size_t base = ofs_frames + static_cast<size_t>(f) * frame_size;
     for (int v : {0, 200, 365}) {
       for (int c = 0; c < 3; ++c) {
-        const double expected = (*bytes)[base + 40 + 4 * static_cast<size_t>(v) + c] *
-                                    static_cast<double>(F32At(*bytes, base + 4 * c)) +
-                                F32At(*bytes, base + 12 + 4 * c);
+        const double expected =
+            (*bytes)[base + 40 + 4 * static_cast<size_t>(v) + c] * static_cast<double>(F32At(*bytes, base + 4 * c)) +
+            F32At(*bytes, base + 12 + 4 * c);
         CHECK(r->vertex(f, v)(c) == expected);
       }
     }

@@ -1,22 +1,22 @@
-#include <catch2/catch.hpp>
+#include "codec/io/mdd.h"
 
 #include <bit>
 #include <limits>
 
-#include "codec/io/mdd.h"
+#include <catch2/catch.hpp>
+
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;
+using Catch::Matchers::Contains;
 using famc::testing::SmallAnimation;
 using famc::testing::TempDir;
-using Catch::Matchers::Contains;
 
 namespace {
 
 // An MDD of F frames x V points, times f/10 s; coordinate i of the data is i,
 // optionally preceded by a rest block of V points all equal to -1.
-std::vector<uint8_t> MddBytes(int32_t frames, int32_t points, bool rest_block,
-                              int data_floats = -1) {
+std::vector<uint8_t> MddBytes(int32_t frames, int32_t points, bool rest_block, int data_floats = -1) {
   ByteWriter w;
   w.PutI32BE(frames);
   w.PutI32BE(points);
@@ -59,9 +59,8 @@ TEST_CASE("mdd: the extra rest-pose block is an error, or dropped with the optio
   const std::vector<uint8_t> bytes = MddBytes(3, 2, true);
   const auto bad = ParseMdd(bytes, "blender.mdd");
   REQUIRE_FALSE(bad.ok());
-  CHECK_THAT(bad.status().message(),
-             Contains("blender.mdd") && Contains("has one extra rest-pose block of 2 points") &&
-                 Contains("old Blender exporters") && Contains("--mdd-skip-rest-block"));
+  CHECK_THAT(bad.status().message(), Contains("blender.mdd") && Contains("has one extra rest-pose block of 2 points") &&
+                                         Contains("old Blender exporters") && Contains("--mdd-skip-rest-block"));
   const auto good = ParseMdd(bytes, "blender.mdd", /*skip_rest_block=*/true);
   REQUIRE(good.ok());
   CHECK(good->num_frames() == 3);
@@ -72,8 +71,7 @@ TEST_CASE("mdd: the extra rest-pose block is an error, or dropped with the optio
 TEST_CASE("mdd: size disagreeing with the header names both numbers", "[io]") {
   const auto r = ParseMdd(MddBytes(3, 2, false, 10), "short.mdd");
   REQUIRE_FALSE(r.ok());
-  CHECK_THAT(r.status().message(),
-             Contains("short.mdd") && Contains("file has 60 bytes") && Contains("implies 92"));
+  CHECK_THAT(r.status().message(), Contains("short.mdd") && Contains("file has 60 bytes") && Contains("implies 92"));
   const auto t = ParseMdd(std::vector<uint8_t>{0, 0, 0}, "tiny.mdd");
   REQUIRE_FALSE(t.ok());
   CHECK_THAT(t.status().message(), Contains("tiny.mdd") && Contains("truncated"));

@@ -1,20 +1,21 @@
-#include <catch2/catch.hpp>
+#include "codec/io/obj_sequence.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
 
+#include <catch2/catch.hpp>
+
 #include "codec/io/animation_io.h"
-#include "codec/io/obj_sequence.h"
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;
+using Catch::Matchers::Contains;
 using famc::testing::RequireData;
 using famc::testing::SmallAnimation;
 using famc::testing::TempDir;
 using famc::testing::WriteText;
-using Catch::Matchers::Contains;
 
 namespace {
 
@@ -87,8 +88,7 @@ TEST_CASE("obj: polygons are fan-triangulated, relative and v/vt/vn indices reso
 
 TEST_CASE("obj: bad lines name the file and the line", "[io]") {
   CHECK_THAT(ParseObjError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
-             Contains("bad.obj: line 4") && Contains("vertex index 4 out of range") &&
-                 Contains("3 vertices"));
+             Contains("bad.obj: line 4") && Contains("vertex index 4 out of range") && Contains("3 vertices"));
   CHECK_THAT(ParseObjError("v 0 0 0\nv 1 nan 0\n"), Contains("bad.obj: line 2") && Contains("not finite"));
   CHECK_THAT(ParseObjError("v 0 0 0\n\nv inf 0 0\n"), Contains("bad.obj: line 3") && Contains("not finite"));
   CHECK_THAT(ParseObjError("v 0 0 0\nv 1 0 0\nf 1 2\n"), Contains("line 3") && Contains("at least 3"));
@@ -148,9 +148,8 @@ TEST_CASE("obj: a frame with a different face list names its file and line", "[i
   WriteQuadSequence(dir, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 4 3\n");
   const auto r = ReadObjSequence(dir.str());
   REQUIRE_FALSE(r.ok());
-  CHECK_THAT(r.status().message(),
-             Contains(dir / "2.obj" + ": line 6: face list differs from frame 0") &&
-                 Contains("triangle 1 is (1 4 3) here, (1 3 4) in frame 0 (line 6)"));
+  CHECK_THAT(r.status().message(), Contains(dir / "2.obj" + ": line 6: face list differs from frame 0") &&
+                                       Contains("triangle 1 is (1 4 3) here, (1 3 4) in frame 0 (line 6)"));
   TempDir fewer;
   WriteQuadSequence(fewer, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\n");
   const auto f = ReadObjSequence(fewer.str());
@@ -163,8 +162,7 @@ TEST_CASE("obj: a frame with fewer vertices names its file and both counts", "[i
   WriteQuadSequence(dir, "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nf 1 3 2\n");
   const auto r = ReadObjSequence(dir.str());
   REQUIRE_FALSE(r.ok());
-  CHECK_THAT(r.status().message(), Contains(dir / "2.obj" + ": has 3 vertices, frame 0") &&
-                                       Contains("1.obj) has 4"));
+  CHECK_THAT(r.status().message(), Contains(dir / "2.obj" + ": has 3 vertices, frame 0") && Contains("1.obj) has 4"));
 }
 
 TEST_CASE("obj: errors in a sequence name the bad frame's file and line", "[io]") {

@@ -1,16 +1,17 @@
-#include <catch2/catch.hpp>
+#include "codec/io/pc2.h"
 
 #include <chrono>
 #include <cstring>
 #include <limits>
 
-#include "codec/io/pc2.h"
+#include <catch2/catch.hpp>
+
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;
+using Catch::Matchers::Contains;
 using famc::testing::SmallAnimation;
 using famc::testing::TempDir;
-using Catch::Matchers::Contains;
 
 namespace {
 
@@ -73,13 +74,11 @@ TEST_CASE("pc2: truncated file names the file and both sizes", "[io]") {
 TEST_CASE("pc2: size disagreeing with the header names both numbers", "[io]") {
   // Header says 3 samples, data holds 2.
   const std::string m = ParseError(Pc2Bytes(2, 3, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}));
-  CHECK_THAT(m, Contains("bad.pc2") && Contains("80 bytes") && Contains("implies 104") &&
-                    Contains("numSamples 3"));
+  CHECK_THAT(m, Contains("bad.pc2") && Contains("80 bytes") && Contains("implies 104") && Contains("numSamples 3"));
 }
 
 TEST_CASE("pc2: wrong magic, bad version and zero counts are rejected", "[io]") {
-  CHECK_THAT(ParseError(Pc2Bytes(1, 1, {1, 2, 3}, "POINTCACHE3")),
-             Contains("bad.pc2") && Contains("not a PC2 file"));
+  CHECK_THAT(ParseError(Pc2Bytes(1, 1, {1, 2, 3}, "POINTCACHE3")), Contains("bad.pc2") && Contains("not a PC2 file"));
   const auto v = ParsePc2(Pc2Bytes(1, 1, {1, 2, 3}, "POINTCACHE2", 2), "bad.pc2");
   REQUIRE_FALSE(v.ok());
   CHECK(v.status().code() == StatusCode::kUnsupportedVersion);

@@ -1,6 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <random>
+
+#include <catch2/catch.hpp>
 
 #include "codec/io/animation_io.h"
 #include "codec/keyframe/connectivity_coder.h"
@@ -15,8 +15,7 @@ namespace {
 void Sheet(int n, FramePositions* pos, TriangleMatrix* tris) {
   pos->resize(n * n, 3);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      pos->row(i * n + j) << i * 0.1, j * 0.1, 0.05 * std::sin(i * 0.3) * std::cos(j * 0.2);
+    for (int j = 0; j < n; ++j) pos->row(i * n + j) << i * 0.1, j * 0.1, 0.05 * std::sin(i * 0.3) * std::cos(j * 0.2);
   tris->resize(2 * (n - 1) * (n - 1), 3);
   int t = 0;
   for (int i = 0; i + 1 < n; ++i)

@@ -146,9 +146,15 @@ TEST_CASE("ld coder: partial decodes are valid and improve as layers are added",
 TEST_CASE("ld coder: bad parameters and inputs are errors", "[ld]") {
   const auto grid = Grid(4);
   SignalBlock s = Animate(grid, 3);
-  for (auto [q, l, p, b, pr] : std::vector<std::tuple<int, int, int, int, int>>{
-           {0, 6, 4, 2, 1}, {25, 6, 4, 2, 1}, {10, 0, 4, 2, 1}, {10, 17, 4, 2, 1},
-           {10, 6, 0, 2, 1}, {10, 6, 5, 2, 1}, {10, 6, 2, 0, 1}, {10, 6, 4, -1, 1}, {10, 6, 4, 2, 3}}) {
+  for (auto [q, l, p, b, pr] : std::vector<std::tuple<int, int, int, int, int>>{{0, 6, 4, 2, 1},
+                                                                                {25, 6, 4, 2, 1},
+                                                                                {10, 0, 4, 2, 1},
+                                                                                {10, 17, 4, 2, 1},
+                                                                                {10, 6, 0, 2, 1},
+                                                                                {10, 6, 5, 2, 1},
+                                                                                {10, 6, 2, 0, 1},
+                                                                                {10, 6, 4, -1, 1},
+                                                                                {10, 6, 4, 2, 3}}) {
     LdParams params;
     params.qLD = q;
     params.layers = l;
@@ -203,7 +209,8 @@ TEST_CASE("ld coder: truncated, padded or flipped payloads give errors, never cr
       auto d = DecodeLdResidual(f, n, cols, sphere.triangles, "flip");
       if (!d.ok()) {
         ++errors;
-        CHECK((d.status().code() == StatusCode::kCorruptStream || d.status().code() == StatusCode::kUnsupportedVersion));
+        CHECK(
+            (d.status().code() == StatusCode::kCorruptStream || d.status().code() == StatusCode::kUnsupportedVersion));
       } else {
         CHECK(d->allFinite());
       }

@@ -1,3 +1,5 @@
+#include "codec/ld/ld_layers.h"
+
 #include <algorithm>
 #include <map>
 #include <set>
@@ -7,7 +9,6 @@
 #include <catch2/catch.hpp>
 
 #include "codec/io/animation_io.h"
-#include "codec/ld/ld_layers.h"
 #include "tests/codec/ld/ld_test_util.h"
 
 namespace famc {
@@ -18,11 +19,11 @@ using ld_test::Icosphere;
 using ld_test::ToMatrix;
 
 struct MeshFacts {
-  bool degenerate = false;      // a triangle with a repeated index
-  bool duplicate = false;       // two triangles on the same vertex set
-  bool manifold = true;         // every edge in <= 2 triangles, each directed edge once
-  bool closed = true;           // every edge in exactly 2 triangles
-  int euler = 0;                // V_used - E + T
+  bool degenerate = false;  // a triangle with a repeated index
+  bool duplicate = false;   // two triangles on the same vertex set
+  bool manifold = true;     // every edge in <= 2 triangles, each directed edge once
+  bool closed = true;       // every edge in exactly 2 triangles
+  int euler = 0;            // V_used - E + T
   std::set<int32_t> used;
 };
 
@@ -82,7 +83,8 @@ void CheckLayers(const LdLayers& L, const TriangleMatrix& input, int num_vertice
       for (int k = layer.ring_begin(i); k < layer.ring_end(i); ++k) {
         const int32_t u = layer.ring[static_cast<size_t>(k)];
         if (l > 0) REQUIRE(L.layer_of_vertex[static_cast<size_t>(u)] < l);
-        REQUIRE(position[static_cast<size_t>(u)] < position[static_cast<size_t>(layer.vertices[static_cast<size_t>(i)])]);
+        REQUIRE(position[static_cast<size_t>(u)] <
+                position[static_cast<size_t>(layer.vertices[static_cast<size_t>(i)])]);
       }
     }
   }
@@ -155,8 +157,8 @@ TEST_CASE("ld layers: odd connectivity never crashes and odd vertices stay", "[l
   CHECK(t->num_layers == 1);
   CheckLayers(*t, tet, 4);
   // An octahedron: exactly one round is possible before a tetrahedron-like remainder.
-  const TriangleMatrix oct = ToMatrix({{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
-                                       {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}});
+  const TriangleMatrix oct =
+      ToMatrix({{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}});
   auto o = BuildLdLayers(oct, 6, 6);
   REQUIRE(o.ok());
   CHECK(o->num_layers >= 2);
@@ -167,10 +169,10 @@ TEST_CASE("ld layers: odd connectivity never crashes and odd vertices stay", "[l
   const int n = static_cast<int>(sphere.vertices.size());
   TriangleMatrix odd(sphere.triangles.rows() + 3, 3);
   odd.topRows(sphere.triangles.rows()) = sphere.triangles;
-  odd.row(sphere.triangles.rows()) << 0, 11, n;          // fin to the extra vertex n
-  odd.row(sphere.triangles.rows() + 1) << 40, 40, 41;    // degenerate
+  odd.row(sphere.triangles.rows()) << 0, 11, n;                      // fin to the extra vertex n
+  odd.row(sphere.triangles.rows() + 1) << 40, 40, 41;                // degenerate
   odd.row(sphere.triangles.rows() + 2) = sphere.triangles.row(100);  // duplicate
-  auto l = BuildLdLayers(odd, n + 2, 6);  // n + 1: isolated
+  auto l = BuildLdLayers(odd, n + 2, 6);                             // n + 1: isolated
   REQUIRE(l.ok());
   CheckLayers(*l, odd, n + 2);
   for (int v : {0, 11, n, n + 1, 40, 41}) CHECK(l->layer_of_vertex[static_cast<size_t>(v)] == 0);
@@ -194,7 +196,8 @@ TEST_CASE("ld layers: bad arguments are errors naming the triangle", "[ld]") {
 }
 
 TEST_CASE("ld layers: real meshes (faerie MD2, Chicken frame 0) give valid layers", "[ld]") {
-  for (const std::string& path : {std::string(FAMC_DATA_DIR "/faerie/faerie.md2"), std::string(FAMC_DATA_DIR "/chicken/1.obj")}) {
+  for (const std::string& path :
+       {std::string(FAMC_DATA_DIR "/faerie/faerie.md2"), std::string(FAMC_DATA_DIR "/chicken/1.obj")}) {
     INFO(path);
     auto anim = ReadAnimation(path);
     if (!anim.ok()) FAIL("cannot read " << path << " (run scripts/fetch-data.sh): " << anim.status().ToString());

@@ -1,12 +1,12 @@
 // The PCA of pca and kg-pca (Gram matrix in the smaller dimension) against its
 // slow oracle, Eigen::JacobiSVD (STYLE.md lesson 10).
-#include <Eigen/SVD>
+#include "codec/linalg/pca_decomposition.h"
+
 #include <cmath>
 #include <random>
 
+#include <Eigen/SVD>
 #include <catch2/catch.hpp>
-
-#include "codec/linalg/pca_decomposition.h"
 
 namespace famc {
 namespace {
@@ -64,8 +64,11 @@ void CheckAgainstSvd(const Eigen::MatrixXd& x, int expected_rank, int check) {
   CHECK((back - x).norm() <= 1e-6 * x.norm());
   // Within the rank both sides are orthonormal.
   const int rk = pca->rank;
-  CHECK((pca->spatial.leftCols(rk).transpose() * pca->spatial.leftCols(rk) - Eigen::MatrixXd::Identity(rk, rk)).norm() < 1e-6);
-  CHECK((pca->temporal.leftCols(rk).transpose() * pca->temporal.leftCols(rk) - Eigen::MatrixXd::Identity(rk, rk)).norm() < 1e-6);
+  CHECK((pca->spatial.leftCols(rk).transpose() * pca->spatial.leftCols(rk) - Eigen::MatrixXd::Identity(rk, rk)).norm() <
+        1e-6);
+  CHECK(
+      (pca->temporal.leftCols(rk).transpose() * pca->temporal.leftCols(rk) - Eigen::MatrixXd::Identity(rk, rk)).norm() <
+      1e-6);
 }
 
 TEST_CASE("pca decomposition: full-rank random matrices match JacobiSVD, tall and wide", "[linalg]") {
@@ -117,9 +120,7 @@ TEST_CASE("pca decomposition: signs are deterministic, bad input is an error", "
 TEST_CASE("pca decomposition: the Gram solve orders, clamps and counts like DecomposePca", "[linalg]") {
   // The upper triangle is not read: only the lower one carries G.
   Eigen::MatrixXd g(3, 3);
-  g << 1.0, 99.0, 99.0,
-       0.0, 4.0, 99.0,
-       0.0, 0.0, 0.0;
+  g << 1.0, 99.0, 99.0, 0.0, 4.0, 99.0, 0.0, 0.0, 0.0;
   auto eig = SolveGram(g);
   REQUIRE(eig.ok());
   CHECK(eig->eigenvalues(0) == Approx(4.0));

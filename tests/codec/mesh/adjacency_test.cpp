@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
+#include "codec/mesh/adjacency.h"
 
 #include <algorithm>
 #include <random>
 #include <set>
 
-#include "codec/mesh/adjacency.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 using Catch::Matchers::Contains;

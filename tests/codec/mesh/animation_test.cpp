@@ -1,9 +1,9 @@
-#include <catch2/catch.hpp>
+#include "codec/mesh/animation.h"
 
 #include <cmath>
 #include <limits>
 
-#include "codec/mesh/animation.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 

@@ -1,14 +1,14 @@
-#include <catch2/catch.hpp>
-
-#include <omp.h>
+#include "codec/metrics/distortion.h"
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
 
+#include <catch2/catch.hpp>
+#include <omp.h>
+
 #include "codec/io/animation_io.h"
-#include "codec/metrics/distortion.h"
 #include "tests/codec/metrics/metrics_test_util.h"
 
 using namespace famc;
@@ -128,8 +128,7 @@ TEST_CASE("distortion: da_surface matches brute force per frame", "[metrics]") {
   const double step = o.surface_step_fraction * a.Diagonal0();
   double mean = 0;
   for (int f = 0; f < a.num_frames(); ++f) {
-    const double oracle = famc::testing::OracleSymmetricRms(a.frame(f), a.triangles(), b.frame(f),
-                                                            b.triangles(), step);
+    const double oracle = famc::testing::OracleSymmetricRms(a.frame(f), a.triangles(), b.frame(f), b.triangles(), step);
     CHECK(d->per_frame_surface_rms[f] == Approx(oracle).epsilon(1e-12));
     mean += oracle / a.num_frames();
   }

@@ -2,11 +2,12 @@
 // slow oracles (STYLE.md lesson 10) that the fast code is checked against.
 #pragma once
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+
+#include <Eigen/Dense>
 
 #include "codec/mesh/animation.h"
 #include "codec/metrics/surface_distance.h"
@@ -17,10 +18,8 @@ namespace famc::testing {
 // Point-to-triangle distance by a different route than the library: the
 // barycentric coordinates of the plane projection from the 2x2 Gram system,
 // then the three edges. Squared distance.
-inline double OraclePointTriangleDistanceSquared(const Eigen::Vector3d& p,
-                                                 const Eigen::Vector3d& a,
-                                                 const Eigen::Vector3d& b,
-                                                 const Eigen::Vector3d& c) {
+inline double OraclePointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                                 const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   auto segment = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
     const Eigen::Vector3d d = y - x;
     const double l2 = d.squaredNorm();
@@ -45,16 +44,16 @@ inline double OraclePointTriangleDistanceSquared(const Eigen::Vector3d& p,
 // sampling itself is the library's ForEachSurfaceSample: the oracle checks
 // the nearest-point search, the sampling rule has its own tests).
 inline double OracleOneSidedSumSquared(const ConstVertexMap& from_v, const TriangleMatrix& from_t,
-                                       const ConstVertexMap& to_v, const TriangleMatrix& to_t,
-                                       double step, int64_t* count) {
+                                       const ConstVertexMap& to_v, const TriangleMatrix& to_t, double step,
+                                       int64_t* count) {
   double sum = 0;
   *count = 0;
   ForEachSurfaceSample(from_v, from_t, step, [&](const Eigen::Vector3d& s, int) {
     double best = std::numeric_limits<double>::infinity();
     for (int t = 0; t < to_t.rows(); ++t) {
-      best = std::min(best, PointTriangleDistanceSquared(s, to_v.row(to_t(t, 0)).transpose(),
-                                                         to_v.row(to_t(t, 1)).transpose(),
-                                                         to_v.row(to_t(t, 2)).transpose()));
+      best = std::min(
+          best, PointTriangleDistanceSquared(s, to_v.row(to_t(t, 0)).transpose(), to_v.row(to_t(t, 1)).transpose(),
+                                             to_v.row(to_t(t, 2)).transpose()));
     }
     sum += best;
     ++*count;
@@ -62,8 +61,8 @@ inline double OracleOneSidedSumSquared(const ConstVertexMap& from_v, const Trian
   return sum;
 }
 
-inline double OracleSymmetricRms(const ConstVertexMap& av, const TriangleMatrix& at,
-                                 const ConstVertexMap& bv, const TriangleMatrix& bt, double step) {
+inline double OracleSymmetricRms(const ConstVertexMap& av, const TriangleMatrix& at, const ConstVertexMap& bv,
+                                 const TriangleMatrix& bt, double step) {
   int64_t na = 0, nb = 0;
   const double sa = OracleOneSidedSumSquared(av, at, bv, bt, step, &na);
   const double sb = OracleOneSidedSumSquared(bv, bt, av, at, step, &nb);

@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
+#include "codec/metrics/rate.h"
 
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include "codec/metrics/rate.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
@@ -40,20 +40,20 @@ TEST_CASE("rate: figures with and without frame 0 by hand", "[metrics]") {
   CHECK(r->bytes_by_chunk[static_cast<int>(RateCategory::kAffine)] == 12);
   CHECK(r->fps == 25.0);
   // Without frame 0: 40 bytes = 320 bits.
-  CHECK(r->bpvf == 8.0);                   // 320 / 40
-  CHECK(r->kbps == 1.953125);              // 320·25 / (1024·4)
-  CHECK(r->kbps_1000 == 2.0);              // 320·25 / (1000·4)
+  CHECK(r->bpvf == 8.0);       // 320 / 40
+  CHECK(r->kbps == 1.953125);  // 320·25 / (1024·4)
+  CHECK(r->kbps_1000 == 2.0);  // 320·25 / (1000·4)
   // With frame 0: 140 bytes = 1120 bits.
-  CHECK(r->bpvf_with_frame0 == 28.0);      // 1120 / 40
-  CHECK(r->kbps_with_frame0 == 6.8359375); // 1120·25 / 4096
-  CHECK(r->kbps_1000_with_frame0 == 7.0);  // 1120·25 / 4000
+  CHECK(r->bpvf_with_frame0 == 28.0);       // 1120 / 40
+  CHECK(r->kbps_with_frame0 == 6.8359375);  // 1120·25 / 4096
+  CHECK(r->kbps_1000_with_frame0 == 7.0);   // 1120·25 / 4000
 
   RateOptions o;
   o.fps = 10;
   r = ComputeRate(b, 10, 4, o);
   REQUIRE(r.ok());
-  CHECK(r->kbps_1000 == 0.8);             // 320·10 / 4000
-  CHECK(r->bpvf == 8.0);                  // bpvf does not depend on fps
+  CHECK(r->kbps_1000 == 0.8);  // 320·10 / 4000
+  CHECK(r->bpvf == 8.0);       // bpvf does not depend on fps
   CHECK(r->fps == 10.0);
 }
 

@@ -1,12 +1,13 @@
-#include <catch2/catch.hpp>
+#include "codec/metrics/surface_distance.h"
 
 #include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <catch2/catch.hpp>
+
 #include "codec/io/animation_io.h"
-#include "codec/metrics/surface_distance.h"
 #include "codec/metrics/triangle_geometry.h"
 #include "codec/metrics/triangle_index.h"
 #include "tests/codec/metrics/metrics_test_util.h"
@@ -18,14 +19,14 @@ using famc::testing::WavyGrid;
 
 TEST_CASE("surface_distance: point-triangle distance in every Voronoi region", "[metrics]") {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  CHECK(PointTriangleDistanceSquared({0.2, 0.2, 3}, a, b, c) == Approx(9.0));   // face
-  CHECK(PointTriangleDistanceSquared({0.2, 0.2, 0}, a, b, c) == 0.0);           // on the face
-  CHECK(PointTriangleDistanceSquared({0.5, -1, 0}, a, b, c) == Approx(1.0));    // edge ab
-  CHECK(PointTriangleDistanceSquared({1, 1, 0}, a, b, c) == Approx(0.5));       // edge bc
-  CHECK(PointTriangleDistanceSquared({-2, 0.5, 1}, a, b, c) == Approx(5.0));    // edge ca
-  CHECK(PointTriangleDistanceSquared({-1, -1, 1}, a, b, c) == Approx(3.0));     // vertex a
-  CHECK(PointTriangleDistanceSquared({2, -1, 0}, a, b, c) == Approx(2.0));      // vertex b
-  CHECK(PointTriangleDistanceSquared({-1, 3, 0}, a, b, c) == Approx(5.0));      // vertex c
+  CHECK(PointTriangleDistanceSquared({0.2, 0.2, 3}, a, b, c) == Approx(9.0));  // face
+  CHECK(PointTriangleDistanceSquared({0.2, 0.2, 0}, a, b, c) == 0.0);          // on the face
+  CHECK(PointTriangleDistanceSquared({0.5, -1, 0}, a, b, c) == Approx(1.0));   // edge ab
+  CHECK(PointTriangleDistanceSquared({1, 1, 0}, a, b, c) == Approx(0.5));      // edge bc
+  CHECK(PointTriangleDistanceSquared({-2, 0.5, 1}, a, b, c) == Approx(5.0));   // edge ca
+  CHECK(PointTriangleDistanceSquared({-1, -1, 1}, a, b, c) == Approx(3.0));    // vertex a
+  CHECK(PointTriangleDistanceSquared({2, -1, 0}, a, b, c) == Approx(2.0));     // vertex b
+  CHECK(PointTriangleDistanceSquared({-1, 3, 0}, a, b, c) == Approx(5.0));     // vertex c
   // Degenerate triangles: a point and a segment.
   CHECK(PointTriangleDistanceSquared({1, 2, 2}, a, a, a) == Approx(9.0));
   CHECK(PointTriangleDistanceSquared({0.5, 0, 2}, a, b, Eigen::Vector3d(0.5, 0, 0)) == Approx(4.0));
@@ -90,16 +91,16 @@ TEST_CASE("surface_distance: BVH query equals brute force over all triangles", "
     const Eigen::Vector3d p(u(rng), u(rng), 0.3 * u(rng));
     double brute = std::numeric_limits<double>::infinity();
     for (int t = 0; t < tris.rows(); ++t) {
-      brute = std::min(brute, PointTriangleDistanceSquared(p, verts.row(tris(t, 0)).transpose(),
-                                                           verts.row(tris(t, 1)).transpose(),
-                                                           verts.row(tris(t, 2)).transpose()));
+      brute = std::min(
+          brute, PointTriangleDistanceSquared(p, verts.row(tris(t, 0)).transpose(), verts.row(tris(t, 1)).transpose(),
+                                              verts.row(tris(t, 2)).transpose()));
     }
     const TriangleBvh::Nearest n = bvh.Query(p, pick(rng));  // any hint: same answer
     REQUIRE(n.distance_squared == Approx(brute).epsilon(1e-12).margin(1e-300));
     REQUIRE(n.triangle >= 0);
-    const double at_reported = PointTriangleDistanceSquared(
-        p, verts.row(tris(n.triangle, 0)).transpose(), verts.row(tris(n.triangle, 1)).transpose(),
-        verts.row(tris(n.triangle, 2)).transpose());
+    const double at_reported = PointTriangleDistanceSquared(p, verts.row(tris(n.triangle, 0)).transpose(),
+                                                            verts.row(tris(n.triangle, 1)).transpose(),
+                                                            verts.row(tris(n.triangle, 2)).transpose());
     REQUIRE(at_reported == n.distance_squared);
   }
   // An empty mesh answers +inf.
@@ -122,16 +123,14 @@ TEST_CASE("surface_distance: symmetric RMS equals brute force and is symmetric",
   CHECK(ab->rms == Approx(oracle).epsilon(1e-12));
   CHECK(ab->rms == ba->rms);
   CHECK(ab->a_to_b.num_samples == ba->b_to_a.num_samples);
-  CHECK(ab->a_to_b.num_samples ==
-        static_cast<int64_t>(CountSurfaceSamples(a.frame(0), a.triangles(), step)));
+  CHECK(ab->a_to_b.num_samples == static_cast<int64_t>(CountSurfaceSamples(a.frame(0), a.triangles(), step)));
   CHECK(ab->a_to_b.max >= std::sqrt(ab->a_to_b.sum_squared / ab->a_to_b.num_samples));
 
   const Animation c = famc::testing::AddNoise(a, 0.02, 5);
   auto ac = ComputeSurfaceDistance(a.frame(0), a.triangles(), c.frame(0), c.triangles(), step);
   REQUIRE(ac.ok());
   CHECK(ac->rms ==
-        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), c.frame(0), c.triangles(), step))
-            .epsilon(1e-12));
+        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), c.frame(0), c.triangles(), step)).epsilon(1e-12));
 }
 
 TEST_CASE("surface_distance: bad step or missing triangles are errors", "[metrics]") {
@@ -167,12 +166,12 @@ TEST_CASE("surface_distance: shared-topology path is exact across a fold", "[met
   auto d = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step);
   REQUIRE(d.ok());
   int64_t n = 0;
-  const double oracle_ab = famc::testing::OracleOneSidedSumSquared(
-      a.frame(0), a.triangles(), b.frame(0), b.triangles(), step, &n);
+  const double oracle_ab =
+      famc::testing::OracleOneSidedSumSquared(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step, &n);
   CHECK(n == d->a_to_b.num_samples);
   CHECK(d->a_to_b.sum_squared == Approx(oracle_ab).epsilon(1e-12));
-  CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
-                                            step)).epsilon(1e-12));
+  CHECK(d->rms ==
+        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step)).epsilon(1e-12));
   // The general (per-sample BVH query) path gives the same sum.
   const TriangleBvh bvh_b(b.frame(0), b.triangles());
   const OneSidedSurfaceDistance general =
@@ -189,8 +188,8 @@ TEST_CASE("surface_distance: large triangles (split into 4 regions) equal brute 
   auto d = ComputeSurfaceDistance(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step);
   REQUIRE(d.ok());
   CHECK(d->a_to_b.num_samples > 18 * 17 * 17);
-  CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
-                                            step)).epsilon(1e-12));
+  CHECK(d->rms ==
+        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step)).epsilon(1e-12));
 }
 
 TEST_CASE("surface_distance: grid box query equals brute force and the BVH", "[metrics]") {
@@ -242,16 +241,15 @@ TEST_CASE("surface_distance: shared-topology one-sided sums equal brute force", 
     const OneSidedSurfaceDistance d =
         SampledDistanceToSurface(from.frame(0), from.triangles(), to.frame(0), bvh_to, step, true);
     int64_t n = 0;
-    const double oracle = famc::testing::OracleOneSidedSumSquared(
-        from.frame(0), from.triangles(), to.frame(0), to.triangles(), step, &n);
+    const double oracle =
+        famc::testing::OracleOneSidedSumSquared(from.frame(0), from.triangles(), to.frame(0), to.triangles(), step, &n);
     CHECK(d.num_samples == n);
     CHECK(d.sum_squared > 0);
     CHECK(d.sum_squared == Approx(oracle).epsilon(1e-12));
   }
 }
 
-TEST_CASE("surface_distance: shared topology with zero-area triangles equals brute force",
-          "[metrics]") {
+TEST_CASE("surface_distance: shared topology with zero-area triangles equals brute force", "[metrics]") {
   // Collapse some vertices onto others so that triangles become segments or
   // points, in one frame only and in both (the search treats such triangles
   // as their edges, seen from either side).
@@ -266,17 +264,16 @@ TEST_CASE("surface_distance: shared topology with zero-area triangles equals bru
     auto d = ComputeSurfaceDistance(a.frame(0), a.triangles(), other->frame(0), a.triangles(), step);
     REQUIRE(d.ok());
     int64_t n = 0;
-    const double ab = famc::testing::OracleOneSidedSumSquared(
-        a.frame(0), a.triangles(), other->frame(0), a.triangles(), step, &n);
+    const double ab =
+        famc::testing::OracleOneSidedSumSquared(a.frame(0), a.triangles(), other->frame(0), a.triangles(), step, &n);
     CHECK(d->a_to_b.num_samples == n);
     CHECK(d->a_to_b.sum_squared == Approx(ab).epsilon(1e-12));
-    CHECK(d->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), other->frame(0),
-                                              a.triangles(), step)).epsilon(1e-12));
+    CHECK(d->rms ==
+          Approx(OracleSymmetricRms(a.frame(0), a.triangles(), other->frame(0), a.triangles(), step)).epsilon(1e-12));
   }
 }
 
-TEST_CASE("surface_distance: shared-topology result does not depend on the triangle order",
-          "[metrics]") {
+TEST_CASE("surface_distance: shared-topology result does not depend on the triangle order", "[metrics]") {
   // The search reorders the triangles internally (spatial order) and adds
   // the per-triangle sums in input order: a permuted triangle list gives the
   // same sums up to rounding, and the same list gives bit-identical sums.
@@ -297,8 +294,7 @@ TEST_CASE("surface_distance: shared-topology result does not depend on the trian
   CHECK(d1->a_to_b.sum_squared == d3->a_to_b.sum_squared);
 }
 
-TEST_CASE("surface_distance: per-frame distances are bit-identical with 1 and 2 threads",
-          "[metrics]") {
+TEST_CASE("surface_distance: per-frame distances are bit-identical with 1 and 2 threads", "[metrics]") {
   // Frames are independent and each is computed in one fixed order, so the
   // thread count (and which thread gets which frame) cannot change a bit.
   const Animation a = WavyGrid(7, 6, 4, 0.01, 71);
@@ -318,8 +314,8 @@ TEST_CASE("surface_distance: per-frame distances are bit-identical with 1 and 2 
     CHECK(one[f] > 0);
     CHECK(one[f] == two[f]);
   }
-  CHECK(one[0] == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(),
-                                            step)).epsilon(1e-12));
+  CHECK(one[0] ==
+        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), b.triangles(), step)).epsilon(1e-12));
 }
 
 namespace {
@@ -347,13 +343,12 @@ TEST_CASE("surface_distance: the AVX2 and baseline kernels give the same bits", 
   for (int v : {10, 31}) b.vertex(0, v) = b.vertex(0, v + 1);
   const double step = 0.03;
   auto run = [&](SurfaceKernel kernel) {
-    return internal::ComputeSurfaceDistanceWith(kernel, a.frame(0), a.triangles(), b.frame(0),
-                                                a.triangles(), step);
+    return internal::ComputeSurfaceDistanceWith(kernel, a.frame(0), a.triangles(), b.frame(0), a.triangles(), step);
   };
   auto base = run(SurfaceKernel::kBaseline);
   REQUIRE(base.ok());
-  CHECK(base->rms == Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0),
-                                               a.triangles(), step)).epsilon(1e-12));
+  CHECK(base->rms ==
+        Approx(OracleSymmetricRms(a.frame(0), a.triangles(), b.frame(0), a.triangles(), step)).epsilon(1e-12));
   auto automatic = run(SurfaceKernel::kAuto);
   REQUIRE(automatic.ok());
   CheckSameBits(*automatic, *base);
@@ -377,8 +372,8 @@ TEST_CASE("surface_distance: the AVX2 and baseline kernels agree on Chicken fram
   const double step = 0.005 * anim->Diagonal0();
   using internal::SurfaceKernel;
   auto run = [&](SurfaceKernel kernel) {
-    return internal::ComputeSurfaceDistanceWith(kernel, anim->frame(0), anim->triangles(),
-                                                noisy.frame(0), anim->triangles(), step);
+    return internal::ComputeSurfaceDistanceWith(kernel, anim->frame(0), anim->triangles(), noisy.frame(0),
+                                                anim->triangles(), step);
   };
   auto base = run(SurfaceKernel::kBaseline);
   REQUIRE(base.ok());

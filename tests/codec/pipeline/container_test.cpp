@@ -1,9 +1,10 @@
-#include <catch2/catch.hpp>
+#include "codec/pipeline/container.h"
 
 #include <cstring>
 
+#include <catch2/catch.hpp>
+
 #include "codec/core/crc32.h"
-#include "codec/pipeline/container.h"
 #include "codec/pipeline/pipeline.h"
 #include "tests/codec/pipeline/pipeline_test_util.h"
 
@@ -60,7 +61,7 @@ TEST_CASE("container: header and chunks round trip", "[pipeline]") {
   CHECK(bytes->size() == parsed->header_bytes + 3 * kChunkFramingBytes + 3 + 0 + 40);
   const StreamBytes sb = CountStreamBytes(*parsed);
   CHECK(sb.total() == bytes->size());
-  CHECK(sb[RateCategory::kFrame0] == 3);   // connectivity counts as frame 0
+  CHECK(sb[RateCategory::kFrame0] == 3);  // connectivity counts as frame 0
   CHECK(sb[RateCategory::kResidual] == 0);
   CHECK(sb[RateCategory::kHeader] == parsed->header_bytes + 3 * kChunkFramingBytes + 40);
 }
@@ -115,8 +116,8 @@ TEST_CASE("container: each bad field gives an error naming where", "[pipeline]")
     b.back() ^= 0x10;  // last chunk's CRC
     auto s = ParseStream(b, "x.famc");
     REQUIRE_FALSE(s.ok());
-    CHECK_THAT(s.status().message(), Catch::Contains("chunk 2") && Catch::Contains("CRC mismatch") &&
-                                         Catch::Contains("at byte"));
+    CHECK_THAT(s.status().message(),
+               Catch::Contains("chunk 2") && Catch::Contains("CRC mismatch") && Catch::Contains("at byte"));
   }
   SECTION("trailing bytes") {
     auto b = bytes;
@@ -167,9 +168,8 @@ TEST_CASE("container: huge V and F with valid CRCs fail on the length check", "[
   auto d = Decode(*bytes, "huge.famc");
   REQUIRE_FALSE(d.ok());
   CHECK(d.status().code() == StatusCode::kCorruptStream);
-  CHECK_THAT(d.status().message(),
-             Catch::Contains("huge.famc: chunk 1 (frame0) at byte") &&
-                 Catch::Contains("payload has 12 bytes, expected 25769803764"));
+  CHECK_THAT(d.status().message(), Catch::Contains("huge.famc: chunk 1 (frame0) at byte") &&
+                                       Catch::Contains("payload has 12 bytes, expected 25769803764"));
 }
 
 TEST_CASE("container: every flipped byte and every truncation is an error", "[pipeline]") {

@@ -1,5 +1,3 @@
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -8,16 +6,17 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include "codec/metrics/distortion.h"
 #include "codec/pipeline/famc_decoder.h"
 #include "codec/pipeline/famc_encoder.h"
-#include "codec/skinning/motion_coding.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
 #include "codec/residual/dct_coder.h"
 #include "codec/residual/lift_coder.h"
 #include "codec/residual/lift_decoder.h"
+#include "codec/skinning/motion_coding.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
 namespace famc {
@@ -103,10 +102,19 @@ TEST_CASE("famc: a given partition of the wrong size is an error", "[pipeline]")
   Partition p;
   p.num_clusters = 1;
   p.cluster_of_vertex.assign(5, 0);
-  auto out = EncodeFamc(anim, FamcMotionOptions{}, *DctCoderSpec::MakeEncoder({}), "dct",
-                        EncodeInputs{.partition = &p});
+  auto out =
+      EncodeFamc(anim, FamcMotionOptions{}, *DctCoderSpec::MakeEncoder({}), "dct", EncodeInputs{.partition = &p});
   REQUIRE_FALSE(out.ok());
   CHECK(out.status().message().find("partition") != std::string::npos);
+}
+
+TEST_CASE("famc: motion options filled in code are held to the table's ranges", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(2, 6, false);
+  FamcMotionOptions motion;
+  motion.qGlobal = 2;
+  auto out = EncodeFamc(anim, motion, *LiftCoderSpec::MakeEncoder({}), "lift");
+  REQUIRE_FALSE(out.ok());
+  CHECK(out.status().message() == "coder 'famc': parameter 'qGlobal': value '2' is outside [4, 24] bits");
 }
 
 TEST_CASE("famc: bad options name the field", "[pipeline]") {

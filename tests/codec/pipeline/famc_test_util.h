@@ -14,8 +14,7 @@
 namespace famc::testing {
 
 // A tube of `parts` rigid (or affine) parts, 3 x 8 = 24 rings of 8 vertices.
-inline Animation SmallPartsAnimation(int parts, int frames, bool affine,
-                                     std::vector<int32_t>* labels = nullptr) {
+inline Animation SmallPartsAnimation(int parts, int frames, bool affine, std::vector<int32_t>* labels = nullptr) {
   Tube tube;
   tube.around = 8;
   tube.along = 24;

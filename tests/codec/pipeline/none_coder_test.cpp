@@ -104,8 +104,8 @@ TEST_CASE("none coder: decoder rejects a missing, duplicate or foreign chunk", "
   };
   CHECK(decode({conn, f0, rest}).ok());
   CHECK_THAT(decode({conn, f0}).message(), Catch::Contains("missing raw_positions chunk"));
-  CHECK_THAT(decode({conn, f0, f0, rest}).message(), Catch::Contains("chunk 2 (frame0)") &&
-                                                       Catch::Contains("duplicate"));
+  CHECK_THAT(decode({conn, f0, f0, rest}).message(),
+             Catch::Contains("chunk 2 (frame0)") && Catch::Contains("duplicate"));
   CHECK_THAT(decode({conn, f0, rest, {ChunkType::kAffine, {}}}).message(),
              Catch::Contains("chunk 3 (affine)") && Catch::Contains("not used by coder 'none'"));
   h.num_triangles = 1;

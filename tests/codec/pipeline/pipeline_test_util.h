@@ -13,8 +13,8 @@ inline Animation MakeTestAnimation(int num_frames, int num_vertices) {
   Animation a(num_frames, num_vertices);
   for (int f = 0; f < num_frames; ++f)
     for (int v = 0; v < num_vertices; ++v)
-      a.vertex(f, v) = Eigen::Vector3d(0.1 * v + 0.01 * f, std::sin(0.3 * v + 0.2 * f),
-                                       1.0 / 3.0 + 0.05 * (v % 2) - 0.07 * f);
+      a.vertex(f, v) =
+          Eigen::Vector3d(0.1 * v + 0.01 * f, std::sin(0.3 * v + 0.2 * f), 1.0 / 3.0 + 0.05 * (v % 2) - 0.07 * f);
   TriangleMatrix t(num_vertices - 2, 3);
   for (int i = 0; i + 2 < num_vertices; ++i) t.row(i) << i, i + 1, i + 2;
   a.set_triangles(t);

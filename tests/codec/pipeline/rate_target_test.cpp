@@ -23,8 +23,7 @@ struct RatePoint {
   double rmse = 0;  // vertex RMSE / diag0 (da_vertex's companion)
 };
 
-RatePoint EncodeAt(const Animation& anim, const std::string& coder_name,
-                   const std::vector<CoderParamValue>& settings) {
+RatePoint EncodeAt(const Animation& anim, const std::string& coder_name, const std::vector<CoderParamValue>& settings) {
   auto coder = CoderRegistry::Builtin().Create(coder_name, settings);
   REQUIRE(coder.ok());
   auto enc = Encode(anim, **coder);

@@ -1,3 +1,5 @@
+#include "codec/pipeline/registry.h"
+
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -5,7 +7,6 @@
 #include "codec/pipeline/none_decoder.h"
 #include "codec/pipeline/none_encoder.h"
 #include "codec/pipeline/pipeline.h"
-#include "codec/pipeline/registry.h"
 #include "tests/codec/pipeline/pipeline_test_util.h"
 
 using namespace famc;
@@ -17,8 +18,8 @@ namespace {
 // when the decoder really received the recorded parameters).
 enum class FakeMode { kPlain = 0, kFancy = 3 };
 struct FakeOptions {
-  int bits = 8;         // bits, [1, 16]
-  double scale = 1.0;   // dimensionless, [0.125, 4]
+  int bits = 8;        // bits, [1, 16]
+  double scale = 1.0;  // dimensionless, [0.125, 4]
   bool flag = true;
   FakeMode mode = FakeMode::kPlain;
   std::string label = "x";
@@ -80,14 +81,14 @@ TEST_CASE("registry: none has no parameters, so every --set key is unknown", "[p
   auto c = CoderRegistry::Builtin().Create("none", {{"qCoord", "8"}});
   REQUIRE_FALSE(c.ok());
   CHECK(c.status().code() == StatusCode::kInvalidArgument);
-  CHECK(c.status().message() ==
-        "coder 'none': unknown parameter 'qCoord' (this coder has no parameters)");
+  CHECK(c.status().message() == "coder 'none': unknown parameter 'qCoord' (this coder has no parameters)");
 }
 
 TEST_CASE("registry: unknown key lists the coder's keys, bad values name key and value", "[pipeline]") {
   const CoderRegistry r = TestRegistry();
   auto msg = [&](std::vector<CoderParamValue> s) { return r.Create("fake", s).status().message(); };
-  CHECK(msg({{"bitz", "3"}}) == "coder 'fake': unknown parameter 'bitz' (known parameters: bits, scale, flag, mode, label)");
+  CHECK(msg({{"bitz", "3"}}) ==
+        "coder 'fake': unknown parameter 'bitz' (known parameters: bits, scale, flag, mode, label)");
   CHECK(msg({{"bits", "abc"}}) ==
         "coder 'fake': parameter 'bits': value 'abc' is not an integer (allowed [1, 16] bits)");
   CHECK(msg({{"bits", "8.5"}}) ==
@@ -122,6 +123,16 @@ TEST_CASE("registry: parameter table reports units, defaults and ranges", "[pipe
   CHECK(params[4].default_value.text == "x");
 }
 
+TEST_CASE("registry: options changed in code are held to the table's ranges by Validate", "[pipeline]") {
+  auto typed = std::make_unique<TypedCoder<FakeOptions>>(
+      *dynamic_cast<const TypedCoder<FakeOptions>*>(TestRegistry().Create("fake").value().get()));
+  CHECK(typed->Validate().ok());
+  typed->mutable_options().bits = 40;
+  CHECK(typed->Validate().message() == "coder 'fake': parameter 'bits': value '40' is outside [1, 16] bits");
+  typed->mutable_options().bits = 13;  // in range, refused by the cross-field rule
+  CHECK(typed->Validate().message() == "fake: bits must not be 13");
+}
+
 TEST_CASE("registry: booleans, enumerations and strings parse by name and keep a numeric canonical form",
           "[pipeline]") {
   const CoderRegistry r = TestRegistry();
@@ -136,8 +147,9 @@ TEST_CASE("registry: booleans, enumerations and strings parse by name and keep a
   REQUIRE(numeric.ok());
   CHECK((*numeric)->Descriptor() == "fake:bits=8,scale=1,flag=1,mode=3,label=x");
   auto msg = [&](std::vector<CoderParamValue> s) { return r.Create("fake", s).status().message(); };
-  CHECK(msg({{"flag", "yes"}}) == "coder 'fake': parameter 'flag': value 'yes' is not a boolean (allowed 0/1 (or "
-                                  "false/true))");
+  CHECK(msg({{"flag", "yes"}}) ==
+        "coder 'fake': parameter 'flag': value 'yes' is not a boolean (allowed 0/1 (or "
+        "false/true))");
   CHECK(msg({{"mode", "1"}}) ==
         "coder 'fake': parameter 'mode': value '1' is not one of the values (allowed plain (0), fancy (3))");
   CHECK(msg({{"label", "a,b"}}) ==
@@ -155,10 +167,8 @@ TEST_CASE("registry: descriptor lists every parameter and parses back", "[pipeli
   CHECK((*back)->Values() == (*c)->Values());
   CHECK(r.FromDescriptor("fake").value()->Descriptor() == "fake:bits=8,scale=1,flag=1,mode=0,label=x");
   CHECK(r.FromDescriptor("none").value()->Descriptor() == "none");
-  CHECK_THAT(r.FromDescriptor("fake:bits").status().message(),
-             Catch::Contains("'bits' is not of the form key=value"));
-  CHECK_THAT(r.FromDescriptor("fake:bits=2,").status().message(),
-             Catch::Contains("is not of the form key=value"));
+  CHECK_THAT(r.FromDescriptor("fake:bits").status().message(), Catch::Contains("'bits' is not of the form key=value"));
+  CHECK_THAT(r.FromDescriptor("fake:bits=2,").status().message(), Catch::Contains("is not of the form key=value"));
 }
 
 TEST_CASE("registry: duplicate name or id is refused", "[pipeline]") {

@@ -1,10 +1,10 @@
+#include "codec/rate/bit_allocation.h"
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include <catch2/catch.hpp>
-
-#include "codec/rate/bit_allocation.h"
 
 namespace famc {
 namespace {
@@ -21,8 +21,7 @@ std::vector<SubbandModel> Mixed() {
   const double weights[] = {20.0, 7.5, 3.7, 1.9, 0.98, 0.67};
   const double sigmas[] = {5.0, 1.0, 0.6, 0.4, 0.2, 0.1};
   const double shapes[] = {1.8, 1.2, 1.0, 0.8, 0.7, 0.6};
-  for (int i = 0; i < 6; ++i)
-    s.push_back({int64_t{64} << i, weights[i], {shapes[i], sigmas[i]}});
+  for (int i = 0; i < 6; ++i) s.push_back({int64_t{64} << i, weights[i], {shapes[i], sigmas[i]}});
   return s;
 }
 
@@ -63,8 +62,8 @@ TEST_CASE("bit allocation: higher lambda gives larger steps and lower model rate
     }
     last_bits = a.model_bits, last_distortion = a.model_distortion, last_steps = a.steps;
   }
-  CHECK(changes > 50);       // the sweep moved the steps
-  CHECK(last_bits == 0.0);   // and ended with everything skipped
+  CHECK(changes > 50);      // the sweep moved the steps
+  CHECK(last_bits == 0.0);  // and ended with everything skipped
 }
 
 TEST_CASE("bit allocation: the model rate meets the target, finest steps cap it", "[rate]") {

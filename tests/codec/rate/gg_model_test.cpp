@@ -1,3 +1,5 @@
+#include "codec/rate/gg_model.h"
+
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -7,8 +9,6 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
-
-#include "codec/rate/gg_model.h"
 
 namespace famc {
 namespace {

@@ -30,8 +30,10 @@ void CheckCutAndFlippedPayloads(const std::vector<uint8_t>& b, Decode decode) {
     std::vector<uint8_t> bad = b;
     bad[i] ^= 0x5A;
     auto d = decode(std::span<const uint8_t>(bad), std::string("flip"));
-    if (!d.ok()) ++errors;
-    else CHECK(d->allFinite());
+    if (!d.ok())
+      ++errors;
+    else
+      CHECK(d->allFinite());
   }
   CHECK(errors > 0);
 }

@@ -64,8 +64,10 @@ TEST_CASE("dct coder: truncated or flipped payloads give errors, never crashes",
     std::vector<uint8_t> bad = b;
     bad[i] ^= 0xA5;
     auto d = DecodeDctResidual(bad, 16, 12, "flip");
-    if (!d.ok()) ++errors;
-    else CHECK(d->allFinite());
+    if (!d.ok())
+      ++errors;
+    else
+      CHECK(d->allFinite());
   }
   CHECK(errors > 0);
   CHECK_FALSE(EncodeDctResidual(r, 0).ok());

@@ -4,9 +4,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "codec/signal/coefficient_coding.h"
 #include "codec/residual/lift_decoder.h"
 #include "codec/residual/lift_encoder.h"
+#include "codec/signal/coefficient_coding.h"
 
 namespace famc {
 namespace {
@@ -82,8 +82,10 @@ TEST_CASE("lift coder: truncated or flipped payloads give errors, never crashes"
     std::vector<uint8_t> bad = b;
     bad[i] ^= 0xA5;
     auto d = DecodeLiftResidual(bad, 12, 12, "flip");
-    if (!d.ok()) ++errors;
-    else CHECK(d->allFinite());
+    if (!d.ok())
+      ++errors;
+    else
+      CHECK(d->allFinite());
   }
   CHECK(errors > 0);
 }

@@ -101,8 +101,8 @@ void CheckLadder(const SignalBlock& r, const std::vector<int64_t>& budgets, int 
   const double f = std::log(o.bytes / common[k].bytes) / std::log(common[k + 1].bytes / common[k].bytes);
   const double common_error =
       std::exp(std::log(common[k].error) + f * (std::log(common[k + 1].error) - std::log(common[k].error)));
-  INFO("budget " << budgets[static_cast<size_t>(common_from)] << ": allocation error " << o.error
-                 << ", common step " << common_error);
+  INFO("budget " << budgets[static_cast<size_t>(common_from)] << ": allocation error " << o.error << ", common step "
+                 << common_error);
   CHECK(o.error < common_error);
 }
 
@@ -169,8 +169,7 @@ TEST_CASE("lift-opt coder: the stream does not depend on the thread count", "[re
 #endif
 }
 
-TEST_CASE("lift-opt coder: payload within 2 % of the budget, error falls with the budget (synthetic)",
-          "[residual]") {
+TEST_CASE("lift-opt coder: payload within 2 % of the budget, error falls with the budget (synthetic)", "[residual]") {
   const SignalBlock r = SmoothPlusNoise(99, 1000);  // 99 x 3000
   CheckLadder(r, {3000, 8000, 20000, 50000, 120000}, 2);
 }
@@ -181,13 +180,11 @@ TEST_CASE("lift-opt coder: payload within 2 % of the budget, error falls with th
 // higher RMS error than the common step at 6 kB, within 1 % of it at 15 and
 // 80 kB and 8-9 % lower at 35 and 180 kB; on Cow 11-16 % lower at every
 // budget of the ladder below.
-TEST_CASE("lift-opt coder: payload within 2 % of the budget on Chicken, error falls with the budget",
-          "[residual]") {
+TEST_CASE("lift-opt coder: payload within 2 % of the budget on Chicken, error falls with the budget", "[residual]") {
   CheckLadder(RealResidualProxy("chicken", 100), {6000, 15000, 35000, 80000, 180000}, -1);
 }
 
-TEST_CASE("lift-opt coder: payload within 2 % of the budget on Cow, allocation beats a common step",
-          "[residual]") {
+TEST_CASE("lift-opt coder: payload within 2 % of the budget on Cow, allocation beats a common step", "[residual]") {
   CheckLadder(RealResidualProxy("cow", 100), {6000, 15000, 35000, 80000, 180000}, 2);
 }
 
@@ -255,9 +252,8 @@ TEST_CASE("lift-opt coder: budgets below the header, bad parameters and bad inpu
   auto low = EncodeLiftOptResidual(r, p);
   REQUIRE_FALSE(low.ok());
   CHECK(low.status().code() == StatusCode::kInvalidArgument);
-  CHECK(low.status().message() == "lift-opt residual: budget " + std::to_string(minimum - 1) +
-                                      " bytes below the " + std::to_string(minimum) +
-                                      " bytes its header needs");
+  CHECK(low.status().message() == "lift-opt residual: budget " + std::to_string(minimum - 1) + " bytes below the " +
+                                      std::to_string(minimum) + " bytes its header needs");
   // At the minimum exactly: everything skipped, a zero reconstruction.
   p.budget_bytes = minimum;
   auto at = EncodeLiftOptResidual(r, p);
@@ -284,8 +280,7 @@ TEST_CASE("lift-opt coder: budgets below the header, bad parameters and bad inpu
 // famc_encoder.cc picks its matched qAT from a preview's reconstruction
 // and codes the probe qAT's residual, when it stands, by resuming the
 // preview: both must stand for the plain encode.
-TEST_CASE("lift-opt coder: a preview stands for the encode and resuming it gives the same payload",
-          "[residual]") {
+TEST_CASE("lift-opt coder: a preview stands for the encode and resuming it gives the same payload", "[residual]") {
   const SignalBlock r = SmoothPlusNoise(99, 1000);  // a probe block of every 8th vertex
   int previews_stopped = 0;
   for (int64_t budget : {8000, 20000, 50000}) {

@@ -2,8 +2,6 @@
 // monotonicity, rate control against real coded sizes (synthetic and a
 // Chicken proxy), bit-exact decoding, thread-count independence, and hostile
 // payloads.
-#include <omp.h>
-
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include "codec/entropy/arithmetic_encoder.h"
 #include "codec/io/obj_sequence.h"
@@ -39,7 +38,8 @@ SignalBlock KnownRank(int n, int vertices, const std::vector<int>& rank, uint64_
     for (int i = 0; i < rank[k]; ++i) {
       Eigen::VectorXd t(n), s(3 * vertices);
       for (int f = 0; f < n; ++f) t(f) = g(rng);
-      for (int c = 0; c < 3 * vertices; ++c) s(c) = part[static_cast<size_t>(c / 3)] == static_cast<int32_t>(k) ? g(rng) : 0.0;
+      for (int c = 0; c < 3 * vertices; ++c)
+        s(c) = part[static_cast<size_t>(c / 3)] == static_cast<int32_t>(k) ? g(rng) : 0.0;
       r += std::pow(0.5, i) * t * s.transpose();
     }
   return r;
@@ -68,7 +68,8 @@ struct Coded {
 // Checks decode == reconstruction bit for bit.
 void CheckDecodes(const Coded& c, const std::vector<int32_t>& part, int clusters) {
   const SignalBlock& rec = c.enc.reconstruction;
-  auto dec = DecodePcaResidual(c.enc.bytes, static_cast<int>(rec.rows()), static_cast<int>(rec.cols()), part, clusters, "pca");
+  auto dec =
+      DecodePcaResidual(c.enc.bytes, static_cast<int>(rec.rows()), static_cast<int>(rec.cols()), part, clusters, "pca");
   REQUIRE(dec.ok());
   REQUIRE(*dec == rec);
 }
@@ -133,7 +134,8 @@ TEST_CASE("pca coder: payload within 2 % of the budget and a higher budget never
   CheckLadder(r, BlockPartition(200, 5), 5, {700, 1400, 2800, 5600, 11200, 22400}, true);
 }
 
-TEST_CASE("pca coder: Chicken proxy (first 100 frames, minus the vertex means) within 2 % of five budgets", "[residual][data]") {
+TEST_CASE("pca coder: Chicken proxy (first 100 frames, minus the vertex means) within 2 % of five budgets",
+          "[residual][data]") {
   const std::string folder = FAMC_DATA_DIR "/chicken";
   INFO("data folder " << folder << " (run scripts/fetch-data.sh)");
   REQUIRE(std::filesystem::is_directory(folder));

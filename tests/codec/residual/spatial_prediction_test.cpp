@@ -9,9 +9,9 @@
 #include <catch2/catch.hpp>
 
 #include "codec/mesh/adjacency.h"
-#include "codec/signal/coefficient_coding.h"
 #include "codec/residual/lift_opt_decoder.h"
 #include "codec/residual/lift_opt_encoder.h"
+#include "codec/signal/coefficient_coding.h"
 
 namespace famc {
 namespace {

@@ -1,16 +1,17 @@
-#include <catch2/catch.hpp>
-#include <omp.h>
+#include "codec/segmentation/motion_segmentation.h"
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include <catch2/catch.hpp>
+#include <omp.h>
+
 #include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
-#include "codec/segmentation/affine_fit.h"
 #include "codec/io/partition_file.h"
-#include "codec/segmentation/motion_segmentation.h"
+#include "codec/segmentation/affine_fit.h"
 
 using namespace famc;
 
@@ -52,8 +53,7 @@ TEST_CASE("motion_segmentation: rigid parts on a tube are recovered", "[segmenta
   CHECK(*rmse < 1e-3);
 }
 
-TEST_CASE("motion_segmentation: affine parts, threshold mode stops at the part count",
-          "[segmentation]") {
+TEST_CASE("motion_segmentation: affine parts, threshold mode stops at the part count", "[segmentation]") {
   std::vector<int32_t> truth;
   const Animation anim = testing::PiecewiseAffineTube({}, 3, 20, /*affine=*/true, &truth);
   SegmentationOptions options;  // threshold mode, global_rmse 0.0025
@@ -194,10 +194,14 @@ TEST_CASE("motion_segmentation: degenerate clusters give finite transforms", "[s
   Animation anim(4, 11);
   for (int v = 0; v < 11; ++v) {
     Eigen::Vector3d p;
-    if (v == 0) p = {1, 2, 3};
-    else if (v <= 3) p = {double(v), 2.0 * v, 0.5};
-    else if (v <= 8) p = {double(v % 3), double(v / 3), 0.0};
-    else p = {5, 5, 5};
+    if (v == 0)
+      p = {1, 2, 3};
+    else if (v <= 3)
+      p = {double(v), 2.0 * v, 0.5};
+    else if (v <= 8)
+      p = {double(v % 3), double(v / 3), 0.0};
+    else
+      p = {5, 5, 5};
     for (int t = 0; t < 4; ++t) anim.vertex(t, v) = p * (1.0 + 0.1 * t) + Eigen::Vector3d(t, 0, -t);
   }
   const std::vector<int32_t> labels = {0, 1, 1, 1, 2, 2, 2, 2, 2, 3, 3};
@@ -233,11 +237,14 @@ TEST_CASE("motion_segmentation: cluster adjacency", "[segmentation]") {
 
 TEST_CASE("partition_file: reads the reference anchors and round-trips", "[segmentation]") {
   const std::string dir = FAMC_SOURCE_DIR "/../shared/anchors/partitions/";
-  struct Case { const char* name; int vertices; int clusters; };
-  for (const Case c : {Case{"chickenCrossing_k20_partition.txt", 3030, 20},
-                       Case{"chickenCrossing_k30_partition.txt", 3030, 30},
-                       Case{"pcow_k20_partition.txt", 2904, 20},
-                       Case{"pcow_k30_partition.txt", 2904, 30}}) {
+  struct Case {
+    const char* name;
+    int vertices;
+    int clusters;
+  };
+  for (const Case c :
+       {Case{"chickenCrossing_k20_partition.txt", 3030, 20}, Case{"chickenCrossing_k30_partition.txt", 3030, 30},
+        Case{"pcow_k20_partition.txt", 2904, 20}, Case{"pcow_k30_partition.txt", 2904, 30}}) {
     INFO(c.name);
     const std::string path = dir + c.name;
     if (!std::filesystem::exists(path)) FAIL(path << " is missing (../shared/anchors)");
@@ -259,7 +266,11 @@ TEST_CASE("partition_file: reads the reference anchors and round-trips", "[segme
 }
 
 TEST_CASE("partition_file: bad files name the file and the line", "[segmentation]") {
-  struct Bad { const char* name; std::string text; const char* needle; };
+  struct Bad {
+    const char* name;
+    std::string text;
+    const char* needle;
+  };
   const std::vector<Bad> cases = {
       {"short.txt", Lines(4), "line 5"},
       {"long.txt", Lines(6), "line 6"},

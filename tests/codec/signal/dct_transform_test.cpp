@@ -1,10 +1,11 @@
-#include <catch2/catch.hpp>
+#include "codec/signal/dct_transform.h"
 
 #include <cmath>
 #include <random>
 #include <vector>
 
-#include "codec/signal/dct_transform.h"
+#include <catch2/catch.hpp>
+
 #include "tests/codec/signal/dct_for_test.h"
 
 using namespace famc;
@@ -38,8 +39,7 @@ double RelativeError(const std::vector<double>& a, const std::vector<double>& b)
 
 }  // namespace
 
-TEST_CASE("dct: forward and inverse match the O(N^2) definition for N = 1..130 and 400",
-          "[residual]") {
+TEST_CASE("dct: forward and inverse match the O(N^2) definition for N = 1..130 and 400", "[residual]") {
   std::vector<int> lengths;
   for (int n = 1; n <= 130; ++n) lengths.push_back(n);
   for (int n : {204, 201, 175, 400}) lengths.push_back(n);  // the sequences' lengths

@@ -55,8 +55,8 @@ inline void SlowAnalysis(const std::vector<double>& x, bool rounded, std::vector
 }
 
 // One synthesis level: (low, high) -> x.
-inline std::vector<double> SlowSynthesis(const std::vector<double>& low,
-                                         const std::vector<double>& high, bool rounded) {
+inline std::vector<double> SlowSynthesis(const std::vector<double>& low, const std::vector<double>& high,
+                                         bool rounded) {
   const int ne = static_cast<int>(low.size());
   std::vector<double> evens = low;
   for (int i = 1; i <= ne - 2; ++i) evens[i] -= MaybeRound((high[i - 1] + high[i]) / 4.0, rounded);

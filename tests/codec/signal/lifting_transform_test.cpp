@@ -1,4 +1,4 @@
-#include <catch2/catch.hpp>
+#include "codec/signal/lifting_transform.h"
 
 #include <cmath>
 #include <cstdint>
@@ -6,7 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "codec/signal/lifting_transform.h"
+#include <catch2/catch.hpp>
+
 #include "tests/codec/signal/lifting_for_test.h"
 
 using namespace famc;
@@ -42,8 +43,7 @@ std::vector<double> Column(const Block& b, int c) {
 
 }  // namespace
 
-TEST_CASE("lifting: integer forward then inverse is exact for every length 1..200",
-          "[residual]") {
+TEST_CASE("lifting: integer forward then inverse is exact for every length 1..200", "[residual]") {
   const std::vector<int64_t> ranges = {1, 255, 65535, 1 << 24};
   for (int n = 1; n <= 200; ++n) {
     INFO("N = " << n);
@@ -100,8 +100,7 @@ TEST_CASE("lifting: real version matches the slow oracle to 1e-12", "[residual]"
   WARN("worst relative error against the oracle: " << worst);
 }
 
-TEST_CASE("lifting: cubic polynomials have zero detail bands (border rules are cubic)",
-          "[residual]") {
+TEST_CASE("lifting: cubic polynomials have zero detail bands (border rules are cubic)", "[residual]") {
   for (int n : {7, 8, 9, 10, 13, 14, 48, 70, 175, 201, 204, 400}) {
     INFO("N = " << n);
     SignalBlock x(n, 4);
@@ -169,8 +168,7 @@ TEST_CASE("lifting: levels and subband layout", "[residual]") {
   }
 }
 
-TEST_CASE("lifting: integer transform is odd-symmetric and shift-free on constants",
-          "[residual]") {
+TEST_CASE("lifting: integer transform is odd-symmetric and shift-free on constants", "[residual]") {
   const IntSignalBlock x = RandomIntBlock(201, {4095}, 3);
   IntSignalBlock a = x, b = -x;
   REQUIRE(ForwardLiftingInt(a).ok());
@@ -265,8 +263,7 @@ TEST_CASE("lifting: the weights of a long signal match DESIGN.md 5.1 in the inte
   }
 }
 
-TEST_CASE("lifting: interior low-band energy after J levels is about 1.6406 * 2^(J-1)",
-          "[residual]") {
+TEST_CASE("lifting: interior low-band energy after J levels is about 1.6406 * 2^(J-1)", "[residual]") {
   // The full transform always ends with a 4..6-sample low band (all border),
   // so this checks DESIGN.md's value on the oracle stopped after J levels:
   // an impulse in the middle of the low band of a long signal. J = 1 is

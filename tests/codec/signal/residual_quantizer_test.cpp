@@ -1,4 +1,4 @@
-#include <catch2/catch.hpp>
+#include "codec/signal/residual_quantizer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "codec/signal/residual_quantizer.h"
+#include <catch2/catch.hpp>
 
 using namespace famc;
 
@@ -52,8 +52,7 @@ TEST_CASE("residual_quantizer: FAMC DCT levels, peak error and monotonicity", "[
     std::sort(sorted.begin(), sorted.end());
     for (size_t i = 1; i < sorted.size(); ++i) {
       REQUIRE(q->QuantizeValue(sorted[i - 1]) <= q->QuantizeValue(sorted[i]));
-      REQUIRE(q->DequantizeValue(q->QuantizeValue(sorted[i - 1])) <=
-              q->DequantizeValue(q->QuantizeValue(sorted[i])));
+      REQUIRE(q->DequantizeValue(q->QuantizeValue(sorted[i - 1])) <= q->DequantizeValue(q->QuantizeValue(sorted[i])));
     }
     // Values past max_abs (a decoder-side rounded max) saturate.
     CHECK(q->QuantizeValue(1e9) == levels);
@@ -123,8 +122,7 @@ TEST_CASE("residual_quantizer: FAMC Lift range, peak error and monotonicity", "[
     }
     std::vector<double> sorted = v;
     std::sort(sorted.begin(), sorted.end());
-    for (size_t i = 1; i < sorted.size(); ++i)
-      REQUIRE(q->QuantizeValue(sorted[i - 1]) <= q->QuantizeValue(sorted[i]));
+    for (size_t i = 1; i < sorted.size(); ++i) REQUIRE(q->QuantizeValue(sorted[i - 1]) <= q->QuantizeValue(sorted[i]));
     // Outside the range (a decoder's float32-rounded range): clamped.
     CHECK(q->QuantizeValue(lo - 1) == 0);
     CHECK(q->QuantizeValue(hi + 1) == levels);
@@ -204,8 +202,7 @@ TEST_CASE("residual_quantizer: component views of an N x 3V block", "[residual]"
   CHECK(q->max() == 11);
 }
 
-TEST_CASE("residual_quantizer: dead-zone uniform rounding has peak error step/2",
-          "[residual]") {
+TEST_CASE("residual_quantizer: dead-zone uniform rounding has peak error step/2", "[residual]") {
   DeadZoneParams p;
   p.step = 0.37;
   p.dead_zone = 0.5;
@@ -221,8 +218,7 @@ TEST_CASE("residual_quantizer: dead-zone uniform rounding has peak error step/2"
   }
 }
 
-TEST_CASE("residual_quantizer: dead-zone bins, reconstruction rule and monotonicity",
-          "[residual]") {
+TEST_CASE("residual_quantizer: dead-zone bins, reconstruction rule and monotonicity", "[residual]") {
   for (double z : {0.5, 0.75, 1.0, 1.5}) {
     for (double g : {0.0, 0.3, 0.5, 1.0}) {
       INFO("dead_zone " << z << " reconstruction " << g);
@@ -257,8 +253,7 @@ TEST_CASE("residual_quantizer: dead-zone bins, reconstruction rule and monotonic
   }
 }
 
-TEST_CASE("residual_quantizer: dead-zone levels follow the floor rule at bin edges and saturation",
-          "[residual]") {
+TEST_CASE("residual_quantizer: dead-zone levels follow the floor rule at bin edges and saturation", "[residual]") {
   // QuantizeValue computes floor(|x|/Δ - z) + 1 without branches; this is
   // the rule written out, with std::floor and explicit saturation.
   for (double step : {0.37, 2.0, 1e-6}) {

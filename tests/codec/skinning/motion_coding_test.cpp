@@ -1,14 +1,14 @@
 // The affine-motion chunk (codec/skinning/motion_coding.h): control points 1..3 coded as
 // level differences from point 0 where that is cheaper, lossless on the
 // levels, and a corrupt flag byte or a cut payload is an error.
+#include "codec/skinning/motion_coding.h"
+
 #include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include <catch2/catch.hpp>
-
-#include "codec/skinning/motion_coding.h"
 
 namespace famc {
 namespace {

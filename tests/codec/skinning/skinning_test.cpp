@@ -1,10 +1,10 @@
-#include <catch2/catch.hpp>
-#include <omp.h>
-
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <vector>
+
+#include <catch2/catch.hpp>
+#include <omp.h>
 
 #include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
@@ -151,17 +151,20 @@ TEST_CASE("affine_motion: control points -> affine -> control points is exact", 
   CHECK_FALSE(ControlPointsToAffine(*points, fewer).ok());
 }
 
-TEST_CASE("affine_motion: degenerate clusters give finite transforms and control points",
-          "[skinning]") {
+TEST_CASE("affine_motion: degenerate clusters give finite transforms and control points", "[skinning]") {
   // Single vertex, collinear, flat and coincident clusters moving affinely.
   Animation anim(5, 12);
   const std::vector<int32_t> labels = {0, 1, 1, 1, 2, 2, 2, 2, 2, 3, 3, 3};
   for (int v = 0; v < 12; ++v) {
     Eigen::Vector3d p;
-    if (v == 0) p = {1, 2, 3};
-    else if (v <= 3) p = {double(v), 2.0 * v, 0.5};
-    else if (v <= 8) p = {double(v % 3), double(v / 3), 0.0};
-    else p = {4, 4, 4};
+    if (v == 0)
+      p = {1, 2, 3};
+    else if (v <= 3)
+      p = {double(v), 2.0 * v, 0.5};
+    else if (v <= 8)
+      p = {double(v % 3), double(v / 3), 0.0};
+    else
+      p = {4, 4, 4};
     for (int t = 0; t < 5; ++t) {
       const auto a = testing::PartTransform(labels[v], t, true, Eigen::Vector3d(1, 1, 1));
       anim.vertex(t, v) = a.leftCols<3>() * p + a.col(3);
