@@ -30,7 +30,6 @@
 #include "codec/core/status.h"
 #include "codec/mesh/adjacency.h"
 #include "codec/rate/gg_model.h"
-#include "codec/residual/lift_encoder.h"
 #include "codec/residual/lift_opt_shared.h"
 #include "codec/signal/signal_block.h"
 
