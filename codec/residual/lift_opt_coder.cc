@@ -58,10 +58,7 @@ class LiftOptResidualDecoder final : public ResidualDecoder {
 }  // namespace
 
 std::vector<ParamField<LiftOptOptions>> LiftOptCoderSpec::Params() {
-  std::vector<ParamField<LiftOptOptions>> out;
-  for (auto& f : RateTargetParams())
-    out.push_back(Rebase<LiftOptOptions, RateTargetOptions>(std::move(f),
-                                                            [](LiftOptOptions& o) -> RateTargetOptions& { return o; }));
+  std::vector<ParamField<LiftOptOptions>> out = RateTargetParams<LiftOptOptions>();
   out.push_back(BoolParam<LiftOptOptions>("allocate", "1: model-based step per subband, 0: one common step (ablation)",
                                           &LiftOptOptions::allocate));
   return out;

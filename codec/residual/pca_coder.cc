@@ -41,13 +41,7 @@ class PcaResidualDecoder final : public ResidualDecoder {
 
 }  // namespace
 
-std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() {
-  std::vector<ParamField<PcaOptions>> out;
-  for (auto& f : RateTargetParams())
-    out.push_back(
-        Rebase<PcaOptions, RateTargetOptions>(std::move(f), [](PcaOptions& o) -> RateTargetOptions& { return o; }));
-  return out;
-}
+std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() { return RateTargetParams<PcaOptions>(); }
 
 std::unique_ptr<ResidualEncoder> PcaCoderSpec::MakeEncoder(const Options& options) {
   return std::make_unique<PcaResidualCoder>(options);

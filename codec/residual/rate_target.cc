@@ -14,15 +14,6 @@ Status RateTargetOptions::Validate() const {
   return Status::Ok();
 }
 
-std::vector<ParamField<RateTargetOptions>> RateTargetParams() {
-  using O = RateTargetOptions;
-  return {RealParam<O>("target_kbps", "kbps",
-                       "rate target without frame 0 at 25 fps, 1024-bit kilobits (0: use target_bpvf)", 0,
-                       kMaxTargetKbps, &O::target_kbps),
-          RealParam<O>("target_bpvf", "bpvf", "rate target without frame 0 (0 and target_kbps 0: 2 bpvf)", 0,
-                       kMaxTargetBpvf, &O::target_bpvf)};
-}
-
 double TargetBytes(const RateTargetOptions& target, int num_vertices, int num_frames) {
   if (target.target_kbps > 0) return target.target_kbps * 1024.0 * num_frames / (8.0 * kTargetFps);
   const double bpvf = target.target_bpvf > 0 ? target.target_bpvf : kDefaultTargetBpvf;

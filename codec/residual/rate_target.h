@@ -49,8 +49,16 @@ struct RateTargetOptions {
   Status Validate() const;
 };
 
-// The two parameters, for a coder's table.
-std::vector<ParamField<RateTargetOptions>> RateTargetParams();
+// The two parameters, for the table of a coder whose options struct is
+// RateTargetOptions or derives from it.
+template <class Options>
+std::vector<ParamField<Options>> RateTargetParams() {
+  return {RealParam<Options>("target_kbps", "kbps",
+                             "rate target without frame 0 at 25 fps, 1024-bit kilobits (0: use target_bpvf)", 0,
+                             kMaxTargetKbps, &RateTargetOptions::target_kbps),
+          RealParam<Options>("target_bpvf", "bpvf", "rate target without frame 0 (0 and target_kbps 0: 2 bpvf)", 0,
+                             kMaxTargetBpvf, &RateTargetOptions::target_bpvf)};
+}
 
 // The target in bytes without frame 0 for V vertices and F frames.
 double TargetBytes(const RateTargetOptions& target, int num_vertices, int num_frames);
