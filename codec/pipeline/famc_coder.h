@@ -27,8 +27,8 @@
 
 namespace famc {
 
-// The options of the FAMC coder of spec S: its residual coder's and the
-// motion model's.
+// The options of a FAMC coder: its residual coder's and the motion
+// model's.
 template <class ResidualOptions>
 struct FamcCoderOptions {
   ResidualOptions residual;

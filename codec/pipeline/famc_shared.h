@@ -1,14 +1,14 @@
-// What the FAMC encoder and decoder (every FAMC residual coder) agree on:
-// options, stream layout and the reconstruction formula (DESIGN.md §4, §5, §9;
-// issue 3).
+// What the FAMC encoder and decoder agree on, whatever the residual coder:
+// the motion options, the stream layout and the reconstruction formula
+// (DESIGN.md §4, §5, §9).
 //
 // Chunks, in this order (all little-endian; payload layouts in the files named):
 //   kConnectivity  triangles                     keyframe/connectivity_coder.h
 //   kFrame0        frame 0 at qFrame0 bits       keyframe/keyframe_encoder.h
-//   kGlobalMotion  F x 3 barycenters, DCT at qGlobal bits   motion_coding.h
-//   kPartition     cluster id per vertex                    motion_coding.h
-//   kAffine        control-point trajectories, DCT at qAT   motion_coding.h
-//   kWeights       skinning weights at qWeights bits        motion_coding.h
+//   kGlobalMotion  F x 3 barycenters, DCT at qGlobal bits   skinning/motion_coding.h
+//   kPartition     cluster id per vertex                    skinning/motion_coding.h
+//   kAffine        control-point trajectories, DCT at qAT   skinning/motion_coding.h
+//   kWeights       skinning weights at qWeights bits        skinning/motion_coding.h
 //   kResidual      frames 1..F-1 (absent when F = 1), the residual coder's
 //                  payload (residual/<coder>_shared.h, ld/ld_shared.h)
 //
@@ -68,8 +68,8 @@ Animation AssembleFamcReconstruction(const VertexPositions& frame0, const Positi
                                      const SignalBlock& residual, const BarycenterTrajectory& barycenters);
 
 // The prediction without a motion model (ResidualEncoder::UsesMotionModel
-// false, e.g. ld with skinning = 0): frame 0 in
-// every row, F x 3V; with zero barycenters the residual is x_t - frame 0.
+// false, e.g. ld with skinning = 0): frame 0 in every row, F x 3V; with zero
+// barycenters the residual is x_t - frame 0.
 PositionMatrix StaticPrediction(const VertexPositions& frame0, int num_frames);
 
 // R = frame0 - barycenters.row(0), per vertex.
