@@ -21,6 +21,7 @@ OUT="$ROOT/tests/golden/v$version"
 TMP="$(mktemp -d "$ROOT/tests/golden/.v$version.tmpXXXX")"
 trap 'rm -rf "$TMP"' EXIT
 "$BUILD/tests/conformance/famc_make_goldens" "$TMP"
+chmod 755 "$TMP"  # mktemp makes it 0700
 rm -rf "$OUT"
 mv "$TMP" "$OUT"
 trap - EXIT
