@@ -262,7 +262,8 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
                                    const ResidualEncoder& residual, const std::string& coder_name,
                                    const EncodeInputs& inputs) {
   // The table's ranges hold for options filled in code too.
-  RETURN_IF_ERROR(ParamTable<FamcMotionOptions>(FamcMotionParams()).Check("famc", options));
+  static const ParamTable<FamcMotionOptions> kMotionTable(FamcMotionParams());
+  RETURN_IF_ERROR(kMotionTable.Check("famc", options));
   RETURN_IF_ERROR(options.Validate());
   const int f_count = animation.num_frames();
   const int v_count = animation.num_vertices();

@@ -17,10 +17,11 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
     ASSIGN_OR_RETURN(
         PcaResidualEncoder encoder,
         PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex, partition.num_clusters));
-    if (budget_bytes < encoder.side_info_bytes())
-      return RateTargetedResult(BudgetShortfall{budget_bytes, encoder.side_info_bytes(),
+    const int64_t floor_bytes = encoder.side_info_bytes();
+    if (budget_bytes < floor_bytes)
+      return RateTargetedResult(BudgetShortfall{budget_bytes, floor_bytes,
                                                 "pca residual: budget " + std::to_string(budget_bytes) +
-                                                    " bytes below the " + std::to_string(encoder.side_info_bytes()) +
+                                                    " bytes below the " + std::to_string(floor_bytes) +
                                                     " bytes its side information needs"});
     PcaParams params;
     params.budget_bytes = budget_bytes;

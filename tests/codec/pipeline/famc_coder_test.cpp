@@ -9,7 +9,6 @@
 #include <omp.h>
 
 #include "codec/metrics/distortion.h"
-#include "codec/pipeline/famc_decoder.h"
 #include "codec/pipeline/famc_encoder.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
