@@ -22,6 +22,15 @@ endif()
 option(FAMC_BUILD_TESTS "Build the Catch2 test suite" ${FAMC_TOP_LEVEL})
 option(FAMC_BUILD_BENCHMARKS "Build bench_micro (Google Benchmark)" ${FAMC_TOP_LEVEL})
 option(FAMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of fuzz/ (clang only; implies the sanitizers): docs/fuzzing.md.
+option(FAMC_FUZZ "Build the libFuzzer targets of fuzz/ (clang, with ASan + UBSan)" OFF)
+if(FAMC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FAMC_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++, "
+                        "or run scripts/fuzz.sh, which does")
+  endif()
+  set(FAMC_SANITIZE ON)
+endif()
 set(FAMC_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH
     "Folder with the unpacked sequences (scripts/fetch-data.sh)")
 
@@ -37,6 +46,9 @@ find_package(draco REQUIRED CONFIG)  # draco baseline (libdraco-dev)
 
 add_subdirectory(codec)
 add_subdirectory(bench)
+if(FAMC_BUILD_TESTS OR FAMC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(FAMC_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

@@ -10,6 +10,9 @@ if(FAMC_SANITIZE)
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(famc_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(FAMC_FUZZ)  # coverage instrumentation for libFuzzer; fuzz/ links the fuzzer's main
+  target_compile_options(famc_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # famc_add_library(NAME DEPS...): a static library of every .cc in the
 # calling folder, linked to the given famc libraries.

@@ -2,6 +2,9 @@
 # Installs the Debian packages famcbench needs, only those that are missing.
 # Idempotent: a second run installs nothing and exits 0.
 # Runs as root, or through sudo when that is available.
+#
+#   scripts/install-deps.sh          what building, sweeping and plotting need
+#   scripts/install-deps.sh --fuzz   also clang and its libFuzzer runtime (scripts/fuzz.sh)
 set -euo pipefail
 
 PACKAGES=(
@@ -10,6 +13,11 @@ PACKAGES=(
   libzstd-dev libdraco-dev xz-utils tar
   python3-matplotlib python3-numpy
 )
+case "${1:-}" in
+  "") ;;
+  --fuzz) PACKAGES+=(clang libclang-rt-dev) ;;
+  *) echo "install-deps: error: unknown option '$1' (known: --fuzz)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -5,16 +5,20 @@
 # ctest, then the RD regression gate: configs/ci.json swept with the same
 # (sanitized) famcbench and `famcbench check` against the committed
 # results/reference/ci.json (bytes and distortion within the tolerances of
-# results/reference/tolerances.json, both ways; BD-rates not lost). Any test
-# failure, sanitizer report or gate failure fails it (non-zero exit).
+# results/reference/tolerances.json, both ways; BD-rates not lost). Then the
+# fuzz smoke run: every libFuzzer target of fuzz/ for FAMC_FUZZ_SECONDS (20)
+# seconds (scripts/fuzz.sh, clang build in build-fuzz/; a finding keeps its
+# reproducer there and prints it). Any test failure, sanitizer report, gate
+# failure or fuzz finding fails it (non-zero exit).
 #
 #   scripts/test.sh            build folder: build-asan/ (override: FAMC_TEST_BUILD_DIR)
+#   FAMC_FUZZ_SECONDS=0        skips the fuzz smoke run (say so when you do)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${FAMC_TEST_BUILD_DIR:-$ROOT/build-asan}"
 JOBS="${FAMC_JOBS:-2}"
 
-"$ROOT/scripts/install-deps.sh"
+"$ROOT/scripts/install-deps.sh" --fuzz
 "$ROOT/scripts/fetch-data.sh"
 
 # -O1 keeps the sanitized suite fast enough; the sanitizers abort on the first report.
@@ -34,3 +38,11 @@ trap 'rm -rf "$GATE"' EXIT
   --data-dir "$ROOT/data"
 "$BUILD/bench/cli/famcbench" check "$GATE/ci.json" --against "$ROOT/results/reference/ci.json" \
   --tolerances "$ROOT/results/reference/tolerances.json"
+
+FUZZ_SECONDS="${FAMC_FUZZ_SECONDS:-20}"
+if [ "$FUZZ_SECONDS" = 0 ]; then
+  echo "== fuzz smoke run SKIPPED (FAMC_FUZZ_SECONDS=0)"
+else
+  echo "== fuzz smoke run: every target of fuzz/ for $FUZZ_SECONDS s (scripts/fuzz.sh)"
+  FAMC_FUZZ_BUILD_DIR="${FAMC_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}" "$ROOT/scripts/fuzz.sh" all "$FUZZ_SECONDS"
+fi

@@ -1,0 +1,38 @@
+// Helpers shared by the libFuzzer targets of this folder (docs/fuzzing.md).
+//
+// A target must never crash, hang or allocate without bound on any input: a
+// hostile input ends in a Status, which the target ignores. Findings are what
+// the sanitizers, libFuzzer's -timeout and -rss_limit_mb/-malloc_limit_mb
+// report.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace famc::fuzz {
+
+inline std::span<const uint8_t> Bytes(const uint8_t* data, size_t size) { return {data, size}; }
+inline std::string Text(const uint8_t* data, size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+// A private folder under /dev/shm (or $TMPDIR) for the targets whose parser
+// reads files (OBJ sequences, partition files), removed at exit. Created on
+// first use; aborts if it cannot be created (the harness is broken then).
+const std::string& ScratchDir();
+
+// Replaces the folder's content by `files` (name -> bytes).
+void WriteScratchFile(const std::string& name, std::string_view bytes);
+void ClearScratchDir();
+
+// Rewrites the container's CRC fields (header CRC and each chunk's CRC) so that
+// a mutated stream reaches the payload parsers. Walks the framing exactly as
+// container.h lays it out, bounded by the bytes present; stops at the first
+// framing field that does not fit (the rest is left as is, for the container
+// parser to refuse).
+void FixStreamCrcs(std::span<uint8_t> stream);
+
+}  // namespace famc::fuzz
