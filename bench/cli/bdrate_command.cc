@@ -12,6 +12,7 @@
 #include "bench/cli/commands.h"
 #include "bench/runner/bdrate.h"
 #include "bench/runner/curve.h"
+#include "bench/runner/json_text.h"
 
 namespace famc::cli {
 namespace {
@@ -99,7 +100,7 @@ Status RunBdrate(const BdrateArgs& args) {
       list.push_back(std::move(j));
     }
     out["results"] = std::move(list);
-    std::cout << out.dump(2) << "\n";
+    std::cout << JsonText(out, 2) << "\n";
     return Status::Ok();
   }
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bench/cli/commands.h"
+#include "bench/runner/json_text.h"
 #include "codec/core/file_io.h"
 #include "codec/pipeline/pipeline.h"
 
@@ -38,7 +39,7 @@ std::string FormatName(const std::string& path) {
 
 void PrintFigures(const FiguresJson& figures, bool as_json) {
   if (as_json)
-    std::cout << figures.dump(2) << "\n";
+    std::cout << JsonText(figures, 2) << "\n";
   else
     std::cout << FiguresText(figures);
 }

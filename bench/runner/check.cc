@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "bench/runner/compare.h"
-#include "bench/runner/config.h"
+#include "bench/runner/json_text.h"
 #include "codec/core/file_io.h"
 
 namespace famc {

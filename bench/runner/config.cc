@@ -192,14 +192,6 @@ Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& pat
 
 }  // namespace
 
-StatusOr<FiguresJson> ParseJsonText(const std::string& text, const std::string& source) {
-  try {
-    return FiguresJson::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return InvalidArgumentError(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  }
-}
-
 // Keys are checked in file order of importance: the top-level object first,
 // then each list element, so the first error a user sees is the outermost.
 StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& source, const CoderRegistry& registry) {

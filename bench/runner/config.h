@@ -8,7 +8,8 @@
 // the config's name for errors (its file name) and names the JSON path of the
 // bad key, e.g.
 //   configs/ci.json: coders[2].ladder.qCoord[3]: coder 'lift': parameter 'qCoord': value '30' is outside [1, 24] bits
-// Only this loader catches nlohmann's exceptions (STYLE.md lesson 1).
+// The text is read by ParseJsonText (json_text.h: depth, duplicate keys and
+// number range are refused there, naming the line).
 #pragma once
 
 #include <optional>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "bench/runner/figures_json.h"
+#include "bench/runner/json_text.h"
 #include "codec/core/status.h"
 #include "codec/pipeline/coder.h"
 #include "codec/pipeline/registry.h"
@@ -73,9 +75,6 @@ StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& so
 // bytes read, for config_sha256. Bad JSON names the file and byte offset.
 StatusOr<SweepConfig> ReadConfig(const std::string& path, const CoderRegistry& registry = CoderRegistry::Builtin(),
                                  std::string* file_bytes = nullptr);
-
-// Parses JSON text; errors name `source` and the byte offset.
-StatusOr<FiguresJson> ParseJsonText(const std::string& text, const std::string& source);
 
 // One (sequence, coder label, ladder value) of a sweep, in the order of the
 // results file: config sequence order, then coder order, then ladder order.

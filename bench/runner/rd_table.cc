@@ -6,7 +6,7 @@
 #include <set>
 #include <utility>
 
-#include "bench/runner/config.h"
+#include "bench/runner/json_text.h"
 #include "codec/core/file_io.h"
 
 // The reader validates only what compare/check/plots use, so a results file

@@ -6,6 +6,7 @@
 #include <set>
 #include <tuple>
 
+#include "bench/runner/json_text.h"
 #include "codec/core/file_io.h"
 
 namespace famc {
@@ -379,13 +380,12 @@ StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& s
 }
 
 StatusOr<ResultsFile> ReadResultsFile(const std::string& path) {
-  ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
-  ASSIGN_OR_RETURN(const Json json, ParseJsonText(std::string(bytes.begin(), bytes.end()), path));
+  ASSIGN_OR_RETURN(const Json json, ReadJsonFile(path));
   return ResultsFileFromJson(json, path);
 }
 
 Status WriteResultsFile(const std::string& path, const ResultsFile& results) {
-  return WriteFileAtomic(path, ToJson(results).dump(1) + "\n");
+  return WriteFileAtomic(path, JsonText(ToJson(results), 1) + "\n");
 }
 
 bool SameFigures(const PointResult& a, const PointResult& b) {
@@ -394,7 +394,7 @@ bool SameFigures(const PointResult& a, const PointResult& b) {
     Json j = ToJson(p);
     j.erase("timings");
     j.erase("peak_rss_bytes");
-    return j.dump();
+    return JsonText(j);
   };
   return figures(a) == figures(b);
 }

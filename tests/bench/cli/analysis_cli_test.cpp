@@ -107,7 +107,7 @@ TEST_CASE("analysis_cli: check exits 2 on an unknown tolerance key or a bad file
   CHECK_THAT(r.err, Catch::Contains("tol.json: byte_rel: unknown tolerance key"));
   r = d.Famcbench("check '" + d.Write("trunc.json", "{\"points\": [") + "' --against '" + kFixture + "'");
   CHECK(r.exit_status == 2);
-  CHECK_THAT(r.err, Catch::Contains("trunc.json: invalid JSON"));
+  CHECK_THAT(r.err, Catch::Contains("trunc.json: line 1, column 13 (byte 12): points[0]: invalid JSON"));
   r = d.Famcbench("check '" + kFixture + "'");  // --against is required
   CHECK(r.exit_status == 2);
 }

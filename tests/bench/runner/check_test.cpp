@@ -188,7 +188,8 @@ TEST_CASE("check: tolerance files: defaults, every key, errors naming the key", 
   CHECK_THAT(err(R"({"require_all_points": 1})"), Catch::Contains("require_all_points: expected true or false"));
   CHECK_THAT(err(R"({"distortion_metrics": ["kg", "kg"]})"), Catch::Contains("\"kg\" twice"));
   CHECK_THAT(err(R"([1])"), Catch::Contains("expected a JSON object"));
-  CHECK_THAT(err(R"({"bytes_rel": )"), Catch::Contains("tol.json: invalid JSON"));
+  CHECK_THAT(err(R"({"bytes_rel": )"),
+             Catch::Contains("tol.json: line 1, column 15 (byte 14): bytes_rel: invalid JSON"));
 }
 
 }  // namespace

@@ -191,7 +191,8 @@ TEST_CASE("compare: errors name the file and the key", "[runner]") {
   j["schema"]["version"] = 2;
   CHECK_THAT(bad(j).message(), Catch::Contains("schema.version must be 1"));
   const Status s = ParseResults("{\"schema\": [1,", "trunc.json").status();
-  CHECK_THAT(s.message(), Catch::Contains("trunc.json: invalid JSON at byte"));
+  CHECK_THAT(s.message(),
+             Catch::Contains("trunc.json: line 1, column 15 (byte 14): ") && Catch::Contains("invalid JSON"));
   CHECK(ReadResults("/nonexistent/r.json").status().code() == StatusCode::kIoError);
 }
 

@@ -142,10 +142,10 @@ TEST_CASE("config: errors name the JSON path of the bad key", "[runner]") {
   }
 }
 
-TEST_CASE("config: bad JSON names the file and the byte offset", "[runner]") {
+TEST_CASE("config: bad JSON names the file, the line and the byte offset", "[runner]") {
   auto j = ParseJsonText("{\"name\": }", "cfg.json");
   REQUIRE_FALSE(j.ok());
-  CHECK_THAT(j.status().message(), Catch::StartsWith("cfg.json: invalid JSON at byte 10"));
+  CHECK_THAT(j.status().message(), Catch::StartsWith("cfg.json: line 1, column 10 (byte 9): name: invalid JSON"));
 }
 
 TEST_CASE("config: points are planned in sequence then coder then ladder order", "[runner]") {
