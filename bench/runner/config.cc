@@ -56,10 +56,12 @@ class Checker {
 
   Status Integer(const FiguresJson& v, const std::string& path, long long lo, long long hi, int* out) const {
     if (!v.is_number_integer()) return Error(path, "must be an integer");
-    const long long x = v.get<long long>();
-    if (x < lo || x > hi)
-      return Error(
-          path, "value " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    // An unsigned above 2^63 - 1 would wrap in get<long long>(), so it is
+    // compared as unsigned; the message gives the value as written (dump).
+    const bool above = v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(hi);
+    const long long x = above ? hi : v.get<long long>();
+    if (above || x < lo || x > hi)
+      return Error(path, "value " + v.dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     *out = static_cast<int>(x);
     return Status::Ok();
   }

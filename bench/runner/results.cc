@@ -72,8 +72,17 @@ class Reader {
   }
   Status Int(const Json& obj, const std::string& path, const std::string& key, int* out) const {
     ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
-    if (!v->is_number_integer()) return Error(Key(path, key), "must be an integer");
-    *out = v->get<int>();
+    return Int(*v, Key(path, key), out);
+  }
+  // In int range: get<int>() of anything larger would wrap silently.
+  Status Int(const Json& v, const std::string& path, int* out) const {
+    if (!v.is_number_integer()) return Error(path, "must be an integer");
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<int>::max())
+                          : v.get<int64_t>() >= std::numeric_limits<int>::min() &&
+                                v.get<int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits) return Error(path, "value " + v.dump() + " is outside the range of a 32-bit integer");
+    *out = v.get<int>();
     return Status::Ok();
   }
   Status String(const Json& obj, const std::string& path, const std::string& key, std::string* out) const {
@@ -120,9 +129,11 @@ class Reader {
   Status Frames(const Json& obj, const std::string& path, std::optional<std::pair<int, int>>* out) const {
     auto it = obj.find("frames");
     if (it == obj.end() || it->is_null()) return Status::Ok();
-    if (!it->is_array() || it->size() != 2 || !(*it)[0].is_number_integer() || !(*it)[1].is_number_integer())
-      return Error(Key(path, "frames"), "must be null or [first, end]");
-    *out = std::make_pair((*it)[0].get<int>(), (*it)[1].get<int>());
+    if (!it->is_array() || it->size() != 2) return Error(Key(path, "frames"), "must be null or [first, end]");
+    std::pair<int, int> frames;
+    RETURN_IF_ERROR(Int((*it)[0], Key(path, "frames") + "[0]", &frames.first));
+    RETURN_IF_ERROR(Int((*it)[1], Key(path, "frames") + "[1]", &frames.second));
+    *out = frames;
     return Status::Ok();
   }
 

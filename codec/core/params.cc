@@ -69,6 +69,8 @@ StatusOr<ParamValue> ParseParamValue(const std::string& coder, const ParamInfo& 
     case ParamKind::kInteger: {
       long long i = 0;
       const auto r = std::from_chars(begin, end, i);
+      // All digits but beyond 64 bits: outside the range, as written.
+      if (!text.empty() && r.ec == std::errc::result_out_of_range && r.ptr == end) return outside();
       if (text.empty() || r.ec != std::errc() || r.ptr != end) return bad("is not an integer");
       if (!InRange(info, static_cast<double>(i))) return outside();
       return ParamValue{static_cast<double>(i), {}};

@@ -148,6 +148,35 @@ TEST_CASE("config: bad JSON names the file, the line and the byte offset", "[run
   CHECK_THAT(j.status().message(), Catch::StartsWith("cfg.json: line 1, column 10 (byte 9): name: invalid JSON"));
 }
 
+// Every integer key, at 2^63 (read as an unsigned that get<long long>()
+// would wrap to -2^63), at 2^64 - 1 and at -2^63 (below it the reader refuses
+// the literal itself, json_text_test.cpp).
+TEST_CASE("config: integers out of range are reported as written", "[runner]") {
+  for (const char* big : {"9223372036854775808", "18446744073709551615", "-9223372036854775808"}) {
+    INFO(big);
+    const std::string b = big;
+    auto with = [&](const std::string& text) {
+      auto j = ParseJsonText(text, "cfg.json");
+      REQUIRE(j.ok());
+      return ErrorOf(*j);
+    };
+    const std::string seq = R"("sequences": [{"name": "a", "data": "cow"}], )";
+    const std::string none = R"("coders": [{"coder": "none"}])";
+    CHECK_THAT(with(R"({"name": "t", "threads": )" + b + ", " + seq + none + "}"),
+               Catch::Contains("cfg.json: threads: value " + b + " is outside [1, 4096]"));
+    CHECK_THAT(with(R"({"name": "t", "repetitions": )" + b + ", " + seq + none + "}"),
+               Catch::Contains("cfg.json: repetitions: value " + b + " is outside [1, 1000]"));
+    CHECK_THAT(
+        with(R"({"name": "t", "sequences": [{"name": "a", "data": "cow", "frames": [0, )" + b + "]}], " + none + "}"),
+        Catch::Contains("cfg.json: sequences[0].frames[1]: value " + b + " is outside [1, 1073741824]"));
+    CHECK_THAT(with(R"({"name": "t", )" + seq + R"("coders": [{"coder": "lift", "params": {"qAT": )" + b + "}}]}"),
+               Catch::Contains("cfg.json: coders[0].params.qAT: ") && Catch::Contains("value '" + b + "' is outside"));
+    CHECK_THAT(
+        with(R"({"name": "t", )" + seq + R"("coders": [{"coder": "lift", "ladder": {"qCoord": [4, )" + b + "]}}]}"),
+        Catch::Contains("cfg.json: coders[0].ladder.qCoord[1]: ") && Catch::Contains("value '" + b + "' is outside"));
+  }
+}
+
 TEST_CASE("config: points are planned in sequence then coder then ladder order", "[runner]") {
   auto c = ParseConfig(Base(), "cfg.json");
   REQUIRE(c.ok());

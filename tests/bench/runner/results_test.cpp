@@ -145,6 +145,19 @@ TEST_CASE("results: reading names the file and the JSON path", "[runner]") {
     REQUIRE_FALSE(r.ok());
     CHECK_THAT(r.status().message(), Catch::Contains("r.json: provenance.threads: must be an integer"));
   }
+  SECTION("integer out of range, reported as written") {
+    j["sequences"][0]["num_vertices"] = uint64_t{1} << 40;
+    auto r = ResultsFileFromJson(j, "r.json");
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.status().message(),
+               Catch::Contains("r.json: sequences[0].num_vertices: value 1099511627776 is outside the range"));
+    j["sequences"][0]["num_vertices"] = 1;
+    j["sequences"][0]["frames"] = FiguresJson::array({0, uint64_t{9223372036854775808ull}});
+    r = ResultsFileFromJson(j, "r.json");
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.status().message(),
+               Catch::Contains("r.json: sequences[0].frames[1]: value 9223372036854775808 is outside the range"));
+  }
   SECTION("other schema version") {
     j["schema"]["version"] = 2;
     auto r = ResultsFileFromJson(j, "r.json");
