@@ -18,6 +18,7 @@
 #include "bench/runner/provenance.h"
 #include "bench/runner/sequence_input.h"
 #include "bench/runner/sha256.h"
+#include "codec/core/thread_exceptions.h"
 
 namespace fs = std::filesystem;
 
@@ -191,9 +192,11 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   // The whole file is rewritten after each point (atomic rename): a reader or a
   // kill never sees a partial file, and the order never depends on timing.
   auto save = [&]() -> Status {
-    SortPoints(config, &results.points);
-    results.sequences = UsedSequences(config, sequence_results, results.points);
-    return WriteResultsFile(options.output_path, results);
+    return CatchExceptions(options.output_path, [&] {
+      SortPoints(config, &results.points);
+      results.sequences = UsedSequences(config, sequence_results, results.points);
+      return WriteResultsFile(options.output_path, results);
+    });
   };
 
   auto worker = [&](size_t slot) {
@@ -204,7 +207,9 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       now_running[slot] = ShortName(p);
       lock.unlock();
       const auto t0 = Clock::now();
-      auto point = RunPoint(p, sequences.at(p.sequence_index).animation, config, registry);
+      // A throwing coder fails its point (thread_exceptions.h).
+      auto point =
+          CatchExceptions("", [&] { return RunPoint(p, sequences.at(p.sequence_index).animation, config, registry); });
       const double seconds = Since(t0);
       lock.lock();
       now_running[slot].clear();
@@ -231,6 +236,19 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
     --running_workers;
     changed.notify_all();
   };
+  // The last resort: nothing may leave a std::thread (std::terminate), and a
+  // worker that stopped must still be counted out, or the wait below hangs.
+  auto guarded_worker = [&](size_t slot) {
+    try {
+      worker(slot);
+    } catch (...) {
+      const Status s = StatusFromCurrentException("sweep worker");
+      std::lock_guard lock(mu);
+      if (failure.ok()) failure = s;
+      --running_workers;
+      changed.notify_all();
+    }
+  };
 
   // The main thread only draws progress; workers do the points and the saves.
   if (options.progress != nullptr && summary.already_present > 0)
@@ -240,7 +258,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   now_running.assign(num_workers, "");
   running_workers = num_workers;
   std::vector<std::thread> pool;
-  for (size_t w = 0; w < num_workers; ++w) pool.emplace_back(worker, w);
+  for (size_t w = 0; w < num_workers; ++w) pool.emplace_back(guarded_worker, w);
   {
     std::unique_lock lock(mu);
     while (running_workers > 0) {

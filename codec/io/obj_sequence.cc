@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "codec/core/file_io.h"
+#include "codec/core/thread_exceptions.h"
 #include "codec/io/io_util.h"
 
 namespace famc {
@@ -356,7 +357,10 @@ StatusOr<Animation> ReadObjFrames(const std::vector<std::string>& files, const s
 #pragma omp for schedule(dynamic, 1)
     for (int f = 1; f < num_frames; ++f) {
       if (f > first_bad.load(std::memory_order_relaxed)) continue;
-      Status s = ReadFrameInto(files[static_cast<size_t>(f)], first, files[0], &mesh, positions.data() + f * cols);
+      // Nothing may leave the OpenMP region (thread_exceptions.h).
+      Status s = CatchExceptions(files[static_cast<size_t>(f)], [&] {
+        return ReadFrameInto(files[static_cast<size_t>(f)], first, files[0], &mesh, positions.data() + f * cols);
+      });
       if (!s.ok()) {
         status[static_cast<size_t>(f)] = std::move(s);
         int current = first_bad.load();

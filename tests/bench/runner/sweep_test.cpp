@@ -7,6 +7,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include "bench/runner/merge.h"
 #include "bench/runner/sha256.h"
 #include "codec/core/file_io.h"
+#include "codec/pipeline/registry.h"
 #include "tests/bench/cli/scratch_dir.h"
 
 using namespace famc;
@@ -76,7 +78,70 @@ void RequireSameFigures(const ResultsFile& a, const ResultsFile& b) {
   CHECK(a.provenance.config_sha256 == b.provenance.config_sha256);
 }
 
+// The built-in "none" coder, renamed "throws", whose Encode throws: what a
+// coder that breaks the no-exception rule (or runs out of memory) does.
+class ThrowingCoder final : public Coder {
+ public:
+  ThrowingCoder() : inner_(CoderRegistry::Builtin().Create("none").value()) {}
+  const std::string& name() const override { return name_; }
+  CoderId id() const override { return CoderId::kUnregistered; }
+  const std::string& summary() const override { return name_; }
+  std::vector<ParamInfo> Params() const override { return inner_->Params(); }
+  Status Set(std::string_view key, std::string_view value) override { return inner_->Set(key, value); }
+  std::vector<CoderParamValue> Values() const override { return inner_->Values(); }
+  Status Validate() const override { return inner_->Validate(); }
+  StatusOr<EncoderOutput> Encode(const Animation&, const EncodeInputs&) const override {
+    throw std::runtime_error("boom in Encode");
+  }
+  StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs) const override {
+    return inner_->Decode(stream, inputs);
+  }
+  std::unique_ptr<Coder> Clone() const override { return std::make_unique<ThrowingCoder>(); }
+  bool UsesPartition() const override { return false; }
+  std::vector<CoderParamValue> TestSettings() const override { return {}; }
+
+ private:
+  std::string name_ = "throws";
+  std::unique_ptr<Coder> inner_;
+};
+
 }  // namespace
+
+TEST_CASE("sweep: a coder that throws in a worker thread fails its point, the others are kept", "[runner]") {
+  CoderRegistry registry;
+  REQUIRE(registry.Register([] { return CoderRegistry::Builtin().Create("none").value(); }).ok());
+  REQUIRE(registry.Register([] { return std::make_unique<ThrowingCoder>(); }).ok());
+  ScratchDir dir("famc_sweep");
+  REQUIRE(fs::exists(kFaerie));
+  const std::string config = dir.Write("cfg.json", R"({"name": "t", "threads": 1,
+    "sequences": [{"name": "f0", "path": ")" + kFaerie +
+                                                       R"(", "frames": [0, 8]}],
+    "coders": [{"coder": "none"}, {"coder": "throws"}]})");
+  for (int jobs : {1, 2}) {
+    INFO("jobs " << jobs);
+    SweepOptions o = Options(config, dir.Path("out" + std::to_string(jobs) + ".json"));
+    o.jobs = jobs;
+    auto s = RunSweep(o, registry);
+    REQUIRE_FALSE(s.ok());
+    CHECK(s.status().code() == StatusCode::kInternal);
+    CHECK_THAT(s.status().message(), Catch::StartsWith("f0/throws: unexpected exception: boom in Encode"));
+    // The none point ran first (config order) with one job; with two it may
+    // have been cut short by the failure, but the file is whole either way.
+    if (jobs == 1) CHECK(MustRead(o.output_path).points.size() == 1);
+    if (fs::exists(o.output_path)) CHECK(ReadResultsFile(o.output_path).ok());
+  }
+}
+
+TEST_CASE("sweep: a config path that is not UTF-8 is written as U+FFFD in the results", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir, "cfg\xff.json");
+  SweepOptions o = Options(config, dir.Path("out.json"));
+  o.filter = "f0/none";
+  MustRun(o);
+  const ResultsFile r = MustRead(o.output_path);
+  CHECK(r.provenance.config_path == dir.Path("cfg\xEF\xBF\xBD.json"));
+  REQUIRE(r.points.size() == 1);
+}
 
 TEST_CASE("sweep: a run measures every point against the input in config order", "[runner]") {
   ScratchDir dir("famc_sweep");

@@ -1,1 +1,1 @@
-famc_add_test_dir(test_core famc_core)
+famc_add_test_dir(test_core famc_core OpenMP::OpenMP_CXX)
