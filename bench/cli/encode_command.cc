@@ -34,8 +34,8 @@ Status RunEncode(const EncodeArgs& args) {
     settings.push_back(std::move(kv));
   }
   ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, CoderRegistry::Builtin().Create(args.coder, settings));
-  if (args.fps < 0 || !std::isfinite(args.fps))
-    return InvalidArgumentError("--fps " + std::to_string(args.fps) + ": must be > 0");
+  if (args.fps < 0 || !std::isfinite(args.fps) || args.fps > kMaxFps)
+    return InvalidArgumentError("--fps " + std::to_string(args.fps) + ": must be in (0, 1e6] Hz");
 
   if (!args.partition.empty() && !coder->UsesPartition())
     return InvalidArgumentError("--partition " + args.partition + ": coder '" + coder->name() +
@@ -54,15 +54,15 @@ Status RunEncode(const EncodeArgs& args) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RateOptions rate_options;
   rate_options.fps = animation.metadata().fps;
-  ASSIGN_OR_RETURN(const RateFigures rate,
-                   ComputeRate(encoded.stream_bytes, animation.num_vertices(), animation.num_frames(), rate_options));
+  auto rate = ComputeRate(encoded.stream_bytes, animation.num_vertices(), animation.num_frames(), rate_options);
+  if (!rate.ok()) return rate.status().WithPrefix(args.input);
   RETURN_IF_ERROR(WriteFileAtomic(args.output, encoded.bytes));
   char line[512];
   std::snprintf(line, sizeof(line),
                 "%s: %llu bytes, %.3f kbps (%.3f with frame 0), %.4f bpvf, coder %s, "
                 "encode %.3f s\n",
-                args.output.c_str(), static_cast<unsigned long long>(rate.bytes), rate.kbps, rate.kbps_with_frame0,
-                rate.bpvf, encoded.descriptor.c_str(), seconds);
+                args.output.c_str(), static_cast<unsigned long long>(rate->bytes), rate->kbps, rate->kbps_with_frame0,
+                rate->bpvf, encoded.descriptor.c_str(), seconds);
   std::cout << line;
   return Status::Ok();
 }

@@ -25,11 +25,12 @@ Status RunInfo(const InfoArgs& args) {
     ASSIGN_OR_RETURN(const StreamInfo info, InspectStream(bytes, args.path));
     RateOptions rate_options;
     rate_options.fps = info.header.fps;
-    ASSIGN_OR_RETURN(const RateFigures rate,
-                     ComputeRate(info.stream_bytes, info.header.num_vertices, info.header.num_frames, rate_options));
+    // The header's fps is the file's claim: a bad one names the file.
+    auto rate = ComputeRate(info.stream_bytes, info.header.num_vertices, info.header.num_frames, rate_options);
+    if (!rate.ok()) return rate.status().WithPrefix(args.path);
     out["file"] = args.path;
     out["stream"] = ToJson(info);
-    out["rate"] = ToJson(rate);
+    out["rate"] = ToJson(*rate);
   } else {
     ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.path, args.input));
     out["animation"] = ToJson(DescribeAnimation(animation, AnimationFormatName(format)));

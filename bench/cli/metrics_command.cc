@@ -36,10 +36,11 @@ Status RunMetrics(const MetricsArgs& args) {
     ASSIGN_OR_RETURN(decoded, Decode(bytes, args.decoded));
     RateOptions rate_options;
     rate_options.fps = info.header.fps;
-    ASSIGN_OR_RETURN(const RateFigures rate,
-                     ComputeRate(info.stream_bytes, info.header.num_vertices, info.header.num_frames, rate_options));
+    // The header's fps is the file's claim: a bad one names the file.
+    auto rate = ComputeRate(info.stream_bytes, info.header.num_vertices, info.header.num_frames, rate_options);
+    if (!rate.ok()) return rate.status().WithPrefix(args.decoded);
     out["coder"] = info.descriptor;
-    out["rate"] = ToJson(rate);
+    out["rate"] = ToJson(*rate);
   } else {
     // --mesh gives the original its triangles; the decoded surface reuses
     // them (constant connectivity), so a decoded cache needs none.

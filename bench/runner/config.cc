@@ -206,7 +206,7 @@ StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& so
   RETURN_IF_ERROR(c.String(json, "", "description", false, &config.description));
   if (json.contains("fps")) {
     RETURN_IF_ERROR(c.Number(json["fps"], "fps", &config.fps));
-    if (!(config.fps > 0 && config.fps <= 1e6)) return c.Error("fps", "must be in (0, 1e6] Hz");
+    if (!(config.fps > 0 && config.fps <= kMaxFps)) return c.Error("fps", "must be in (0, 1e6] Hz");
   }
   if (json.contains("threads")) RETURN_IF_ERROR(c.Integer(json["threads"], "threads", 1, 4096, &config.threads));
   if (json.contains("repetitions"))

@@ -1,6 +1,7 @@
 #include "codec/io/mdd.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "codec/core/byte_io.h"
 #include "codec/core/file_io.h"
@@ -70,6 +71,15 @@ StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& 
     const double span = static_cast<double>(times.back()) - times.front();
     if (span > 0) {
       metadata.fps = (num_frames - 1) / span;
+      // Tiny steps (1e-45 s) would give an fps no figure accepts: refused
+      // here, where the file can be named.
+      if (metadata.fps > kMaxFps) {
+        char text[160];
+        std::snprintf(text, sizeof text, ": frame times %.9g .. %.9g s over %d frames give %.6g fps, above %g",
+                      static_cast<double>(times.front()), static_cast<double>(times.back()), num_frames, metadata.fps,
+                      kMaxFps);
+        return CorruptStreamError(name + text);
+      }
       metadata.start_frame = times.front() * metadata.fps;
     }
   }

@@ -9,8 +9,9 @@
 // drop the block, rejected with a message that says so.
 //
 // Metadata on read: when F >= 2 and the times increase, fps = (F−1) / (t_last −
-// t_0) and start_frame = t_0·fps; otherwise fps stays 25 (the FAMC
-// convention) and start_frame = 0. On write: time of frame f =
+// t_0) and start_frame = t_0·fps, and a derived fps above kMaxFps (times
+// 1e-45 s apart) is an error naming the file; otherwise fps stays 25 (the
+// FAMC convention) and start_frame = 0. On write: time of frame f =
 // (start_frame + f) / fps. An MDD has no connectivity (no triangles).
 #pragma once
 
@@ -26,7 +27,8 @@ namespace famc {
 
 // Decodes MDD bytes. `name` (the file name) starts every error message.
 // Checks: F > 0, V > 0, the size against the header (both numbers named;
-// overflow-safe and before any allocation), finite times and coordinates.
+// overflow-safe and before any allocation), finite times and coordinates,
+// the fps the times give (see above).
 // skip_rest_block: accept the rest-pose variant by dropping its first block.
 StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& name, bool skip_rest_block = false);
 

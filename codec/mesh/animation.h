@@ -29,10 +29,14 @@ using PositionMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 // T x 3, 0-based vertex indices.
 using TriangleMatrix = Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
+// The highest frame rate anything accepts, Hz: every fps (RateOptions, sweep
+// configs, the rate a reader derives from frame times) is in (0, kMaxFps].
+inline constexpr double kMaxFps = 1e6;
+
 // Optional facts about where an animation came from.
 struct AnimationMetadata {
   std::string source;      // file or folder it was read from ("" if made in code)
-  double fps = 25.0;       // frames per second used for kbps figures
+  double fps = 25.0;       // frames per second used for kbps figures, (0, kMaxFps]
   double start_frame = 0;  // first frame number in the source (PC2 startFrame)
 };
 

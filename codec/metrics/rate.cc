@@ -4,6 +4,8 @@
 #include <limits>
 #include <string>
 
+#include "codec/mesh/animation.h"
+
 namespace famc {
 
 const char* RateCategoryName(RateCategory c) {
@@ -33,7 +35,7 @@ uint64_t StreamBytes::total() const {
 }
 
 Status RateOptions::Validate() const {
-  if (!std::isfinite(fps) || fps <= 0 || fps > 1e6) {
+  if (!std::isfinite(fps) || fps <= 0 || fps > kMaxFps) {
     return InvalidArgumentError("rate options: fps = " + std::to_string(fps) +
                                 " must be in (0, 1e6] frames per second");
   }

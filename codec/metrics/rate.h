@@ -55,7 +55,7 @@ struct StreamBytes {
 struct RateOptions {
   double fps = 25.0;  // frames per second of playback (FAMC convention: 25), Hz
 
-  // fps must be finite and in (0, 1e6].
+  // fps must be finite and in (0, kMaxFps = 1e6] (codec/mesh/animation.h).
   Status Validate() const;
 };
 

@@ -99,3 +99,27 @@ TEST_CASE("mdd: hostile counts and non-finite values are rejected", "[io]") {
   REQUIRE_FALSE(n.ok());
   CHECK_THAT(n.status().message(), Contains("inf.mdd: frame 1, vertex 0") && Contains("not finite"));
 }
+
+TEST_CASE("mdd: frame times so close that the fps is above kMaxFps are refused naming the file", "[io]") {
+  auto with_times = [](float t0, float t1) {
+    ByteWriter w;
+    w.PutI32BE(2);
+    w.PutI32BE(1);
+    w.PutF32BE(t0);
+    w.PutF32BE(t1);
+    for (int i = 0; i < 6; ++i) w.PutF32BE(static_cast<float>(i));
+    return w.Take();
+  };
+  // 1.4e-45 s apart (the smallest float32): 7.1e44 fps.
+  const auto tiny = ParseMdd(with_times(0.0f, std::numeric_limits<float>::denorm_min()), "tiny.mdd");
+  REQUIRE_FALSE(tiny.ok());
+  CHECK(tiny.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(tiny.status().message(), Contains("tiny.mdd: frame times 0 .. 1.40129846e-45 s over 2 frames give "
+                                               "7.13624e+44 fps, above 1e+06"));
+  // 2 us apart is 5e5 fps, within the limit (1 us in float32 is just under
+  // 1e-6, so slightly above it).
+  const auto fast = ParseMdd(with_times(0.0f, 2e-6f), "fast.mdd");
+  INFO(fast.status().ToString());
+  REQUIRE(fast.ok());
+  CHECK(fast->metadata().fps == Approx(5e5).epsilon(1e-6));
+}
