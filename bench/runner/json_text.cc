@@ -81,8 +81,8 @@ class DomBuilder final : public nlohmann::json_sax<FiguresJson> {
     // nlohmann reads an integer literal that fits neither int64 nor uint64
     // as a double: refused, not rounded (no famcbench file needs one).
     if (literal.find_first_of(".eE") == string_t::npos)
-      return Fail(LastRead(), "integer " + Abbreviate(literal) +
-                                  " is out of range (JSON integers are read as 64-bit: [-2^63, 2^64 - 1])");
+      return Fail(LiteralStart(literal), "integer " + Abbreviate(literal) +
+                                             " is out of range (JSON integers are read as 64-bit: [-2^63, 2^64 - 1])");
     return Add(FiguresJson(value));
   }
   bool string(string_t& value) override { return Add(FiguresJson(std::move(value))); }
@@ -168,6 +168,15 @@ class DomBuilder final : public nlohmann::json_sax<FiguresJson> {
 
   // Offset of the last character the parser read.
   size_t LastRead() const { return last_read_ == nullptr ? 0 : static_cast<size_t>(last_read_ - text_.data()); }
+
+  // Where the number `literal` just read starts: the lexer has read the
+  // character after it (unless the text ends with it).
+  size_t LiteralStart(const std::string& literal) const {
+    const size_t last = LastRead();
+    const size_t n = literal.size();
+    if (last + 1 >= n && text_.substr(last + 1 - n, n) == literal) return last + 1 - n;
+    return last >= n ? last - n : 0;
+  }
 
   // The opening quote of the string whose closing quote is at `closing`:
   // the nearest '"' before it not escaped by an odd run of backslashes.

@@ -7,7 +7,7 @@
 // nlohmann's iterative SAX parser into a DOM built here, so no recursion
 // ever depends on the input, and it is refused, with a message naming the
 // source, the line, column and byte, and the JSON key path
-// ("cfg.json: line 3, column 14 (byte 52): coders[0].params.qCoord: ..."), when
+// ("cfg.json: line 3, column 3 (byte 58): coders[0].params.qCoord: ..."), when
 //   - containers nest deeper than kMaxJsonDepth (checked as each '[' or '{'
 //     is read, before anything deeper is built);
 //   - an object repeats a key (the message names the line of the first);

@@ -72,8 +72,12 @@ TEST_CASE("json text: a number out of range names its key path and line", "[runn
         "cfg.json: line 2, column 9 (byte 22): fps: number 1e400 is out of range (beyond +-1.8e308, a 64-bit float)");
   CHECK_THAT(ErrorOf(R"({"a": [1, 2, -1e400]})"), Catch::Contains("a[2]: number -1e400 is out of range"));
   // An integer literal beyond 64 bits is refused as written, not rounded.
-  CHECK_THAT(ErrorOf(R"({"threads": 123456789012345678901234567890})"),
-             Catch::Contains("threads: integer 123456789012345678901234567890 is out of range"));
+  CHECK_THAT(
+      ErrorOf(R"({"threads": 123456789012345678901234567890})"),
+      Catch::Contains("line 1, column 13 (byte 12): threads: integer 123456789012345678901234567890 is out of range"));
+  CHECK_THAT(ErrorOf("[-99999999999999999999]"),
+             Catch::Contains("column 2 (byte 1): [0]: integer -99999999999999999999"));
+  CHECK_THAT(ErrorOf("99999999999999999999"), Catch::Contains("column 1 (byte 0): integer 99999999999999999999"));
   // The 64-bit extremes are exact.
   auto j = ParseJsonText(R"({"u": 18446744073709551615, "i": -9223372036854775808, "x": 1.5e308})", "t");
   REQUIRE(j.ok());
