@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "bench/runner/json_text.h"
 #include "codec/core/file_io.h"
 #include "codec/pipeline/famc_coder.h"
 #include "codec/pipeline/pipeline.h"
@@ -152,14 +153,15 @@ TEST_CASE("conformance: corrupted payloads are rejected cleanly", "[conformance]
 
 TEST_CASE("conformance: every built-in coder's golden stream decodes to its recorded hash", "[conformance]") {
   const std::string dir = testing::GoldenDir(FAMC_SOURCE_DIR);
-  auto manifest_bytes = ReadFileBytes(dir + "/manifest.json");
-  REQUIRE(manifest_bytes.ok());
-  const nlohmann::json manifest = nlohmann::json::parse(std::string(manifest_bytes->begin(), manifest_bytes->end()));
+  auto read = ReadJsonFile(dir + "/manifest.json");
+  INFO(read.status().ToString());
+  REQUIRE(read.ok());
+  const FiguresJson& manifest = *read;
   REQUIRE(manifest.at("format_version").get<int>() == kFormatVersion);
   for (const std::string& name : CoderRegistry::Builtin().Names()) {
     INFO("coder " << name << " (regenerate with scripts/make-goldens.sh, CONTRIBUTING.md)");
     REQUIRE(manifest.at("coders").contains(name));
-    const nlohmann::json& entry = manifest["coders"][name];
+    const FiguresJson& entry = manifest.at("coders").at(name);
     auto stream = ReadFileBytes(dir + "/" + name + ".famc");
     REQUIRE(stream.ok());
     CHECK(Sha256Hex(*stream) == entry.at("stream_sha256").get<std::string>());

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/runner/json_text.h"
 #include "codec/core/file_io.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
@@ -39,7 +40,7 @@ famc::Status Run(const std::string& out_dir) {
                                 {"decoded_sha256", testing::DecodedSha256(dec)}};
     std::cout << name << ": " << enc.bytes.size() << " bytes\n";
   }
-  return WriteFileAtomic(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  return WriteFileAtomic(out_dir + "/manifest.json", JsonText(manifest, 2) + "\n");
 }
 
 }  // namespace
