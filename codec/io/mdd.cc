@@ -1,5 +1,6 @@
 #include "codec/io/mdd.h"
 
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 
@@ -103,7 +104,13 @@ StatusOr<std::vector<uint8_t>> EncodeMdd(const Animation& animation, const std::
   w.PutI32BE(animation.num_frames());
   w.PutI32BE(animation.num_vertices());
   for (int f = 0; f < animation.num_frames(); ++f) {
-    w.PutF32BE(static_cast<float>((animation.metadata().start_frame + f) / fps));
+    // A tiny fps (1e-300 Hz) puts the times beyond float32, where they would
+    // become inf (and a float cast of them is undefined).
+    const double t = (animation.metadata().start_frame + f) / fps;
+    if (!(std::fabs(t) <= static_cast<double>(FLT_MAX)))
+      return InvalidArgumentError(name + ": frame " + std::to_string(f) + ": time " + std::to_string(t) + " s (fps " +
+                                  std::to_string(fps) + ") does not fit in float32");
+    w.PutF32BE(static_cast<float>(t));
   }
   const PositionMatrix& p = animation.positions();
   for (Eigen::Index f = 0; f < p.rows(); ++f) {

@@ -1,5 +1,6 @@
 #include "codec/io/pc2.h"
 
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
@@ -73,6 +74,12 @@ StatusOr<Animation> ReadPc2(const std::string& path) {
 StatusOr<std::vector<uint8_t>> EncodePc2(const Animation& animation, const std::string& name) {
   RETURN_IF_ERROR(animation.Validate(name));
   RETURN_IF_ERROR(io_internal::CheckFloat32Range(animation, name));
+  // An MDD's start frame is t0 * fps: beyond float32 it would become inf,
+  // which ParsePc2 then refuses.
+  const double start_frame = animation.metadata().start_frame;
+  if (!(std::fabs(start_frame) <= static_cast<double>(FLT_MAX)))
+    return InvalidArgumentError(name + ": start frame " + std::to_string(start_frame) +
+                                " does not fit in float32 (PC2 startFrame)");
   ByteWriter w;
   // Byte by byte: a 12-byte PutBytes into the empty buffer trips a false
   // -Wstringop-overflow in GCC 12 -O2.

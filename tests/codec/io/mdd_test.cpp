@@ -123,3 +123,13 @@ TEST_CASE("mdd: frame times so close that the fps is above kMaxFps are refused n
   REQUIRE(fast.ok());
   CHECK(fast->metadata().fps == Approx(5e5).epsilon(1e-6));
 }
+
+TEST_CASE("mdd: writing refuses frame times float32 cannot hold and leaves no file", "[io]") {
+  TempDir dir;
+  Animation a = SmallAnimation(3);
+  a.mutable_metadata().fps = 1e-300;  // frame 1 at 1e300 s
+  const Status s = WriteMdd(a, dir / "slow.mdd");
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.message(), Contains("slow.mdd: frame 1: time") && Contains("does not fit in float32"));
+  CHECK(dir.Entries().empty());
+}

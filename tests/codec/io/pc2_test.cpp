@@ -113,4 +113,9 @@ TEST_CASE("pc2: writing refuses values float32 cannot hold and leaves no file", 
   REQUIRE_FALSE(s.ok());
   CHECK_THAT(s.message(), Contains("big.pc2: frame 2, vertex 3"));
   CHECK(dir.Entries().empty());
+  // The start frame (an MDD's t0 * fps) too.
+  Animation b = SmallAnimation();
+  b.mutable_metadata().start_frame = 1e39;
+  CHECK_THAT(WritePc2(b, dir / "start.pc2").message(), Contains("start.pc2: start frame") && Contains("float32"));
+  CHECK(dir.Entries().empty());
 }
