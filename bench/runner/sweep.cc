@@ -1,6 +1,7 @@
 #include "bench/runner/sweep.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <ostream>
 #include <set>
 #include <span>
+#include <string_view>
 #include <thread>
 
 #include <omp.h>
@@ -61,10 +63,16 @@ Status SweepOptions::Validate() const {
 }
 
 Status ParseShard(const std::string& text, int* index, int* count) {
+  // from_chars, not sscanf("%d"): a number beyond int is refused, where
+  // sscanf's overflow is undefined (glibc wraps 4294967297 to 1).
+  auto number = [](std::string_view s, int* out) {
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+  };
   const size_t slash = text.find('/');
   int i = 0, n = 0;
-  char tail = 0;
-  if (slash == std::string::npos || std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n)
+  if (slash == std::string::npos || !number(std::string_view(text).substr(0, slash), &i) ||
+      !number(std::string_view(text).substr(slash + 1), &n) || n < 1 || i < 1 || i > n)
     return InvalidArgumentError("--shard '" + text + "': expected i/N with 1 <= i <= N (e.g. 2/4)");
   *index = i;
   *count = n;

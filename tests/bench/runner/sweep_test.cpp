@@ -316,6 +316,8 @@ TEST_CASE("sweep: --filter and --shard select points and a filter matching nothi
   CHECK_FALSE(ParseShard("0/3", &i, &n).ok());
   CHECK_FALSE(ParseShard("4/3", &i, &n).ok());
   CHECK_FALSE(ParseShard("2/3x", &i, &n).ok());
+  CHECK_FALSE(ParseShard("4294967297/2", &i, &n).ok());  // 2^32 + 1: wrapped to 1 by sscanf
+  CHECK_FALSE(ParseShard("1/9223372036854775808", &i, &n).ok());
 
   ScratchDir dir("famc_sweep");
   SweepOptions o = Options(WriteConfig(dir), dir.Path("out.json"));
