@@ -56,10 +56,12 @@ class Checker {
 
   Status Integer(const FiguresJson& v, const std::string& path, long long lo, long long hi, int* out) const {
     if (!v.is_number_integer()) return Error(path, "must be an integer");
-    const long long x = v.get<long long>();
-    if (x < lo || x > hi)
-      return Error(
-          path, "value " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    // An unsigned above 2^63 - 1 would wrap in get<long long>(), so it is
+    // compared as unsigned; the message gives the value as written (dump).
+    const bool above = v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(hi);
+    const long long x = above ? hi : v.get<long long>();
+    if (above || x < lo || x > hi)
+      return Error(path, "value " + v.dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     *out = static_cast<int>(x);
     return Status::Ok();
   }
@@ -192,14 +194,6 @@ Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& pat
 
 }  // namespace
 
-StatusOr<FiguresJson> ParseJsonText(const std::string& text, const std::string& source) {
-  try {
-    return FiguresJson::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return InvalidArgumentError(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  }
-}
-
 // Keys are checked in file order of importance: the top-level object first,
 // then each list element, so the first error a user sees is the outermost.
 StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& source, const CoderRegistry& registry) {
@@ -212,7 +206,7 @@ StatusOr<SweepConfig> ParseConfig(const FiguresJson& json, const std::string& so
   RETURN_IF_ERROR(c.String(json, "", "description", false, &config.description));
   if (json.contains("fps")) {
     RETURN_IF_ERROR(c.Number(json["fps"], "fps", &config.fps));
-    if (!(config.fps > 0 && config.fps <= 1e6)) return c.Error("fps", "must be in (0, 1e6] Hz");
+    if (!(config.fps > 0 && config.fps <= kMaxFps)) return c.Error("fps", "must be in (0, 1e6] Hz");
   }
   if (json.contains("threads")) RETURN_IF_ERROR(c.Integer(json["threads"], "threads", 1, 4096, &config.threads));
   if (json.contains("repetitions"))

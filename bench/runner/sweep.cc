@@ -1,6 +1,7 @@
 #include "bench/runner/sweep.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <ostream>
 #include <set>
 #include <span>
+#include <string_view>
 #include <thread>
 
 #include <omp.h>
@@ -18,6 +20,7 @@
 #include "bench/runner/provenance.h"
 #include "bench/runner/sequence_input.h"
 #include "bench/runner/sha256.h"
+#include "codec/core/thread_exceptions.h"
 
 namespace fs = std::filesystem;
 
@@ -60,10 +63,16 @@ Status SweepOptions::Validate() const {
 }
 
 Status ParseShard(const std::string& text, int* index, int* count) {
+  // from_chars, not sscanf("%d"): a number beyond int is refused, where
+  // sscanf's overflow is undefined (glibc wraps 4294967297 to 1).
+  auto number = [](std::string_view s, int* out) {
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+  };
   const size_t slash = text.find('/');
   int i = 0, n = 0;
-  char tail = 0;
-  if (slash == std::string::npos || std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n)
+  if (slash == std::string::npos || !number(std::string_view(text).substr(0, slash), &i) ||
+      !number(std::string_view(text).substr(slash + 1), &n) || n < 1 || i < 1 || i > n)
     return InvalidArgumentError("--shard '" + text + "': expected i/N with 1 <= i <= N (e.g. 2/4)");
   *index = i;
   *count = n;
@@ -191,9 +200,11 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   // The whole file is rewritten after each point (atomic rename): a reader or a
   // kill never sees a partial file, and the order never depends on timing.
   auto save = [&]() -> Status {
-    SortPoints(config, &results.points);
-    results.sequences = UsedSequences(config, sequence_results, results.points);
-    return WriteResultsFile(options.output_path, results);
+    return CatchExceptions(options.output_path, [&] {
+      SortPoints(config, &results.points);
+      results.sequences = UsedSequences(config, sequence_results, results.points);
+      return WriteResultsFile(options.output_path, results);
+    });
   };
 
   auto worker = [&](size_t slot) {
@@ -204,7 +215,9 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       now_running[slot] = ShortName(p);
       lock.unlock();
       const auto t0 = Clock::now();
-      auto point = RunPoint(p, sequences.at(p.sequence_index).animation, config, registry);
+      // A throwing coder fails its point (thread_exceptions.h).
+      auto point =
+          CatchExceptions("", [&] { return RunPoint(p, sequences.at(p.sequence_index).animation, config, registry); });
       const double seconds = Since(t0);
       lock.lock();
       now_running[slot].clear();
@@ -231,6 +244,19 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
     --running_workers;
     changed.notify_all();
   };
+  // The last resort: nothing may leave a std::thread (std::terminate), and a
+  // worker that stopped must still be counted out, or the wait below hangs.
+  auto guarded_worker = [&](size_t slot) {
+    try {
+      worker(slot);
+    } catch (...) {
+      const Status s = StatusFromCurrentException("sweep worker");
+      std::lock_guard lock(mu);
+      if (failure.ok()) failure = s;
+      --running_workers;
+      changed.notify_all();
+    }
+  };
 
   // The main thread only draws progress; workers do the points and the saves.
   if (options.progress != nullptr && summary.already_present > 0)
@@ -240,7 +266,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   now_running.assign(num_workers, "");
   running_workers = num_workers;
   std::vector<std::thread> pool;
-  for (size_t w = 0; w < num_workers; ++w) pool.emplace_back(worker, w);
+  for (size_t w = 0; w < num_workers; ++w) pool.emplace_back(guarded_worker, w);
   {
     std::unique_lock lock(mu);
     while (running_workers > 0) {

@@ -1,6 +1,8 @@
 #include "codec/io/mdd.h"
 
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 
 #include "codec/core/byte_io.h"
 #include "codec/core/file_io.h"
@@ -70,6 +72,15 @@ StatusOr<Animation> ParseMdd(std::span<const uint8_t> bytes, const std::string& 
     const double span = static_cast<double>(times.back()) - times.front();
     if (span > 0) {
       metadata.fps = (num_frames - 1) / span;
+      // Tiny steps (1e-45 s) would give an fps no figure accepts: refused
+      // here, where the file can be named.
+      if (metadata.fps > kMaxFps) {
+        char text[160];
+        std::snprintf(text, sizeof text, ": frame times %.9g .. %.9g s over %d frames give %.6g fps, above %g",
+                      static_cast<double>(times.front()), static_cast<double>(times.back()), num_frames, metadata.fps,
+                      kMaxFps);
+        return CorruptStreamError(name + text);
+      }
       metadata.start_frame = times.front() * metadata.fps;
     }
   }
@@ -93,7 +104,13 @@ StatusOr<std::vector<uint8_t>> EncodeMdd(const Animation& animation, const std::
   w.PutI32BE(animation.num_frames());
   w.PutI32BE(animation.num_vertices());
   for (int f = 0; f < animation.num_frames(); ++f) {
-    w.PutF32BE(static_cast<float>((animation.metadata().start_frame + f) / fps));
+    // A tiny fps (1e-300 Hz) puts the times beyond float32, where they would
+    // become inf (and a float cast of them is undefined).
+    const double t = (animation.metadata().start_frame + f) / fps;
+    if (!(std::fabs(t) <= static_cast<double>(FLT_MAX)))
+      return InvalidArgumentError(name + ": frame " + std::to_string(f) + ": time " + std::to_string(t) + " s (fps " +
+                                  std::to_string(fps) + ") does not fit in float32");
+    w.PutF32BE(static_cast<float>(t));
   }
   const PositionMatrix& p = animation.positions();
   for (Eigen::Index f = 0; f < p.rows(); ++f) {
