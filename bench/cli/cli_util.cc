@@ -17,6 +17,13 @@ void AddInputFlags(CLI::App* cmd, InputFlags* flags) {
                 "exporters, dropping that block (default: off, such a file is an error)");
 }
 
+void AddWriteFlags(CLI::App* cmd, WriteOptions* options) {
+  cmd->add_flag("--remove-stale", options->remove_stale,
+                "OBJ pattern output: remove the older frame files the pattern matches beyond the frames written "
+                "(with the write, atomically); default: off, such files are an error naming them, since a reader "
+                "of the pattern or the folder would take them for frames of the new sequence");
+}
+
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   if (format == AnimationFormat::kFamc) {

@@ -23,6 +23,10 @@ struct InputFlags {
 // must outlive the parse).
 void AddInputFlags(CLI::App* cmd, InputFlags* flags);
 
+// Adds --remove-stale (WriteOptions::remove_stale) to a command that writes
+// an animation; `options` must outlive the parse.
+void AddWriteFlags(CLI::App* cmd, WriteOptions* options);
+
 // Reads `path` with ReadAnimation, or, for a .famc stream, decodes it (then
 // --mesh is refused: a stream carries its own triangles). Errors name the file.
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags);

@@ -11,6 +11,7 @@ struct ConvertArgs {
   std::string input;
   std::string output;
   InputFlags input_flags;
+  WriteOptions write_options;
 };
 
 Status RunConvert(const ConvertArgs& args) {
@@ -18,8 +19,9 @@ Status RunConvert(const ConvertArgs& args) {
   if (out_format == AnimationFormat::kFamc)
     return InvalidArgumentError(args.output + ": use `famcbench encode --coder none` to write a .famc stream");
   if (out_format == AnimationFormat::kMd2) return InvalidArgumentError(args.output + ": MD2 is read-only");
+  RETURN_IF_ERROR(CheckAnimationOutput(args.output));
   ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.input, args.input_flags));
-  return WriteAnimation(animation, args.output);
+  return WriteAnimation(animation, args.output, args.write_options);
 }
 
 }  // namespace
@@ -32,9 +34,10 @@ CommandRunner AddConvertCommand(CLI::App& app) {
       ->required();
   cmd->add_option("OUT", args->output,
                   "output: .pc2, .mdd, or an OBJ printf pattern such as out/f_%04d.obj "
-                  "(written atomically)")
+                  "(written atomically; a symlink is written through)")
       ->required();
   AddInputFlags(cmd, &args->input_flags);
+  AddWriteFlags(cmd, &args->write_options);
   return [args] { return RunCommand([&] { return RunConvert(*args); }); };
 }
 

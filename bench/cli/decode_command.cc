@@ -13,6 +13,7 @@ struct DecodeArgs {
   std::string input;
   std::string output;
   DecodeInputs partial;
+  WriteOptions write_options;
 };
 
 Status RunDecode(const DecodeArgs& args) {
@@ -22,9 +23,10 @@ Status RunDecode(const DecodeArgs& args) {
   ASSIGN_OR_RETURN(const AnimationFormat out_format, FormatFromPath(args.output));
   if (out_format == AnimationFormat::kFamc || out_format == AnimationFormat::kMd2)
     return InvalidArgumentError(args.output + ": decode writes .pc2, .mdd or an OBJ pattern");
+  RETURN_IF_ERROR(CheckAnimationOutput(args.output));
   ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(args.input));
   ASSIGN_OR_RETURN(const Animation animation, Decode(bytes, args.input, CoderRegistry::Builtin(), args.partial));
-  return WriteAnimation(animation, args.output);
+  return WriteAnimation(animation, args.output, args.write_options);
 }
 
 }  // namespace
@@ -33,9 +35,11 @@ CommandRunner AddDecodeCommand(CLI::App& app) {
   auto args = std::make_shared<DecodeArgs>();
   CLI::App* cmd = app.add_subcommand("decode", "Decode a .famc stream from its bytes alone");
   cmd->add_option("IN", args->input, "input .famc stream")->required();
-  cmd->add_option("-o,--output", args->output,
-                  "output animation: .pc2, .mdd, or an OBJ printf pattern such as "
-                  "out/f_%04d.obj (frames numbered from 1; written atomically)")
+  cmd->add_option(
+         "-o,--output", args->output,
+         "output animation: .pc2, .mdd, or an OBJ printf pattern such as "
+         "out/f_%04d.obj (frames numbered from 1; written atomically: after a failure every old file is intact; a "
+         "symlink is written through)")
       ->required();
   cmd->add_option("--ld-layers", args->partial.ld_layers,
                   "ld streams: decode only the first N spatial layers (1 = the base layer); the "
@@ -43,6 +47,7 @@ CommandRunner AddDecodeCommand(CLI::App& app) {
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--ld-ip-only", args->partial.ld_ip_only,
                 "ld streams: decode only the I/P frames; B frames are interpolated in time");
+  AddWriteFlags(cmd, &args->write_options);
   return [args] { return RunCommand([&] { return RunDecode(*args); }); };
 }
 

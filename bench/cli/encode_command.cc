@@ -24,6 +24,7 @@ struct EncodeArgs {
 };
 
 Status RunEncode(const EncodeArgs& args) {
+  RETURN_IF_ERROR(CheckOutputPath(args.output));
   ASSIGN_OR_RETURN(const AnimationFormat out_format, FormatFromPath(args.output));
   if (out_format != AnimationFormat::kFamc)
     return InvalidArgumentError(args.output + ": the output of encode must be a .famc file");
@@ -74,7 +75,8 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("encode", "Encode an animation into a .famc stream and print bytes, kbps and encode time");
   cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file)")->required();
-  cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically)")->required();
+  cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically; a symlink is written through)")
+      ->required();
   cmd->add_option("--coder", args->coder, "coder name (required); the coders and their parameters:" + CoderHelp())
       ->required();
   cmd->add_option("--set", args->settings,

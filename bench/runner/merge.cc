@@ -5,6 +5,7 @@
 
 #include "bench/runner/config.h"
 #include "bench/runner/provenance.h"
+#include "codec/core/file_io.h"
 
 namespace famc {
 
@@ -16,6 +17,10 @@ Status MergeOptions::Validate() const {
 
 StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const CoderRegistry& registry) {
   RETURN_IF_ERROR(options.Validate());
+  // Not into a file a sweep is writing (it would overwrite the merge, or the
+  // merge its points).
+  RETURN_IF_ERROR(CheckOutputPath(options.output_path));
+  ASSIGN_OR_RETURN(const std::unique_ptr<OutputLock> lock, OutputLock::Acquire(options.output_path));
   std::vector<ResultsFile> files;
   for (const std::string& path : options.inputs) {
     ASSIGN_OR_RETURN(ResultsFile f, ReadResultsFile(path));

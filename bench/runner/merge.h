@@ -24,7 +24,8 @@ struct MergeOptions {
 // errors name both files and the field), unions sequences (same name must
 // have the same input_sha256) and points (a point in two files must have the
 // same figures), sorts them, sets provenance.shard = "merged" and writes the
-// output atomically. Returns the merged results.
+// output atomically, holding its OutputLock (file_io.h: a sweep writing the
+// same file makes the merge fail at once). Returns the merged results.
 StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options,
                                         const CoderRegistry& registry = CoderRegistry::Builtin());
 

@@ -18,6 +18,7 @@
 #include "bench/runner/provenance.h"
 #include "bench/runner/sequence_input.h"
 #include "bench/runner/sha256.h"
+#include "codec/core/file_io.h"
 
 namespace fs = std::filesystem;
 
@@ -99,6 +100,10 @@ bool MatchFilter(const std::string& filter, const std::string& sequence, const s
 
 StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry& registry) {
   RETURN_IF_ERROR(options.Validate());
+  // First of all: one writer per output (two sweeps, even with different
+  // --filter, would each keep only their own points), and a folder is not one.
+  RETURN_IF_ERROR(CheckOutputPath(options.output_path));
+  ASSIGN_OR_RETURN(const std::unique_ptr<OutputLock> lock, OutputLock::Acquire(options.output_path));
   std::string config_bytes;
   ASSIGN_OR_RETURN(const SweepConfig config, ReadConfig(options.config_path, registry, &config_bytes));
   ASSIGN_OR_RETURN(const std::vector<PlannedPoint> plan, PlanPoints(config, registry));
@@ -183,6 +188,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   std::mutex mu;
   std::condition_variable changed;
   size_t next = 0, finished = 0, running_workers = 0;
+  size_t on_disk = results.points.size();  // points in the output file as last written
   Status failure;
   std::vector<std::string> now_running;
   const auto start = Clock::now();
@@ -193,7 +199,9 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   auto save = [&]() -> Status {
     SortPoints(config, &results.points);
     results.sequences = UsedSequences(config, sequence_results, results.points);
-    return WriteResultsFile(options.output_path, results);
+    RETURN_IF_ERROR(WriteResultsFile(options.output_path, results));
+    on_disk = results.points.size();
+    return Status::Ok();
   };
 
   auto worker = [&](size_t slot) {
@@ -260,7 +268,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   if (todo.empty()) RETURN_IF_ERROR(save());  // resumed and complete: still a valid, sorted file
 
   summary.finished = finished;
-  summary.saved = results.points.size();
+  summary.saved = on_disk;
   if (!failure.ok()) {
     const std::string saved = std::to_string(summary.saved) + " points saved in " + options.output_path;
     return Status(failure.code(), failure.message() + " (" + saved + "; fix the cause and run again with --resume)");

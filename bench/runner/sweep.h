@@ -9,6 +9,9 @@
 //    order, so an interrupted sweep (signal, kill, crash) loses no finished
 //    point, and the file is the same whatever `jobs` (apart from timings,
 //    peak_rss_bytes and provenance.date).
+//  - One writer per output: the sweep holds an OutputLock (file_io.h) on it
+//    from the start; a second sweep (or merge) into the same file fails at
+//    once naming it, whatever its --filter or --shard.
 //  - An existing output is never overwritten without `resume`; with it, the
 //    existing file must come from the same config bytes (config_sha256), the
 //    same git commit and shard, and its points are not recomputed.
@@ -60,8 +63,9 @@ struct SweepSummary {
   bool interrupted = false;    // cancelled before every selected point ran
 };
 
-// Runs the sweep. On a failed point, the points finished before it are saved
-// and the error says how many and that --resume continues.
+// Runs the sweep. On a failed point or a failed save (a full disk), the
+// points saved before it stay in the output (the file as last written) and
+// the error says how many and that --resume continues.
 StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry& registry = CoderRegistry::Builtin());
 
 // "i/N" with 1 <= i <= N. Errors name the text.

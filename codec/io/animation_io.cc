@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "codec/core/file_io.h"
 #include "codec/io/io_util.h"
 #include "codec/io/md2.h"
 #include "codec/io/mdd.h"
@@ -109,11 +110,11 @@ StatusOr<Animation> ReadAnimation(const std::string& path, const ReadOptions& op
   return animation;
 }
 
-Status WriteAnimation(const Animation& animation, const std::string& path) {
+Status WriteAnimation(const Animation& animation, const std::string& path, const WriteOptions& options) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   switch (format) {
     case AnimationFormat::kObjSequence:
-      return WriteObjSequence(animation, path);
+      return WriteObjSequence(animation, path, options.remove_stale);
     case AnimationFormat::kPc2:
       return WritePc2(animation, path);
     case AnimationFormat::kMdd:
@@ -127,6 +128,12 @@ Status WriteAnimation(const Animation& animation, const std::string& path) {
                                   "(famcbench encode), not by WriteAnimation");
   }
   return InternalError(path + ": unhandled format");
+}
+
+Status CheckAnimationOutput(const std::string& path) {
+  ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
+  if (format == AnimationFormat::kObjSequence) return CheckObjSequenceOutput(path);
+  return CheckOutputPath(path);
 }
 
 }  // namespace famc

@@ -4,7 +4,7 @@
 //
 // Read and write: OBJ sequences, PC2, MDD (PC2/MDD store float32); read only:
 // MD2; .famc belongs to the pipeline. Every failure is a Status naming the
-// file (and frame or line); a failed write leaves nothing at the output path.
+// file (and frame or line); a failed write leaves the output path as it was.
 #pragma once
 
 #include <string>
@@ -41,11 +41,26 @@ struct ReadOptions {
 // metadata.source = path.
 StatusOr<Animation> ReadAnimation(const std::string& path, const ReadOptions& options = {});
 
+// What WriteAnimation may do to files already at the output.
+struct WriteOptions {
+  // OBJ pattern: remove the stale frames (files the pattern matches with a
+  // number outside 1..F) together with the write, instead of refusing them
+  // (see WriteObjSequence). Default: refused, the user's files are kept.
+  bool remove_stale = false;
+};
+
 // Writes by extension: .pc2, .mdd, or an OBJ sequence given as a printf
 // pattern with one integer conversion ("out/frame_%04d.obj"; frames numbered
 // from 1, see WriteObjSequence), or a plain .obj path for one frame.
 // Atomic: nothing is visible at the target names unless every frame was
-// written. MD2 and famc are not writable here -> InvalidArgument.
-Status WriteAnimation(const Animation& animation, const std::string& path);
+// written, and after a failure every old file is intact (file_io.h: also the
+// policies for symlinks and folders). MD2 and famc are not writable here ->
+// InvalidArgument.
+Status WriteAnimation(const Animation& animation, const std::string& path, const WriteOptions& options = {});
+
+// The checks of WriteAnimation that need no animation, for a command to make
+// before its work: a folder where a file (or a pattern) is expected, a
+// missing folder (CheckOutputPath, CheckObjSequenceOutput).
+Status CheckAnimationOutput(const std::string& path);
 
 }  // namespace famc

@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <unistd.h>
 #include <utility>
 
 #include "codec/core/file_io.h"
@@ -84,6 +82,35 @@ std::string FormatPattern(const ParsedPattern& p, int64_t number, bool with_fold
   std::string name = p.prefix + buf + p.suffix;
   if (!with_folder || p.folder.empty()) return name;
   return (fs::path(p.folder) / name).string();
+}
+
+// The regular files (or links to one) of `folder` whose name is exactly the
+// pattern formatted with some number, as (number, path), by number.
+std::vector<std::pair<int64_t, std::string>> MatchPattern(const ParsedPattern& p, const std::string& folder,
+                                                          std::error_code* ec) {
+  // Matching by formatting back (below) is exact for every flag and width
+  // without re-implementing printf's parsing rules.
+  std::vector<std::pair<int64_t, std::string>> numbered;
+  for (const auto& entry : fs::directory_iterator(folder, *ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= p.prefix.size() + p.suffix.size() || !name.starts_with(p.prefix) || !name.ends_with(p.suffix)) {
+      continue;
+    }
+    const std::string_view middle =
+        std::string_view(name).substr(p.prefix.size(), name.size() - p.prefix.size() - p.suffix.size());
+    // Leading blanks or a sign (flags " " and "+") are part of the formatted text.
+    const size_t first_digit = middle.find_first_not_of(" +");
+    if (first_digit == std::string_view::npos) continue;
+    int64_t number = 0;
+    const auto [ptr, rc] = std::from_chars(middle.data() + first_digit, middle.data() + middle.size(), number);
+    if (rc != std::errc() || ptr != middle.data() + middle.size()) continue;
+    // Exact match only: with "%d", "01.obj" is not frame 1.
+    std::error_code type_ec;
+    if (FormatPattern(p, number, false) != name || !entry.is_regular_file(type_ec)) continue;
+    numbered.emplace_back(number, (fs::path(folder) / name).string());
+  }
+  std::sort(numbered.begin(), numbered.end());
+  return numbered;
 }
 
 // Parses one frame into `mesh` and copies its positions into `row` after
@@ -305,31 +332,11 @@ StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_
   if (!fs::is_directory(folder, ec)) {
     return IoError(folder_or_pattern + ": folder " + folder + " does not exist");
   }
-  // Matching by formatting back (below) is exact for every flag and width
-  // without re-implementing printf's parsing rules.
-  std::vector<std::pair<int64_t, std::string>> numbered;
-  for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() <= p.prefix.size() + p.suffix.size() || !name.starts_with(p.prefix) || !name.ends_with(p.suffix)) {
-      continue;
-    }
-    const std::string_view middle =
-        std::string_view(name).substr(p.prefix.size(), name.size() - p.prefix.size() - p.suffix.size());
-    // Leading blanks or a sign (flags " " and "+") are part of the formatted text.
-    const size_t first_digit = middle.find_first_not_of(" +");
-    if (first_digit == std::string_view::npos) continue;
-    int64_t number = 0;
-    const auto [ptr, rc] = std::from_chars(middle.data() + first_digit, middle.data() + middle.size(), number);
-    if (rc != std::errc() || ptr != middle.data() + middle.size()) continue;
-    // Exact match only: with "%d", "01.obj" is not frame 1.
-    if (FormatPattern(p, number, false) != name || !entry.is_regular_file(ec)) continue;
-    numbered.emplace_back(number, (fs::path(folder) / name).string());
-  }
+  std::vector<std::pair<int64_t, std::string>> numbered = MatchPattern(p, folder, &ec);
   if (ec) return IoError(folder + ": cannot list folder: " + ec.message());
   if (numbered.empty()) {
     return IoError(folder_or_pattern + ": no file in folder " + folder + " matches the pattern");
   }
-  std::sort(numbered.begin(), numbered.end());
   for (auto& [n, path] : numbered) files.push_back(std::move(path));
   return files;
 }
@@ -408,12 +415,28 @@ std::string FormatObjFrame(const Animation& animation, int f) {
   return text;
 }
 
-Status WriteObjSequence(const Animation& animation, const std::string& pattern) {
+Status CheckObjSequenceOutput(const std::string& pattern) {
+  std::error_code ec;
+  if (fs::is_directory(pattern, ec)) {
+    return InvalidArgumentError(pattern + ": is a folder; name the frame files in it with a printf pattern, e.g. " +
+                                (fs::path(pattern) / "frame_%04d.obj").string());
+  }
+  // Not created on demand: a typo in the folder should fail, not scatter files.
+  const fs::path folder = fs::path(pattern).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, ec)) {
+    return IoError(pattern + ": folder " + folder.string() + " does not exist");
+  }
+  return Status::Ok();
+}
+
+Status WriteObjSequence(const Animation& animation, const std::string& pattern, bool remove_stale) {
   RETURN_IF_ERROR(animation.Validate(pattern));
+  RETURN_IF_ERROR(CheckObjSequenceOutput(pattern));
   const int num_frames = animation.num_frames();
   std::vector<std::string> targets;
   ParsedPattern parsed;
-  if (ParsePattern(pattern, &parsed)) {
+  const bool is_pattern = ParsePattern(pattern, &parsed);
+  if (is_pattern) {
     for (int f = 0; f < num_frames; ++f) targets.push_back(FormatPattern(parsed, f + 1, true));
   } else if (io_internal::LowerExtension(pattern) == ".obj" && num_frames == 1) {
     targets.push_back(pattern);
@@ -422,59 +445,52 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern) 
                                 " frames needs a printf pattern with one integer conversion, "
                                 "e.g. out/frame_%04d.obj");
   }
-  // Not created on demand: a typo in the folder should fail, not scatter files.
-  const fs::path folder = fs::path(targets[0]).parent_path();
+  // Before anything is written: a target that is a folder (or a link to a
+  // missing folder), and the stale frames.
+  for (const std::string& t : targets) RETURN_IF_ERROR(CheckOutputPath(t));
+  std::vector<std::string> stale;
   std::error_code ec;
-  if (!folder.empty() && !fs::is_directory(folder, ec)) {
-    return IoError(pattern + ": folder " + folder.string() + " does not exist");
+  if (is_pattern) {
+    const std::string list_folder = parsed.folder.empty() ? "." : parsed.folder;
+    for (auto& [number, path] : MatchPattern(parsed, list_folder, &ec))
+      if (number < 1 || number > num_frames) stale.push_back(std::move(path));
+    if (ec) return IoError(list_folder + ": cannot list folder: " + ec.message());
   }
-  std::vector<std::string> temps(targets.size());
-  for (size_t f = 0; f < targets.size(); ++f) {
-    const fs::path t(targets[f]);
-    std::string name(1, '.');  // not "." + ...: see the -Wrestrict note above
-    name += t.filename().string();
-    name += ".tmp" + std::to_string(::getpid());
-    temps[f] = (t.parent_path() / name).string();
+  if (!stale.empty() && !remove_stale) {
+    // A reader of the pattern (or the folder) would take them for frames of
+    // the new sequence.
+    std::string names;
+    for (size_t i = 0; i < stale.size(); ++i) {
+      if (i == 3 && stale.size() > 4) {
+        names += ", ...";
+        i = stale.size() - 1;
+      }
+      if (i > 0) names += ", ";
+      names += stale[i];
+    }
+    return InvalidArgumentError(pattern + ": " + std::to_string(stale.size()) + " older frame file" +
+                                (stale.size() == 1 ? "" : "s") + " outside the " + std::to_string(num_frames) +
+                                " frames written would be read as part of the sequence (" + names +
+                                "): remove them, or use --remove-stale to remove them with the write");
   }
   // Every temporary is written (in parallel) and closed before any rename,
-  // so at most one file is open per thread whatever F is.
+  // so at most one file is open per thread whatever F is; the group keeps
+  // each old frame until every new one is in place.
+  AtomicFileGroup group;
+  std::vector<AtomicFileWriter*> writers;
+  for (const std::string& t : targets) writers.push_back(&group.Add(t));
   std::vector<Status> status(targets.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int f = 0; f < num_frames; ++f) {
-    const std::string text = FormatObjFrame(animation, f);
-    const std::string& temp = temps[static_cast<size_t>(f)];
-    std::FILE* file = std::fopen(temp.c_str(), "wb");
-    if (file == nullptr) {
-      status[static_cast<size_t>(f)] = IoError(targets[static_cast<size_t>(f)] + ": cannot create temporary file " +
-                                               temp + ": " + std::strerror(errno));
-      continue;
-    }
-    const bool wrote = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-    const bool closed = std::fclose(file) == 0;
-    if (!wrote || !closed) {
-      status[static_cast<size_t>(f)] = IoError(targets[static_cast<size_t>(f)] + ": write failed");
-    }
+    AtomicFileWriter& w = *writers[static_cast<size_t>(f)];
+    Status s = w.Open();
+    if (s.ok()) s = w.Write(FormatObjFrame(animation, f));
+    if (s.ok()) s = w.Close();
+    status[static_cast<size_t>(f)] = std::move(s);
   }
-  // Undo: targets [0, renamed) were already renamed, the rest are temporaries.
-  auto remove_all = [&](size_t renamed) {
-    for (size_t i = 0; i < targets.size(); ++i) {
-      std::remove((i < renamed ? targets[i] : temps[i]).c_str());
-    }
-  };
-  for (const Status& s : status) {
-    if (!s.ok()) {
-      remove_all(0);
-      return s;
-    }
-  }
-  for (size_t f = 0; f < targets.size(); ++f) {
-    if (std::rename(temps[f].c_str(), targets[f].c_str()) != 0) {
-      const Status s = IoError(targets[f] + ": cannot rename temporary file: " + std::strerror(errno));
-      remove_all(f);
-      return s;
-    }
-  }
-  return Status::Ok();
+  for (const Status& s : status) RETURN_IF_ERROR(s);  // the group removes the temporaries
+  for (std::string& path : stale) group.Remove(std::move(path));
+  return group.Commit();
 }
 
 }  // namespace famc

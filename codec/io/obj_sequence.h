@@ -71,11 +71,21 @@ StatusOr<Animation> ReadObjSequence(const std::string& path);
 // is exact, then "f a b c" lines (1-based).
 std::string FormatObjFrame(const Animation& animation, int f);
 
+// The checks of WriteObjSequence that need no animation, for a command to
+// make before its work: `pattern` is not a folder (the error asks for a
+// pattern in it) and its folder exists.
+Status CheckObjSequenceOutput(const std::string& pattern);
+
 // Writes frame f to the pattern formatted with f + 1 (numbered from 1 like the
 // Chicken files; metadata.start_frame is not used), or a one-frame animation to
-// a plain .obj path. The folder must exist. Atomic: all frames go to
-// temporaries, renamed only when all were written; on failure the temporaries
-// and the targets renamed so far are removed.
-Status WriteObjSequence(const Animation& animation, const std::string& pattern);
+// a plain .obj path. The folder must exist; a folder as `pattern` is an error
+// asking for a pattern. Atomic over the whole sequence (AtomicFileGroup): all
+// frames go to temporaries, and each old frame is kept until every new one is
+// in place, so after any failure every old file is intact. Stale frames
+// (files the pattern matches with a number outside 1..F, which a reader of
+// the pattern or the folder would take for part of the new sequence) are an
+// error naming them, before anything is written; with `remove_stale` they
+// are removed together with the write (and put back if it fails).
+Status WriteObjSequence(const Animation& animation, const std::string& pattern, bool remove_stale = false);
 
 }  // namespace famc

@@ -4,12 +4,17 @@
 #pragma once
 
 #include <cstdlib>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <spawn.h>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
+
+extern char** environ;
 
 namespace famc::test {
 
@@ -56,6 +61,24 @@ class ScratchDir {
     r.out = Slurp(Path("stdout.txt"));
     r.err = Slurp(Path("stderr.txt"));
     return r;
+  }
+  // Starts `program args...` without waiting (no shell), stdout to /dev/null,
+  // stderr to <dir>/<stderr_name>; returns its pid, -1 if it could not start.
+  pid_t Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& stderr_name) const {
+    const std::string err_path = Path(stderr_name);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<std::string> words{program};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    if (posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid = -1;
+    posix_spawn_file_actions_destroy(&actions);
+    return pid;
   }
 
  private:

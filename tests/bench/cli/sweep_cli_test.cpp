@@ -2,10 +2,8 @@
 // on slices of the Faerie MD2 model: exit statuses, refusing to overwrite,
 // progress lines, and a SIGINT that keeps the finished points for --resume.
 #include <chrono>
-#include <fcntl.h>
 #include <filesystem>
 #include <signal.h>
-#include <spawn.h>
 #include <string>
 #include <sys/wait.h>
 #include <thread>
@@ -14,8 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/bench/cli/scratch_dir.h"
-
-extern char** environ;
+#include "tests/bench/cli/sweep_config.h"
 
 namespace {
 
@@ -23,18 +20,7 @@ using famc::test::RunResult;
 using famc::test::ScratchDir;
 namespace fs = std::filesystem;
 
-const std::string kFaerie = FAMC_DATA_DIR "/faerie/faerie.md2";
-
-// A config over Faerie frames [0, end): none plus lift with `ladder`.
-std::string Config(const std::string& ladder, int end = 24) {
-  INFO("the Faerie model is missing: run scripts/fetch-data.sh faerie (looked for " << kFaerie << ")");
-  REQUIRE(fs::exists(kFaerie));
-  return R"({"name": "cli", "threads": 1,
-    "sequences": [{"name": "faerie", "path": ")" +
-         kFaerie + R"(", "frames": [0, )" + std::to_string(end) + R"(]}],
-    "coders": [{"coder": "none"}, {"coder": "lift", "params": {"clusters": 4}, "ladder": {"qCoord": )" +
-         ladder + "}}]}";
-}
+using famc::test::FaerieConfig;
 
 RunResult Sweep(const ScratchDir& dir, const std::string& args) { return dir.Exec(FAMC_CLI_PATH, "sweep " + args); }
 
@@ -44,7 +30,7 @@ nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(
 
 TEST_CASE("sweep cli: writes results and one progress line per point when stderr is a file", "[cli]") {
   ScratchDir dir("famc_sweep_cli");
-  const std::string cfg = dir.Write("c.json", Config("[4, 6]"));
+  const std::string cfg = dir.Write("c.json", FaerieConfig("[4, 6]"));
   const RunResult r = Sweep(dir, "'" + cfg + "' -o '" + dir.Path("out.json") + "' --jobs 2");
   INFO(r.err);
   REQUIRE(r.exit_status == 0);
@@ -61,7 +47,7 @@ TEST_CASE("sweep cli: writes results and one progress line per point when stderr
 
 TEST_CASE("sweep cli: an existing output without --resume exits 2 and is left unchanged", "[cli]") {
   ScratchDir dir("famc_sweep_cli");
-  const std::string cfg = dir.Write("c.json", Config("[4]"));
+  const std::string cfg = dir.Write("c.json", FaerieConfig("[4]"));
   const std::string out = dir.Write("out.json", "mine");
   const RunResult r = Sweep(dir, "'" + cfg + "' -o '" + out + "'");
   CHECK(r.exit_status == 2);
@@ -71,7 +57,7 @@ TEST_CASE("sweep cli: an existing output without --resume exits 2 and is left un
 
 TEST_CASE("sweep cli: config errors exit 2 naming the key path and write no output", "[cli]") {
   ScratchDir dir("famc_sweep_cli");
-  const std::string cfg = dir.Write("c.json", Config("[4, 99]"));
+  const std::string cfg = dir.Write("c.json", FaerieConfig("[4, 99]"));
   const RunResult r = Sweep(dir, "'" + cfg + "' -o '" + dir.Path("out.json") + "'");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("c.json: coders[1].ladder.qCoord[1]"));
@@ -83,19 +69,11 @@ TEST_CASE("sweep cli: config errors exit 2 naming the key path and write no outp
 
 TEST_CASE("sweep cli: SIGINT keeps the finished points and --resume completes the sweep", "[cli]") {
   ScratchDir dir("famc_sweep_cli");
-  const std::string cfg = dir.Write("c.json", Config("[1, 2, 3, 4, 5, 6, 7, 8]", 100));
+  const std::string cfg = dir.Write("c.json", FaerieConfig("[1, 2, 3, 4, 5, 6, 7, 8]", 100));
   const std::string out = dir.Path("out.json");
   const std::string err_path = dir.Path("sigint_stderr.txt");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::string a0 = FAMC_CLI_PATH, a1 = "sweep", a3 = "-o";
-  std::string a2 = cfg, a4 = out;
-  char* argv[] = {a0.data(), a1.data(), a2.data(), a3.data(), a4.data(), nullptr};
-  pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, FAMC_CLI_PATH, &actions, nullptr, argv, environ) == 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = dir.Spawn(FAMC_CLI_PATH, {"sweep", cfg, "-o", out}, "sigint_stderr.txt");
+  REQUIRE(pid > 0);
   // Wait for the first saved point (at most 120 s), then interrupt.
   const auto start = std::chrono::steady_clock::now();
   while (!fs::exists(out) && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
@@ -121,9 +99,48 @@ TEST_CASE("sweep cli: SIGINT keeps the finished points and --resume completes th
   CHECK(ReadJson(out)["points"].size() == 9);
 }
 
+TEST_CASE("sweep cli: a second sweep or merge into an output being written exits 2 naming it", "[cli]") {
+  ScratchDir dir("famc_sweep_cli");
+  // About 3 s (Release) to 10 s (ASan) of points; killed once the others were refused.
+  const std::string cfg =
+      dir.Write("c.json", FaerieConfig("[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]", 198));
+  const std::string out = dir.Path("out.json");
+  const std::string lock = dir.Path(".out.json.lock");
+  REQUIRE(Sweep(dir, "'" + cfg + "' -o '" + dir.Path("other.json") + "' --filter 'faerie/none'").exit_status == 0);
+  const pid_t a = dir.Spawn(FAMC_CLI_PATH, {"sweep", cfg, "-o", out, "--filter", "faerie/lift"}, "a_stderr.txt");
+  REQUIRE(a > 0);
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(lock) && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(fs::exists(lock));
+  const std::string held = "another process (pid " + std::to_string(a) + ") is writing it";
+  // A fresh sweep, a resumed one with another --filter, and a merge: all refused before any work.
+  for (const std::string& args :
+       {"sweep '" + cfg + "' -o '" + out + "'", "sweep '" + cfg + "' -o '" + out + "' --resume --filter 'faerie/none'",
+        "merge '" + dir.Path("other.json") + "' -o '" + out + "'"}) {
+    const RunResult r = dir.Exec(FAMC_CLI_PATH, args);
+    INFO(args << "\n" << r.err);
+    CHECK(r.exit_status == 2);
+    CHECK_THAT(r.err, Catch::Contains(out + ": " + held) && Catch::Contains(lock));
+  }
+  int status = 0;
+  INFO(ScratchDir::Slurp(dir.Path("a_stderr.txt")));
+  REQUIRE(::waitpid(a, &status, WNOHANG) == 0);  // still running: the refusals above were the lock's
+  REQUIRE(::kill(a, SIGKILL) == 0);
+  REQUIRE(::waitpid(a, &status, 0) == a);
+  // SIGKILL leaves the lock file, not the lock: the kernel released it.
+  CHECK(fs::exists(lock));
+  const RunResult c = Sweep(dir, "'" + cfg + "' -o '" + out + "' --resume --filter 'faerie/none'");
+  INFO(c.err);
+  CHECK(c.exit_status == 0);
+  CHECK_FALSE(fs::exists(lock));  // removed by the holder that ends normally
+  const nlohmann::json j = ReadJson(out);
+  CHECK(j["points"][0]["descriptor"] == "none");
+}
+
 TEST_CASE("merge cli: shards merge and different configs exit 2 naming the field unless --force", "[cli]") {
   ScratchDir dir("famc_sweep_cli");
-  const std::string cfg = dir.Write("c.json", Config("[4, 6]"));
+  const std::string cfg = dir.Write("c.json", FaerieConfig("[4, 6]"));
   for (int i = 1; i <= 2; ++i) {
     // Built with += : GCC 12's -Wrestrict misfires on the one long + chain.
     const std::string shard = std::to_string(i);
@@ -143,7 +160,7 @@ TEST_CASE("merge cli: shards merge and different configs exit 2 naming the field
   CHECK(all["provenance"]["shard"] == "merged");
   CHECK(all["points"][0]["descriptor"] == "none");
 
-  const std::string other = dir.Write("d.json", Config("[5]"));
+  const std::string other = dir.Write("d.json", FaerieConfig("[5]"));
   REQUIRE(Sweep(dir, "'" + other + "' -o '" + dir.Path("d_out.json") + "'").exit_status == 0);
   m = dir.Exec(FAMC_CLI_PATH,
                "merge '" + dir.Path("all.json") + "' '" + dir.Path("d_out.json") + "' -o '" + dir.Path("x.json") + "'");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -231,6 +233,90 @@ TEST_CASE("obj: a failed WriteAnimation leaves no files", "[io]") {
   REQUIRE_FALSE(b.ok());
   CHECK_THAT(b.message(), Contains("frame 1, vertex 0"));
   CHECK(dir.Entries() == std::vector<std::string>{"frame_3.obj"});
+}
+
+namespace {
+
+// Frames 1..n as "f_<k>.obj" holding "old <k>"; returns every file's content by name.
+std::map<std::string, std::string> OldFrames(const TempDir& dir, int n) {
+  std::map<std::string, std::string> files;
+  for (int k = 1; k <= n; ++k) {
+    const std::string name = "f_" + std::to_string(k) + ".obj";
+    WriteText(dir / name, "old " + std::to_string(k));
+    files[name] = "old " + std::to_string(k);
+  }
+  return files;
+}
+
+std::map<std::string, std::string> Contents(const TempDir& dir) {
+  std::map<std::string, std::string> files;
+  for (const std::string& name : dir.Entries()) {
+    if (std::filesystem::is_directory(dir / name)) continue;
+    std::ifstream in(dir / name, std::ios::binary);
+    files[name] = std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  return files;
+}
+
+}  // namespace
+
+TEST_CASE("obj: a failed write over older frames leaves every old frame intact", "[io]") {
+  TempDir dir;
+  const auto old = OldFrames(dir, 10);
+  std::filesystem::remove(dir / "f_4.obj");
+  std::filesystem::create_directory(dir / "f_4.obj");
+  const Status s = WriteAnimation(SmallAnimation(10), dir / "f_%d.obj");
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.message(), Contains("f_4.obj: is a folder"));
+  auto expected = old;
+  expected.erase("f_4.obj");
+  CHECK(Contents(dir) == expected);  // f_1..f_3 too, and no temporary or backup
+  CHECK(dir.Entries().size() == 10);
+}
+
+TEST_CASE("obj: older frames are replaced; stale frames beyond the new ones are refused or removed", "[io]") {
+  TempDir dir;
+  const auto old = OldFrames(dir, 20);
+  WriteText(dir / "f_0.obj", "old 0");  // numbers outside 1..F are stale too
+  WriteText(dir / "f_01.obj", "not frame 1 of %d");
+  WriteText(dir / "other.obj", "not of the pattern");
+  const auto before = Contents(dir);
+  const Animation a = SmallAnimation(10);
+  const Status s = WriteAnimation(a, dir / "f_%d.obj");
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.code() == StatusCode::kInvalidArgument);
+  CHECK_THAT(s.message(), Contains("11 older frame files outside the 10 frames") && Contains(dir / "f_0.obj") &&
+                              Contains(dir / "f_11.obj") && Contains(dir / "f_20.obj") && Contains("--remove-stale"));
+  CHECK(Contents(dir) == before);
+
+  WriteOptions options;
+  options.remove_stale = true;
+  REQUIRE(WriteAnimation(a, dir / "f_%d.obj", options).ok());
+  const auto r = ReadAnimation(dir / "f_%d.obj");
+  REQUIRE(r.ok());
+  CHECK(r->positions() == a.positions());
+  std::vector<std::string> expected{"f_01.obj", "other.obj"};
+  for (int k = 1; k <= 10; ++k) expected.push_back("f_" + std::to_string(k) + ".obj");
+  std::sort(expected.begin(), expected.end());
+  CHECK(dir.Entries() == expected);
+
+  // The same number of frames again: replaced, nothing stale.
+  REQUIRE(WriteAnimation(SmallAnimation(10), dir / "f_%d.obj").ok());
+  CHECK(dir.Entries() == expected);
+}
+
+TEST_CASE("obj: a folder as the output asks for a pattern in it", "[io]") {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "out");
+  for (const Status& s : {WriteAnimation(SmallAnimation(3), dir / "out"), CheckAnimationOutput(dir / "out")}) {
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.message(), Contains("out: is a folder; name the frame files in it with a printf pattern, e.g. ") &&
+                                Contains("frame_%04d.obj"));
+  }
+  CHECK(CheckAnimationOutput(dir / "out/f_%d.obj").ok());
+  CHECK_THAT(CheckAnimationOutput(dir / "nope/f_%d.obj").message(), Contains("folder") && Contains("does not exist"));
+  CHECK_THAT(CheckAnimationOutput(dir / "out").message(), Contains("is a folder"));
+  CHECK(CheckAnimationOutput(dir / "x.pc2").ok());
 }
 
 TEST_CASE("obj: real Chicken sequence, 400 frames of 3030 vertices", "[io][data]") {
