@@ -81,7 +81,7 @@ TEST_CASE("file_io: names of 246 to 255 bytes are written (the temporary name st
   CHECK(Slurp(f / (utf8 + ".x")) == "e");
 }
 
-TEST_CASE("file_io: a symlink is written through, also a dangling one; the link stays", "[core]") {
+TEST_CASE("file_io: a symlink is written through, also a dangling one, and the link stays", "[core]") {
   Folder f;
   fs::create_directories(f.dir / "real");
   Put(f / "real/target.bin", "old");

@@ -274,7 +274,7 @@ TEST_CASE("obj: a failed write over older frames leaves every old frame intact",
   CHECK(dir.Entries().size() == 10);
 }
 
-TEST_CASE("obj: older frames are replaced; stale frames beyond the new ones are refused or removed", "[io]") {
+TEST_CASE("obj: older frames are replaced, stale frames beyond the new ones are refused or removed", "[io]") {
   TempDir dir;
   const auto old = OldFrames(dir, 20);
   WriteText(dir / "f_0.obj", "old 0");  // numbers outside 1..F are stale too
