@@ -270,7 +270,10 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   summary.finished = finished;
   summary.saved = on_disk;
   if (!failure.ok()) {
-    const std::string saved = std::to_string(summary.saved) + " points saved in " + options.output_path;
+    const std::string saved =
+        fs::exists(options.output_path, ec)
+            ? std::to_string(summary.saved) + " points saved in " + options.output_path + ", as last written"
+            : "no point saved: " + options.output_path + " was not written";
     return Status(failure.code(), failure.message() + " (" + saved + "; fix the cause and run again with --resume)");
   }
   summary.interrupted = summary.already_present + finished < selected.size();
