@@ -4,8 +4,9 @@
 //
 // Exit status of every command: 0 success, 2 bad input (any non-OK Status the
 // codec returns for the user's files, options or streams), 1 internal error.
-// On failure a command writes no output file (all outputs go through
-// AtomicFileWriter).
+// On failure a command leaves its outputs as they were (codec/core/file_io.h:
+// AtomicFileWriter, AtomicFileGroup for OBJ frames; sweep and merge hold an
+// OutputLock on their results file; docs/hostile_input.md, "Output files").
 #pragma once
 
 #include <functional>

@@ -16,7 +16,8 @@ CommandRunner AddMergeCommand(CLI::App& app) {
       "different configs (provenance.config_sha256) or builds (git_commit, git_dirty) unless --force, and a point "
       "present twice with different figures.");
   cmd->add_option("INPUTS", options->inputs, "results files, JSON")->required();
-  cmd->add_option("-o,--output", options->output_path, "merged results file to write, JSON (written atomically)")
+  cmd->add_option("-o,--output", options->output_path,
+                  "merged results file to write, JSON (written atomically; refused while a sweep writes it)")
       ->required();
   cmd->add_flag("--force", options->force,
                 "merge even if the config hashes or git commits differ (default: off; each input is listed in "

@@ -75,7 +75,9 @@ CommandRunner AddSweepCommand(CLI::App& app) {
       "decode -> metrics, writing RESULTS (results/README.md) atomically after each point. Ctrl-C or SIGTERM: "
       "finished points are kept, exit status 128+signal, --resume continues.");
   cmd->add_option("CONFIG", args->config, "sweep config, JSON (configs/README.md)")->required();
-  cmd->add_option("-o,--output", args->output, "results file to write, JSON; refused if it exists (unless --resume)")
+  cmd->add_option("-o,--output", args->output,
+                  "results file to write, JSON; refused if it exists (unless --resume); locked while the sweep "
+                  "runs, so a second sweep or merge into it exits 2; a symlink is written through")
       ->required();
   cmd->add_option("--jobs", args->jobs,
                   "points run in parallel, count in [1, 256] (default: 1); each point uses the config's \"threads\" "
