@@ -20,6 +20,7 @@
 #include "bench/runner/provenance.h"
 #include "bench/runner/sequence_input.h"
 #include "bench/runner/sha256.h"
+#include "codec/core/file_io.h"
 #include "codec/core/thread_exceptions.h"
 
 namespace fs = std::filesystem;
@@ -108,6 +109,10 @@ bool MatchFilter(const std::string& filter, const std::string& sequence, const s
 
 StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry& registry) {
   RETURN_IF_ERROR(options.Validate());
+  // First of all: one writer per output (two sweeps, even with different
+  // --filter, would each keep only their own points), and a folder is not one.
+  RETURN_IF_ERROR(CheckOutputPath(options.output_path));
+  ASSIGN_OR_RETURN(const std::unique_ptr<OutputLock> lock, OutputLock::Acquire(options.output_path));
   std::string config_bytes;
   ASSIGN_OR_RETURN(const SweepConfig config, ReadConfig(options.config_path, registry, &config_bytes));
   ASSIGN_OR_RETURN(const std::vector<PlannedPoint> plan, PlanPoints(config, registry));
@@ -192,6 +197,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   std::mutex mu;
   std::condition_variable changed;
   size_t next = 0, finished = 0, running_workers = 0;
+  size_t on_disk = results.points.size();  // points in the output file as last written
   Status failure;
   std::vector<std::string> now_running;
   const auto start = Clock::now();
@@ -200,10 +206,12 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   // The whole file is rewritten after each point (atomic rename): a reader or a
   // kill never sees a partial file, and the order never depends on timing.
   auto save = [&]() -> Status {
-    return CatchExceptions(options.output_path, [&] {
+    return CatchExceptions(options.output_path, [&]() -> Status {
       SortPoints(config, &results.points);
       results.sequences = UsedSequences(config, sequence_results, results.points);
-      return WriteResultsFile(options.output_path, results);
+      RETURN_IF_ERROR(WriteResultsFile(options.output_path, results));
+      on_disk = results.points.size();
+      return Status::Ok();
     });
   };
 
@@ -286,9 +294,12 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   if (todo.empty()) RETURN_IF_ERROR(save());  // resumed and complete: still a valid, sorted file
 
   summary.finished = finished;
-  summary.saved = results.points.size();
+  summary.saved = on_disk;
   if (!failure.ok()) {
-    const std::string saved = std::to_string(summary.saved) + " points saved in " + options.output_path;
+    const std::string saved =
+        fs::exists(options.output_path, ec)
+            ? std::to_string(summary.saved) + " points saved in " + options.output_path + ", as last written"
+            : "no point saved: " + options.output_path + " was not written";
     return Status(failure.code(), failure.message() + " (" + saved + "; fix the cause and run again with --resume)");
   }
   summary.interrupted = summary.already_present + finished < selected.size();
