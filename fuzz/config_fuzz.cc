@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "bench/runner/config.h"
+#include "bench/runner/json_text.h"
 #include "fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "bench/runner/config.h"
+#include "bench/runner/json_text.h"
 #include "bench/runner/results.h"
 #include "fuzz/fuzz_util.h"
 
