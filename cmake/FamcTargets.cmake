@@ -40,5 +40,7 @@ function(famc_add_test_dir name)
     FAMC_DATA_DIR="${FAMC_DATA_DIR}"
     FAMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FAMC_CLI_PATH="$<TARGET_FILE:famcbench>")
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 900)
+  # --warn NoTests: a CTest name that matches no test case (CTest splits names
+  # at ';') fails instead of passing with nothing run.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 900)
 endfunction()

@@ -123,7 +123,7 @@ TEST_CASE("check: a missing point fails unless require_all_points is false", "[r
   CHECK_THAT(ok.notes[0], Catch::Contains("cow100 none"));
 }
 
-TEST_CASE("check: a BD-rate lost by more than the margin fails; a gain does not", "[runner]") {
+TEST_CASE("check: a BD-rate lost by more than the margin fails, a gain does not", "[runner]") {
   // Every dct rate on cow100 x 1.05: BD-rate -10 % -> -5.5 %, 4.5 pp lost.
   auto slower = [](double factor) {
     return [factor](nlohmann::json& j) {

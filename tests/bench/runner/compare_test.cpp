@@ -196,7 +196,7 @@ TEST_CASE("compare: errors name the file and the key", "[runner]") {
   CHECK(ReadResults("/nonexistent/r.json").status().code() == StatusCode::kIoError);
 }
 
-TEST_CASE("rd_table: two files read as one table; split curves and twin points refused", "[runner]") {
+TEST_CASE("rd_table: two files read as one table, split curves and twin points refused", "[runner]") {
   const fs::path dir = fs::temp_directory_path() / ("famc_rd_table_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const nlohmann::json all = FixtureJson();
@@ -243,7 +243,7 @@ TEST_CASE("rd_table: two files read as one table; split curves and twin points r
   fs::remove_all(dir);
 }
 
-TEST_CASE("rd_table: rate axis and metric names round-trip; unknown ones list the known", "[runner]") {
+TEST_CASE("rd_table: rate axis and metric names round-trip, unknown ones list the known", "[runner]") {
   for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes}) CHECK(*ParseRateAxis(RateAxisName(a)) == a);
   for (ErrorMetric m : {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kKgVertexMean, ErrorMetric::kRmseRel,
                         ErrorMetric::kDaSurface})

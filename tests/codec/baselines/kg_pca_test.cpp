@@ -72,7 +72,7 @@ TEST_CASE("kg-pca: synthetic round trip, frame 0 on its grid in the frame0 categ
   CHECK(famc::testing::Rmse(still, rt.decoded) < std::ldexp(still.Diagonal0(), -10));
 }
 
-TEST_CASE("kg-pca: a rank-3 animation with 3 components reaches quantization noise; auto r finds 3", "[baselines]") {
+TEST_CASE("kg-pca: a rank-3 animation with 3 components reaches quantization noise, auto r finds 3", "[baselines]") {
   const Animation a = LowRankAnimation(60, 80, 3);
   const int q = 12;
   const double step_q = std::ldexp(a.Diagonal0(), -q);
