@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
+#include <new>
 #include <random>
 #include <set>
 #include <sys/file.h>
@@ -146,14 +147,23 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return IoError(path + ": cannot open: " + ErrnoText(errno));
   std::vector<uint8_t> bytes;
+  long size = -1;
   if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    if (size > 0) bytes.reserve(static_cast<size_t>(size));
+    size = std::ftell(f);
     std::fseek(f, 0, SEEK_SET);
   }
-  uint8_t buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) bytes.insert(bytes.end(), buf, buf + n);
+  // A file larger than the memory can give (a huge or sparse file) is bad
+  // input for every reader, not an internal error.
+  try {
+    if (size > 0) bytes.reserve(static_cast<size_t>(size));
+    uint8_t buf[1 << 16];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) bytes.insert(bytes.end(), buf, buf + n);
+  } catch (const std::bad_alloc&) {
+    std::fclose(f);
+    return InvalidArgumentError(path + ": " + (size > 0 ? std::to_string(size) + " bytes" : std::string("the file")) +
+                                ": too large to read into memory");
+  }
   const bool failed = std::ferror(f);
   std::fclose(f);
   if (failed) return IoError(path + ": read failed");
