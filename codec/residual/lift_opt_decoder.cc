@@ -73,7 +73,9 @@ StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int 
     float f = 0;
     RETURN_IF_ERROR(r.GetF32LE(&f));
     const double step = f;
-    if (!(step == 0 || (step >= kLiftOptMinStep && step <= kLiftOptMaxStep)))
+    // The encoder clamps to the range, then rounds to f32: the bounds as f32
+    // (float(1e30) is above 1e30).
+    if (!(step == 0 || (f >= static_cast<float>(kLiftOptMinStep) && f <= static_cast<float>(kLiftOptMaxStep))))
       return CorruptStreamError(name + ": byte " + std::to_string(at) + ": lift-opt subband " + std::to_string(s) +
                                 ": step " + std::to_string(step) + " is neither 0 (skipped) nor in [1e-30, 1e30]");
     steps.push_back(step);

@@ -42,7 +42,8 @@ namespace famc {
 inline constexpr double kLiftOptDeadZone = 0.75;
 inline constexpr double kLiftOptReconstruction = 0.4;
 
-// Range of a transmitted step [signal units] (the decoder rejects others).
+// Range of a step [signal units]: the encoder clamps to it, then stores the
+// step as f32; the decoder rejects a step outside the f32 values of the bounds.
 inline constexpr double kLiftOptMinStep = 1e-30;
 inline constexpr double kLiftOptMaxStep = 1e30;
 

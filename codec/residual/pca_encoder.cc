@@ -34,9 +34,21 @@ constexpr double kLogLambdaPrecision = 1e-3;
 // The finest step keeps |level| below 2^kMaxLevelLog2.
 constexpr int kMaxLevelLog2 = 26;
 
+// Squared errors above this are stored scaled by a power of two (StepTable):
+// a float holds up to 2^128, and the squared error of residuals near 1e20 and
+// above would otherwise be infinite, so that no step would ever win.
+constexpr int kMaxStoredDistortionLog2 = 100;
+
+// As a StepTable stores it (floats: the tables are the encoder's largest
+// memory, and every stream's bytes depend on this rounding).
 struct RdPoint {
-  float distortion = -1;  // squared error of the array [units²]; < 0: not computed
+  float distortion = -1;  // squared error of the array [units² / 2^shift]; < 0: not computed
   float bits = 0;         // estimated rate [bits]
+};
+// As the RD search reads it.
+struct RdValue {
+  double distortion = 0;  // squared error of the array [units²]
+  double bits = 0;        // estimated rate [bits]
 };
 
 // Estimated bits of a level array under the binarization of pca_shared.h:
@@ -84,22 +96,28 @@ class StepTable {
       hi_ = static_cast<int>(std::ceil(kPcaStepsPerOctave * std::log2(max_abs / kPcaDeadZone))) + 1;
       lo_ = std::clamp(lo_, kPcaMinStepIndex, kPcaMaxStepIndex);
       hi_ = std::clamp(hi_, lo_, kPcaMaxStepIndex);
+      // No step's error exceeds 2|x| per value: a value is either zeroed or
+      // reconstructed within one step of itself, and a step that leaves it
+      // non-zero is at most |x| / kPcaDeadZone (< 2|x|).
+      const int bound_log2 = std::ilogb(4.0 * static_cast<double>(n) * max_abs * max_abs) + 1;
+      shift_ = std::max(0, bound_log2 - kMaxStoredDistortionLog2);
     }
   }
   int Clamp(int g) const { return std::clamp(g, lo_, hi_); }
   const double* values() const { return x_; }
   size_t size() const { return n_; }
 
-  const RdPoint& At(int g, std::vector<int32_t>& scratch) {
+  RdValue At(int g, std::vector<int32_t>& scratch) {
     g = Clamp(g);
     if (entries_.empty()) entries_.resize(static_cast<size_t>(hi_ - lo_ + 1));
     RdPoint& e = entries_[static_cast<size_t>(g - lo_)];
-    if (e.distortion >= 0) return e;
-    scratch.resize(n_);
-    const double d = Quantize(g, scratch);
-    e.distortion = static_cast<float>(d);
-    e.bits = static_cast<float>(EstimateBits(scratch));
-    return e;
+    if (e.distortion < 0) {
+      scratch.resize(n_);
+      const double d = Quantize(g, scratch);
+      e.distortion = static_cast<float>(std::ldexp(d, -shift_));
+      e.bits = static_cast<float>(EstimateBits(scratch));
+    }
+    return {std::ldexp(static_cast<double>(e.distortion), shift_), e.bits};
   }
   // Levels of the array at step index g; returns the squared error.
   double Quantize(int g, std::span<int32_t> levels) const {
@@ -117,6 +135,7 @@ class StepTable {
   const double* x_;
   size_t n_;
   int lo_ = 0, hi_ = 0;
+  int shift_ = 0;  // stored distortion = squared error / 2^shift_ (0 unless the values are huge)
   std::vector<RdPoint> entries_;
 };
 
@@ -139,16 +158,17 @@ struct ClusterChoice {
 
 // Best grid index within the window around `center` for J = w·D + λ·R.
 int BestStep(StepTable& table, int center, double weight, double lambda, std::vector<int32_t>& scratch, double* cost,
-             const RdPoint** point) {
+             RdValue* point) {
   int best = table.Clamp(center);
   *cost = std::numeric_limits<double>::infinity();
+  *point = table.At(best, scratch);  // whatever the costs compare to (a NaN)
   for (int g = table.Clamp(center - kStepWindow); g <= table.Clamp(center + kStepWindow); ++g) {
-    const RdPoint& p = table.At(g, scratch);
+    const RdValue p = table.At(g, scratch);
     const double j = weight * p.distortion + lambda * p.bits;
     if (j < *cost) {
       *cost = j;
       best = g;
-      *point = &p;
+      *point = p;
     }
   }
   return best;
@@ -168,13 +188,13 @@ ClusterChoice ChooseComponents(Cluster& c, double lambda) {
     if (energy < lambda * kMinComponentBits) break;
     const int eigen_center = static_cast<int>(std::lround(kPcaStepsPerOctave * std::log2(coef_step / s)));
     double je = 0, jc = 0;
-    const RdPoint *pe = nullptr, *pc = nullptr;
+    RdValue pe, pc;
     Choice ch;
     ch.eigen_step = BestStep(c.eigen_tables[static_cast<size_t>(i)], eigen_center, energy, lambda, scratch, &je, &pe);
     ch.coef_step = BestStep(c.coef_tables[static_cast<size_t>(i)], coef_center, 1.0, lambda, scratch, &jc, &pc);
     tried.push_back(ch);
-    const double d = energy * pe->distortion + pc->distortion;
-    const double r = pe->bits + pc->bits + kSideBitsPerComponent;
+    const double d = energy * pe.distortion + pc.distortion;
+    const double r = pe.bits + pc.bits + kSideBitsPerComponent;
     gain += energy - d - lambda * r;
     bits += r;
     dist += d - energy;
