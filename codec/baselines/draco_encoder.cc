@@ -66,7 +66,12 @@ StatusOr<BaselineEncoded> EncodeDraco(const Animation& animation, const DracoOpt
     if (!s.ok())
       return InternalError("draco: frame " + std::to_string(f) + ": encoder failed: " + s.error_msg_string());
     const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(buffer.data()), buffer.size());
-    RETURN_IF_ERROR(DecodeDracoFrame(bytes, f, "draco encoder", &out.reconstruction));
+    // Draco quantizes in float32 over the frame's bounding cube: a cube
+    // whose extent overflows float32 decodes to infinities. The input is then
+    // what Draco cannot represent, not a corrupt stream.
+    if (const Status s = DecodeDracoFrame(bytes, f, "draco", &out.reconstruction); !s.ok())
+      return InvalidArgumentError(
+          s.message() + " after Draco's round trip (the frame's extent is beyond Draco's float32 quantization)");
     if (f == 0) {
       out.frame0.assign(bytes.begin(), bytes.end());
     } else {

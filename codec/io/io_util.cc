@@ -1,7 +1,6 @@
 #include "codec/io/io_util.h"
 
 #include <cctype>
-#include <cfloat>
 #include <cmath>
 #include <filesystem>
 
@@ -34,20 +33,6 @@ Status ReadFloatFrames(ByteReader& reader, Endian endian, int num_frames, int nu
                                   std::to_string(i / 3) + ": coordinate is not finite (" + std::to_string(value) + ")");
       }
       row[i] = value;
-    }
-  }
-  return Status::Ok();
-}
-
-Status CheckFloat32Range(const Animation& animation, const std::string& path) {
-  const PositionMatrix& p = animation.positions();
-  for (Eigen::Index f = 0; f < p.rows(); ++f) {
-    for (Eigen::Index i = 0; i < p.cols(); ++i) {
-      // A double beyond FLT_MAX would silently become inf in the file.
-      if (std::fabs(p(f, i)) > static_cast<double>(FLT_MAX)) {
-        return InvalidArgumentError(path + ": frame " + std::to_string(f) + ", vertex " + std::to_string(i / 3) +
-                                    ": coordinate " + std::to_string(p(f, i)) + " does not fit in float32");
-      }
     }
   }
   return Status::Ok();

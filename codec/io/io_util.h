@@ -29,10 +29,6 @@ bool CheckedFileSize(uint64_t head, uint64_t count_a, uint64_t count_b, uint64_t
 Status ReadFloatFrames(ByteReader& reader, Endian endian, int num_frames, int num_vertices, int first_row,
                        int first_frame_number, PositionMatrix* positions);
 
-// Checks that every coordinate fits in a float32 (|x| <= FLT_MAX), because
-// PC2 and MDD store float32. The error names `path`, the frame and the vertex.
-Status CheckFloat32Range(const Animation& animation, const std::string& path);
-
 // Lower-case extension of `path` including the dot (".pc2"), "" if none.
 std::string LowerExtension(const std::string& path);
 

@@ -83,7 +83,7 @@ StatusOr<Animation> ReadMdd(const std::string& path, bool skip_rest_block) {
 
 StatusOr<std::vector<uint8_t>> EncodeMdd(const Animation& animation, const std::string& name) {
   RETURN_IF_ERROR(animation.Validate(name));
-  RETURN_IF_ERROR(io_internal::CheckFloat32Range(animation, name));
+  RETURN_IF_ERROR(animation.CheckFloat32Range(name));
   const double fps = animation.metadata().fps;
   if (!(fps > 0) || !std::isfinite(fps)) {
     return InvalidArgumentError(name + ": metadata fps " + std::to_string(fps) +

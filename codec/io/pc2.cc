@@ -72,7 +72,7 @@ StatusOr<Animation> ReadPc2(const std::string& path) {
 
 StatusOr<std::vector<uint8_t>> EncodePc2(const Animation& animation, const std::string& name) {
   RETURN_IF_ERROR(animation.Validate(name));
-  RETURN_IF_ERROR(io_internal::CheckFloat32Range(animation, name));
+  RETURN_IF_ERROR(animation.CheckFloat32Range(name));
   ByteWriter w;
   // Byte by byte: a 12-byte PutBytes into the empty buffer trips a false
   // -Wstringop-overflow in GCC 12 -O2.

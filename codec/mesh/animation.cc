@@ -1,6 +1,8 @@
 #include "codec/mesh/animation.h"
 
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 
 namespace famc {
 
@@ -47,6 +49,22 @@ Status Animation::Validate(const std::string& what) const {
       if (idx < 0 || idx >= v) {
         return InvalidArgumentError(what + ": triangle " + std::to_string(t) + ": vertex index " + std::to_string(idx) +
                                     " out of range [0, " + std::to_string(v) + ")");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+Status Animation::CheckFloat32Range(const std::string& what) const {
+  for (int f = 0; f < num_frames(); ++f) {
+    const double* row = positions_.data() + Offset(f, 0);
+    for (Eigen::Index i = 0; i < positions_.cols(); ++i) {
+      // A double beyond FLT_MAX would silently become inf as a float32.
+      if (std::fabs(row[i]) > static_cast<double>(FLT_MAX)) {
+        char value[32];
+        std::snprintf(value, sizeof(value), "%.9g", row[i]);
+        return InvalidArgumentError(what + ": frame " + std::to_string(f) + ", vertex " + std::to_string(i / 3) +
+                                    ": coordinate " + value + " does not fit in float32 (|x| <= 3.40282347e+38)");
       }
     }
   }

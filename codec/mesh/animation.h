@@ -88,6 +88,12 @@ class Animation {
   // message (usually the file name).
   Status Validate(const std::string& what) const;
 
+  // Checks that every coordinate fits in a float32 (|x| <= FLT_MAX): what
+  // PC2 and MDD store, and what every coder's stream can represent (the
+  // encoders refuse anything beyond, pipeline.h). kInvalidArgument naming
+  // `what`, the frame and the vertex.
+  Status CheckFloat32Range(const std::string& what) const;
+
  private:
   std::ptrdiff_t Offset(int f, int v) const {
     return static_cast<std::ptrdiff_t>(f) * positions_.cols() + 3 * static_cast<std::ptrdiff_t>(v);

@@ -5,6 +5,9 @@ namespace famc {
 StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs) {
   const std::string what = animation.metadata().source.empty() ? "animation" : animation.metadata().source;
   RETURN_IF_ERROR(animation.Validate(what));
+  // Every coder's stream stores float32 or quantizes from it, and none can
+  // represent more (some would write a stream their decoder rejects).
+  RETURN_IF_ERROR(animation.CheckFloat32Range(what));
   RETURN_IF_ERROR(coder.Validate());
   StreamHeader header;
   header.num_vertices = animation.num_vertices();

@@ -46,8 +46,10 @@ struct StreamInfo {
   StreamBytes stream_bytes;  // per rate category
 };
 
-// Encodes `animation` (validated first; errors name metadata().source or
-// "animation") with a configured coder. The header records V, F, T,
+// Encodes `animation` (validated first, Animation::Validate and
+// CheckFloat32Range: non-finite or beyond-float32 input is kInvalidArgument
+// naming the frame and vertex; errors name metadata().source or "animation")
+// with a configured coder. The header records V, F, T,
 // metadata().fps and the coder's id, name and every parameter.
 // `inputs` (coder.h) may give a motion partition (checked against V).
 StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs = {});

@@ -1,7 +1,7 @@
 // The conformance suite: every coder the registry knows, found through the
-// registry (CoderRegistry::Builtin().Names(), plus the test-only example
-// coder of this folder in a registry of its own), passes the same checks.
-// A coder added to the registry is covered without editing this file.
+// registry (conformance_registry.h: the built-in coders plus the test-only
+// example coder of this folder), passes the same checks. A coder added to
+// the registry is covered without editing this file.
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -13,36 +13,19 @@
 #include <omp.h>
 
 #include "codec/core/file_io.h"
-#include "codec/pipeline/famc_coder.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "tests/conformance/conformance_registry.h"
 #include "tests/conformance/corruption.h"
 #include "tests/conformance/golden.h"
 #include "tests/conformance/test_clip.h"
-#include "tests/conformance/zero_residual_coder.h"
 
 namespace famc {
 namespace {
 
-// The built-in coders and the example coder, registered by one line.
-const CoderRegistry& Registry() {
-  static const CoderRegistry registry = [] {
-    CoderRegistry r;
-    for (const std::string& name : CoderRegistry::Builtin().Names())
-      REQUIRE(r.Register([name] { return CoderRegistry::Builtin().Create(name).value(); }).ok());
-    REQUIRE(r.Register([] { return MakeFamcCoder<testing::ZeroResidualCoderSpec>(CoderId::kUnregistered); }).ok());
-    return r;
-  }();
-  return registry;
-}
+const CoderRegistry& Registry() { return testing::ConformanceRegistry(); }
 
-std::unique_ptr<Coder> Configured(const std::string& name) {
-  auto probe = Registry().Create(name);
-  REQUIRE(probe.ok());
-  auto coder = Registry().Create(name, (*probe)->TestSettings());
-  REQUIRE(coder.ok());
-  return std::move(coder).value();
-}
+std::unique_ptr<Coder> Configured(const std::string& name) { return testing::ConfiguredCoder(name); }
 
 const Animation& Clip() {
   static const Animation clip = testing::ConformanceClip();
