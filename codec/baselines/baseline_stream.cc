@@ -6,18 +6,18 @@ namespace famc {
 
 StatusOr<TriangleMatrix> DecodeBaselineConnectivity(const BaselineChunks& chunks, const std::string& coder) {
   const int64_t v = chunks.num_vertices, f = chunks.num_frames;
-  if (v < 1 || f < 1 || chunks.num_triangles < 0 || v * f > kMaxBaselineSamples)
-    return CorruptStreamError(coder + ": header: V x F = " + std::to_string(v) + " x " + std::to_string(f) +
-                              " (T = " + std::to_string(chunks.num_triangles) + ") outside [1, " +
-                              std::to_string(kMaxBaselineSamples) + "]");
+  if (v < 1 || f < 1 || chunks.num_triangles < 0 || v * f > kMaxStreamVertexFrames)
+    return CorruptStreamError(chunks.name + ": " + coder + ": header: V x F = " + std::to_string(v) + " x " +
+                              std::to_string(f) + " (T = " + std::to_string(chunks.num_triangles) + ") outside [1, " +
+                              std::to_string(kMaxStreamVertexFrames) + "]");
   return DecodeConnectivity(chunks.connectivity, chunks.num_vertices, chunks.num_triangles, chunks.where_connectivity);
 }
 
 Status CheckBaselineSize(const Animation& animation, const std::string& coder) {
   const int64_t v = animation.num_vertices(), f = animation.num_frames();
-  if (v * f > kMaxBaselineSamples)
+  if (v * f > kMaxStreamVertexFrames)
     return InvalidArgumentError(coder + ": V x F = " + std::to_string(v) + " x " + std::to_string(f) +
-                                " above the stream limit " + std::to_string(kMaxBaselineSamples));
+                                " above the stream limit " + std::to_string(kMaxStreamVertexFrames));
   return Status::Ok();
 }
 

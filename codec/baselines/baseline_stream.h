@@ -33,8 +33,10 @@ struct BaselineEncoded {
 
 // What a baseline decoder reads: the header's counts and the chunk payloads
 // (views into the parsed stream), each with its "<file>: chunk i (type) at
-// byte n" prefix for error messages.
+// byte n" prefix for error messages; every error starts with `name` or one
+// of these prefixes.
 struct BaselineChunks {
+  std::string name;                                         // the stream (file) name
   int num_vertices = 0;                                     // V from the header, >= 1
   int num_frames = 0;                                       // F from the header, >= 1
   int num_triangles = 0;                                    // T from the header, >= 0
@@ -43,17 +45,13 @@ struct BaselineChunks {
   std::string where_connectivity, where_frame0, where_residual;
 };
 
-// The most samples (V·F) a baseline stream may declare; a hostile header above
-// it is refused before anything is allocated (the same 2^28 as the FAMC coders).
-inline constexpr int64_t kMaxBaselineSamples = int64_t{1} << 28;
-
-// The encoders' size check: V·F <= kMaxBaselineSamples, else
+// The encoders' size check: V·F <= kMaxStreamVertexFrames (animation.h), else
 // kInvalidArgument naming `coder` and both counts.
 Status CheckBaselineSize(const Animation& animation, const std::string& coder);
 
-// Checks V, F >= 1, T >= 0 and V·F <= kMaxBaselineSamples (kCorruptStream
-// naming `coder`), then decodes the connectivity chunk. Shared first step of
-// every baseline decoder.
+// Checks V, F >= 1, T >= 0 and V·F <= kMaxStreamVertexFrames (kCorruptStream
+// naming the stream and `coder`), then decodes the connectivity chunk.
+// Shared first step of every baseline decoder.
 StatusOr<TriangleMatrix> DecodeBaselineConnectivity(const BaselineChunks& chunks, const std::string& coder);
 
 // OK when lo <= value <= hi, else kInvalidArgument

@@ -12,10 +12,12 @@
 namespace famc {
 
 // Rebuilds the animation from the three payloads. Checks the header counts
-// before allocating, every per-frame length against the bytes left, that each
-// Draco buffer decodes to a point cloud of exactly V points with a 3-component
-// position attribute and uses all of its bytes, and that every coordinate is
-// finite. Errors are kCorruptStream naming the chunk and the frame.
+// before allocating, every per-frame length against the bytes left, the start
+// of each Draco buffer (draco_shared.h: our layout, V points) before libdraco
+// runs on it, that it decodes to a point cloud of exactly V points with a
+// 3-component position attribute and uses all of its bytes, and that every
+// coordinate is finite. Errors are kCorruptStream naming the chunk and the
+// frame.
 StatusOr<Animation> DecodeDraco(const BaselineChunks& chunks, const DracoOptions& options);
 
 // Decodes one frame's Draco buffer into frame `frame` of `out` (V = its

@@ -15,14 +15,6 @@ Status ReadStep(ByteReader& reader, const char* what, double* step) {
   return Status::Ok();
 }
 
-// Refuses `values` coded values in an arithmetic stream of `bytes` bytes when
-// no valid stream that short can hold them (kKgPcaValuesPerByte).
-Status CheckPlausible(const std::string& where, int64_t values, size_t bytes, const char* what) {
-  if (values <= static_cast<int64_t>(bytes) * kKgPcaValuesPerByte + 64) return Status::Ok();
-  return CorruptStreamError(where + ": " + std::to_string(values) + " " + what + " cannot fit in " +
-                            std::to_string(bytes) + " bytes");
-}
-
 // A u32 length and that many bytes; `last`: they must end the payload.
 Status GetStream(ByteReader& reader, bool last, std::span<const uint8_t>* out) {
   uint32_t size = 0;
@@ -40,7 +32,6 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
   ASSIGN_OR_RETURN(TriangleMatrix triangles, DecodeBaselineConnectivity(chunks, "kg-pca"));
   const int f_count = chunks.num_frames, v_count = chunks.num_vertices;
   const int n = f_count - 1, d = 3 * v_count;
-  ASSIGN_OR_RETURN(const CsrAdjacency adjacency, BuildVertexAdjacency(triangles, v_count));
 
   // Frame 0.
   ByteReader reader(chunks.frame0, chunks.where_frame0);
@@ -52,9 +43,10 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
   RETURN_IF_ERROR(ReadStep(reader, "frame-0 step", &step_q));
   std::span<const uint8_t> body;
   RETURN_IF_ERROR(GetStream(reader, true, &body));
-  RETURN_IF_ERROR(CheckPlausible(chunks.where_frame0, d, body.size(), "frame-0 values"));
-  // The values come from the stream size check above, so this allocation is
-  // bounded by the bytes actually received.
+  RETURN_IF_ERROR(CheckCodedCount(d, body.size(), chunks.where_frame0, "frame-0 values"));
+  // The values come from the stream size check above, so these allocations
+  // are bounded by the bytes actually received.
+  ASSIGN_OR_RETURN(const CsrAdjacency adjacency, BuildVertexAdjacency(triangles, v_count));
   std::vector<int64_t> k0(d);
   {
     ArithmeticDecoder dec(body, chunks.where_frame0);
@@ -83,9 +75,9 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
     if (mean_mode > 1) return res.Error("unknown mean mode " + std::to_string(mean_mode));
     RETURN_IF_ERROR(GetStream(res, false, &mean_bytes));
     RETURN_IF_ERROR(GetStream(res, true, &comp_bytes));
-    RETURN_IF_ERROR(CheckPlausible(chunks.where_residual, d, mean_bytes.size(), "mean values"));
-    RETURN_IF_ERROR(
-        CheckPlausible(chunks.where_residual, int64_t{r} * (d + n + order + 1), comp_bytes.size(), "component values"));
+    RETURN_IF_ERROR(CheckCodedCount(d, mean_bytes.size(), chunks.where_residual, "mean values"));
+    RETURN_IF_ERROR(CheckCodedCount(int64_t{r} * (d + n + order + 1), comp_bytes.size(), chunks.where_residual,
+                                    "component values"));
   }
 
   Animation out(f_count, v_count);
@@ -109,7 +101,8 @@ StatusOr<Animation> DecodeKgPca(const BaselineChunks& chunks, const KgPcaOptions
     std::vector<double> basis(static_cast<size_t>(r) * d), coefs(static_cast<size_t>(r) * n);
     ArithmeticDecoder dec(comp_bytes, chunks.where_residual + " (components)");
     KgPcaContexts ctx;
-    std::vector<int64_t> levels(std::max(d, n));
+    // Only components need it (r = 0 codes no coefficient series at all).
+    std::vector<int64_t> levels(r > 0 ? std::max(d, n) : 0);
     std::vector<int32_t> lpc(order);
     int64_t g = 0;
     for (uint32_t i = 0; i < r; ++i) {

@@ -11,7 +11,7 @@ namespace famc {
 // is in the bytes (`options` is only validated). Checks the header counts
 // before allocating, the steps (finite, > 0), r <= min(F−1, 3V), the LPC
 // order, the mean mode, every value count against its stream's size
-// (kKgPcaValuesPerByte), step indices, LPC integers, Rice splits and level
+// (MaxBinsInStream, arithmetic_decoder.h), step indices, LPC integers, Rice splits and level
 // magnitudes, that each arithmetic stream ends where its chunk says, and
 // that every decoded position is finite. Errors are kCorruptStream naming
 // the chunk.

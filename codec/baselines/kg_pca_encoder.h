@@ -21,7 +21,7 @@ struct KgPcaStats {
 // kg_pca_shared.h. `stats` (optional) receives the decisions. The
 // reconstruction is exactly the decoder's output. The stream does not depend
 // on the OpenMP thread count. Fails (kInvalidArgument) on invalid options,
-// V·F > kMaxBaselineSamples, non-finite positions, or a q so fine that a
+// V·F > kMaxStreamVertexFrames, non-finite positions, or a q so fine that a
 // level would exceed kKgPcaMaxLevel. Precondition: animation.Validate() is OK.
 StatusOr<BaselineEncoded> EncodeKgPca(const Animation& animation, const KgPcaOptions& options, KgPcaStats* stats);
 inline StatusOr<BaselineEncoded> EncodeKgPca(const Animation& animation, const KgPcaOptions& options) {

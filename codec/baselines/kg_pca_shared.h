@@ -117,11 +117,6 @@ inline constexpr uint32_t kKgPcaMaxRice = 24;
 // its length; residual: f64, u32, u8, u8 and the mean stream's length).
 inline constexpr size_t kKgPcaFrame0HeaderBytes = 36;
 inline constexpr size_t kKgPcaResidualHeaderBytes = 18;
-// A valid arithmetic stream spends >= 0.0031 bit per value (saturated
-// context, arithmetic_shared.h), so n values need >= n / 2581 bytes: the
-// decoder refuses a count above bytes · kKgPcaValuesPerByte + 64 before
-// allocating for it.
-inline constexpr int64_t kKgPcaValuesPerByte = 4096;
 
 struct KgPcaOptions {
   int q = 10;     // error budget of a q-bit grid over frame 0's diagonal [bits], [1, 24]

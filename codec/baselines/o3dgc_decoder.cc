@@ -6,14 +6,6 @@
 namespace famc {
 namespace {
 
-// kCorruptStream unless `bytes` can hold `values` coded values
-// (kO3dgcMaxValuesPerByte): the check that comes before any allocation.
-Status CheckValueCount(size_t bytes, int64_t values, const std::string& where) {
-  if (values <= (static_cast<int64_t>(bytes) + 8) * kO3dgcMaxValuesPerByte) return Status::Ok();
-  return CorruptStreamError(where + ": " + std::to_string(bytes) + " bytes cannot hold the " + std::to_string(values) +
-                            " values the header declares");
-}
-
 Status IndexError(const std::string& where, int64_t frame, size_t i, int64_t k, const QuantGrid& g) {
   return CorruptStreamError(where + ": frame " + std::to_string(frame) + ", vertex " + std::to_string(i / 3) +
                             ": grid index " + std::to_string(k) + " outside [0, " + std::to_string(g.MaxIndex()) + "]");
@@ -32,11 +24,15 @@ StatusOr<Animation> DecodeO3dgc(const BaselineChunks& chunks, const O3dgcOptions
   ASSIGN_OR_RETURN(const QuantGrid grid, ReadGridBox(&reader, options.q));
   std::span<const uint8_t> stream0;
   RETURN_IF_ERROR(reader.GetSpan(reader.remaining(), &stream0));
-  RETURN_IF_ERROR(CheckValueCount(stream0.size(), static_cast<int64_t>(per_frame), chunks.where_frame0));
+  // Every value costs at least its significance bin: the counts the header
+  // declares are checked against the streams before anything is allocated.
+  RETURN_IF_ERROR(CheckCodedCount(static_cast<int64_t>(per_frame), stream0.size(), chunks.where_frame0,
+                                  "values (" + std::to_string(v_count) + " vertices x 3)"));
   const int n = f_count - 1;
   if (n > 0)
     RETURN_IF_ERROR(
-        CheckValueCount(chunks.residual.size(), static_cast<int64_t>(per_frame) * n, chunks.where_residual));
+        CheckCodedCount(static_cast<int64_t>(per_frame) * n, chunks.residual.size(), chunks.where_residual,
+                        "values (" + std::to_string(n) + " frames x " + std::to_string(v_count) + " vertices x 3)"));
 
   Animation out(f_count, v_count);
   double* dst = out.mutable_positions().data();

@@ -14,7 +14,7 @@ namespace famc {
 // payloads of o3dgc_shared.h. The reconstruction is the grid value of every
 // coordinate (the lifting is lossless: error per coordinate <=
 // QuantGrid::Step(c) / 2).
-// Fails (kInvalidArgument) on invalid options, V·F > kMaxBaselineSamples, a
+// Fails (kInvalidArgument) on invalid options, V·F > kMaxStreamVertexFrames, a
 // box whose extent is not finite, or (never seen on real data) a lifting
 // value beyond kO3dgcMaxCoefficient. Precondition: animation.Validate() is OK.
 StatusOr<BaselineEncoded> EncodeO3dgc(const Animation& animation, const O3dgcOptions& options);

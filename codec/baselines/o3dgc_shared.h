@@ -82,12 +82,6 @@ inline constexpr int kO3dgcMaxEscape = static_cast<int>(kMaxUegCutoff);
 // reports as corrupt) anything beyond, so int32 coding and int64 lifting can
 // never overflow whatever the input.
 inline constexpr int64_t kO3dgcMaxCoefficient = int64_t{1} << 30;
-// Most values an arithmetic stream of B bytes can hold is below
-// (B + 8)·kO3dgcMaxValuesPerByte: every value costs at least its
-// significance bin, and a saturated context (P(MPS) = 32697/32768,
-// arithmetic_shared.h) costs 0.003134 bit, i.e. at most 2553 values a byte.
-// The decoder refuses a header that declares more before allocating.
-inline constexpr int64_t kO3dgcMaxValuesPerByte = 2600;
 // Subbands a trajectory can have: the low band (0) and one high band per
 // level (1 = finest).
 inline constexpr int kO3dgcMaxBands = kO3dgcMaxLevels + 1;

@@ -8,21 +8,9 @@
 namespace famc {
 namespace {
 
-// Adds decoded differences to the grid indices `base` (`values.size()` of
-// them, 3 per vertex, rows of V vertices starting at frame `first_frame`);
-// every sum must stay on the grid.
-Status Accumulate(std::span<const int64_t> base, std::span<const uint32_t> values, const QuantGrid& grid,
-                  int first_frame, int v_count, const std::string& where, int64_t* out) {
-  for (size_t i = 0; i < values.size(); ++i) {
-    out[i] = base[i] + UnZigZag(values[i]);
-    if (out[i] < 0 || out[i] > grid.MaxIndex()) {
-      const size_t vertex = i / 3;
-      return CorruptStreamError(where + ": frame " + std::to_string(first_frame + vertex / v_count) + ", vertex " +
-                                std::to_string(vertex % v_count) + ": grid index " + std::to_string(out[i]) +
-                                " outside [0, " + std::to_string(grid.MaxIndex()) + "]");
-    }
-  }
-  return Status::Ok();
+Status IndexError(const std::string& where, const std::string& frame, size_t i, int64_t k, const QuantGrid& grid) {
+  return CorruptStreamError(where + frame + "vertex " + std::to_string(i / 3) + ": grid index " + std::to_string(k) +
+                            " outside [0, " + std::to_string(grid.MaxIndex()) + "]");
 }
 
 }  // namespace
@@ -48,20 +36,28 @@ StatusOr<Animation> DecodeQuantZstd(const BaselineChunks& chunks, const QuantZst
   if (f_count > 1) {
     ASSIGN_OR_RETURN(values, DecodePlaneBlock(chunks.residual, f_count - 1, v_count, limit, chunks.where_residual));
   }
-  std::vector<int64_t> k(per_frame * f_count);
+  // One frame of grid indices at a time, dequantized straight into the
+  // output: the decoder holds the differences and the positions, nothing
+  // else of the sequence's size.
+  std::vector<int64_t> k(per_frame);
   // Frame 0 is differenced along the vertex order: add vertex by vertex.
   for (size_t i = 0; i < per_frame; ++i) {
     k[i] = (i >= 3 ? k[i - 3] : 0) + UnZigZag(values0[i]);
-    if (k[i] < 0 || k[i] > grid.MaxIndex())
-      return CorruptStreamError(chunks.where_frame0 + ": vertex " + std::to_string(i / 3) + ": grid index " +
-                                std::to_string(k[i]) + " outside [0, " + std::to_string(grid.MaxIndex()) + "]");
+    if (k[i] < 0 || k[i] > grid.MaxIndex()) return IndexError(chunks.where_frame0, ": ", i, k[i], grid);
   }
-  RETURN_IF_ERROR(Accumulate(std::span(k).first(values.size()), values, grid, 1, v_count, chunks.where_residual,
-                             k.data() + per_frame));
-
   Animation out(f_count, v_count);
   double* dst = out.mutable_positions().data();
-  for (size_t i = 0; i < k.size(); ++i) dst[i] = grid.Dequantize(static_cast<int>(i % 3), k[i]);
+  for (size_t i = 0; i < per_frame; ++i) dst[i] = grid.Dequantize(static_cast<int>(i % 3), k[i]);
+  for (int t = 1; t < f_count; ++t) {
+    const uint32_t* d = values.data() + (static_cast<size_t>(t) - 1) * per_frame;
+    double* row = dst + static_cast<size_t>(t) * per_frame;
+    for (size_t i = 0; i < per_frame; ++i) {
+      k[i] += UnZigZag(d[i]);
+      if (k[i] < 0 || k[i] > grid.MaxIndex())
+        return IndexError(chunks.where_residual, ": frame " + std::to_string(t) + ", ", i, k[i], grid);
+      row[i] = grid.Dequantize(static_cast<int>(i % 3), k[i]);
+    }
+  }
   out.set_triangles(std::move(triangles));
   out.mutable_metadata().fps = chunks.fps;
   return out;

@@ -12,7 +12,7 @@ namespace famc {
 // sequence's bounding box and writes the three payloads of
 // quant_zstd_shared.h. The reconstruction is the grid value of every
 // coordinate (error per coordinate <= QuantGrid::Step(c) / 2).
-// Fails (kInvalidArgument) on invalid options, V·F > kMaxBaselineSamples or a
+// Fails (kInvalidArgument) on invalid options, V·F > kMaxStreamVertexFrames or a
 // box whose extent is not finite. Precondition: animation.Validate() is OK.
 StatusOr<BaselineEncoded> EncodeQuantZstd(const Animation& animation, const QuantZstdOptions& options);
 

@@ -13,6 +13,12 @@ ArithmeticDecoder::ArithmeticDecoder(std::span<const uint8_t> data, std::string 
   impossible_ = code_ >= range_;
 }
 
+Status CheckCodedCount(int64_t count, size_t bytes, const std::string& where, const std::string& what) {
+  if (count <= MaxBinsInStream(bytes)) return Status::Ok();
+  return CorruptStreamError(where + ": " + std::to_string(count) + " " + what +
+                            " cannot fit in an arithmetic stream of " + std::to_string(bytes) + " bytes");
+}
+
 void ArithmeticDecoder::ReportCorrupt(const char* what) {
   if (corrupt_what_ == nullptr) corrupt_what_ = what;
 }

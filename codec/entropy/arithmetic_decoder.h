@@ -27,6 +27,22 @@
 
 namespace famc {
 
+// The most context-coded bins an arithmetic stream of `bytes` bytes can
+// hold: a bin narrows the range at least to P(MPS) = 32697/32768 of itself
+// (the model's saturation, arithmetic_shared.h), i.e. costs at least 0.00313
+// bit, so a stream holds at most 2559 bins per byte (bypass bins cost a whole
+// bit), plus what its 4-byte window and the 3 or 4 bytes past its end that
+// the decoder may read hold. Sizes from a stream are claims (STYLE.md lesson
+// 19): a decoder whose values take at least one bin each compares their
+// count with this before it allocates anything for them.
+inline constexpr int64_t kMaxBinsPerByte = 2600;
+inline int64_t MaxBinsInStream(size_t bytes) { return (static_cast<int64_t>(bytes) + 8) * kMaxBinsPerByte; }
+
+// OK when `count` values of at least one bin each can come from an arithmetic
+// stream of `bytes` bytes; else kCorruptStream "<where>: <count> <what>
+// cannot fit in an arithmetic stream of <bytes> bytes".
+Status CheckCodedCount(int64_t count, size_t bytes, const std::string& where, const std::string& what);
+
 class ArithmeticDecoder {
  public:
   // `name` (chunk or file) starts every error message. `data` is borrowed

@@ -50,6 +50,9 @@ StatusOr<TriangleMatrix> DecodeConnectivity(std::span<const uint8_t> bytes, int 
                    " per vertex");
   std::span<const uint8_t> coded;
   RETURN_IF_ERROR(r.GetSpan(r.remaining(), &coded));
+  // Each index takes at least its significance bin.
+  RETURN_IF_ERROR(CheckCodedCount(3 * expected_triangles, coded.size(), name,
+                                  "vertex indices (" + std::to_string(count) + " triangles)"));
   TriangleMatrix tris(static_cast<Eigen::Index>(count), 3);
   std::array<ValueContexts, 3> ctx{};
   const UegConfig cfg = DeltaConfig();

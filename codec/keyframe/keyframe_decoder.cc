@@ -31,6 +31,10 @@ StatusOr<FramePositions> DecodeKeyframe(std::span<const uint8_t> bytes, int num_
   }
   std::span<const uint8_t> coded;
   RETURN_IF_ERROR(r.GetSpan(r.remaining(), &coded));
+  // Each coordinate takes at least its significance bin: checked before
+  // anything of V's size is built.
+  RETURN_IF_ERROR(CheckCodedCount(3 * int64_t{num_vertices}, coded.size(), name,
+                                  "coordinates (" + std::to_string(num_vertices) + " vertices)"));
 
   const std::vector<PredictionStep> plan = PlanKeyframeTraversal(triangles, num_vertices);
   const int64_t limit = int64_t{1} << bits;

@@ -96,12 +96,6 @@ StatusOr<SignalBlock> DecodeLdResidual(std::span<const uint8_t> bytes, int rows,
   ByteReader r(bytes, name);
   LdHeader h;
   RETURN_IF_ERROR(ReadHeader(r, name, &h));
-  // No side information: the layers come from the connectivity, and the
-  // stored count catches a decoder given another mesh.
-  ASSIGN_OR_RETURN(const LdLayers layers, BuildLdLayers(triangles, cols / 3, h.params.layers));
-  if (layers.num_layers != h.num_layers)
-    return CorruptStreamError(name + ": byte 3: the stream has " + std::to_string(h.num_layers) +
-                              " layers but the connectivity gives " + std::to_string(layers.num_layers));
   const int num_streams = ld_internal::kTemporalClasses * h.num_layers;
   std::vector<uint64_t> length(static_cast<size_t>(num_streams));
   uint64_t total = 0;
@@ -116,6 +110,23 @@ StatusOr<SignalBlock> DecodeLdResidual(std::span<const uint8_t> bytes, int rows,
     return CorruptStreamError(name + ": byte " + std::to_string(r.position()) + ": streams declare " +
                               std::to_string(total) + " bytes but " + std::to_string(r.remaining()) +
                               (total < r.remaining() ? " follow (trailing bytes)" : " are left (truncated)"));
+  // Every level of the block is coded once, in one of the streams, with at
+  // least its significance bin: checked before anything of the block's size
+  // (layers, frame plan, levels) is built.
+  int64_t max_levels = 0;
+  for (const uint64_t n : length) max_levels += MaxBinsInStream(static_cast<size_t>(n));
+  if (int64_t{rows} * cols > max_levels)
+    return CorruptStreamError(name + ": " + std::to_string(int64_t{rows} * cols) + " levels (" + std::to_string(rows) +
+                              " x " + std::to_string(cols) + ") cannot fit in the " + std::to_string(total) +
+                              " bytes of the arithmetic streams");
+  // No side information: the layers come from the connectivity, and the
+  // stored count catches a decoder given another mesh.
+  StatusOr<LdLayers> built = BuildLdLayers(triangles, cols / 3, h.params.layers);
+  if (!built.ok()) return CorruptStreamError(name + ": " + built.status().message());
+  const LdLayers layers = std::move(built).value();
+  if (layers.num_layers != h.num_layers)
+    return CorruptStreamError(name + ": byte 3: the stream has " + std::to_string(h.num_layers) +
+                              " layers but the connectivity gives " + std::to_string(layers.num_layers));
 
   const int decoded_layers = options.max_layers < 0 ? h.num_layers : std::min(options.max_layers, h.num_layers);
   const std::vector<PlannedFrame> all = ld_internal::PlanFrames(rows, h.params.p_distance);

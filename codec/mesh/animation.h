@@ -29,6 +29,13 @@ using PositionMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 // T x 3, 0-based vertex indices.
 using TriangleMatrix = Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
+// The most vertex positions (V·F) any coder encodes or decodes: the ceiling
+// of every stream format (3·V·F position indices stay far inside the int
+// ranges coders use). Decoders refuse a header above it before they allocate;
+// the pipeline's decoding limit (codec/pipeline/coder.h DecodeLimits,
+// docs/hostile_input.md) is lower by default and may be raised up to it.
+inline constexpr int64_t kMaxStreamVertexFrames = int64_t{1} << 28;
+
 // Optional facts about where an animation came from.
 struct AnimationMetadata {
   std::string source;      // file or folder it was read from ("" if made in code)

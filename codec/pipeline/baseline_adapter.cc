@@ -22,6 +22,7 @@ StatusOr<BaselineChunks> BaselineInput(const ParsedStream& stream) {
   ASSIGN_OR_RETURN(const ParsedChunk* res, FindChunk(stream, ChunkType::kResidual, h.num_frames > 1));
   if (h.num_frames == 1 && res) return CorruptStreamError(stream.Where(*res) + ": unexpected for a 1-frame stream");
   BaselineChunks c;
+  c.name = stream.name;
   c.num_vertices = h.num_vertices;
   c.num_frames = h.num_frames;
   c.num_triangles = h.num_triangles;

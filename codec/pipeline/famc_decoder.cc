@@ -35,9 +35,9 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder
     return InternalError(stream.name + ": partial decode of a stream whose residual coder has none");
   const StreamHeader& h = stream.header;
   const int f_count = h.num_frames, v_count = h.num_vertices;
-  if (f_count < 1 || v_count < 1 || static_cast<int64_t>(f_count) * v_count > kMaxFamcSamples)
+  if (f_count < 1 || v_count < 1 || static_cast<int64_t>(f_count) * v_count > kMaxStreamVertexFrames)
     return CorruptStreamError(stream.name + ": header: V x F = " + std::to_string(v_count) + " x " +
-                              std::to_string(f_count) + " outside [1, " + std::to_string(kMaxFamcSamples) + "]");
+                              std::to_string(f_count) + " outside [1, " + std::to_string(kMaxStreamVertexFrames) + "]");
   ASSIGN_OR_RETURN(const ParsedChunk* conn, FindChunk(stream, ChunkType::kConnectivity, true));
   ASSIGN_OR_RETURN(const ParsedChunk* frame0, FindChunk(stream, ChunkType::kFrame0, true));
   ASSIGN_OR_RETURN(const ParsedChunk* res, FindChunk(stream, ChunkType::kResidual, f_count > 1));
@@ -49,34 +49,14 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder
   auto vertex_adjacency = BuildVertexAdjacency(triangles, v_count);
   RETURN_IF_ERROR(AsCorrupt(vertex_adjacency.status(), stream.Where(*conn)));
 
-  // Without a motion model the prediction of every frame is frame 0 itself
-  // (famc_shared.h), and there is no global motion.
-  PositionMatrix prediction;
-  BarycenterTrajectory g = BarycenterTrajectory::Zero(f_count, 3);
+  // The residual first: its decoder checks its payload against the block it
+  // declares before it allocates, while the static prediction and the zero
+  // barycenters (no motion model) are F-sized whatever the bytes.
   Partition partition;
   if (motion_model) {
-    ASSIGN_OR_RETURN(const ParsedChunk* global, FindChunk(stream, ChunkType::kGlobalMotion, true));
     ASSIGN_OR_RETURN(const ParsedChunk* part, FindChunk(stream, ChunkType::kPartition, true));
-    ASSIGN_OR_RETURN(const ParsedChunk* affine, FindChunk(stream, ChunkType::kAffine, true));
-    ASSIGN_OR_RETURN(const ParsedChunk* wchunk, FindChunk(stream, ChunkType::kWeights, true));
-    ASSIGN_OR_RETURN(g, DecodeGlobalMotion(global->payload, f_count, stream.Where(*global)));
-    const VertexPositions reference = FamcReferenceFrame(f0, g);
     ASSIGN_OR_RETURN(partition, DecodePartition(part->payload, v_count, stream.Where(*part)));
-    auto control = ComputeControlFrames(reference, partition);
-    RETURN_IF_ERROR(AsCorrupt(control.status(), stream.Where(*part)));
-    ASSIGN_OR_RETURN(const AffineMotion motion,
-                     DecodeAffineMotion(affine->payload, *control, f_count, stream.Where(*affine)));
-    auto cluster_adjacency = BuildClusterAdjacency(partition, *vertex_adjacency);
-    RETURN_IF_ERROR(AsCorrupt(cluster_adjacency.status(), stream.Where(*part)));
-    ASSIGN_OR_RETURN(const SkinningWeights weights,
-                     DecodeWeights(wchunk->payload, partition, *cluster_adjacency, stream.Where(*wchunk)));
-    auto predicted = PredictPositions(reference, motion, weights);
-    RETURN_IF_ERROR(AsCorrupt(predicted.status(), stream.Where(*wchunk)));
-    prediction = std::move(predicted).value();
-  } else {
-    prediction = StaticPrediction(f0, f_count);
   }
-
   SignalBlock residual;
   if (f_count > 1) {
     const int rows = f_count - 1, cols = 3 * v_count;
@@ -94,6 +74,34 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder
                            std::to_string(cols));
     ASSIGN_OR_RETURN(residual, std::move(decoded));
   }
+
+  // Without a motion model the prediction of every frame is frame 0 itself
+  // (famc_shared.h), and there is no global motion.
+  PositionMatrix prediction;
+  BarycenterTrajectory g;
+  if (motion_model) {
+    ASSIGN_OR_RETURN(const ParsedChunk* global, FindChunk(stream, ChunkType::kGlobalMotion, true));
+    ASSIGN_OR_RETURN(const ParsedChunk* part, FindChunk(stream, ChunkType::kPartition, true));
+    ASSIGN_OR_RETURN(const ParsedChunk* affine, FindChunk(stream, ChunkType::kAffine, true));
+    ASSIGN_OR_RETURN(const ParsedChunk* wchunk, FindChunk(stream, ChunkType::kWeights, true));
+    ASSIGN_OR_RETURN(g, DecodeGlobalMotion(global->payload, f_count, stream.Where(*global)));
+    const VertexPositions reference = FamcReferenceFrame(f0, g);
+    auto control = ComputeControlFrames(reference, partition);
+    RETURN_IF_ERROR(AsCorrupt(control.status(), stream.Where(*part)));
+    ASSIGN_OR_RETURN(const AffineMotion motion,
+                     DecodeAffineMotion(affine->payload, *control, f_count, stream.Where(*affine)));
+    auto cluster_adjacency = BuildClusterAdjacency(partition, *vertex_adjacency);
+    RETURN_IF_ERROR(AsCorrupt(cluster_adjacency.status(), stream.Where(*part)));
+    ASSIGN_OR_RETURN(const SkinningWeights weights,
+                     DecodeWeights(wchunk->payload, partition, *cluster_adjacency, stream.Where(*wchunk)));
+    auto predicted = PredictPositions(reference, motion, weights);
+    RETURN_IF_ERROR(AsCorrupt(predicted.status(), stream.Where(*wchunk)));
+    prediction = std::move(predicted).value();
+  } else {
+    g = BarycenterTrajectory::Zero(f_count, 3);
+    prediction = StaticPrediction(f0, f_count);
+  }
+
   Animation out = AssembleFamcReconstruction(f0, prediction, residual, g);
   if (!out.positions().allFinite()) return CorruptStreamError(stream.name + ": decoded positions are not finite");
   out.set_triangles(std::move(triangles));

@@ -12,7 +12,7 @@ namespace famc {
 // Rebuilds the animation from the chunks alone, with `residual` decoding
 // the residual chunk (built from the header's parameters, which say only
 // whether there is a motion model). Checks the chunk set, V·F <=
-// kMaxFamcSamples before allocating, and every payload; errors are
+// kMaxStreamVertexFrames before allocating, and every payload; errors are
 // kCorruptStream naming the stream and the chunk. `partial`: only for a
 // residual decoder that DecodesPartially().
 StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder& residual,

@@ -267,9 +267,9 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   RETURN_IF_ERROR(options.Validate());
   const int f_count = animation.num_frames();
   const int v_count = animation.num_vertices();
-  if (static_cast<int64_t>(f_count) * v_count > kMaxFamcSamples)
+  if (static_cast<int64_t>(f_count) * v_count > kMaxStreamVertexFrames)
     return InvalidArgumentError("famc encoder: V x F = " + std::to_string(int64_t{f_count} * v_count) +
-                                " above the stream limit " + std::to_string(kMaxFamcSamples));
+                                " above the stream limit " + std::to_string(kMaxStreamVertexFrames));
   ResidualContext ctx;
   ctx.num_vertices = v_count;
   ctx.num_frames = f_count;

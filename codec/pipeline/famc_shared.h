@@ -56,10 +56,6 @@ struct FamcMotionOptions {
 // in every FAMC coder's descriptor).
 std::vector<ParamField<FamcMotionOptions>> FamcMotionParams();
 
-// Largest V·F a FAMC stream may declare: a hostile header cannot make the
-// decoder allocate more than this many vertex positions (Chicken: 1.2e6).
-inline constexpr int64_t kMaxFamcSamples = int64_t{1} << 28;
-
 // Frame t of the output as both sides compute it (see the header comment):
 // out row t = (prediction row t + residual row t-1) + barycenter t, t >= 1;
 // row 0 = frame0. prediction: F x 3V; residual: (F-1) x 3V (ignored if F = 1);

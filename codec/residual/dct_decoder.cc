@@ -27,8 +27,9 @@ StatusOr<SignalBlock> DecodeDctResidual(std::span<const uint8_t> bytes, int rows
     if (!q.ok()) return CorruptStreamError(name + ": component " + std::to_string(j) + ": " + q.status().message());
     quant.push_back(*q);
   }
-  IntSignalBlock q(rows, cols);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(rows), name, &q, spatial));
+  RETURN_IF_ERROR(CheckCoefficientCount(bytes, rows, cols, name));
+  IntSignalBlock q;
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(rows), cols, name, &q, spatial));
   SignalBlock out(rows, cols);
   for (int j = 0; j < 3; ++j) {
     const FamcDctQuantizer& qu = quant[static_cast<size_t>(j)];

@@ -28,8 +28,9 @@ StatusOr<SignalBlock> DecodeLiftResidual(std::span<const uint8_t> bytes, int row
     if (!q.ok()) return CorruptStreamError(name + ": component " + std::to_string(j) + ": " + q.status().message());
     quant.push_back(*q);
   }
-  IntSignalBlock q(rows, cols);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), LiftingBands(rows), name, &q, spatial));
+  RETURN_IF_ERROR(CheckCoefficientCount(bytes, rows, cols, name));
+  IntSignalBlock q;
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), LiftingBands(rows), cols, name, &q, spatial));
   {
     Status s = InverseLiftingInt(q);
     if (!s.ok()) return CorruptStreamError(name + ": " + s.message());

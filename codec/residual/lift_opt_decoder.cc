@@ -81,10 +81,17 @@ StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int 
     steps.push_back(step);
     if (step > 0) band_coded[static_cast<size_t>(s / 3)] = true;
   }
+  // The coded rows' levels must fit in the payload before anything of their
+  // number is built (skipped bands cost nothing: their rows are not counted).
+  const std::vector<LiftingSubband> subbands = LiftingSubbands(rows);
+  int64_t coded_rows = 0;
+  for (size_t b = 0; b < subbands.size(); ++b)
+    if (band_coded[b]) coded_rows += subbands[b].length;
+  RETURN_IF_ERROR(CheckCoefficientCount(bytes.subspan(r.position()), coded_rows, cols, name));
   const LiftOptCodedRows coded = LiftingCodedBands(rows, band_coded);
-  IntSignalBlock levels(static_cast<Eigen::Index>(coded.rows.size()), cols);
+  IntSignalBlock levels;
   if (spatial && 3 * spatial->size() != cols) return InternalError(name + ": lift-opt residual: adjacency size");
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, name, &levels, spatial));
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, cols, name, &levels, spatial));
   return ReconstructLiftOpt(levels, coded, steps, rows, cols, name);
 }
 

@@ -52,6 +52,8 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
   const UegConfig side = PcaSideConfig();
   int64_t prev_eigen = kPcaInitialEigenStep, prev_coef = kPcaInitialCoefStep;
   std::vector<PcaClusterCode> codes(static_cast<size_t>(num_clusters));
+  // Levels the components declared so far hold, each at least one bin.
+  int64_t levels = 0;
   for (int k = 0; k < num_clusters && !dec.overrun(); ++k) {
     const size_t dim = columns[static_cast<size_t>(k)].size();
     const uint32_t count = DecodeUeg(dec, ctx.count, side);
@@ -60,6 +62,10 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
     if (count > max_count)
       return CorruptStreamError(name + Where(dec, k, -1) + ": " + std::to_string(count) +
                                 " components, more than min(3V_k, N) = " + std::to_string(max_count));
+    levels += int64_t{count} * static_cast<int64_t>(dim + static_cast<size_t>(rows));
+    RETURN_IF_ERROR(CheckCodedCount(levels, bytes.size() - kPcaHeaderBytes, name + Where(dec, k, -1),
+                                    "levels (" + std::to_string(count) + " components of " + std::to_string(dim) +
+                                        " + " + std::to_string(rows) + ", with the clusters before)"));
     PcaClusterCode& code = codes[static_cast<size_t>(k)];
     code.components.resize(count);
     for (int i = 0; i < static_cast<int>(count) && !dec.overrun(); ++i) {

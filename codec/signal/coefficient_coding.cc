@@ -407,8 +407,14 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   return best;
 }
 
-Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands, const std::string& name,
-                          IntSignalBlock* out, const CsrAdjacency* spatial) {
+Status CheckCoefficientCount(std::span<const uint8_t> bytes, int64_t rows, int64_t cols, const std::string& name) {
+  // rows, cols < 2^31: the product fits in 64 bits.
+  return CheckCodedCount(rows * cols, bytes.size(), name,
+                         "coefficients (" + std::to_string(rows) + " x " + std::to_string(cols) + ")");
+}
+
+Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands, Eigen::Index cols,
+                          const std::string& name, IntSignalBlock* out, const CsrAdjacency* spatial) {
   const int classes = bands.num_bands * 3 * kNeighbourhoods;
   const size_t weight_bytes = spatial ? static_cast<size_t>(bands.num_bands) * 3 : 0;
   if (bytes.size() < weight_bytes + static_cast<size_t>(classes) + 4)
@@ -429,8 +435,9 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
     return CorruptStreamError(name + ": coefficient payload announces " + std::to_string(coded_size) +
                               " coded bytes, " + std::to_string(reader.remaining()) + " follow (truncated or padded)");
   RETURN_IF_ERROR(reader.GetSpan(reader.remaining(), &coded));
-  if (static_cast<size_t>(out->rows()) != bands.band_of_row.size())
-    return InternalError(name + ": coefficient block has the wrong number of rows");
+  const Eigen::Index rows = static_cast<Eigen::Index>(bands.band_of_row.size());
+  if (cols < 0) return InternalError(name + ": coefficient block with a negative column count");
+  RETURN_IF_ERROR(CheckCoefficientCount(coded, rows, cols, name));
   std::vector<UegConfig> configs;
   for (int i = 0; i < classes; ++i) {
     const uint8_t split = splits[static_cast<size_t>(i)];
@@ -439,8 +446,8 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
                                 std::to_string(split) + " above " + std::to_string(kMaxCoefficientOrder));
     configs.push_back(RiceLevelConfig(split));
   }
-  if (spatial && 3 * spatial->size() != out->cols())
-    return InternalError(name + ": adjacency does not match the block");
+  if (spatial && 3 * spatial->size() != cols) return InternalError(name + ": adjacency does not match the block");
+  out->resize(rows, cols);
   const CsrAdjacency earlier_list = spatial ? EarlierNeighbours(*spatial) : CsrAdjacency{};
   const CsrAdjacency* earlier = spatial ? &earlier_list : nullptr;
   std::vector<ValueContexts> ctx(static_cast<size_t>(classes));

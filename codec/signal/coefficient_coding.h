@@ -102,12 +102,21 @@ int RiceSplitForMean(double mean, int max_split);
 std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial = nullptr, bool try_weights = true);
 
-// Decodes into `out`, which the caller has sized N x C (N =
-// bands.band_of_row.size()). kCorruptStream, prefixed with `name`, on a short
-// payload, a Rice split above kMaxCoefficientOrder or a bad arithmetic stream
-// (truncated, trailing bytes, impossible value).
+// Decodes an N x C block (N = bands.band_of_row.size(), C = `cols`) into
+// `out`, which it sizes only once the arithmetic stream is known to be long
+// enough for N·C levels (every level takes at least its significance bin:
+// MaxBinsInStream, arithmetic_decoder.h), so a hostile N or C never drives
+// an allocation. kCorruptStream, prefixed with `name`, on a short payload,
+// too many levels for it, a Rice split above kMaxCoefficientOrder or a bad
+// arithmetic stream (truncated, trailing bytes, impossible value).
 // `spatial` must be what the encoder was given (nullptr or the same adjacency).
-Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands, const std::string& name,
-                          IntSignalBlock* out, const CsrAdjacency* spatial = nullptr);
+Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands& bands, Eigen::Index cols,
+                          const std::string& name, IntSignalBlock* out, const CsrAdjacency* spatial = nullptr);
+
+// The same count check on a whole payload that ends with a coefficient
+// payload, for a decoder to make before it builds anything of the block's
+// size (the bands of N rows, say): kCorruptStream unless `bytes` can hold
+// rows x cols levels.
+Status CheckCoefficientCount(std::span<const uint8_t> bytes, int64_t rows, int64_t cols, const std::string& name);
 
 }  // namespace famc

@@ -119,8 +119,9 @@ StatusOr<BarycenterTrajectory> DecodeGlobalMotion(std::span<const uint8_t> bytes
     if (!q.ok()) return Corrupt(name, "axis " + std::to_string(j) + ": " + q.status().message());
     quant.push_back(*q);
   }
-  IntSignalBlock q(num_frames, 3);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), name, &q));
+  RETURN_IF_ERROR(CheckCoefficientCount(bytes, num_frames, 3, name));
+  IntSignalBlock q;
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), 3, name, &q));
   SignalBlock rec(num_frames, 3);
   for (int j = 0; j < 3; ++j)
     for (int t = 0; t < num_frames; ++t) {
@@ -158,6 +159,9 @@ StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vert
   RETURN_IF_ERROR(r.GetVarint(&k));
   if (k < 1 || k > static_cast<uint64_t>(num_vertices))
     return Corrupt(name, "cluster count " + std::to_string(k) + " outside [1, " + std::to_string(num_vertices) + "]");
+  // Every vertex after the first takes at least its "same cluster" bin.
+  RETURN_IF_ERROR(CheckCodedCount(int64_t{num_vertices} - 1, r.remaining(), name,
+                                  "cluster ids (" + std::to_string(num_vertices) + " vertices)"));
   Partition p;
   p.num_clusters = static_cast<int>(k);
   p.cluster_of_vertex.resize(static_cast<size_t>(num_vertices));
@@ -266,8 +270,9 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const 
   if (k_count * kDiffPoints % 8 != 0 && (flags.back() >> (k_count * kDiffPoints % 8)) != 0)
     return Corrupt(
         name, "byte " + std::to_string(r.position() - 1) + ": padding bits of the point-difference flags are not zero");
-  IntSignalBlock q(num_frames, 12 * k_count);
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), name, &q));
+  RETURN_IF_ERROR(CheckCoefficientCount(bytes, num_frames, 12 * int64_t{k_count}, name));
+  IntSignalBlock q;
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), 12 * k_count, name, &q));
   if (!ApplyPointDifferences(flags, -1, &q)) return Corrupt(name, "control-point level outside int32");
   SignalBlock rec(num_frames, 12 * k_count);
   for (int c = 0; c < k_count; ++c)
@@ -381,6 +386,9 @@ StatusOr<SkinningWeights> DecodeWeights(std::span<const uint8_t> bytes, const Pa
     if (!s.ok()) return CorruptStreamError(s.message());
   }
   const int v_count = partition.num_vertices();
+  // One "blended" bin per vertex, before the flags are allocated.
+  RETURN_IF_ERROR(
+      CheckCodedCount(v_count, r.remaining(), name, "blend flags (" + std::to_string(v_count) + " vertices)"));
   ArithmeticDecoder dec(bytes.subspan(r.position()), name);
   ContextModel flag_ctx[2];
   std::vector<uint8_t> blended(static_cast<size_t>(v_count));

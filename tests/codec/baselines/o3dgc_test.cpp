@@ -107,7 +107,7 @@ TEST_CASE("o3dgc: one frame, no triangles, a flat axis, a static sequence", "[ba
   for (int f = 0; f < 3; ++f)
     for (int v = 0; v < 6; ++v) CHECK(rt.decoded.vertex(f, v).z() == 2.5);
   // Nothing moves: the densest stream the coder can write (values per byte
-  // near kO3dgcMaxValuesPerByte) must pass the decoder's size check.
+  // near MaxBinsInStream's bound) must pass the decoder's size check.
   Animation still = famc::testing::MakeTestAnimation(400, 60);
   for (int f = 1; f < 400; ++f) still.mutable_positions().row(f) = still.positions().row(0);
   const auto st = EncodeDecode(still, *BaselineCoder("o3dgc"));
@@ -168,7 +168,7 @@ TEST_CASE("o3dgc: corrupt streams give errors", "[baselines]") {
     c.num_frames = 1 << 22;  // hostile: refused before any allocation of its size
     d = DecodeO3dgc(c, o);
     REQUIRE_FALSE(d.ok());
-    CHECK(d.status().message().find("cannot hold") != std::string::npos);
+    CHECK(d.status().message().find("cannot fit in an arithmetic stream") != std::string::npos);
   }
   SECTION("flipped bytes anywhere never crash; grid indices stay checked") {
     // From byte 48 of frame 0 on: a flipped box is the "infinite box" case above.

@@ -282,3 +282,36 @@ TEST_CASE("context_model: probabilities stay strictly inside (0, 1)", "[entropy]
   CHECK(set[2].p1() == kProbHalf);
   CHECK(set.subset(1, 2).size() == 2);
 }
+
+TEST_CASE("arithmetic_decoder: MaxBinsInStream bounds the bins of the most compressible streams", "[entropy]") {
+  // The encoder's cheapest stream: one context, always the same bin.
+  constexpr int64_t kBins = 8'000'000;
+  for (const bool bin : {false, true}) {
+    ArithmeticEncoder enc;
+    ContextModel ctx;
+    for (int64_t i = 0; i < kBins; ++i) enc.EncodeBin(ctx, bin);
+    const std::vector<uint8_t> bytes = enc.Finish();
+    INFO("bin " << bin << ": " << bytes.size() << " bytes");
+    CHECK(kBins <= MaxBinsInStream(bytes.size()));
+    // Tight: within 3 % of what the bound allows (2559 of its 2600 per byte).
+    CHECK(kBins > 0.97 * static_cast<double>(MaxBinsInStream(bytes.size())));
+    CHECK(CheckCodedCount(kBins, bytes.size(), "s", "bins").ok());
+    const Status too_many = CheckCodedCount(MaxBinsInStream(bytes.size()) + 1, bytes.size(), "s.famc: chunk", "bins");
+    CHECK(too_many.code() == StatusCode::kCorruptStream);
+    CHECK(too_many.message().rfind("s.famc: chunk: ", 0) == 0);
+  }
+  // The decoder's side, whatever the bytes: zeros make every bin the
+  // saturated 1, the longest run a stream of that size can give.
+  for (const size_t size : {size_t{0}, size_t{1}, size_t{100}, size_t{3000}}) {
+    const std::vector<uint8_t> zeros(size, 0);
+    ArithmeticDecoder dec(zeros, "zeros");
+    ContextModel ctx;
+    int64_t bins = 0;
+    while (!dec.overrun()) {
+      (void)dec.DecodeBin(ctx);
+      ++bins;
+    }
+    INFO(size << " bytes: " << bins << " bins before the overrun");
+    CHECK(bins - 1 <= MaxBinsInStream(size));
+  }
+}

@@ -98,7 +98,7 @@ TEST_CASE("coefficient coding: round trip of wide-range integers for every band 
   for (const CoefficientBands& bands : {DctBands(23), LiftingBands(23)}) {
     const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands);
     IntSignalBlock out(23, 9);
-    REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out).ok());
+    REQUIRE(DecodeCoefficients(bytes, bands, out.cols(), "coeff", &out).ok());
     CHECK(out == q);
   }
 }

@@ -52,7 +52,7 @@ TEST_CASE("spatial prediction: lossless round trip for every band layout", "[res
   for (const CoefficientBands& bands : {DctBands(40), LiftingBands(40)}) {
     const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
     IntSignalBlock out(40, q.cols());
-    REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out, &adj).ok());
+    REQUIRE(DecodeCoefficients(bytes, bands, out.cols(), "coeff", &out, &adj).ok());
     CHECK(out == q);
   }
 }
@@ -74,7 +74,7 @@ TEST_CASE("spatial prediction: extreme values never overflow", "[residual]") {
   const CoefficientBands bands = LiftingBands(8);
   const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
   IntSignalBlock out(8, 27);
-  REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out, &adj).ok());
+  REQUIRE(DecodeCoefficients(bytes, bands, out.cols(), "coeff", &out, &adj).ok());
   CHECK(out == q);
 }
 
@@ -85,7 +85,7 @@ TEST_CASE("spatial prediction: a weight byte above 4 is a corrupt stream naming 
   std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, &adj);
   bytes[1] = 9;
   IntSignalBlock out(10, q.cols());
-  const Status s = DecodeCoefficients(bytes, bands, "coeff", &out, &adj);
+  const Status s = DecodeCoefficients(bytes, bands, out.cols(), "coeff", &out, &adj);
   REQUIRE_FALSE(s.ok());
   CHECK(s.code() == StatusCode::kCorruptStream);
   CHECK_THAT(s.message(), Catch::Contains("coeff") && Catch::Contains("byte 1") && Catch::Contains("spatial weight"));
@@ -99,7 +99,8 @@ TEST_CASE("spatial prediction: every truncation of a payload is an error", "[res
   for (size_t n = 0; n < bytes.size(); ++n) {
     INFO("length " << n);
     IntSignalBlock out(9, q.cols());
-    CHECK_FALSE(DecodeCoefficients(std::span<const uint8_t>(bytes.data(), n), bands, "cut", &out, &adj).ok());
+    CHECK_FALSE(
+        DecodeCoefficients(std::span<const uint8_t>(bytes.data(), n), bands, out.cols(), "cut", &out, &adj).ok());
   }
 }
 
@@ -134,7 +135,7 @@ TEST_CASE("coefficient coding: spatially coherent signs cost fewer bytes and rou
   CHECK(static_cast<double>(a.size()) < 0.95 * static_cast<double>(b.size()));
   for (const auto* q : {&coherent, &incoherent}) {
     IntSignalBlock out(rows, q->cols());
-    REQUIRE(DecodeCoefficients(q == &coherent ? a : b, bands, "coeff", &out, &adj).ok());
+    REQUIRE(DecodeCoefficients(q == &coherent ? a : b, bands, out.cols(), "coeff", &out, &adj).ok());
     CHECK(out == *q);
   }
 }
@@ -147,7 +148,7 @@ TEST_CASE("coefficient coding: sparse levels round trip with and without the adj
     for (const CsrAdjacency* spatial : {static_cast<const CsrAdjacency*>(nullptr), &adj}) {
       const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, spatial);
       IntSignalBlock out(rows, q.cols());
-      REQUIRE(DecodeCoefficients(bytes, bands, "coeff", &out, spatial).ok());
+      REQUIRE(DecodeCoefficients(bytes, bands, out.cols(), "coeff", &out, spatial).ok());
       CHECK(out == q);
     }
 }
