@@ -17,13 +17,26 @@ void AddInputFlags(CLI::App* cmd, InputFlags* flags) {
                 "exporters, dropping that block (default: off, such a file is an error)");
 }
 
+void AddDecodeLimitFlag(CLI::App* cmd, DecodeLimits* limits) {
+  cmd->add_option("--max-vertex-frames", limits->max_vertex_frames,
+                  "decoding a .famc: the most vertex positions (V x F) and triangles its header may declare; "
+                  "a larger stream is refused before anything is allocated (default " +
+                      std::to_string(DecodeLimits::kDefaultMaxVertexFrames) +
+                      " = 2^25, about 800 MB decoded; "
+                      "range [1, " +
+                      std::to_string(kMaxStreamVertexFrames) + "])")
+      ->check(CLI::Range(int64_t{1}, kMaxStreamVertexFrames));
+}
+
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   if (format == AnimationFormat::kFamc) {
     if (!flags.mesh.empty())
       return InvalidArgumentError(path + ": --mesh does not apply to a .famc stream (it carries its triangles)");
     ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
-    return Decode(bytes, path);
+    DecodeInputs inputs;
+    inputs.limits = flags.limits;
+    return Decode(bytes, path, CoderRegistry::Builtin(), inputs);
   }
   ReadOptions options;
   options.mesh_path = flags.mesh;

@@ -10,6 +10,7 @@
 #include "codec/core/status.h"
 #include "codec/io/animation_io.h"
 #include "codec/mesh/animation.h"
+#include "codec/pipeline/coder.h"
 
 namespace famc::cli {
 
@@ -17,14 +18,20 @@ namespace famc::cli {
 struct InputFlags {
   std::string mesh;                  // companion OBJ with the triangles of a PC2/MDD input
   bool mdd_skip_rest_block = false;  // accept an MDD with the old extra rest-pose block
+  DecodeLimits limits;               // a .famc input's decoded-size limit (AddDecodeLimitFlag)
 };
 
 // Adds --mesh and --mdd-skip-rest-block to `cmd`, bound to `flags` (which
 // must outlive the parse).
 void AddInputFlags(CLI::App* cmd, InputFlags* flags);
 
-// Reads `path` with ReadAnimation, or, for a .famc stream, decodes it (then
-// --mesh is refused: a stream carries its own triangles). Errors name the file.
+// Adds --max-vertex-frames (DecodeLimits::max_vertex_frames) to a command
+// that decodes a .famc file, bound to `limits` (which must outlive the parse).
+void AddDecodeLimitFlag(CLI::App* cmd, DecodeLimits* limits);
+
+// Reads `path` with ReadAnimation, or, for a .famc stream, decodes it within
+// flags.limits (then --mesh is refused: a stream carries its own triangles).
+// Errors name the file.
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags);
 
 // The format name of `path` ("obj", "pc2", ...) for the figures.

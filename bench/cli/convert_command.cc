@@ -35,6 +35,7 @@ CommandRunner AddConvertCommand(CLI::App& app) {
                   "(written atomically)")
       ->required();
   AddInputFlags(cmd, &args->input_flags);
+  AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunConvert(*args); }); };
 }
 

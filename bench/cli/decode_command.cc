@@ -12,7 +12,7 @@ namespace {
 struct DecodeArgs {
   std::string input;
   std::string output;
-  DecodeInputs partial;
+  DecodeInputs inputs;  // --ld-layers, --ld-ip-only, --max-vertex-frames
 };
 
 Status RunDecode(const DecodeArgs& args) {
@@ -23,7 +23,7 @@ Status RunDecode(const DecodeArgs& args) {
   if (out_format == AnimationFormat::kFamc || out_format == AnimationFormat::kMd2)
     return InvalidArgumentError(args.output + ": decode writes .pc2, .mdd or an OBJ pattern");
   ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(args.input));
-  ASSIGN_OR_RETURN(const Animation animation, Decode(bytes, args.input, CoderRegistry::Builtin(), args.partial));
+  ASSIGN_OR_RETURN(const Animation animation, Decode(bytes, args.input, CoderRegistry::Builtin(), args.inputs));
   return WriteAnimation(animation, args.output);
 }
 
@@ -37,12 +37,13 @@ CommandRunner AddDecodeCommand(CLI::App& app) {
                   "output animation: .pc2, .mdd, or an OBJ printf pattern such as "
                   "out/f_%04d.obj (frames numbered from 1; written atomically)")
       ->required();
-  cmd->add_option("--ld-layers", args->partial.ld_layers,
+  cmd->add_option("--ld-layers", args->inputs.partial.ld_layers,
                   "ld streams: decode only the first N spatial layers (1 = the base layer); the "
                   "other vertices are placed at the mean of their ring")
       ->check(CLI::Range(1, 16));
-  cmd->add_flag("--ld-ip-only", args->partial.ld_ip_only,
+  cmd->add_flag("--ld-ip-only", args->inputs.partial.ld_ip_only,
                 "ld streams: decode only the I/P frames; B frames are interpolated in time");
+  AddDecodeLimitFlag(cmd, &args->inputs.limits);
   return [args] { return RunCommand([&] { return RunDecode(*args); }); };
 }
 

@@ -88,6 +88,7 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
                   "motion partition to use instead of segmenting: one cluster id per line, one "
                   "line per vertex (the reference software's format; every FAMC coder with a motion model)");
   AddInputFlags(cmd, &args->input_flags);
+  AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunEncode(*args); }); };
 }
 

@@ -33,7 +33,9 @@ Status RunMetrics(const MetricsArgs& args) {
   if (decoded_format == AnimationFormat::kFamc) {
     ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(args.decoded));
     ASSIGN_OR_RETURN(const StreamInfo info, InspectStream(bytes, args.decoded));
-    ASSIGN_OR_RETURN(decoded, Decode(bytes, args.decoded));
+    DecodeInputs inputs;
+    inputs.limits = args.input_flags.limits;
+    ASSIGN_OR_RETURN(decoded, Decode(bytes, args.decoded, CoderRegistry::Builtin(), inputs));
     RateOptions rate_options;
     rate_options.fps = info.header.fps;
     ASSIGN_OR_RETURN(const RateFigures rate,
@@ -72,6 +74,7 @@ CommandRunner AddMetricsCommand(CLI::App& app) {
                   "surface sampling step as a fraction of frame 0's bounding-box diagonal, "
                   "dimensionless, range [1e-4, 1] (default: 0.005)");
   AddInputFlags(cmd, &args->input_flags);
+  AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunMetrics(*args); }); };
 }
 

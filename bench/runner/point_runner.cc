@@ -55,7 +55,11 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
     ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(input, *coder));
     const double encode_seconds = Since(t0);
     t0 = Clock::now();
-    ASSIGN_OR_RETURN(const Animation decoded, Decode(encoded.bytes, stream_name, registry));
+    // Its own stream: the decoding limit admits the sequence's own size.
+    DecodeInputs decode_inputs;
+    decode_inputs.limits =
+        DecodeLimits::Admitting(int64_t{input.num_vertices()} * input.num_frames(), input.num_triangles());
+    ASSIGN_OR_RETURN(const Animation decoded, Decode(encoded.bytes, stream_name, registry, decode_inputs));
     const double decode_seconds = Since(t0);
     t0 = Clock::now();
     ASSIGN_OR_RETURN(point.distortion, ComputeDistortion(input, decoded, distortion_options));

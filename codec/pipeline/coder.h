@@ -58,10 +58,43 @@ struct EncodeInputs {
   size_t container_header_bytes = 0;
 };
 
-// What a decoder may leave out (residual_coder.h PartialDecode): coders
-// without the scalability refuse any other value (kInvalidArgument naming
-// the option).
-using DecodeInputs = PartialDecode;
+// The decoded-size limit (docs/hostile_input.md, "Decoding limits"). A
+// header's V, F and T are claims, and not every format pays for them in
+// bytes: a stream of a few hundred bytes may declare V = 1, F = 2^28 and
+// decode to that many positions where frames legitimately cost nothing
+// (pca or kg-pca without components, a static sequence under quant-zstd).
+// Decode (pipeline.h) refuses a stream whose header declares more than
+// max_vertex_frames vertex positions (V·F) or triangles (T) before any coder
+// allocates anything; what a coder allocates after that is a small multiple
+// of the declared size, or checked against the bytes present (STYLE.md
+// lesson 19). One number, raised by `--max-vertex-frames` on the commands
+// that decode a file; the sweep, which decodes its own streams, raises it to
+// each sequence's own size (Admitting).
+struct DecodeLimits {
+  // 2^25 = 33.5 million positions (800 MB of decoded float64 coordinates):
+  // 19 times the largest sequence here (Crane, 10002 x 175 = 1.75 million).
+  static constexpr int64_t kDefaultMaxVertexFrames = int64_t{1} << 25;
+  int64_t max_vertex_frames = kDefaultMaxVertexFrames;  // [1, kMaxStreamVertexFrames] (animation.h)
+
+  // kInvalidArgument naming the field and its range.
+  Status Validate() const;
+  // OK when the header's V·F and T are at most max_vertex_frames, else
+  // kInvalidArgument starting with `name` that gives the counts, the limit
+  // and how to raise it.
+  Status Check(const StreamHeader& header, const std::string& name) const;
+  // The default, raised to admit `vertex_frames` (V·F) and `triangles` (at
+  // most kMaxStreamVertexFrames): for a caller that decodes what it encoded.
+  static DecodeLimits Admitting(int64_t vertex_frames, int64_t triangles);
+};
+
+// What Decode (pipeline.h) may be given besides the bytes.
+struct DecodeInputs {
+  // What a decoder may leave out (residual_coder.h PartialDecode): coders
+  // without the scalability refuse any other value (kInvalidArgument naming
+  // the option).
+  PartialDecode partial;
+  DecodeLimits limits;
+};
 
 // What an encoder produces: the chunks (any order the coder's decoder
 // accepts) and the decoder-side reconstruction (F x V positions and the
@@ -96,11 +129,13 @@ class Coder {
 
   // Precondition for both: Validate() is OK. Encode also requires a valid
   // animation (Animation::Validate). Decode reads only `stream`'s header and
-  // chunks and checks every chunk size against the header before allocating.
+  // chunks and checks every chunk size against the header before allocating;
+  // the header's own counts are its caller's to bound (Decode in pipeline.h
+  // checks them against DecodeLimits first).
   // A given partition (inputs.partition) is refused with kInvalidArgument by
   // coders whose UsesPartition() is false.
   virtual StatusOr<EncoderOutput> Encode(const Animation& animation, const EncodeInputs& inputs = {}) const = 0;
-  virtual StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs = {}) const = 0;
+  virtual StatusOr<Animation> Decode(const ParsedStream& stream, const PartialDecode& partial = {}) const = 0;
 
   virtual std::unique_ptr<Coder> Clone() const = 0;
 
@@ -127,8 +162,8 @@ struct CoderDefinition {
   std::vector<CoderParamValue> test_settings;  // Coder::TestSettings
   std::function<StatusOr<EncoderOutput>(const Animation&, const Options&, const EncodeInputs&)> encode;
   std::function<StatusOr<Animation>(const ParsedStream&, const Options&)> decode;
-  // A partial decode (DecodeInputs not default); empty: the coder has none.
-  std::function<StatusOr<Animation>(const ParsedStream&, const Options&, const DecodeInputs&)> decode_partial;
+  // A partial decode (PartialDecode not default); empty: the coder has none.
+  std::function<StatusOr<Animation>(const ParsedStream&, const Options&, const PartialDecode&)> decode_partial;
 };
 
 // Unknown-key error shared by every coder: lists the known keys.
@@ -179,13 +214,13 @@ class TypedCoder final : public Coder {
   }
   bool UsesPartition() const override { return def().uses_partition; }
   std::vector<CoderParamValue> TestSettings() const override { return def().test_settings; }
-  StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs = {}) const override {
-    if (inputs.is_default()) return def().decode(stream, options_);
+  StatusOr<Animation> Decode(const ParsedStream& stream, const PartialDecode& partial = {}) const override {
+    if (partial.is_default()) return def().decode(stream, options_);
     if (!def().decode_partial)
       return InvalidArgumentError("coder '" + def().name +
                                   "' has no spatial layers or B frames to leave out (--ld-layers and "
                                   "--ld-ip-only are for ld streams)");
-    return def().decode_partial(stream, options_, inputs);
+    return def().decode_partial(stream, options_, partial);
   }
   std::unique_ptr<Coder> Clone() const override { return std::make_unique<TypedCoder>(*this); }
 

@@ -63,7 +63,7 @@ std::unique_ptr<Coder> MakeFamcCoder(CoderId id) {
     return DecodeFamc(s, *residual, {});
   };
   if (Spec::MakeDecoder(typename Spec::Options{})->DecodesPartially())
-    def.decode_partial = [](const ParsedStream& s, const Options& o, const DecodeInputs& in) {
+    def.decode_partial = [](const ParsedStream& s, const Options& o, const PartialDecode& in) {
       const std::unique_ptr<ResidualDecoder> residual = Spec::MakeDecoder(o.residual);
       return DecodeFamc(s, *residual, in);
     };

@@ -20,7 +20,7 @@ Status AsCorrupt(const Status& s, const std::string& where) {
 }  // namespace
 
 StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder& residual_decoder,
-                               const DecodeInputs& partial) {
+                               const PartialDecode& partial) {
   const bool motion_model = residual_decoder.UsesMotionModel();
   static constexpr ChunkType kWithMotion[] = {ChunkType::kConnectivity, ChunkType::kFrame0, ChunkType::kGlobalMotion,
                                               ChunkType::kPartition,    ChunkType::kAffine, ChunkType::kWeights,

@@ -16,6 +16,6 @@ namespace famc {
 // kCorruptStream naming the stream and the chunk. `partial`: only for a
 // residual decoder that DecodesPartially().
 StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder& residual,
-                               const DecodeInputs& partial = {});
+                               const PartialDecode& partial = {});
 
 }  // namespace famc

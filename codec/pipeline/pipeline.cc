@@ -42,10 +42,20 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, c
 }
 
 StatusOr<Animation> Decode(std::span<const uint8_t> bytes, const std::string& name_for_errors,
-                           const CoderRegistry& registry, const DecodeInputs& partial) {
+                           const CoderRegistry& registry, const DecodeInputs& inputs) {
+  RETURN_IF_ERROR(inputs.limits.Validate());
   ASSIGN_OR_RETURN(const ParsedStream stream, ParseStream(bytes, name_for_errors));
+  RETURN_IF_ERROR(inputs.limits.Check(stream.header, name_for_errors));
   ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.FromStreamHeader(stream));
-  ASSIGN_OR_RETURN(Animation decoded, coder->Decode(stream, partial));
+  StatusOr<Animation> result = coder->Decode(stream, inputs.partial);
+  // Every error starts with the stream's name (the coders' own messages do;
+  // this keeps the promise for any path that forgets).
+  if (!result.ok()) {
+    const Status& s = result.status();
+    if (s.message().rfind(name_for_errors, 0) != 0) return s.WithPrefix(name_for_errors);
+    return s;
+  }
+  Animation decoded = std::move(result).value();
   const StreamHeader& h = stream.header;
   if (decoded.num_vertices() != h.num_vertices || decoded.num_frames() != h.num_frames ||
       decoded.num_triangles() != h.num_triangles) {

@@ -55,13 +55,15 @@ struct StreamInfo {
 StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs = {});
 
 // Decodes a stream from its bytes alone. `name_for_errors` (usually the file
-// name) starts every error message. The coder is found by the header's coder
-// id in `registry` and configured from the recorded parameters. The result's
-// metadata: source = name_for_errors, fps from the header. Checks that the
-// coder's output agrees with the header's V, F, T. `partial` asks for a
-// partial decode of a scalable stream (coder.h DecodeInputs).
+// name) starts every error message. The header's V·F and T are checked
+// against inputs.limits (coder.h DecodeLimits) before the coder runs. The
+// coder is found by the header's coder id in `registry` and configured from
+// the recorded parameters. The result's metadata: source = name_for_errors,
+// fps from the header. Checks that the coder's output agrees with the
+// header's V, F, T. inputs.partial asks for a partial decode of a scalable
+// stream (coder.h DecodeInputs).
 StatusOr<Animation> Decode(std::span<const uint8_t> bytes, const std::string& name_for_errors,
-                           const CoderRegistry& registry = CoderRegistry::Builtin(), const DecodeInputs& partial = {});
+                           const CoderRegistry& registry = CoderRegistry::Builtin(), const DecodeInputs& inputs = {});
 
 // Parses the container only (no decoding): header, descriptor, chunk list,
 // bytes per category. Fails like ParseStream, and if the header names no

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,22 @@
 #include "codec/pipeline/registry.h"
 
 namespace famc::testing {
+
+// `bytes` (a valid stream) with `patch` applied to its header and to copies
+// of its chunks, serialized again with fresh CRCs: only the decoders can
+// then tell that something is wrong, as with a hand-made hostile file.
+inline std::vector<uint8_t> PatchStream(const std::vector<uint8_t>& bytes,
+                                        const std::function<void(StreamHeader&, std::vector<Chunk>&)>& patch) {
+  auto parsed = ParseStream(bytes, "valid.famc");
+  REQUIRE(parsed.ok());
+  StreamHeader header = parsed->header;
+  std::vector<Chunk> chunks;
+  for (const ParsedChunk& c : parsed->chunks) chunks.push_back({c.type, {c.payload.begin(), c.payload.end()}});
+  patch(header, chunks);
+  auto out = SerializeStream(header, chunks);
+  REQUIRE(out.ok());
+  return std::move(out).value();
+}
 
 // `bytes`: a valid stream of `coder` (configured as its header says).
 // flips_caught: the share of payload truncations and flips that must fail.

@@ -358,6 +358,37 @@ TEST_CASE("cli: corrupt or truncated famc streams exit 2 and write nothing", "[c
   CHECK(Run(dir, "metrics in.pc2 corrupt.famc").exit_status == 2);
 }
 
+TEST_CASE("cli: a stream above --max-vertex-frames exits 2 naming the file and the limit", "[cli]") {
+  TempDir dir;
+  WritePc2WithMesh(dir);
+  REQUIRE(Run(dir, "encode in.pc2 -o s.famc --coder none --mesh mesh.obj").exit_status == 0);  // V x F = 24
+  const std::string below = " --max-vertex-frames " + std::to_string(kV * kF - 1);
+  const std::vector<std::string> names = {"s.famc: header declares V x F = 6 x 4 = 24", "decoding limit of 23",
+                                          "--max-vertex-frames"};
+  // Every command that decodes a file has the option.
+  ExpectBadInput(dir, "decode s.famc -o out.pc2" + below, "out.pc2", names);
+  ExpectBadInput(dir, "convert s.famc out.mdd" + below, "out.mdd", names);
+  ExpectBadInput(dir, "encode s.famc -o again.famc --coder none" + below, "again.famc", names);
+  RunResult r = Run(dir, "metrics in.pc2 s.famc --mesh mesh.obj --no-surface" + below);
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains(names[0]));
+  r = Run(dir, "metrics s.famc in.pc2 --no-surface" + below);
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains(names[0]));
+  // At the stream's own size, and by default, it decodes.
+  CHECK(Run(dir, "decode s.famc -o out.pc2 --max-vertex-frames 24").exit_status == 0);
+  CHECK(Run(dir, "metrics in.pc2 s.famc --mesh mesh.obj --no-surface --max-vertex-frames 24").exit_status == 0);
+  CHECK(Run(dir, "decode s.famc -o out2.pc2").exit_status == 0);
+  // Outside [1, 2^28]: a usage error naming the option.
+  for (const char* bad : {"0", "268435457"}) {
+    r = Run(dir, std::string("decode s.famc -o out3.pc2 --max-vertex-frames ") + bad);
+    CHECK(r.exit_status == 2);
+    CHECK_THAT(r.err, Catch::Contains("--max-vertex-frames"));
+  }
+  r = Run(dir, "decode --help");
+  CHECK_THAT(r.out, Catch::Contains("--max-vertex-frames") && Catch::Contains("33554432"));
+}
+
 TEST_CASE("cli: unknown coder name and unknown --set key exit 2 naming them", "[cli]") {
   TempDir dir;
   WritePc2WithMesh(dir);

@@ -165,11 +165,21 @@ TEST_CASE("container: huge V and F with valid CRCs fail on the length check", "[
                                {ChunkType::kRawPositions, std::vector<uint8_t>(24, 0)}};
   auto bytes = SerializeStream(h, chunks);
   REQUIRE(bytes.ok());
+  // Decode's limit refuses the header first (decode_limits_test.cpp); the
+  // none decoder on its own still checks the lengths.
   auto d = Decode(*bytes, "huge.famc");
   REQUIRE_FALSE(d.ok());
-  CHECK(d.status().code() == StatusCode::kCorruptStream);
-  CHECK_THAT(d.status().message(), Catch::Contains("huge.famc: chunk 1 (frame0) at byte") &&
-                                       Catch::Contains("payload has 12 bytes, expected 25769803764"));
+  CHECK(d.status().code() == StatusCode::kInvalidArgument);
+  CHECK_THAT(d.status().message(), Catch::StartsWith("huge.famc: header declares V x F"));
+  auto parsed = ParseStream(*bytes, "huge.famc");
+  REQUIRE(parsed.ok());
+  auto none = CoderRegistry::Builtin().Create("none");
+  REQUIRE(none.ok());
+  auto direct = (*none)->Decode(*parsed);
+  REQUIRE_FALSE(direct.ok());
+  CHECK(direct.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(direct.status().message(), Catch::Contains("huge.famc: chunk 1 (frame0) at byte") &&
+                                            Catch::Contains("payload has 12 bytes, expected 25769803764"));
 }
 
 TEST_CASE("container: every flipped byte and every truncation is an error", "[pipeline]") {

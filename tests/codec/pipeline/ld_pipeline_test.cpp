@@ -65,7 +65,7 @@ TEST_CASE("ld pipeline: partial decodes are valid and improve with layers", "[pi
   for (int layers = 1; layers <= 4; ++layers) {
     INFO("layers " << layers);
     DecodeInputs partial;
-    partial.ld_layers = layers;
+    partial.partial.ld_layers = layers;
     auto dec = Decode(enc.bytes, "ld.famc", CoderRegistry::Builtin(), partial);
     REQUIRE(dec.ok());
     REQUIRE(dec->num_frames() == anim.num_frames());
@@ -75,7 +75,7 @@ TEST_CASE("ld pipeline: partial decodes are valid and improve with layers", "[pi
   }
   CHECK(last == Approx(Rmse(anim, *full)));
   DecodeInputs ip;
-  ip.ld_ip_only = true;
+  ip.partial.ld_ip_only = true;
   auto dec = Decode(enc.bytes, "ld.famc", CoderRegistry::Builtin(), ip);
   REQUIRE(dec.ok());
   CHECK(dec->positions().allFinite());
@@ -86,7 +86,7 @@ TEST_CASE("ld pipeline: other coders refuse a partial decode naming the option",
   const Animation anim = testing::SmallPartsAnimation(3, 6, /*affine=*/false);
   const EncodedStream enc = EncodeWith(anim, "lift", {{"clusters", "3"}});
   DecodeInputs partial;
-  partial.ld_layers = 2;
+  partial.partial.ld_layers = 2;
   auto dec = Decode(enc.bytes, "lift.famc", CoderRegistry::Builtin(), partial);
   REQUIRE_FALSE(dec.ok());
   CHECK(dec.status().code() == StatusCode::kInvalidArgument);
