@@ -38,6 +38,7 @@ CommandRunner AddConvertCommand(CLI::App& app) {
       ->required();
   AddInputFlags(cmd, &args->input_flags);
   AddWriteFlags(cmd, &args->write_options);
+  AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunConvert(*args); }); };
 }
 

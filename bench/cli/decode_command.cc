@@ -12,7 +12,7 @@ namespace {
 struct DecodeArgs {
   std::string input;
   std::string output;
-  DecodeInputs partial;
+  DecodeInputs inputs;  // --ld-layers, --ld-ip-only, --max-vertex-frames
   WriteOptions write_options;
 };
 
@@ -25,7 +25,7 @@ Status RunDecode(const DecodeArgs& args) {
     return InvalidArgumentError(args.output + ": decode writes .pc2, .mdd or an OBJ pattern");
   RETURN_IF_ERROR(CheckAnimationOutput(args.output));
   ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(args.input));
-  ASSIGN_OR_RETURN(const Animation animation, Decode(bytes, args.input, CoderRegistry::Builtin(), args.partial));
+  ASSIGN_OR_RETURN(const Animation animation, Decode(bytes, args.input, CoderRegistry::Builtin(), args.inputs));
   return WriteAnimation(animation, args.output, args.write_options);
 }
 
@@ -41,13 +41,14 @@ CommandRunner AddDecodeCommand(CLI::App& app) {
          "out/f_%04d.obj (frames numbered from 1; written atomically: after a failure every old file is intact; a "
          "symlink is written through)")
       ->required();
-  cmd->add_option("--ld-layers", args->partial.ld_layers,
+  cmd->add_option("--ld-layers", args->inputs.partial.ld_layers,
                   "ld streams: decode only the first N spatial layers (1 = the base layer); the "
                   "other vertices are placed at the mean of their ring")
       ->check(CLI::Range(1, 16));
-  cmd->add_flag("--ld-ip-only", args->partial.ld_ip_only,
+  cmd->add_flag("--ld-ip-only", args->inputs.partial.ld_ip_only,
                 "ld streams: decode only the I/P frames; B frames are interpolated in time");
   AddWriteFlags(cmd, &args->write_options);
+  AddDecodeLimitFlag(cmd, &args->inputs.limits);
   return [args] { return RunCommand([&] { return RunDecode(*args); }); };
 }
 

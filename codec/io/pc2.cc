@@ -73,7 +73,7 @@ StatusOr<Animation> ReadPc2(const std::string& path) {
 
 StatusOr<std::vector<uint8_t>> EncodePc2(const Animation& animation, const std::string& name) {
   RETURN_IF_ERROR(animation.Validate(name));
-  RETURN_IF_ERROR(io_internal::CheckFloat32Range(animation, name));
+  RETURN_IF_ERROR(animation.CheckFloat32Range(name));
   // An MDD's start frame is t0 * fps: beyond float32 it would become inf,
   // which ParsePc2 then refuses.
   const double start_frame = animation.metadata().start_frame;

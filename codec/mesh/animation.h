@@ -33,6 +33,13 @@ using TriangleMatrix = Eigen::Matrix<int32_t, Eigen::Dynamic, 3, Eigen::RowMajor
 // configs, the rate a reader derives from frame times) is in (0, kMaxFps].
 inline constexpr double kMaxFps = 1e6;
 
+// The most vertex positions (V·F) any coder encodes or decodes: the ceiling
+// of every stream format (3·V·F position indices stay far inside the int
+// ranges coders use). Decoders refuse a header above it before they allocate;
+// the pipeline's decoding limit (codec/pipeline/coder.h DecodeLimits,
+// docs/hostile_input.md) is lower by default and may be raised up to it.
+inline constexpr int64_t kMaxStreamVertexFrames = int64_t{1} << 28;
+
 // Optional facts about where an animation came from.
 struct AnimationMetadata {
   std::string source;      // file or folder it was read from ("" if made in code)
@@ -91,6 +98,12 @@ class Animation {
   // positions, triangle indices in [0, V). `what` names the animation in the
   // message (usually the file name).
   Status Validate(const std::string& what) const;
+
+  // Checks that every coordinate fits in a float32 (|x| <= FLT_MAX): what
+  // PC2 and MDD store, and what every coder's stream can represent (the
+  // encoders refuse anything beyond, pipeline.h). kInvalidArgument naming
+  // `what`, the frame and the vertex.
+  Status CheckFloat32Range(const std::string& what) const;
 
  private:
   std::ptrdiff_t Offset(int f, int v) const {

@@ -73,16 +73,25 @@ StatusOr<SignalBlock> DecodeLiftOptResidual(std::span<const uint8_t> bytes, int 
     float f = 0;
     RETURN_IF_ERROR(r.GetF32LE(&f));
     const double step = f;
-    if (!(step == 0 || (step >= kLiftOptMinStep && step <= kLiftOptMaxStep)))
+    // The encoder clamps to the range, then rounds to f32: the bounds as f32
+    // (float(1e30) is above 1e30).
+    if (!(step == 0 || (f >= static_cast<float>(kLiftOptMinStep) && f <= static_cast<float>(kLiftOptMaxStep))))
       return CorruptStreamError(name + ": byte " + std::to_string(at) + ": lift-opt subband " + std::to_string(s) +
                                 ": step " + std::to_string(step) + " is neither 0 (skipped) nor in [1e-30, 1e30]");
     steps.push_back(step);
     if (step > 0) band_coded[static_cast<size_t>(s / 3)] = true;
   }
+  // The coded rows' levels must fit in the payload before anything of their
+  // number is built (skipped bands cost nothing: their rows are not counted).
+  const std::vector<LiftingSubband> subbands = LiftingSubbands(rows);
+  int64_t coded_rows = 0;
+  for (size_t b = 0; b < subbands.size(); ++b)
+    if (band_coded[b]) coded_rows += subbands[b].length;
+  RETURN_IF_ERROR(CheckCoefficientCount(bytes.subspan(r.position()), coded_rows, cols, name));
   const LiftOptCodedRows coded = LiftingCodedBands(rows, band_coded);
-  IntSignalBlock levels(static_cast<Eigen::Index>(coded.rows.size()), cols);
+  IntSignalBlock levels;
   if (spatial && 3 * spatial->size() != cols) return InternalError(name + ": lift-opt residual: adjacency size");
-  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, name, &levels, spatial));
+  RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), coded.bands, cols, name, &levels, spatial));
   return ReconstructLiftOpt(levels, coded, steps, rows, cols, name);
 }
 
