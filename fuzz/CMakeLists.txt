@@ -6,7 +6,7 @@ target_link_libraries(famc_make_fuzz_seeds PRIVATE famc_codec)
 
 if(FAMC_FUZZ)
   add_library(famc_fuzz_util STATIC fuzz_util.cc)
-  target_link_libraries(famc_fuzz_util PUBLIC famc_core)
+  target_link_libraries(famc_fuzz_util PUBLIC famc_core famc_pipeline)
   set(famc_fuzz_targets stream payload pc2 mdd md2 obj partition config results csv)
   foreach(target IN LISTS famc_fuzz_targets)
     add_executable(fuzz_${target} ${target}_fuzz.cc)

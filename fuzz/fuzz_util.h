@@ -12,7 +12,21 @@
 #include <string>
 #include <string_view>
 
+#include "codec/pipeline/coder.h"
+
 namespace famc::fuzz {
+
+// The decoding limit of the stream targets: 2^16 vertex-frames instead of the
+// default 2^25 (codec/pipeline/coder.h DecodeLimits). The limit is what makes
+// a header's V, F and T claims bounded where the format does not pay for them
+// in bytes; at the default, an accepted stream may legitimately take longer
+// than the 5-s timeout to decode under the sanitizers. The same code paths are
+// fuzzed, with the limit the fuzzer can afford.
+inline famc::DecodeInputs FuzzDecodeInputs() {
+  famc::DecodeInputs inputs;
+  inputs.limits.max_vertex_frames = int64_t{1} << 16;
+  return inputs;
+}
 
 inline std::span<const uint8_t> Bytes(const uint8_t* data, size_t size) { return {data, size}; }
 inline std::string Text(const uint8_t* data, size_t size) {

@@ -48,9 +48,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  famc::DecodeInputs partial;
-  partial.ld_ip_only = (data[0] & 1) != 0;
-  if (const int layers = (data[0] >> 1) & 7; layers != 0) partial.ld_layers = layers;
+  famc::DecodeInputs inputs = famc::fuzz::FuzzDecodeInputs();
+  inputs.partial.ld_ip_only = (data[0] & 1) != 0;
+  if (const int layers = (data[0] >> 1) & 7; layers != 0) inputs.partial.ld_layers = layers;
 
   std::vector<uint8_t> stream(data + 1, data + size);
   famc::fuzz::FixStreamCrcs(stream);
@@ -58,6 +58,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     auto parsed = famc::ParseStream(stream, "fuzz.famc");
     if (!parsed.ok() || parsed->header.coder_id != *g_pinned) return -1;  // not this target's coder: not kept
   }
-  (void)famc::Decode(stream, "fuzz.famc", famc::CoderRegistry::Builtin(), partial);
+  (void)famc::Decode(stream, "fuzz.famc", famc::CoderRegistry::Builtin(), inputs);
   return 0;
 }

@@ -5,11 +5,12 @@
 #include <cstdint>
 
 #include "codec/pipeline/pipeline.h"
+#include "codec/pipeline/registry.h"
 #include "fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto bytes = famc::fuzz::Bytes(data, size);
   (void)famc::InspectStream(bytes, "fuzz.famc");
-  (void)famc::Decode(bytes, "fuzz.famc");
+  (void)famc::Decode(bytes, "fuzz.famc", famc::CoderRegistry::Builtin(), famc::fuzz::FuzzDecodeInputs());
   return 0;
 }
