@@ -6,6 +6,7 @@
 
 #include "codec/core/byte_io.h"
 #include "codec/core/crc32.h"
+#include "codec/mesh/animation.h"  // kMaxFps
 
 namespace famc {
 namespace {
@@ -19,7 +20,9 @@ Status CheckHeaderRanges(const StreamHeader& h) {
   if (h.num_vertices < 1) return InvalidArgumentError("stream header: V must be >= 1");
   if (h.num_frames < 1) return InvalidArgumentError("stream header: F must be >= 1");
   if (h.num_triangles < 0) return InvalidArgumentError("stream header: T must be >= 0");
-  if (!std::isfinite(h.fps) || h.fps <= 0) return InvalidArgumentError("stream header: fps must be finite and > 0");
+  if (!std::isfinite(h.fps) || h.fps <= 0 || h.fps > kMaxFps)
+    return InvalidArgumentError("stream header: fps " + std::to_string(h.fps) + " is outside (0, " +
+                                std::to_string(kMaxFps) + "]");
   if (!IsKnownCoderId(static_cast<uint8_t>(h.coder_id))) return InvalidArgumentError("stream header: unknown coder id");
   if (h.coder_name.empty() || h.coder_name.size() > kMaxTextBytes)
     return InvalidArgumentError("stream header: coder name must have 1.." + std::to_string(kMaxTextBytes) + " bytes");
@@ -133,7 +136,8 @@ StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::st
   hd.num_frames = static_cast<int32_t>(f);
   hd.num_triangles = static_cast<int32_t>(t);
   RETURN_IF_ERROR(h.GetF64LE(&hd.fps));
-  if (!std::isfinite(hd.fps) || hd.fps <= 0) return h.Error("fps is not finite and > 0");
+  if (!std::isfinite(hd.fps) || hd.fps <= 0 || hd.fps > kMaxFps)
+    return h.Error("fps " + std::to_string(hd.fps) + " is outside (0, 1e6] (kMaxFps)");
   uint8_t coder;
   RETURN_IF_ERROR(h.GetU8(&coder));
   if (!IsKnownCoderId(coder)) return h.Error("unknown coder id " + std::to_string(coder));

@@ -29,7 +29,7 @@
 //
 // Every field is checked before it is used: magic, version, each length
 // against the bytes left, both kinds of CRC, known chunk types, V, F >= 1 and
-// V, F, T <= INT32_MAX, finite fps > 0. Nothing is allocated from a count the
+// V, F, T <= INT32_MAX, finite fps in (0, kMaxFps = 1e6]. Nothing is allocated from a count the
 // parser has not bounded by the bytes actually present, so hostile input gives
 // a kCorruptStream / kUnsupportedVersion Status naming the byte offset and the
 // chunk (index and type), never a crash or a huge allocation.
@@ -63,7 +63,7 @@ struct StreamHeader {
   int32_t num_vertices = 0;                   // V, >= 1
   int32_t num_frames = 0;                     // F, >= 1
   int32_t num_triangles = 0;                  // T, >= 0
-  double fps = 25.0;                          // frames per second, finite, > 0
+  double fps = 25.0;                          // frames per second, finite, in (0, kMaxFps]
   CoderId coder_id = CoderId::kNone;          // which coder wrote the chunks
   std::string coder_name;                     // registry name of that coder
   std::vector<CoderParamValue> coder_params;  // every parameter of the coder

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "codec/core/crc32.h"
+#include "codec/mesh/animation.h"
 #include "codec/pipeline/pipeline.h"
 #include "tests/codec/pipeline/pipeline_test_util.h"
 
@@ -150,6 +151,28 @@ TEST_CASE("container: serializer refuses out-of-range header fields", "[pipeline
   h = SmallHeader();
   h.coder_name = "";
   CHECK_FALSE(SerializeStream(h, {}).ok());
+}
+
+TEST_CASE("container: an fps above kMaxFps is refused by the serializer and by the parser", "[pipeline]") {
+  StreamHeader h = SmallHeader();
+  h.fps = kMaxFps;
+  auto ok = SerializeStream(h, {});
+  REQUIRE(ok.ok());
+  h.fps = 2 * kMaxFps;
+  CHECK(SerializeStream(h, {}).status().code() == StatusCode::kInvalidArgument);
+  // The same header with fps = 2e6 written in place (f64 at byte 22: magic,
+  // version, body length, V, F, T) and the header CRC recomputed.
+  std::vector<uint8_t> bytes = *ok;
+  const double fps = 2 * kMaxFps;
+  std::memcpy(bytes.data() + 22, &fps, 8);
+  uint32_t body = 0;
+  std::memcpy(&body, bytes.data() + 6, 4);
+  const uint32_t crc = Crc32(std::span<const uint8_t>(bytes.data(), 10 + body));
+  std::memcpy(bytes.data() + 10 + body, &crc, 4);
+  auto parsed = ParseStream(bytes, "fast.famc");
+  REQUIRE_FALSE(parsed.ok());
+  CHECK(parsed.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(parsed.status().message(), Catch::Contains("fast.famc") && Catch::Contains("fps"));
 }
 
 TEST_CASE("container: huge V and F with valid CRCs fail on the length check", "[pipeline]") {
