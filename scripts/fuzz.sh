@@ -143,8 +143,8 @@ printf '%-22s %12s %9s %7s %7s %7s  %s\n' target executions exec/s cov ft corpus
 for t in "${selected[@]}"; do
   log="$OUT/logs/$t.log"
   status="$(cat "$OUT/logs/$t.status" 2>/dev/null || echo 99)"
-  execs="$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | awk '{print $2}')"
-  rate="$(grep -o 'stat::average_exec_per_sec: [0-9]*' "$log" | tail -1 | awk '{print $2}')"
+  execs="$(grep -oE 'stat::number_of_executed_units: +[0-9]+' "$log" | tail -1 | awk '{print $2}')"
+  rate="$(grep -oE 'stat::average_exec_per_sec: +[0-9]+' "$log" | tail -1 | awk '{print $2}')"
   last="$(grep -E '^#[0-9]+' "$log" | tail -1)"
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")"
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")"
