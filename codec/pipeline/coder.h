@@ -62,7 +62,7 @@ struct EncodeInputs {
 // header's V, F and T are claims, and not every format pays for them in
 // bytes: a stream of a few hundred bytes may declare V = 1, F = 2^28 and
 // decode to that many positions where frames legitimately cost nothing
-// (pca or kg-pca without components, a static sequence under quant-zstd).
+// (kg-pca without components, a static sequence under quant-zstd).
 // Decode (pipeline.h) refuses a stream whose header declares more than
 // max_vertex_frames vertex positions (V·F) or triangles (T) before any coder
 // allocates anything; what a coder allocates after that is a small multiple

@@ -177,7 +177,7 @@ TEST_CASE("hostile streams: 2^18 frames declared in a small stream are checked o
           "[conformance]") {
   // V = 16, F = 2^18 (4 M positions, under the default limit): a coder whose
   // payload pays for every frame refuses the stream from its size; one whose
-  // frames may legitimately cost nothing (pca or kg-pca without components)
+  // frames may legitimately cost nothing (kg-pca without components, below)
   // decodes it, in bounded time and memory.
   const Animation small = testing::MakeTestAnimation(12, 16);
   for (const std::string& name : testing::ConformanceRegistry().Names()) {
@@ -259,9 +259,9 @@ TEST_CASE("hostile streams: a Draco buffer's own point count is checked before l
   }
 }
 
-TEST_CASE("hostile streams: 27 KB of zstd zeros declaring V = F = 16384 is refused by the decoding limit",
+TEST_CASE("hostile streams: 25 KB of zstd zeros declaring V = F = 16384 is refused by the decoding limit",
           "[conformance]") {
-  // The finding: 36 s and 3.9 GB, then exit 1. A static sequence really is
+  // The finding (27 KB): 36 s and 3.9 GB, then exit 1. A static sequence is
   // a few zstd blocks of zeros (zstd expands up to 32768-fold), so only the
   // limit can stop it; at a size under the limit the same stream decodes.
   const std::unique_ptr<Coder> coder = testing::ConfiguredCoder("quant-zstd");
@@ -292,7 +292,7 @@ TEST_CASE("hostile streams: 27 KB of zstd zeros declaring V = F = 16384 is refus
     });
   };
   const std::vector<uint8_t> bomb = make(16384, 16384);
-  CHECK(bomb.size() < 28000);
+  CHECK(bomb.size() < 26000);
   ExpectCleanRefusal([&] { return DecodeStatus(bomb); }, StatusCode::kInvalidArgument);
   auto still = Decode(make(1024, 1024), kName, testing::ConformanceRegistry());
   REQUIRE(still.ok());
