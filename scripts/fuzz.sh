@@ -126,7 +126,9 @@ run_target() {
 
 rm -rf "$OUT/logs" "$OUT/artifacts"
 mkdir -p "$OUT/logs"
-echo "== fuzzing ${#selected[@]} target(s), ${runs:+$runs runs}${runs:-$seconds s} each, $PARALLEL at a time; output in $OUT"
+limit_text="$seconds s"
+[ -n "$runs" ] && limit_text="$runs runs"
+echo "== fuzzing ${#selected[@]} target(s), $limit_text each, $PARALLEL at a time; output in $OUT"
 running=0
 for t in "${selected[@]}"; do
   run_target "$t" &
