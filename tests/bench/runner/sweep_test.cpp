@@ -93,8 +93,8 @@ class ThrowingCoder final : public Coder {
   StatusOr<EncoderOutput> Encode(const Animation&, const EncodeInputs&) const override {
     throw std::runtime_error("boom in Encode");
   }
-  StatusOr<Animation> Decode(const ParsedStream& stream, const DecodeInputs& inputs) const override {
-    return inner_->Decode(stream, inputs);
+  StatusOr<Animation> Decode(const ParsedStream& stream, const PartialDecode& partial) const override {
+    return inner_->Decode(stream, partial);
   }
   std::unique_ptr<Coder> Clone() const override { return std::make_unique<ThrowingCoder>(); }
   bool UsesPartition() const override { return false; }
