@@ -131,7 +131,7 @@ TEST_CASE("compare: a metric the sweep did not compute is n/a on that sequence o
 }
 
 TEST_CASE(
-    "compare: a non-monotone curve is refused naming the curve; --anchor overrides the "
+    "compare: a non-monotone curve is refused naming the curve, --anchor overrides the "
     "config",
     "[runner]") {
   nlohmann::json j = FixtureJson();
