@@ -53,7 +53,9 @@ fi
 
 "$ROOT/scripts/install-deps.sh" --fuzz >&2
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
-  CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -DFAMC_FUZZ=ON -DFAMC_BUILD_TESTS=OFF \
+  LAUNCHER=()
+  command -v ccache >/dev/null 2>&1 && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" "${LAUNCHER[@]}" -DFAMC_FUZZ=ON -DFAMC_BUILD_TESTS=OFF \
     -DFAMC_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" >/dev/null
 fi
