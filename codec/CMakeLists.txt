@@ -14,10 +14,11 @@ add_subdirectory(rate)
 add_subdirectory(residual)
 add_subdirectory(ld)
 add_subdirectory(baselines)
+add_subdirectory(external)
 add_subdirectory(pipeline)
 
 # The codec as one target.
 add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
   famc_core famc_linalg famc_mesh famc_io famc_entropy famc_metrics famc_signal famc_keyframe
-  famc_segmentation famc_skinning famc_rate famc_residual famc_ld famc_baselines famc_pipeline)
+  famc_segmentation famc_skinning famc_rate famc_residual famc_ld famc_baselines famc_external famc_pipeline)

@@ -125,7 +125,7 @@ Status Run(const std::string& out) {
   tiny_clip.mutable_metadata().fps = 25;
   const Animation& tiny = tiny_clip;
   std::set<std::string> words = {"FAMC"};
-  for (const std::string& name : registry.Names()) {
+  for (const std::string& name : registry.StreamCoderNames()) {
     ASSIGN_OR_RETURN(const std::unique_ptr<Coder> probe, registry.Create(name));
     words.insert(name);
     for (const ParamInfo& p : probe->Params()) words.insert(p.key);

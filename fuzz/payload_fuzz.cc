@@ -32,7 +32,7 @@ std::optional<famc::CoderId> g_pinned;
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const auto& registry = famc::CoderRegistry::Builtin();
   if (std::getenv("FAMC_FUZZ_LIST_CODERS") != nullptr) {
-    for (const std::string& name : registry.Names()) std::printf("%s\n", name.c_str());
+    for (const std::string& name : registry.StreamCoderNames()) std::printf("%s\n", name.c_str());
     std::exit(0);
   }
   if (const char* name = std::getenv("FAMC_FUZZ_CODER"); name != nullptr && *name != '\0') {

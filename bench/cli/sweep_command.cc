@@ -62,6 +62,13 @@ int RunSweepCommand(const SweepArgs& args) {
   std::cerr << args.output << ": " << summary->saved << " points (" << summary->finished << " run now, "
             << summary->already_present << " already there; " << summary->selected << " of " << summary->planned
             << " points selected)\n";
+  if (!summary->failed.empty()) {
+    std::cerr << "famcbench: " << summary->failed.size() << " point" << (summary->failed.size() == 1 ? "" : "s")
+              << " failed (recorded in " << args.output
+              << " as failed_points, left out of tables and plots; --resume runs them again):\n";
+    for (const std::string& f : summary->failed) std::cerr << "  " << f << "\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -73,7 +80,8 @@ CommandRunner AddSweepCommand(CLI::App& app) {
       "sweep",
       "Run every (sequence x coder label x ladder value) point of CONFIG (configs/README.md): encode -> bytes -> "
       "decode -> metrics, writing RESULTS (results/README.md) atomically after each point. Ctrl-C or SIGTERM: "
-      "finished points are kept, exit status 128+signal, --resume continues.");
+      "finished points are kept, exit status 128+signal, --resume continues. A point that fails is recorded as "
+      "failed (with its message) and the others go on; the sweep then exits 1 listing them.");
   cmd->add_option("CONFIG", args->config, "sweep config, JSON (configs/README.md)")->required();
   cmd->add_option("-o,--output", args->output,
                   "results file to write, JSON; refused if it exists (unless --resume); locked while the sweep "

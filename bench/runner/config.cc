@@ -123,6 +123,21 @@ Status CheckConfigParam(const Checker& c, const std::string& path, const Coder& 
                         const std::vector<ParamInfo>& params, const std::string& key, const FiguresJson& value,
                         std::string* text) {
   const ParamInfo* info = FindParam(params, key);
+  if (info == nullptr && coder.AcceptsUserParams()) {
+    // A user parameter (the external coder's {KEY}): its text, checked by
+    // the coder's own Set().
+    if (value.is_string())
+      *text = value.get<std::string>();
+    else if (value.is_boolean())
+      *text = value.get<bool>() ? "1" : "0";
+    else if (value.is_number())
+      *text = NumberText(value);
+    else
+      return c.Error(path, "a user parameter must be a string, a number or a boolean");
+    std::unique_ptr<Coder> probe = coder.Clone();
+    if (Status s = probe->Set(key, *text); !s.ok()) return c.Error(path, s.message());
+    return Status::Ok();
+  }
   if (info == nullptr) return c.Error(path, UnknownParamError(coder.name(), key, params).message());
   std::string given;
   if (value.is_string() && (info->kind == ParamKind::kString || info->kind == ParamKind::kEnum)) {
@@ -179,15 +194,29 @@ Status ParseCoder(const Checker& c, const FiguresJson& j, const std::string& pat
       if (p.key == ladder.key) return c.Error(Join(Join(path, "params"), p.key), "is also the swept ladder key");
     // An unknown key is reported at the key, a bad value at its index.
     const ParamInfo* swept = FindParam(params, ladder.key);
-    if (swept == nullptr) return c.Error(kp, UnknownParamError(coder->name(), ladder.key, params).message());
-    if (!swept->numeric()) return c.Error(kp, "is a string parameter: a ladder sweeps a numeric one");
+    const bool user_key = swept == nullptr && coder->AcceptsUserParams();
+    if (swept == nullptr && !user_key)
+      return c.Error(kp, UnknownParamError(coder->name(), ladder.key, params).message());
+    if (swept != nullptr && !swept->numeric())
+      return c.Error(kp, "is a string parameter: a ladder sweeps a numeric one");
     for (size_t i = 0; i < values.size(); ++i) {
+      if (user_key && !values[i].is_number())
+        return c.Error(Index(kp, i), "must be a number (a ladder sweeps numeric values)");
       std::string text;
       RETURN_IF_ERROR(CheckConfigParam(c, Index(kp, i), *coder, params, ladder.key, values[i], &text));
       ladder.values.push_back(std::stod(text));
       ladder.value_texts.push_back(text);
     }
     spec->ladder = std::move(ladder);
+  }
+  // No label: the coder's display name (the external coder's `name`).
+  if (!j.contains("label")) {
+    std::unique_ptr<Coder> named = coder->Clone();
+    for (const CoderParamValue& p : spec->params) named->Set(p.key, p.value).IgnoreError();  // each was checked above
+    spec->label = named->DisplayName();
+    if (!ValidName(spec->label))
+      return c.Error(Join(path, "label"),
+                     "is missing and the coder's name '" + spec->label + "' has a '/': give a label");
   }
   return Status::Ok();
 }

@@ -107,6 +107,7 @@ nlohmann::ordered_json ToJson(const RateFigures& r) {
   by_chunk.by_category = r.bytes_by_chunk;
   return {{"bytes", r.bytes},
           {"bytes_frame0", r.bytes_frame0},
+          {"frame0_known", r.frame0_known},
           {"bytes_by_chunk", ToJson(by_chunk)},
           {"bpvf", r.bpvf},
           {"kbps", r.kbps},

@@ -76,11 +76,21 @@ StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const Coder
       }
     }
   }
+  // A failed point stays failed only where no input has it as a point.
+  std::map<std::string, bool> failed_seen;
+  for (const ResultsFile& f : files)
+    for (const FailedPoint& p : f.failed) {
+      const std::string id = PointIdentity(p.sequence, p.descriptor);
+      if (seen.count(id) || failed_seen[id]) continue;
+      failed_seen[id] = true;
+      out.failed.push_back(p);
+    }
   // Results order comes from the (first file's) config; with --force, points
   // of other configs follow (SortPoints).
   auto config = ParseConfig(out.config, options.inputs[0] + ": config", registry);
   if (!config.ok()) return config.status();
   SortPoints(*config, &out.points);
+  SortPoints(*config, &out.failed);
   std::map<std::string, SequenceResult> by_name;
   for (SequenceResult& s : out.sequences) by_name[s.name] = std::move(s);
   out.sequences = UsedSequences(*config, by_name, out.points);

@@ -1,5 +1,6 @@
 #include "bench/runner/point_runner.h"
 
+#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -7,8 +8,10 @@
 #include <sys/resource.h>
 #include <vector>
 
+#include "codec/external/external_codec.h"
 #include "codec/metrics/distortion.h"
 #include "codec/metrics/rate.h"
+#include "codec/pipeline/external_coder.h"
 #include "codec/pipeline/pipeline.h"
 
 namespace famc {
@@ -23,6 +26,63 @@ uint64_t PeakRssBytes() {
   rusage usage{};
   ::getrusage(RUSAGE_SELF, &usage);
   return static_cast<uint64_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+// One timed repetition's figures.
+struct RunTimes {
+  std::vector<double> encode, decode, metrics;
+};
+
+void PoolTimes(const RunTimes& times, int repetitions, PointResult* point) {
+  point->timings.repetitions = repetitions;
+  point->timings.encode_seconds = Pool(times.encode);
+  point->timings.decode_seconds = Pool(times.decode);
+  point->timings.metrics_seconds = Pool(times.metrics);
+  point->peak_rss_bytes = PeakRssBytes();
+}
+
+// An external codec's point (codec/external/external_codec.h): the rate is
+// the size of the file its encoder wrote, the distortion is the input
+// against the PC2 its decoder wrote from that file alone (with the input's
+// triangles), and the times are the two commands' wall times.
+StatusOr<PointResult> RunExternalPoint(const ExternalCoder& coder, const Animation& input, const SweepConfig& config,
+                                       const DistortionOptions& distortion_options, const RateOptions& rate_options,
+                                       PointResult point) {
+  const ExternalCodecOptions& options = coder.options();
+  const std::string what = "external '" + options.name + "'";
+  const int warmup = config.repetitions > 1 ? 1 : 0;
+  RunTimes times;
+  std::vector<uint8_t> first_stream;
+  for (int run = 0; run < warmup + config.repetitions; ++run) {
+    ASSIGN_OR_RETURN(const ExternalEncoded encoded, RunExternalEncoder(input, config.fps, options, what));
+    ASSIGN_OR_RETURN(ExternalDecoded decoded,
+                     RunExternalDecoder(encoded.stream, input.num_vertices(), input.num_frames(), options, what));
+    const auto t0 = Clock::now();
+    Animation output(std::move(decoded.animation.mutable_positions()), input.triangles(), input.metadata());
+    ASSIGN_OR_RETURN(point.distortion, ComputeDistortion(input, output, distortion_options));
+    StreamBytes bytes;
+    bytes[RateCategory::kFrame0] = encoded.frame0_bytes.value_or(0);
+    bytes[RateCategory::kExternal] = encoded.stream.size() - bytes[RateCategory::kFrame0];
+    if (encoded.frame0_bytes) {
+      ASSIGN_OR_RETURN(point.rate, ComputeRate(bytes, input.num_vertices(), input.num_frames(), rate_options));
+    } else {
+      ASSIGN_OR_RETURN(point.rate,
+                       ComputeRateFrame0Unknown(bytes, input.num_vertices(), input.num_frames(), rate_options));
+    }
+    const double metrics_seconds = Since(t0);
+    if (run == 0)
+      first_stream = encoded.stream;
+    else if (encoded.stream != first_stream)
+      return InvalidArgumentError(what +
+                                  ": the stream differs between repetitions (a non-deterministic encoder: "
+                                  "set \"repetitions\": 1 in the config to measure it once)");
+    if (run < warmup) continue;
+    times.encode.push_back(encoded.seconds);
+    times.decode.push_back(decoded.seconds);
+    times.metrics.push_back(metrics_seconds);
+  }
+  PoolTimes(times, config.repetitions, &point);
+  return point;
 }
 
 }  // namespace
@@ -41,8 +101,14 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   point.label = plan.label;
   point.coder = plan.coder;
   point.descriptor = coder->Descriptor();
-  for (const CoderParamValue& v : coder->Values()) point.params.emplace_back(v.key, std::stod(v.value));
+  for (const CoderParamValue& v : coder->Values()) {
+    double number = 0;
+    const auto r = std::from_chars(v.value.data(), v.value.data() + v.value.size(), number);
+    if (r.ec == std::errc() && r.ptr == v.value.data() + v.value.size()) point.params.emplace_back(v.key, number);
+  }
   point.swept = plan.swept;
+  if (const auto* external = dynamic_cast<const ExternalCoder*>(coder.get()))
+    return RunExternalPoint(*external, input, config, distortion_options, rate_options, std::move(point));
 
   const int warmup = config.repetitions > 1 ? 1 : 0;
   std::vector<double> encode_s, decode_s, metrics_s;
@@ -86,12 +152,8 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
       stage_s[k].push_back(st.seconds);
     }
   }
-  point.timings.repetitions = config.repetitions;
-  point.timings.encode_seconds = Pool(encode_s);
-  point.timings.decode_seconds = Pool(decode_s);
-  point.timings.metrics_seconds = Pool(metrics_s);
+  PoolTimes({encode_s, decode_s, metrics_s}, config.repetitions, &point);
   for (size_t k = 0; k < stage_names.size(); ++k) point.timings.stages.push_back({stage_names[k], Pool(stage_s[k])});
-  point.peak_rss_bytes = PeakRssBytes();
   return point;
 }
 

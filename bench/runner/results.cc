@@ -148,9 +148,17 @@ Status ReadRate(const Reader& r, const Json& j, const std::string& at, RateFigur
   RETURN_IF_ERROR(r.Unsigned(j, at, "bytes_frame0", &rate->bytes_frame0));
   const Json* chunks = nullptr;
   RETURN_IF_ERROR(r.Object(j, at, "bytes_by_chunk", &chunks));
-  for (int c = 0; c < kNumRateCategories; ++c)
-    RETURN_IF_ERROR(r.Unsigned(*chunks, Reader::Key(at, "bytes_by_chunk"),
-                               RateCategoryName(static_cast<RateCategory>(c)), &rate->bytes_by_chunk[c]));
+  for (int c = 0; c < kNumRateCategories; ++c) {
+    const char* name = RateCategoryName(static_cast<RateCategory>(c));
+    // "external" came with the external coder: older files have none.
+    if (static_cast<RateCategory>(c) == RateCategory::kExternal && !chunks->contains(name)) continue;
+    RETURN_IF_ERROR(r.Unsigned(*chunks, Reader::Key(at, "bytes_by_chunk"), name, &rate->bytes_by_chunk[c]));
+  }
+  // "frame0_known" too (older files: every point's frame 0 was known).
+  if (j.contains("frame0_known")) {
+    if (!j["frame0_known"].is_boolean()) return r.Error(Reader::Key(at, "frame0_known"), "must be true or false");
+    rate->frame0_known = j["frame0_known"].get<bool>();
+  }
   const std::pair<const char*, double*> numbers[] = {{"bpvf", &rate->bpvf},
                                                      {"kbps", &rate->kbps},
                                                      {"kbps_1000", &rate->kbps_1000},
@@ -160,6 +168,22 @@ Status ReadRate(const Reader& r, const Json& j, const std::string& at, RateFigur
                                                      {"fps", &rate->fps}};
   for (const auto& [key, out] : numbers) RETURN_IF_ERROR(r.Number(j, at, key, out));
   return Status::Ok();
+}
+
+// "swept": {key, value} or null.
+Status ReadSwept(const Reader& r, const Json& j, const std::string& at,
+                 std::optional<std::pair<std::string, double>>* out) {
+  ASSIGN_OR_RETURN(const Json* swept, r.Field(j, at, "swept"));
+  if (swept->is_null()) return Status::Ok();
+  std::pair<std::string, double> s;
+  RETURN_IF_ERROR(r.String(*swept, Reader::Key(at, "swept"), "key", &s.first));
+  RETURN_IF_ERROR(r.Number(*swept, Reader::Key(at, "swept"), "value", &s.second));
+  *out = s;
+  return Status::Ok();
+}
+
+Json SweptJson(const std::optional<std::pair<std::string, double>>& swept) {
+  return swept ? Json{{"key", swept->first}, {"value", swept->second}} : Json(nullptr);
 }
 
 Status ReadDistortion(const Reader& r, const Json& j, const std::string& at, Distortion* d) {
@@ -242,13 +266,7 @@ Status ReadPoint(const Reader& r, const Json& j, const std::string& at, PointRes
     RETURN_IF_ERROR(r.Number(*it, Reader::Key(Reader::Key(at, "params"), it.key()), &v));
     p->params.emplace_back(it.key(), v);
   }
-  ASSIGN_OR_RETURN(const Json* swept, r.Field(j, at, "swept"));
-  if (!swept->is_null()) {
-    std::pair<std::string, double> s;
-    RETURN_IF_ERROR(r.String(*swept, Reader::Key(at, "swept"), "key", &s.first));
-    RETURN_IF_ERROR(r.Number(*swept, Reader::Key(at, "swept"), "value", &s.second));
-    p->swept = s;
-  }
+  RETURN_IF_ERROR(ReadSwept(r, j, at, &p->swept));
   const Json* part = nullptr;
   RETURN_IF_ERROR(r.Object(j, at, "rate", &part));
   RETURN_IF_ERROR(ReadRate(r, *part, Reader::Key(at, "rate"), &p->rate));
@@ -320,7 +338,7 @@ Json ToJson(const PointTimings& t) {
 Json ToJson(const PointResult& p) {
   Json params = Json::object();
   for (const auto& [key, value] : p.params) params[key] = value;
-  Json swept = p.swept ? Json{{"key", p.swept->first}, {"value", p.swept->second}} : Json(nullptr);
+  const Json swept = SweptJson(p.swept);
   return {{"sequence", p.sequence},
           {"label", p.label},
           {"coder", p.coder},
@@ -349,11 +367,21 @@ Json ToJson(const ResultsFile& r) {
   for (const SequenceResult& s : r.sequences) sequences.push_back(ToJson(s));
   Json points = Json::array();
   for (const PointResult& p : r.points) points.push_back(ToJson(p));
+  Json failed = Json::array();
+  for (const FailedPoint& p : r.failed) failed.push_back(ToJson(p));
   return {{"schema", {{"name", kResultsSchemaName}, {"version", kResultsSchemaVersion}}},
           {"provenance", ToJson(r.provenance)},
           {"config", r.config},
           {"sequences", sequences},
-          {"points", points}};
+          {"points", points},
+          {"failed_points", failed}};
+}
+
+Json ToJson(const FailedPoint& p) {
+  Json j = {{"sequence", p.sequence}, {"label", p.label}, {"coder", p.coder}, {"descriptor", p.descriptor}};
+  j["swept"] = SweptJson(p.swept);
+  j["message"] = p.message;
+  return j;
 }
 
 StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& source) {
@@ -387,6 +415,23 @@ StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& s
     RETURN_IF_ERROR(ReadPoint(r, (*part)[i], "points[" + std::to_string(i) + "]", &p));
     out.points.push_back(std::move(p));
   }
+  // "failed_points" came with issue 17: older files have none.
+  if (json.contains("failed_points")) {
+    RETURN_IF_ERROR(r.Array(json, "", "failed_points", &part));
+    for (size_t i = 0; i < part->size(); ++i) {
+      const std::string at = "failed_points[" + std::to_string(i) + "]";
+      const Json& f = (*part)[i];
+      FailedPoint p;
+      for (const auto& [key, out_field] : {std::pair<const char*, std::string*>{"sequence", &p.sequence},
+                                           {"label", &p.label},
+                                           {"coder", &p.coder},
+                                           {"descriptor", &p.descriptor},
+                                           {"message", &p.message}})
+        RETURN_IF_ERROR(r.String(f, at, key, out_field));
+      RETURN_IF_ERROR(ReadSwept(r, f, at, &p.swept));
+      out.failed.push_back(std::move(p));
+    }
+  }
   return out;
 }
 
@@ -410,11 +455,14 @@ bool SameFigures(const PointResult& a, const PointResult& b) {
   return figures(a) == figures(b);
 }
 
-void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
+namespace {
+
+template <class Point>
+void SortByConfig(const SweepConfig& config, std::vector<Point>* points) {
   // Sorting by config positions rather than by name keeps the order a reader
   // wrote in the config (ladders low to high or high to low, as given).
   constexpr size_t kAfter = std::numeric_limits<size_t>::max();
-  auto key = [&](const PointResult& p) {
+  auto key = [&](const Point& p) {
     size_t s = kAfter, k = kAfter, l = kAfter;
     for (size_t i = 0; i < config.sequences.size(); ++i)
       if (config.sequences[i].name == p.sequence) s = i;
@@ -430,9 +478,13 @@ void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
     }
     return std::make_tuple(s, k, l, p.sequence, p.label, p.descriptor);
   };
-  std::stable_sort(points->begin(), points->end(),
-                   [&](const PointResult& a, const PointResult& b) { return key(a) < key(b); });
+  std::stable_sort(points->begin(), points->end(), [&](const Point& a, const Point& b) { return key(a) < key(b); });
 }
+
+}  // namespace
+
+void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) { SortByConfig(config, points); }
+void SortPoints(const SweepConfig& config, std::vector<FailedPoint>* points) { SortByConfig(config, points); }
 
 std::string PointIdentity(const std::string& sequence, const std::string& descriptor) {
   return sequence + "\n" + descriptor;

@@ -7,7 +7,8 @@
 //     "provenance": {...},            // Provenance (provenance.h)
 //     "config": {...},                // the config JSON as read
 //     "sequences": [SequenceResult],  // the sequences that have points, config order
-//     "points": [PointResult] }       // sorted: config sequence, coder, ladder order
+//     "points": [PointResult],        // sorted: config sequence, coder, ladder order
+//     "failed_points": [FailedPoint] } // points whose run failed, same order (absent = none)
 //
 // A point's identity (resume, merge, check) is (sequence, descriptor).
 // Reading validates every field it needs and names the file and the JSON
@@ -73,6 +74,18 @@ struct PointResult {
   uint64_t peak_rss_bytes = 0;  // process peak resident set (getrusage ru_maxrss) after the point, bytes
 };
 
+// A point whose run failed (issue 17: a failed point does not end a sweep):
+// its identity and why. It has no figures, so every table, plot and BD-rate
+// leaves it out (and says how many it left out); `--resume` runs it again.
+struct FailedPoint {
+  std::string sequence;                                 // SequenceSpec::name
+  std::string label;                                    // CoderSpec::label
+  std::string coder;                                    // registry name
+  std::string descriptor;                               // the point's identity with sequence
+  std::optional<std::pair<std::string, double>> swept;  // (key, value); nullopt without ladder
+  std::string message;                                  // the error, as the sweep printed it
+};
+
 struct SequenceResult {
   std::string name;                           // SequenceSpec::name
   std::string data;                           // SequenceSpec::data ("" when given by path)
@@ -89,12 +102,14 @@ struct ResultsFile {
   FiguresJson config;  // the config as read
   std::vector<SequenceResult> sequences;
   std::vector<PointResult> points;
+  std::vector<FailedPoint> failed;  // "failed_points": points that did not run through (sorted like points)
 };
 
 FiguresJson ToJson(const Provenance& provenance);
 FiguresJson ToJson(const PointTimings& timings);
 FiguresJson ToJson(const PointResult& point);
 FiguresJson ToJson(const SequenceResult& sequence);
+FiguresJson ToJson(const FailedPoint& failed);
 FiguresJson ToJson(const ResultsFile& results);
 
 // Reads what ToJson(ResultsFile) wrote; `source` (the file name) starts every
@@ -113,6 +128,7 @@ bool SameFigures(const PointResult& a, const PointResult& b);
 // `config` (a forced merge of different configs) go after the others,
 // ordered by sequence, label, descriptor.
 void SortPoints(const SweepConfig& config, std::vector<PointResult>* points);
+void SortPoints(const SweepConfig& config, std::vector<FailedPoint>* points);
 
 // The key of a point's identity (sequence, descriptor), for sets and maps:
 // equal exactly when both parts are.

@@ -168,6 +168,8 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       present.insert(PointIdentity(p.sequence, p.descriptor));
       results.points.push_back(std::move(p));
     }
+    // Failed points are not "present": a selected one runs again.
+    results.failed = std::move(old.failed);
   }
   std::vector<const PlannedPoint*> todo;
   for (const PlannedPoint* p : selected) {
@@ -196,8 +198,8 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   // Shared state of the workers; `mu` guards everything below it.
   std::mutex mu;
   std::condition_variable changed;
-  size_t next = 0, finished = 0, running_workers = 0;
-  size_t on_disk = results.points.size();  // points in the output file as last written
+  size_t next = 0, finished = 0, done = 0, running_workers = 0;  // done = finished + failed
+  size_t on_disk = results.points.size();                        // points in the output file as last written
   Status failure;
   std::vector<std::string> now_running;
   const auto start = Clock::now();
@@ -208,6 +210,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   auto save = [&]() -> Status {
     return CatchExceptions(options.output_path, [&]() -> Status {
       SortPoints(config, &results.points);
+      SortPoints(config, &results.failed);
       results.sequences = UsedSequences(config, sequence_results, results.points);
       RETURN_IF_ERROR(WriteResultsFile(options.output_path, results));
       on_disk = results.points.size();
@@ -229,13 +232,32 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       const double seconds = Since(t0);
       lock.lock();
       now_running[slot].clear();
+      // This point's outcome replaces what a resumed file said of it.
+      const std::string id = PointIdentity(p.sequence, p.descriptor);
+      std::erase_if(results.failed,
+                    [&](const FailedPoint& f) { return PointIdentity(f.sequence, f.descriptor) == id; });
       if (!point.ok()) {
-        if (failure.ok()) failure = point.status().WithPrefix(ShortName(p));
-        break;
+        // A failed point does not end the sweep: it is recorded with its
+        // message, the others go on, and --resume runs it again.
+        const std::string message = point.status().ToString();
+        results.failed.push_back({p.sequence, p.label, p.coder, p.descriptor, p.swept, message});
+        summary.failed.push_back(ShortName(p) + ": " + message);
+        if (Status s = save(); !s.ok()) {
+          if (failure.ok()) failure = s;
+          break;
+        }
+        ++done;
+        if (options.progress != nullptr && !options.progress_interactive)
+          *options.progress << "[" << done << "/" << todo.size() << "] " << ShortName(p) << ": FAILED: " << message
+                            << std::endl;
+        changed.notify_all();
+        continue;
       }
       char line[256];  // the progress figures, before the point moves into the sorted list
-      std::snprintf(line, sizeof(line), ": %llu bytes, %.3f kbps, kg %.4f, %.2f s",
-                    static_cast<unsigned long long>(point->rate.bytes), point->rate.kbps, point->distortion.kg,
+      std::snprintf(line, sizeof(line), ": %llu bytes, %.3f kbps%s, kg %.4f, %.2f s",
+                    static_cast<unsigned long long>(point->rate.bytes),
+                    point->rate.frame0_known ? point->rate.kbps : point->rate.kbps_with_frame0,
+                    point->rate.frame0_known ? "" : " (with frame 0: its share is unknown)", point->distortion.kg,
                     seconds);
       results.points.push_back(std::move(*point));
       if (Status s = save(); !s.ok()) {
@@ -243,8 +265,9 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
         break;
       }
       ++finished;
+      ++done;
       if (options.progress != nullptr && !options.progress_interactive) {
-        *options.progress << "[" << finished << "/" << todo.size() << "] " << ShortName(p) << line << std::endl;
+        *options.progress << "[" << done << "/" << todo.size() << "] " << ShortName(p) << line << std::endl;
       }
       if (options.on_point_saved) options.on_point_saved(finished);
       changed.notify_all();
@@ -284,8 +307,8 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       std::string now;
       for (const std::string& s : now_running)
         if (!s.empty()) now += (now.empty() ? "" : ", ") + s;
-      *options.progress << "\r[" << finished << "/" << todo.size() << "] elapsed " << ClockText(elapsed) << ", ETA "
-                        << (finished > 0 ? ClockText(elapsed / finished * (todo.size() - finished)) : "?")
+      *options.progress << "\r[" << done << "/" << todo.size() << "] elapsed " << ClockText(elapsed) << ", ETA "
+                        << (done > 0 ? ClockText(elapsed / done * (todo.size() - done)) : "?")
                         << (now.empty() ? "" : ", now " + now) << "\033[K" << std::flush;
     }
   }
@@ -302,7 +325,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
             : "no point saved: " + options.output_path + " was not written";
     return Status(failure.code(), failure.message() + " (" + saved + "; fix the cause and run again with --resume)");
   }
-  summary.interrupted = summary.already_present + finished < selected.size();
+  summary.interrupted = summary.already_present + done < selected.size();
   return summary;
 }
 

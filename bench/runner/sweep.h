@@ -61,11 +61,17 @@ struct SweepSummary {
   size_t finished = 0;         // points run and saved by this call
   size_t saved = 0;            // points in the output file now
   bool interrupted = false;    // cancelled before every selected point ran
+  // The points of this run that failed ("SEQ/LABEL:key=value: message"),
+  // in the order they failed; each is in the output's failed_points.
+  std::vector<std::string> failed;
 };
 
-// Runs the sweep. On a failed point or a failed save (a full disk), the
-// points saved before it stay in the output (the file as last written) and
-// the error says how many and that --resume continues.
+// Runs the sweep. A point that fails (its coder's error, an external
+// command that exits non-zero or times out, ...) is recorded in the output's
+// failed_points and listed in SweepSummary::failed; the other points go on.
+// On a failed save (a full disk) the sweep stops: the points saved before it
+// stay in the output (the file as last written) and the error says how many
+// and that --resume continues.
 StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry& registry = CoderRegistry::Builtin());
 
 // "i/N" with 1 <= i <= N. Errors name the text.

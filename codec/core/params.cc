@@ -6,6 +6,12 @@
 namespace famc {
 namespace {
 
+bool HasControlCharacter(std::string_view text) {
+  for (const char c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return true;
+  return false;
+}
+
 bool InRange(const ParamInfo& info, double v) {
   return (v >= info.min_value && v <= info.max_value) || (info.sentinel && v == *info.sentinel);
 }
@@ -21,7 +27,7 @@ std::string ParamInfo::AllowedText() const {
     case ParamKind::kBoolean:
       return "0/1 (or false/true)";
     case ParamKind::kString:
-      return "any text without ',' or '='";
+      return "any text without control characters";
     case ParamKind::kEnum: {
       std::string s;
       for (const EnumName& e : enum_names) s += (s.empty() ? "" : ", ") + e.name + " (" + std::to_string(e.code) + ")";
@@ -55,7 +61,7 @@ StatusOr<ParamValue> ParseParamValue(const std::string& coder, const ParamInfo& 
   const char* end = text.data() + text.size();
   switch (info.kind) {
     case ParamKind::kString:
-      if (text.find_first_of(",=") != std::string_view::npos) return bad("holds ',' or '='");
+      if (HasControlCharacter(text)) return bad("holds a control character");
       return ParamValue{0, std::string(text)};
     case ParamKind::kBoolean:
       if (text == "1" || text == "true") return ParamValue{1, {}};
@@ -91,7 +97,7 @@ Status CheckParamValue(const std::string& coder, const ParamInfo& info, const Pa
   bool ok = true;
   switch (info.kind) {
     case ParamKind::kString:
-      ok = value.text.find_first_of(",=") == std::string::npos;
+      ok = !HasControlCharacter(value.text);
       break;
     case ParamKind::kBoolean:
       ok = value.number == 0 || value.number == 1;

@@ -14,7 +14,8 @@
 //   real      shortest round-trip text  finite, within [min, max], or the sentinel
 //   boolean   "0" / "1"; "false" / "true"
 //   enum      the numeric code, "1"; the name, "linear"
-//   string    the text itself (no ',' or '=' : descriptors are k=v,k=v)
+//   string    the text itself, without control characters (a descriptor
+//             escapes its '%' and ',' as %25 and %2C: coder.h Descriptor)
 // Booleans and enumerations keep their numeric canonical form because a
 // descriptor is written into every stream header: "ldPred=1" in a stream
 // written by an earlier build must keep its bytes and still parse.

@@ -24,6 +24,8 @@ const char* RateCategoryName(RateCategory c) {
       return "weights";
     case RateCategory::kResidual:
       return "residual";
+    case RateCategory::kExternal:
+      return "external";
   }
   return "unknown";
 }
@@ -76,6 +78,17 @@ StatusOr<RateFigures> ComputeRate(const StreamBytes& bytes, int num_vertices, in
   r.bpvf_with_frame0 = bits_all / vf;
   r.kbps_with_frame0 = bits_all * per_second / 1024.0;
   r.kbps_1000_with_frame0 = bits_all * per_second / 1000.0;
+  return r;
+}
+
+StatusOr<RateFigures> ComputeRateFrame0Unknown(const StreamBytes& bytes, int num_vertices, int num_frames,
+                                               const RateOptions& options) {
+  if (bytes[RateCategory::kFrame0] != 0)
+    return InvalidArgumentError("rate: frame 0's share is unknown but the frame0 category holds " +
+                                std::to_string(bytes[RateCategory::kFrame0]) + " bytes");
+  ASSIGN_OR_RETURN(RateFigures r, ComputeRate(bytes, num_vertices, num_frames, options));
+  r.frame0_known = false;
+  r.bpvf = r.kbps = r.kbps_1000 = std::numeric_limits<double>::quiet_NaN();
   return r;
 }
 

@@ -34,12 +34,13 @@ enum class RateCategory {
   kAffine,        // per-cluster affine motion
   kWeights,       // skinning weights
   kResidual,      // residual coder output
+  kExternal,      // an external codec's stream file (codec/external), frame 0 excepted when the encoder reported it
 };
-inline constexpr int kNumRateCategories = 7;
+inline constexpr int kNumRateCategories = 8;
 
 // "header", "frame0", "global_motion", "partition", "affine", "weights",
-// "residual" (the names used in results JSON); "unknown" for a value outside
-// the enum.
+// "residual", "external" (the names used in results JSON); "unknown" for a
+// value outside the enum.
 const char* RateCategoryName(RateCategory c);
 
 // Byte counts of one stream, per category.
@@ -72,6 +73,11 @@ struct RateFigures {
   double kbps_with_frame0 = 0;       // 1024-bit kilobits per second
   double kbps_1000_with_frame0 = 0;  // 1000-bit kilobits per second
   double fps = 25.0;                 // the frame rate the kbps figures assume, Hz
+  // Whether bytes_frame0 is known. An external codec's frame-0 share is
+  // unknown unless its encoder reports it: then bytes_frame0 is 0 and the
+  // figures without frame 0 (bpvf, kbps, kbps_1000) are NaN; compare only
+  // the *_with_frame0 figures of such a point.
+  bool frame0_known = true;
 };
 
 // Rate figures of a stream of `bytes` for an animation of `num_vertices` x
@@ -79,5 +85,10 @@ struct RateFigures {
 // options invalid, or a byte total that overflows 64 bits.
 StatusOr<RateFigures> ComputeRate(const StreamBytes& bytes, int num_vertices, int num_frames,
                                   const RateOptions& options = {});
+
+// The same figures with frame 0's share unknown (frame0_known = false): the
+// with-frame-0 figures of every byte in `bytes`, the others NaN.
+StatusOr<RateFigures> ComputeRateFrame0Unknown(const StreamBytes& bytes, int num_vertices, int num_frames,
+                                               const RateOptions& options = {});
 
 }  // namespace famc

@@ -1,1 +1,1 @@
-famc_add_library(famc_pipeline famc_io famc_entropy famc_metrics famc_keyframe famc_segmentation famc_skinning famc_residual famc_ld famc_baselines)
+famc_add_library(famc_pipeline famc_io famc_entropy famc_metrics famc_keyframe famc_segmentation famc_skinning famc_residual famc_ld famc_baselines famc_external)

@@ -39,8 +39,42 @@ Status UnknownParamError(const std::string& coder, std::string_view key, const s
 std::string Coder::Descriptor() const {
   std::string d = name();
   const auto values = Values();
-  for (size_t i = 0; i < values.size(); ++i) d += (i == 0 ? ":" : ",") + values[i].key + "=" + values[i].value;
+  for (size_t i = 0; i < values.size(); ++i)
+    d += (i == 0 ? ":" : ",") + values[i].key + "=" + EscapeDescriptorValue(values[i].value);
   return d;
+}
+
+std::string EscapeDescriptorValue(std::string_view value) {
+  std::string out;
+  for (const char c : value) {
+    if (c == '%')
+      out += "%25";
+    else if (c == ',')
+      out += "%2C";
+    else
+      out += c;
+  }
+  return out;
+}
+
+StatusOr<std::string> UnescapeDescriptorValue(std::string_view value) {
+  std::string out;
+  for (size_t i = 0; i < value.size(); ++i) {
+    if (value[i] != '%') {
+      out += value[i];
+      continue;
+    }
+    const std::string_view code = value.substr(i + 1, 2);
+    if (code == "25")
+      out += '%';
+    else if (code == "2C" || code == "2c")
+      out += ',';
+    else
+      return InvalidArgumentError("value '" + std::string(value) +
+                                  "': '%' must start %25 or %2C (an escaped '%' or ',')");
+    i += 2;
+  }
+  return out;
 }
 
 }  // namespace famc

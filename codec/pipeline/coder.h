@@ -147,7 +147,21 @@ class Coder {
   // (tests/conformance) encode with. Empty: the defaults suit it.
   virtual std::vector<CoderParamValue> TestSettings() const = 0;
 
+  // Whether Set() takes keys beyond Params() (the external coder's user
+  // parameters): a config then accepts any key for it.
+  virtual bool AcceptsUserParams() const { return false; }
+  // Whether the coder writes .famc streams through Encode()/Decode(); the
+  // external coder does not (its stream is its own encoder's file, which the
+  // sweep measures), so the stream suites (conformance, goldens, fuzzing)
+  // leave it out (CoderRegistry::StreamCoderNames).
+  virtual bool WritesStreams() const { return true; }
+  // The curve name a config gives its points when it names no label: the
+  // registry name, or the external coder's `name` parameter.
+  virtual std::string DisplayName() const { return name(); }
+
   // "name" when the coder has no parameters, else "name:k1=v1,k2=v2,...".
+  // In values, '%' and ',' are written %25 and %2C (only string values can
+  // hold them), so a descriptor always splits at its commas.
   std::string Descriptor() const;
 };
 
@@ -165,6 +179,11 @@ struct CoderDefinition {
   // A partial decode (PartialDecode not default); empty: the coder has none.
   std::function<StatusOr<Animation>(const ParsedStream&, const Options&, const PartialDecode&)> decode_partial;
 };
+
+// A descriptor value's escaped form (Coder::Descriptor) and back; Unescape
+// fails on a '%' that starts neither %25 nor %2C.
+std::string EscapeDescriptorValue(std::string_view value);
+StatusOr<std::string> UnescapeDescriptorValue(std::string_view value);
 
 // Unknown-key error shared by every coder: lists the known keys.
 Status UnknownParamError(const std::string& coder, std::string_view key, const std::vector<ParamInfo>& params);

@@ -10,7 +10,7 @@ namespace {
 CoderRegistry MakeBuiltin() {
   CoderRegistry r;
   // Built-in registrations cannot collide; a failure here is a programming error.
-  for (auto list : {NoneCoderFactories(), FamcCoderFactories(), BaselineCoderFactories()})
+  for (auto list : {NoneCoderFactories(), FamcCoderFactories(), BaselineCoderFactories(), ExternalCoderFactories()})
     for (CoderFactory& f : list) {
       Status s = r.Register(std::move(f));
       if (!s.ok()) std::abort();
@@ -41,6 +41,13 @@ Status CoderRegistry::Register(CoderFactory factory) {
 std::vector<std::string> CoderRegistry::Names() const {
   std::vector<std::string> names;
   for (const Entry& e : entries_) names.push_back(e.name);
+  return names;
+}
+
+std::vector<std::string> CoderRegistry::StreamCoderNames() const {
+  std::vector<std::string> names;
+  for (const Entry& e : entries_)
+    if (e.factory()->WritesStreams()) names.push_back(e.name);
   return names;
 }
 
@@ -77,6 +84,9 @@ StatusOr<std::unique_ptr<Coder>> CoderRegistry::FromDescriptor(std::string_view 
       const size_t comma = rest.find(',');
       auto kv = ParseKeyValue(rest.substr(0, comma));
       if (!kv.ok()) return kv.status().WithPrefix("coder descriptor '" + std::string(descriptor) + "'");
+      auto value = UnescapeDescriptorValue(kv->value);
+      if (!value.ok()) return value.status().WithPrefix("coder descriptor '" + std::string(descriptor) + "'");
+      kv->value = std::move(value).value();
       settings.push_back(std::move(kv).value());
       if (comma == std::string_view::npos) break;
       rest = rest.substr(comma + 1);

@@ -35,6 +35,10 @@ class CoderRegistry {
 
   // Registered names, in registration order.
   std::vector<std::string> Names() const;
+  // The names of the coders that write .famc streams (Coder::WritesStreams:
+  // every built-in coder but `external`), in registration order: what the
+  // stream suites (conformance, golden streams, fuzzing) iterate.
+  std::vector<std::string> StreamCoderNames() const;
 
   // A default-configured coder. Unknown name -> kInvalidArgument listing the
   // known names.

@@ -31,13 +31,14 @@ enum class CoderId : uint8_t {
   kDraco = 7,      // baseline, Google Draco per frame
   kKgPca = 8,      // baseline, Karni & Gotsman 2004 trajectory PCA
   kO3dgc = 9,      // baseline, Open3DGC-style dynamic vector coding
+  kExternal = 10,  // a command-line codec (external_coder.h): never in a .famc stream, its decoder refuses one
   // Reserved for coders registered outside the built-in registry (a test's
   // example coder, an experiment before it gets its own id): the container
   // parses it, the built-in registry decodes no stream that carries it.
   kUnregistered = 255,
 };
 // One past the largest assigned CoderId (for range checks only).
-inline constexpr uint8_t kCoderIdEnd = 10;
+inline constexpr uint8_t kCoderIdEnd = 11;
 
 // What a chunk's payload holds. Stored as one byte before every chunk.
 enum class ChunkType : uint8_t {

@@ -1,5 +1,5 @@
 // The registry every conformance test iterates: the built-in coders
-// (CoderRegistry::Builtin().Names()) plus the test-only example coder of this
+// (CoderRegistry::Builtin().StreamCoderNames()) plus the test-only example coder of this
 // folder, registered by one line, so that a coder added to the registry is
 // covered without editing any test.
 #pragma once
@@ -18,7 +18,7 @@ namespace famc::testing {
 inline const CoderRegistry& ConformanceRegistry() {
   static const CoderRegistry registry = [] {
     CoderRegistry r;
-    for (const std::string& name : CoderRegistry::Builtin().Names())
+    for (const std::string& name : CoderRegistry::Builtin().StreamCoderNames())
       REQUIRE(r.Register([name] { return CoderRegistry::Builtin().Create(name).value(); }).ok());
     REQUIRE(r.Register([] { return MakeFamcCoder<ZeroResidualCoderSpec>(CoderId::kUnregistered); }).ok());
     return r;

@@ -63,7 +63,7 @@ std::vector<std::string> OutsideValues(const ParamInfo& p) {
 }  // namespace
 
 TEST_CASE("conformance: the suite covers every coder of `famcbench encode --help`", "[conformance]") {
-  const std::vector<std::string> builtin = CoderRegistry::Builtin().Names();
+  const std::vector<std::string> builtin = CoderRegistry::Builtin().StreamCoderNames();
   REQUIRE(builtin.size() >= 10);  // none, 5 FAMC coders, 4 baselines at the time of writing
   const std::vector<std::string> here = Registry().Names();
   for (const std::string& name : builtin) CHECK(std::find(here.begin(), here.end(), name) != here.end());
@@ -141,7 +141,7 @@ TEST_CASE("conformance: every built-in coder's golden stream decodes to its reco
   REQUIRE(read.ok());
   const FiguresJson& manifest = *read;
   REQUIRE(manifest.at("format_version").get<int>() == kFormatVersion);
-  for (const std::string& name : CoderRegistry::Builtin().Names()) {
+  for (const std::string& name : CoderRegistry::Builtin().StreamCoderNames()) {
     INFO("coder " << name << " (regenerate with scripts/make-goldens.sh, CONTRIBUTING.md)");
     REQUIRE(manifest.at("coders").contains(name));
     const FiguresJson& entry = manifest.at("coders").at(name);

@@ -28,7 +28,7 @@ std::vector<fs::path> Files(const fs::path& dir) {
 }
 
 TEST_CASE("fuzz corpus: every registered coder has payload seeds that decode", "[conformance][fuzz]") {
-  for (const std::string& name : CoderRegistry::Builtin().Names()) {
+  for (const std::string& name : CoderRegistry::Builtin().StreamCoderNames()) {
     INFO("coder " << name);
     const auto seeds = Files(kCorpus + "/payload-" + name);
     REQUIRE_FALSE(seeds.empty());

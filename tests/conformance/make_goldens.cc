@@ -28,7 +28,7 @@ famc::Status Run(const std::string& out_dir) {
   manifest["clip"] = "tests/conformance/test_clip.h ConformanceClip(): " + std::to_string(clip.num_vertices()) +
                      " vertices, " + std::to_string(clip.num_frames()) + " frames";
   manifest["decoded_sha256"] = "sha256 of the decoded positions (float64 LE, frame by frame) then triangles (int32 LE)";
-  for (const std::string& name : registry.Names()) {
+  for (const std::string& name : registry.StreamCoderNames()) {
     ASSIGN_OR_RETURN(const std::unique_ptr<Coder> probe, registry.Create(name));
     ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.Create(name, probe->TestSettings()));
     ASSIGN_OR_RETURN(const EncodedStream enc, Encode(clip, *coder));
