@@ -1,9 +1,12 @@
 // famcbench bdrate ANCHOR.csv TEST.csv: Bjøntegaard delta rate and quality
 // of one RD curve against another (DESIGN.md §8, bench/runner/bdrate.h).
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,6 +37,33 @@ std::string Fixed(double v, const char* fmt) {
   return buf;
 }
 
+// A value column read the wrong way round makes every fit refuse the curves
+// as non-monotone, which is true but does not name the cure. This fires only
+// then: both curves move strictly against the chosen kind (and, for --error,
+// every value is > 0), so the command would fail anyway and the other kind
+// would pass that check.
+Status CheckValueKind(const BdrateArgs& args, std::span<const RdPoint> anchor, std::span<const RdPoint> test,
+                      ValueKind kind) {
+  const int a = ValueTrend(anchor), t = ValueTrend(test);
+  const std::string both = args.anchor + " and " + args.test + ": on both curves the value ";
+  auto positive = [](std::span<const RdPoint> c) {
+    return std::all_of(c.begin(), c.end(), [](const RdPoint& p) { return p.value > 0; });
+  };
+  if (kind == ValueKind::kQuality && a < 0 && t < 0 && positive(anchor) && positive(test)) {
+    return InvalidArgumentError(both +
+                                "falls as the rate rises, as an error does (KG, RMSE, Da: lower is better), but " +
+                                (args.quality ? "--quality reads" : "without --error famcbench reads") +
+                                " the value column as a quality (higher is better): " +
+                                (args.quality ? "use --error instead of --quality" : "add --error"));
+  }
+  if (kind == ValueKind::kError && a > 0 && t > 0) {
+    return InvalidArgumentError(both +
+                                "rises with the rate, as a quality does (PSNR: higher is better), but --error "
+                                "reads the value column as an error (lower is better): drop --error");
+  }
+  return Status::Ok();
+}
+
 Status RunBdrate(const BdrateArgs& args) {
   const ValueKind kind = args.error ? ValueKind::kError : ValueKind::kQuality;
   // Methods in the order asked, without repeats; "all" expands in place.
@@ -60,13 +90,31 @@ Status RunBdrate(const BdrateArgs& args) {
   RETURN_IF_ERROR(options.Validate());
   ASSIGN_OR_RETURN(const std::vector<RdPoint> anchor, ReadRdCsv(args.anchor, kind));
   ASSIGN_OR_RETURN(const std::vector<RdPoint> test, ReadRdCsv(args.test, kind));
+  RETURN_IF_ERROR(CheckValueKind(args, anchor, test, kind));
 
-  // Compute everything first so a failing method prints nothing at all.
-  std::vector<BdResult> results;
-  for (BdMethod m : methods) {
-    ASSIGN_OR_RETURN(BdResult r, ComputeBdRate(anchor, test, kind, m, options));
-    results.push_back(std::move(r));
+  // Compute everything first so a failed command prints nothing at all. One
+  // method asked: its refusal is the command's. Several: a method the curves
+  // do not allow (cubic with 3 points) is n/a with the reason and the others
+  // print; the command fails only when none can be computed, or on a bug.
+  std::vector<BdResult> results(methods.size());
+  std::vector<std::string> not_computed(methods.size());  // the reason, "" when computed
+  Status first_refusal;
+  size_t computed = 0;
+  for (size_t i = 0; i < methods.size(); ++i) {
+    StatusOr<BdResult> r = ComputeBdRate(anchor, test, kind, methods[i], options);
+    if (r.ok()) {
+      results[i] = std::move(*r);
+      ++computed;
+      continue;
+    }
+    if (methods.size() == 1 || r.status().code() != StatusCode::kInvalidArgument) return r.status();
+    if (first_refusal.ok()) first_refusal = r.status();
+    not_computed[i] = r.status().message();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    results[i].bd_rate_percent = results[i].bd_quality = nan;
+    results[i].overlap_fraction = results[i].rate_overlap_fraction = nan;
   }
+  if (computed == 0) return first_refusal;
 
   const std::string quality_unit = kind == ValueKind::kError ? "dB of -10*log10(error)" : "units of the value column";
   std::set<std::string> printed;
@@ -97,6 +145,7 @@ Status RunBdrate(const BdrateArgs& args) {
       j["overlap_fraction"] = r.overlap_fraction;
       j["rate_overlap_fraction"] = r.rate_overlap_fraction;
       j["warnings"] = r.warnings;
+      if (!not_computed[i].empty()) j["not_computed"] = not_computed[i];  // the figures above are null
       list.push_back(std::move(j));
     }
     out["results"] = std::move(list);
@@ -115,9 +164,12 @@ Status RunBdrate(const BdrateArgs& args) {
   std::fflush(stdout);
   for (size_t i = 0; i < methods.size(); ++i) {
     const BdResult& r = results[i];
-    std::printf("%-7s %12s %12s %9s%% %12s%%\n", BdMethodName(methods[i]), Fixed(r.bd_rate_percent, "%+.4f").c_str(),
-                Fixed(r.bd_quality, "%+.4f").c_str(), Fixed(100 * r.overlap_fraction, "%.1f").c_str(),
-                Fixed(100 * r.rate_overlap_fraction, "%.1f").c_str());
+    std::printf("%-7s %12s %12s %10s %13s\n", BdMethodName(methods[i]), Fixed(r.bd_rate_percent, "%+.4f").c_str(),
+                Fixed(r.bd_quality, "%+.4f").c_str(), Fixed(100 * r.overlap_fraction, "%.1f%%").c_str(),
+                Fixed(100 * r.rate_overlap_fraction, "%.1f%%").c_str());
+  }
+  for (size_t i = 0; i < methods.size(); ++i) {
+    if (!not_computed[i].empty()) std::printf("%s: n/a: %s\n", BdMethodName(methods[i]), not_computed[i].c_str());
   }
   std::printf(
       "\nBD-rate < 0: the test needs fewer bits for the same quality; "
@@ -148,7 +200,9 @@ CommandRunner AddBdrateCommand(CLI::App& app) {
   cmd->add_option("--method", args->methods,
                   "curve fit: pchip (piecewise cubic Hermite, JCT-VC/JVET, the default; >= 2 "
                   "points), cubic (least-squares cubic polynomial, VCEG-M33; >= 4 points), akima "
-                  "(>= 2 points) or all; repeat the option or give a comma list for several")
+                  "(>= 2 points) or all; repeat the option or give a comma list for several. With several, "
+                  "a method the curves do not allow (cubic with 3 points) is printed n/a with the reason and the "
+                  "command still succeeds if another one is computed")
       ->expected(1)
       ->allow_extra_args(false)  // one NAME per --method, so positionals may follow
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
@@ -162,7 +216,8 @@ CommandRunner AddBdrateCommand(CLI::App& app) {
       ->type_name("FRACTION");
   cmd->add_flag("--json", args->json,
                 "print one JSON object (bd_rate_percent, bd_quality, overlap fractions and "
-                "warnings per method) instead of the table; warnings also go to stderr");
+                "warnings per method; a method not computed has null figures and its reason in not_computed) "
+                "instead of the table; warnings also go to stderr");
   // The arguments live in a shared_ptr: CLI11 binds to them at setup and the
   // runner reads them after parsing.
   return [args] {

@@ -1,5 +1,6 @@
 #include "bench/runner/curve.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -38,6 +39,18 @@ std::string Num(double v) {
 const char* ValueKindName(ValueKind kind) { return kind == ValueKind::kError ? "error" : "quality"; }
 
 double QualityOf(double value, ValueKind kind) { return kind == ValueKind::kError ? -10.0 * std::log10(value) : value; }
+
+int ValueTrend(std::span<const RdPoint> points) {
+  std::vector<RdPoint> sorted(points.begin(), points.end());
+  std::sort(sorted.begin(), sorted.end(), [](const RdPoint& a, const RdPoint& b) { return a.rate < b.rate; });
+  bool rises = sorted.size() >= 2, falls = rises;
+  for (size_t i = 1; i < sorted.size(); ++i) {
+    if (!(sorted[i].rate > sorted[i - 1].rate)) return 0;
+    rises = rises && sorted[i].value > sorted[i - 1].value;
+    falls = falls && sorted[i].value < sorted[i - 1].value;
+  }
+  return rises ? 1 : falls ? -1 : 0;
+}
 
 std::string DescribePoint(const std::string& source, std::span<const RdPoint> points, size_t index) {
   const RdPoint& p = points[index];

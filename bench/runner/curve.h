@@ -37,6 +37,12 @@ StatusOr<std::vector<RdPoint>> ReadRdCsv(const std::string& path, ValueKind kind
 StatusOr<std::vector<RdPoint>> ParseRdCsv(const std::string& text, const std::string& source,
                                           ValueKind kind = ValueKind::kQuality);
 
+// How a curve's value moves with its rate, sorted by rate: +1 when it rises
+// strictly from point to point (as a quality does), -1 when it falls strictly
+// (as an error does), 0 otherwise (fewer than 2 points, two equal rates, or
+// both directions).
+int ValueTrend(std::span<const RdPoint> points);
+
 // Q of a value: itself (kQuality) or -10 log10(value) dB (kError; §8: any
 // a - b log10(err), b > 0, gives the same BD-rate, negation would not).
 double QualityOf(double value, ValueKind kind);

@@ -132,3 +132,68 @@ TEST_CASE("bdrate_cli: help explains every option", "[cli]") {
     CHECK_THAT(r.out, Catch::Contains(opt));
   }
 }
+
+TEST_CASE("bdrate_cli: error values without --error (and qualities with it) are refused with the cure", "[cli]") {
+  BdrateCliDir d;
+  // KG-like errors, falling as the rate rises, as every error curve does.
+  const std::string a = d.Write("a_kg.csv", "rate,kg\n100,0.5\n200,0.3\n400,0.1\n800,0.05\n");
+  const std::string t = d.Write("t_kg.csv", "rate,kg\n110,0.45\n210,0.28\n390,0.12\n780,0.04\n");
+  RunResult r = d.Run("'" + a + "' '" + t + "'");
+  CHECK(r.exit_status == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains("a_kg.csv and ") && Catch::Contains("t_kg.csv: on both curves the value falls") &&
+                        Catch::EndsWith("add --error\n"));
+  r = d.Run("--quality '" + a + "' '" + t + "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::EndsWith("use --error instead of --quality\n"));
+  // The cure works.
+  r = d.Run("--error '" + a + "' '" + t + "'");
+  INFO(r.err);
+  CHECK(r.exit_status == 0);
+  // Qualities under --error: the reverse hint.
+  r = d.Run("--error '" + d.Write("anchor.csv", kAnchorCsv) + "' '" + d.Write("test.csv", kTestCsv) + "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("the value rises with the rate") && Catch::EndsWith("drop --error\n"));
+  // Only one curve falls: --error would not help, so the plain refusal stays.
+  r = d.Run("'" + a + "' '" + d.Path("test.csv") + "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("non-monotone") && !Catch::Contains("--error"));
+  // Falling values that are not all > 0 cannot be errors either.
+  const std::string neg = d.Write("neg.csv", "rate,snr\n100,-1\n200,-2\n400,-3\n");
+  r = d.Run("'" + neg + "' '" + neg + "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("non-monotone") && !Catch::Contains("--error"));
+}
+
+TEST_CASE("bdrate_cli: --method all with 3 points marks cubic n/a with the reason and exits 0", "[cli]") {
+  BdrateCliDir d;
+  // 3 points: enough for pchip and akima (MinPointsFor 2), not for cubic (4).
+  const std::string a = d.Write("a3.csv", "rate,psnr\n100,30\n200,31\n400,33\n");
+  const std::string t = d.Write("t3.csv", "rate,psnr\n120,30.2\n220,31.5\n380,32.6\n");
+  RunResult r = d.Run("--method all '" + a + "' '" + t + "'");
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Matches("(.|\n)*\npchip +-[0-9.]+ +\\+[0-9.]+ +[0-9.]+% +[0-9.]+%\n(.|\n)*"));
+  CHECK_THAT(r.out, Catch::Matches("(.|\n)*\ncubic +n/a +n/a +n/a +n/a\n(.|\n)*"));
+  CHECK_THAT(r.out, Catch::Matches("(.|\n)*\nakima +-[0-9.]+ +\\+[0-9.]+ +[0-9.]+% +[0-9.]+%\n(.|\n)*"));
+  CHECK_THAT(r.out, Catch::Contains("cubic: n/a: " + a + ": 3 RD points, the cubic BD fit needs at least 4"));
+  CHECK(r.err.empty());
+
+  r = d.Run("--method all --json '" + a + "' '" + t + "'");
+  REQUIRE(r.exit_status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["results"].size() == 3);
+  CHECK(j["results"][0]["bd_rate_percent"].is_number());
+  CHECK_FALSE(j["results"][0].contains("not_computed"));
+  CHECK(j["results"][1]["method"] == "cubic");
+  CHECK(j["results"][1]["bd_rate_percent"].is_null());
+  CHECK_THAT(j["results"][1]["not_computed"].get<std::string>(), Catch::Contains("at least 4"));
+  CHECK(j["results"][2]["bd_rate_percent"].is_number());
+
+  // No method computable (1 point each): the command fails, printing nothing.
+  const std::string one = d.Write("one.csv", "rate,psnr\n100,30\n");
+  r = d.Run("--method all '" + one + "' '" + one + "'");
+  CHECK(r.exit_status == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains("one.csv: 1 RD points"));
+}

@@ -75,3 +75,14 @@ TEST_CASE("curve: quality axis of an error metric and point description", "[runn
   CHECK(DescribePoint("a", pts, 1) == "a point #1: (rate 200, value 31)");
   CHECK(std::string(ValueKindName(ValueKind::kError)) == "error");
 }
+
+TEST_CASE("curve: ValueTrend is +1 / -1 only for a strict rise / fall with the rate, in any point order", "[runner]") {
+  using P = std::vector<RdPoint>;
+  CHECK(ValueTrend(P{{200, 31}, {100, 30}, {400, 33}}) == 1);  // sorted by rate first
+  CHECK(ValueTrend(P{{400, 0.1}, {100, 0.5}, {200, 0.3}}) == -1);
+  CHECK(ValueTrend(P{{100, 30}, {200, 31}, {300, 30.5}}) == 0);   // both directions
+  CHECK(ValueTrend(P{{100, 30}, {200, 30}}) == 0);                // flat
+  CHECK(ValueTrend(P{{100, 0.5}, {100, 0.4}, {200, 0.3}}) == 0);  // equal rates
+  CHECK(ValueTrend(P{{100, 30}}) == 0);                           // one point
+  CHECK(ValueTrend(P{}) == 0);
+}
