@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job of the README: installs what is missing, builds famcbench
-# (Release), obtains the sequences, runs the paper sweep (configs/paper.json:
+# The main job of the README: installs what is missing, builds famcbench and
+# the bench_micro micro-benchmarks (Release), obtains the sequences, runs the paper sweep (configs/paper.json:
 # Chicken and Cow, every registered residual coder over its RD ladder), and
 # writes the results, the BD-rate tables and the plots; then the baselines
 # sweep (configs/baselines.json: Chicken, Cow and Dance, the FAMC coders next
@@ -25,8 +25,10 @@ JOBS="${FAMC_JOBS:-2}"
 START=$(date +%s)
 
 "$ROOT/scripts/install-deps.sh"
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DFAMC_DATA_DIR="$ROOT/data" >/dev/null
-cmake --build "$BUILD" -j"$JOBS" --target famcbench
+cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DFAMC_DATA_DIR="$ROOT/data" -DFAMC_BUILD_BENCHMARKS=ON >/dev/null
+# bench_micro too, so the README's micro-benchmark line works after this job:
+# its 12 files cost about half a minute of a first build, nothing after.
+cmake --build "$BUILD" -j"$JOBS" --target famcbench bench_micro
 "$ROOT/scripts/fetch-data.sh"
 
 FAMC="$BUILD/bench/cli/famcbench"

@@ -1,13 +1,36 @@
 #include "bench/cli/cli_util.h"
 
+#include <algorithm>
 #include <iostream>
+#include <numeric>
 
 #include "bench/cli/commands.h"
 #include "bench/runner/json_text.h"
+#include "bench/runner/provenance.h"
 #include "codec/core/file_io.h"
 #include "codec/pipeline/pipeline.h"
+#include "codec/pipeline/stream_ids.h"
 
 namespace famc::cli {
+namespace {
+
+std::vector<std::string> LongOptionNames(const CLI::App& cmd) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : cmd.get_options())
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  return names;
+}
+
+// "unknown <what> '<word>'" with the nearest valid name, or all of them.
+std::string UnknownName(const std::string& what, const std::string& word, const std::vector<std::string>& valid) {
+  std::string text = "unknown " + what + " '" + word + "'";
+  if (const std::string near = ClosestName(word, valid); !near.empty()) return text + "; did you mean '" + near + "'?";
+  text += " (valid: ";
+  for (size_t i = 0; i < valid.size(); ++i) text += (i > 0 ? ", " : "") + valid[i];
+  return text + ")";
+}
+
+}  // namespace
 
 void AddInputFlags(CLI::App* cmd, InputFlags* flags) {
   cmd->add_option("--mesh", flags->mesh,
@@ -83,6 +106,96 @@ std::string CoderHelp() {
 int RunCommand(const std::function<Status()>& body) {
   const Status s = body();
   return s.ok() ? 0 : ReportError(s);
+}
+
+void AddVerbosityFlags(CLI::App* cmd, Verbosity* verbosity, const std::string& detail) {
+  CLI::Option* quiet = cmd->add_flag_callback(
+      "-q,--quiet", [verbosity] { *verbosity = Verbosity::kQuiet; },
+      "print nothing on stderr but errors: no progress, no summary (default: off)");
+  CLI::Option* verbose = cmd->add_flag_callback(
+      "-v,--verbose", [verbosity] { *verbosity = Verbosity::kVerbose; },
+      "print more on stderr: the settings used and " + detail + " (default: off)");
+  quiet->excludes(verbose);
+}
+
+std::ostream& Notes(Verbosity verbosity, Verbosity level) {
+  // A stream without a buffer is in the bad state and drops every write.
+  static std::ostream discard(nullptr);
+  return verbosity >= level ? std::cerr : discard;
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  // One row of the dynamic-programming table at a time.
+  std::vector<size_t> row(b.size() + 1);
+  std::iota(row.begin(), row.end(), size_t{0});
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string ClosestName(const std::string& word, const std::vector<std::string>& candidates) {
+  const size_t limit = std::max<size_t>(2, word.size() / 3);
+  std::string best;
+  size_t best_distance = limit + 1;
+  for (const std::string& c : candidates) {
+    const size_t d = EditDistance(word, c);
+    if (d < best_distance) {
+      best = c;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+std::string UnknownNameMessage(const CLI::App& app, int argc, const char* const* argv) {
+  // The top level has flags only, so its first word that is not an option
+  // is the command; after it, words are the command's positionals.
+  const CLI::App* cmd = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;  // positionals only from here on
+    if (arg.rfind("--", 0) == 0) {
+      const std::string name = arg.substr(0, arg.find('='));
+      const std::vector<std::string> valid = LongOptionNames(*cmd);
+      if (std::find(valid.begin(), valid.end(), name) == valid.end())
+        return (cmd == &app ? "" : cmd->get_name() + ": ") + UnknownName("option", name, valid);
+    } else if (cmd == &app && !arg.empty() && arg[0] != '-') {
+      std::vector<std::string> names;
+      for (const CLI::App* sub : app.get_subcommands({})) {
+        if (sub->get_name() == arg) cmd = sub;
+        names.push_back(sub->get_name());
+      }
+      if (cmd == &app) return UnknownName("command", arg, names);
+    }
+  }
+  return "";
+}
+
+std::string UsageFailureMessage(const CLI::App* app, const CLI::Error& error) {
+  std::string help = "famcbench --help";
+  for (const CLI::App* sub : app->get_subcommands()) help = "famcbench " + sub->get_name() + " --help";
+  return "famcbench: error: " + std::string(error.what()) + "\nRun '" + help + "' for more information.\n";
+}
+
+std::string VersionText() {
+  // The commit comes from the same run-time git query as a results file's
+  // provenance, so --version and the results of this binary agree.
+  const Provenance p = CurrentProvenance();
+  std::string commit = p.git_commit;
+  if (p.git_commit == "unknown")
+    commit += " (the source tree this binary was built from is not a git checkout, or git is missing)";
+  else if (p.git_dirty)
+    commit += " (with uncommitted changes)";
+  return std::string("famcbench ") + FAMC_VERSION + "\ngit commit: " + commit +
+         "\nstream format version: " + std::to_string(kFormatVersion) + "\ncompiler: " + p.compiler + ", " +
+         p.build_type + " build";
 }
 
 }  // namespace famc::cli

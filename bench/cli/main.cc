@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
 
 namespace famc::cli {
@@ -21,6 +22,10 @@ int main(int argc, char** argv) {
   using namespace famc::cli;
   CLI::App app{"famcbench: rate-distortion benchmarking of animated-mesh coders (MPEG-4 FAMC)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", VersionText,
+                       "print famcbench's version, the git commit of its source tree (read now), the stream format "
+                       "version and the compiler, then exit");
+  app.failure_message(UsageFailureMessage);
   std::vector<std::pair<CLI::App*, CommandRunner>> commands;
   auto add = [&](CommandRunner (*adder)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();
@@ -41,8 +46,15 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // --help prints and exits 0; a usage error exits 2 like any bad input.
-    return app.exit(e) == 0 ? 0 : 2;
+    // --help and --version print and exit 0; a usage error exits 2 like any
+    // bad input, naming a mistyped command or option with its nearest name.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    if (const std::string unknown = UnknownNameMessage(app, argc, argv); !unknown.empty()) {
+      std::cerr << "famcbench: error: " << unknown << "\n";
+      return 2;
+    }
+    app.exit(e);
+    return 2;
   }
   for (auto& [sub, run] : commands) {
     if (sub->parsed()) {

@@ -10,6 +10,7 @@ namespace famc::cli {
 
 CommandRunner AddMergeCommand(CLI::App& app) {
   auto options = std::make_shared<MergeOptions>();
+  auto verbosity = std::make_shared<Verbosity>(Verbosity::kNormal);
   CLI::App* cmd = app.add_subcommand(
       "merge",
       "Merge results files (e.g. the shards of one sweep) into one, sorted in config order. Refuses files from "
@@ -22,11 +23,16 @@ CommandRunner AddMergeCommand(CLI::App& app) {
   cmd->add_flag("--force", options->force,
                 "merge even if the config hashes or git commits differ (default: off; each input is listed in "
                 "provenance.merged_from either way)");
-  return [options] {
+  AddVerbosityFlags(cmd, verbosity.get(), "each input's shard, git commit and config hash");
+  return [options, verbosity] {
     return RunCommand([&]() -> Status {
       ASSIGN_OR_RETURN(const ResultsFile merged, MergeResultsFiles(*options));
-      std::cerr << options->output_path << ": " << merged.points.size() << " points from " << options->inputs.size()
-                << " files\n";
+      for (const MergedFrom& in : merged.provenance.merged_from)
+        Notes(*verbosity, Verbosity::kVerbose)
+            << in.file << ": shard " << in.shard << ", git commit " << in.git_commit
+            << (in.git_dirty ? " (with uncommitted changes)" : "") << ", config_sha256 " << in.config_sha256 << "\n";
+      Notes(*verbosity) << options->output_path << ": " << merged.points.size() << " points from "
+                        << options->inputs.size() << " files\n";
       return Status::Ok();
     });
   };

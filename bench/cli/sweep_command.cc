@@ -20,6 +20,7 @@ struct SweepArgs {
   bool resume = false;
   std::string filter;
   std::string data_dir;
+  Verbosity verbosity = Verbosity::kNormal;
 };
 
 // Set by SIGINT/SIGTERM: no new point starts. The handler re-arms the default
@@ -45,8 +46,14 @@ int RunSweepCommand(const SweepArgs& args) {
   else if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0')
     options.data_dir = env;
   if (Status s = ParseShard(args.shard, &options.shard_index, &options.shard_count); !s.ok()) return ReportError(s);
-  options.progress = &std::cerr;
-  options.progress_interactive = ::isatty(STDERR_FILENO) == 1;
+  // --quiet: no progress; --verbose: a detailed line per point, even on a terminal.
+  options.progress = args.verbosity >= Verbosity::kNormal ? &std::cerr : nullptr;
+  options.progress_interactive = args.verbosity == Verbosity::kNormal && ::isatty(STDERR_FILENO) == 1;
+  options.progress_detail = args.verbosity == Verbosity::kVerbose;
+  Notes(args.verbosity, Verbosity::kVerbose)
+      << "famcbench sweep " << args.config << " -o " << args.output << " --jobs " << args.jobs << " --shard "
+      << args.shard << (args.resume ? " --resume" : "")
+      << (args.filter.empty() ? "" : " --filter '" + args.filter + "'") << " --data-dir " << options.data_dir << "\n";
   options.cancel = &g_cancel;
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -59,9 +66,9 @@ int RunSweepCommand(const SweepArgs& args) {
               << " points saved in " << args.output << "; run the same command with --resume to continue\n";
     return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT);
   }
-  std::cerr << args.output << ": " << summary->saved << " points (" << summary->finished << " run now, "
-            << summary->already_present << " already there; " << summary->selected << " of " << summary->planned
-            << " points selected)\n";
+  Notes(args.verbosity) << args.output << ": " << summary->saved << " points (" << summary->finished << " run now, "
+                        << summary->already_present << " already there; " << summary->selected << " of "
+                        << summary->planned << " points selected)\n";
   return 0;
 }
 
@@ -93,6 +100,9 @@ CommandRunner AddSweepCommand(CLI::App& app) {
                   "\"cow100/*\" or \"*/lift\" (default: every point)");
   cmd->add_option("--data-dir", args->data_dir,
                   "folder of the \"data\" sequence names (default: $FAMC_DATA_DIR if set, else ./data)");
+  AddVerbosityFlags(cmd, &args->verbosity,
+                    "a line per point even on a terminal, with its encode (and per stage), decode and metrics "
+                    "seconds and the peak memory");
   return [args] { return RunSweepCommand(*args); };
 }
 

@@ -48,6 +48,25 @@ std::string ShortName(const PlannedPoint& p) {
   return s;
 }
 
+// The progress_detail tail of a point's line: where its time and memory went.
+std::string PointDetail(const PointResult& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), " (encode %.3f s", p.timings.encode_seconds.median);
+  std::string s = buf;
+  for (size_t i = 0; i < p.timings.stages.size(); ++i) {
+    std::snprintf(buf, sizeof(buf), "%s%s %.3f s", i == 0 ? " [" : ", ", p.timings.stages[i].name.c_str(),
+                  p.timings.stages[i].seconds.median);
+    s += buf;
+  }
+  if (!p.timings.stages.empty()) s += "]";
+  std::snprintf(buf, sizeof(buf), ", decode %.3f s, metrics %.3f s", p.timings.decode_seconds.median,
+                p.timings.metrics_seconds.median);
+  s += buf;
+  if (p.timings.repetitions > 1) s += ", medians of " + std::to_string(p.timings.repetitions) + " runs";
+  std::snprintf(buf, sizeof(buf), "; peak RSS %.1f MiB)", static_cast<double>(p.peak_rss_bytes) / (1024.0 * 1024.0));
+  return s + buf;
+}
+
 }  // namespace
 
 Status SweepOptions::Validate() const {
@@ -237,6 +256,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       std::snprintf(line, sizeof(line), ": %llu bytes, %.3f kbps, kg %.4f, %.2f s",
                     static_cast<unsigned long long>(point->rate.bytes), point->rate.kbps, point->distortion.kg,
                     seconds);
+      const std::string detail = options.progress_detail ? PointDetail(*point) : "";
       results.points.push_back(std::move(*point));
       if (Status s = save(); !s.ok()) {
         if (failure.ok()) failure = s;
@@ -244,7 +264,8 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       }
       ++finished;
       if (options.progress != nullptr && !options.progress_interactive) {
-        *options.progress << "[" << finished << "/" << todo.size() << "] " << ShortName(p) << line << std::endl;
+        *options.progress << "[" << finished << "/" << todo.size() << "] " << ShortName(p) << line << detail
+                          << std::endl;
       }
       if (options.on_point_saved) options.on_point_saved(finished);
       changed.notify_all();
@@ -270,6 +291,13 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   if (options.progress != nullptr && summary.already_present > 0)
     *options.progress << options.output_path << ": " << summary.already_present << " of " << selected.size()
                       << " points already there (--resume), " << todo.size() << " to run" << std::endl;
+  if (options.progress != nullptr && options.progress_detail)
+    *options.progress << options.config_path << ": " << summary.planned << " points planned, " << selected.size()
+                      << " selected (--shard " << results.provenance.shard
+                      << (options.filter.empty() ? "" : ", --filter '" + options.filter + "'") << "), " << todo.size()
+                      << " to run with --jobs " << options.jobs << ", " << threads
+                      << " OpenMP threads per point; git commit " << results.provenance.git_commit
+                      << (results.provenance.git_dirty ? " (with uncommitted changes)" : "") << std::endl;
   const size_t num_workers = std::min<size_t>(static_cast<size_t>(options.jobs), todo.size());
   now_running.assign(num_workers, "");
   running_workers = num_workers;

@@ -43,6 +43,10 @@ struct SweepOptions {
   std::string filter;                 // "SEQ/LABEL" with '*' wildcards ("cow100/*"); "" = every point
   std::ostream* progress = nullptr;   // progress stream (stderr in the CLI); nullptr = silent
   bool progress_interactive = false;  // one updating line (a terminal) instead of a line per point
+  // With a line per point: the plan (points planned, selected, to run) first,
+  // and each line also gives encode / decode / metrics seconds, the encoder's
+  // stages and the peak resident memory (the CLI's --verbose).
+  bool progress_detail = false;
   // Cancellation: once *cancel is true no new point starts; running points
   // finish and are saved; RunSweep returns with `interrupted` set.
   const std::atomic<bool>* cancel = nullptr;
