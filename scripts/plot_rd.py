@@ -10,8 +10,13 @@ Per sequence, into OUTDIR:
   <seq>_stages.<fmt>         encoder stage medians (stacked) + encode/decode totals
   <seq>_chunks.<fmt>         bytes per chunk category (stacked), one bar per point
 
-Usage: plot_rd.py RESULTS.json [more.json ...] -o OUTDIR [--formats png,svg]
+Usage: plot_rd.py [NAME=]RESULTS.json [...] -o OUTDIR [--formats png,svg]
                   [--per-frame LABEL=DESCRIPTOR|LABEL=SWEPT_VALUE ...]
+Several files are runs side by side (before=old.json after=new.json, as
+`famcbench compare`): each file's curves are NAME/label, a plain path is
+named by its file stem, names must differ; one coder label keeps its colour
+and marker in every run, each run has its own line style. With one file the
+labels are as in it.
 Exit status: 0 ok, 2 bad input (the message names the file and key).
 """
 import argparse
@@ -53,10 +58,43 @@ def number(obj, key, where, allow_null=False):
     return float(v)
 
 
-def load(paths):
-    """Reads every file; returns (sequence facts by name, points, label order, anchor)."""
-    sequences, points, labels, seen = {}, [], [], set()
-    for path in paths:
+NAME_CHARS = re.compile(r"^[A-Za-z0-9_.-]+$")
+
+
+def parse_inputs(words):
+    """[(name, path)] of the command-line words NAME=PATH or PATH, with the
+    rules of `famcbench compare` (bench/runner/results_runs.h): a word is
+    NAME=PATH when it has a '=' and no '/' before it; a plain path is named
+    by its file stem; names must differ."""
+    inputs = []
+    for word in words:
+        eq = word.find("=")
+        slash = word.find("/")
+        if eq < 0 or 0 <= slash < eq:
+            name, path = os.path.splitext(os.path.basename(word))[0], word
+            require(name, "results file \"%s\": no file name to name it by; give NAME=%s"
+                    % (word, word))
+        else:
+            name, path = word[:eq], word[eq + 1:]
+            require(name, "results file \"%s\": '=' without a name before it (NAME=PATH)" % word)
+            require(path, "results file \"%s\": no file after \"%s=\" (NAME=PATH)" % (word, name))
+            require(NAME_CHARS.match(name), "results file \"%s\": name \"%s\" may hold only "
+                    "letters, digits, '_', '.' and '-'" % (word, name))
+        for have_name, have_path in inputs:
+            require(have_name != name, "results files \"%s\" and \"%s\" have the same name "
+                    "\"%s\"; give each its own: NAME=PATH" % (have_path, path, name))
+        inputs.append((name, path))
+    return inputs
+
+
+def load(inputs):
+    """Reads every (name, path); returns (sequence facts by name, points,
+    label order). With several files every label is NAME/label; each point
+    keeps its file's label as p["_coder_label"] and the run index as
+    p["_run"]."""
+    sequences, points, labels = {}, [], []
+    for run, (name, path) in enumerate(inputs):
+        seen, own = set(), set()  # within this file: point identities, sequence names
         try:
             with open(path) as f:
                 doc = json.load(f)
@@ -75,16 +113,21 @@ def load(paths):
             where = "%s: sequences[%d]" % (path, i)
             require(isinstance(s, dict) and isinstance(s.get("name"), str), where + ".name: missing")
             sequences.setdefault(s["name"], s)
+            own.add(s["name"])
         for i, p in enumerate(doc["points"]):
             where = "%s: points[%d]" % (path, i)
             require(isinstance(p, dict), where + ": expected an object")
             for key in ("sequence", "label", "coder", "descriptor"):
                 require(isinstance(p.get(key), str), "%s.%s: expected a string" % (where, key))
-            require(p["sequence"] in sequences,
+            require(p["sequence"] in own,
                     "%s.sequence: \"%s\" is not in the file's sequences" % (where, p["sequence"]))
             ident = (p["sequence"], p["descriptor"])
             require(ident not in seen, "%s: point %s %s appears twice" % (where, *ident))
             seen.add(ident)
+            p["_coder_label"] = p["label"]
+            p["_run"] = run
+            if len(inputs) > 1:
+                p["label"] = "%s/%s" % (name, p["label"])
             rate = p.get("rate")
             dist = p.get("distortion")
             for key in ("kbps", "bpvf", "bytes"):
@@ -115,8 +158,23 @@ def curve_label(label, pts):
     return label if desc == label else "%s  [%s]" % (label, desc)
 
 
-def style(labels):
-    return {l: (COLOURS[i % len(COLOURS)], MARKERS[i % len(MARKERS)]) for i, l in enumerate(labels)}
+def style(points, labels):
+    """{label: (colour, marker, linestyle)}: with one file by label order;
+    with several, colour and marker by the coder label (so before/lift and
+    after/lift look alike) and the line style by the run."""
+    coder_of = {p["label"]: (p["_coder_label"], p["_run"]) for p in points}
+    coders = []
+    for l in labels:
+        if coder_of[l][0] not in coders:
+            coders.append(coder_of[l][0])
+    several = len({run for _, run in coder_of.values()}) > 1
+    out = {}
+    for i, l in enumerate(labels):
+        coder, run = coder_of[l]
+        k = coders.index(coder) if several else i
+        out[l] = (COLOURS[k % len(COLOURS)], MARKERS[k % len(MARKERS)],
+                  LINESTYLES[(run if several else i) % len(LINESTYLES)])
+    return out
 
 
 def title(seq_name, facts, what):
@@ -146,10 +204,9 @@ def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what
         xy = [(x, y) for x, y in xy if y is not None and y > 0 and x > 0]
         if not xy:
             continue
-        colour, marker = styles[label]
+        colour, marker, linestyle = styles[label]
         ax.plot([x for x, _ in xy], [y for _, y in xy], marker=marker, color=colour,
-                linestyle=LINESTYLES[list(styles).index(label) % len(LINESTYLES)]
-                if len(xy) > 1 else "none", markersize=6, linewidth=1.6,
+                linestyle=linestyle if len(xy) > 1 else "none", markersize=6, linewidth=1.6,
                 label=curve_label(label, pts))
         drawn = True
     if not drawn:
@@ -209,7 +266,6 @@ def _same_number(value, text):
 
 
 def per_frame_plot(seq, facts, picks, styles):
-    labels_order = list(styles)
     fig, ax = plt.subplots(figsize=(8, 4.6))
     drawn = False
     for label, p in picks:
@@ -217,12 +273,11 @@ def per_frame_plot(seq, facts, picks, styles):
         series = [v for v in series if isinstance(v, (int, float))]
         if not series:
             continue
-        colour, _ = styles[label]
+        colour, _, linestyle = styles[label]
         swept = p.get("swept")
         tag = ", %s=%g" % (swept["key"], swept["value"]) if swept else ""
         ax.plot(range(len(series)), [max(v, 1e-300) for v in series], color=colour,
-                linestyle=LINESTYLES[labels_order.index(label) % len(LINESTYLES)],
-                linewidth=1.5, label="%s%s (%.4g kbps)" % (label, tag, p["rate"]["kbps"]))
+                linestyle=linestyle, linewidth=1.5, label="%s%s (%.4g kbps)" % (label, tag, p["rate"]["kbps"]))
         drawn = True
     if not drawn:
         plt.close(fig)
@@ -341,7 +396,10 @@ def main(argv):
     parser = argparse.ArgumentParser(
         description="RD curves, per-frame error, stage times and bitstream breakdown of "
                     "famcbench results files, per sequence.")
-    parser.add_argument("results", nargs="+", help="results JSON file(s) of famcbench sweep")
+    parser.add_argument("results", nargs="+", metavar="[NAME=]RESULTS.json",
+                        help="results JSON file(s) of famcbench sweep; several are runs side "
+                             "by side, their curves NAME/label (a plain path is named by its "
+                             "file stem)")
     parser.add_argument("-o", "--output", required=True, help="output folder (created)")
     parser.add_argument("--formats", default="png",
                         help="comma list of image formats, e.g. png,svg (default png)")
@@ -356,14 +414,14 @@ def main(argv):
         for fmt in formats:
             require(fmt in ("png", "svg", "pdf"), "--formats: unknown format %s (png, svg, pdf)"
                     % fmt)
-        sequences, points, labels = load(args.results)
+        sequences, points, labels = load(parse_inputs(args.results))
         chosen = parse_per_frame(args.per_frame)
         for label in chosen:
             require(label in labels, "--per-frame %s: no such label (labels: %s)"
                     % (label, ", ".join(labels)))
         require(points, "%s: no points to plot" % ", ".join(args.results))
         os.makedirs(args.output, exist_ok=True)
-        styles = style(labels)
+        styles = style(points, labels)
         written = []
         for seq, facts in sequences.items():
             by_label = {l: [p for p in points if p["sequence"] == seq and p["label"] == l]

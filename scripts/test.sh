@@ -39,6 +39,10 @@ GATE="$(mktemp -d)"
 trap 'rm -rf "$GATE"' EXIT
 "$BUILD/bench/cli/famcbench" sweep "$ROOT/configs/ci.json" -o "$GATE/ci.json" --jobs "$JOBS" \
   --data-dir "$ROOT/data"
+# Every coder of this build against its namesake in the reference (all
+# +0.0 % when no stream changed): shown before the verdict, so a failing gate
+# still logs by how much each coder gained or lost.
+"$BUILD/bench/cli/famcbench" compare before="$ROOT/results/reference/ci.json" after="$GATE/ci.json"
 "$BUILD/bench/cli/famcbench" check "$GATE/ci.json" --against "$ROOT/results/reference/ci.json" \
   --tolerances "$ROOT/results/reference/tolerances.json"
 

@@ -1,6 +1,9 @@
 // famcbench check NEW.json --against REFERENCE.json: the RD regression gate
 // (bench/runner/check.h). Exit 0 when every check passes, 1 with a table of
-// the failures, 2 for unreadable or invalid files.
+// the failures, 2 for unreadable or invalid files or options, 3 for an
+// internal error (CheckExit): CI tells "my change regressed" from "the gate
+// is broken".
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,19 +20,39 @@ struct CheckArgs {
   std::string results;
   std::string reference;
   std::string tolerances;
+  bool json = false;
 };
 
-// The report's verdict is the exit status, so this returns it alongside.
-StatusOr<bool> RunCheck(const CheckArgs& args) {
+// Reads, checks and prints; prints nothing unless the check ran.
+StatusOr<CheckReport> RunCheck(const CheckArgs& args) {
   CheckTolerances tolerances;
   if (!args.tolerances.empty()) {
     ASSIGN_OR_RETURN(tolerances, ReadTolerances(args.tolerances));
   }
   ASSIGN_OR_RETURN(const ResultsTable now, ReadResults(args.results));
   ASSIGN_OR_RETURN(const ResultsTable reference, ReadResults(args.reference));
-  ASSIGN_OR_RETURN(const CheckReport report, Check(now, reference, tolerances));
-  std::cout << CheckText(report);
-  return report.ok();
+  ASSIGN_OR_RETURN(CheckReport report, Check(now, reference, tolerances));
+  if (args.json)
+    PrintFigures(CheckJson(report), /*as_json=*/true);
+  else
+    std::cout << CheckText(report);
+  return report;
+}
+
+// An exception is a bug of famcbench, never a verdict on the results: it
+// gets the internal-error status, not main()'s generic 1 (= regression here).
+int RunCheckCommand(const CheckArgs& args) {
+  StatusOr<CheckReport> report = InternalError("check did not run");
+  try {
+    report = RunCheck(args);
+  } catch (const std::exception& e) {
+    report = InternalError(std::string("exception: ") + e.what());
+  }
+  const CheckExit exit = CheckExitOf(report);
+  if (!report.ok())
+    std::cerr << "famcbench: " << (exit == CheckExit::kInternalError ? "internal " : "")
+              << "error: " << report.status().ToString() << "\n";
+  return static_cast<int>(exit);
 }
 
 }  // namespace
@@ -41,8 +64,10 @@ CommandRunner AddCheckCommand(CLI::App& app) {
                          "Regression gate: compares a results file with a reference one. Every reference point "
                          "(sequence, descriptor) must be in NEW with bytes and distortion within the tolerances, "
                          "both ways (a large improvement fails too: regenerate the reference); each label's "
-                         "BD-rate against the anchor may not lose more than a margin. Exit 0: all within "
-                         "tolerances; 1: a table of the failed checks; 2: bad input.");
+                         "BD-rate against the anchor may not lose more than a margin. Exit status: 0 all within "
+                         "tolerances; 1 some check failed (a table, or --json, lists them); 2 bad input "
+                         "(unreadable or invalid file or option, nothing printed on stdout); 3 internal error of "
+                         "famcbench (the gate could not decide).");
   cmd->add_option("results", args->results, "the new results JSON")->required()->type_name("NEW.json");
   cmd->add_option("--against", args->reference, "the reference results JSON")->required()->type_name("REFERENCE.json");
   cmd->add_option("--tolerances", args->tolerances,
@@ -53,11 +78,11 @@ CommandRunner AddCheckCommand(CLI::App& app) {
                   "*_rel are fractions, the margin is in percentage points; unknown keys are "
                   "errors")
       ->type_name("FILE");
-  return [args] {
-    const StatusOr<bool> ok = RunCheck(*args);
-    if (!ok.ok()) return ReportError(ok.status());
-    return *ok ? 0 : 1;
-  };
+  cmd->add_flag("--json", args->json,
+                "print the verdict as one JSON object instead of the table: ok, exit_status, counts, the "
+                "tolerances used, every failure with its figures as numbers (relative changes as fractions, "
+                "BD-rates in percentage points) and the notes; the exit status is the same");
+  return [args] { return RunCheckCommand(*args); };
 }
 
 }  // namespace famc::cli

@@ -3,7 +3,8 @@
 // and returns the function main() runs when that subcommand was chosen.
 //
 // Exit status of every command: 0 success, 2 bad input (any non-OK Status the
-// codec returns for the user's files, options or streams), 1 internal error.
+// codec returns for the user's files, options or streams), 1 internal error;
+// `check` alone: 1 a failed check, 3 internal error (check_command.cc).
 // On failure a command leaves its outputs as they were (codec/core/file_io.h:
 // AtomicFileWriter, AtomicFileGroup for OBJ frames; sweep and merge hold an
 // OutputLock on their results file; docs/hostile_input.md, "Output files").

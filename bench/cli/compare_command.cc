@@ -1,5 +1,6 @@
-// famcbench compare RESULTS.json [...]: the BD-rate table of every label
-// against an anchor label, per sequence and averaged (bench/runner/compare.h).
+// famcbench compare [NAME=]RESULTS.json [...]: the BD-rate table of every
+// label against an anchor label, or of every curve against its namesake in
+// another results file, per sequence and averaged (bench/runner/compare.h).
 #include <iostream>
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 #include "bench/cli/commands.h"
 #include "bench/runner/compare.h"
 #include "bench/runner/rd_table.h"
+#include "bench/runner/results_runs.h"
 
 namespace famc::cli {
 namespace {
@@ -16,26 +18,31 @@ namespace {
 struct CompareArgs {
   std::vector<std::string> results;
   std::string anchor;
+  std::string against;
   std::string metric = "da_vertex";
   std::string rate = "kbps";
   std::string method = "pchip";
   double min_overlap = CompareOptions{}.warn_overlap_below;
   bool json = false;
+  bool markdown = false;
 };
 
 Status RunCompare(const CompareArgs& args) {
   CompareOptions options;
   options.anchor = args.anchor;
+  options.against = args.against;
   ASSIGN_OR_RETURN(options.metric, ParseErrorMetric(args.metric));
   ASSIGN_OR_RETURN(options.rate, ParseRateAxis(args.rate));
   ASSIGN_OR_RETURN(options.method, ParseBdMethod(args.method));
   options.warn_overlap_below = args.min_overlap;
-  ASSIGN_OR_RETURN(const ResultsTable table, ReadResultsFiles(args.results));
-  ASSIGN_OR_RETURN(const CompareReport report, Compare(table, options));
+  ASSIGN_OR_RETURN(const std::vector<ResultsInput> inputs, ParseResultsInputs(args.results));
+  ASSIGN_OR_RETURN(const ResultsRuns runs, ReadResultsRuns(inputs));
+  ASSIGN_OR_RETURN(const CompareReport report, CompareRuns(runs, options));
+  // Everything is computed before the first byte is printed.
   if (args.json)
     PrintFigures(ToJson(report), /*as_json=*/true);
   else
-    std::cout << CompareText(report);
+    std::cout << (args.markdown ? CompareMarkdown(report) : CompareText(report));
   return Status::Ok();
 }
 
@@ -47,15 +54,27 @@ CommandRunner AddCompareCommand(CLI::App& app) {
       app.add_subcommand("compare",
                          "BD-rate table of results files (famcbench sweep output): per sequence, the BD-rate (%) "
                          "of every label's RD curve against the anchor label's, with the overlap of their quality "
-                         "ranges, and the mean over sequences (DESIGN.md section 8). Cells that cannot be computed "
-                         "say why (no overlap, too few points, metric not computed).");
+                         "ranges, and the mean over sequences (DESIGN.md section 8). With several files (runs side "
+                         "by side, e.g. before=old.json after=new.json), each file's curves are NAME/label and, "
+                         "unless --anchor is given, every curve is compared with its namesake (same sequence and "
+                         "label) in the --against file, by default the first: identical files give 0.0 % "
+                         "everywhere. Cells that cannot be computed say why (no overlap, too few points, metric "
+                         "not computed, no namesake).");
   cmd->add_option("results", args->results,
-                  "results JSON file(s); several are read as one table (a curve may not be split "
-                  "over two files)")
+                  "results JSON file(s), each PATH or NAME=PATH (NAME: letters, digits, _ . -; a plain "
+                  "PATH is named by its file stem, ci.json -> ci; names must differ). With one file labels "
+                  "are as in it; with several, NAME/label")
       ->required()
-      ->type_name("RESULTS.json");
-  cmd->add_option("--anchor", args->anchor, "label of the anchor curve (default: the results' config \"anchor\")")
-      ->type_name("LABEL");
+      ->type_name("[NAME=]RESULTS.json");
+  CLI::Option* anchor = cmd->add_option("--anchor", args->anchor,
+                                        "label of the anchor curve (default with one file: the results' config "
+                                        "\"anchor\"; with several files a NAME/label)")
+                            ->type_name("LABEL");
+  cmd->add_option("--against", args->against,
+                  "several files: compare every curve NAME/label with the same label of file NAME on the "
+                  "same sequence (default: the first file's name, unless --anchor is given)")
+      ->type_name("NAME")
+      ->excludes(anchor);
   cmd->add_option("--metric", args->metric,
                   "error axis, lower is better, mapped to Q = -10*log10(error): da_vertex "
                   "(default), kg, kg_vertex_mean, rmse_rel, da_surface")
@@ -76,7 +95,9 @@ CommandRunner AddCompareCommand(CLI::App& app) {
                   "fraction (0..1) of their union")
       ->capture_default_str()
       ->type_name("FRACTION");
-  cmd->add_flag("--json", args->json, "print the table as one JSON object instead");
+  CLI::Option* json = cmd->add_flag("--json", args->json, "print the table as one JSON object instead");
+  cmd->add_flag("--md", args->markdown, "print the table in Markdown (a pipe table, legend and notes as lists)")
+      ->excludes(json);
   return [args] { return RunCommand([&] { return RunCompare(*args); }); };
 }
 

@@ -67,6 +67,8 @@ void CheckRelative(const ResultPoint& ref, const ResultPoint& now, const char* g
   if (!r.present && !n.present) return;  // not computed in either (e.g. da_surface)
   if (r.present != n.present) {
     f.hint = "computed in one file only";
+    f.reference_value = r.present ? r.value : f.reference_value;
+    f.new_value = n.present ? n.value : f.new_value;
     report->failures.push_back(std::move(f));
     return;
   }
@@ -75,6 +77,11 @@ void CheckRelative(const ResultPoint& ref, const ResultPoint& now, const char* g
   if (std::fabs(change) <= tolerance) return;
   f.change = std::isfinite(change) ? Format("%+.2f %%", 100 * change) : "inf";
   f.hint = change > 0 ? "regression" : kImprovementHint;
+  f.reference_value = r.value;
+  f.new_value = n.value;
+  f.change_value = change;
+  f.limit_value = tolerance;
+  f.unit = "fraction";
   report->failures.push_back(std::move(f));
 }
 
@@ -108,6 +115,9 @@ void CheckBdRates(const ResultsTable& now, const ResultsTable& reference, const 
                    figure,      Format("%+.3f %%", rc.result.bd_rate_percent),
                    "n/a",       "",
                    limit,       ""};
+    f.reference_value = rc.result.bd_rate_percent;
+    f.limit_value = t.bd_rate_margin_pct;
+    f.unit = "pp";
     const BdCell* nc = nullptr;
     if (cur.ok()) {
       for (const BdCell& c : cur->cells)
@@ -124,6 +134,8 @@ void CheckBdRates(const ResultsTable& now, const ResultsTable& reference, const 
     if (delta <= t.bd_rate_margin_pct) continue;
     f.value = Format("%+.3f %%", nc->result.bd_rate_percent);
     f.change = Format("%+.2f pp", delta);
+    f.new_value = nc->result.bd_rate_percent;
+    f.change_value = delta;
     f.hint = "regression";
     report->failures.push_back(std::move(f));
   }
@@ -210,11 +222,27 @@ StatusOr<CheckTolerances> ReadTolerances(const std::string& path) {
   return ParseTolerances(std::string(bytes.begin(), bytes.end()), path);
 }
 
+FiguresJson TolerancesJson(const CheckTolerances& t) {
+  Json j;
+  j["bytes_rel"] = t.bytes_rel;
+  j["distortion_rel"] = t.distortion_rel;
+  Json metrics = Json::array();
+  for (ErrorMetric m : t.distortion_metrics) metrics.push_back(ErrorMetricName(m));
+  j["distortion_metrics"] = std::move(metrics);
+  j["bd_rate_margin_pct"] = t.bd_rate_margin_pct;
+  j["require_all_points"] = t.require_all_points;
+  j["bd_metric"] = ErrorMetricName(t.bd_metric);
+  j["bd_rate_axis"] = RateAxisName(t.bd_rate_axis);
+  j["bd_method"] = BdMethodName(t.bd_method);
+  return j;
+}
+
 StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& reference, const CheckTolerances& tolerances) {
   RETURN_IF_ERROR(tolerances.Validate());
   CheckReport report;
   report.new_source = now.source;
   report.reference_source = reference.source;
+  report.tolerances = tolerances;
 
   // Figures of different inputs are not comparable: a changed input hash
   // (another frame range, re-fetched data) fails before any figure does.
@@ -271,6 +299,45 @@ std::string CheckText(const CheckReport& r) {
   }
   for (const std::string& n : r.notes) out += "note: " + n + "\n";
   return out;
+}
+
+CheckExit CheckExitOf(const StatusOr<CheckReport>& report) {
+  if (!report.ok())
+    return report.status().code() == StatusCode::kInternal ? CheckExit::kInternalError : CheckExit::kBadInput;
+  return report->ok() ? CheckExit::kPassed : CheckExit::kRegression;
+}
+
+FiguresJson CheckJson(const CheckReport& r) {
+  // NaN becomes null through FiguresJson, so "no number" needs no branch.
+  Json j;
+  j["new"] = r.new_source;
+  j["reference"] = r.reference_source;
+  j["ok"] = r.ok();
+  j["exit_status"] = static_cast<int>(r.ok() ? CheckExit::kPassed : CheckExit::kRegression);
+  j["points_checked"] = r.points_checked;
+  j["bd_rates_checked"] = r.bd_rates_checked;
+  j["tolerances"] = TolerancesJson(r.tolerances);
+  Json failures = Json::array();
+  for (const CheckFailure& f : r.failures) {
+    Json one;
+    one["sequence"] = f.sequence;
+    one["point"] = f.point;
+    one["figure"] = f.figure;
+    one["reference"] = f.reference_value;
+    one["new"] = f.new_value;
+    one["change"] = f.change_value;
+    one["limit"] = f.limit_value;
+    one["unit"] = f.unit.empty() ? Json(nullptr) : Json(f.unit);
+    one["hint"] = f.hint;
+    one["reference_text"] = f.reference;
+    one["new_text"] = f.value;
+    one["change_text"] = f.change;
+    one["limit_text"] = f.limit;
+    failures.push_back(std::move(one));
+  }
+  j["failures"] = std::move(failures);
+  j["notes"] = r.notes;
+  return j;
 }
 
 }  // namespace famc

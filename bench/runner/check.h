@@ -17,10 +17,12 @@
 // reference has and NEW cannot compute fails.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "bench/runner/bdrate.h"
+#include "bench/runner/figures_json.h"
 #include "bench/runner/rd_table.h"
 #include "codec/core/status.h"
 
@@ -49,6 +51,10 @@ struct CheckTolerances {
 StatusOr<CheckTolerances> ParseTolerances(const std::string& text, const std::string& source);
 StatusOr<CheckTolerances> ReadTolerances(const std::string& path);
 
+// The file form of `tolerances`, every key written (ParseTolerances reads
+// it back to the same values).
+FiguresJson TolerancesJson(const CheckTolerances& tolerances);
+
 // One check that fell short.
 struct CheckFailure {
   std::string sequence;
@@ -59,11 +65,21 @@ struct CheckFailure {
   std::string change;     // relative change "+5.00 %", or "+1.30 pp" for a BD-rate
   std::string limit;      // "+-2.00 %", "<= +1.00 pp", ...
   std::string hint;       // "regression", "improvement? regenerate the reference", ...
+  // The same as numbers, for CheckJson; NaN where there is none (a missing
+  // point, an input hash). `change_value` and `limit_value` are in `unit`:
+  // "fraction" (relative checks: +0.05 = 5 % more) or "pp" (BD-rate,
+  // percentage points); `unit` is "" when there is no number.
+  double reference_value = std::numeric_limits<double>::quiet_NaN();
+  double new_value = std::numeric_limits<double>::quiet_NaN();
+  double change_value = std::numeric_limits<double>::quiet_NaN();
+  double limit_value = std::numeric_limits<double>::quiet_NaN();
+  std::string unit;
 };
 
 struct CheckReport {
   std::string new_source;        // NEW's file name
   std::string reference_source;  // REFERENCE's file name
+  CheckTolerances tolerances;    // as used
   size_t points_checked = 0;     // points present in both
   size_t bd_rates_checked = 0;   // (sequence, label) BD-rates the reference has
   std::vector<CheckFailure> failures;
@@ -79,5 +95,25 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
 // tolerances" (and notes); else a table with a row per failure (sequence,
 // point, figure, reference, new, change, limit, hint) and a count line.
 std::string CheckText(const CheckReport& report);
+
+// Exit statuses of `famcbench check` (its --help and the README list them).
+enum class CheckExit : int {
+  kPassed = 0,         // every check within its tolerance
+  kRegression = 1,     // some check failed (a regression, or an improvement beyond the tolerance)
+  kBadInput = 2,       // unreadable or invalid results or tolerance file, bad option
+  kInternalError = 3,  // a bug of famcbench (kInternal status, exception): the gate could not decide
+};
+
+// The exit status of a gate run: the report's verdict, or for an error
+// kInternalError when its code is kInternal, else kBadInput.
+CheckExit CheckExitOf(const StatusOr<CheckReport>& report);
+
+// The machine-readable form (`famcbench check --json`): {new, reference, ok,
+// exit_status (0 or 1), points_checked, bd_rates_checked, tolerances (the
+// report's, as TolerancesJson), failures: [{sequence, point, figure, reference, new,
+// change, limit, unit, hint, reference_text, new_text, change_text,
+// limit_text}], notes}. reference/new/change/limit are numbers at full
+// precision or null (the *_text fields are the table's cells).
+FiguresJson CheckJson(const CheckReport& report);
 
 }  // namespace famc

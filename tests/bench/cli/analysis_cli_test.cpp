@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,9 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kFixture = FAMC_SOURCE_DIR "/tests/bench/runner/testdata/results_small.json";
+// The RD gate's committed reference (configs/ci.json swept): real curves of
+// every registered coder.
+const std::string kCiReference = FAMC_SOURCE_DIR "/results/reference/ci.json";
 
 using famc::test::RunResult;
 
@@ -34,6 +39,26 @@ std::string DoctoredBytes(const AnalysisDir& d, double factor) {
     if (p["sequence"] == "cow100" && p["label"] == "lift" && p["params"]["qCoord"] == 6)
       p["rate"]["bytes"] = std::round(p["rate"]["bytes"].get<double>() * factor);
   return d.Write("doctored.json", j.dump());
+}
+
+// The fixture with every rate of `label`'s points x `factor` (all axes).
+std::string ScaledRates(const AnalysisDir& d, const std::string& label, double factor) {
+  std::ifstream f(kFixture);
+  nlohmann::json j = nlohmann::json::parse(f);
+  for (auto& p : j["points"])
+    if (p["label"] == label)
+      for (const char* axis : {"kbps", "bpvf", "bytes"}) p["rate"][axis] = p["rate"][axis].get<double>() * factor;
+  return d.Write("scaled.json", j.dump());
+}
+
+// The widest line of `text` before `stop` (the legend), after `skip` lines.
+size_t WidestTableLine(const std::string& text, const std::string& stop, int skip) {
+  std::istringstream lines(text.substr(0, text.find(stop)));
+  std::string line;
+  size_t widest = 0;
+  for (int i = 0; std::getline(lines, line); ++i)
+    if (i >= skip) widest = std::max(widest, line.size());
+  return widest;
 }
 
 }  // namespace
@@ -147,4 +172,159 @@ TEST_CASE("analysis_cli: plot_rd.py renders every plot of the fixture", "[cli]")
   r = d.Exec("/usr/bin/python3", "'" + script + "' '" + kFixture + "' -o '" + d.Path("p3") + "' --per-frame lift=99");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("--per-frame lift=99: no such point"));
+}
+
+TEST_CASE("analysis_cli: compare of the CI reference with itself gives 0.0 % for every coder", "[cli]") {
+  AnalysisDir d;
+  // The CI question: after (a fresh sweep) against before (the reference);
+  // with nothing changed, every BD-rate is exactly 0.
+  RunResult r = d.Famcbench("compare before='" + kCiReference + "' after='" + kCiReference + "' --json");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["mode"] == "against");
+  CHECK(j["against"] == "before");  // the first file, by default
+  REQUIRE(j["curves"].size() == 10);
+  size_t computed = 0;
+  for (const auto& seq : j["sequences"]) {
+    for (const auto& cell : seq["results"]) {
+      INFO(seq["sequence"] << " " << cell.dump());
+      const std::string label = cell["label"];
+      CHECK(cell["anchor"] == "before/" + label.substr(std::string("after/").size()));
+      if (label == "after/none") {  // one point: no BD-rate
+        CHECK(cell["unavailable"] == "too few points");
+        continue;
+      }
+      REQUIRE(cell["bd_rate_percent"].is_number());
+      CHECK(cell["bd_rate_percent"].get<double>() == 0.0);
+      ++computed;
+    }
+  }
+  CHECK(computed == 2 * 9);
+  for (const auto& avg : j["averages"])
+    if (avg["label"] != "after/none") CHECK(avg["bd_rate_percent"].get<double>() == 0.0);
+
+  // The same table for people: 10 rows, one per coder, within 100 columns.
+  r = d.Famcbench("compare before='" + kCiReference + "' after='" + kCiReference + "' --against before");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains("after/lift-opt          +0.0 % (100 %)        +0.0 % (100 %)   +0.0 %\n"));
+  CHECK_THAT(r.out, Catch::Contains("after/none        n/a (too few points)  n/a (too few points)      n/a\n"));
+  CHECK(WidestTableLine(r.out, "\nlegend", 4) <= 100);
+  r = d.Famcbench("compare before='" + kCiReference + "' after='" + kCiReference + "' --md");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out,
+             Catch::Contains("\n| after/kg-pca     |       +0.0 % (100 %) |       +0.0 % (100 %) |  +0.0 % |\n"));
+  CHECK(WidestTableLine(r.out, "\nLegend", 3) <= 100);
+}
+
+TEST_CASE("analysis_cli: compare of a changed run gives the sign of the change", "[cli]") {
+  AnalysisDir d;
+  RunResult r = d.Famcbench("compare old='" + kFixture + "' new='" + ScaledRates(d, "dct", 1.1) + "' --json");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["against"] == "old");
+  CHECK(j["averages"][1]["label"] == "new/dct");
+  CHECK(j["averages"][1]["bd_rate_percent"].get<double>() == Approx(10.0).margin(1e-9));
+  CHECK(j["averages"][0]["bd_rate_percent"].get<double>() == 0.0);  // lift unchanged
+  // --against the second name: old against new, the opposite sign.
+  r = d.Famcbench("compare old='" + kFixture + "' new='" + ScaledRates(d, "dct", 1.1) + "' --against new --json");
+  REQUIRE(r.exit_status == 0);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["averages"][1]["label"] == "old/dct");
+  CHECK(j["averages"][1]["bd_rate_percent"].get<double>() == Approx(-100.0 / 11).margin(1e-9));
+  // A plain path is named by its stem; one file keeps its labels.
+  r = d.Famcbench("compare '" + kFixture + "' '" + ScaledRates(d, "dct", 1.1) + "'");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains("against its namesake in \"results_small\""));
+  CHECK_THAT(r.out, Catch::Contains("\nscaled/dct "));
+}
+
+TEST_CASE("analysis_cli: compare refuses bad names and files with exit 2 and no output", "[cli]") {
+  AnalysisDir d;
+  const std::string not_results = d.Write("config.json", R"({"name": "ci", "sequences": [], "coders": []})");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"'=" + kFixture + "'", "'=' without a name"},
+      {"a='" + kFixture + "' b=", "\"b=\": no file after"},
+      {"x='" + kFixture + "' x='" + kFixture + "'", "have the same name \"x\""},
+      {"'" + kFixture + "' '" + kFixture + "'", "same name \"results_small\" (a plain path is named by its file stem)"},
+      {"a='" + kFixture + "' b='" + d.Path("gone.json") + "'", d.Path("gone.json")},
+      {"a='" + kFixture + "' b='" + not_results + "'", not_results + ": schema: missing"},
+      {"a='" + kFixture + "' b='" + kFixture + "' --against c", "no results file of that name (names: a, b)"},
+      {"'" + kFixture + "' --against x", "needs two or more results files"},
+      {"a='" + kFixture + "' b='" + kFixture + "' --anchor a/lift --against b", "excludes"},
+      {"'" + kFixture + "' --md --json", "excludes"},
+  };
+  for (const auto& [args, message] : cases) {
+    INFO(args);
+    const RunResult r = d.Famcbench("compare " + args);
+    CHECK(r.exit_status == 2);
+    CHECK_THAT(r.err, Catch::Contains(message));
+    CHECK(r.out.empty());
+  }
+}
+
+TEST_CASE("analysis_cli: check --json and its exit statuses", "[cli]") {
+  AnalysisDir d;
+  RunResult r = d.Famcbench("check '" + kFixture + "' --against '" + kFixture + "' --json");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["ok"] == true);
+  CHECK(j["exit_status"] == 0);
+  CHECK(j["points_checked"] == 32);
+  CHECK(j["failures"].empty());
+
+  r = d.Famcbench("check '" + DoctoredBytes(d, 1.05) + "' --against '" + kFixture + "' --json");
+  CHECK(r.exit_status == 1);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["ok"] == false);
+  CHECK(j["exit_status"] == 1);
+  REQUIRE(j["failures"].size() == 1);
+  CHECK(j["failures"][0]["figure"] == "rate.bytes");
+  CHECK(j["failures"][0]["change"].get<double>() == Approx(0.05).epsilon(1e-3));
+  CHECK(j["failures"][0]["unit"] == "fraction");
+
+  // Bad input: 2, whether --json or not, with nothing on stdout.
+  for (const char* json : {"", " --json"}) {
+    r = d.Famcbench("check '" + d.Path("gone.json") + "' --against '" + kFixture + "'" + json);
+    CHECK(r.exit_status == 2);
+    CHECK_THAT(r.err, Catch::Contains("gone.json"));
+    CHECK(r.out.empty());
+  }
+  r = d.Famcbench("check --help");
+  CHECK(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains("1 some check failed") && Catch::Contains("2 bad input") &&
+                        Catch::Contains("3 internal error"));
+}
+
+TEST_CASE("analysis_cli: plot_rd.py takes named runs side by side", "[cli]") {
+  AnalysisDir d;
+  const std::string script = FAMC_SOURCE_DIR "/scripts/plot_rd.py";
+  RunResult r = d.Exec("/usr/bin/python3", "'" + script + "' before='" + kFixture + "' after='" + kFixture + "' -o '" +
+                                               d.Path("plots") + "' --per-frame after/lift=6");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  for (const char* kind : {"rd_da_vertex", "rd_kg", "per_frame", "stages", "chunks"})
+    CHECK(fs::file_size(fs::path(d.Path("plots")) / (std::string("cow100_") + kind + ".png")) > 1000);
+  // The curves are NAME/label (one file: the labels as they are).
+  const std::string labels = "-c 'import sys; sys.path.insert(0, \"" FAMC_SOURCE_DIR
+                             "/scripts\"); import plot_rd; "
+                             "print(\",\".join(plot_rd.load(plot_rd.parse_inputs(sys.argv[1:]))[2]))' ";
+  r = d.Exec("/usr/bin/python3", labels + "before='" + kFixture + "' '" + ScaledRates(d, "dct", 1.1) + "'");
+  REQUIRE(r.exit_status == 0);
+  CHECK(r.out == "before/lift,before/dct,before/pca,before/none,scaled/lift,scaled/dct,scaled/pca,scaled/none\n");
+  r = d.Exec("/usr/bin/python3", labels + "'" + kFixture + "'");
+  REQUIRE(r.exit_status == 0);
+  CHECK(r.out == "lift,dct,pca,none\n");
+  // Names are refused as compare refuses them, with exit 2.
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"'=" + kFixture + "'", "'=' without a name"},
+           {"'" + kFixture + "' '" + kFixture + "'", "the same name \"results_small\""},
+           {"a='" + kFixture + "' b='" + d.Path("gone.json") + "'", "gone.json: cannot read"}}) {
+    INFO(args);
+    r = d.Exec("/usr/bin/python3", "'" + script + "' " + args + " -o '" + d.Path("p2") + "'");
+    CHECK(r.exit_status == 2);
+    CHECK_THAT(r.err, Catch::Contains(message));
+  }
 }

@@ -5,30 +5,21 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <string>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench/runner/rd_table.h"
+#include "tests/bench/runner/results_fixture.h"
 
 namespace famc {
 namespace {
 
-const std::string kFixture = FAMC_SOURCE_DIR "/tests/bench/runner/testdata/results_small.json";
-
-nlohmann::json FixtureJson() {
-  std::ifstream f(kFixture);
-  REQUIRE(f.good());
-  return nlohmann::json::parse(f);
-}
-
-ResultsTable Table(const nlohmann::json& j, const std::string& name) {
-  auto t = ParseResults(j.dump(), name);
-  INFO(t.status().ToString());
-  REQUIRE(t.ok());
-  return *t;
-}
+using test::FixtureJson;
+using test::kFixture;
+using test::Table;
 
 // Checks a copy of the fixture changed by `doctor` against the fixture.
 CheckReport CheckDoctored(const std::function<void(nlohmann::json&)>& doctor, const CheckTolerances& tolerances = {}) {
@@ -190,6 +181,95 @@ TEST_CASE("check: tolerance files: defaults, every key, errors naming the key", 
   CHECK_THAT(err(R"([1])"), Catch::Contains("expected a JSON object"));
   CHECK_THAT(err(R"({"bytes_rel": )"),
              Catch::Contains("tol.json: line 1, column 15 (byte 14): bytes_rel: invalid JSON"));
+}
+
+TEST_CASE("check: the JSON verdict carries every failure with its numbers", "[runner]") {
+  // One byte count 5 % up, one BD-rate 4.5 pp lost, one point missing.
+  const CheckReport r = CheckDoctored([](nlohmann::json& j) {
+    auto& bytes = PointOf(j, "chicken40", "lift", 6)["rate"]["bytes"];
+    bytes = bytes.get<double>() * 1.05;
+    for (auto& p : j["points"])
+      if (p["sequence"] == "cow100" && p["label"] == "dct") p["rate"]["kbps"] = p["rate"]["kbps"].get<double>() * 1.05;
+    auto& points = j["points"];
+    for (size_t i = 0; i < points.size(); ++i)
+      if (points[i]["label"] == "none" && points[i]["sequence"] == "chicken40") points.erase(i);
+  });
+  const nlohmann::json j = nlohmann::json::parse(CheckJson(r).dump());
+  CHECK(j["ok"] == false);
+  CHECK(j["exit_status"] == 1);
+  CHECK(j["new"] == "new.json");
+  CHECK(j["reference"] == "ref.json");
+  CHECK(j["points_checked"] == 31);
+  CHECK(j["bd_rates_checked"] == 2);
+  CHECK(j["tolerances"] == nlohmann::json::parse(TolerancesJson(CheckTolerances{}).dump()));
+  REQUIRE(j["failures"].size() == 3);
+  std::map<std::string, nlohmann::json> by_figure;
+  for (const auto& f : j["failures"]) by_figure[f["figure"].get<std::string>()] = f;
+  const auto& bytes = by_figure.at("rate.bytes");
+  CHECK(bytes["point"] == "lift:qCoord=6,qAT=12");
+  CHECK(bytes["new"].get<double>() == Approx(bytes["reference"].get<double>() * 1.05).epsilon(1e-12));
+  CHECK(bytes["change"].get<double>() == Approx(0.05).epsilon(1e-9));
+  CHECK(bytes["limit"] == 0.02);
+  CHECK(bytes["unit"] == "fraction");
+  CHECK(bytes["hint"] == "regression");
+  CHECK(bytes["change_text"] == "+5.00 %");
+  const auto& bd = by_figure.at("bd_rate.da_vertex");
+  CHECK(bd["unit"] == "pp");
+  CHECK(bd["reference"].get<double>() == Approx(-10.0).margin(1e-6));
+  CHECK(bd["change"].get<double>() == Approx(bd["new"].get<double>() - bd["reference"].get<double>()).margin(1e-12));
+  CHECK(bd["change"].get<double>() > 1.0);
+  CHECK(bd["limit"] == 1.0);
+  const auto& point = by_figure.at("point");
+  CHECK(point["reference"].is_null());
+  CHECK(point["new"].is_null());
+  CHECK(point["unit"].is_null());
+  CHECK(point["new_text"] == "missing");
+
+  const nlohmann::json pass = nlohmann::json::parse(CheckJson(CheckDoctored([](nlohmann::json&) {})).dump());
+  CHECK(pass["ok"] == true);
+  CHECK(pass["exit_status"] == 0);
+  CHECK(pass["failures"].empty());
+}
+
+TEST_CASE("check: TolerancesJson reads back as the same tolerances", "[runner]") {
+  CheckTolerances t;
+  t.bytes_rel = 0.01;
+  t.distortion_rel = 0.005;
+  t.distortion_metrics = {ErrorMetric::kRmseRel, ErrorMetric::kKgVertexMean};
+  t.bd_rate_margin_pct = 0.25;
+  t.require_all_points = false;
+  t.bd_metric = ErrorMetric::kKg;
+  t.bd_rate_axis = RateAxis::kBpvf;
+  t.bd_method = BdMethod::kAkima;
+  auto back = ParseTolerances(TolerancesJson(t).dump(), "tol.json");
+  INFO(back.status().ToString());
+  REQUIRE(back.ok());
+  CHECK(back->bytes_rel == t.bytes_rel);
+  CHECK(back->distortion_rel == t.distortion_rel);
+  CHECK(back->distortion_metrics == t.distortion_metrics);
+  CHECK(back->bd_rate_margin_pct == t.bd_rate_margin_pct);
+  CHECK(back->require_all_points == t.require_all_points);
+  CHECK(back->bd_metric == t.bd_metric);
+  CHECK(back->bd_rate_axis == t.bd_rate_axis);
+  CHECK(back->bd_method == t.bd_method);
+}
+
+TEST_CASE("check: exit statuses tell a regression from bad input and from an internal error", "[runner]") {
+  CHECK(static_cast<int>(CheckExitOf(CheckDoctored([](nlohmann::json&) {}))) == 0);
+  const CheckReport failed = CheckDoctored([](nlohmann::json& j) {
+    auto& bytes = PointOf(j, "cow100", "lift", 6)["rate"]["bytes"];
+    bytes = bytes.get<double>() * 0.9;  // an improvement beyond the tolerance fails too
+  });
+  CHECK(static_cast<int>(CheckExitOf(failed)) == 1);
+  for (const Status& bad : {InvalidArgumentError("r.json: points[3]: ..."), IoError("r.json: cannot open"),
+                            CorruptStreamError("x"), UnimplementedError("x")})
+    CHECK(static_cast<int>(CheckExitOf(StatusOr<CheckReport>(bad))) == 2);
+  CHECK(static_cast<int>(CheckExitOf(StatusOr<CheckReport>(InternalError("invariant")))) == 3);
+  // A check that cannot run on its input is bad input, never a verdict.
+  CheckTolerances t;
+  t.bytes_rel = 2;
+  const ResultsTable ref = Table(FixtureJson(), "ref.json");
+  CHECK(CheckExitOf(Check(ref, ref, t)) == CheckExit::kBadInput);
 }
 
 }  // namespace

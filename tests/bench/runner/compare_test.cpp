@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -16,26 +18,18 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/runner/rd_table.h"
+#include "bench/runner/results_runs.h"
+#include "tests/bench/cli/scratch_dir.h"
+#include "tests/bench/runner/results_fixture.h"
 
 namespace famc {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kFixture = FAMC_SOURCE_DIR "/tests/bench/runner/testdata/results_small.json";
-
-nlohmann::json FixtureJson() {
-  std::ifstream f(kFixture);
-  REQUIRE(f.good());
-  return nlohmann::json::parse(f);
-}
-
-ResultsTable Table(const nlohmann::json& j, const std::string& name = "doctored.json") {
-  auto t = ParseResults(j.dump(), name);
-  INFO(t.status().ToString());
-  REQUIRE(t.ok());
-  return *t;
-}
+using test::FixtureJson;
+using test::kFixture;
+using test::Table;
 
 size_t Col(const CompareReport& r, const std::string& label) {
   for (size_t i = 0; i < r.labels.size(); ++i)
@@ -49,6 +43,40 @@ CompareReport Run(const ResultsTable& t, CompareOptions o = {}) {
   INFO(r.status().ToString());
   REQUIRE(r.ok());
   return *r;
+}
+
+// The fixture changed by `doctor`, written into `dir` as <name>.json; returns
+// its path.
+std::string Doctored(const test::ScratchDir& dir, const std::string& name,
+                     const std::function<void(nlohmann::json&)>& doctor) {
+  nlohmann::json j = FixtureJson();
+  doctor(j);
+  return dir.Write(name + ".json", j.dump());
+}
+
+// `words` (NAME=PATH or PATH) through ParseResultsInputs, ReadResultsRuns
+// and CompareRuns.
+StatusOr<CompareReport> CompareWords(const std::vector<std::string>& words, const CompareOptions& o = {}) {
+  ASSIGN_OR_RETURN(const std::vector<ResultsInput> inputs, ParseResultsInputs(words));
+  ASSIGN_OR_RETURN(const ResultsRuns runs, ReadResultsRuns(inputs));
+  return CompareRuns(runs, o);
+}
+
+CompareReport RunWords(const std::vector<std::string>& words, const CompareOptions& o = {}) {
+  auto r = CompareWords(words, o);
+  INFO(r.status().ToString());
+  REQUIRE(r.ok());
+  return *r;
+}
+
+// Every point of `label` with its rates (every axis) x `rate` and its
+// da_vertex x `error`.
+void Scale(nlohmann::json& j, const std::string& label, double rate, double error) {
+  for (auto& p : j["points"]) {
+    if (p["label"] != label) continue;
+    for (const char* axis : {"kbps", "bpvf", "bytes"}) p["rate"][axis] = p["rate"][axis].get<double>() * rate;
+    p["distortion"]["da_vertex"] = p["distortion"]["da_vertex"].get<double>() * error;
+  }
 }
 
 TEST_CASE("compare: rates x 0.9 of the anchor give BD-rate -10 % on every sequence", "[runner]") {
@@ -101,17 +129,27 @@ TEST_CASE("compare: disjoint quality ranges and one-point curves are n/a with th
   CHECK_THAT(text, Catch::Contains("n/a (no overlap)"));
   CHECK_THAT(text, Catch::Contains("n/a (too few points)"));
   CHECK_THAT(text, Catch::Contains("average"));
-  // Columns are aligned: every table row has the same length.
+  // One row per curve, one column per sequence: the columns are aligned,
+  // every table row has the same length.
   std::istringstream lines(text);
   std::string line;
   std::vector<size_t> lengths;
   while (std::getline(lines, line))
-    if (line.rfind("cow100", 0) == 0 || line.rfind("chicken40", 0) == 0) lengths.push_back(line.size());
-  REQUIRE(lengths.size() == 2);
+    if (line.rfind("dct ", 0) == 0 || line.rfind("pca ", 0) == 0 || line.rfind("none ", 0) == 0)
+      lengths.push_back(line.size());
+  REQUIRE(lengths.size() == 3);
   CHECK(lengths[0] == lengths[1]);
+  CHECK(lengths[1] == lengths[2]);
+  CHECK_THAT(text, Catch::Contains("\ncurve ") && Catch::Contains(" cow100 ") && Catch::Contains(" chicken40 "));
+  CHECK_THAT(text, Catch::Contains("  anchor lift: lift:qAT=12 (qCoord swept)\n"));
+  CHECK_THAT(text, Catch::Contains("  pca: lift:qAT=14 (qCoord swept)\n"));
 
   const FiguresJson j = ToJson(r);
+  CHECK(j["mode"] == "anchor");
   CHECK(j["anchor"] == "lift");
+  CHECK(j["against"].is_null());
+  CHECK(j["sequences"][0]["results"][pca]["anchor"] == "lift");
+  CHECK(j["curves"][pca]["descriptor"] == "lift:qAT=14 (qCoord swept)");
   CHECK(j["sequences"][0]["results"][Col(r, "dct")]["bd_rate_percent"].get<double>() == Approx(-10.0).margin(1e-6));
   CHECK(j["sequences"][0]["results"][pca]["unavailable"] == "no overlap");
   CHECK(j["averages"][pca]["unavailable"] == "n/a");
@@ -141,7 +179,7 @@ TEST_CASE(
     if (p["sequence"] == "cow100" && p["label"] == "dct" && seen++ == 1)
       p["distortion"]["da_vertex"] = j["points"][0]["distortion"]["da_vertex"].get<double>() * 1.5;
   }
-  const CompareReport r = Run(Table(j));
+  const CompareReport r = Run(Table(j, "doctored.json"));
   const BdCell& c = r.cell(0, Col(r, "dct"));
   CHECK(c.unavailable == BdUnavailable::kRefused);
   CHECK_THAT(c.reason, Catch::Contains("label \"dct\""));
@@ -167,7 +205,7 @@ TEST_CASE("compare: errors name the file and the key", "[runner]") {
 
   nlohmann::json j = FixtureJson();
   j["config"].erase("anchor");
-  r = Compare(Table(j), {});
+  r = Compare(Table(j, "doctored.json"), {});
   REQUIRE_FALSE(r.ok());
   CHECK_THAT(r.status().message(), Catch::Contains("no --anchor"));
 
@@ -250,6 +288,266 @@ TEST_CASE("rd_table: rate axis and metric names round-trip, unknown ones list th
     CHECK(*ParseErrorMetric(ErrorMetricName(m)) == m);
   CHECK_THAT(ParseRateAxis("kbit").status().message(), Catch::Contains("kbps, bpvf, bytes"));
   CHECK_THAT(ParseErrorMetric("psnr").status().message(), Catch::Contains("da_vertex, kg"));
+}
+
+TEST_CASE("compare: a results file against itself under two names gives exactly 0 for every curve", "[runner]") {
+  for (ErrorMetric metric : {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kRmseRel}) {
+    for (BdMethod method : {BdMethod::kPchip, BdMethod::kCubic, BdMethod::kAkima}) {
+      CompareOptions o;
+      o.metric = metric;
+      o.method = method;
+      const CompareReport r = RunWords({"before=" + kFixture, "after=" + kFixture}, o);
+      CHECK(r.against == "before");  // the first file by default
+      CHECK(r.anchor.empty());
+      REQUIRE(r.labels == std::vector<std::string>{"after/lift", "after/dct", "after/pca", "after/none"});
+      CHECK(r.anchors == std::vector<std::string>{"before/lift", "before/dct", "before/pca", "before/none"});
+      for (size_t s = 0; s < r.sequences.size(); ++s) {
+        for (size_t l = 0; l < 3; ++l) {
+          const BdCell& c = r.cell(s, l);
+          INFO(c.sequence << " " << c.label << ": " << c.reason);
+          REQUIRE(c.ok());
+          // Exactly: the same points give the same fits and integrals.
+          CHECK(c.result.bd_rate_percent == 0.0);
+          CHECK(c.result.bd_quality == 0.0);
+          CHECK(c.result.overlap_fraction == 1.0);
+        }
+        CHECK(r.cell(s, 3).unavailable == BdUnavailable::kTooFewPoints);  // none: one point
+        CHECK_THAT(r.cell(s, 3).reason, Catch::Contains("namesake \"before/none\" has 1 point(s)"));
+      }
+      for (size_t l = 0; l < 3; ++l) {
+        REQUIRE(r.averages[l].ok);
+        CHECK(r.averages[l].average.bd_rate_percent == 0.0);
+      }
+      const std::string text = CompareText(r);
+      CHECK_THAT(text, Catch::Contains("against its namesake in \"before\""));
+      CHECK_THAT(text, Catch::Contains("after/lift        +0.0 % (100 %)        +0.0 % (100 %)   +0.0 %\n"));
+      CHECK_THAT(text, !Catch::Contains("-0.0"));
+    }
+  }
+}
+
+TEST_CASE("compare: a changed run gets the sign and size of its change", "[runner]") {
+  const test::ScratchDir scratch("famc_compare");
+  // after: lift needs 0.9x the bits, dct has twice the error at each rate.
+  const std::string after = Doctored(scratch, "after", [](nlohmann::json& j) {
+    Scale(j, "lift", 0.9, 1.0);
+    Scale(j, "dct", 1.0, 2.0);
+  });
+  const CompareReport r = RunWords({"before=" + kFixture, "after=" + after});
+  for (size_t s = 0; s < 2; ++s) {
+    REQUIRE(r.cell(s, Col(r, "after/lift")).ok());
+    CHECK(r.cell(s, Col(r, "after/lift")).result.bd_rate_percent == Approx(-10.0).margin(1e-9));
+    // Twice the error: Q 3.01 dB lower, so more bits for the same error.
+    REQUIRE(r.cell(s, Col(r, "after/dct")).ok());
+    CHECK(r.cell(s, Col(r, "after/dct")).result.bd_rate_percent > 10.0);
+    CHECK(r.cell(s, Col(r, "after/dct")).result.bd_quality == Approx(-10 * std::log10(2.0)).margin(1e-9));
+    CHECK(r.cell(s, Col(r, "after/pca")).result.bd_rate_percent == 0.0);
+  }
+  CHECK(r.averages[Col(r, "after/lift")].average.bd_rate_percent == Approx(-10.0).margin(1e-9));
+  // The other way round: before against after needs 1/0.9 the bits.
+  CompareOptions o;
+  o.against = "after";
+  const CompareReport back = RunWords({"before=" + kFixture, "after=" + after}, o);
+  CHECK(back.labels[0] == "before/lift");
+  CHECK(back.anchors[0] == "after/lift");
+  CHECK(back.cell(0, 0).result.bd_rate_percent == Approx(100.0 / 9).margin(1e-9));
+}
+
+TEST_CASE("compare: curves without a namesake or lost by a run are n/a with the reason", "[runner]") {
+  const test::ScratchDir scratch("famc_compare");
+  // after: pca renamed pca2, dct gone from chicken40.
+  const std::string after = Doctored(scratch, "after", [](nlohmann::json& j) {
+    nlohmann::json kept = nlohmann::json::array();
+    for (auto p : j["points"]) {
+      if (p["label"] == "pca") p["label"] = "pca2";
+      if (!(p["label"] == "dct" && p["sequence"] == "chicken40")) kept.push_back(p);
+    }
+    j["points"] = kept;
+  });
+  const CompareReport r = RunWords({"before=" + kFixture, "after=" + after});
+  // The reference's labels first, then the run's own.
+  REQUIRE(r.labels == std::vector<std::string>{"after/lift", "after/dct", "after/pca", "after/none", "after/pca2"});
+  const size_t dct = Col(r, "after/dct"), pca = Col(r, "after/pca"), pca2 = Col(r, "after/pca2");
+  for (size_t s = 0; s < 2; ++s) {
+    CHECK(r.cell(s, pca).unavailable == BdUnavailable::kNoPoints);
+    CHECK_THAT(r.cell(s, pca).reason, Catch::Contains("\"after/pca\" has no points"));
+    CHECK(r.cell(s, pca2).unavailable == BdUnavailable::kNoNamesake);
+    CHECK_THAT(r.cell(s, pca2).reason, Catch::Contains("\"before\" has no curve \"pca2\" on sequence \"" +
+                                                       r.sequences[s] + "\" (no namesake of \"after/pca2\")"));
+  }
+  CHECK(r.cell(0, dct).ok());
+  CHECK(r.cell(1, dct).unavailable == BdUnavailable::kNoPoints);
+  CHECK_FALSE(r.averages[dct].ok);
+  CHECK_THAT(r.averages[dct].reason, Catch::Contains("chicken40"));
+  const std::string text = CompareText(r);
+  CHECK_THAT(text, Catch::Contains("n/a (no namesake)"));
+  CHECK_THAT(text, Catch::Contains("n/a (no points)"));
+  CHECK_THAT(text, Catch::Contains("cow100 / after/pca2: n/a: \"before\" has no curve \"pca2\""));
+}
+
+TEST_CASE("compare: --anchor over several files, and the refused combinations", "[runner]") {
+  CompareOptions o;
+  o.anchor = "before/lift";
+  const CompareReport r = RunWords({"before=" + kFixture, "after=" + kFixture}, o);
+  CHECK(r.anchor == "before/lift");
+  CHECK(r.against.empty());
+  REQUIRE(r.labels.size() == 7);  // every curve of both runs but the anchor
+  CHECK(r.cell(0, Col(r, "after/lift")).result.bd_rate_percent == 0.0);
+  CHECK(r.cell(0, Col(r, "after/dct")).result.bd_rate_percent == Approx(-10.0).margin(1e-9));
+
+  auto refused = [](const std::vector<std::string>& words, const CompareOptions& options) {
+    auto rr = CompareWords(words, options);
+    REQUIRE_FALSE(rr.ok());
+    CHECK(rr.status().code() == StatusCode::kInvalidArgument);
+    return rr.status().message();
+  };
+  const std::vector<std::string> two = {"before=" + kFixture, "after=" + kFixture};
+  o.anchor = "lift";  // with several files a curve is NAME/label
+  CHECK_THAT(refused(two, o),
+             Catch::Contains("anchor label \"lift\" has no points") && Catch::Contains("before/lift, before/dct"));
+  o.against = "after";
+  CHECK_THAT(refused(two, o), Catch::Contains("exclude each other"));
+  o.anchor.clear();
+  o.against = "yesterday";
+  CHECK_THAT(refused(two, o),
+             Catch::Contains("--against yesterday: no results file of that name (names: before, after)"));
+  o.against = "before";
+  CHECK_THAT(refused({kFixture}, o), Catch::Contains("needs two or more results files"));
+}
+
+// The lines of a text table block and of the Markdown tables: everything
+// between the header lines and the legend.
+std::vector<std::string> TableLines(const std::string& text, bool markdown) {
+  std::vector<std::string> out;
+  std::istringstream lines(text.substr(0, text.find(markdown ? "\nLegend" : "\nlegend")));
+  std::string line;
+  for (int skip = markdown ? 3 : 4; skip > 0 && std::getline(lines, line);) --skip;
+  while (std::getline(lines, line))
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+// The cells of a Markdown table row ("| a | b \| c |" -> a, b | c), trimmed.
+std::vector<std::string> MdCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (size_t i = 1; i < line.size(); ++i) {
+    if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') {
+      cell += '|';
+      ++i;
+    } else if (line[i] == '|') {
+      const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+      cell.clear();
+    } else {
+      cell += line[i];
+    }
+  }
+  return cells;
+}
+
+TEST_CASE("compare: tables fit in 100 columns, long names go to the legend", "[runner]") {
+  // Seven sequences with names over 22 bytes (cow100's points under each)
+  // and a label "dct|..." over 24 bytes with a '|' Markdown must escape.
+  const std::string long_label = "dct|with-a-label-far-too-long-for-a-column";
+  nlohmann::json j = FixtureJson();
+  nlohmann::json points = nlohmann::json::array(), sequences = nlohmann::json::array();
+  for (int k = 1; k <= 7; ++k) {
+    const std::string name = "cow100-frames-0-to-100-copy-" + std::to_string(k);
+    nlohmann::json facts = j["sequences"][0];
+    facts["name"] = name;
+    sequences.push_back(facts);
+    for (auto p : j["points"]) {
+      if (p["sequence"] != "cow100") continue;
+      p["sequence"] = name;
+      if (p["label"] == "dct") p["label"] = long_label;
+      points.push_back(p);
+    }
+  }
+  j["sequences"] = sequences;
+  j["points"] = points;
+  const CompareReport r = Run(Table(j, "wide.json"));
+  REQUIRE(r.sequences.size() == 7);
+
+  const std::string text = CompareText(r);
+  const std::vector<std::string> lines = TableLines(text, false);
+  size_t blocks = 0;
+  for (const std::string& line : lines) {
+    INFO(line);
+    CHECK(line.size() <= kCompareTableWidth);
+    blocks += line.rfind("curve ", 0) == 0;
+  }
+  CHECK(blocks >= 2);
+  // Every column is in some block, "average" in the last; long names keyed.
+  for (int k = 1; k <= 7; ++k) {
+    CHECK_THAT(text,
+               Catch::Contains(" s" + std::to_string(k) + "\n") || Catch::Contains(" s" + std::to_string(k) + " "));
+    CHECK_THAT(
+        text, Catch::Contains("  s" + std::to_string(k) + ": cow100-frames-0-to-100-copy-" + std::to_string(k) + "\n"));
+  }
+  CHECK_THAT(lines.back(), Catch::StartsWith("none"));
+  CHECK_THAT(text, Catch::Contains("\n[1]   ") || Catch::Contains("\n[1]  "));
+  CHECK_THAT(text, Catch::Contains("  [1] = " + long_label + ": dct:qAT=12 (qCoord swept)\n"));
+  CHECK_THAT(text, !Catch::Contains("curve  " + long_label));
+
+  const std::string md = CompareMarkdown(r);
+  const std::vector<std::string> rows = TableLines(md, true);
+  const std::regex separator(R"(^\|:-+\|(-+:\|)+$)");
+  size_t header_cells = 0, tables = 0;
+  std::vector<std::string> headers;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    INFO(rows[i]);
+    CHECK(rows[i].size() <= kCompareTableWidth);
+    REQUIRE(rows[i].front() == '|');
+    REQUIRE(rows[i].back() == '|');
+    if (i + 1 < rows.size() && std::regex_match(rows[i + 1], separator)) {
+      header_cells = MdCells(rows[i]).size();
+      for (const std::string& h : MdCells(rows[i])) headers.push_back(h);
+      ++tables;
+      ++i;
+      continue;
+    }
+    CHECK(MdCells(rows[i]).size() == header_cells);
+  }
+  CHECK(tables >= blocks);  // wider gaps: as many blocks or more
+  CHECK(std::count(headers.begin(), headers.end(), "average") == 1);
+  CHECK(std::count(headers.begin(), headers.end(), "s7") == 1);
+  CHECK_THAT(md, Catch::Contains("- [1] = " + long_label + ": `dct:qAT=12 (qCoord swept)`\n"));
+}
+
+TEST_CASE("compare: the Markdown and JSON forms parse and carry the table", "[runner]") {
+  const CompareReport r = RunWords({"before=" + kFixture, "after=" + kFixture});
+  const std::string md = CompareMarkdown(r);
+  const std::vector<std::string> rows = TableLines(md, true);
+  REQUIRE(rows.size() == 2 + 4);  // header, separator, one row per curve
+  CHECK(MdCells(rows[0]) == std::vector<std::string>{"curve", "cow100", "chicken40", "average"});
+  CHECK(MdCells(rows[2]) == std::vector<std::string>{"after/lift", "+0.0 % (100 %)", "+0.0 % (100 %)", "+0.0 %"});
+  CHECK(MdCells(rows[5]) ==
+        std::vector<std::string>{"after/none", "n/a (too few points)", "n/a (too few points)", "n/a"});
+  CHECK_THAT(md, Catch::StartsWith("**BD-rate of every curve against its namesake in \"before\"**"));
+  CHECK_THAT(md, Catch::Contains("\n- after/dct: `dct:qAT=12 (qCoord swept)`\n"));
+  CHECK_THAT(md, Catch::Contains("\nNotes:\n\n- cow100 / after/none: n/a: "));
+
+  const nlohmann::json j = nlohmann::json::parse(ToJson(r).dump());
+  CHECK(j["mode"] == "against");
+  CHECK(j["against"] == "before");
+  CHECK(j["anchor"].is_null());
+  CHECK(j["curves"][1] == nlohmann::json({{"label", "after/dct"},
+                                          {"descriptor", "dct:qAT=12 (qCoord swept)"},
+                                          {"anchor", "before/dct"},
+                                          {"anchor_descriptor", "dct:qAT=12 (qCoord swept)"}}));
+  for (const auto& seq : j["sequences"]) {
+    for (const auto& cell : seq["results"]) {
+      INFO(cell.dump());
+      if (cell["label"] == "after/none") {
+        CHECK(cell["unavailable"] == "too few points");
+      } else {
+        CHECK(cell["bd_rate_percent"].get<double>() == 0.0);
+        CHECK(cell["anchor"] == "before/" + cell["label"].get<std::string>().substr(6));
+      }
+    }
+  }
+  CHECK(j["averages"][0]["bd_rate_percent"].get<double>() == 0.0);
 }
 
 }  // namespace
