@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots of famcbench results files (schema "famcbench-results" v1,
+"""Plots of famcbench results files (schema "famcbench-results" v1 or v2,
 results/README.md; DESIGN.md section 10 "Analysis").
 
 Per sequence, into OUTDIR:
@@ -68,7 +68,9 @@ def load(paths):
         schema = doc.get("schema", {})
         require(isinstance(schema, dict) and schema.get("name") == "famcbench-results",
                 "%s: schema.name must be \"famcbench-results\"" % path)
-        require(schema.get("version") == 1, "%s: schema.version must be 1" % path)
+        version = schema.get("version")
+        require(version in (1, 2), "%s: schema.version must be 1 or 2" % path)
+        series = per_frame_series(doc, path) if version == 2 else {}
         require(isinstance(doc.get("sequences"), list), "%s: sequences: expected an array" % path)
         require(isinstance(doc.get("points"), list), "%s: points: expected an array" % path)
         for i, s in enumerate(doc["sequences"]):
@@ -93,10 +95,28 @@ def load(paths):
                 number(dist, key, where + ".distortion")
             number(dist, "da_surface", where + ".distortion", allow_null=True)
             p["_where"] = where
+            # Version 2 keeps the series in "per_frame", version 1 in the point.
+            p["_per_frame_rmse"] = (series.get(ident) if version == 2
+                                    else dist.get("per_frame_rmse")) or []
             points.append(p)
             if p["label"] not in labels:
                 labels.append(p["label"])
     return sequences, points, labels
+
+
+def per_frame_series(doc, path):
+    """The per_frame_rmse series of a version 2 file by (sequence, descriptor)."""
+    entries = doc.get("per_frame")
+    require(isinstance(entries, list), "%s: per_frame: expected an array" % path)
+    series = {}
+    for i, e in enumerate(entries):
+        where = "%s: per_frame[%d]" % (path, i)
+        require(isinstance(e, dict) and isinstance(e.get("sequence"), str)
+                and isinstance(e.get("descriptor"), str),
+                where + ": expected {sequence, descriptor, per_frame_rmse, ...}")
+        require(isinstance(e.get("per_frame_rmse"), list), where + ".per_frame_rmse: expected an array")
+        series[(e["sequence"], e["descriptor"])] = e["per_frame_rmse"]
+    return series
 
 
 def short_descriptor(p):
@@ -213,7 +233,7 @@ def per_frame_plot(seq, facts, picks, styles):
     fig, ax = plt.subplots(figsize=(8, 4.6))
     drawn = False
     for label, p in picks:
-        series = p["distortion"].get("per_frame_rmse") or []
+        series = p["_per_frame_rmse"]
         series = [v for v in series if isinstance(v, (int, float))]
         if not series:
             continue

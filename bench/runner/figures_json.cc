@@ -81,7 +81,7 @@ nlohmann::ordered_json ToJson(const AnimationFacts& f) {
           {"diag0", f.diag0}};
 }
 
-nlohmann::ordered_json ToJson(const Distortion& d) {
+nlohmann::ordered_json DistortionScalarsJson(const Distortion& d) {
   return {{"kg", d.kg},
           {"kg_vertex_mean", d.kg_vertex_mean},
           {"kg_denominator", d.kg_denominator},
@@ -91,9 +91,18 @@ nlohmann::ordered_json ToJson(const Distortion& d) {
           {"da_vertex", d.da_vertex},
           {"da_surface", d.da_surface},
           {"max_err", d.max_err},
-          {"diag0", d.diag0},
-          {"per_frame_rmse", d.per_frame_rmse},
-          {"per_frame_surface_rms", d.per_frame_surface_rms}};
+          {"diag0", d.diag0}};
+}
+
+nlohmann::ordered_json DistortionPerFrameJson(const Distortion& d) {
+  return {{"per_frame_rmse", d.per_frame_rmse}, {"per_frame_surface_rms", d.per_frame_surface_rms}};
+}
+
+nlohmann::ordered_json ToJson(const Distortion& d) {
+  nlohmann::ordered_json j = DistortionScalarsJson(d);
+  const nlohmann::ordered_json series = DistortionPerFrameJson(d);
+  for (auto it = series.begin(); it != series.end(); ++it) j[it.key()] = *it;
+  return j;
 }
 
 nlohmann::ordered_json ToJson(const StreamBytes& b) {
@@ -137,6 +146,63 @@ nlohmann::ordered_json ToJson(const StreamInfo& info) {
           {"header_bytes", info.header_bytes},
           {"bytes_by_category", ToJson(info.stream_bytes)},
           {"chunks", chunks}};
+}
+
+// Unit names are spelled out ("byte", "percent") rather than symbols, so a
+// reader needs no convention; lengths are those of the input file's positions.
+namespace {
+
+constexpr const char* kLength = "input length unit";
+constexpr const char* kRelative = "fraction of diag0";
+
+nlohmann::ordered_json Unit(const char* unit) { return {{"unit", unit}}; }
+
+// The rates without and with frame 0: a unit plus what it assumes.
+nlohmann::ordered_json RateUnit(const char* unit, std::optional<int> bits_per_kilobit, std::optional<double> fps,
+                                bool includes_frame0) {
+  nlohmann::ordered_json j = Unit(unit);
+  if (bits_per_kilobit) {
+    j["bits_per_kilobit"] = *bits_per_kilobit;
+    j["fps"] = fps ? nlohmann::ordered_json(*fps) : nlohmann::ordered_json(nullptr);
+  }
+  j["includes_frame0"] = includes_frame0;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json RateUnitsJson(std::optional<double> fps) {
+  constexpr const char* kBpvf = "bit per vertex per frame";
+  constexpr const char* kKbps = "kilobit per second";
+  return {{"bytes", Unit("byte")},
+          {"bytes_frame0", Unit("byte")},
+          {"bytes_by_chunk", Unit("byte")},
+          {"bpvf", RateUnit(kBpvf, std::nullopt, fps, false)},
+          {"kbps", RateUnit(kKbps, 1024, fps, false)},
+          {"kbps_1000", RateUnit(kKbps, 1000, fps, false)},
+          {"bpvf_with_frame0", RateUnit(kBpvf, std::nullopt, fps, true)},
+          {"kbps_with_frame0", RateUnit(kKbps, 1024, fps, true)},
+          {"kbps_1000_with_frame0", RateUnit(kKbps, 1000, fps, true)},
+          {"fps", Unit("Hz")}};
+}
+
+nlohmann::ordered_json DistortionScalarUnitsJson() {
+  return {{"kg", Unit("percent")},           {"kg_vertex_mean", Unit("percent")},
+          {"kg_denominator", Unit(kLength)}, {"kg_vertex_mean_denominator", Unit(kLength)},
+          {"rmse", Unit(kLength)},           {"rmse_rel", Unit(kRelative)},
+          {"da_vertex", Unit(kRelative)},    {"da_surface", Unit(kRelative)},
+          {"max_err", Unit(kLength)},        {"diag0", Unit(kLength)}};
+}
+
+nlohmann::ordered_json DistortionPerFrameUnitsJson() {
+  return {{"per_frame_rmse", Unit(kLength)}, {"per_frame_surface_rms", Unit(kLength)}};
+}
+
+nlohmann::ordered_json AnimationFactsUnitsJson() {
+  return {{"num_vertices", Unit("count")},  {"num_frames", Unit("count")},
+          {"num_triangles", Unit("count")}, {"fps", Unit("Hz")},
+          {"bbox_frame0", Unit(kLength)},   {"bbox_all_frames", Unit(kLength)},
+          {"diag0", Unit(kLength)}};
 }
 
 std::string FiguresText(const nlohmann::ordered_json& figures, size_t max_array) {

@@ -21,6 +21,7 @@
 //                diag0 (input units)
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -53,10 +54,26 @@ struct AnimationFacts {
 AnimationFacts DescribeAnimation(const Animation& animation, const std::string& format);
 
 FiguresJson ToJson(const AnimationFacts& facts);
+// Every distortion figure: DistortionScalarsJson's, then DistortionPerFrameJson's.
 FiguresJson ToJson(const Distortion& distortion);
+// The scalar figures only (what a results point holds) ...
+FiguresJson DistortionScalarsJson(const Distortion& distortion);
+// ... and the per-frame series only: {per_frame_rmse, per_frame_surface_rms}
+// (a results file's "per_frame" section).
+FiguresJson DistortionPerFrameJson(const Distortion& distortion);
 FiguresJson ToJson(const RateFigures& rate);
 FiguresJson ToJson(const StreamBytes& bytes);  // {header: n, frame0: n, ...}
 FiguresJson ToJson(const StreamInfo& info);
+
+// The unit of every field of the objects above, one entry per field name:
+// {"unit": "..."} plus, where the unit alone does not define the figure, what
+// it assumes (kbps: "bits_per_kilobit", "fps", "includes_frame0"). `fps` is
+// the frame rate of the rates (nullopt: written as null, when the figures of
+// one file disagree). results/README.md ("units") lists them.
+FiguresJson RateUnitsJson(std::optional<double> fps);
+FiguresJson DistortionScalarUnitsJson();
+FiguresJson DistortionPerFrameUnitsJson();
+FiguresJson AnimationFactsUnitsJson();
 
 // The console form of the same JSON: one "key: value" line per leaf, nested
 // keys joined with '.', arrays of up to `max_array` numbers inline, longer

@@ -23,7 +23,7 @@ StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const Coder
   ASSIGN_OR_RETURN(const std::unique_ptr<OutputLock> lock, OutputLock::Acquire(options.output_path));
   std::vector<ResultsFile> files;
   for (const std::string& path : options.inputs) {
-    ASSIGN_OR_RETURN(ResultsFile f, ReadResultsFile(path));
+    ASSIGN_OR_RETURN(ResultsFile f, ReadResultsFile(path, registry));
     files.push_back(std::move(f));
   }
   ResultsFile out;
@@ -47,7 +47,8 @@ StatusOr<ResultsFile> MergeResultsFiles(const MergeOptions& options, const Coder
                                     " (results of different configs or builds; --force merges them anyway)");
     for (const MergedFrom& m : p.merged_from) out.provenance.merged_from.push_back(m);
     if (p.merged_from.empty())
-      out.provenance.merged_from.push_back({options.inputs[i], p.git_commit, p.git_dirty, p.config_sha256, p.shard});
+      out.provenance.merged_from.push_back(
+          {options.inputs[i], p.git_commit, p.git_dirty, p.config_sha256, p.shard, p.machine});
     for (const SequenceResult& s : files[i].sequences) {
       auto it = sequence_file.find(s.name);
       if (it == sequence_file.end()) {

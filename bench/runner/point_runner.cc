@@ -1,5 +1,6 @@
 #include "bench/runner/point_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -41,8 +42,23 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   point.label = plan.label;
   point.coder = plan.coder;
   point.descriptor = coder->Descriptor();
-  for (const CoderParamValue& v : coder->Values()) point.params.emplace_back(v.key, std::stod(v.value));
-  point.swept = plan.swept;
+  // Typed by the coder's table (an integer stays an integer, a string
+  // parameter is a string), from the coder's own canonical values.
+  const std::vector<ParamInfo> infos = coder->Params();
+  for (const CoderParamValue& v : coder->Values()) {
+    const auto info = std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& i) { return i.key == v.key; });
+    if (info == infos.end())
+      return InternalError("coder '" + plan.coder + "': Values() has '" + v.key + "', which Params() does not list");
+    ASSIGN_OR_RETURN(PointParam param, TypedParam(plan.coder, *info, v.value));
+    point.params.push_back(std::move(param));
+  }
+  if (plan.swept) {
+    const auto swept = std::find_if(point.params.begin(), point.params.end(),
+                                    [&](const PointParam& q) { return q.key == plan.swept->first; });
+    if (swept == point.params.end())
+      return InternalError("coder '" + plan.coder + "': the swept key '" + plan.swept->first + "' is not a parameter");
+    point.swept = *swept;
+  }
 
   const int warmup = config.repetitions > 1 ? 1 : 0;
   std::vector<double> encode_s, decode_s, metrics_s;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "bench/runner/json_text.h"
+#include "bench/runner/results.h"
 #include "codec/core/file_io.h"
 
 // The reader validates only what compare/check/plots use, so a results file
@@ -170,11 +171,14 @@ StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& 
   ASSIGN_OR_RETURN(const std::string schema_name, StringAt(*schema, "name", source + ": schema"));
   if (schema_name != "famcbench-results")
     return InvalidArgumentError(source + ": schema.name is \"" + schema_name + "\", expected \"famcbench-results\"");
+  // Version 2 moved the per-frame series out of the points and typed the
+  // parameters; nothing read here changed.
   const auto version = schema->find("version");
-  if (version == schema->end() || !version->is_number_integer() || *version != 1)
-    return InvalidArgumentError(source +
-                                ": schema.version must be 1 (the version this "
-                                "famcbench reads)");
+  if (version == schema->end() || !version->is_number_integer() || *version < kOldestResultsSchemaVersion ||
+      *version > kResultsSchemaVersion)
+    return InvalidArgumentError(source + ": schema.version must be " + std::to_string(kOldestResultsSchemaVersion) +
+                                " to " + std::to_string(kResultsSchemaVersion) +
+                                " (the versions this famcbench reads)");
 
   ResultsTable table;
   table.source = source;

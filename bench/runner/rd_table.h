@@ -1,5 +1,5 @@
 // Reading results files for analysis: the RD points of one or more results
-// JSON files (schema "famcbench-results" v1, results/README.md, DESIGN.md
+// JSON files (schema "famcbench-results" v1 or v2, results/README.md, DESIGN.md
 // §10) as per-(sequence, label) curves of (rate, error) and as points looked
 // up by their identity (sequence, descriptor). `compare` and `check` read
 // results only through this file.
@@ -73,7 +73,7 @@ struct ResultsTable {
 };
 
 // Parses results JSON text; `source` (the file name) prefixes every message.
-// Checks: schema name "famcbench-results" and version 1; "points" an array of
+// Checks: schema name "famcbench-results" and version 1 or 2; "points" an array of
 // objects with string sequence/label/coder/descriptor, "swept" null or
 // {key: string, value: number}, "rate" and "distortion" objects; every point's
 // sequence in "sequences"; no identity twice. Refused with kInvalidArgument.

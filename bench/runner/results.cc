@@ -85,6 +85,40 @@ class Reader {
     *out = v.get<int>();
     return Status::Ok();
   }
+  // An integer, or "unknown" (a machine that does not say).
+  Status IntOrUnknown(const Json& obj, const std::string& path, const std::string& key, std::optional<int>* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    if (v->is_string() && v->get<std::string>() == kUnknown) return Status::Ok();
+    if (!v->is_number_integer()) return Error(Key(path, key), "must be an integer or \"unknown\"");
+    int n = 0;
+    RETURN_IF_ERROR(Int(*v, Key(path, key), &n));
+    *out = n;
+    return Status::Ok();
+  }
+  Status UnsignedOrUnknown(const Json& obj, const std::string& path, const std::string& key,
+                           std::optional<uint64_t>* out) const {
+    ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
+    if (v->is_string() && v->get<std::string>() == kUnknown) return Status::Ok();
+    uint64_t n = 0;
+    if (!v->is_number_integer()) return Error(Key(path, key), "must be a non-negative integer or \"unknown\"");
+    RETURN_IF_ERROR(Unsigned(obj, path, key, &n));
+    *out = n;
+    return Status::Ok();
+  }
+  // A parameter value: a JSON integer, number or string, typed as written.
+  Status Param(const Json& v, const std::string& path, std::string key, PointParam* out) const {
+    if (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))
+      return Error(path, "value " + v.dump() + " is outside the range of a 64-bit integer");
+    if (v.is_number_integer())
+      *out = PointParam::Integer(std::move(key), v.get<int64_t>());
+    else if (v.is_number_float())
+      *out = PointParam::Real(std::move(key), v.get<double>());
+    else if (v.is_string())
+      *out = PointParam::String(std::move(key), v.get<std::string>());
+    else
+      return Error(path, "must be a number or a string");
+    return Status::Ok();
+  }
   Status String(const Json& obj, const std::string& path, const std::string& key, std::string* out) const {
     ASSIGN_OR_RETURN(const Json* v, Field(obj, path, key));
     if (!v->is_string()) return Error(Key(path, key), "must be a string");
@@ -162,7 +196,7 @@ Status ReadRate(const Reader& r, const Json& j, const std::string& at, RateFigur
   return Status::Ok();
 }
 
-Status ReadDistortion(const Reader& r, const Json& j, const std::string& at, Distortion* d) {
+Status ReadDistortionScalars(const Reader& r, const Json& j, const std::string& at, Distortion* d) {
   const std::pair<const char*, double*> numbers[] = {{"kg", &d->kg},
                                                      {"kg_vertex_mean", &d->kg_vertex_mean},
                                                      {"kg_denominator", &d->kg_denominator},
@@ -174,6 +208,11 @@ Status ReadDistortion(const Reader& r, const Json& j, const std::string& at, Dis
                                                      {"max_err", &d->max_err},
                                                      {"diag0", &d->diag0}};
   for (const auto& [key, out] : numbers) RETURN_IF_ERROR(r.Number(j, at, key, out));
+  return Status::Ok();
+}
+
+// From a version 2 "per_frame" entry, or a version 1 point's "distortion".
+Status ReadPerFrameSeries(const Reader& r, const Json& j, const std::string& at, Distortion* d) {
   RETURN_IF_ERROR(r.Numbers(j, at, "per_frame_rmse", &d->per_frame_rmse));
   return r.Numbers(j, at, "per_frame_surface_rms", &d->per_frame_surface_rms);
 }
@@ -190,7 +229,31 @@ Status ReadFacts(const Reader& r, const Json& j, const std::string& at, Animatio
   return r.Number(j, at, "diag0", &f->diag0);
 }
 
-Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, Provenance* p) {
+Status ReadMachine(const Reader& r, const Json& j, const std::string& at, Machine* m) {
+  const Json* obj = nullptr;
+  RETURN_IF_ERROR(r.Object(j, at, "machine", &obj));
+  const std::string here = Reader::Key(at, "machine");
+  const std::pair<const char*, std::string*> strings[] = {
+      {"cpu_model", &m->cpu_model}, {"os", &m->os}, {"kernel", &m->kernel}, {"arch", &m->arch}};
+  for (const auto& [key, out] : strings) RETURN_IF_ERROR(r.String(*obj, here, key, out));
+  RETURN_IF_ERROR(r.IntOrUnknown(*obj, here, "logical_cores", &m->logical_cores));
+  RETURN_IF_ERROR(r.IntOrUnknown(*obj, here, "physical_cores", &m->physical_cores));
+  return r.UnsignedOrUnknown(*obj, here, "memory_total_bytes", &m->memory_total_bytes);
+}
+
+Status ReadVersions(const Reader& r, const Json& j, const std::string& at, Versions* v) {
+  const Json* obj = nullptr;
+  RETURN_IF_ERROR(r.Object(j, at, "versions", &obj));
+  const std::string here = Reader::Key(at, "versions");
+  const std::pair<const char*, std::string*> strings[] = {
+      {"famcbench", &v->famcbench},         {"zstd", &v->zstd},     {"draco", &v->draco}, {"eigen", &v->eigen},
+      {"nlohmann_json", &v->nlohmann_json}, {"openmp", &v->openmp}, {"cli11", &v->cli11}};
+  for (const auto& [key, out] : strings) RETURN_IF_ERROR(r.String(*obj, here, key, out));
+  return r.IntOrUnknown(*obj, here, "stream_format", &v->stream_format);
+}
+
+// Version 1 provenance has no machine and no versions (left unknown).
+Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, int version, Provenance* p) {
   const std::pair<const char*, std::string*> strings[] = {
       {"git_commit", &p->git_commit},       {"compiler", &p->compiler}, {"flags", &p->flags},
       {"build_type", &p->build_type},       {"date", &p->date},         {"config_path", &p->config_path},
@@ -198,6 +261,10 @@ Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, Pro
   for (const auto& [key, out] : strings) RETURN_IF_ERROR(r.String(j, at, key, out));
   RETURN_IF_ERROR(r.Bool(j, at, "git_dirty", &p->git_dirty));
   RETURN_IF_ERROR(r.Int(j, at, "threads", &p->threads));
+  if (version >= 2) {
+    RETURN_IF_ERROR(ReadMachine(r, j, at, &p->machine));
+    RETURN_IF_ERROR(ReadVersions(r, j, at, &p->versions));
+  }
   if (!j.contains("merged_from")) return Status::Ok();
   const Json* list = nullptr;
   RETURN_IF_ERROR(r.Array(j, at, "merged_from", &list));
@@ -208,6 +275,7 @@ Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, Pro
         {"file", &m.file}, {"git_commit", &m.git_commit}, {"config_sha256", &m.config_sha256}, {"shard", &m.shard}};
     for (const auto& [key, out] : fields) RETURN_IF_ERROR(r.String((*list)[i], e, key, out));
     RETURN_IF_ERROR(r.Bool((*list)[i], e, "git_dirty", &m.git_dirty));
+    if (version >= 2) RETURN_IF_ERROR(ReadMachine(r, (*list)[i], e, &m.machine));
     p->merged_from.push_back(std::move(m));
   }
   return Status::Ok();
@@ -230,7 +298,7 @@ Status ReadTimings(const Reader& r, const Json& j, const std::string& at, PointT
   return Status::Ok();
 }
 
-Status ReadPoint(const Reader& r, const Json& j, const std::string& at, PointResult* p) {
+Status ReadPoint(const Reader& r, const Json& j, const std::string& at, int version, PointResult* p) {
   RETURN_IF_ERROR(r.String(j, at, "sequence", &p->sequence));
   RETURN_IF_ERROR(r.String(j, at, "label", &p->label));
   RETURN_IF_ERROR(r.String(j, at, "coder", &p->coder));
@@ -238,25 +306,88 @@ Status ReadPoint(const Reader& r, const Json& j, const std::string& at, PointRes
   const Json* params = nullptr;
   RETURN_IF_ERROR(r.Object(j, at, "params", &params));
   for (auto it = params->begin(); it != params->end(); ++it) {
-    double v = 0;
-    RETURN_IF_ERROR(r.Number(*it, Reader::Key(Reader::Key(at, "params"), it.key()), &v));
-    p->params.emplace_back(it.key(), v);
+    PointParam q;
+    RETURN_IF_ERROR(r.Param(*it, Reader::Key(Reader::Key(at, "params"), it.key()), it.key(), &q));
+    p->params.push_back(std::move(q));
   }
   ASSIGN_OR_RETURN(const Json* swept, r.Field(j, at, "swept"));
   if (!swept->is_null()) {
-    std::pair<std::string, double> s;
-    RETURN_IF_ERROR(r.String(*swept, Reader::Key(at, "swept"), "key", &s.first));
-    RETURN_IF_ERROR(r.Number(*swept, Reader::Key(at, "swept"), "value", &s.second));
-    p->swept = s;
+    const std::string sp = Reader::Key(at, "swept");
+    std::string key;
+    RETURN_IF_ERROR(r.String(*swept, sp, "key", &key));
+    ASSIGN_OR_RETURN(const Json* value, r.Field(*swept, sp, "value"));
+    PointParam q;
+    RETURN_IF_ERROR(r.Param(*value, Reader::Key(sp, "value"), key, &q));
+    if (!q.numeric())
+      return r.Error(Reader::Key(sp, "value"), "must be a number (a ladder sweeps a numeric parameter)");
+    p->swept = std::move(q);
   }
   const Json* part = nullptr;
   RETURN_IF_ERROR(r.Object(j, at, "rate", &part));
   RETURN_IF_ERROR(ReadRate(r, *part, Reader::Key(at, "rate"), &p->rate));
   RETURN_IF_ERROR(r.Object(j, at, "distortion", &part));
-  RETURN_IF_ERROR(ReadDistortion(r, *part, Reader::Key(at, "distortion"), &p->distortion));
+  RETURN_IF_ERROR(ReadDistortionScalars(r, *part, Reader::Key(at, "distortion"), &p->distortion));
+  if (version == 1) RETURN_IF_ERROR(ReadPerFrameSeries(r, *part, Reader::Key(at, "distortion"), &p->distortion));
   RETURN_IF_ERROR(r.Object(j, at, "timings", &part));
   RETURN_IF_ERROR(ReadTimings(r, *part, Reader::Key(at, "timings"), &p->timings));
   return r.Unsigned(j, at, "peak_rss_bytes", &p->peak_rss_bytes);
+}
+
+// The "per_frame" section: exactly one entry per point, found by identity.
+Status ReadPerFrameSection(const Reader& r, const Json& root, std::vector<PointResult>* points) {
+  std::map<std::string, size_t> index;  // identity -> point
+  for (size_t k = 0; k < points->size(); ++k) {
+    const PointResult& p = (*points)[k];
+    const auto [it, fresh] = index.emplace(PointIdentity(p.sequence, p.descriptor), k);
+    if (!fresh)
+      return r.Error("points[" + std::to_string(k) + "]", "the same (sequence, descriptor) as points[" +
+                                                              std::to_string(it->second) + "]: " + p.sequence + ", " +
+                                                              p.descriptor);
+  }
+  const Json* list = nullptr;
+  RETURN_IF_ERROR(r.Array(root, "", "per_frame", &list));
+  std::vector<bool> seen(points->size(), false);
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string at = "per_frame[" + std::to_string(i) + "]";
+    std::string sequence, descriptor;
+    RETURN_IF_ERROR(r.String((*list)[i], at, "sequence", &sequence));
+    RETURN_IF_ERROR(r.String((*list)[i], at, "descriptor", &descriptor));
+    const auto it = index.find(PointIdentity(sequence, descriptor));
+    if (it == index.end()) return r.Error(at, "(" + sequence + ", " + descriptor + ") is not a point of the file");
+    if (seen[it->second])
+      return r.Error(
+          at, "a second entry for points[" + std::to_string(it->second) + "] (" + sequence + ", " + descriptor + ")");
+    seen[it->second] = true;
+    RETURN_IF_ERROR(ReadPerFrameSeries(r, (*list)[i], at, &(*points)[it->second].distortion));
+  }
+  for (size_t k = 0; k < points->size(); ++k)
+    if (!seen[k])
+      return r.Error("per_frame", "no entry for points[" + std::to_string(k) + "] (" + (*points)[k].sequence + ", " +
+                                      (*points)[k].descriptor + ")");
+  return Status::Ok();
+}
+
+// Version 1 wrote every parameter as a real: those the coder's table types
+// as integers (kInteger, kBoolean, kEnum) become integers again. A coder
+// the registry does not know keeps its reals (they still compare equal).
+void TypeVersion1Params(const CoderRegistry& registry, std::vector<PointResult>* points) {
+  std::map<std::string, std::vector<ParamInfo>> tables;  // coder -> its table
+  for (PointResult& p : *points) {
+    auto table = tables.find(p.coder);
+    if (table == tables.end()) {
+      auto coder = registry.Create(p.coder);
+      table = tables.emplace(p.coder, coder.ok() ? (*coder)->Params() : std::vector<ParamInfo>{}).first;
+    }
+    auto retype = [&](PointParam* q) {
+      // Exactly representable integers only (parameters are 32-bit).
+      constexpr double kExact = 9007199254740992.0;  // 2^53
+      if (q->type != PointParam::Type::kReal || std::trunc(q->real) != q->real || std::fabs(q->real) > kExact) return;
+      for (const ParamInfo& info : table->second)
+        if (info.key == q->key && info.integer()) *q = PointParam::Integer(q->key, static_cast<int64_t>(q->real));
+    };
+    for (PointParam& q : p.params) retype(&q);
+    if (p.swept) retype(&*p.swept);
+  }
 }
 
 Status ReadSequence(const Reader& r, const Json& j, const std::string& at, SequenceResult* s) {
@@ -283,6 +414,52 @@ PooledSeconds Pool(std::vector<double> samples) {
   return p;
 }
 
+double PointParam::number() const {
+  switch (type) {
+    case Type::kInteger:
+      return static_cast<double>(integer);
+    case Type::kReal:
+      return real;
+    case Type::kString:
+      break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+bool PointParam::operator==(const PointParam& other) const {
+  if (key != other.key || numeric() != other.numeric()) return false;
+  if (!numeric()) return text == other.text;
+  if (type == Type::kInteger && other.type == Type::kInteger) return integer == other.integer;
+  return number() == other.number();
+}
+
+StatusOr<PointParam> TypedParam(const std::string& coder, const ParamInfo& info, const std::string& text) {
+  // The table's own parser: the canonical text of a boolean or an
+  // enumeration is its numeric code, that of a string the string.
+  ASSIGN_OR_RETURN(const ParamValue v, ParseParamValue(coder, info, text));
+  if (info.kind == ParamKind::kString) return PointParam::String(info.key, v.text);
+  if (!info.integer()) return PointParam::Real(info.key, v.number);
+  return PointParam::Integer(info.key, static_cast<int64_t>(v.number));
+}
+
+Json ToJson(const Machine& m) {
+  auto or_unknown = [](const auto& v) { return v ? Json(*v) : Json(kUnknown); };
+  return {{"cpu_model", m.cpu_model},
+          {"logical_cores", or_unknown(m.logical_cores)},
+          {"physical_cores", or_unknown(m.physical_cores)},
+          {"memory_total_bytes", or_unknown(m.memory_total_bytes)},
+          {"os", m.os},
+          {"kernel", m.kernel},
+          {"arch", m.arch}};
+}
+
+Json ToJson(const Versions& v) {
+  return {{"famcbench", v.famcbench}, {"stream_format", v.stream_format ? Json(*v.stream_format) : Json(kUnknown)},
+          {"zstd", v.zstd},           {"draco", v.draco},
+          {"eigen", v.eigen},         {"nlohmann_json", v.nlohmann_json},
+          {"openmp", v.openmp},       {"cli11", v.cli11}};
+}
+
 Json ToJson(const Provenance& p) {
   Json j = {{"git_commit", p.git_commit},
             {"git_dirty", p.git_dirty},
@@ -293,7 +470,9 @@ Json ToJson(const Provenance& p) {
             {"date", p.date},
             {"config_path", p.config_path},
             {"config_sha256", p.config_sha256},
-            {"shard", p.shard}};
+            {"shard", p.shard},
+            {"machine", ToJson(p.machine)},
+            {"versions", ToJson(p.versions)}};
   if (!p.merged_from.empty()) {
     Json list = Json::array();
     for (const MergedFrom& m : p.merged_from)
@@ -301,7 +480,8 @@ Json ToJson(const Provenance& p) {
                       {"git_commit", m.git_commit},
                       {"git_dirty", m.git_dirty},
                       {"config_sha256", m.config_sha256},
-                      {"shard", m.shard}});
+                      {"shard", m.shard},
+                      {"machine", ToJson(m.machine)}});
     j["merged_from"] = list;
   }
   return j;
@@ -317,10 +497,22 @@ Json ToJson(const PointTimings& t) {
           {"stages", stages}};
 }
 
+Json ToJson(const PointParam& q) {
+  switch (q.type) {
+    case PointParam::Type::kInteger:
+      return q.integer;
+    case PointParam::Type::kReal:
+      return q.real;
+    case PointParam::Type::kString:
+      break;
+  }
+  return q.text;
+}
+
 Json ToJson(const PointResult& p) {
   Json params = Json::object();
-  for (const auto& [key, value] : p.params) params[key] = value;
-  Json swept = p.swept ? Json{{"key", p.swept->first}, {"value", p.swept->second}} : Json(nullptr);
+  for (const PointParam& q : p.params) params[q.key] = ToJson(q);
+  Json swept = p.swept ? Json{{"key", p.swept->key}, {"value", ToJson(*p.swept)}} : Json(nullptr);
   return {{"sequence", p.sequence},
           {"label", p.label},
           {"coder", p.coder},
@@ -328,9 +520,16 @@ Json ToJson(const PointResult& p) {
           {"params", params},
           {"swept", swept},
           {"rate", ToJson(p.rate)},
-          {"distortion", ToJson(p.distortion)},
+          {"distortion", DistortionScalarsJson(p.distortion)},
           {"timings", ToJson(p.timings)},
           {"peak_rss_bytes", p.peak_rss_bytes}};
+}
+
+Json PerFrameJson(const PointResult& p) {
+  Json j = {{"sequence", p.sequence}, {"descriptor", p.descriptor}};
+  const Json series = DistortionPerFrameJson(p.distortion);
+  for (auto it = series.begin(); it != series.end(); ++it) j[it.key()] = *it;
+  return j;
 }
 
 Json ToJson(const SequenceResult& s) {
@@ -344,19 +543,46 @@ Json ToJson(const SequenceResult& s) {
   return j;
 }
 
+Json UnitsJson(const ResultsFile& r) {
+  std::optional<double> fps;
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    if (i == 0) fps = r.points[i].rate.fps;
+    if (fps && r.points[i].rate.fps != *fps) fps.reset();
+  }
+  if (r.points.empty()) fps.reset();
+  const Json seconds = {{"unit", "second"}, {"clock", "wall"}};
+  return {{"rate", RateUnitsJson(fps)},
+          {"distortion", DistortionScalarUnitsJson()},
+          {"per_frame", DistortionPerFrameUnitsJson()},
+          {"timings",
+           {{"repetitions", {{"unit", "count"}}},
+            {"encode_seconds", seconds},
+            {"decode_seconds", seconds},
+            {"metrics_seconds", seconds},
+            {"stages", seconds}}},
+          {"peak_rss_bytes", {{"unit", "byte"}}},
+          {"sequences", AnimationFactsUnitsJson()}};
+}
+
 Json ToJson(const ResultsFile& r) {
   Json sequences = Json::array();
   for (const SequenceResult& s : r.sequences) sequences.push_back(ToJson(s));
   Json points = Json::array();
-  for (const PointResult& p : r.points) points.push_back(ToJson(p));
+  Json per_frame = Json::array();
+  for (const PointResult& p : r.points) {
+    points.push_back(ToJson(p));
+    per_frame.push_back(PerFrameJson(p));
+  }
   return {{"schema", {{"name", kResultsSchemaName}, {"version", kResultsSchemaVersion}}},
+          {"units", UnitsJson(r)},
           {"provenance", ToJson(r.provenance)},
           {"config", r.config},
           {"sequences", sequences},
-          {"points", points}};
+          {"points", points},
+          {"per_frame", per_frame}};
 }
 
-StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& source) {
+StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& source, const CoderRegistry& registry) {
   const Reader r(source);
   const Json* part = nullptr;
   RETURN_IF_ERROR(r.Object(json, "", "schema", &part));
@@ -366,13 +592,16 @@ StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& s
   if (name != kResultsSchemaName)
     return r.Error("schema.name", "'" + name + "' is not a " + kResultsSchemaName + " file");
   RETURN_IF_ERROR(r.Int(*part, "schema", "version", &version));
-  if (version != kResultsSchemaVersion)
+  if (version < kOldestResultsSchemaVersion || version > kResultsSchemaVersion)
     return Status(StatusCode::kUnsupportedVersion, source + ": schema.version " + std::to_string(version) +
-                                                       " (this build reads " + std::to_string(kResultsSchemaVersion) +
-                                                       ")");
+                                                       " (this build reads " +
+                                                       std::to_string(kOldestResultsSchemaVersion) + " to " +
+                                                       std::to_string(kResultsSchemaVersion) + ")");
   ResultsFile out;
+  // "units" is derived from the figures (UnitsJson): checked, not kept.
+  if (version >= 2) RETURN_IF_ERROR(r.Object(json, "", "units", &part));
   RETURN_IF_ERROR(r.Object(json, "", "provenance", &part));
-  RETURN_IF_ERROR(ReadProvenance(r, *part, "provenance", &out.provenance));
+  RETURN_IF_ERROR(ReadProvenance(r, *part, "provenance", version, &out.provenance));
   RETURN_IF_ERROR(r.Object(json, "", "config", &part));
   out.config = *part;
   RETURN_IF_ERROR(r.Array(json, "", "sequences", &part));
@@ -384,15 +613,19 @@ StatusOr<ResultsFile> ResultsFileFromJson(const Json& json, const std::string& s
   RETURN_IF_ERROR(r.Array(json, "", "points", &part));
   for (size_t i = 0; i < part->size(); ++i) {
     PointResult p;
-    RETURN_IF_ERROR(ReadPoint(r, (*part)[i], "points[" + std::to_string(i) + "]", &p));
+    RETURN_IF_ERROR(ReadPoint(r, (*part)[i], "points[" + std::to_string(i) + "]", version, &p));
     out.points.push_back(std::move(p));
   }
+  if (version >= 2)
+    RETURN_IF_ERROR(ReadPerFrameSection(r, json, &out.points));
+  else
+    TypeVersion1Params(registry, &out.points);
   return out;
 }
 
-StatusOr<ResultsFile> ReadResultsFile(const std::string& path) {
+StatusOr<ResultsFile> ReadResultsFile(const std::string& path, const CoderRegistry& registry) {
   ASSIGN_OR_RETURN(const Json json, ReadJsonFile(path));
-  return ResultsFileFromJson(json, path);
+  return ResultsFileFromJson(json, path, registry);
 }
 
 Status WriteResultsFile(const std::string& path, const ResultsFile& results) {
@@ -400,14 +633,18 @@ Status WriteResultsFile(const std::string& path, const ResultsFile& results) {
 }
 
 bool SameFigures(const PointResult& a, const PointResult& b) {
-  // Through the JSON form: NaN (null) compares equal to NaN, as in the files.
+  // Through the JSON form: NaN (null) compares equal to NaN, as in the files,
+  // and a field added to the point is compared without a change here.
   auto figures = [](const PointResult& p) {
     Json j = ToJson(p);
     j.erase("timings");
     j.erase("peak_rss_bytes");
+    j.erase("params");  // by value below: 5 equals 5.0
+    j.erase("swept");
+    j["per_frame"] = DistortionPerFrameJson(p.distortion);
     return JsonText(j);
   };
-  return figures(a) == figures(b);
+  return a.params == b.params && a.swept == b.swept && figures(a) == figures(b);
 }
 
 void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
@@ -424,9 +661,9 @@ void SortPoints(const SweepConfig& config, std::vector<PointResult>* points) {
       const auto& ladder = config.coders[i].ladder;
       if (!ladder)
         l = p.swept ? kAfter : 0;
-      else if (p.swept && p.swept->first == ladder->key)
+      else if (p.swept && p.swept->key == ladder->key)
         for (size_t v = 0; v < ladder->values.size(); ++v)
-          if (ladder->values[v] == p.swept->second) l = v;
+          if (ladder->values[v] == p.swept->number()) l = v;
     }
     return std::make_tuple(s, k, l, p.sequence, p.label, p.descriptor);
   };

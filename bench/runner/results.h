@@ -1,18 +1,28 @@
-// The results schema "famcbench-results" version 1 (DESIGN.md §10; every
+// The results schema "famcbench-results" version 2 (DESIGN.md §10; every
 // field is documented in results/README.md): defined here once, serialized
 // only through ToJson below (which uses figures_json.h for the rate,
-// distortion and sequence figures: one name per figure everywhere).
+// distortion and sequence figures and their units: one name per figure
+// everywhere).
 //
-//   { "schema": {"name": "famcbench-results", "version": 1},
-//     "provenance": {...},            // Provenance (provenance.h)
+//   { "schema": {"name": "famcbench-results", "version": 2},
+//     "units": {...},                 // the unit of every figure (UnitsJson)
+//     "provenance": {...},            // Provenance (provenance.h): build, machine, versions
 //     "config": {...},                // the config JSON as read
 //     "sequences": [SequenceResult],  // the sequences that have points, config order
-//     "points": [PointResult] }       // sorted: config sequence, coder, ladder order
+//     "points": [PointResult],        // sorted: config sequence, coder, ladder order
+//     "per_frame": [{sequence, descriptor, per_frame_rmse, per_frame_surface_rms}] }
+//                                     // one per point, in points order
 //
 // A point's identity (resume, merge, check) is (sequence, descriptor).
 // Reading validates every field it needs and names the file and the JSON
 // path of what is missing or mistyped ("r.json: points[3].rate.kbps: ...").
 // NaN figures are written as null and read back as NaN.
+//
+// Version 1 files (written before the units, machine, versions and the
+// per-frame section; every parameter a JSON real) are read too: their
+// per-frame series come from each point's "distortion", their machine and
+// versions are unknown, and a parameter the coder's table types as an
+// integer is read as one. Writing always writes version 2.
 #pragma once
 
 #include <cstdint>
@@ -25,14 +35,17 @@
 #include "bench/runner/config.h"
 #include "bench/runner/figures_json.h"
 #include "bench/runner/provenance.h"
+#include "codec/core/params.h"
 #include "codec/core/status.h"
 #include "codec/metrics/distortion.h"
 #include "codec/metrics/rate.h"
+#include "codec/pipeline/registry.h"
 
 namespace famc {
 
 inline constexpr const char* kResultsSchemaName = "famcbench-results";
-inline constexpr int kResultsSchemaVersion = 1;
+inline constexpr int kResultsSchemaVersion = 2;        // the version written
+inline constexpr int kOldestResultsSchemaVersion = 1;  // the oldest version read
 
 // Wall-clock seconds pooled over the timed repetitions of a point (the
 // warm-up run, made when repetitions > 1, is not among them).
@@ -60,15 +73,46 @@ struct PointTimings {
   bool operator==(const PointTimings&) const = default;
 };
 
+// One parameter of a point, typed as its coder's table types it
+// (codec/core/params.h): kInteger, kBoolean and kEnum (their numeric codes)
+// are integers, kReal reals, kString strings. Written as a JSON integer, a
+// JSON number and a JSON string.
+struct PointParam {
+  enum class Type { kInteger, kReal, kString };
+  std::string key;
+  Type type = Type::kReal;
+  int64_t integer = 0;  // kInteger
+  double real = 0;      // kReal
+  std::string text;     // kString
+
+  static PointParam Integer(std::string key, int64_t value) { return {std::move(key), Type::kInteger, value}; }
+  static PointParam Real(std::string key, double value) { return {std::move(key), Type::kReal, 0, value}; }
+  static PointParam String(std::string key, std::string value) {
+    return {std::move(key), Type::kString, 0, 0, std::move(value)};
+  }
+  bool numeric() const { return type != Type::kString; }
+  double number() const;  // the integer or the real; NaN for a string
+  // Same key and the same value, where an integer equals the real of the
+  // same value: a version 1 file wrote qCoord 5 as 5.0, and the two are one
+  // parameter setting (merge, check, resume compare them).
+  bool operator==(const PointParam& other) const;
+};
+
+// The typed value of `info`'s parameter from its canonical text (Coder::Values()).
+// Errors (kInvalidArgument) name the coder, the key and the text.
+StatusOr<PointParam> TypedParam(const std::string& coder, const ParamInfo& info, const std::string& text);
+
 struct PointResult {
-  std::string sequence;                                 // SequenceSpec::name
-  std::string label;                                    // CoderSpec::label
-  std::string coder;                                    // registry name
-  std::string descriptor;                               // Coder::Descriptor(): every parameter; reproduces the point
-  std::vector<std::pair<std::string, double>> params;   // every parameter, table order
-  std::optional<std::pair<std::string, double>> swept;  // (key, value); nullopt without ladder
-  RateFigures rate;                                     // from the stream's bytes
-  Distortion distortion;                                // input vs Decode(bytes), never the encoder's reconstruction
+  std::string sequence;             // SequenceSpec::name
+  std::string label;                // CoderSpec::label
+  std::string coder;                // registry name
+  std::string descriptor;           // Coder::Descriptor(): every parameter; reproduces the point
+  std::vector<PointParam> params;   // every parameter, table order
+  std::optional<PointParam> swept;  // the ladder's parameter at this point; nullopt without ladder
+  RateFigures rate;                 // from the stream's bytes
+  // Input vs Decode(bytes), never the encoder's reconstruction. Its per-frame
+  // series are written in the file's "per_frame" section, not in the point.
+  Distortion distortion;
   PointTimings timings;
   uint64_t peak_rss_bytes = 0;  // process peak resident set (getrusage ru_maxrss) after the point, bytes
 };
@@ -91,21 +135,40 @@ struct ResultsFile {
   std::vector<PointResult> points;
 };
 
+FiguresJson ToJson(const Machine& machine);
+FiguresJson ToJson(const Versions& versions);
 FiguresJson ToJson(const Provenance& provenance);
 FiguresJson ToJson(const PointTimings& timings);
+FiguresJson ToJson(const PointParam& param);  // the value alone: 8, 0.5 or "text"
+// The point as "points" holds it: without the per-frame series, which are
+// PerFrameJson's.
 FiguresJson ToJson(const PointResult& point);
+// The point's entry of "per_frame": {sequence, descriptor, per_frame_rmse,
+// per_frame_surface_rms}.
+FiguresJson PerFrameJson(const PointResult& point);
 FiguresJson ToJson(const SequenceResult& sequence);
 FiguresJson ToJson(const ResultsFile& results);
 
-// Reads what ToJson(ResultsFile) wrote; `source` (the file name) starts every
-// error. Checks the schema name and version.
-StatusOr<ResultsFile> ResultsFileFromJson(const FiguresJson& json, const std::string& source);
-StatusOr<ResultsFile> ReadResultsFile(const std::string& path);
+// The "units" block of `results`: the unit of every figure of the points,
+// their per-frame series and the sequences. The rates' fps is the points'
+// common rate.fps (null when they differ, in a forced merge of configs).
+FiguresJson UnitsJson(const ResultsFile& results);
+
+// Reads what ToJson(ResultsFile) wrote, or a version 1 file (see the file
+// comment; `registry` types a version 1 file's parameters: coders it does
+// not know keep reals); `source` (the file name) starts every error. Checks
+// the schema name and version.
+StatusOr<ResultsFile> ResultsFileFromJson(const FiguresJson& json, const std::string& source,
+                                          const CoderRegistry& registry = CoderRegistry::Builtin());
+StatusOr<ResultsFile> ReadResultsFile(const std::string& path,
+                                      const CoderRegistry& registry = CoderRegistry::Builtin());
 // Atomic (AtomicFileWriter): a reader sees the old file or the new one.
 Status WriteResultsFile(const std::string& path, const ResultsFile& results);
 
-// Same identity and the same figures (params, swept, rate, distortion);
-// timings and peak memory are not compared (they differ run to run).
+// Same identity and the same figures (params and swept by value, so 5 equals
+// 5.0; rate, distortion with its per-frame series, and any other field of
+// the point); timings and peak memory are not compared (they differ run to
+// run).
 bool SameFigures(const PointResult& a, const PointResult& b);
 
 // Sorts into results order: config sequence order, coder (label) order,

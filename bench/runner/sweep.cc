@@ -151,7 +151,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   if (fs::exists(options.output_path, ec)) {
     if (!options.resume)
       return InvalidArgumentError(options.output_path + ": already exists: use --resume to continue it, or remove it");
-    ASSIGN_OR_RETURN(ResultsFile old, ReadResultsFile(options.output_path));
+    ASSIGN_OR_RETURN(ResultsFile old, ReadResultsFile(options.output_path, registry));
     const Provenance& op = old.provenance;
     auto mismatch = [&](const char* field, const std::string& was, const std::string& now) {
       return InvalidArgumentError(options.output_path + ": cannot resume: provenance." + field + " is " + was +

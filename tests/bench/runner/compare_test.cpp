@@ -188,8 +188,8 @@ TEST_CASE("compare: errors name the file and the key", "[runner]") {
   j["points"][1]["descriptor"] = j["points"][0]["descriptor"];
   CHECK_THAT(bad(j).message(), Catch::Contains("points[1]: the same (sequence, descriptor) as points[0]"));
   j = FixtureJson();
-  j["schema"]["version"] = 2;
-  CHECK_THAT(bad(j).message(), Catch::Contains("schema.version must be 1"));
+  j["schema"]["version"] = 3;
+  CHECK_THAT(bad(j).message(), Catch::Contains("schema.version must be 1 to 2"));
   const Status s = ParseResults("{\"schema\": [1,", "trunc.json").status();
   CHECK_THAT(s.message(),
              Catch::Contains("trunc.json: line 1, column 15 (byte 14): ") && Catch::Contains("invalid JSON"));

@@ -18,6 +18,7 @@
 #include "codec/core/file_io.h"
 #include "codec/pipeline/registry.h"
 #include "tests/bench/cli/scratch_dir.h"
+#include "tests/codec/pipeline/fake_coder.h"
 
 using namespace famc;
 namespace fs = std::filesystem;
@@ -65,6 +66,18 @@ ResultsFile MustRead(const std::string& path) {
   return *r;
 }
 
+// Merges `inputs` into `output` (which must succeed) and reads it back.
+ResultsFile MustMerge(const std::vector<std::string>& inputs, const std::string& output,
+                      const CoderRegistry& registry = CoderRegistry::Builtin()) {
+  MergeOptions m;
+  m.inputs = inputs;
+  m.output_path = output;
+  auto merged = MergeResultsFiles(m, registry);
+  INFO(merged.status().ToString());
+  REQUIRE(merged.ok());
+  return MustRead(output);
+}
+
 // Same points (identity, order, figures) and sequences; timings may differ.
 void RequireSameFigures(const ResultsFile& a, const ResultsFile& b) {
   REQUIRE(a.points.size() == b.points.size());
@@ -105,7 +118,99 @@ class ThrowingCoder final : public Coder {
   std::unique_ptr<Coder> inner_;
 };
 
+// `v2` as version 1 wrote it: every parameter a real, the per-frame series in
+// the points, no units, machine or versions.
+FiguresJson AsVersion1(FiguresJson v2) {
+  v2["schema"]["version"] = 1;
+  for (size_t i = 0; i < v2["points"].size(); ++i) {
+    FiguresJson& p = v2["points"][i];
+    for (auto& [key, value] : p["params"].items())
+      if (value.is_number()) value = value.get<double>();
+    if (!p["swept"].is_null()) p["swept"]["value"] = p["swept"]["value"].get<double>();
+    for (const char* series : {"per_frame_rmse", "per_frame_surface_rms"})
+      p["distortion"][series] = v2["per_frame"][i][series];
+  }
+  v2.erase("units");
+  v2.erase("per_frame");
+  v2["provenance"].erase("machine");
+  v2["provenance"].erase("versions");
+  return v2;
+}
+
 }  // namespace
+
+TEST_CASE("sweep: a coder with a string parameter runs; every parameter is typed in the file", "[runner]") {
+  CoderRegistry registry;
+  REQUIRE(registry.Register(&testing::MakeFakeCoder).ok());
+  ScratchDir dir("famc_sweep");
+  REQUIRE(fs::exists(kFaerie));
+  const std::string config = dir.Write("cfg.json", R"({"name": "t", "threads": 1,
+    "sequences": [{"name": "f0", "path": ")" + kFaerie +
+                                                       R"(", "frames": [0, 8]}],
+    "coders": [{"coder": "fake", "params": {"label": "abc", "scale": 1.5, "mode": "fancy"},
+                "ladder": {"bits": [3, 5]}}]})");
+  SweepOptions o = Options(config, dir.Path("out.json"));
+  auto s = RunSweep(o, registry);
+  INFO(s.status().ToString());
+  REQUIRE(s.ok());
+  const std::string text = Slurp(dir.Path("out.json"));
+  CHECK_THAT(text, Catch::Contains("\"bits\": 3,"));
+  CHECK_THAT(text, Catch::Contains("\"scale\": 1.5,"));
+  CHECK_THAT(text, Catch::Contains("\"flag\": 1,"));
+  CHECK_THAT(text, Catch::Contains("\"mode\": 3,"));
+  CHECK_THAT(text, Catch::Contains("\"label\": \"abc\""));
+  CHECK_THAT(text, Catch::Contains("\"value\": 5\n"));
+  auto r = ReadResultsFile(dir.Path("out.json"), registry);
+  REQUIRE(r.ok());
+  REQUIRE(r->points.size() == 2);
+  const std::vector<PointParam>& params = r->points[1].params;
+  REQUIRE(params.size() == 5);
+  CHECK(params[0] == PointParam::Integer("bits", 5));
+  CHECK(params[0].type == PointParam::Type::kInteger);
+  CHECK(params[1].type == PointParam::Type::kReal);
+  CHECK(params[2].type == PointParam::Type::kInteger);  // a boolean: its code
+  CHECK(params[3].type == PointParam::Type::kInteger);  // an enumeration: its code
+  CHECK(params[4] == PointParam::String("label", "abc"));
+  CHECK(r->points[1].swept == PointParam::Integer("bits", 5));
+
+  // Resumed, the points are there already; merged with itself, the figures agree.
+  o.resume = true;
+  auto again = RunSweep(o, registry);
+  REQUIRE(again.ok());
+  CHECK(again->already_present == 2);
+  CHECK(MustMerge({dir.Path("out.json"), dir.Path("out.json")}, dir.Path("merged.json"), registry).points.size() == 2);
+}
+
+TEST_CASE("sweep: a version 1 output resumes, merges and is rewritten as version 2", "[runner]") {
+  ScratchDir dir("famc_sweep");
+  const std::string config = WriteConfig(dir);
+  SweepOptions o = Options(config, dir.Path("full.json"));
+  MustRun(o);
+  const ResultsFile full = MustRead(dir.Path("full.json"));
+  // Its first 3 points as version 1 wrote them (same commit and config).
+  FiguresJson part = ToJson(full);
+  part["points"].erase(part["points"].begin() + 3, part["points"].end());
+  part["per_frame"].erase(part["per_frame"].begin() + 3, part["per_frame"].end());
+  const FiguresJson v1 = AsVersion1(part);
+  CHECK(v1["points"][1]["params"]["qCoord"].is_number_float());
+  REQUIRE(WriteFileAtomic(dir.Path("v1.json"), v1.dump(1)).ok());
+  CHECK_THAT(Slurp(dir.Path("v1.json")), Catch::Contains("\"qCoord\": 4.0"));
+
+  // merge: a v1 copy and the v2 file agree point by point (5.0 == 5).
+  RequireSameFigures(full, MustMerge({dir.Path("v1.json"), dir.Path("full.json")}, dir.Path("merged.json")));
+
+  // resume: the v1 points are kept, the others run, the file is version 2.
+  SweepOptions resume = Options(config, dir.Path("v1.json"));
+  resume.resume = true;
+  const SweepSummary s = MustRun(resume);
+  CHECK(s.already_present == 3);
+  CHECK(s.finished == 3);
+  const std::string text = Slurp(dir.Path("v1.json"));
+  CHECK_THAT(text, Catch::Contains("\"version\": 2"));
+  CHECK_THAT(text, Catch::Contains("\"qCoord\": 4,"));
+  CHECK_FALSE(Catch::Contains("\"qCoord\": 4.0").match(text));
+  RequireSameFigures(full, MustRead(dir.Path("v1.json")));
+}
 
 TEST_CASE("sweep: a coder that throws in a worker thread fails its point, the others are kept", "[runner]") {
   CoderRegistry registry;
@@ -154,8 +259,9 @@ TEST_CASE("sweep: a run measures every point against the input in config order",
   REQUIRE(r.points.size() == 6);
   CHECK(r.points[0].descriptor == "none");
   CHECK(r.points[0].sequence == "f0");
-  CHECK(r.points[1].swept->second == 4);
-  CHECK(r.points[2].swept->second == 6);
+  CHECK(r.points[1].swept->integer == 4);
+  CHECK(r.points[2].swept->integer == 6);
+  CHECK(r.points[2].swept->type == PointParam::Type::kInteger);
   CHECK(r.points[3].sequence == "f1");
   // lift at 6 bits is closer to the input than at 4 bits, and costs more.
   CHECK(r.points[2].distortion.kg < r.points[1].distortion.kg);
@@ -226,19 +332,14 @@ TEST_CASE("sweep: two shards merged equal one run", "[runner]") {
     CHECK(MustRun(o).selected == 3);
   }
   CHECK(MustRead(dir.Path("s2.json")).provenance.shard == "2/2");
-  MergeOptions m;
-  m.inputs = {dir.Path("s2.json"), dir.Path("s1.json")};
-  m.output_path = dir.Path("merged.json");
-  auto merged = MergeResultsFiles(m);
-  INFO(merged.status().ToString());
-  REQUIRE(merged.ok());
-  const ResultsFile back = MustRead(dir.Path("merged.json"));
+  const ResultsFile back = MustMerge({dir.Path("s2.json"), dir.Path("s1.json")}, dir.Path("merged.json"));
   RequireSameFigures(MustRead(dir.Path("all.json")), back);
   CHECK(back.provenance.shard == "merged");
   REQUIRE(back.provenance.merged_from.size() == 2);
   CHECK(back.provenance.merged_from[0].shard == "2/2");
 
   // A point present twice with identical figures merges; doctored figures do not.
+  MergeOptions m;
   m.inputs = {dir.Path("all.json"), dir.Path("s1.json")};
   m.output_path = dir.Path("again.json");
   CHECK(MergeResultsFiles(m).ok());

@@ -4,58 +4,15 @@
 
 #include <catch2/catch.hpp>
 
-#include "codec/pipeline/none_decoder.h"
-#include "codec/pipeline/none_encoder.h"
 #include "codec/pipeline/pipeline.h"
+#include "tests/codec/pipeline/fake_coder.h"
 #include "tests/codec/pipeline/pipeline_test_util.h"
 
 using namespace famc;
+using famc::testing::FakeOptions;
+using famc::testing::MakeFakeCoder;
 
 namespace {
-
-// A test-only coder with one integer and one real parameter: none's chunks,
-// positions scaled by `scale` on both sides (so the closed loop only holds
-// when the decoder really received the recorded parameters).
-enum class FakeMode { kPlain = 0, kFancy = 3 };
-struct FakeOptions {
-  int bits = 8;        // bits, [1, 16]
-  double scale = 1.0;  // dimensionless, [0.125, 4]
-  bool flag = true;
-  FakeMode mode = FakeMode::kPlain;
-  std::string label = "x";
-  Status Validate() const {
-    if (bits == 13) return InvalidArgumentError("fake: bits must not be 13");
-    return Status::Ok();
-  }
-};
-
-Animation Scaled(Animation a, double s) {
-  a.mutable_positions() *= s;
-  return a;
-}
-
-std::unique_ptr<Coder> MakeFakeCoder() {
-  CoderDefinition<FakeOptions> def;
-  def.name = "fake";
-  def.id = CoderId::kDct;
-  def.summary = "test coder";
-  using O = FakeOptions;
-  def.params = {IntParam<O>("bits", "bits", "quantization bits", 1, 16, &O::bits),
-                RealParam<O>("scale", "", "position scale", 0.125, 4, &O::scale),
-                BoolParam<O>("flag", "a flag", &O::flag),
-                EnumParam<O>("mode", "a mode", {{"plain", 0}, {"fancy", 3}}, &O::mode),
-                StringParam<O>("label", "a label", &O::label)};
-  def.encode = [](const Animation& a, const FakeOptions& o, const EncodeInputs&) -> StatusOr<EncoderOutput> {
-    ASSIGN_OR_RETURN(EncoderOutput out, EncodeNone(a, NoneOptions{}));
-    out.reconstruction = Scaled(std::move(out.reconstruction), o.scale);
-    return out;
-  };
-  def.decode = [](const ParsedStream& s, const FakeOptions& o) -> StatusOr<Animation> {
-    ASSIGN_OR_RETURN(Animation a, DecodeNone(s, NoneOptions{}));
-    return Scaled(std::move(a), o.scale);
-  };
-  return MakeCoder(std::move(def));
-}
 
 CoderRegistry TestRegistry() {
   CoderRegistry r;
