@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   add(&AddMergeCommand);
   add(&AddCompareCommand);
   add(&AddCheckCommand);
+  add(&AddExportCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
