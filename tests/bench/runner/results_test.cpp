@@ -361,7 +361,7 @@ TEST_CASE("results: units, machine and versions are in the file, typed", "[runne
   CHECK(back->provenance == r.provenance);
 }
 
-TEST_CASE("results: unknown machine fields are written \"unknown\" and read back", "[runner]") {
+TEST_CASE("results: unknown machine fields are written as unknown and read back", "[runner]") {
   ResultsFile r = MakeResults();
   r.provenance.machine = Machine{};
   r.provenance.machine.logical_cores = 4;

@@ -139,7 +139,7 @@ FiguresJson AsVersion1(FiguresJson v2) {
 
 }  // namespace
 
-TEST_CASE("sweep: a coder with a string parameter runs; every parameter is typed in the file", "[runner]") {
+TEST_CASE("sweep: a coder with a string parameter runs, every parameter typed in the file", "[runner]") {
   CoderRegistry registry;
   REQUIRE(registry.Register(&testing::MakeFakeCoder).ok());
   ScratchDir dir("famc_sweep");
