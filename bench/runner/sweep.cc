@@ -67,6 +67,19 @@ std::string PointDetail(const PointResult& p) {
   return s + buf;
 }
 
+// The swept value of `p` typed by its coder's table (an integer parameter
+// stays an integer, as in PointResult::swept).
+std::optional<PointParam> TypedSwept(const PlannedPoint& p, const CoderRegistry& registry) {
+  if (!p.swept) return std::nullopt;
+  auto coder = registry.Create(p.coder, p.settings);
+  if (coder.ok())
+    for (const ParamInfo& info : (*coder)->Params())
+      for (const CoderParamValue& v : (*coder)->Values())
+        if (info.key == p.swept->first && v.key == info.key)
+          if (auto typed = TypedParam(p.coder, info, v.value); typed.ok()) return *typed;
+  return PointParam::Real(p.swept->first, p.swept->second);
+}
+
 }  // namespace
 
 Status SweepOptions::Validate() const {
@@ -170,7 +183,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   if (fs::exists(options.output_path, ec)) {
     if (!options.resume)
       return InvalidArgumentError(options.output_path + ": already exists: use --resume to continue it, or remove it");
-    ASSIGN_OR_RETURN(ResultsFile old, ReadResultsFile(options.output_path));
+    ASSIGN_OR_RETURN(ResultsFile old, ReadResultsFile(options.output_path, registry));
     const Provenance& op = old.provenance;
     auto mismatch = [&](const char* field, const std::string& was, const std::string& now) {
       return InvalidArgumentError(options.output_path + ": cannot resume: provenance." + field + " is " + was +
@@ -259,7 +272,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
         // A failed point does not end the sweep: it is recorded with its
         // message, the others go on, and --resume runs it again.
         const std::string message = point.status().ToString();
-        results.failed.push_back({p.sequence, p.label, p.coder, p.descriptor, p.swept, message});
+        results.failed.push_back({p.sequence, p.label, p.coder, p.descriptor, TypedSwept(p, registry), message});
         summary.failed.push_back(ShortName(p) + ": " + message);
         if (Status s = save(); !s.ok()) {
           if (failure.ok()) failure = s;
@@ -287,8 +300,7 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
       ++finished;
       ++done;
       if (options.progress != nullptr && !options.progress_interactive) {
-        *options.progress << "[" << done << "/" << todo.size() << "] " << ShortName(p) << line << detail
-                          << std::endl;
+        *options.progress << "[" << done << "/" << todo.size() << "] " << ShortName(p) << line << detail << std::endl;
       }
       if (options.on_point_saved) options.on_point_saved(finished);
       changed.notify_all();

@@ -1,5 +1,8 @@
 #include "codec/pipeline/external_coder.h"
 
+#include <charconv>
+#include <cmath>
+
 #include "codec/external/command_line.h"
 #include "codec/pipeline/builtin_coders.h"
 
@@ -24,6 +27,25 @@ const std::vector<ParamInfo>& FixedParams() {
   return params;
 }
 
+// A user parameter's entry: its text is substituted as given, and results
+// type it by that text (a whole number an integer, a number a real, else a
+// string), so a ladder over it is numeric.
+ParamInfo UserParamInfo(const std::string& key, const std::string& value) {
+  ParamInfo info{key, "", "user parameter, substituted as {" + key + "}", ParamKind::kString, {0, value}};
+  constexpr double kBound = 9007199254740992.0;  // 2^53: every integer below it is exact
+  double number = 0;
+  const auto r = std::from_chars(value.data(), value.data() + value.size(), number);
+  if (value.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size() || !std::isfinite(number))
+    return info;
+  const bool whole =
+      number == std::floor(number) && std::fabs(number) < kBound && value.find_first_of(".eE") == std::string::npos;
+  info.kind = whole ? ParamKind::kInteger : ParamKind::kReal;
+  info.default_value = {number, {}};
+  info.min_value = -kBound;
+  info.max_value = kBound;
+  return info;
+}
+
 }  // namespace
 
 ExternalCoder::ExternalCoder() = default;
@@ -38,8 +60,7 @@ const std::string& ExternalCoder::summary() const {
 
 std::vector<ParamInfo> ExternalCoder::Params() const {
   std::vector<ParamInfo> params = FixedParams();
-  for (const auto& [key, value] : options_.user)
-    params.push_back({key, "", "user parameter, substituted as {" + key + "}", ParamKind::kString, {0, value}});
+  for (const auto& [key, value] : options_.user) params.push_back(UserParamInfo(key, value));
   return params;
 }
 
