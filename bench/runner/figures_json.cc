@@ -177,6 +177,9 @@ nlohmann::ordered_json RateUnitsJson(std::optional<double> fps) {
   constexpr const char* kKbps = "kilobit per second";
   return {{"bytes", Unit("byte")},
           {"bytes_frame0", Unit("byte")},
+          {"frame0_known", {{"unit", "boolean"},
+                            {"meaning", "false: an external codec that did not report its frame-0 bytes; the "
+                                        "figures without frame 0 are null and only the *_with_frame0 ones compare"}}},
           {"bytes_by_chunk", Unit("byte")},
           {"bpvf", RateUnit(kBpvf, std::nullopt, fps, false)},
           {"kbps", RateUnit(kKbps, 1024, fps, false)},

@@ -129,6 +129,8 @@ TEST_CASE("results_csv: one row per point, every scalar a column, read back equa
       const std::string& cell = records[i + 1][column.at(name)];
       if (value.is_string())
         CHECK(cell == value.get<std::string>());
+      else if (value.is_boolean())
+        CHECK(cell == (value.get<bool>() ? "true" : "false"));
       else if (value.is_null() || (value.is_number_float() && std::isnan(value.get<double>())))
         CHECK(cell.empty());  // NaN is null in the file
       else if (value.is_number_integer())

@@ -226,14 +226,20 @@ TEST_CASE("sweep: a coder that throws in a worker thread fails its point, the ot
     INFO("jobs " << jobs);
     SweepOptions o = Options(config, dir.Path("out" + std::to_string(jobs) + ".json"));
     o.jobs = jobs;
+    // A failed point does not end the sweep: the none point is measured,
+    // the throwing one is recorded as failed with its message.
     auto s = RunSweep(o, registry);
-    REQUIRE_FALSE(s.ok());
-    CHECK(s.status().code() == StatusCode::kInternal);
-    CHECK_THAT(s.status().message(), Catch::StartsWith("f0/throws: unexpected exception: boom in Encode"));
-    // The none point ran first (config order) with one job; with two it may
-    // have been cut short by the failure, but the file is whole either way.
-    if (jobs == 1) CHECK(MustRead(o.output_path).points.size() == 1);
-    if (fs::exists(o.output_path)) CHECK(ReadResultsFile(o.output_path).ok());
+    REQUIRE(s.ok());
+    CHECK(s->finished == 1);
+    REQUIRE(s->failed.size() == 1);
+    CHECK_THAT(s->failed[0], Catch::StartsWith("f0/throws: internal error: unexpected exception: boom in Encode"));
+    auto r = ReadResultsFile(o.output_path, registry);
+    REQUIRE(r.ok());
+    REQUIRE(r->points.size() == 1);
+    CHECK(r->points[0].coder == "none");
+    REQUIRE(r->failed.size() == 1);
+    CHECK(r->failed[0].label == "throws");
+    CHECK_THAT(r->failed[0].message, Catch::Contains("boom in Encode"));
   }
 }
 

@@ -109,8 +109,9 @@ TEST_CASE("registry: booleans, enumerations and strings parse by name and keep a
         "false/true))");
   CHECK(msg({{"mode", "1"}}) ==
         "coder 'fake': parameter 'mode': value '1' is not one of the values (allowed plain (0), fancy (3))");
-  CHECK(msg({{"label", "a,b"}}) ==
-        "coder 'fake': parameter 'label': value 'a,b' holds ',' or '=' (allowed any text without ',' or '=')");
+  CHECK(msg({{"label", "a\tb"}}) ==
+        "coder 'fake': parameter 'label': value 'a\tb' holds a control character (allowed any text without "
+        "control characters)");
 }
 
 TEST_CASE("registry: descriptor lists every parameter and parses back", "[pipeline]") {
