@@ -30,7 +30,7 @@ Status CoderRegistry::Register(CoderFactory factory) {
   if (!probe) return InvalidArgumentError("coder registry: factory returned no coder");
   for (const Entry& e : entries_) {
     if (e.name == probe->name()) return InvalidArgumentError("coder registry: name '" + e.name + "' registered twice");
-    if (e.id == probe->id())
+    if (e.id == probe->id() && e.id != CoderId::kUnregistered)
       return InvalidArgumentError("coder registry: coder id " + std::to_string(static_cast<int>(e.id)) + " of '" +
                                   probe->name() + "' already used by '" + e.name + "'");
   }
@@ -61,6 +61,10 @@ StatusOr<std::unique_ptr<Coder>> CoderRegistry::Create(std::string_view name,
 }
 
 StatusOr<std::unique_ptr<Coder>> CoderRegistry::CreateById(CoderId id) const {
+  if (id == CoderId::kUnregistered)
+    return CorruptStreamError(
+        "coder id 255 is shared by the coders registered outside famcbench: they are found by "
+        "name (FromStreamHeader)");
   for (const Entry& e : entries_)
     if (e.id == id) return e.factory();
   return CorruptStreamError("coder id " + std::to_string(static_cast<int>(id)) +
@@ -87,7 +91,16 @@ StatusOr<std::unique_ptr<Coder>> CoderRegistry::FromDescriptor(std::string_view 
 
 StatusOr<std::unique_ptr<Coder>> CoderRegistry::FromStreamHeader(const ParsedStream& stream) const {
   const StreamHeader& h = stream.header;
-  auto coder = CreateById(h.coder_id);
+  // Coders registered outside famcbench share one id; the recorded name picks one.
+  auto create = [&]() -> StatusOr<std::unique_ptr<Coder>> {
+    if (h.coder_id != CoderId::kUnregistered) return CreateById(h.coder_id);
+    for (const Entry& e : entries_)
+      if (e.id == h.coder_id && e.name == h.coder_name) return e.factory();
+    return CorruptStreamError("coder '" + h.coder_name +
+                              "' (id 255: a coder registered outside famcbench) is not in this registry; decode the "
+                              "stream with a registry that holds it (docs/library.md)");
+  };
+  auto coder = create();
   if (!coder.ok()) return CorruptStreamError(stream.name + ": header: " + coder.status().message());
   if ((*coder)->name() != h.coder_name)
     return CorruptStreamError(stream.name + ": header: coder id " + std::to_string(static_cast<int>(h.coder_id)) +

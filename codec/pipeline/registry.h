@@ -4,6 +4,18 @@
 // (stream_ids.h) is what streams store. Both map to the same entry, but the
 // registry is the only place that knows names, and an unknown name is an
 // error listing the known ones, never a silent fallback.
+//
+// Coders of one's own (docs/library.md): copy the built-in registry and
+// register them in the copy, with the id CoderId::kUnregistered,
+//
+//   CoderRegistry registry = CoderRegistry::Builtin();  // a copy, built-ins kept
+//   RETURN_IF_ERROR(registry.Register(&MakeMyCoder));
+//
+// then hand `registry` to everything that creates or decodes coders (Decode,
+// ReadConfig, RunSweep). Any number of coders may share kUnregistered: a
+// stream carrying it is decoded by the coder registered under the name its
+// header records, and a registry without that name (the built-in one) refuses
+// the stream with kCorruptStream naming it.
 #pragma once
 
 #include <functional>
@@ -30,7 +42,12 @@ class CoderRegistry {
   // they land). Shared, never modified after construction.
   static const CoderRegistry& Builtin();
 
-  // Adds a coder. Fails (kInvalidArgument) if its name or its id is taken.
+  // Copyable: a copy holds the same factories and is independent of the
+  // original (registering in it leaves the original as it was).
+
+  // Adds a coder. Fails (kInvalidArgument) if its name is taken, or its id
+  // unless the id is CoderId::kUnregistered (which coders registered outside
+  // famcbench share, told apart by name).
   Status Register(CoderFactory factory);
 
   // Registered names, in registration order.
@@ -41,16 +58,19 @@ class CoderRegistry {
   StatusOr<std::unique_ptr<Coder>> Create(std::string_view name) const;
   // Create(name), then Set() every setting in order, then Validate().
   StatusOr<std::unique_ptr<Coder>> Create(std::string_view name, const std::vector<CoderParamValue>& settings) const;
-  // The coder that writes `id`, default-configured; kCorruptStream if none.
+  // The coder that writes `id`, default-configured; kCorruptStream if none,
+  // and for kUnregistered, which names no single coder (FromStreamHeader
+  // finds those by the recorded name).
   StatusOr<std::unique_ptr<Coder>> CreateById(CoderId id) const;
 
   // Parses a descriptor "name" or "name:k=v,k=v" (Coder::Descriptor()):
   // Create(name, {k=v...}). Parameters not listed keep their defaults.
   StatusOr<std::unique_ptr<Coder>> FromDescriptor(std::string_view descriptor) const;
 
-  // The coder recorded in a parsed stream header: by id, its name must match
-  // the recorded one, and the recorded parameters are applied. Errors are
-  // kCorruptStream naming the stream.
+  // The coder recorded in a parsed stream header: by id (kUnregistered: by
+  // the recorded name among the coders registered with that id), its name
+  // must match the recorded one, and the recorded parameters are applied.
+  // Errors are kCorruptStream naming the stream.
   StatusOr<std::unique_ptr<Coder>> FromStreamHeader(const ParsedStream& stream) const;
 
  private:

@@ -34,10 +34,10 @@ Animation Scaled(Animation a, double s) {
   return a;
 }
 
-std::unique_ptr<Coder> MakeFakeCoder() {
+std::unique_ptr<Coder> MakeNamedFakeCoder(const std::string& name, CoderId id) {
   CoderDefinition<FakeOptions> def;
-  def.name = "fake";
-  def.id = CoderId::kDct;
+  def.name = name;
+  def.id = id;
   def.summary = "test coder";
   using O = FakeOptions;
   def.params = {IntParam<O>("bits", "bits", "quantization bits", 1, 16, &O::bits),
@@ -56,6 +56,8 @@ std::unique_ptr<Coder> MakeFakeCoder() {
   };
   return MakeCoder(std::move(def));
 }
+
+std::unique_ptr<Coder> MakeFakeCoder() { return MakeNamedFakeCoder("fake", CoderId::kDct); }
 
 CoderRegistry TestRegistry() {
   CoderRegistry r;
@@ -197,4 +199,61 @@ TEST_CASE("registry: the stream header carries the configuration to the decoder"
   CHECK(builtin.status().code() == StatusCode::kCorruptStream);
   CHECK_THAT(builtin.status().message(),
              Catch::Contains("f.famc: header: coder id 1 is 'dct' but the recorded name is 'fake'"));
+}
+
+TEST_CASE("registry: a copy of the built-in registry takes a coder of one's own and leaves the original as it was",
+          "[pipeline]") {
+  const std::vector<std::string> builtin_names = CoderRegistry::Builtin().Names();
+  CoderRegistry mine = CoderRegistry::Builtin();
+  REQUIRE(mine.Register([] { return MakeNamedFakeCoder("mine", CoderId::kUnregistered); }).ok());
+  std::vector<std::string> expected = builtin_names;
+  expected.push_back("mine");
+  CHECK(mine.Names() == expected);
+  CHECK(CoderRegistry::Builtin().Names() == builtin_names);
+  CHECK(mine.Create("lift").ok());
+  CHECK(mine.Create("mine").ok());
+  CHECK_THAT(CoderRegistry::Builtin().Create("mine").status().message(), Catch::Contains("unknown coder 'mine'"));
+  // A built-in name or id is still taken in the copy.
+  CHECK_THAT(mine.Register([] { return MakeNamedFakeCoder("lift", CoderId::kUnregistered); }).message(),
+             Catch::Contains("name 'lift' registered twice"));
+  CHECK_THAT(mine.Register([] { return MakeNamedFakeCoder("other", CoderId::kLift); }).message(),
+             Catch::Contains("coder id 2 of 'other' already used by 'lift'"));
+}
+
+TEST_CASE(
+    "registry: coders outside famcbench share kUnregistered, decode by their recorded name, and the built-in "
+    "registry refuses their streams",
+    "[pipeline]") {
+  CoderRegistry r = CoderRegistry::Builtin();
+  REQUIRE(r.Register([] { return MakeNamedFakeCoder("half", CoderId::kUnregistered); }).ok());
+  REQUIRE(r.Register([] { return MakeNamedFakeCoder("double", CoderId::kUnregistered); }).ok());
+  const Animation a = famc::testing::MakeTestAnimation(3, 6);
+  for (const auto& [name, scale] : {std::pair<std::string, double>{"half", 0.5}, {"double", 2.0}}) {
+    INFO(name);
+    auto c = r.Create(name, {{"scale", std::to_string(scale)}});
+    REQUIRE(c.ok());
+    auto enc = Encode(a, **c);
+    REQUIRE(enc.ok());
+    // The container parses the stream whoever registered its coder.
+    auto parsed = ParseStream(enc->bytes, "u.famc");
+    REQUIRE(parsed.ok());
+    CHECK(parsed->header.coder_id == CoderId::kUnregistered);
+    CHECK(parsed->header.coder_name == name);
+    // Each stream reaches its own coder (by id alone, the second would meet
+    // the first and a name mismatch), configured from the header.
+    auto dec = Decode(enc->bytes, "u.famc", r);
+    INFO(dec.status().ToString());
+    REQUIRE(dec.ok());
+    CHECK(dec->positions() == enc->reconstruction.positions());
+    CHECK(dec->positions().isApprox(a.positions() * scale, 1e-6));  // float32 positions
+    auto builtin = Decode(enc->bytes, "u.famc");
+    REQUIRE_FALSE(builtin.ok());
+    CHECK(builtin.status().code() == StatusCode::kCorruptStream);
+    CHECK_THAT(builtin.status().message(),
+               Catch::StartsWith("u.famc: header: coder '" + name +
+                                 "' (id 255: a coder registered outside famcbench) is not in this registry"));
+    CHECK_FALSE(InspectStream(enc->bytes, "u.famc").ok());
+  }
+  // The id alone names none of them.
+  CHECK(r.CreateById(CoderId::kUnregistered).status().code() == StatusCode::kCorruptStream);
 }
