@@ -22,6 +22,8 @@ endif()
 option(FAMC_BUILD_TESTS "Build the Catch2 test suite" ${FAMC_TOP_LEVEL})
 option(FAMC_BUILD_BENCHMARKS "Build bench_micro (Google Benchmark)" ${FAMC_TOP_LEVEL})
 option(FAMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# `cmake --install`: libraries, headers, the tool and famcbenchConfig.cmake (docs/library.md).
+option(FAMC_INSTALL "Generate the install rules and the famcbench CMake package" ${FAMC_TOP_LEVEL})
 # The libFuzzer targets of fuzz/ (clang only; implies the sanitizers): docs/fuzzing.md.
 option(FAMC_FUZZ "Build the libFuzzer targets of fuzz/ (clang, with ASan + UBSan)" OFF)
 if(FAMC_FUZZ)
@@ -46,6 +48,9 @@ find_package(draco REQUIRED CONFIG)  # draco baseline (libdraco-dev)
 
 add_subdirectory(codec)
 add_subdirectory(bench)
+if(FAMC_INSTALL)
+  include(FamcInstall)
+endif()
 if(FAMC_BUILD_TESTS OR FAMC_FUZZ)
   add_subdirectory(fuzz)
 endif()

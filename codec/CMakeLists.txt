@@ -21,3 +21,4 @@ add_library(famc_codec INTERFACE)
 target_link_libraries(famc_codec INTERFACE
   famc_core famc_linalg famc_mesh famc_io famc_entropy famc_metrics famc_signal famc_keyframe
   famc_segmentation famc_skinning famc_rate famc_residual famc_ld famc_baselines famc_pipeline)
+famc_export(famc_codec)  # famcbench::codec (docs/library.md)
