@@ -33,11 +33,12 @@ inline Animation Scaled(Animation a, double s) {
   return a;
 }
 
-// Registered as "fake" under CoderId::kDct: only in a registry of its own.
-inline std::unique_ptr<Coder> MakeFakeCoder() {
+// The fake coder under another name and id (coders from outside famcbench
+// share CoderId::kUnregistered: registry_test.cpp).
+inline std::unique_ptr<Coder> MakeNamedFakeCoder(const std::string& name, CoderId id) {
   CoderDefinition<FakeOptions> def;
-  def.name = "fake";
-  def.id = CoderId::kDct;
+  def.name = name;
+  def.id = id;
   def.summary = "test coder";
   using O = FakeOptions;
   def.params = {IntParam<O>("bits", "bits", "quantization bits", 1, 16, &O::bits),
@@ -56,5 +57,8 @@ inline std::unique_ptr<Coder> MakeFakeCoder() {
   };
   return MakeCoder(std::move(def));
 }
+
+// Registered as "fake" under CoderId::kDct: only in a registry of its own.
+inline std::unique_ptr<Coder> MakeFakeCoder() { return MakeNamedFakeCoder("fake", CoderId::kDct); }
 
 }  // namespace famc::testing
