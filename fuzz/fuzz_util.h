@@ -42,11 +42,4 @@ const std::string& ScratchDir();
 void WriteScratchFile(const std::string& name, std::string_view bytes);
 void ClearScratchDir();
 
-// Rewrites the container's CRC fields (header CRC and each chunk's CRC) so that
-// a mutated stream reaches the payload parsers. Walks the framing exactly as
-// container.h lays it out, bounded by the bytes present; stops at the first
-// framing field that does not fit (the rest is left as is, for the container
-// parser to refuse).
-void FixStreamCrcs(std::span<uint8_t> stream);
-
 }  // namespace famc::fuzz

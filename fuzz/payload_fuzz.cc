@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (const int layers = (data[0] >> 1) & 7; layers != 0) inputs.partial.ld_layers = layers;
 
   std::vector<uint8_t> stream(data + 1, data + size);
-  famc::fuzz::FixStreamCrcs(stream);
+  famc::RefreshStreamCrcs(stream);
   if (g_pinned) {
     auto parsed = famc::ParseStream(stream, "fuzz.famc");
     if (!parsed.ok() || parsed->header.coder_id != *g_pinned) return -1;  // not this target's coder: not kept

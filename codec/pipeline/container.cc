@@ -230,4 +230,29 @@ StatusOr<const ParsedChunk*> FindChunk(const ParsedStream& stream, ChunkType typ
   return found;
 }
 
+void RefreshStreamCrcs(std::span<uint8_t> stream) {
+  auto u32_at = [&](size_t at) {
+    uint32_t v = 0;
+    ByteReader r(std::span<const uint8_t>(stream).subspan(at, 4), "");
+    r.GetU32LE(&v).IgnoreError();  // callers check that 4 bytes are there
+    return v;
+  };
+  auto put_crc = [&](size_t at, std::span<const uint8_t> covered) {
+    ByteWriter w;
+    w.PutU32LE(Crc32(covered));
+    std::memcpy(stream.data() + at, w.bytes().data(), 4);
+  };
+  if (stream.size() < kPreambleBytes) return;
+  uint64_t at = kPreambleBytes + uint64_t{u32_at(kPreambleBytes - 4)};
+  if (at + 4 > stream.size()) return;
+  put_crc(at, stream.first(at));
+  at += 4;
+  while (at + 5 <= stream.size()) {  // type (1) + length (4) + payload + CRC (4)
+    const uint64_t end = at + 5 + uint64_t{u32_at(at + 1)};
+    if (end + 4 > stream.size()) return;
+    put_crc(end, stream.subspan(at, end - at));
+    at = end + 4;
+  }
+}
+
 }  // namespace famc

@@ -104,6 +104,14 @@ StatusOr<std::vector<uint8_t>> SerializeStream(const StreamHeader& header, const
 // file name) prefixes every error.
 StatusOr<ParsedStream> ParseStream(std::span<const uint8_t> bytes, const std::string& name);
 
+// Rewrites, in place, the CRC of the header and of every whole chunk after
+// it so that each matches its bytes, whatever those bytes are: for tools
+// that change a stream on purpose and want the change to reach the parsers
+// behind the CRCs (the fuzz harness, fuzz/payload_fuzz.cc). Reads the
+// framing only (header length, then type + length of each chunk); a tail too
+// short for the next CRC is left as it is. Never fails.
+void RefreshStreamCrcs(std::span<uint8_t> stream);
+
 // Bytes per rate category (stream_ids.h ChunkRateCategory documents the
 // mapping); the categories sum to stream.total_bytes.
 StreamBytes CountStreamBytes(const ParsedStream& stream);

@@ -240,3 +240,35 @@ TEST_CASE("container: every flipped byte and every truncation is an error", "[pi
   }
   CHECK(failures == 0);
 }
+
+TEST_CASE("container: RefreshStreamCrcs makes changed bytes parse, and leaves a valid stream alone", "[pipeline]") {
+  auto bytes = SerializeStream(SmallHeader(), SmallChunks());
+  REQUIRE(bytes.ok());
+  const std::vector<uint8_t> valid = *bytes;
+  RefreshStreamCrcs(*bytes);
+  CHECK(*bytes == valid);  // the CRCs were right already
+
+  // A changed payload byte of the last chunk, and one of the header body
+  // (fps is the header's 4th field: a change there keeps it in range).
+  std::vector<uint8_t> changed = valid;
+  changed[changed.size() - 5] ^= 0x5A;  // the last payload byte (its CRC follows)
+  REQUIRE_FALSE(ParseStream(changed, "c.famc").ok());
+  RefreshStreamCrcs(changed);
+  auto parsed = ParseStream(changed, "c.famc");
+  REQUIRE(parsed.ok());
+  CHECK(parsed->chunks[2].payload.back() == (0xAB ^ 0x5A));
+  std::vector<uint8_t> header = valid;
+  header[10] ^= 0x01;  // V: 5 -> 4
+  REQUIRE_FALSE(ParseStream(header, "h.famc").ok());
+  RefreshStreamCrcs(header);
+  auto reparsed = ParseStream(header, "h.famc");
+  REQUIRE(reparsed.ok());
+  CHECK(reparsed->header.num_vertices == 4);
+
+  // Any cut of the stream is walked without reading past it (ASan checks).
+  for (size_t n = 0; n <= valid.size(); ++n) {
+    std::vector<uint8_t> cut(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(n));
+    RefreshStreamCrcs(cut);
+    CHECK(std::equal(cut.begin(), cut.end(), valid.begin()));
+  }
+}
