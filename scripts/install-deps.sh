@@ -10,7 +10,7 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev nlohmann-json3-dev catch2 libbenchmark-dev libcli11-dev
-  libzstd-dev libdraco-dev xz-utils tar
+  libzstd-dev libdraco-dev draco xz-utils tar
   python3-matplotlib python3-numpy python3-pandas
 )
 case "${1:-}" in

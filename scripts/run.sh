@@ -5,13 +5,18 @@
 # writes the results, the BD-rate tables and the plots; then the baselines
 # sweep (configs/baselines.json: Chicken, Cow and Dance, the FAMC coders next
 # to quant-zstd, draco, kg-pca and o3dgc) with the BD-rate of every coder
-# against each baseline.
+# against each baseline; then the external-codec sweep (configs/external.json:
+# Debian's draco_encoder/draco_decoder tools and famcbench's own script codec
+# run as `external` coders beside the built-in draco, quant-zstd and lift)
+# into results/external/.
 #
 #   scripts/run.sh             build folder: build/ (override: FAMC_BUILD_DIR)
 #                              outputs: results/paper/ (override: FAMC_RESULTS_DIR)
 #                              config: configs/paper.json (override: FAMC_CONFIG)
 #                              baselines: results/baselines/ from
 #                              configs/baselines.json (FAMC_BASELINES=0 skips it)
+#                              external: results/external/ from
+#                              configs/external.json (FAMC_EXTERNAL=0 skips it)
 #
 # The sweep writes into a fresh temporary file next to the outputs; only a
 # finished run replaces results/paper/results.json, so a failed or
@@ -35,7 +40,8 @@ FAMC="$BUILD/bench/cli/famcbench"
 mkdir -p "$OUT"
 TMP="$(mktemp -d "$OUT/.run.XXXXXX")"
 TMPB=""
-trap 'rm -rf "$TMP" ${TMPB:+"$TMPB"}' EXIT
+TMPE=""
+trap 'rm -rf "$TMP" ${TMPB:+"$TMPB"} ${TMPE:+"$TMPE"}' EXIT
 
 echo "== famcbench sweep $CONFIG (--jobs $JOBS)"
 "$FAMC" sweep "$CONFIG" -o "$TMP/results.json" --jobs "$JOBS" --data-dir "$ROOT/data"
@@ -93,5 +99,27 @@ if [ "${FAMC_BASELINES:-1}" != 0 ]; then
   mv -f "$TMPB/results.json" "$TMPB/bdrate_vs_baselines.txt" "$TMPB/ladders.md" "$BOUT/"
   mv "$TMPB/plots" "$BOUT/plots"
   echo "baselines: results in $BOUT (results.json, bdrate_vs_baselines.txt, ladders.md, plots/)"
+fi
+if [ "${FAMC_EXTERNAL:-1}" != 0 ]; then
+  EOUT="$ROOT/results/external"
+  ECONFIG="$ROOT/configs/external.json"
+  mkdir -p "$EOUT"
+  TMPE="$(mktemp -d "$EOUT/.run.XXXXXX")"
+  echo "== famcbench sweep $ECONFIG (--jobs $JOBS): external codecs beside the built-in coders"
+  # From the checkout: the config's commands name scripts/codecs/ relative to it.
+  (cd "$ROOT" && "$FAMC" sweep "$ECONFIG" -o "$TMPE/results.json" --jobs "$JOBS" --data-dir "$ROOT/data")
+  echo "== BD-rate against the built-in draco and quant-zstd (da_vertex and kg)"
+  for anchor in draco quant-zstd; do
+    for metric in da_vertex kg; do
+      echo "## anchor $anchor, $metric"
+      (cd "$TMPE" && "$FAMC" compare results.json --anchor "$anchor" --metric "$metric")
+      echo
+    done
+  done | tee "$TMPE/bdrate.txt"
+  /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMPE/results.json" -o "$TMPE/plots" --formats png
+  rm -rf "$EOUT/plots"
+  mv -f "$TMPE/results.json" "$TMPE/bdrate.txt" "$EOUT/"
+  mv "$TMPE/plots" "$EOUT/plots"
+  echo "external: results in $EOUT (results.json, bdrate.txt, plots/)"
 fi
 echo "run: $(( $(date +%s) - START )) s; results in $OUT (results.json, bdrate.txt, bdrate.json, paper_bdrate.md, plots/)"
