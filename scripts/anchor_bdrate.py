@@ -7,7 +7,10 @@ first-frame mesh to a separate file; famcbench's frame-0 chunk is left out);
 error: kg (frame-centroid KG, DESIGN.md §7). The reference curve of a mode is
 its 30-cluster, one-segment, qAT 12 ladder, as in the issue's table. The BD-rate
 itself is computed by `famcbench bdrate --error` (pchip), so there is one
-implementation of it.
+implementation of it. A point whose frame-0 bytes are unknown
+(rate.frame0_known false: an external encoder that did not report them) has
+no rate without frame 0, so it is left out with a note on stderr; so are
+failed points ("failed_points"), which have no figures.
 
 usage: anchor_bdrate.py RESULTS.json ANCHORS.json FAMCBENCH [-o TABLE.md]
 """
@@ -50,6 +53,16 @@ def main():
             for label, mode in MODES.items():
                 ours = [p for p in results.get("points", [])
                         if p.get("sequence") == seq and p.get("label") == label]
+                unknown = [p for p in ours if p["rate"].get("frame0_known", True) is False]
+                if unknown:
+                    print(f"anchor_bdrate.py: note: {seq}/{label}: {len(unknown)} point(s) left out: their "
+                          "frame-0 bytes are unknown, so their bytes without frame 0 are too", file=sys.stderr)
+                    ours = [p for p in ours if p not in unknown]
+                failed = [f for f in results.get("failed_points") or []
+                          if f.get("sequence") == seq and f.get("label") == label]
+                if failed:
+                    print(f"anchor_bdrate.py: note: {seq}/{label}: {len(failed)} failed point(s) left out "
+                          f"(see \"failed_points\" in {args.results})", file=sys.stderr)
                 ref = [r for r in anchors if r.get("sequence") == ref_seq and r.get("transform") == mode
                        and r.get("clusters") == 30 and r.get("sizeAnimSeg") == -1 and r.get("qAT") == 12]
                 if not ours or not ref:

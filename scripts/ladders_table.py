@@ -7,11 +7,23 @@ fps), kg (percent), da_vertex, and the median encode and decode seconds.
 Every figure is read from the results file (results/README.md defines
 them); nothing is computed here but the formatting.
 
+Rate basis (as `famcbench compare`): when a shown point of a sequence has
+rate.frame0_known false (an external encoder that did not report its
+frame-0 bytes, so its bpvf and kbps are null), that sequence's table gives
+bpvf and kbps with frame 0 for every row, and says so. Failed points
+("failed_points") have no figures: each table lists its sequence's under it.
+
 Usage: ladders_table.py RESULTS.json [--labels a,b,...] [-o OUT.md]
 """
 import argparse
 import json
 import sys
+
+
+def param_of(p):
+    """"qCoord=6" of a point (or failed point) with a ladder, "—" without."""
+    sw = p.get("swept") or {}
+    return f"{sw['key']}={sw['value']:g}" if sw else "—"
 
 
 def main():
@@ -33,23 +45,34 @@ def main():
     if unknown:
         print(f"ladders_table.py: {args.results}: no points with label(s) {', '.join(unknown)}", file=sys.stderr)
         return 2
+    any_unknown = any(p["rate"].get("frame0_known", True) is False for p in points if not wanted or p["label"] in wanted)
     prov = results.get("provenance", {})
     lines = [f"Points of `{args.results}` (commit {prov.get('git_commit', '?')[:7]}, "
-             f"config `{prov.get('config_path', '?')}`); bpvf and kbps without frame 0, kg in percent, "
+             f"config `{prov.get('config_path', '?')}`); bpvf and kbps without frame 0"
+             f"{' unless a table says otherwise' if any_unknown else ''}, kg in percent, "
              "encode / decode: median seconds.", ""]
+    failed = results.get("failed_points", [])
+    shown = lambda p: not wanted or p["label"] in wanted
     for seq in dict.fromkeys(p["sequence"] for p in points):
-        lines += [f"### {seq}", "",
-                  "| coder | parameter | bytes | bpvf | kbps | kg | da_vertex | encode s | decode s |",
+        rows = [p for p in points if p["sequence"] == seq and shown(p)]
+        unknown = list(dict.fromkeys(p["label"] for p in rows if p["rate"].get("frame0_known", True) is False))
+        suffix = "_with_frame0" if unknown else ""
+        lines += [f"### {seq}", ""]
+        if unknown:
+            lines += [f"bpvf and kbps with frame 0 for every coder: the frame-0 share of "
+                      f"{', '.join(unknown)} is unknown.", ""]
+        lines += [f"| coder | parameter | bytes | bpvf{' (with frame 0)' if unknown else ''} | "
+                  f"kbps{' (with frame 0)' if unknown else ''} | kg | da_vertex | encode s | decode s |",
                   "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
-        for p in points:
-            if p["sequence"] != seq or (wanted and p["label"] not in wanted):
-                continue
-            sw = p.get("swept") or {}
-            param = f"{sw['key']}={sw['value']:g}" if sw else "—"
+        for p in rows:
             r, d, t = p["rate"], p["distortion"], p["timings"]
-            lines.append(f"| {p['label']} | {param} | {r['bytes']} | {r['bpvf']:.3f} | {r['kbps']:.1f} | "
-                         f"{d['kg']:.4g} | {d['da_vertex']:.3g} | {t['encode_seconds']['median']:.2f} | "
-                         f"{t['decode_seconds']['median']:.2f} |")
+            lines.append(f"| {p['label']} | {param_of(p)} | {r['bytes']} | {r['bpvf' + suffix]:.3f} | "
+                         f"{r['kbps' + suffix]:.1f} | {d['kg']:.4g} | {d['da_vertex']:.3g} | "
+                         f"{t['encode_seconds']['median']:.2f} | {t['decode_seconds']['median']:.2f} |")
+        lost = [f for f in failed if f.get("sequence") == seq and shown(f)]
+        if lost:
+            lines += ["", f"Failed, so not in the table ({len(lost)}):", ""]
+            lines += [f"- {f['label']} {param_of(f)}: {(f.get('message') or '?').splitlines()[0]}" for f in lost]
         lines.append("")
     text = "\n".join(lines)
     if args.output:

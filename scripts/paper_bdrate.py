@@ -12,6 +12,12 @@ Q <= Qm plus its first point above Qm (so that it still reaches Qm), and
 BD-rate is computed on those. The integral then covers [Qlo, ~Qm]: the
 lower-quality (= lower-rate) half of the common range.
 
+Rate basis (as `famcbench compare`): when a point of either curve of a pair
+has rate.frame0_known false (an external encoder that did not report its
+frame-0 bytes, so its kbps is null), that pair is compared on
+kbps_with_frame0 and its row says so. Failed points ("failed_points") are in
+no curve; a line under the table counts them.
+
 Usage: paper_bdrate.py RESULTS.json FAMCBENCH [-o OUT.md]
 """
 import argparse
@@ -28,11 +34,15 @@ METRICS = ["da_vertex", "kg"]
 
 
 def curves(results):
+    """{sequence: {label: [point]}}, each point {"kbps", "kbps_with_frame0",
+    "frame0_known", metric: error}."""
     out = {}
     for p in results["points"]:
-        err = p["distortion"]
-        out.setdefault(p["sequence"], {}).setdefault(p["label"], []).append(
-            (p["rate"]["kbps"], {m: err[m] for m in METRICS}))
+        err, rate = p["distortion"], p["rate"]
+        point = {m: err[m] for m in METRICS}
+        point.update({"kbps": rate["kbps"], "kbps_with_frame0": rate.get("kbps_with_frame0"),
+                      "frame0_known": rate.get("frame0_known", True)})
+        out.setdefault(p["sequence"], {}).setdefault(p["label"], []).append(point)
     return out
 
 
@@ -87,14 +97,21 @@ def main():
         for test, anchor in PAIRS:
             if test not in labels or anchor not in labels:
                 continue
+            # One rate for both curves: with frame 0 when a point lacks its count.
+            both = labels[anchor] + labels[test]
+            rate = "kbps" if all(p["frame0_known"] is not False for p in both) else "kbps_with_frame0"
             for m in METRICS:
-                at = [(r, e[m]) for r, e in labels[anchor]]
-                tt = [(r, e[m]) for r, e in labels[test]]
+                at = [(p[rate], p[m]) for p in labels[anchor]]
+                tt = [(p[rate], p[m]) for p in labels[test]]
                 whole, why = bdrate(a.famcbench, at, tt)
                 la, lt = low_half(at, tt)
                 low, why_low = bdrate(a.famcbench, la, lt) if la else (None, "no overlap")
                 fmt = lambda v, w: f"{v:+.1f} %" if v is not None else f"n/a ({w})"
-                lines.append(f"| {seq} | {test} vs {anchor} | {m} | {fmt(whole, why)} | {fmt(low, why_low)} |")
+                what = m if rate == "kbps" else f"{m} (vs kbps with frame 0: a frame-0 share unknown)"
+                lines.append(f"| {seq} | {test} vs {anchor} | {what} | {fmt(whole, why)} | {fmt(low, why_low)} |")
+    failed = results.get("failed_points") or []
+    if failed:
+        lines += ["", f"{len(failed)} failed point(s) of {a.results} are in no curve (see its \"failed_points\")."]
     text = "\n".join(lines) + "\n"
     if a.output:
         tmp = a.output + ".tmp"

@@ -17,6 +17,13 @@ Several files are runs side by side (before=old.json after=new.json, as
 named by its file stem, names must differ; one coder label keeps its colour
 and marker in every run, each run has its own line style. With one file the
 labels are as in it.
+
+Rate basis (as `famcbench compare`): when a point of a sequence has
+rate.frame0_known false (an external encoder that did not report its frame-0
+bytes, so its kbps and bpvf are null), every curve of that sequence's plots
+is drawn against the rate with frame 0 (kbps_with_frame0, bpvf_with_frame0)
+and the axis says so. Failed points ("failed_points") are in no plot: a note
+on stderr lists them, and the RD plots' legends count them.
 Exit status: 0 ok, 2 bad input (the message names the file and key).
 """
 import argparse
@@ -37,6 +44,9 @@ MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
 COLOURS = plt.get_cmap("tab10").colors
 KBPS_AXIS = "rate (kbps, 1 kbit = 1024 bits, frame 0 excluded)"
 BPVF_AXIS = "rate (bits per vertex and frame, frame 0 excluded)"
+KBPS_AXIS_FRAME0 = "rate (kbps, 1 kbit = 1024 bits, frame 0 included)"
+BPVF_AXIS_FRAME0 = "rate (bits per vertex and frame, frame 0 included)"
+MAX_LISTED = 5  # failed points named per file in the stderr note
 
 
 class BadInput(Exception):
@@ -89,10 +99,11 @@ def parse_inputs(words):
 
 def load(inputs):
     """Reads every (name, path); returns (sequence facts by name, points,
-    label order). With several files every label is NAME/label; each point
-    keeps its file's label as p["_coder_label"] and the run index as
-    p["_run"]."""
-    sequences, points, labels = {}, [], []
+    label order, failed points). With several files every label is
+    NAME/label; each point keeps its file's label as p["_coder_label"] and
+    the run index as p["_run"]; each failed point has its file as
+    f["_file"] (NAME=PATH with several files)."""
+    sequences, points, labels, failed = {}, [], [], []
     for run, (name, path) in enumerate(inputs):
         seen, own = set(), set()  # within this file: point identities, sequence names
         try:
@@ -132,8 +143,13 @@ def load(inputs):
                 p["label"] = "%s/%s" % (name, p["label"])
             rate = p.get("rate")
             dist = p.get("distortion")
-            for key in ("kbps", "bpvf", "bytes"):
-                number(rate, key, where + ".rate")
+            known = rate.get("frame0_known", True) if isinstance(rate, dict) else True
+            require(isinstance(known, bool), where + ".rate.frame0_known: expected true or false")
+            p["_frame0_known"] = known
+            # Without frame 0's byte count the rates without frame 0 are null.
+            for key in ("kbps", "bpvf"):
+                number(rate, key, where + ".rate", allow_null=not known)
+            number(rate, "bytes", where + ".rate")
             for key in ("da_vertex", "kg"):
                 number(dist, key, where + ".distortion")
             number(dist, "da_surface", where + ".distortion", allow_null=True)
@@ -144,7 +160,63 @@ def load(inputs):
             points.append(p)
             if p["label"] not in labels:
                 labels.append(p["label"])
-    return sequences, points, labels
+        failed += failed_points(doc, path, name if len(inputs) > 1 else None)
+    return sequences, points, labels, failed
+
+
+def failed_points(doc, path, run_name):
+    """The "failed_points" of a file (absent in older files), labels
+    NAME/label when `run_name` is given."""
+    entries = doc.get("failed_points", [])
+    require(isinstance(entries, list), "%s: failed_points: expected an array" % path)
+    out = []
+    for i, f in enumerate(entries):
+        where = "%s: failed_points[%d]" % (path, i)
+        require(isinstance(f, dict), where + ": expected an object")
+        for key in ("sequence", "label", "descriptor", "message"):
+            require(isinstance(f.get(key), str), "%s.%s: expected a string" % (where, key))
+        f = dict(f)
+        if run_name is not None:
+            f["label"] = "%s/%s" % (run_name, f["label"])
+        f["_file"] = path if run_name is None else "%s=%s" % (run_name, path)
+        out.append(f)
+    return out
+
+
+def failed_note_lines(failed):
+    """The stderr note: per file, a count, then up to MAX_LISTED points with
+    the first line of their message."""
+    lines = []
+    for file in dict.fromkeys(f["_file"] for f in failed):
+        mine = [f for f in failed if f["_file"] == file]
+        lines.append("%s: %d failed point(s), in no plot:" % (file, len(mine)))
+        for f in mine[:MAX_LISTED]:
+            lines.append("  %s / %s (%s): %s" % (f["sequence"], f["label"], f["descriptor"],
+                                                 f["message"].split("\n", 1)[0]))
+        if len(mine) > MAX_LISTED:
+            lines.append("  ... and %d more: see \"failed_points\" in %s"
+                         % (len(mine) - MAX_LISTED, file))
+    return lines
+
+
+def rate_basis(by_label):
+    """(kbps key, bpvf key, kbps axis label, bpvf axis label, reason) of one
+    sequence's plots: the rates without frame 0, or for every curve the ones
+    with frame 0 when a point lacks its frame-0 byte count (reason says
+    whose; None otherwise)."""
+    unknown = [l for l, pts in by_label.items() if any(not p["_frame0_known"] for p in pts)]
+    if not unknown:
+        return "kbps", "bpvf", KBPS_AXIS, BPVF_AXIS, None
+    named = ", ".join("'%s'" % l for l in unknown[:3]) + (
+        " and %d more" % (len(unknown) - 3) if len(unknown) > 3 else "")
+    reason = "the frame-0 share of %s %s unknown" % (named, "is" if len(unknown) == 1 else "are")
+    tail = "\nevery curve with frame 0: " + reason
+    return "kbps_with_frame0", "bpvf_with_frame0", KBPS_AXIS_FRAME0 + tail, BPVF_AXIS_FRAME0 + tail, reason
+
+
+def rate_of(p, key):
+    """rate.<key> of a point as a number (BadInput naming the point if not)."""
+    return number(p["rate"], key, p["_where"] + ".rate")
 
 
 def per_frame_series(doc, path):
@@ -215,12 +287,13 @@ def file_stem(name):
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
 
 
-def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what):
-    """One RD figure; returns None when no point has the metric."""
+def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what, failed):
+    """One RD figure; returns None when no point has the metric. `failed`:
+    the sequence's failed points, counted in the legend."""
     fig, ax = plt.subplots(figsize=(7.5, 5))
     drawn = False
     for label, pts in by_label.items():
-        xy = sorted((p["rate"][rate_key], p["distortion"].get(metric)) for p in pts)
+        xy = sorted((rate_of(p, rate_key), p["distortion"].get(metric)) for p in pts)
         xy = [(x, y) for x, y in xy if y is not None and y > 0 and x > 0]
         if not xy:
             continue
@@ -232,6 +305,9 @@ def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what
     if not drawn:
         plt.close(fig)
         return None
+    if failed:
+        names = ", ".join(dict.fromkeys(f["label"] for f in failed))
+        ax.plot([], [], " ", label="not plotted: %d failed point(s) (%s)" % (len(failed), names))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(xlabel, fontsize=11)
@@ -245,10 +321,10 @@ def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what
     return fig
 
 
-def nearest_median_rate(pts):
-    rates = sorted(p["rate"]["kbps"] for p in pts)
+def nearest_median_rate(pts, rate_key):
+    rates = sorted(rate_of(p, rate_key) for p in pts)
     median = rates[len(rates) // 2]
-    return min(pts, key=lambda p: abs(math.log(p["rate"]["kbps"]) - math.log(median)))
+    return min(pts, key=lambda p: abs(math.log(rate_of(p, rate_key)) - math.log(median)))
 
 
 def parse_per_frame(specs):
@@ -260,14 +336,14 @@ def parse_per_frame(specs):
     return chosen
 
 
-def pick_per_frame(seq, by_label, chosen):
+def pick_per_frame(seq, by_label, chosen, rate_key):
     """[(label, point)] of the per-frame plot: the asked points, else each
     label's point nearest its median rate."""
     picks = []
     for label, pts in by_label.items():
         if label not in chosen:
             if not chosen:
-                picks.append((label, nearest_median_rate(pts)))
+                picks.append((label, nearest_median_rate(pts, rate_key)))
             continue
         for what in chosen[label]:
             match = [p for p in pts if p["descriptor"] == what or
@@ -285,7 +361,7 @@ def _same_number(value, text):
         return False
 
 
-def per_frame_plot(seq, facts, picks, styles):
+def per_frame_plot(seq, facts, picks, styles, rate_key):
     fig, ax = plt.subplots(figsize=(8, 4.6))
     drawn = False
     for label, p in picks:
@@ -296,8 +372,10 @@ def per_frame_plot(seq, facts, picks, styles):
         colour, _, linestyle = styles[label]
         swept = p.get("swept")
         tag = ", %s=%g" % (swept["key"], swept["value"]) if swept else ""
+        unit = "kbps" if rate_key == "kbps" else "kbps with frame 0"
         ax.plot(range(len(series)), [max(v, 1e-300) for v in series], color=colour,
-                linestyle=linestyle, linewidth=1.5, label="%s%s (%.4g kbps)" % (label, tag, p["rate"]["kbps"]))
+                linestyle=linestyle, linewidth=1.5,
+                label="%s%s (%.4g %s)" % (label, tag, rate_of(p, rate_key), unit))
         drawn = True
     if not drawn:
         plt.close(fig)
@@ -358,9 +436,10 @@ def _point_tag(p):
 
 def chunks_plot(seq, facts, by_label):
     """Stacked bytes per chunk category (frame 0 left out: it is the same for
-    every coder and not in kbps), one bar per point, grouped by label. A bar
-    far above the others (the none coder) is clipped and labelled with its
-    total, so the coded points stay readable."""
+    every coder and not in kbps, except in the bars of points whose frame-0
+    share is unknown, said under the axis), one bar per point, grouped by
+    label. A bar far above the others (the none coder) is clipped and
+    labelled with its total, so the coded points stay readable."""
     bars, ticks, groups = [], [], []
     for label, pts in by_label.items():
         start = len(bars)
@@ -403,9 +482,14 @@ def chunks_plot(seq, facts, by_label):
         if lo > 0:
             ax.axvline(lo - 0.5, color="#888888", linewidth=0.8)
     ax.set_ylim(0, top * 1.12)
-    frame0 = [chunk(p, "frame0") for p in bars]
+    frame0 = [chunk(p, "frame0") for p in bars if p["_frame0_known"]]
     note = " (+ %.0f KiB frame 0)" % frame0[0] if frame0 and min(frame0) == max(frame0) else ""
-    ax.set_ylabel("stream size, KiB (1024 bytes), frame 0 excluded", fontsize=11)
+    unknown = list(dict.fromkeys(l for l, pts in by_label.items()
+                                 if any(not p["_frame0_known"] for p in pts)))
+    ylabel = "stream size, KiB (1024 bytes), frame 0 excluded"
+    if unknown:
+        ylabel += "\n(included in %s: frame-0 share unknown)" % ", ".join(unknown)
+    ax.set_ylabel(ylabel, fontsize=11)
     ax.set_title(title(seq, facts, "bitstream by chunk category" + note), fontsize=12, pad=18)
     ax.grid(True, axis="y", alpha=0.35)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
@@ -434,7 +518,7 @@ def main(argv):
         for fmt in formats:
             require(fmt in ("png", "svg", "pdf"), "--formats: unknown format %s (png, svg, pdf)"
                     % fmt)
-        sequences, points, labels = load(parse_inputs(args.results))
+        sequences, points, labels, failed = load(parse_inputs(args.results))
         chosen = parse_per_frame(args.per_frame)
         for label in chosen:
             require(label in labels, "--per-frame %s: no such label (labels: %s)"
@@ -443,6 +527,7 @@ def main(argv):
         os.makedirs(args.output, exist_ok=True)
         styles = style(points, labels)
         written = []
+        notes = failed_note_lines(failed)
         for seq, facts in sequences.items():
             by_label = {l: [p for p in points if p["sequence"] == seq and p["label"] == l]
                         for l in labels}
@@ -450,22 +535,27 @@ def main(argv):
             if not by_label:
                 continue
             stem = file_stem(seq)
-            fig = rd_plot(seq, facts, by_label, styles, "kbps", "da_vertex",
-                          "Da (vertex): mean per-frame RMSE / diag0", KBPS_AXIS, "Da vs rate")
+            kbps, bpvf, kbps_axis, bpvf_axis, reason = rate_basis(by_label)
+            if reason:
+                notes.append("%s: every curve against the rate with frame 0 (%s, %s): %s"
+                             % (seq, kbps, bpvf, reason))
+            lost = [f for f in failed if f["sequence"] == seq]
+            fig = rd_plot(seq, facts, by_label, styles, kbps, "da_vertex",
+                          "Da (vertex): mean per-frame RMSE / diag0", kbps_axis, "Da vs rate", lost)
             save(fig, args.output, stem + "_rd_da_vertex", formats, written)
-            fig = rd_plot(seq, facts, by_label, styles, "bpvf", "kg", "KG error (%)", BPVF_AXIS,
-                          "KG vs rate")
+            fig = rd_plot(seq, facts, by_label, styles, bpvf, "kg", "KG error (%)", bpvf_axis,
+                          "KG vs rate", lost)
             save(fig, args.output, stem + "_rd_kg", formats, written)
-            fig = rd_plot(seq, facts, by_label, styles, "kbps", "da_surface",
-                          "Da (surface): RMS surface distance / diag0", KBPS_AXIS,
-                          "surface Da vs rate")
+            fig = rd_plot(seq, facts, by_label, styles, kbps, "da_surface",
+                          "Da (surface): RMS surface distance / diag0", kbps_axis,
+                          "surface Da vs rate", lost)
             if fig is not None:
                 save(fig, args.output, stem + "_rd_da_surface", formats, written)
-            picks = pick_per_frame(seq, by_label, chosen)
-            fig = per_frame_plot(seq, facts, picks, styles)
+            picks = pick_per_frame(seq, by_label, chosen, kbps)
+            fig = per_frame_plot(seq, facts, picks, styles, kbps)
             if fig is not None:
                 save(fig, args.output, stem + "_per_frame", formats, written)
-            representative = {l: nearest_median_rate(pts) for l, pts in by_label.items()}
+            representative = {l: nearest_median_rate(pts, kbps) for l, pts in by_label.items()}
             save(stages_plot(seq, facts, by_label, representative, styles), args.output,
                  stem + "_stages", formats, written)
             save(chunks_plot(seq, facts, by_label), args.output, stem + "_chunks", formats,
@@ -477,6 +567,8 @@ def main(argv):
         print("plot_rd.py: error: %s: %s" % (e.filename or args.output, e.strerror),
               file=sys.stderr)
         return 2
+    for line in notes:
+        print("plot_rd.py: note: " + line, file=sys.stderr)
     for path in written:
         print(path)
     return 0

@@ -76,7 +76,8 @@ CommandRunner AddCheckCommand(CLI::App& app) {
                   "\"bd_rate_margin_pct\": 1.0, \"require_all_points\": true, \"bd_metric\": "
                   "\"da_vertex\", \"bd_rate_axis\": \"kbps\", \"bd_method\": \"pchip\"}; "
                   "*_rel are fractions, the margin is in percentage points; unknown keys are "
-                  "errors")
+                  "errors. bd_rate_axis is a compare --rate axis; one without frame 0 becomes its "
+                  "with-frame-0 figure when a point of either file lacks its frame-0 bytes (a note says so)")
       ->type_name("FILE");
   cmd->add_flag("--json", args->json,
                 "print the verdict as one JSON object instead of the table: ok, exit_status, counts, the "

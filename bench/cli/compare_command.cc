@@ -59,7 +59,7 @@ CommandRunner AddCompareCommand(CLI::App& app) {
                          "unless --anchor is given, every curve is compared with its namesake (same sequence and "
                          "label) in the --against file, by default the first: identical files give 0.0 % "
                          "everywhere. Cells that cannot be computed say why (no overlap, too few points, metric "
-                         "not computed, no namesake).");
+                         "not computed, no namesake); failed points (in no curve) are listed under the table.");
   cmd->add_option("results", args->results,
                   "results JSON file(s), each PATH or NAME=PATH (NAME: letters, digits, _ . -; a plain "
                   "PATH is named by its file stem, ci.json -> ci; names must differ). With one file labels "
@@ -82,9 +82,13 @@ CommandRunner AddCompareCommand(CLI::App& app) {
       ->type_name("NAME");
   cmd->add_option("--rate", args->rate,
                   "rate axis: kbps (default; 1024-bit kilobits/s at the config's fps, frame 0 "
-                  "excluded), bpvf (bits per vertex and frame, frame 0 excluded), bytes (whole "
-                  "stream)")
-      ->check(CLI::IsMember({"kbps", "bpvf", "bytes"}))
+                  "excluded), kbps_1000 (1000-bit), bpvf (bits per vertex and frame, frame 0 excluded), "
+                  "kbps_with_frame0, kbps_1000_with_frame0, bpvf_with_frame0 (the same with frame 0), bytes "
+                  "(whole stream). When a point's frame-0 bytes are unknown (an external encoder that does not "
+                  "report them), an axis without frame 0 becomes its with-frame-0 figure for every curve, "
+                  "and the table says so")
+      ->check(CLI::IsMember(
+          {"kbps", "kbps_1000", "bpvf", "kbps_with_frame0", "kbps_1000_with_frame0", "bpvf_with_frame0", "bytes"}))
       ->type_name("NAME");
   cmd->add_option("--method", args->method,
                   "curve fit: pchip (default, >= 2 points), cubic (>= 4 points), akima (>= 2)")

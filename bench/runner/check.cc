@@ -51,6 +51,14 @@ Figure FigureOf(const ResultPoint& p, const char* group, const char* key) {
   return f;
 }
 
+// The failed point of `table` with this identity, or nullptr.
+const FailedResultPoint* FindFailed(const ResultsTable& table, const std::string& sequence,
+                                    const std::string& descriptor) {
+  for (const FailedResultPoint& p : table.failed)
+    if (p.sequence == sequence && p.descriptor == descriptor) return &p;
+  return nullptr;
+}
+
 // Compares one figure both ways (STYLE.md lesson 11).
 void CheckRelative(const ResultPoint& ref, const ResultPoint& now, const char* group, const char* key, double tolerance,
                    CheckReport* report) {
@@ -95,10 +103,15 @@ void CheckBdRates(const ResultsTable& now, const ResultsTable& reference, const 
     report->notes.push_back("BD-rates not checked: neither file's config names an anchor");
     return;
   }
+  // One rate axis for both files, so that the two BD-rates of a cell count
+  // the same bytes even when only one file has points without frame 0.
+  const ResultsTable* both[] = {&now, &reference};
+  const RateBasis basis = ChooseRateAxis(both, t.bd_rate_axis);
+  if (basis.switched()) report->notes.push_back("BD-rates on " + basis.Describe());
   CompareOptions o;
   o.anchor = *anchor;
   o.metric = t.bd_metric;
-  o.rate = t.bd_rate_axis;
+  o.rate = basis.axis;
   o.method = t.bd_method;
   auto ref = Compare(reference, o);
   if (!ref.ok()) {
@@ -259,11 +272,15 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
   for (const ResultPoint& ref : reference.points) {
     const ResultPoint* cur = now.Find(ref.sequence, ref.descriptor);
     if (cur == nullptr) {
+      // A point NEW holds as failed is missing too, and its message says why.
+      const FailedResultPoint* failed = FindFailed(now, ref.sequence, ref.descriptor);
+      const std::string why = failed ? "its run failed: " + FirstLine(failed->message) : "the sweep did not produce it";
       if (tolerances.require_all_points)
-        report.failures.push_back({ref.sequence, ref.descriptor, "point", "present", "missing", "",
-                                   "require_all_points", "the sweep did not produce it"});
+        report.failures.push_back({ref.sequence, ref.descriptor, "point", "present", failed ? "failed" : "missing", "",
+                                   "require_all_points", why});
       else
-        report.notes.push_back("not in NEW (require_all_points is false): " + ref.sequence + " " + ref.descriptor);
+        report.notes.push_back("not in NEW (require_all_points is false): " + ref.sequence + " " + ref.descriptor +
+                               (failed ? " (" + why + ")" : ""));
       continue;
     }
     ++report.points_checked;
@@ -277,6 +294,13 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
   if (only_new)
     report.notes.push_back(std::to_string(only_new) + " point(s) of NEW are not in the reference (not checked)");
   CheckBdRates(now, reference, tolerances, &report);
+  // Named by role: NEW and the reference may be one file.
+  for (const auto& [role, table] :
+       {std::pair<const char*, const ResultsTable*>{"NEW ", &now}, {"reference ", &reference}})
+    for (FailedResultPoint p : table->failed) {
+      p.file = role + p.file;
+      report.failed.push_back(std::move(p));
+    }
   return report;
 }
 
@@ -298,6 +322,11 @@ std::string CheckText(const CheckReport& r) {
           std::to_string(r.failures.size()) + " check(s) failed\n";
   }
   for (const std::string& n : r.notes) out += "note: " + n + "\n";
+  const std::vector<std::string> failed = FailedPointLines(r.failed);
+  if (!failed.empty()) {
+    out += "failed points (not measured, so not checked; a reference point among them fails above):\n";
+    for (const std::string& line : failed) out += "  " + line + "\n";
+  }
   return out;
 }
 
@@ -337,6 +366,7 @@ FiguresJson CheckJson(const CheckReport& r) {
   }
   j["failures"] = std::move(failures);
   j["notes"] = r.notes;
+  if (!r.failed.empty()) j["failed_points"] = FailedPointsJson(r.failed);
   return j;
 }
 

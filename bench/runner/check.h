@@ -8,13 +8,16 @@
 //   by more than its tolerance fails too ("improvement? regenerate the
 //   reference"), so the reference stays tight. A reference figure of 0 (the
 //   none coder's errors may be) requires exactly 0.
-// Points of REFERENCE missing from NEW fail when require_all_points; points
-// only in NEW are listed as notes. A sequence whose input_sha256 differs
+// Points of REFERENCE missing from NEW fail when require_all_points (a point
+// NEW holds in "failed_points" is missing, with its message); points only in
+// NEW are listed as notes. A sequence whose input_sha256 differs
 // fails (different input data).
 // Per sequence and label: BD-rate against the anchor (REFERENCE's config
 // anchor, else NEW's) in NEW <= the same in REFERENCE + bd_rate_margin_pct
 // percentage points (one way: a BD gain is not a failure); a BD-rate the
-// reference has and NEW cannot compute fails.
+// reference has and NEW cannot compute fails. The rate axis of both is
+// ChooseRateAxis over both files (compare.h): with frame 0 when some point
+// of either lacks its frame-0 byte count, with a note.
 #pragma once
 
 #include <limits>
@@ -84,6 +87,10 @@ struct CheckReport {
   size_t bd_rates_checked = 0;   // (sequence, label) BD-rates the reference has
   std::vector<CheckFailure> failures;
   std::vector<std::string> notes;  // not failures: points only in NEW, BD check skipped, ...
+  // The failed points of NEW, then of REFERENCE (their `file` is "NEW
+  // <file>" and "reference <file>"): not measured, so not checked; one of
+  // NEW whose identity the reference has is a failure ("point", new "failed").
+  std::vector<FailedResultPoint> failed;
   bool ok() const { return failures.empty(); }
 };
 
@@ -94,6 +101,7 @@ StatusOr<CheckReport> Check(const ResultsTable& now, const ResultsTable& referen
 // The console form: when ok, "checked 42 points, 6 BD-rates: all within
 // tolerances" (and notes); else a table with a row per failure (sequence,
 // point, figure, reference, new, change, limit, hint) and a count line.
+// Then the failed points of each file (FailedPointLines), when there are any.
 std::string CheckText(const CheckReport& report);
 
 // Exit statuses of `famcbench check` (its --help and the README list them).
@@ -112,7 +120,8 @@ CheckExit CheckExitOf(const StatusOr<CheckReport>& report);
 // exit_status (0 or 1), points_checked, bd_rates_checked, tolerances (the
 // report's, as TolerancesJson), failures: [{sequence, point, figure, reference, new,
 // change, limit, unit, hint, reference_text, new_text, change_text,
-// limit_text}], notes}. reference/new/change/limit are numbers at full
+// limit_text}], notes, and failed_points (FailedPointsJson) only when a
+// file has some}. reference/new/change/limit are numbers at full
 // precision or null (the *_text fields are the table's cells).
 FiguresJson CheckJson(const CheckReport& report);
 

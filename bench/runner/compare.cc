@@ -168,10 +168,14 @@ std::string Join(const std::vector<std::string>& items) {
   return all;
 }
 
-// The report for `columns` of `table`; `r` has source, mode and options set.
+// The report for `columns` of `table`; `r` has source, mode and options set
+// (options.rate as asked: the axis used is chosen here).
 CompareReport FillReport(const ResultsTable& table, std::vector<Column> columns, CompareReport r) {
+  r.rate_basis = ChooseRateAxis(table, r.options.rate);
+  r.options.rate = r.rate_basis.axis;
   const CompareOptions& o = r.options;
   r.sequences = table.sequences;
+  r.failed = table.failed;
   for (const Column& c : columns) {
     r.labels.push_back(c.label);
     r.anchors.push_back(c.anchor);
@@ -232,7 +236,6 @@ StatusOr<CompareReport> CompareAgainst(const ResultsRuns& runs, const CompareOpt
   report.source = runs.table.source;
   report.against = options.against;
   report.options = options;
-  report.options.rate = ChooseRateAxis(runs.table, options.rate);
   report.notes = runs.notes;
   return FillReport(runs.table, std::move(columns), std::move(report));
 }
@@ -332,8 +335,14 @@ std::string Title(const CompareReport& r) {
 
 std::string AxesLine(const CompareReport& r) {
   const CompareOptions& o = r.options;
-  return std::string("error: ") + ErrorMetricName(o.metric) + " (Q = -10 log10(error)), rate: " + RateAxisName(o.rate) +
-         ", fit: " + BdMethodName(o.method);
+  return std::string("error: ") + ErrorMetricName(o.metric) +
+         " (Q = -10 log10(error)), rate: " + r.rate_basis.Describe() + ", fit: " + BdMethodName(o.method);
+}
+
+// The title of the failed points' list (only when there are any); capital
+// in Markdown, like its other titles.
+std::string FailedTitle(bool markdown) {
+  return std::string(markdown ? "Failed" : "failed") + " points (in no curve: their runs failed):";
 }
 
 // The notes under the table: inputs, then every n/a cell and warning.
@@ -394,7 +403,39 @@ const char* BdUnavailableName(BdUnavailable why) {
   return "unknown";
 }
 
-RateAxis ChooseRateAxis(const ResultsTable& /*table*/, RateAxis requested) { return requested; }
+std::string RateBasis::Describe() const {
+  if (!switched()) return RateAxisName(axis);
+  return std::string(RateAxisName(axis)) + " (every curve, instead of " + RateAxisName(requested) + ": " + reason + ")";
+}
+
+RateBasis ChooseRateAxis(std::span<const ResultsTable* const> tables, RateAxis requested) {
+  RateBasis basis;
+  basis.axis = basis.requested = requested;
+  if (CountsFrame0(requested)) return basis;
+  // The curves without a frame-0 byte count, once each: "external 'x'".
+  std::vector<std::string> unknown;
+  for (const ResultsTable* t : tables)
+    for (const ResultPoint& p : t->points) {
+      const std::string curve = p.coder + " '" + p.label + "'";
+      if (!p.frame0_known && std::find(unknown.begin(), unknown.end(), curve) == unknown.end())
+        unknown.push_back(curve);
+    }
+  if (unknown.empty()) return basis;
+  basis.axis = WithFrame0(requested);
+  constexpr size_t kNamed = 3;  // the curves named in the reason; the others counted
+  std::string names;
+  for (size_t i = 0; i < unknown.size() && i < kNamed; ++i)
+    names += (i == 0 ? "" : i + 1 == unknown.size() ? " and " : ", ") + unknown[i];
+  if (unknown.size() > kNamed) names += " and " + std::to_string(unknown.size() - kNamed) + " more";
+  basis.reason = unknown.size() == 1 ? "the frame-0 share of " + names + " is unknown"
+                                     : "the frame-0 shares of " + names + " are unknown";
+  return basis;
+}
+
+RateBasis ChooseRateAxis(const ResultsTable& table, RateAxis requested) {
+  const ResultsTable* tables[] = {&table};
+  return ChooseRateAxis(tables, requested);
+}
 
 StatusOr<CompareReport> Compare(const ResultsTable& table, const CompareOptions& options) {
   RETURN_IF_ERROR(options.Validate());
@@ -405,7 +446,6 @@ StatusOr<CompareReport> Compare(const ResultsTable& table, const CompareOptions&
   report.source = table.source;
   report.options = options;
   CompareOptions& o = report.options;
-  o.rate = ChooseRateAxis(table, options.rate);
   if (o.anchor.empty()) {
     if (!table.anchor)
       return InvalidArgumentError(table.source +
@@ -459,6 +499,11 @@ std::string CompareText(const CompareReport& r) {
     out += "\nnotes:\n";
     for (const std::string& n : notes) out += "  " + n + "\n";
   }
+  const std::vector<std::string> failed = FailedPointLines(r.failed);
+  if (!failed.empty()) {
+    out += "\n" + FailedTitle(false) + "\n";
+    for (const std::string& line : failed) out += "  " + line + "\n";
+  }
   return out;
 }
 
@@ -500,6 +545,13 @@ std::string CompareMarkdown(const CompareReport& r) {
     out += "\nNotes:\n\n";
     for (const std::string& n : notes) out += "- " + MdEscape(n) + "\n";
   }
+  const std::vector<std::string> failed = FailedPointLines(r.failed);
+  if (!failed.empty()) {
+    out += "\n" + FailedTitle(true) + "\n\n";
+    // A file's line, then its points ("  "-indented) as a nested list.
+    for (const std::string& line : failed)
+      out += line.starts_with("  ") ? "  - " + MdEscape(line.substr(2)) + "\n" : "- " + MdEscape(line) + "\n";
+  }
   return out;
 }
 
@@ -512,6 +564,10 @@ FiguresJson ToJson(const CompareReport& r) {
   j["against"] = r.against.empty() ? FiguresJson(nullptr) : FiguresJson(r.against);
   j["metric"] = ErrorMetricName(r.options.metric);
   j["rate"] = RateAxisName(r.options.rate);
+  if (r.rate_basis.switched()) {
+    j["rate_requested"] = RateAxisName(r.rate_basis.requested);
+    j["rate_note"] = r.rate_basis.Describe();
+  }
   j["method"] = BdMethodName(r.options.method);
   j["quality_axis"] = "-10*log10(error)";
   FiguresJson curves = FiguresJson::array();
@@ -561,6 +617,7 @@ FiguresJson ToJson(const CompareReport& r) {
   }
   j["averages"] = std::move(averages);
   j["notes"] = r.notes;
+  if (!r.failed.empty()) j["failed_points"] = FailedPointsJson(r.failed);
   return j;
 }
 

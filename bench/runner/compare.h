@@ -15,6 +15,7 @@
 // against itself gives exactly 0 for every curve (same fits, same integrals).
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,25 @@ struct CompareOptions {
   BdMethod method = BdMethod::kPchip;           // curve fit (DESIGN.md §8 default)
   double warn_overlap_below = 0.75;             // overlap fraction (0..1) under which a cell warns
   Status Validate() const;
+};
+
+// The rate axis the curves are compared on, chosen in this one place for
+// compare and check (issue 17, the rate basis): the one asked for, unless
+// some point of the table(s) has frame0_known false (an external encoder
+// that did not report its frame-0 bytes, so its rates without frame 0 are
+// null) and the axis leaves frame 0 out; then every curve goes on the same
+// figure with frame 0 (WithFrame0: kbps -> kbps_with_frame0), so that all
+// curves count the same bytes, and `reason` says why. An axis that counts
+// frame 0 (bytes, *_with_frame0) is always kept.
+struct RateBasis {
+  RateAxis axis = RateAxis::kKbps;       // the axis of every curve
+  RateAxis requested = RateAxis::kKbps;  // the axis asked for
+  // When switched: "the frame-0 share of external 'draco-cli' is unknown".
+  std::string reason;
+  bool switched() const { return axis != requested; }
+  // The axis name, and when switched "kbps_with_frame0 (every curve, instead
+  // of kbps: the frame-0 share of external 'draco-cli' is unknown)".
+  std::string Describe() const;
 };
 
 // Why a cell has no BD-rate.
@@ -83,6 +103,7 @@ struct CompareReport {
   std::string anchor;                  // anchor mode: the anchor label used ("" in against mode)
   std::string against;                 // against mode: the reference file's name ("" in anchor mode)
   CompareOptions options;              // as used (anchor or against filled in, rate as chosen)
+  RateBasis rate_basis;                // the rate axis asked for and the one used (options.rate), and why
   std::vector<std::string> sequences;  // the results' sequence order
   // The compared curves: anchor mode, every label but the anchor; against
   // mode, per other file, the reference's labels then the file's own others.
@@ -95,14 +116,15 @@ struct CompareReport {
   std::vector<BdCell> cells;                    // sequences x labels, row-major
   std::vector<LabelAverage> averages;           // one per label, in label order
   std::vector<std::string> notes;               // about the inputs (ResultsRuns::notes)
+  std::vector<FailedResultPoint> failed;        // the inputs' failed points: in no curve, listed under the table
 
   const BdCell& cell(size_t sequence, size_t label) const { return cells[sequence * labels.size() + label]; }
 };
 
-// The rate axis the curves are compared on: the one asked for. One function
-// so that a rule depending on the curves (e.g. rates with frame 0 when some
-// curve lacks the frame-0 byte count) has one place to go.
-RateAxis ChooseRateAxis(const ResultsTable& table, RateAxis requested);
+// The rate basis of the curves of `tables` (RateBasis above); compare and
+// check call nothing else to choose it.
+RateBasis ChooseRateAxis(std::span<const ResultsTable* const> tables, RateAxis requested);
+RateBasis ChooseRateAxis(const ResultsTable& table, RateAxis requested);
 
 // Anchor mode on `table`. Errors (kInvalidArgument): invalid options, a
 // non-empty `against`, no anchor given nor in the config, an anchor label
@@ -126,7 +148,9 @@ inline constexpr size_t kCompareTableWidth = 100;
 // repeating the curve column; a curve name over 24 bytes is shown as a key
 // "[3]", a sequence name over 22 as "s2"); cells "-7.0 % (31 %)" = BD-rate
 // (overlap of the Q ranges), "n/a (no overlap)" otherwise; then the legend
-// (every curve's descriptor, the keys) and a note per n/a cell and warning.
+// (every curve's descriptor, the keys), a note per n/a cell and warning, and
+// the failed points of each file (FailedPointLines; only when there are any).
+// When the rate axis was switched (RateBasis), the header line says so.
 std::string CompareText(const CompareReport& report);
 
 // The same in Markdown: a pipe table (blocks as above, cells padded so the
@@ -134,13 +158,15 @@ std::string CompareText(const CompareReport& report);
 std::string CompareMarkdown(const CompareReport& report);
 
 // The same through FiguresJson: {mode ("anchor" | "against"), anchor (label
-// or null), against (name or null), source, metric, rate, method,
+// or null), against (name or null), source, metric, rate (the axis used;
+// when switched, then rate_requested and rate_note), method,
 // quality_axis, curves: [{label, descriptor, anchor, anchor_descriptor}], sequences:
 // [{sequence, results: [{label, anchor, points, bd_rate_percent, bd_quality,
 // overlap_fraction, rate_overlap_fraction, warnings} or {label, anchor,
 // points, unavailable, reason}]}], averages: [{label, bd_rate_percent,
-// bd_quality, sequences} or {label, unavailable, reason}], notes}. Full
-// precision; NaN is written as null.
+// bd_quality, sequences} or {label, unavailable, reason}], notes, and
+// failed_points (FailedPointsJson) only when some file has failed points}.
+// Full precision; NaN is written as null.
 FiguresJson ToJson(const CompareReport& report);
 
 }  // namespace famc

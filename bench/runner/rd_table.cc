@@ -18,7 +18,16 @@ namespace {
 
 using Json = FiguresJson;
 
-constexpr RateAxis kRateAxes[] = {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes};
+constexpr RateAxis kRateAxes[] = {RateAxis::kKbps,
+                                  RateAxis::kBpvf,
+                                  RateAxis::kBytes,
+                                  RateAxis::kKbps1000,
+                                  RateAxis::kKbpsWithFrame0,
+                                  RateAxis::kBpvfWithFrame0,
+                                  RateAxis::kKbps1000WithFrame0};
+// The rate figures every point must have (files of every version do); the
+// other axes are read when present.
+constexpr RateAxis kRequiredRateAxes[] = {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes};
 constexpr ErrorMetric kErrorMetrics[] = {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kKgVertexMean,
                                          ErrorMetric::kRmseRel, ErrorMetric::kDaSurface};
 
@@ -49,16 +58,26 @@ StatusOr<const Json*> ObjectAt(const Json& obj, const char* key, const std::stri
   return &*it;
 }
 
+// The strings that name a point and its curve, alike in the entries of
+// "points" and "failed_points": sequence, label, coder, descriptor.
+template <class Point>
+Status ParseNames(const Json& j, const std::string& where, Point* p) {
+  RETURN_IF_ERROR(Expect(j.is_object(), where, "an object", j));
+  for (const auto& [key, field] : {std::pair<const char*, std::string*>{"sequence", &p->sequence},
+                                   {"label", &p->label},
+                                   {"coder", &p->coder},
+                                   {"descriptor", &p->descriptor}}) {
+    ASSIGN_OR_RETURN(*field, StringAt(j, key, where));
+  }
+  return Status::Ok();
+}
+
 // One entry of "points"; `where` is "<file>: points[<i>]" and prefixes every
 // message, so the user can jump to the point in the file.
 StatusOr<ResultPoint> ParsePoint(const Json& j, const std::string& where) {
-  RETURN_IF_ERROR(Expect(j.is_object(), where, "an object", j));
   ResultPoint p;
   p.source = where;
-  ASSIGN_OR_RETURN(p.sequence, StringAt(j, "sequence", where));
-  ASSIGN_OR_RETURN(p.label, StringAt(j, "label", where));
-  ASSIGN_OR_RETURN(p.coder, StringAt(j, "coder", where));
-  ASSIGN_OR_RETURN(p.descriptor, StringAt(j, "descriptor", where));
+  RETURN_IF_ERROR(ParseNames(j, where, &p));
   // "swept" is null for a coder without a ladder (one point, e.g. none).
   const auto swept = j.find("swept");
   if (swept != j.end() && !swept->is_null()) {
@@ -69,13 +88,24 @@ StatusOr<ResultPoint> ParsePoint(const Json& j, const std::string& where) {
     RETURN_IF_ERROR(Expect(value->is_number(), where + ".swept.value", "a number", *value));
     p.swept_value = value->get<double>();
   }
-  // Figures the analysis reads: a rate must be a number; a metric a number
-  // or null (not computed), so a wrong type is an error here, not an n/a later.
+  // Figures the analysis reads: a rate must be a number, or null where the
+  // sweep could not compute it (without frame 0, when its bytes are
+  // unknown); a metric a number or null (not computed), so a wrong type is an
+  // error here, not an n/a later.
   ASSIGN_OR_RETURN(const Json* rate, ObjectAt(j, "rate", where));
+  for (RateAxis a : kRequiredRateAxes)
+    if (!rate->contains(RateAxisName(a))) return InvalidArgumentError(where + ".rate." + RateAxisName(a) + ": missing");
   for (RateAxis a : kRateAxes) {
     const auto it = rate->find(RateAxisName(a));
-    if (it == rate->end()) return InvalidArgumentError(where + ".rate." + RateAxisName(a) + ": missing");
-    RETURN_IF_ERROR(Expect(it->is_number(), where + ".rate." + RateAxisName(a), "a number", *it));
+    if (it != rate->end())
+      RETURN_IF_ERROR(Expect(it->is_number() || (it->is_null() && a != RateAxis::kBytes),
+                             where + ".rate." + RateAxisName(a),
+                             a == RateAxis::kBytes ? "a number" : "a number or null", *it));
+  }
+  const auto frame0_known = rate->find("frame0_known");
+  if (frame0_known != rate->end()) {
+    RETURN_IF_ERROR(Expect(frame0_known->is_boolean(), where + ".rate.frame0_known", "true or false", *frame0_known));
+    p.frame0_known = frame0_known->get<bool>();
   }
   ASSIGN_OR_RETURN(const Json* distortion, ObjectAt(j, "distortion", where));
   for (ErrorMetric m : kErrorMetrics) {
@@ -88,6 +118,15 @@ StatusOr<ResultPoint> ParsePoint(const Json& j, const std::string& where) {
   return p;
 }
 
+// One entry of "failed_points" (`where` is "<file>: failed_points[<i>]").
+StatusOr<FailedResultPoint> ParseFailedPoint(const Json& j, const std::string& where, const std::string& file) {
+  FailedResultPoint p;
+  p.file = file;
+  RETURN_IF_ERROR(ParseNames(j, where, &p));
+  ASSIGN_OR_RETURN(p.message, StringAt(j, "message", where));
+  return p;
+}
+
 // A figure read at analysis time. Null is legal in a file (a metric the sweep
 // was not asked for) but not as a curve value, hence the hint.
 StatusOr<double> NumberAt(const ResultPoint& point, const char* group, const char* key) {
@@ -96,14 +135,30 @@ StatusOr<double> NumberAt(const ResultPoint& point, const char* group, const cha
   const auto it = obj.find(key);
   if (it == obj.end()) return InvalidArgumentError(where + ": missing");
   if (it->is_null()) {
-    return InvalidArgumentError(
-        where + ": null (not computed by the sweep" +
-        std::string(std::string_view(key) == "da_surface" ? "; set metrics.surface in the config)" : ")"));
+    const std::string_view k = key;
+    const char* hint = k == "da_surface" ? "; set metrics.surface in the config)"
+                       : std::string_view(group) == "rate" && !point.frame0_known
+                           ? "; the frame-0 bytes of this point are unknown: use the rate with frame 0, "
+                             "e.g. kbps_with_frame0)"
+                           : ")";
+    return InvalidArgumentError(where + ": null (not computed by the sweep" + hint);
   }
   RETURN_IF_ERROR(Expect(it->is_number(), where, "a number", *it));
   const double v = it->get<double>();
   if (!std::isfinite(v)) return InvalidArgumentError(where + ": not finite");
   return v;
+}
+
+// The failed points grouped by file, files in order of first appearance.
+std::vector<std::pair<std::string, std::vector<const FailedResultPoint*>>> FailedByFile(
+    std::span<const FailedResultPoint> failed) {
+  std::vector<std::pair<std::string, std::vector<const FailedResultPoint*>>> files;
+  for (const FailedResultPoint& p : failed) {
+    auto it = std::find_if(files.begin(), files.end(), [&](const auto& f) { return f.first == p.file; });
+    if (it == files.end()) it = files.insert(files.end(), {p.file, {}});
+    it->second.push_back(&p);
+  }
+  return files;
 }
 
 }  // namespace
@@ -116,8 +171,31 @@ const char* RateAxisName(RateAxis axis) {
       return "bpvf";
     case RateAxis::kBytes:
       return "bytes";
+    case RateAxis::kKbps1000:
+      return "kbps_1000";
+    case RateAxis::kKbpsWithFrame0:
+      return "kbps_with_frame0";
+    case RateAxis::kBpvfWithFrame0:
+      return "bpvf_with_frame0";
+    case RateAxis::kKbps1000WithFrame0:
+      return "kbps_1000_with_frame0";
   }
   return "unknown";
+}
+
+bool CountsFrame0(RateAxis axis) { return WithFrame0(axis) == axis; }
+
+RateAxis WithFrame0(RateAxis axis) {
+  switch (axis) {
+    case RateAxis::kKbps:
+      return RateAxis::kKbpsWithFrame0;
+    case RateAxis::kBpvf:
+      return RateAxis::kBpvfWithFrame0;
+    case RateAxis::kKbps1000:
+      return RateAxis::kKbps1000WithFrame0;
+    default:
+      return axis;
+  }
 }
 
 const char* ErrorMetricName(ErrorMetric metric) {
@@ -137,9 +215,12 @@ const char* ErrorMetricName(ErrorMetric metric) {
 }
 
 StatusOr<RateAxis> ParseRateAxis(std::string_view name) {
-  for (RateAxis a : kRateAxes)
+  std::string known;
+  for (RateAxis a : kRateAxes) {
     if (name == RateAxisName(a)) return a;
-  return InvalidArgumentError("unknown rate axis \"" + std::string(name) + "\" (known: kbps, bpvf, bytes)");
+    known += (known.empty() ? "" : ", ") + std::string(RateAxisName(a));
+  }
+  return InvalidArgumentError("unknown rate axis \"" + std::string(name) + "\" (known: " + known + ")");
 }
 
 StatusOr<ErrorMetric> ParseErrorMetric(std::string_view name) {
@@ -229,6 +310,16 @@ StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& 
     if (new_label) table.labels.push_back(p.label);
     table.points.push_back(std::move(p));
   }
+  // Older files have no "failed_points".
+  const auto failed = root.find("failed_points");
+  if (failed != root.end()) {
+    RETURN_IF_ERROR(Expect(failed->is_array(), source + ": failed_points", "an array", *failed));
+    for (size_t i = 0; i < failed->size(); ++i) {
+      ASSIGN_OR_RETURN(FailedResultPoint p,
+                       ParseFailedPoint((*failed)[i], source + ": failed_points[" + std::to_string(i) + "]", source));
+      table.failed.push_back(std::move(p));
+    }
+  }
   return table;
 }
 
@@ -271,6 +362,7 @@ StatusOr<ResultsTable> ReadResultsFiles(std::span<const std::string> paths) {
                                     "\") is also in " + it->second + "; give one of them another label");
       all.points.push_back(std::move(p));
     }
+    for (FailedResultPoint& p : t.failed) all.failed.push_back(std::move(p));
   }
   return all;
 }
@@ -290,6 +382,43 @@ StatusOr<std::vector<RdPoint>> CurveOf(std::span<const ResultPoint* const> point
     curve.push_back(rd);
   }
   return curve;
+}
+
+std::string FirstLine(const std::string& message, size_t max_bytes) {
+  std::string line = message.substr(0, message.find('\n'));
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.size() > max_bytes) line = line.substr(0, max_bytes > 3 ? max_bytes - 3 : 0) + "...";
+  return line;
+}
+
+std::vector<std::string> FailedPointLines(std::span<const FailedResultPoint> failed, size_t max_listed) {
+  std::vector<std::string> lines;
+  for (const auto& [file, points] : FailedByFile(failed)) {
+    lines.push_back(file + ": " + std::to_string(points.size()) + " failed point(s), not in any curve:");
+    for (size_t i = 0; i < points.size() && i < max_listed; ++i) {
+      const FailedResultPoint& p = *points[i];
+      lines.push_back("  " + p.sequence + " / " + p.label + " (" + p.descriptor + "): " + FirstLine(p.message));
+    }
+    if (points.size() > max_listed)
+      lines.push_back("  ... and " + std::to_string(points.size() - max_listed) + " more: see \"failed_points\" in " +
+                      file);
+  }
+  return lines;
+}
+
+FiguresJson FailedPointsJson(std::span<const FailedResultPoint> failed) {
+  Json files = Json::array();
+  for (const auto& [file, points] : FailedByFile(failed)) {
+    Json list = Json::array();
+    for (const FailedResultPoint* p : points)
+      list.push_back({{"sequence", p->sequence},
+                      {"label", p->label},
+                      {"coder", p->coder},
+                      {"descriptor", p->descriptor},
+                      {"message", p->message}});
+    files.push_back({{"file", file}, {"count", points.size()}, {"points", std::move(list)}});
+  }
+  return files;
 }
 
 std::string AlignedTable(const std::vector<std::vector<std::string>>& rows, bool right_align, bool rule_above_last) {

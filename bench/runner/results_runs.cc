@@ -104,6 +104,11 @@ StatusOr<ResultsRuns> ReadResultsRuns(std::span<const ResultsInput> inputs) {
       p.source = inputs[r].name + "=" + p.source;  // the same file may be two runs
       table.points.push_back(std::move(p));
     }
+    for (FailedResultPoint& p : t.failed) {
+      p.label = all.CurveLabel(r, p.label);
+      p.file = inputs[r].name + "=" + p.file;
+      table.failed.push_back(std::move(p));
+    }
   }
   // Distinct names make distinct "NAME/" prefixes; the check guards the
   // invariant CurvePoints relies on (one curve = one run).

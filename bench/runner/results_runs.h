@@ -46,7 +46,8 @@ struct ResultsRun {
 struct ResultsRuns {
   std::vector<ResultsRun> runs;  // in the order given
   // Every point of every run. With one run, that file as ReadResults reads
-  // it; with several, labels are "NAME/label", `source` lists "NAME=PATH"s,
+  // it; with several, labels are "NAME/label" (of the failed points too,
+  // whose `file` is "NAME=PATH"), `source` lists "NAME=PATH"s,
   // `sequences` is the union in order of first appearance (its input_sha256
   // that of the first run having the sequence) and `anchor` is unset.
   ResultsTable table;

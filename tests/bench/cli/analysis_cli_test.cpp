@@ -12,12 +12,13 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/bench/cli/scratch_dir.h"
+#include "tests/bench/runner/results_fixture.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kFixture = FAMC_SOURCE_DIR "/tests/bench/runner/testdata/results_small.json";
+using famc::test::kFixture;
 // The RD gate's committed reference (configs/ci.json swept): real curves of
 // every registered coder.
 const std::string kCiReference = FAMC_SOURCE_DIR "/results/reference/ci.json";
@@ -327,4 +328,96 @@ TEST_CASE("analysis_cli: plot_rd.py takes named runs side by side", "[cli]") {
     CHECK(r.exit_status == 2);
     CHECK_THAT(r.err, Catch::Contains(message));
   }
+}
+
+TEST_CASE("analysis_cli: a curve without frame-0 bytes and failed points: compare, check and plot_rd.py say so",
+          "[cli]") {
+  AnalysisDir d;
+  nlohmann::json j = famc::test::FixtureJson();
+  famc::test::MakeFrame0Unknown(j, "dct", "draco-cli");
+  j["failed_points"] = nlohmann::json::array(
+      {famc::test::FailedPointJson("cow100", "draco-cli", 3, "external 'draco-cli': exit status 1\nstderr: ...")});
+  const std::string ext = d.Write("ext.json", j.dump());
+  const std::string note =
+      "rate: kbps_with_frame0 (every curve, instead of kbps: the frame-0 share of external 'draco-cli' is unknown)";
+  RunResult r = d.Famcbench("compare '" + ext + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains(note));
+  CHECK_THAT(r.out, Catch::Contains("\nfailed points (in no curve: their runs failed):\n  " + ext +
+                                    ": 1 failed point(s), not in any curve:\n    cow100 / draco-cli "
+                                    "(draco-cli:qCoord=3,qAT=12): external 'draco-cli': exit status 1\n"));
+  r = d.Famcbench("compare '" + ext + "' --md");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains(note));
+  CHECK_THAT(r.out, Catch::Contains("\nFailed points (in no curve: their runs failed):\n\n- "));
+  r = d.Famcbench("compare '" + ext + "' --json");
+  REQUIRE(r.exit_status == 0);
+  const nlohmann::json switched = nlohmann::json::parse(r.out);
+  CHECK(switched["rate"] == "kbps_with_frame0");
+  CHECK(switched["rate_requested"] == "kbps");
+  CHECK(switched["failed_points"][0]["count"] == 1);
+  // Asked for directly: the same BD-rates, nothing to say about the axis.
+  r = d.Famcbench("compare '" + ext + "' --rate kbps_with_frame0 --json");
+  REQUIRE(r.exit_status == 0);
+  const nlohmann::json asked = nlohmann::json::parse(r.out);
+  CHECK_FALSE(asked.contains("rate_note"));
+  CHECK(asked["averages"][0]["bd_rate_percent"] == switched["averages"][0]["bd_rate_percent"]);
+  CHECK(asked["averages"][0]["bd_rate_percent"].get<double>() < 0);
+
+  r = d.Famcbench("check '" + ext + "' --against '" + ext + "'");
+  CHECK(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("checked 32 points, 2 BD-rates: all within tolerances\n"
+                                      "note: BD-rates on kbps_with_frame0 (every curve, instead of kbps"));
+  // A fresh run in which a reference point failed: a regression naming why.
+  nlohmann::json fresh = famc::test::FixtureJson();
+  auto& points = fresh["points"];
+  for (size_t i = 0; i < points.size(); ++i)
+    if (points[i]["sequence"] == "cow100" && points[i]["descriptor"] == "dct:qCoord=6,qAT=12") points.erase(i);
+  fresh["failed_points"] = nlohmann::json::array({famc::test::FailedPointJson("cow100", "dct", 6, "dct: timeout")});
+  r = d.Famcbench("check '" + d.Write("fresh.json", fresh.dump()) + "' --against '" + kFixture + "'");
+  CHECK(r.exit_status == 1);
+  CHECK_THAT(r.out, Catch::Contains("dct:qCoord=6,qAT=12") && Catch::Contains("failed") &&
+                        Catch::Contains("its run failed: dct: timeout"));
+
+  const std::string script = FAMC_SOURCE_DIR "/scripts/plot_rd.py";
+  r = d.Exec("/usr/bin/python3", "'" + script + "' '" + ext + "' -o '" + d.Path("plots") + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.err, Catch::Contains("plot_rd.py: note: " + ext + ": 1 failed point(s), in no plot:\n"));
+  CHECK_THAT(r.err, Catch::Contains("note: cow100: every curve against the rate with frame 0 (kbps_with_frame0, "
+                                    "bpvf_with_frame0): the frame-0 share of 'draco-cli' is unknown\n"));
+  for (const char* kind : {"rd_da_vertex", "rd_kg", "rd_da_surface", "per_frame", "stages", "chunks"})
+    CHECK(fs::file_size(fs::path(d.Path("plots")) / (std::string("cow100_") + kind + ".png")) > 1000);
+  // Side by side with a run whose frame 0 is known: one basis per plot.
+  r = d.Exec("/usr/bin/python3",
+             "'" + script + "' before='" + kFixture + "' after='" + ext + "' -o '" + d.Path("runs") + "'");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.err, Catch::Contains("the frame-0 share of 'after/draco-cli' is unknown"));
+}
+
+TEST_CASE("analysis_cli: ladders_table.py and paper_bdrate.py take the rate with frame 0 and list failed points",
+          "[cli]") {
+  AnalysisDir d;
+  nlohmann::json j = famc::test::FixtureJson();
+  famc::test::MakeFrame0Unknown(j, "dct", "dct");
+  j["failed_points"] = nlohmann::json::array({famc::test::FailedPointJson("cow100", "dct", 3, "dct: timeout\n...")});
+  const std::string ext = d.Write("ext.json", j.dump());
+  RunResult r = d.Exec("/usr/bin/python3", "'" FAMC_SOURCE_DIR "/scripts/ladders_table.py' '" + ext + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains("bpvf and kbps with frame 0 for every coder: the frame-0 share of dct is unknown"));
+  CHECK_THAT(r.out, Catch::Contains("| coder | parameter | bytes | bpvf (with frame 0) | kbps (with frame 0) |"));
+  CHECK_THAT(r.out, Catch::Contains("\n- dct qCoord=3: dct: timeout\n"));
+  CHECK_FALSE(Catch::Contains("None").match(r.out));
+  // lift's first point on cow100: 115856 bytes, 100 frames at 25 fps.
+  CHECK_THAT(r.out, Catch::Contains("| lift | qCoord=4 | 115856 | 3.192 | 226.3 |"));
+
+  r = d.Exec("/usr/bin/python3", "'" FAMC_SOURCE_DIR "/scripts/paper_bdrate.py' '" + ext + "' '" FAMC_CLI_PATH "'");
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out,
+             Catch::Contains("| cow100 | pca vs dct | da_vertex (vs kbps with frame 0: a frame-0 share unknown) |"));
+  CHECK_THAT(r.out, Catch::Contains("\n1 failed point(s) of " + ext + " are in no curve"));
+  // The pair without the external curve stays on kbps.
+  CHECK_THAT(r.out, Catch::Contains("| cow100 | pca vs lift | da_vertex |"));
 }

@@ -272,5 +272,91 @@ TEST_CASE("check: exit statuses tell a regression from bad input and from an int
   CHECK(CheckExitOf(Check(ref, ref, t)) == CheckExit::kBadInput);
 }
 
+TEST_CASE("check: a reference point that failed in NEW is missing, with its message", "[runner]") {
+  // cow100 lift at qCoord 6 failed in the new sweep: not a point, a failed one.
+  auto fail = [](nlohmann::json& j) {
+    auto& points = j["points"];
+    for (size_t i = 0; i < points.size(); ++i)
+      if (points[i]["sequence"] == "cow100" && points[i]["descriptor"] == "lift:qCoord=6,qAT=12") points.erase(i);
+    j["failed_points"] =
+        nlohmann::json::array({test::FailedPointJson("cow100", "lift", 6, "lift: out of memory\nmore detail"),
+                               test::FailedPointJson("chicken40", "dct", 9, "a new point that failed")});
+  };
+  const CheckReport r = CheckDoctored(fail);
+  REQUIRE(r.failures.size() == 1);
+  const CheckFailure& f = r.failures[0];
+  CHECK(f.sequence == "cow100");
+  CHECK(f.point == "lift:qCoord=6,qAT=12");
+  CHECK(f.figure == "point");
+  CHECK(f.value == "failed");
+  CHECK(f.hint == "its run failed: lift: out of memory");
+  REQUIRE(r.failed.size() == 2);
+  const std::string text = CheckText(r);
+  CHECK_THAT(text, Catch::Contains("its run failed: lift: out of memory"));
+  CHECK_THAT(text, Catch::EndsWith("failed points (not measured, so not checked; a reference point among them fails "
+                                   "above):\n"
+                                   "  NEW new.json: 2 failed point(s), not in any curve:\n"
+                                   "    cow100 / lift (lift:qCoord=6,qAT=12): lift: out of memory\n"
+                                   "    chicken40 / dct (dct:qCoord=9,qAT=12): a new point that failed\n"));
+  const nlohmann::json j = nlohmann::json::parse(CheckJson(r).dump());
+  CHECK(j["failures"][0]["new_text"] == "failed");
+  REQUIRE(j["failed_points"].size() == 1);
+  CHECK(j["failed_points"][0]["file"] == "NEW new.json");
+  CHECK(j["failed_points"][0]["count"] == 2);
+  CHECK(j["failed_points"][0]["points"][0]["message"] == "lift: out of memory\nmore detail");
+
+  CheckTolerances lax;
+  lax.require_all_points = false;
+  const CheckReport ok = CheckDoctored(fail, lax);
+  CHECK(ok.ok());
+  REQUIRE_FALSE(ok.notes.empty());
+  CHECK(ok.notes[0] ==
+        "not in NEW (require_all_points is false): cow100 lift:qCoord=6,qAT=12 (its run failed: lift: "
+        "out of memory)");
+  // The same file as both: each role's failed points, named by role.
+  nlohmann::json both = FixtureJson();
+  fail(both);
+  auto same = Check(Table(both, "r.json"), Table(both, "r.json"), {});
+  REQUIRE(same.ok());
+  CHECK(same->ok());
+  REQUIRE(same->failed.size() == 4);
+  CHECK_THAT(CheckText(*same), Catch::Contains("\n  NEW r.json: 2 failed point(s)") &&
+                                   Catch::Contains("\n  reference r.json: 2 failed point(s)"));
+  // Without failed points nothing is added to the outputs.
+  const CheckReport pass = CheckDoctored([](nlohmann::json&) {});
+  CHECK(pass.failed.empty());
+  CHECK_FALSE(CheckJson(pass).contains("failed_points"));
+}
+
+TEST_CASE("check: BD-rates go on the rate with frame 0 when either file has a curve without it", "[runner]") {
+  nlohmann::json external = FixtureJson();
+  test::MakeFrame0Unknown(external, "dct", "dct");
+  // The reference with the external curve against itself: its BD-rates are
+  // computed (on kbps_with_frame0), not n/a for the null kbps.
+  auto self = Check(Table(external, "new.json"), Table(external, "ref.json"), {});
+  REQUIRE(self.ok());
+  CHECK(self->ok());
+  CHECK(self->bd_rates_checked == 2);
+  REQUIRE(self->notes.size() == 1);
+  CHECK(self->notes[0] ==
+        "BD-rates on kbps_with_frame0 (every curve, instead of kbps: the frame-0 share of external 'dct' is unknown)");
+  CHECK_THAT(CheckText(*self), Catch::Contains("note: BD-rates on kbps_with_frame0"));
+
+  // Only NEW lacks frame 0: both files go on kbps_with_frame0, where dct's
+  // rates are the reference's, so it passes. (Each on its own axis, the
+  // reference's -10 % on kbps against NEW's few percent with frame 0 would
+  // be a loss of over 5 pp.)
+  auto one = Check(Table(external, "new.json"), Table(FixtureJson(), "ref.json"), {});
+  REQUIRE(one.ok());
+  INFO(CheckText(*one));
+  CHECK(one->ok());
+  CHECK(one->bd_rates_checked == 2);
+  CheckTolerances bytes;
+  bytes.bd_rate_axis = RateAxis::kBytes;  // counts frame 0: kept, nothing said
+  auto kept = Check(Table(external, "new.json"), Table(FixtureJson(), "ref.json"), bytes);
+  REQUIRE(kept.ok());
+  CHECK(kept->notes.empty());
+}
+
 }  // namespace
 }  // namespace famc

@@ -282,11 +282,15 @@ TEST_CASE("rd_table: two files read as one table, split curves and twin points r
 }
 
 TEST_CASE("rd_table: rate axis and metric names round-trip, unknown ones list the known", "[runner]") {
-  for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes}) CHECK(*ParseRateAxis(RateAxisName(a)) == a);
+  for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes, RateAxis::kKbps1000, RateAxis::kKbpsWithFrame0,
+                     RateAxis::kBpvfWithFrame0, RateAxis::kKbps1000WithFrame0})
+    CHECK(*ParseRateAxis(RateAxisName(a)) == a);
+  CHECK(std::string(RateAxisName(RateAxis::kKbps1000WithFrame0)) == "kbps_1000_with_frame0");
   for (ErrorMetric m : {ErrorMetric::kDaVertex, ErrorMetric::kKg, ErrorMetric::kKgVertexMean, ErrorMetric::kRmseRel,
                         ErrorMetric::kDaSurface})
     CHECK(*ParseErrorMetric(ErrorMetricName(m)) == m);
-  CHECK_THAT(ParseRateAxis("kbit").status().message(), Catch::Contains("kbps, bpvf, bytes"));
+  CHECK_THAT(ParseRateAxis("kbit").status().message(),
+             Catch::Contains("kbps, bpvf, bytes, kbps_1000, kbps_with_frame0"));
   CHECK_THAT(ParseErrorMetric("psnr").status().message(), Catch::Contains("da_vertex, kg"));
 }
 
@@ -548,6 +552,197 @@ TEST_CASE("compare: the Markdown and JSON forms parse and carry the table", "[ru
     }
   }
   CHECK(j["averages"][0]["bd_rate_percent"].get<double>() == 0.0);
+}
+
+// The fixture with "dct" an external coder "draco-cli" whose frame-0 bytes
+// are unknown (its kbps, bpvf and kbps_1000 null).
+nlohmann::json ExternalFixture(const std::string& label = "draco-cli") {
+  nlohmann::json j = FixtureJson();
+  test::MakeFrame0Unknown(j, "dct", label);
+  return j;
+}
+
+TEST_CASE("compare: a curve without frame-0 bytes puts every curve on the rate with frame 0, and says so", "[runner]") {
+  const ResultsTable external = Table(ExternalFixture(), "ext.json");
+  const ResultsTable fixture = *ReadResults(kFixture);
+  const std::pair<RateAxis, RateAxis> axes[] = {{RateAxis::kKbps, RateAxis::kKbpsWithFrame0},
+                                                {RateAxis::kBpvf, RateAxis::kBpvfWithFrame0},
+                                                {RateAxis::kKbps1000, RateAxis::kKbps1000WithFrame0}};
+  for (const auto& [asked, used] : axes) {
+    INFO(RateAxisName(asked));
+    CompareOptions o;
+    o.rate = asked;
+    const CompareReport r = Run(external, o);
+    CHECK(r.options.rate == used);
+    CHECK(r.rate_basis.requested == asked);
+    CHECK(r.rate_basis.switched());
+    CHECK(r.rate_basis.reason == "the frame-0 share of external 'draco-cli' is unknown");
+    // The same BD-rates as the fixture's (dct's curve with its frame 0
+    // known) on the with-frame-0 axis asked for directly.
+    o.rate = used;
+    const CompareReport direct = Run(fixture, o);
+    CHECK_FALSE(direct.rate_basis.switched());
+    REQUIRE(r.labels.size() == direct.labels.size());
+    for (size_t s = 0; s < r.sequences.size(); ++s) {
+      for (size_t l = 0; l < r.labels.size(); ++l) {
+        const BdCell& a = r.cell(s, l);
+        const BdCell& b = direct.cell(s, l);
+        CHECK(a.unavailable == b.unavailable);
+        if (a.ok() && b.ok()) CHECK(a.result.bd_rate_percent == b.result.bd_rate_percent);
+      }
+    }
+    const BdCell& c = r.cell(0, Col(r, "draco-cli"));
+    REQUIRE(c.ok());
+    // Frame 0 is most of the bytes: dct's 10 % fewer bytes without it are
+    // a few percent of the whole stream.
+    CHECK(c.result.bd_rate_percent > -5.0);
+    CHECK(c.result.bd_rate_percent < -0.5);
+  }
+
+  const CompareReport r = Run(external);
+  const std::string note =
+      "rate: kbps_with_frame0 (every curve, instead of kbps: the frame-0 share of external 'draco-cli' is unknown)";
+  CHECK_THAT(CompareText(r), Catch::Contains("\nerror: da_vertex (Q = -10 log10(error)), " + note + ", fit: pchip\n"));
+  CHECK_THAT(CompareMarkdown(r), Catch::Contains(note));
+  const nlohmann::json j = nlohmann::json::parse(ToJson(r).dump());
+  CHECK(j["rate"] == "kbps_with_frame0");
+  CHECK(j["rate_requested"] == "kbps");
+  CHECK_THAT(j["rate_note"].get<std::string>(), Catch::Contains("external 'draco-cli' is unknown"));
+
+  // An axis with frame 0 asked for, or bytes, is kept and nothing is said.
+  for (RateAxis kept : {RateAxis::kKbpsWithFrame0, RateAxis::kBytes}) {
+    CompareOptions o;
+    o.rate = kept;
+    const CompareReport k = Run(external, o);
+    CHECK(k.options.rate == kept);
+    CHECK_FALSE(k.rate_basis.switched());
+    CHECK(k.rate_basis.reason.empty());
+    CHECK_THAT(CompareText(k), Catch::Contains(std::string("rate: ") + RateAxisName(kept) + ", fit"));
+    CHECK_FALSE(ToJson(k).contains("rate_note"));
+  }
+}
+
+TEST_CASE("compare: runs side by side share one rate basis, and several unknown curves are named", "[runner]") {
+  test::ScratchDir dir("famc_compare");
+  nlohmann::json j = ExternalFixture("dct");
+  const std::string after = dir.Write("after.json", j.dump());
+  // The reference's curves are known, the run's dct is not: every curve of
+  // both goes on kbps_with_frame0, where dct's rates did not change (0 %).
+  const CompareReport r = RunWords({"before=" + kFixture, "after=" + after});
+  CHECK(r.options.rate == RateAxis::kKbpsWithFrame0);
+  CHECK(r.rate_basis.reason == "the frame-0 share of external 'after/dct' is unknown");
+  const BdCell& dct = r.cell(0, Col(r, "after/dct"));
+  REQUIRE(dct.ok());
+  CHECK(dct.result.bd_rate_percent == 0.0);
+  CHECK(r.cell(1, Col(r, "after/lift")).result.bd_rate_percent == 0.0);
+
+  test::MakeFrame0Unknown(j, "pca", "pca");
+  test::MakeFrame0Unknown(j, "lift", "lift");
+  const CompareReport three = Run(Table(j, "three.json"));
+  CHECK(three.rate_basis.reason ==
+        "the frame-0 shares of external 'lift', external 'dct' and external 'pca' are unknown");
+  test::MakeFrame0Unknown(j, "none", "none");
+  CHECK(Run(Table(j, "four.json")).rate_basis.reason ==
+        "the frame-0 shares of external 'lift', external 'dct', external 'pca' and 1 more are unknown");
+}
+
+TEST_CASE("compare: with every frame 0 known, frame0_known changes no output", "[runner]") {
+  nlohmann::json known = FixtureJson();
+  for (auto& p : known["points"]) p["rate"]["frame0_known"] = true;
+  for (RateAxis rate : {RateAxis::kKbps, RateAxis::kBpvf}) {
+    CompareOptions o;
+    o.rate = rate;
+    const CompareReport a = Run(Table(FixtureJson(), "f.json"), o);
+    const CompareReport b = Run(Table(known, "f.json"), o);
+    CHECK_FALSE(b.rate_basis.switched());
+    CHECK(CompareText(a) == CompareText(b));
+    CHECK(CompareMarkdown(a) == CompareMarkdown(b));
+    CHECK(ToJson(a).dump() == ToJson(b).dump());
+    CHECK_THAT(CompareText(b), Catch::Contains(std::string("rate: ") + RateAxisName(rate) + ", fit"));
+    CHECK_FALSE(Catch::Contains("ailed points").match(CompareText(b)));
+    CHECK_FALSE(ToJson(b).contains("failed_points"));
+    CHECK_FALSE(ToJson(b).contains("rate_requested"));
+  }
+}
+
+TEST_CASE("compare: failed points are in no curve and listed under the table", "[runner]") {
+  nlohmann::json j = FixtureJson();
+  j["failed_points"] = nlohmann::json::array(
+      {test::FailedPointJson("cow100", "dct", 9, "dct: encoder crashed\nsecond line of the message")});
+  const CompareReport plain = Run(Table(FixtureJson(), "f.json"));
+  const CompareReport r = Run(Table(j, "f.json"));
+  REQUIRE(r.failed.size() == 1);
+  CHECK(r.cell(0, Col(r, "dct")).points == 5);  // not in the curve
+  const std::string text = CompareText(r);
+  // The table and notes as without it, then the list.
+  CHECK_THAT(text, Catch::StartsWith(CompareText(plain)));
+  CHECK(text.substr(CompareText(plain).size()) ==
+        "\nfailed points (in no curve: their runs failed):\n"
+        "  f.json: 1 failed point(s), not in any curve:\n"
+        "    cow100 / dct (dct:qCoord=9,qAT=12): dct: encoder crashed\n");
+  const std::string md = CompareMarkdown(r);
+  CHECK_THAT(md, Catch::EndsWith("\nFailed points (in no curve: their runs failed):\n\n"
+                                 "- f.json: 1 failed point(s), not in any curve:\n"
+                                 "  - cow100 / dct (dct:qCoord=9,qAT=12): dct: encoder crashed\n"));
+  const nlohmann::json js = nlohmann::json::parse(ToJson(r).dump());
+  REQUIRE(js["failed_points"].size() == 1);
+  CHECK(js["failed_points"][0]["file"] == "f.json");
+  CHECK(js["failed_points"][0]["count"] == 1);
+  CHECK(js["failed_points"][0]["points"][0]["message"] == "dct: encoder crashed\nsecond line of the message");
+  CHECK(js["failed_points"][0]["points"][0]["descriptor"] == "dct:qCoord=9,qAT=12");
+
+  // Many: the first five, then a count and where to find them.
+  for (int q = 10; q < 16; ++q) j["failed_points"].push_back(test::FailedPointJson("chicken40", "pca", q, "timeout"));
+  const std::string many = CompareText(Run(Table(j, "f.json")));
+  CHECK_THAT(many, Catch::Contains("  f.json: 7 failed point(s), not in any curve:\n"));
+  CHECK_THAT(many, Catch::Contains("    chicken40 / pca (pca:qCoord=13,qAT=12): timeout\n"));
+  CHECK_FALSE(Catch::Contains("qCoord=14").match(many));
+  CHECK_THAT(many, Catch::EndsWith("    ... and 2 more: see \"failed_points\" in f.json\n"));
+
+  // Runs: each file's own, named like its curves.
+  test::ScratchDir dir("famc_compare");
+  const std::string after = dir.Write("after.json", j.dump());
+  const CompareReport runs = RunWords({"before=" + kFixture, "after=" + after});
+  REQUIRE(runs.failed.size() == 7);
+  CHECK(runs.failed[0].label == "after/dct");
+  CHECK(runs.failed[0].file == "after=" + after);
+  CHECK_THAT(CompareText(runs), Catch::Contains("  after=" + after + ": 7 failed point(s), not in any curve:\n"));
+}
+
+TEST_CASE("rd_table: rates without frame 0 may be null, failed_points are read and checked", "[runner]") {
+  const ResultsTable t = Table(ExternalFixture(), "ext.json");
+  const ResultPoint* p = t.Find("cow100", "dct:qCoord=4,qAT=12");
+  REQUIRE(p != nullptr);
+  CHECK_FALSE(p->frame0_known);
+  CHECK(t.Find("cow100", "lift:qCoord=4,qAT=12")->frame0_known);
+  auto kbps = RateOf(*p, RateAxis::kKbps);
+  REQUIRE_FALSE(kbps.ok());
+  CHECK_THAT(kbps.status().message(),
+             Catch::Contains("ext.json: points[5].rate.kbps: null") && Catch::Contains("kbps_with_frame0"));
+  CHECK(*RateOf(*p, RateAxis::kKbpsWithFrame0) == p->json["rate"]["kbps_with_frame0"].get<double>());
+  CHECK(*RateOf(*p, RateAxis::kKbps1000WithFrame0) == p->json["rate"]["kbps_1000_with_frame0"].get<double>());
+  for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kKbps1000}) {
+    CHECK_FALSE(CountsFrame0(a));
+    CHECK(CountsFrame0(WithFrame0(a)));
+  }
+  CHECK(WithFrame0(RateAxis::kBytes) == RateAxis::kBytes);
+
+  auto bad = [](const nlohmann::json& doc) { return ParseResults(doc.dump(), "bad.json").status(); };
+  nlohmann::json j = FixtureJson();
+  j["points"][3]["rate"]["bytes"] = nullptr;
+  CHECK_THAT(bad(j).message(), Catch::Contains("bad.json: points[3].rate.bytes: expected a number, got null"));
+  j = FixtureJson();
+  j["points"][3]["rate"]["frame0_known"] = "no";
+  CHECK_THAT(bad(j).message(), Catch::Contains("points[3].rate.frame0_known: expected true or false, got string"));
+  j = FixtureJson();
+  j["points"][3]["rate"]["kbps_with_frame0"] = "x";
+  CHECK_THAT(bad(j).message(), Catch::Contains("points[3].rate.kbps_with_frame0: expected a number or null"));
+  j = FixtureJson();
+  j["failed_points"] = {{"sequence", "cow100"}};
+  CHECK_THAT(bad(j).message(), Catch::Contains("bad.json: failed_points: expected an array, got object"));
+  j["failed_points"] = nlohmann::json::array({test::FailedPointJson("cow100", "dct", 9, "x")});
+  j["failed_points"][0].erase("message");
+  CHECK_THAT(bad(j).message(), Catch::Contains("bad.json: failed_points[0].message: missing"));
 }
 
 }  // namespace
