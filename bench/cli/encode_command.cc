@@ -34,6 +34,14 @@ Status RunEncode(const EncodeArgs& args) {
     ASSIGN_OR_RETURN(CoderParamValue kv, ParseKeyValue(s));
     settings.push_back(std::move(kv));
   }
+  // Before its settings: checking those would ask for the commands of a
+  // coder (external) that encode cannot run at all.
+  ASSIGN_OR_RETURN(const std::unique_ptr<Coder> probe, CoderRegistry::Builtin().Create(args.coder));
+  if (!probe->WritesStreams())
+    return InvalidArgumentError("--coder " + args.coder +
+                                ": this coder runs a codec's own commands and writes no .famc stream, so encode "
+                                "cannot use it: run it in a sweep (famcbench sweep CONFIG; configs/external.json is "
+                                "an example)");
   ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, CoderRegistry::Builtin().Create(args.coder, settings));
   if (args.fps < 0 || !std::isfinite(args.fps) || args.fps > kMaxFps)
     return InvalidArgumentError("--fps " + std::to_string(args.fps) + ": must be in (0, 1e6] Hz");

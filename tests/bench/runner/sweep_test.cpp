@@ -18,6 +18,7 @@
 #include "codec/core/file_io.h"
 #include "codec/pipeline/registry.h"
 #include "tests/bench/cli/scratch_dir.h"
+#include "tests/bench/runner/sweep_test_util.h"
 #include "tests/codec/pipeline/fake_coder.h"
 
 using namespace famc;
@@ -28,6 +29,9 @@ namespace {
 const std::string kFaerie = FAMC_DATA_DIR "/faerie/faerie.md2";
 
 using famc::test::ScratchDir;
+using famc::testing::MustReadResults;
+using famc::testing::MustRunSweep;
+using famc::testing::SweepOptionsFor;
 
 std::string Slurp(const std::string& path) { return ScratchDir::Slurp(path); }
 
@@ -45,27 +49,6 @@ std::string WriteConfig(const ScratchDir& dir, const std::string& name = "cfg.js
   return path;
 }
 
-SweepOptions Options(const std::string& config, const std::string& output) {
-  SweepOptions o;
-  o.config_path = config;
-  o.output_path = output;
-  return o;
-}
-
-SweepSummary MustRun(const SweepOptions& o) {
-  auto s = RunSweep(o);
-  INFO(s.status().ToString());
-  REQUIRE(s.ok());
-  return *s;
-}
-
-ResultsFile MustRead(const std::string& path) {
-  auto r = ReadResultsFile(path);
-  INFO(r.status().ToString());
-  REQUIRE(r.ok());
-  return *r;
-}
-
 // Merges `inputs` into `output` (which must succeed) and reads it back.
 ResultsFile MustMerge(const std::vector<std::string>& inputs, const std::string& output,
                       const CoderRegistry& registry = CoderRegistry::Builtin()) {
@@ -75,7 +58,7 @@ ResultsFile MustMerge(const std::vector<std::string>& inputs, const std::string&
   auto merged = MergeResultsFiles(m, registry);
   INFO(merged.status().ToString());
   REQUIRE(merged.ok());
-  return MustRead(output);
+  return MustReadResults(output);
 }
 
 // Same points (identity, order, figures) and sequences; timings may differ.
@@ -149,7 +132,7 @@ TEST_CASE("sweep: a coder with a string parameter runs, every parameter typed in
                                                        R"(", "frames": [0, 8]}],
     "coders": [{"coder": "fake", "params": {"label": "abc", "scale": 1.5, "mode": "fancy"},
                 "ladder": {"bits": [3, 5]}}]})");
-  SweepOptions o = Options(config, dir.Path("out.json"));
+  SweepOptions o = SweepOptionsFor(config, dir.Path("out.json"));
   auto s = RunSweep(o, registry);
   INFO(s.status().ToString());
   REQUIRE(s.ok());
@@ -184,9 +167,9 @@ TEST_CASE("sweep: a coder with a string parameter runs, every parameter typed in
 TEST_CASE("sweep: a version 1 output resumes, merges and is rewritten as version 2", "[runner]") {
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir);
-  SweepOptions o = Options(config, dir.Path("full.json"));
-  MustRun(o);
-  const ResultsFile full = MustRead(dir.Path("full.json"));
+  SweepOptions o = SweepOptionsFor(config, dir.Path("full.json"));
+  MustRunSweep(o);
+  const ResultsFile full = MustReadResults(dir.Path("full.json"));
   // Its first 3 points as version 1 wrote them (same commit and config).
   FiguresJson part = ToJson(full);
   part["points"].erase(part["points"].begin() + 3, part["points"].end());
@@ -200,16 +183,16 @@ TEST_CASE("sweep: a version 1 output resumes, merges and is rewritten as version
   RequireSameFigures(full, MustMerge({dir.Path("v1.json"), dir.Path("full.json")}, dir.Path("merged.json")));
 
   // resume: the v1 points are kept, the others run, the file is version 2.
-  SweepOptions resume = Options(config, dir.Path("v1.json"));
+  SweepOptions resume = SweepOptionsFor(config, dir.Path("v1.json"));
   resume.resume = true;
-  const SweepSummary s = MustRun(resume);
+  const SweepSummary s = MustRunSweep(resume);
   CHECK(s.already_present == 3);
   CHECK(s.finished == 3);
   const std::string text = Slurp(dir.Path("v1.json"));
   CHECK_THAT(text, Catch::Contains("\"version\": 2"));
   CHECK_THAT(text, Catch::Contains("\"qCoord\": 4,"));
   CHECK_FALSE(Catch::Contains("\"qCoord\": 4.0").match(text));
-  RequireSameFigures(full, MustRead(dir.Path("v1.json")));
+  RequireSameFigures(full, MustReadResults(dir.Path("v1.json")));
 }
 
 TEST_CASE("sweep: a coder that throws in a worker thread fails its point, the others are kept", "[runner]") {
@@ -224,7 +207,7 @@ TEST_CASE("sweep: a coder that throws in a worker thread fails its point, the ot
     "coders": [{"coder": "none"}, {"coder": "throws"}]})");
   for (int jobs : {1, 2}) {
     INFO("jobs " << jobs);
-    SweepOptions o = Options(config, dir.Path("out" + std::to_string(jobs) + ".json"));
+    SweepOptions o = SweepOptionsFor(config, dir.Path("out" + std::to_string(jobs) + ".json"));
     o.jobs = jobs;
     // A failed point does not end the sweep: the none point is measured,
     // the throwing one is recorded as failed with its message.
@@ -246,10 +229,10 @@ TEST_CASE("sweep: a coder that throws in a worker thread fails its point, the ot
 TEST_CASE("sweep: a config path that is not UTF-8 is written as U+FFFD in the results", "[runner]") {
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir, "cfg\xff.json");
-  SweepOptions o = Options(config, dir.Path("out.json"));
+  SweepOptions o = SweepOptionsFor(config, dir.Path("out.json"));
   o.filter = "f0/none";
-  MustRun(o);
-  const ResultsFile r = MustRead(o.output_path);
+  MustRunSweep(o);
+  const ResultsFile r = MustReadResults(o.output_path);
   CHECK(r.provenance.config_path == dir.Path("cfg\xEF\xBF\xBD.json"));
   REQUIRE(r.points.size() == 1);
 }
@@ -257,11 +240,11 @@ TEST_CASE("sweep: a config path that is not UTF-8 is written as U+FFFD in the re
 TEST_CASE("sweep: a run measures every point against the input in config order", "[runner]") {
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir);
-  const SweepSummary s = MustRun(Options(config, dir.Path("out.json")));
+  const SweepSummary s = MustRunSweep(SweepOptionsFor(config, dir.Path("out.json")));
   CHECK(s.planned == 6);
   CHECK(s.finished == 6);
   CHECK_FALSE(s.interrupted);
-  const ResultsFile r = MustRead(dir.Path("out.json"));
+  const ResultsFile r = MustReadResults(dir.Path("out.json"));
   REQUIRE(r.points.size() == 6);
   CHECK(r.points[0].descriptor == "none");
   CHECK(r.points[0].sequence == "f0");
@@ -293,36 +276,36 @@ TEST_CASE("sweep: a run measures every point against the input in config order",
 TEST_CASE("sweep: an interrupted sweep resumed equals an uninterrupted one", "[runner]") {
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir);
-  MustRun(Options(config, dir.Path("full.json")));
+  MustRunSweep(SweepOptionsFor(config, dir.Path("full.json")));
 
   std::atomic<bool> cancel{false};
-  SweepOptions o = Options(config, dir.Path("part.json"));
+  SweepOptions o = SweepOptionsFor(config, dir.Path("part.json"));
   o.cancel = &cancel;
   o.on_point_saved = [&](size_t done) {
     if (done == 2) cancel = true;
   };
-  const SweepSummary first = MustRun(o);
+  const SweepSummary first = MustRunSweep(o);
   CHECK(first.interrupted);
   CHECK(first.finished == 2);
-  CHECK(MustRead(dir.Path("part.json")).points.size() == 2);  // finished points are on disk
+  CHECK(MustReadResults(dir.Path("part.json")).points.size() == 2);  // finished points are on disk
 
-  SweepOptions again = Options(config, dir.Path("part.json"));
+  SweepOptions again = SweepOptionsFor(config, dir.Path("part.json"));
   again.resume = true;
-  const SweepSummary second = MustRun(again);
+  const SweepSummary second = MustRunSweep(again);
   CHECK(second.already_present == 2);
   CHECK(second.finished == 4);
   CHECK_FALSE(second.interrupted);
-  RequireSameFigures(MustRead(dir.Path("full.json")), MustRead(dir.Path("part.json")));
+  RequireSameFigures(MustReadResults(dir.Path("full.json")), MustReadResults(dir.Path("part.json")));
 }
 
 TEST_CASE("sweep: --jobs 2 gives the same results as --jobs 1", "[runner]") {
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir);
-  MustRun(Options(config, dir.Path("one.json")));
-  SweepOptions o = Options(config, dir.Path("two.json"));
+  MustRunSweep(SweepOptionsFor(config, dir.Path("one.json")));
+  SweepOptions o = SweepOptionsFor(config, dir.Path("two.json"));
   o.jobs = 2;
-  MustRun(o);
-  const ResultsFile one = MustRead(dir.Path("one.json")), two = MustRead(dir.Path("two.json"));
+  MustRunSweep(o);
+  const ResultsFile one = MustReadResults(dir.Path("one.json")), two = MustReadResults(dir.Path("two.json"));
   RequireSameFigures(one, two);
   for (size_t i = 0; i < one.points.size(); ++i) CHECK(one.points[i].descriptor == two.points[i].descriptor);
 }
@@ -330,16 +313,16 @@ TEST_CASE("sweep: --jobs 2 gives the same results as --jobs 1", "[runner]") {
 TEST_CASE("sweep: two shards merged equal one run", "[runner]") {
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir);
-  MustRun(Options(config, dir.Path("all.json")));
+  MustRunSweep(SweepOptionsFor(config, dir.Path("all.json")));
   for (int i = 1; i <= 2; ++i) {
-    SweepOptions o = Options(config, dir.Path("s" + std::to_string(i) + ".json"));
+    SweepOptions o = SweepOptionsFor(config, dir.Path("s" + std::to_string(i) + ".json"));
     o.shard_index = i;
     o.shard_count = 2;
-    CHECK(MustRun(o).selected == 3);
+    CHECK(MustRunSweep(o).selected == 3);
   }
-  CHECK(MustRead(dir.Path("s2.json")).provenance.shard == "2/2");
+  CHECK(MustReadResults(dir.Path("s2.json")).provenance.shard == "2/2");
   const ResultsFile back = MustMerge({dir.Path("s2.json"), dir.Path("s1.json")}, dir.Path("merged.json"));
-  RequireSameFigures(MustRead(dir.Path("all.json")), back);
+  RequireSameFigures(MustReadResults(dir.Path("all.json")), back);
   CHECK(back.provenance.shard == "merged");
   REQUIRE(back.provenance.merged_from.size() == 2);
   CHECK(back.provenance.merged_from[0].shard == "2/2");
@@ -349,7 +332,7 @@ TEST_CASE("sweep: two shards merged equal one run", "[runner]") {
   m.inputs = {dir.Path("all.json"), dir.Path("s1.json")};
   m.output_path = dir.Path("again.json");
   CHECK(MergeResultsFiles(m).ok());
-  FiguresJson doctored = ToJson(MustRead(dir.Path("s1.json")));
+  FiguresJson doctored = ToJson(MustReadResults(dir.Path("s1.json")));
   doctored["points"][0]["rate"]["bytes"] = 1;
   REQUIRE(WriteFileAtomic(dir.Path("bad.json"), doctored.dump()).ok());
   m.inputs = {dir.Path("all.json"), dir.Path("bad.json")};
@@ -362,7 +345,7 @@ TEST_CASE("sweep: an existing output is refused without resume and left unchange
   ScratchDir dir("famc_sweep");
   const std::string config = WriteConfig(dir);
   std::ofstream(dir.Path("out.json")) << "precious";
-  auto s = RunSweep(Options(config, dir.Path("out.json")));
+  auto s = RunSweep(SweepOptionsFor(config, dir.Path("out.json")));
   REQUIRE_FALSE(s.ok());
   CHECK(s.status().code() == StatusCode::kInvalidArgument);
   CHECK_THAT(s.status().message(), Catch::Contains("use --resume"));
@@ -373,11 +356,11 @@ TEST_CASE("sweep: resume refuses an output made from another config", "[runner]"
   ScratchDir dir("famc_sweep");
   const std::string a = WriteConfig(dir, "a.json");
   const std::string b = WriteConfig(dir, "b.json", R"(, "fps": 30)");
-  SweepOptions o = Options(a, dir.Path("out.json"));
+  SweepOptions o = SweepOptionsFor(a, dir.Path("out.json"));
   o.filter = "f0/none";
-  MustRun(o);
+  MustRunSweep(o);
   const std::string before = Slurp(dir.Path("out.json"));
-  SweepOptions other = Options(b, dir.Path("out.json"));
+  SweepOptions other = SweepOptionsFor(b, dir.Path("out.json"));
   other.resume = true;
   auto s = RunSweep(other);
   REQUIRE_FALSE(s.ok());
@@ -387,12 +370,12 @@ TEST_CASE("sweep: resume refuses an output made from another config", "[runner]"
 
 TEST_CASE("merge: results of different configs are refused unless forced", "[runner]") {
   ScratchDir dir("famc_sweep");
-  SweepOptions a = Options(WriteConfig(dir, "a.json"), dir.Path("a_out.json"));
+  SweepOptions a = SweepOptionsFor(WriteConfig(dir, "a.json"), dir.Path("a_out.json"));
   a.filter = "f0/none";
-  MustRun(a);
-  SweepOptions b = Options(WriteConfig(dir, "b.json", R"(, "repetitions": 2)"), dir.Path("b_out.json"));
+  MustRunSweep(a);
+  SweepOptions b = SweepOptionsFor(WriteConfig(dir, "b.json", R"(, "repetitions": 2)"), dir.Path("b_out.json"));
   b.filter = "f1/none";
-  MustRun(b);
+  MustRunSweep(b);
   MergeOptions m;
   m.inputs = {dir.Path("a_out.json"), dir.Path("b_out.json")};
   m.output_path = dir.Path("m.json");
@@ -427,9 +410,9 @@ TEST_CASE("sweep: --filter and --shard select points and a filter matching nothi
   CHECK_FALSE(ParseShard("1/9223372036854775808", &i, &n).ok());
 
   ScratchDir dir("famc_sweep");
-  SweepOptions o = Options(WriteConfig(dir), dir.Path("out.json"));
+  SweepOptions o = SweepOptionsFor(WriteConfig(dir), dir.Path("out.json"));
   o.filter = "*/none";
-  CHECK(MustRun(o).finished == 2);
+  CHECK(MustRunSweep(o).finished == 2);
   o.output_path = dir.Path("none.json");
   o.filter = "nope/*";
   auto s = RunSweep(o);

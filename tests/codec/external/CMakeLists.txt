@@ -1,0 +1,1 @@
+famc_add_test_dir(test_external famc_external)
