@@ -10,7 +10,7 @@
 //     "config": {...},                // the config JSON as read
 //     "sequences": [SequenceResult],  // the sequences that have points, config order
 //     "points": [PointResult],        // sorted: config sequence, coder, ladder order
-//     "failed_points": [FailedPoint], // points whose run failed, same order (absent = none)
+//     "failed_points": [FailedPoint], // points whose run failed, same order ([] if none; absent in older files)
 //     "per_frame": [{sequence, descriptor, per_frame_rmse, per_frame_surface_rms}] }
 //                                     // one per point, in points order
 //
