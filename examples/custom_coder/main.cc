@@ -135,8 +135,12 @@ Status Run(const std::string& config_path, const fs::path& out_dir) {
   std::cout << sweep.output_path << ": " << results.points.size() << " points (" << summary.finished << " run now)\n";
   for (const famc::PointResult& p : results.points)
     std::cout << "  " << p.label
-              << (p.swept ? " " + p.swept->first + "=" + famc::FormatParamValue(p.swept->second, false) : "") << ": "
-              << p.rate.bytes << " bytes, " << p.rate.kbps << " kbps, da_vertex " << p.distortion.da_vertex << "\n";
+              << (p.swept
+                      ? " " + p.swept->key + "=" +
+                            famc::FormatParamValue(p.swept->number(), p.swept->type == famc::PointParam::Type::kInteger)
+                      : "")
+              << ": " << p.rate.bytes << " bytes, " << p.rate.kbps << " kbps, da_vertex " << p.distortion.da_vertex
+              << "\n";
   return Status::Ok();
 }
 

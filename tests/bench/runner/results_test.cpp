@@ -460,11 +460,12 @@ TEST_CASE("results: the per-frame series are a section of their own, keyed by po
   }
 }
 
-// The committed results (version 1, as committed): they read, their
-// integers become integers through the coder tables, and written as version
-// 2 and read again they have the same figures, per-frame series included.
+// Committed version 1 files (the RD gate's reference, a real sweep, and the
+// analysis tests' fixture): they read, their integers become integers
+// through the coder tables, and written as version 2 and read again they
+// have the same figures, per-frame series included.
 TEST_CASE("results: version 1 files still load, with the same figures in version 2", "[runner]") {
-  for (const char* file : {"results/reference/ci.json", "results/paper/results.json"}) {
+  for (const char* file : {"results/reference/ci.json", "tests/bench/runner/testdata/results_small.json"}) {
     const std::string path = std::string(FAMC_SOURCE_DIR) + "/" + file;
     INFO(path);
     const FiguresJson v1 = FiguresJson::parse(ScratchText(path));
