@@ -19,7 +19,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pc2 import fail, read_pc2, write_pc2  # noqa: E402
+from pc2 import codec_main, fail, read_pc2, write_pc2  # noqa: E402
 
 MAGIC = b"DRCX"
 
@@ -99,14 +99,5 @@ def decode(stream_path, output_path):
     write_pc2(output_path, frames, vertices, values)
 
 
-def main():
-    if len(sys.argv) == 5 and sys.argv[1] == "encode":
-        encode(sys.argv[2], sys.argv[3], int(sys.argv[4]))
-    elif len(sys.argv) == 4 and sys.argv[1] == "decode":
-        decode(sys.argv[2], sys.argv[3])
-    else:
-        fail("usage: draco_cli.py encode INPUT.pc2 STREAM QP | decode STREAM OUTPUT.pc2")
-
-
 if __name__ == "__main__":
-    main()
+    codec_main(encode, decode, "qp")

@@ -36,3 +36,21 @@ def write_pc2(path, frames, vertices, values):
     with open(path, "wb") as f:
         f.write(HEADER.pack(MAGIC, 1, vertices, 0.0, 1.0, frames))
         f.write(struct.pack(f"<{3 * frames * vertices}f", *values))
+
+
+def codec_main(encode, decode, setting):
+    """The command line both example codecs share:
+    NAME encode INPUT.pc2 STREAM SETTING | NAME decode STREAM OUTPUT.pc2
+    (SETTING a whole number: the codec's quantization bits)."""
+    args = sys.argv[1:]
+    if len(args) == 4 and args[0] == "encode":
+        try:
+            value = int(args[3])
+        except ValueError:
+            fail(f"{setting} must be a whole number, not '{args[3]}'")
+        encode(args[1], args[2], value)
+    elif len(args) == 3 and args[0] == "decode":
+        decode(args[1], args[2])
+    else:
+        name = sys.argv[0].rsplit("/", 1)[-1]
+        fail(f"usage: {name} encode INPUT.pc2 STREAM {setting.upper()} | decode STREAM OUTPUT.pc2")
