@@ -1,7 +1,5 @@
 #include "bench/runner/point_runner.h"
 
-#include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -104,21 +102,10 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   point.descriptor = coder->Descriptor();
   // Typed by the coder's table (an integer stays an integer, a string
   // parameter is a string), from the coder's own canonical values.
-  const std::vector<ParamInfo> infos = coder->Params();
-  for (const CoderParamValue& v : coder->Values()) {
-    const auto info = std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& i) { return i.key == v.key; });
-    if (info == infos.end())
-      return InternalError("coder '" + plan.coder + "': Values() has '" + v.key + "', which Params() does not list");
-    ASSIGN_OR_RETURN(PointParam param, TypedParam(plan.coder, *info, v.value));
-    point.params.push_back(std::move(param));
-  }
-  if (plan.swept) {
-    const auto swept = std::find_if(point.params.begin(), point.params.end(),
-                                    [&](const PointParam& q) { return q.key == plan.swept->first; });
-    if (swept == point.params.end())
-      return InternalError("coder '" + plan.coder + "': the swept key '" + plan.swept->first + "' is not a parameter");
-    point.swept = *swept;
-  }
+  ASSIGN_OR_RETURN(TypedPointParams typed,
+                   TypedParams(*coder, plan.swept ? std::optional(plan.swept->first) : std::nullopt));
+  point.params = std::move(typed.params);
+  point.swept = std::move(typed.swept);
   if (const auto* external = dynamic_cast<const ExternalCoder*>(coder.get()))
     return RunExternalPoint(*external, input, config, distortion_options, rate_options, std::move(point));
 

@@ -328,45 +328,6 @@ StatusOr<ResultsTable> ReadResults(const std::string& path) {
   return ParseResults(std::string(bytes.begin(), bytes.end()), path);
 }
 
-StatusOr<ResultsTable> ReadResultsFiles(std::span<const std::string> paths) {
-  if (paths.empty()) return InvalidArgumentError("no results file given");
-  ResultsTable all;
-  // Which file each curve came from, to refuse a curve split over files.
-  std::map<std::pair<std::string, std::string>, std::string> curve_file;
-  for (const std::string& path : paths) {
-    ASSIGN_OR_RETURN(ResultsTable t, ReadResults(path));
-    all.source += (all.source.empty() ? "" : ", ") + path;
-    if (!all.anchor) all.anchor = t.anchor;
-    for (size_t i = 0; i < t.sequences.size(); ++i) {
-      bool fresh = true;
-      for (const std::string& have : all.sequences) fresh = fresh && have != t.sequences[i];
-      if (fresh) {
-        all.sequences.push_back(t.sequences[i]);
-        all.input_sha256.push_back(t.input_sha256[i]);
-      }
-    }
-    for (const std::string& l : t.labels) {
-      bool fresh = true;
-      for (const std::string& have : all.labels) fresh = fresh && have != l;
-      if (fresh) all.labels.push_back(l);
-    }
-    // Shards of one sweep never share a curve; separate runs that do would
-    // silently pool points of different builds into one curve.
-    for (ResultPoint& p : t.points) {
-      if (const ResultPoint* twin = all.Find(p.sequence, p.descriptor))
-        return InvalidArgumentError(p.source + ": the same (sequence, descriptor) as " + twin->source + ": " +
-                                    p.sequence + ", " + p.descriptor);
-      const auto [it, fresh] = curve_file.emplace(std::make_pair(p.sequence, p.label), path);
-      if (!fresh && it->second != path)
-        return InvalidArgumentError(p.source + ": curve (sequence \"" + p.sequence + "\", label \"" + p.label +
-                                    "\") is also in " + it->second + "; give one of them another label");
-      all.points.push_back(std::move(p));
-    }
-    for (FailedResultPoint& p : t.failed) all.failed.push_back(std::move(p));
-  }
-  return all;
-}
-
 StatusOr<double> RateOf(const ResultPoint& point, RateAxis axis) { return NumberAt(point, "rate", RateAxisName(axis)); }
 
 StatusOr<double> ErrorOf(const ResultPoint& point, ErrorMetric metric) {

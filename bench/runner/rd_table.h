@@ -114,11 +114,6 @@ StatusOr<ResultsTable> ParseResults(const std::string& text, const std::string& 
 // Reads and parses one file (kIoError when it cannot be read).
 StatusOr<ResultsTable> ReadResults(const std::string& path);
 
-// Several files as one table (shards or separate runs). Refused: a point
-// identity in two files, or one (sequence, label) curve split over two files
-// (the curves would pool points of different runs); both files are named.
-StatusOr<ResultsTable> ReadResultsFiles(std::span<const std::string> paths);
-
 // A figure of a point: rate.<axis>, or distortion.<metric>; refused naming the
 // point's source and key when absent, not a number, or null (a metric the
 // sweep did not compute; a rate without frame 0 of a point whose frame-0

@@ -454,6 +454,26 @@ StatusOr<PointParam> TypedParam(const std::string& coder, const ParamInfo& info,
   return PointParam::Integer(info.key, static_cast<int64_t>(v.number));
 }
 
+StatusOr<TypedPointParams> TypedParams(const Coder& coder, const std::optional<std::string>& swept_key) {
+  TypedPointParams out;
+  const std::vector<ParamInfo> infos = coder.Params();
+  for (const CoderParamValue& v : coder.Values()) {
+    const auto info = std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& i) { return i.key == v.key; });
+    if (info == infos.end())
+      return InternalError("coder '" + coder.name() + "': Values() has '" + v.key + "', which Params() does not list");
+    ASSIGN_OR_RETURN(PointParam param, TypedParam(coder.name(), *info, v.value));
+    out.params.push_back(std::move(param));
+  }
+  if (swept_key) {
+    const auto swept =
+        std::find_if(out.params.begin(), out.params.end(), [&](const PointParam& q) { return q.key == *swept_key; });
+    if (swept == out.params.end())
+      return InternalError("coder '" + coder.name() + "': the swept key '" + *swept_key + "' is not a parameter");
+    out.swept = *swept;
+  }
+  return out;
+}
+
 Json ToJson(const Machine& m) {
   auto or_unknown = [](const auto& v) { return v ? Json(*v) : Json(kUnknown); };
   return {{"cpu_model", m.cpu_model},

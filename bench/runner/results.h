@@ -103,6 +103,16 @@ struct PointParam {
 // Errors (kInvalidArgument) name the coder, the key and the text.
 StatusOr<PointParam> TypedParam(const std::string& coder, const ParamInfo& info, const std::string& text);
 
+// The parameters and swept value of a point of `coder` (configured as the
+// point's plan says) typed by its table, from its own canonical values: what
+// PointResult::params / swept and FailedPoint::swept hold. kInternal when
+// Values() names a key Params() does not list, or `swept_key` is not one.
+struct TypedPointParams {
+  std::vector<PointParam> params;
+  std::optional<PointParam> swept;
+};
+StatusOr<TypedPointParams> TypedParams(const Coder& coder, const std::optional<std::string>& swept_key);
+
 struct PointResult {
   std::string sequence;             // SequenceSpec::name
   std::string label;                // CoderSpec::label
@@ -122,12 +132,12 @@ struct PointResult {
 // its identity and why. It has no figures, so every table, plot and BD-rate
 // leaves it out (and says how many it left out); `--resume` runs it again.
 struct FailedPoint {
-  std::string sequence;                                 // SequenceSpec::name
-  std::string label;                                    // CoderSpec::label
-  std::string coder;                                    // registry name
-  std::string descriptor;                               // the point's identity with sequence
+  std::string sequence;             // SequenceSpec::name
+  std::string label;                // CoderSpec::label
+  std::string coder;                // registry name
+  std::string descriptor;           // the point's identity with sequence
   std::optional<PointParam> swept;  // the ladder's parameter, typed like PointResult::swept; nullopt without ladder
-  std::string message;                                  // the error, as the sweep printed it
+  std::string message;              // the error, as the sweep printed it
 };
 
 struct SequenceResult {

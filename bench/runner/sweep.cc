@@ -71,12 +71,8 @@ std::string PointDetail(const PointResult& p) {
 // stays an integer, as in PointResult::swept).
 std::optional<PointParam> TypedSwept(const PlannedPoint& p, const CoderRegistry& registry) {
   if (!p.swept) return std::nullopt;
-  auto coder = registry.Create(p.coder, p.settings);
-  if (coder.ok())
-    for (const ParamInfo& info : (*coder)->Params())
-      for (const CoderParamValue& v : (*coder)->Values())
-        if (info.key == p.swept->first && v.key == info.key)
-          if (auto typed = TypedParam(p.coder, info, v.value); typed.ok()) return *typed;
+  if (auto coder = registry.Create(p.coder, p.settings); coder.ok())
+    if (auto typed = TypedParams(**coder, p.swept->first); typed.ok()) return typed->swept;
   return PointParam::Real(p.swept->first, p.swept->second);
 }
 

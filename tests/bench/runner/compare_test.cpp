@@ -234,53 +234,6 @@ TEST_CASE("compare: errors name the file and the key", "[runner]") {
   CHECK(ReadResults("/nonexistent/r.json").status().code() == StatusCode::kIoError);
 }
 
-TEST_CASE("rd_table: two files read as one table, split curves and twin points refused", "[runner]") {
-  const fs::path dir = fs::temp_directory_path() / ("famc_rd_table_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const nlohmann::json all = FixtureJson();
-  auto write = [&](const std::string& name, const std::string& keep_sequence, bool keep_if) {
-    nlohmann::json j = all;
-    nlohmann::json points = nlohmann::json::array();
-    for (const auto& p : all["points"])
-      if ((p["sequence"] == keep_sequence) == keep_if) points.push_back(p);
-    j["points"] = points;
-    std::ofstream((dir / name).string()) << j.dump();
-    return (dir / name).string();
-  };
-  const std::string cow = write("cow.json", "cow100", true);
-  const std::string chicken = write("chicken.json", "cow100", false);
-  const std::vector<std::string> both = {cow, chicken};
-  auto table = ReadResultsFiles(both);
-  REQUIRE(table.ok());
-  CHECK(table->points.size() == 32);
-  CHECK(table->source == cow + ", " + chicken);
-  const CompareReport r = Run(*table);
-  CHECK(r.averages[Col(r, "dct")].average.bd_rate_percent == Approx(-10.0).margin(1e-6));
-
-  const std::vector<std::string> twice = {cow, cow};
-  auto dup = ReadResultsFiles(twice);
-  REQUIRE_FALSE(dup.ok());
-  CHECK_THAT(dup.status().message(), Catch::Contains("the same (sequence, descriptor)"));
-
-  // One point of cow100's dct curve moved to the other file.
-  nlohmann::json extra = all;
-  nlohmann::json moved = nlohmann::json::array();
-  for (const auto& p : all["points"])
-    if (p["sequence"] == "cow100" && p["label"] == "dct" && moved.empty()) moved.push_back(p);
-  extra["points"] = moved;
-  std::ofstream((dir / "extra.json").string()) << extra.dump();
-  nlohmann::json rest = all;
-  rest["points"] = nlohmann::json::array();
-  for (const auto& p : all["points"])
-    if (p != moved[0]) rest["points"].push_back(p);
-  std::ofstream((dir / "rest.json").string()) << rest.dump();
-  const std::vector<std::string> split = {(dir / "rest.json").string(), (dir / "extra.json").string()};
-  auto refused = ReadResultsFiles(split);
-  REQUIRE_FALSE(refused.ok());
-  CHECK_THAT(refused.status().message(), Catch::Contains("label \"dct\") is also in"));
-  fs::remove_all(dir);
-}
-
 TEST_CASE("rd_table: rate axis and metric names round-trip, unknown ones list the known", "[runner]") {
   for (RateAxis a : {RateAxis::kKbps, RateAxis::kBpvf, RateAxis::kBytes, RateAxis::kKbps1000, RateAxis::kKbpsWithFrame0,
                      RateAxis::kBpvfWithFrame0, RateAxis::kKbps1000WithFrame0})
