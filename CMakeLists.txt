@@ -45,6 +45,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(zstd REQUIRED CONFIG)   # quant-zstd baseline (libzstd-dev)
 find_package(draco REQUIRED CONFIG)  # draco baseline (libdraco-dev)
+find_package(ZLIB REQUIRED)          # famcbench report's data files (zlib1g-dev)
 
 add_subdirectory(codec)
 add_subdirectory(bench)

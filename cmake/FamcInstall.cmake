@@ -18,6 +18,8 @@ install(TARGETS ${famc_exported} EXPORT famcbenchTargets
         FILE_SET HEADERS DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/famcbench")
 install(EXPORT famcbenchTargets NAMESPACE famcbench:: DESTINATION "${FAMC_INSTALL_CMAKEDIR}")
 install(TARGETS famcbench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+# famcbench report's pages, found beside the binary (bench/cli/report_command.cc).
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/report/web/" DESTINATION "${CMAKE_INSTALL_DATADIR}/famcbench/report-web")
 
 configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/famcbenchConfig.cmake.in"
                               "${PROJECT_BINARY_DIR}/famcbenchConfig.cmake"

@@ -21,6 +21,7 @@ add_subdirectory(codec/pipeline)
 add_subdirectory(bench/runner)
 add_subdirectory(bench/cli)
 add_subdirectory(conformance)
+add_subdirectory(report)
 if(FAMC_INSTALL)  # the installed package and examples/custom_coder against it
   add_subdirectory(install)
 endif()

@@ -31,6 +31,7 @@ CommandRunner AddMergeCommand(CLI::App& app);
 CommandRunner AddCompareCommand(CLI::App& app);
 CommandRunner AddCheckCommand(CLI::App& app);
 CommandRunner AddExportCommand(CLI::App& app);
+CommandRunner AddReportCommand(CLI::App& app);
 
 // Prints "famcbench: error: <status>" to stderr and returns the exit status
 // for it: 1 for kInternal, 2 for everything else.

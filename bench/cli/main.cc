@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   add(&AddCompareCommand);
   add(&AddCheckCommand);
   add(&AddExportCommand);
+  add(&AddReportCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

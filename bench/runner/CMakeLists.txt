@@ -1,5 +1,5 @@
 find_package(Threads REQUIRED)
-famc_add_library(famc_runner famc_codec nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads)
+famc_add_library(famc_runner famc_codec nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Threads::Threads ZLIB::ZLIB)
 
 # Provenance of results files (bench/runner/provenance.h): what built this
 # binary. The git commit is read at run time, not here (it would go stale).

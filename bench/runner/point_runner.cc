@@ -46,7 +46,7 @@ void PoolTimes(const RunTimes& times, int repetitions, PointResult* point) {
 // triangles), and the times are the two commands' wall times.
 StatusOr<PointResult> RunExternalPoint(const ExternalCoder& coder, const Animation& input, const SweepConfig& config,
                                        const DistortionOptions& distortion_options, const RateOptions& rate_options,
-                                       PointResult point) {
+                                       PointResult point, Animation* decoded_out) {
   const ExternalCodecOptions& options = coder.options();
   const std::string what = "external '" + options.name + "'";
   const int warmup = config.repetitions > 1 ? 1 : 0;
@@ -79,6 +79,7 @@ StatusOr<PointResult> RunExternalPoint(const ExternalCoder& coder, const Animati
     times.encode.push_back(encoded.seconds);
     times.decode.push_back(decoded.seconds);
     times.metrics.push_back(metrics_seconds);
+    if (decoded_out != nullptr) *decoded_out = std::move(output);
   }
   PoolTimes(times, config.repetitions, &point);
   return point;
@@ -87,7 +88,7 @@ StatusOr<PointResult> RunExternalPoint(const ExternalCoder& coder, const Animati
 }  // namespace
 
 StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input, const SweepConfig& config,
-                               const CoderRegistry& registry) {
+                               const CoderRegistry& registry, Animation* decoded_out) {
   ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.Create(plan.coder, plan.settings));
   DistortionOptions distortion_options;
   distortion_options.surface = config.metrics.surface;
@@ -107,7 +108,8 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   point.params = std::move(typed.params);
   point.swept = std::move(typed.swept);
   if (const auto* external = dynamic_cast<const ExternalCoder*>(coder.get()))
-    return RunExternalPoint(*external, input, config, distortion_options, rate_options, std::move(point));
+    return RunExternalPoint(*external, input, config, distortion_options, rate_options, std::move(point),
+                            decoded_out);
 
   const int warmup = config.repetitions > 1 ? 1 : 0;
   std::vector<double> encode_s, decode_s, metrics_s;
@@ -124,7 +126,7 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
     DecodeInputs decode_inputs;
     decode_inputs.limits =
         DecodeLimits::Admitting(int64_t{input.num_vertices()} * input.num_frames(), input.num_triangles());
-    ASSIGN_OR_RETURN(const Animation decoded, Decode(encoded.bytes, stream_name, registry, decode_inputs));
+    ASSIGN_OR_RETURN(Animation decoded, Decode(encoded.bytes, stream_name, registry, decode_inputs));
     const double decode_seconds = Since(t0);
     t0 = Clock::now();
     ASSIGN_OR_RETURN(point.distortion, ComputeDistortion(input, decoded, distortion_options));
@@ -150,6 +152,7 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
       }
       stage_s[k].push_back(st.seconds);
     }
+    if (decoded_out != nullptr) *decoded_out = std::move(decoded);
   }
   PoolTimes({encode_s, decode_s, metrics_s}, config.repetitions, &point);
   for (size_t k = 0; k < stage_names.size(); ++k) point.timings.stages.push_back({stage_names[k], Pool(stage_s[k])});

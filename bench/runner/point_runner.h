@@ -16,8 +16,9 @@ namespace famc {
 // are pooled over the timed runs; peak_rss_bytes is the process's peak
 // after the point (shared by points that run at once). Errors: the coder's
 // and the codec's, and kInternal when the stream differs between runs (a
-// non-deterministic encoder).
+// non-deterministic encoder). With `decoded`, the decoder's output of the
+// last run is left there (what `famcbench report` shows in its viewer).
 StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input, const SweepConfig& config,
-                               const CoderRegistry& registry);
+                               const CoderRegistry& registry, Animation* decoded = nullptr);
 
 }  // namespace famc

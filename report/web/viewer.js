@@ -1,0 +1,411 @@
+// The 3D player: the original animation and the decoder's real output of
+// one point (viewers/vN.js, written by `famcbench report` after running the
+// point again and checking its figures against the results file), the same
+// camera for both, play / pause / frame slider / speed, orbit controls and
+// a per-vertex error heat map on the decoded mesh.
+'use strict';
+
+let ORIGINAL = null;
+let DECODED = null;
+function famcOriginalLoaded(d) { ORIGINAL = d; }
+function famcViewerLoaded(d) { DECODED = d; }
+
+// The heat map's colour scale (viridis, 5 stops, linear in between):
+// error / scale_max in [0, 1]; larger errors take the top colour.
+const STOPS = [
+  [0.0, [0x44, 0x01, 0x54]],
+  [0.25, [0x3b, 0x52, 0x8b]],
+  [0.5, [0x21, 0x91, 0x8c]],
+  [0.75, [0x5e, 0xc9, 0x62]],
+  [1.0, [0xfd, 0xe7, 0x25]],
+];
+function heatColor(t, out, o) {
+  const u = Math.min(1, Math.max(0, t));
+  let k = 0;
+  while (k < STOPS.length - 2 && u > STOPS[k + 1][0]) k++;
+  const [t0, c0] = STOPS[k];
+  const [t1, c1] = STOPS[k + 1];
+  const w = (u - t0) / (t1 - t0);
+  for (let j = 0; j < 3; j++) out[o + j] = (c0[j] + w * (c1[j] - c0[j])) / 255;
+}
+
+function bytesOf(b64) {
+  if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
+  const s = atob(b64);
+  const out = new Uint8Array(s.length);
+  for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
+  return out;
+}
+
+// The bytes of a data array: base64 of zlib (DecompressionStream "deflate").
+async function inflate(b64) {
+  const packed = bytesOf(b64);
+  const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream('deflate'));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+// Positions as the report wrote them (bench/runner/report.cc
+// EncodePositions): per frame, 16-bit integers q on the grid (min, step) of
+// the difference to a reference: the page's previous frame ("u16-from-
+// previous-frame", with frame 0 exact in float64) or the page's original of
+// the same frame ("u16-from-original", `reference`). Reconstructed in
+// double precision with the report's own operations: reference + (min + q * step).
+async function positionsOf(enc, V, F, reference) {
+  const q = new Uint16Array((await inflate(enc.data)).buffer);
+  const out = new Float64Array(F * 3 * V);
+  const n = 3 * V;
+  let first = 0, at = 0;
+  if (!reference) {
+    out.set(new Float64Array((await inflate(enc.frame0)).buffer));
+    first = 1;
+  }
+  for (let f = first; f < F; f++) {
+    const m = enc.min[f], s = enc.step[f];
+    const o = f * n;
+    const b = reference || out;
+    const bo = reference ? o : o - n;
+    for (let i = 0; i < n; i += 3, at += 3) {
+      out[o + i] = b[bo + i] + (m[0] + q[at] * s[0]);
+      out[o + i + 1] = b[bo + i + 1] + (m[1] + q[at + 1] * s[1]);
+      out[o + i + 2] = b[bo + i + 2] + (m[2] + q[at + 2] * s[2]);
+    }
+  }
+  return out;
+}
+
+// Float32 relative to `centre` (float32 keeps the detail of a mesh far from the origin).
+function centred(pos, centre) {
+  const out = new Float32Array(pos.length);
+  for (let i = 0; i < pos.length; i += 3) {
+    out[i] = pos[i] - centre[0];
+    out[i + 1] = pos[i + 1] - centre[1];
+    out[i + 2] = pos[i + 2] - centre[2];
+  }
+  return out;
+}
+
+const state = {
+  F: 0, V: 0, fps: 25, frame: 0, playing: true, speed: 1, t0: 0, f0: 0,
+  orig: null, dec: null, err: null, errMax: 0, scaleMax: 1, centroids: null, offset: 0,
+  meshes: {}, colors: null, renderer: null, scene: null, camera: null, controls: null,
+  framesShown: 0, renders: 0, curve: null,
+};
+
+function frameCentroid(pos, f, V) {
+  let x = 0, y = 0, z = 0;
+  const o = f * V * 3;
+  for (let v = 0; v < V; v++) { x += pos[o + 3 * v]; y += pos[o + 3 * v + 1]; z += pos[o + 3 * v + 2]; }
+  return [x / V, y / V, z / V];
+}
+
+function vertexError(f, v) { return state.err[f * state.V + v] / 65535 * state.errMax; }
+
+function showFrame(f) {
+  const { V } = state;
+  state.frame = f;
+  const follow = document.getElementById('follow').checked;
+  const c = follow ? state.centroids[f] : [0, 0, 0];
+  const side = document.getElementById('layout').value === 'side';
+  for (const [which, pos] of [['orig', state.orig], ['dec', state.dec]]) {
+    const mesh = state.meshes[which];
+    const attr = mesh.geometry.attributes.position;
+    attr.array.set(pos.subarray(f * V * 3, (f + 1) * V * 3));
+    attr.needsUpdate = true;
+    mesh.geometry.computeVertexNormals();
+    mesh.position.set(-c[0] + (side ? (which === 'orig' ? -state.offset : state.offset) : 0), -c[1], -c[2]);
+  }
+  const heat = document.getElementById('heat').checked;
+  const col = state.meshes.dec.geometry.attributes.color;
+  let sum = 0, max = 0;
+  for (let v = 0; v < V; v++) {
+    const e = vertexError(f, v);
+    sum += e;
+    if (e > max) max = e;
+    if (heat) heatColor(e / state.scaleMax, col.array, 3 * v);
+    else { col.array[3 * v] = 0.75; col.array[3 * v + 1] = 0.75; col.array[3 * v + 2] = 0.78; }
+  }
+  col.needsUpdate = true;
+  document.getElementById('frame').value = f;
+  document.getElementById('frame-text').textContent = `${f + 1} / ${state.F}`;
+  document.getElementById('cur-frame').textContent = f + 1;
+  document.getElementById('cur-mean').textContent = fmt(sum / V);
+  document.getElementById('cur-max').textContent = fmt(max);
+  if (state.curve && document.getElementById('show-curve').checked) {
+    const marker = state.curve.data.datasets[1];
+    marker.data = [{ x: f, y: marker.yMin }, { x: f, y: marker.yMax }];
+    state.curve.update('none');
+  }
+  state.framesShown++;
+  state.dirty = true;
+}
+
+function render() {
+  state.controls.update();
+  state.renderer.render(state.scene, state.camera);
+  state.renders++;
+}
+
+// Each display frame: the animation's frame from the clock (so playback
+// keeps the animation's fps whatever the display's rate), and a render only
+// when something changed (software WebGL spends its time there).
+function tick(now) {
+  if (state.playing) {
+    const ahead = Math.max(0, Math.floor((now - state.t0) / 1000 * state.fps * state.speed));
+    const f = (state.f0 + ahead) % state.F;
+    if (f !== state.frame) showFrame(f);
+  }
+  if (state.dirty) {
+    state.dirty = false;
+    render();
+  }
+  requestAnimationFrame(tick);
+}
+
+function setPlaying(on) {
+  state.playing = on;
+  state.t0 = performance.now();
+  state.f0 = state.frame;
+  document.getElementById('play').textContent = on ? 'Pause' : 'Play';
+}
+
+function makeMaterial(which) {
+  const shading = document.getElementById('shading').checked;
+  const opts = which === 'dec' ? { vertexColors: THREE.VertexColors, side: THREE.DoubleSide } : { color: 0xbfc4cc, side: THREE.DoubleSide };
+  if (which === 'orig' && document.getElementById('layout').value === 'overlay') {
+    Object.assign(opts, { wireframe: true, color: 0x333333, transparent: true, opacity: 0.35 });
+  }
+  return shading ? new THREE.MeshLambertMaterial(opts) : new THREE.MeshBasicMaterial(opts);
+}
+
+function refreshMaterials() {
+  for (const which of ['orig', 'dec']) {
+    state.meshes[which].material.dispose();
+    state.meshes[which].material = makeMaterial(which);
+  }
+  const side = document.getElementById('layout').value === 'side';
+  document.getElementById('label-left').textContent = side ? 'original' : 'decoded (original as wireframe)';
+  document.getElementById('label-left').style.left = '8px';
+  document.getElementById('label-right').textContent = side ? 'decoded' : '';
+  document.getElementById('label-right').style.right = '8px';
+  document.getElementById('label-right').style.display = side ? '' : 'none';
+  showFrame(state.frame);
+}
+
+function buildCurve(perFrame, diag0) {
+  const ys = perFrame.map((v) => v / diag0);
+  const yMin = Math.min(...ys.filter((y) => y > 0), 1e-12), yMax = Math.max(...ys, 1e-12);
+  state.curve = new Chart(document.getElementById('chart-frame-error'), {
+    type: 'scatter',
+    data: { datasets: [
+      { label: 'vertex RMSE / diag0', data: ys.map((y, f) => ({ x: f, y })), showLine: true, pointRadius: 0, borderColor: colorOf(DECODED.label), borderWidth: 1.5 },
+      { label: 'current frame', data: [], showLine: true, pointRadius: 0, borderColor: '#d62728', borderWidth: 1.5, yMin, yMax },
+    ] },
+    options: { responsive: true, maintainAspectRatio: false, animation: false,
+      scales: { x: { type: 'linear', title: { display: true, text: 'frame' } }, y: { type: 'logarithmic', title: { display: true, text: 'error / diag0' } } },
+      plugins: { legend: { position: 'bottom' } } },
+  });
+}
+
+function factsTable(point) {
+  const r = point.rate, d = point.distortion;
+  const rows = [
+    ['curve', `<span class="swatch" style="background:${colorOf(DECODED.label)}"></span>${esc(DECODED.label)}`],
+    ['descriptor', `<code>${esc(point.descriptor)}</code>`],
+    ['rate', `${fmt(r.kbps)} kbps (frame 0 excluded), ${fmtBytes(r.bytes)} in all`],
+    ['KG', fmt(d.kg) + ' %'],
+    ['Da vertex', fmt(d.da_vertex)],
+    ['RMSE', fmt(d.rmse) + ' (input units)'],
+    ['max error', fmt(d.max_err) + ' (input units)'],
+  ];
+  return rows.map(([k, v]) => `<tr><th>${k}</th><td>${v}</td></tr>`).join('');
+}
+
+function precisionNote() {
+  const say = (what, e, from) => `${what}: 16-bit integers per coordinate, on each frame's grid over its difference to ${from} (closed loop); ` +
+    `RMS rounding error at most ${fmt(e.rms_error)} input units, ${fmt(100 * e.rms_error / DECODED.rmse, 2)} % of the point's RMSE ${fmt(DECODED.rmse)}` +
+    (e.rms_error < 0.1 * DECODED.rmse ? '' : ' (NOT below a tenth of it: the coder is nearly lossless here)');
+  return `${say('Original', ORIGINAL.positions, 'the previous frame')}, frame 0 exact (float64). ${say('Decoded', DECODED.decoded, 'the original as shown')}. ` +
+    'The decoded positions are the decoder\'s output from the stream\'s bytes: famcbench report ran the point again, and its bytes and errors equal the results file\'s. ' +
+    `Heat map: ${DECODED.error.definition}, computed from full-precision positions, stored with a step of ${fmt(DECODED.error.quant_step)} ‰.`;
+}
+
+// Load stages, ms since the page's start (famcViewer.marks).
+function mark(name) { window.famcViewer.marks.push([name, performance.now()]); }
+
+async function start() {
+  const t = performance.now();
+  if (!FAMC.data) throw new Error('data/report.js did not load: the report folder is incomplete');
+  const id = pageArg('v');
+  const entry = FAMC.data.viewers.find((v) => v.id === id);
+  navBar('viewer');
+  if (!entry) throw new Error(`no player '${id}' in this report (players: ${FAMC.data.viewers.map((v) => v.id + ' = ' + v.name).join(', ') || 'none'})`);
+  document.title = 'famcbench report: ' + entry.name;
+  document.getElementById('title').textContent = entry.name;
+  await Promise.all([loadScript(entry.original), loadScript(entry.file)]);
+  mark('scripts');
+  const run = FAMC.data.runs.find((r) => r.name === entry.run);
+  const point = run.results.points[entry.point];
+  const perFrame = run.results.per_frame[entry.point].per_frame_rmse;
+  const F = ORIGINAL.frames, V = ORIGINAL.vertices;
+  Object.assign(state, { F, V, fps: DECODED.fps });
+  document.getElementById('subtitle').textContent = `${ORIGINAL.sequence}: ${V} vertices, ${ORIGINAL.triangles_count} triangles, ${F} frames at ${DECODED.fps} fps`;
+
+  const orig64 = await positionsOf(ORIGINAL.positions, V, F, null);
+  mark('original positions');
+  const dec64 = await positionsOf(DECODED.decoded, V, F, orig64);
+  mark('decoded positions');
+  const centre = [orig64[0], orig64[1], orig64[2]];
+  state.orig = centred(orig64, centre);
+  state.dec = centred(dec64, centre);
+  mark('positions');
+  const eb = await inflate(DECODED.error.data);
+  state.err = new Uint16Array(eb.buffer, 0, eb.length / 2);
+  state.errMax = DECODED.error.max;
+  state.scaleMax = DECODED.error.scale_max;
+  state.centroids = [];
+  let extent = 0, radius = 0;
+  for (let f = 0; f < F; f++) {
+    const c = frameCentroid(state.orig, f, V);
+    state.centroids.push(c);
+    for (let v = 0; v < V; v++) {
+      const o = (f * V + v) * 3;
+      const dx = state.orig[o] - c[0], dy = state.orig[o + 1] - c[1], dz = state.orig[o + 2] - c[2];
+      extent = Math.max(extent, Math.abs(dx));
+      radius = Math.max(radius, Math.sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  }
+  state.offset = extent * 1.1;
+  mark('centroids');
+
+  const stage = document.getElementById('stage');
+  const renderer = new THREE.WebGLRenderer({ antialias: false });
+  renderer.setPixelRatio(1);
+  renderer.setSize(stage.clientWidth, stage.clientHeight);
+  stage.appendChild(renderer.domElement);
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xeef0f3);
+  scene.add(new THREE.AmbientLight(0xffffff, 0.55));
+  const light = new THREE.DirectionalLight(0xffffff, 0.6);
+  light.position.set(1, 2, 3);
+  scene.add(light);
+  const camera = new THREE.PerspectiveCamera(35, stage.clientWidth / stage.clientHeight, radius / 100, radius * 100);
+  camera.position.set(0, radius * 0.6, radius * 5.2);
+  const controls = new THREE.OrbitControls(camera, renderer.domElement);
+  controls.target.set(0, 0, 0);
+  controls.addEventListener('change', () => { state.dirty = true; });
+  Object.assign(state, { renderer, scene, camera, controls });
+
+  const tri = await inflate(ORIGINAL.triangles);
+  const index = new Uint32Array(tri.buffer, 0, tri.length / 4);
+  for (const which of ['orig', 'dec']) {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(V * 3), 3));
+    if (which === 'dec') g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(V * 3), 3));
+    g.setIndex(new THREE.BufferAttribute(index, 1));
+    const mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial());
+    mesh.frustumCulled = false;
+    scene.add(mesh);
+    state.meshes[which] = mesh;
+  }
+
+  // The colour scale and what the page shows.
+  document.getElementById('scale').style.background = 'linear-gradient(to right, ' +
+    STOPS.map(([t, c]) => `rgb(${c.join(',')}) ${100 * t}%`).join(', ') + ')';
+  document.getElementById('scale-max').textContent = fmt(state.scaleMax) + ' ‰ of diag0';
+  document.getElementById('scale-note').textContent =
+    `Per-vertex error |a − a'| / diag0 in per mille (‰) of the original frame 0's bounding-box diagonal (${fmt(ORIGINAL.diag0)}). ` +
+    `The scale runs from 0 to the 99th percentile over every vertex and frame, ${fmt(DECODED.error.p99)} ‰; the largest error, ${fmt(DECODED.error.max)} ‰, and every error above the 99th percentile take the top colour.`;
+  document.getElementById('facts').innerHTML = factsTable(point);
+  document.getElementById('precision').textContent = precisionNote();
+  mark('page');
+
+  const slider = document.getElementById('frame');
+  slider.max = F - 1;
+  slider.addEventListener('input', () => { setPlaying(false); showFrame(Number(slider.value)); });
+  document.getElementById('play').addEventListener('click', () => setPlaying(!state.playing));
+  document.getElementById('speed').addEventListener('change', (e) => { state.speed = Number(e.target.value); setPlaying(state.playing); });
+  for (const id2 of ['layout', 'shading']) document.getElementById(id2).addEventListener('change', refreshMaterials);
+  for (const id2 of ['heat', 'follow']) document.getElementById(id2).addEventListener('change', () => showFrame(state.frame));
+  document.getElementById('show-curve').addEventListener('change', (e) => {
+    document.getElementById('curve-box').style.display = e.target.checked ? '' : 'none';
+    if (e.target.checked && !state.curve) buildCurve(perFrame, ORIGINAL.diag0);
+    showFrame(state.frame);
+  });
+  window.addEventListener('keydown', (e) => {
+    if (e.target.tagName === 'INPUT' || e.target.tagName === 'SELECT') return;
+    if (e.key === ' ') { setPlaying(!state.playing); e.preventDefault(); }
+    if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+      setPlaying(false);
+      showFrame((state.frame + (e.key === 'ArrowRight' ? 1 : F - 1)) % F);
+    }
+  });
+  new ResizeObserver(() => {
+    renderer.setSize(stage.clientWidth, stage.clientHeight);
+    camera.aspect = stage.clientWidth / stage.clientHeight;
+    camera.updateProjectionMatrix();
+    state.dirty = true;
+  }).observe(stage);
+
+  refreshMaterials();
+  setPlaying(true);
+  render();
+  window.famcViewer.loadMs = performance.now();
+  window.famcViewer.setupMs = performance.now() - t;
+  window.famcViewer.ready = true;
+  requestAnimationFrame(tick);
+}
+
+// What tests (and a console) use: the state, a frame setter, the colour and
+// error of a vertex, and where a vertex is on the canvas.
+window.famcViewer = {
+  ready: false,
+  loadMs: null,
+  marks: [],
+  stops: STOPS,
+  frames: () => state.F,
+  fps: () => state.fps,
+  frame: () => state.frame,
+  framesShown: () => state.framesShown,
+  renders: () => state.renders,
+  scaleMax: () => state.scaleMax,
+  setPlaying,
+  setFrame: (f) => { setPlaying(false); showFrame(f); render(); },
+  vertexError: (v) => vertexError(state.frame, v),
+  vertexColor: (v) => Array.from(state.meshes.dec.geometry.attributes.color.array.slice(3 * v, 3 * v + 3)),
+  // Renders and reads the canvas at once (the drawing buffer is not kept
+  // after compositing): how many pixels differ from the background, and a
+  // digest of them all.
+  readCanvas: () => {
+    render();
+    const gl = state.renderer.getContext();
+    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const bg = [0xee, 0xf0, 0xf3];
+    let painted = 0, digest = 0;
+    for (let i = 0; i < px.length; i += 4) {
+      if (Math.abs(px[i] - bg[0]) + Math.abs(px[i + 1] - bg[1]) + Math.abs(px[i + 2] - bg[2]) > 6) painted++;
+      digest = (digest * 31 + px[i] * 65536 + px[i + 1] * 256 + px[i + 2]) >>> 0;
+    }
+    return { width: w, height: h, painted, digest };
+  },
+  // The RGB (0..255) at CSS pixel (x, y) from the canvas's top-left, rendered now.
+  pixelAt: (x, y) => {
+    render();
+    const gl = state.renderer.getContext();
+    const px = new Uint8Array(4);
+    gl.readPixels(Math.round(x), gl.drawingBufferHeight - 1 - Math.round(y), 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    return [px[0], px[1], px[2]];
+  },
+  // CSS pixels from the canvas's top-left, and NDC depth, of vertex v of the decoded mesh.
+  projectVertex: (v) => {
+    const m = state.meshes.dec;
+    m.updateMatrixWorld();
+    const a = m.geometry.attributes.position.array;
+    const p = new THREE.Vector3(a[3 * v], a[3 * v + 1], a[3 * v + 2]).applyMatrix4(m.matrixWorld).project(state.camera);
+    const c = state.renderer.domElement;
+    return { x: (p.x + 1) / 2 * c.clientWidth, y: (1 - p.y) / 2 * c.clientHeight, z: p.z };
+  },
+};
+
+document.addEventListener('DOMContentLoaded', () => { start().catch((e) => pageError(e.message)); });

@@ -1,0 +1,259 @@
+#!/usr/bin/python3
+"""famcbench report without a browser: what the site holds (the results
+JSON unchanged, players whose positions and errors are the decoder's real
+output), and every bad input refused with exit 2 and no half-written folder.
+
+Usage: test_report_cli.py FAMCBENCH   (a unittest module; exit 0 = all pass)
+"""
+import base64
+import json
+import math
+import os
+import shutil
+import struct
+import sys
+import tempfile
+import unittest
+import zlib
+
+import report_fixture as fx
+
+CLI = None
+
+
+def load_call(path, function):
+    """The JSON argument of `function(...)` in a data script of the site."""
+    with open(path) as f:
+        text = f.read()
+    start = text.index(function + "(") + len(function) + 1
+    end = text.rindex(");")
+    return json.loads(text[start:end])
+
+
+def inflate(b64):
+    return zlib.decompress(base64.b64decode(b64))
+
+
+def page_positions(enc, V, F, reference=None):
+    """viewer.js's reconstruction, in Python: per frame reference + (min + q * step)."""
+    q = struct.unpack("<%dH" % (len(inflate(enc["data"])) // 2), inflate(enc["data"]))
+    out = [[None] * (3 * V) for _ in range(F)]
+    first = 0
+    if reference is None:
+        f0 = struct.unpack("<%dd" % (3 * V), inflate(enc["frame0"]))
+        out[0] = list(f0)
+        first = 1
+    at = 0
+    for f in range(first, F):
+        m, s = enc["min"][f], enc["step"][f]
+        base = reference[f] if reference is not None else out[f - 1]
+        for i in range(3 * V):
+            out[f][i] = base[i] + (m[i % 3] + q[at] * s[i % 3])
+            at += 1
+    return out
+
+
+class ReportTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.work = tempfile.mkdtemp(prefix="famc-report-")
+        cls.frames, cls.config, cls.results, cls.json = fx.make_results(CLI, cls.work)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.work, ignore_errors=True)
+
+    def report(self, out, *extra, check=True, env=None):
+        args = [CLI, "report", self.results, "-o", out] + list(extra)
+        if env is None:
+            return fx.run(args, check=check)
+        import subprocess
+        return subprocess.run(args, capture_output=True, text=True, env={**os.environ, **env})
+
+    def no_temporaries(self, parent):
+        left = [n for n in os.listdir(parent) if n.startswith(".") and ("rep" in n)]
+        self.assertEqual(left, [], "temporary folders left behind")
+
+    def test_site_holds_the_results_and_real_decoder_output(self):
+        out = os.path.join(self.work, "site")
+        p = self.report(out, "--viewer", "wave/pca:target_kbps=40")
+        self.assertIn("3D player(s)", p.stderr)
+        for name in ["index.html", "sequence.html", "viewer.html", "report.css", "common.js", "lib/three.min.js",
+                     "lib/OrbitControls.js", "lib/chart.min.js", "data/report.js", ".famcbench-report"]:
+            self.assertTrue(os.path.isfile(os.path.join(out, name)), name)
+        data = load_call(os.path.join(out, "data/report.js"), "famcReportLoaded")
+        # The pages read the results file as it is.
+        self.assertEqual(data["runs"][0]["results"], self.json)
+        # A colour per curve, the fixed one for a known coder.
+        self.assertEqual(data["colors"]["lift"], "#1f77b4")
+        self.assertEqual(sorted(data["colors"]), sorted({p["label"] for p in self.json["points"]}))
+        # The asked-for player first, then the defaults (the anchor lift, and the best coder).
+        names = [v["name"] for v in data["viewers"]]
+        self.assertEqual(names[0], "wave/pca:target_kbps=40")
+        self.assertTrue(any(n.startswith("wave/lift:") for n in names[1:]), names)
+        # The player's decoded positions are the decoder's: famcbench decode
+        # of the same point's stream, within the page's stated rounding.
+        v = data["viewers"][0]
+        point = self.json["points"][v["point"]]
+        self.assertEqual(point["descriptor"], "pca:" + point["descriptor"].split(":", 1)[1])
+        decoded, size = fx.decode_point(CLI, self.work, point, "p")
+        self.assertEqual(size, point["rate"]["bytes"])
+        original = load_call(os.path.join(out, v["original"]), "famcOriginalLoaded")
+        player = load_call(os.path.join(out, v["file"]), "famcViewerLoaded")
+        V, F = original["vertices"], original["frames"]
+        self.assertEqual((V, F), (fx.GRID * fx.GRID, fx.FRAMES))
+        orig_page = page_positions(original["positions"], V, F)
+        dec_page = page_positions(player["decoded"], V, F, orig_page)
+        worst_o = worst_d = 0.0
+        sq = 0.0
+        for f in range(F):
+            for vtx in range(V):
+                for k in range(3):
+                    worst_o = max(worst_o, abs(orig_page[f][3 * vtx + k] - self.frames[f][vtx][k]))
+                    d = dec_page[f][3 * vtx + k] - decoded[f][vtx][k]
+                    worst_d = max(worst_d, abs(d))
+                    sq += d * d
+        rmse = point["distortion"]["rmse"]
+        self.assertLess(player["decoded"]["rms_error"], 0.1 * rmse)
+        self.assertLess(original["positions"]["rms_error"], 0.1 * rmse)
+        # float32 (the PC2) against double: a few ulps of coordinates near 1.
+        self.assertLess(math.sqrt(sq / (V * F)), player["decoded"]["rms_error"] + 1e-6)
+        self.assertLess(worst_o, 2 * original["positions"]["rms_error"] + 1e-12)
+        self.assertGreater(worst_d, 0.0)
+        # The heat map: |a - a'| / diag0 x 1000, from the original and the decoder's output.
+        err = struct.unpack("<%dH" % (V * F), inflate(player["error"]["data"]))
+        diag0 = original["diag0"]
+        for f in (0, F // 2, F - 1):
+            for vtx in range(0, V, 37):
+                a, b = self.frames[f][vtx], decoded[f][vtx]
+                want = math.dist(a, b) / diag0 * 1000
+                got = err[f * V + vtx] / 65535 * player["error"]["max"]
+                self.assertAlmostEqual(got, want, delta=player["error"]["quant_step"] + 1e-6 * 1000 / diag0)
+
+    def test_pages_load_nothing_from_the_network(self):
+        out = os.path.join(self.work, "site-offline")
+        self.report(out, "--no-default-viewers")
+        for name in os.listdir(out):
+            if name.endswith(".html") or name.endswith(".js") or name.endswith(".css"):
+                with open(os.path.join(out, name)) as f:
+                    text = f.read()
+                for needle in ('src="http', "src='http", 'href="http', "url(http", "fetch('http", 'import("http'):
+                    self.assertNotIn(needle, text, name)
+
+    def test_not_a_results_file(self):
+        out = os.path.join(self.work, "bad1")
+        p = fx.run([CLI, "report", self.config, "-o", out], check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn(self.config, p.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.no_temporaries(self.work)
+
+    def test_unknown_viewer_lists_the_valid_points(self):
+        out = os.path.join(self.work, "bad2")
+        p = self.report(out, "--viewer", "wave/lift:qCoord=5", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("wave/lift:qCoord=5", p.stderr)
+        self.assertIn("wave/lift:qCoord=4", p.stderr)
+        self.assertIn("wave/lift:qCoord=8", p.stderr)
+        p = self.report(out, "--viewer", "nosuch/pca", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("wave/pca:target_kbps=20", p.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def test_missing_data_says_what_to_run(self):
+        work = tempfile.mkdtemp(prefix="famc-report-nodata-")
+        try:
+            seq = os.path.join(work, "wave")
+            fx.write_obj_sequence(seq)
+            cfg = os.path.join(work, "c.json")
+            with open(cfg, "w") as f:
+                json.dump(fx.config(seq), f)
+            results = os.path.join(work, "r.json")
+            fx.run([CLI, "sweep", cfg, "-o", results, "--filter", "wave/lift", "-q"])
+            shutil.rmtree(seq)
+            out = os.path.join(work, "site")
+            p = fx.run([CLI, "report", results, "-o", out], check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn("fetch-data.sh", p.stderr)
+            self.assertIn(seq, p.stderr)
+            self.assertFalse(os.path.exists(out))
+            self.no_temporaries(work)
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+
+    def test_changed_data_is_refused(self):
+        work = tempfile.mkdtemp(prefix="famc-report-changed-")
+        try:
+            shutil.copytree(os.path.join(self.work, "wave"), os.path.join(work, "wave"))
+            with open(self.results) as f:
+                r = json.load(f)
+            r["config"]["sequences"][0]["path"] = os.path.join(work, "wave")
+            results = os.path.join(work, "r.json")
+            with open(results, "w") as f:
+                json.dump(r, f)
+            with open(os.path.join(work, "wave", "frame_0003.obj"), "a") as f:
+                f.write("v 9 9 9\n")  # one more vertex: other data
+            p = fx.run([CLI, "report", results, "-o", os.path.join(work, "site"), "--viewer", "wave/lift:qCoord=6"],
+                       check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(work, "site")))
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+
+    def test_bytes_that_differ_from_the_results_are_refused(self):
+        with open(self.results) as f:
+            r = json.load(f)
+        for p in r["points"]:
+            if p["label"] == "lift" and p["swept"]["value"] == 6:
+                p["rate"]["bytes"] += 1
+                p["rate"]["bytes_by_chunk"]["residual"] += 1
+        tampered = os.path.join(self.work, "tampered.json")
+        with open(tampered, "w") as f:
+            json.dump(r, f)
+        out = os.path.join(self.work, "bad3")
+        p = fx.run([CLI, "report", tampered, "-o", out, "--viewer", "wave/lift:qCoord=6", "--no-default-viewers"],
+                   check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("wave/lift:qCoord=6", p.stderr)
+        self.assertIn("other figures", p.stderr)
+        self.assertIn("sweep", p.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def test_output_folder_rules(self):
+        # A folder of the user's is never replaced.
+        mine = os.path.join(self.work, "mine")
+        os.makedirs(mine, exist_ok=True)
+        with open(os.path.join(mine, "notes.txt"), "w") as f:
+            f.write("keep me")
+        p = self.report(mine, "--no-default-viewers", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("did not write", p.stderr)
+        self.assertEqual(os.listdir(mine), ["notes.txt"])
+        # A file as the output.
+        p = self.report(os.path.join(mine, "notes.txt"), check=False)
+        self.assertEqual(p.returncode, 2)
+        # An earlier report is replaced by a good run, and kept by a failed one.
+        rep = os.path.join(self.work, "rep")
+        self.report(rep, "--no-default-viewers")
+        with open(os.path.join(rep, "data/report.js")) as f:
+            before = f.read()
+        p = self.report(rep, "--viewer", "wave/nosuch", check=False)
+        self.assertEqual(p.returncode, 2)
+        with open(os.path.join(rep, "data/report.js")) as f:
+            self.assertEqual(f.read(), before)
+        self.report(rep, "--no-default-viewers", "--viewer", "wave/lift:qCoord=4")
+        self.assertTrue(os.path.isfile(os.path.join(rep, "viewers", "v1.js")))
+        self.no_temporaries(self.work)
+
+    def test_missing_library_names_the_package(self):
+        out = os.path.join(self.work, "bad4")
+        p = self.report(out, "--no-default-viewers", check=False, env={"FAMC_JS_DIR": os.path.join(self.work, "none")})
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("libjs-three", p.stderr)
+        self.assertIn("install-deps.sh", p.stderr)
+        self.assertFalse(os.path.exists(out))
+
+
+if __name__ == "__main__":
+    CLI = sys.argv.pop(1)
+    unittest.main(verbosity=2)
