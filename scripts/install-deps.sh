@@ -12,6 +12,9 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev catch2 libbenchmark-dev libcli11-dev
   libzstd-dev libdraco-dev draco xz-utils tar
   python3-matplotlib python3-numpy python3-pandas
+  # famcbench report: its data files (zlib), the pages' libraries, and the
+  # browser its tests drive (tests/report)
+  zlib1g-dev libjs-three libjs-chart.js chromium chromium-driver python3-selenium
 )
 case "${1:-}" in
   "") ;;

@@ -8,7 +8,15 @@ Per sequence, into OUTDIR:
   <seq>_rd_da_surface.<fmt>  Da (surface) vs kbps, only when some point has it
   <seq>_per_frame.<fmt>      per-frame RMSE of chosen points
   <seq>_stages.<fmt>         encoder stage medians (stacked) + encode/decode totals
-  <seq>_chunks.<fmt>         bytes per chunk category (stacked), one bar per point
+  <seq>_chunks.<fmt>         side information's share of the stream against rate,
+                             and the bytes by chunk of each label's middle point
+  legend.md                  every curve's full descriptor (the plots name labels only)
+
+Colours: one per coder label, the same in every plot and in `famcbench
+report` (report/web/colors.json: a fixed colour per known coder, else one
+picked by a hash of the label). The uncompressed reference (coder none) is
+left out of the error axes (its error is 0 or float32 rounding); the RD
+plots say its rate under the axes.
 
 Usage: plot_rd.py [NAME=]RESULTS.json [...] -o OUTDIR [--formats png,svg]
                   [--per-frame LABEL=DESCRIPTOR|LABEL=SWEPT_VALUE ...]
@@ -41,7 +49,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 # Dashes too, so curves that coincide stay distinguishable.
 LINESTYLES = ["-", "--", "-.", ":"]
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
-COLOURS = plt.get_cmap("tab10").colors
+COLORS_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "report", "web", "colors.json")
+# The motion model's chunks (docs/metrics.md): the side information.
+SIDE_CHUNKS = ("global_motion", "partition", "affine", "weights")
 KBPS_AXIS = "rate (kbps, 1 kbit = 1024 bits, frame 0 excluded)"
 BPVF_AXIS = "rate (bits per vertex and frame, frame 0 excluded)"
 KBPS_AXIS_FRAME0 = "rate (kbps, 1 kbit = 1024 bits, frame 0 included)"
@@ -245,28 +255,50 @@ def short_descriptor(p):
     return name + (":" + ",".join(kept) if kept else "") + " (%s swept)" % swept.get("key")
 
 
-def curve_label(label, pts):
-    desc = short_descriptor(pts[0])
-    return label if desc == label else "%s  [%s]" % (label, desc)
+def fnv1a(text):
+    """32-bit FNV-1a of the UTF-8 bytes (bench/runner/report.cc ColorOf)."""
+    h = 2166136261
+    for byte in text.encode("utf-8"):
+        h = ((h ^ byte) * 16777619) & 0xFFFFFFFF
+    return h
+
+
+def load_colors():
+    with open(COLORS_FILE) as f:
+        table = json.load(f)
+    return table["fixed"], table["extra"]
 
 
 def style(points, labels):
-    """{label: (colour, marker, linestyle)}: with one file by label order;
-    with several, colour and marker by the coder label (so before/lift and
-    after/lift look alike) and the line style by the run."""
+    """{label: (colour, marker, linestyle)}: colour and marker by the coder
+    label (so before/lift and after/lift look alike, and lift has one colour
+    in every plot and report: report/web/colors.json), the line style by the
+    run."""
+    fixed, extra = load_colors()
     coder_of = {p["label"]: (p["_coder_label"], p["_run"]) for p in points}
-    coders = []
-    for l in labels:
-        if coder_of[l][0] not in coders:
-            coders.append(coder_of[l][0])
-    several = len({run for _, run in coder_of.values()}) > 1
+    fixed_order = list(fixed)
     out = {}
-    for i, l in enumerate(labels):
+    for l in labels:
         coder, run = coder_of[l]
-        k = coders.index(coder) if several else i
-        out[l] = (COLOURS[k % len(COLOURS)], MARKERS[k % len(MARKERS)],
-                  LINESTYLES[(run if several else i) % len(LINESTYLES)])
+        colour = fixed.get(coder) or extra[fnv1a(coder) % len(extra)]
+        k = fixed_order.index(coder) if coder in fixed else fnv1a(coder)
+        out[l] = (colour, MARKERS[k % len(MARKERS)], LINESTYLES[run % len(LINESTYLES)])
     return out
+
+
+def legend_markdown(sequences, points, labels):
+    """legend.md: the full descriptor of every curve, per sequence."""
+    lines = ["# Curves of these plots", "",
+             "Each plot names curves by label; the full descriptors (every parameter; the swept one named) are:", ""]
+    for seq in sequences:
+        rows = []
+        for l in labels:
+            pts = [p for p in points if p["sequence"] == seq and p["label"] == l]
+            if pts:
+                rows.append("| %s | `%s` | %d |" % (l, short_descriptor(pts[0]), len(pts)))
+        if rows:
+            lines += ["## " + seq, "", "| label | descriptor | points |", "|---|---|---:|"] + rows + [""]
+    return "\n".join(lines)
 
 
 def title(seq_name, facts, what):
@@ -289,10 +321,15 @@ def file_stem(name):
 
 def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what, failed):
     """One RD figure; returns None when no point has the metric. `failed`:
-    the sequence's failed points, counted in the legend."""
+    the sequence's failed points, counted in the legend. Points of the
+    coder none are not drawn (their error would stretch the axis over
+    decades); their rate is said under the axes."""
     fig, ax = plt.subplots(figsize=(7.5, 5))
     drawn = False
+    left_out = []
     for label, pts in by_label.items():
+        left_out += [p for p in pts if p["coder"] == "none"]
+        pts = [p for p in pts if p["coder"] != "none"]
         xy = sorted((rate_of(p, rate_key), p["distortion"].get(metric)) for p in pts)
         xy = [(x, y) for x, y in xy if y is not None and y > 0 and x > 0]
         if not xy:
@@ -300,7 +337,7 @@ def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what
         colour, marker, linestyle = styles[label]
         ax.plot([x for x, _ in xy], [y for _, y in xy], marker=marker, color=colour,
                 linestyle=linestyle if len(xy) > 1 else "none", markersize=6, linewidth=1.6,
-                label=curve_label(label, pts))
+                label=label)
         drawn = True
     if not drawn:
         plt.close(fig)
@@ -310,14 +347,16 @@ def rd_plot(seq, facts, by_label, styles, rate_key, metric, ylabel, xlabel, what
         ax.plot([], [], " ", label="not plotted: %d failed point(s) (%s)" % (len(failed), names))
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel(xlabel, fontsize=11)
+    caption = xlabel
+    if left_out:
+        caption += "\nnot drawn: %s (uncompressed) at %s" % (
+            ", ".join(p["label"] for p in left_out), ", ".join("%.4g" % rate_of(p, rate_key) for p in left_out))
+    ax.set_xlabel(caption, fontsize=11)
     ax.set_ylabel(ylabel, fontsize=11)
     ax.set_title(title(seq, facts, what), fontsize=12)
     ax.grid(True, which="major", alpha=0.45)
     ax.grid(True, which="minor", alpha=0.15)
-    # Below the axes: full descriptors are long and would hide the curves.
-    ax.legend(fontsize=8.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=1,
-              framealpha=0.9)
+    ax.legend(fontsize=9, loc="best", framealpha=0.9, ncol=2 if len(by_label) > 6 else 1)
     return fig
 
 
@@ -434,65 +473,60 @@ def _point_tag(p):
     return "%s=%g" % (swept["key"], swept["value"]) if swept else "(one point)"
 
 
-def chunks_plot(seq, facts, by_label):
-    """Stacked bytes per chunk category (frame 0 left out: it is the same for
-    every coder and not in kbps, except in the bars of points whose frame-0
-    share is unknown, said under the axis), one bar per point, grouped by
-    label. A bar far above the others (the none coder) is clipped and
-    labelled with its total, so the coded points stay readable."""
-    bars, ticks, groups = [], [], []
+def chunks_plot(seq, facts, by_label, styles, rate_key, representative):
+    """Two panels. Left: the side information's share (global motion,
+    partition, affine and weights chunks) of the stream without frame 0
+    against rate, one curve per label that has a motion model. Right: the
+    bytes of each chunk category (stacked, KiB, frame 0 left out: it is the
+    same for every coder and not in kbps) of each label's middle point."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 5), gridspec_kw={"width_ratios": [1.1, 1]})
     for label, pts in by_label.items():
-        start = len(bars)
-        for p in sorted(pts, key=lambda q: q["rate"]["bytes"]):
-            bars.append(p)
-            ticks.append(_point_tag(p).replace("(one point)", "-"))
-        groups.append((label, start, len(bars) - 1))
+        xy = []
+        for p in pts:
+            b = p["rate"].get("bytes_by_chunk") or {}
+            side = sum(b.get(k, 0) for k in SIDE_CHUNKS)
+            total = p["rate"]["bytes"] - (b.get("frame0", 0) if p["_frame0_known"] else 0)
+            if side > 0 and total > 0:
+                xy.append((rate_of(p, rate_key), 100.0 * side / total))
+        if xy:
+            xy.sort()
+            colour, marker, linestyle = styles[label]
+            ax.plot([x for x, _ in xy], [y for _, y in xy], marker=marker, color=colour, linestyle=linestyle,
+                    markersize=5, linewidth=1.5, label=label)
+    ax.set_xscale("log")
+    ax.set_ylim(0, 100)
+    ax.set_xlabel(KBPS_AXIS if rate_key == "kbps" else KBPS_AXIS_FRAME0, fontsize=10)
+    ax.set_ylabel("side information, % of the stream", fontsize=11)
+    ax.grid(True, which="both", alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=9, loc="best", framealpha=0.9)
+    labels = [l for l in by_label if by_label[l][0]["coder"] != "none"]
     categories = []
-    for p in bars:
-        for name in (p["rate"].get("bytes_by_chunk") or {}):
+    for l in labels:
+        for name in (representative[l]["rate"].get("bytes_by_chunk") or {}):
             if name not in categories and name != "frame0":
                 categories.append(name)
     chunk = lambda p, name: float((p["rate"].get("bytes_by_chunk") or {}).get(name, 0)) / 1024
-    totals = [sum(chunk(p, c) for c in categories) for p in bars]
-    ordered = sorted(totals)
-    typical = ordered[(len(ordered) - 1) // 2] if ordered else 1
-    top = max(totals) if totals else 1
-    clip = top > 6 * typical > 0
-    if clip:
-        top = 2.2 * max(t for t in totals if t <= 6 * typical)
-    fig, ax = plt.subplots(figsize=(max(7.0, 0.42 * len(bars) + 3), 5))
-    bottoms = [0.0] * len(bars)
     cmap = plt.get_cmap("tab10")
+    lefts = [0.0] * len(labels)
     for k, name in enumerate(categories):
-        vals = [chunk(p, name) for p in bars]
+        vals = [chunk(representative[l], name) for l in labels]
         if not any(vals):
             continue
-        ax.bar(range(len(bars)), vals, 0.8, bottom=bottoms, color=cmap(k % 10), label=name,
-               edgecolor="white", linewidth=0.4)
-        bottoms = [b + v for b, v in zip(bottoms, vals)]
-    for i, t in enumerate(totals):
-        if t > top:
-            ax.text(i, top * 0.97, "%.0f KiB\n(clipped)" % t, ha="center", va="top", fontsize=7,
-                    rotation=90, color="white", fontweight="bold")
-    ax.set_xticks(range(len(bars)))
-    ax.set_xticklabels(ticks, rotation=90, fontsize=8)
-    for label, lo, hi in groups:
-        ax.text((lo + hi) / 2, top * 1.02, label, ha="center", va="bottom", fontsize=10,
-                fontweight="bold")
-        if lo > 0:
-            ax.axvline(lo - 0.5, color="#888888", linewidth=0.8)
-    ax.set_ylim(0, top * 1.12)
-    frame0 = [chunk(p, "frame0") for p in bars if p["_frame0_known"]]
-    note = " (+ %.0f KiB frame 0)" % frame0[0] if frame0 and min(frame0) == max(frame0) else ""
-    unknown = list(dict.fromkeys(l for l, pts in by_label.items()
-                                 if any(not p["_frame0_known"] for p in pts)))
-    ylabel = "stream size, KiB (1024 bytes), frame 0 excluded"
-    if unknown:
-        ylabel += "\n(included in %s: frame-0 share unknown)" % ", ".join(unknown)
-    ax.set_ylabel(ylabel, fontsize=11)
-    ax.set_title(title(seq, facts, "bitstream by chunk category" + note), fontsize=12, pad=18)
-    ax.grid(True, axis="y", alpha=0.35)
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+        bx.barh(range(len(labels)), vals, 0.7, left=lefts, color=cmap(k % 10), label=name, edgecolor="white",
+                linewidth=0.4)
+        lefts = [a + v for a, v in zip(lefts, vals)]
+    bx.set_yticks(range(len(labels)))
+    bx.set_yticklabels(["%s (%s, %.4g kbps)" % (l, _point_tag(representative[l]), rate_of(representative[l], rate_key))
+                        for l in labels], fontsize=9)
+    bx.invert_yaxis()
+    bx.set_xlabel("KiB (1024 bytes), frame 0 excluded", fontsize=10)
+    bx.grid(True, axis="x", alpha=0.3)
+    bx.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+    bx.set_title("bytes by chunk at each coder's middle rate", fontsize=11)
+    ax.set_title("side information against rate", fontsize=11)
+    fig.suptitle(title(seq, facts, "where the bytes go"), fontsize=12)
+    fig.tight_layout()
     return fig
 
 
@@ -558,8 +592,12 @@ def main(argv):
             representative = {l: nearest_median_rate(pts, kbps) for l, pts in by_label.items()}
             save(stages_plot(seq, facts, by_label, representative, styles), args.output,
                  stem + "_stages", formats, written)
-            save(chunks_plot(seq, facts, by_label), args.output, stem + "_chunks", formats,
-                 written)
+            save(chunks_plot(seq, facts, by_label, styles, kbps, representative), args.output,
+                 stem + "_chunks", formats, written)
+        legend = os.path.join(args.output, "legend.md")
+        with open(legend, "w") as f:
+            f.write(legend_markdown(sequences, points, labels) + "\n")
+        written.append(legend)
     except BadInput as e:
         print("plot_rd.py: error: %s" % e, file=sys.stderr)
         return 2

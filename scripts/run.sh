@@ -8,7 +8,9 @@
 # against each baseline; then the external-codec sweep (configs/external.json:
 # Debian's draco_encoder/draco_decoder tools and famcbench's own script codec
 # run as `external` coders beside the built-in draco, quant-zstd and lift)
-# into results/external/.
+# into results/external/. Each of the three gets its `famcbench report` site
+# (report/ beside its results.json: interactive plots and 3D players; not
+# committed, see the README).
 #
 #   scripts/run.sh             build folder: build/ (override: FAMC_BUILD_DIR)
 #                              outputs: results/paper/ (override: FAMC_RESULTS_DIR)
@@ -76,6 +78,8 @@ for f in results.json bdrate.txt bdrate.json bdrate_vs_reference.md paper_bdrate
   [ -f "$TMP/$f" ] && mv -f "$TMP/$f" "$OUT/$f"
 done
 mv "$TMP/plots" "$OUT/plots"
+echo "== famcbench report: $OUT/report (interactive plots, 3D players)"
+"$FAMC" report "$OUT/results.json" -o "$OUT/report" --data-dir "$ROOT/data"
 
 if [ "${FAMC_BASELINES:-1}" != 0 ]; then
   BOUT="$ROOT/results/baselines"
@@ -98,6 +102,7 @@ if [ "${FAMC_BASELINES:-1}" != 0 ]; then
   rm -rf "$BOUT/plots"
   mv -f "$TMPB/results.json" "$TMPB/bdrate_vs_baselines.txt" "$TMPB/ladders.md" "$BOUT/"
   mv "$TMPB/plots" "$BOUT/plots"
+  "$FAMC" report "$BOUT/results.json" -o "$BOUT/report" --data-dir "$ROOT/data"
   echo "baselines: results in $BOUT (results.json, bdrate_vs_baselines.txt, ladders.md, plots/)"
 fi
 if [ "${FAMC_EXTERNAL:-1}" != 0 ]; then
@@ -120,6 +125,7 @@ if [ "${FAMC_EXTERNAL:-1}" != 0 ]; then
   rm -rf "$EOUT/plots"
   mv -f "$TMPE/results.json" "$TMPE/bdrate.txt" "$EOUT/"
   mv "$TMPE/plots" "$EOUT/plots"
+  (cd "$ROOT" && "$FAMC" report "$EOUT/results.json" -o "$EOUT/report" --data-dir "$ROOT/data")
   echo "external: results in $EOUT (results.json, bdrate.txt, plots/)"
 fi
-echo "run: $(( $(date +%s) - START )) s; results in $OUT (results.json, bdrate.txt, bdrate.json, paper_bdrate.md, plots/)"
+echo "run: $(( $(date +%s) - START )) s; results in $OUT (results.json, bdrate.txt, bdrate.json, paper_bdrate.md, plots/, report/index.html)"

@@ -422,7 +422,7 @@ StatusOr<FiguresJson> ErrorField(const Animation& original, const Animation& dec
 }
 
 std::string ScriptCall(const std::string& function, const FiguresJson& data) {
-  return "// Written by famcbench report; data for the pages (see report/README in the source tree).\n" + function +
+  return "// Written by famcbench report: data for the pages (docs/report.md).\n" + function +
          "(" + JsonText(data) + ");\n";
 }
 
@@ -717,10 +717,12 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
   ASSIGN_OR_RETURN(const uint64_t bytes, WriteSite(options.output_dir, files, copies));
   ReportSummary summary;
   summary.runs = runs.size();
+  std::set<std::string> names;
   for (const Run& r : runs) {
-    summary.sequences += r.file.sequences.size();
+    for (const SequenceResult& s : r.file.sequences) names.insert(s.name);
     summary.points += r.file.points.size();
   }
+  summary.sequences = names.size();
   for (const ViewerChoice& c : choices) summary.viewers.push_back(c.name);
   summary.bytes = bytes;
   return summary;

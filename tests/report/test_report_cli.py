@@ -130,6 +130,26 @@ class ReportTest(unittest.TestCase):
                 got = err[f * V + vtx] / 65535 * player["error"]["max"]
                 self.assertAlmostEqual(got, want, delta=player["error"]["quant_step"] + 1e-6 * 1000 / diag0)
 
+    def test_several_files_compare_namesakes(self):
+        out = os.path.join(self.work, "site-two")
+        fx.run([CLI, "report", "old=" + self.results, "new=" + self.results, "-o", out, "--no-default-viewers",
+                "--viewer", "wave/new/lift:qCoord=8"])
+        data = load_call(os.path.join(out, "data/report.js"), "famcReportLoaded")
+        self.assertEqual([r["name"] for r in data["runs"]], ["old", "new"])
+        self.assertEqual([v["name"] for v in data["viewers"]], ["wave/new/lift:qCoord=8"])
+        # Namesakes share a colour; a file against itself is 0 % everywhere.
+        self.assertEqual(data["colors"]["old/lift"], data["colors"]["new/lift"])
+        table = data["against"]["kg"]
+        self.assertEqual(table["mode"], "against")
+        cells = [c for s in table["sequences"] for c in s["results"] if "bd_rate_percent" in c]
+        self.assertTrue(cells)
+        for c in cells:
+            self.assertEqual(c["bd_rate_percent"], 0.0, c)
+        p = fx.run([CLI, "report", "old=" + self.results, "new=" + self.results, "-o", out,
+                    "--viewer", "wave/lift:qCoord=8"], check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("wave/old/lift:qCoord=8", p.stderr)
+
     def test_pages_load_nothing_from_the_network(self):
         out = os.path.join(self.work, "site-offline")
         self.report(out, "--no-default-viewers")
