@@ -267,12 +267,12 @@ std::vector<ViewerChoice> DefaultViewers(const std::vector<Run>& runs, const Fig
   return out;
 }
 
-// The 16-bit grid of `n` values x y z x y z ... at `d`: per axis from their
-// minimum, with the step that spans their range in 65535 steps, or the
-// coarser step whose rounding error is `target_rms` (an RMS vector length:
-// step = 2 target_rms), whichever is larger; so the integers stay small
-// (and compress) where the error allows.
-PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms) {
+// The grid of `n` values x y z x y z ... at `d` for integers below
+// `levels` (256 or 65536): per axis from their minimum, with the step that
+// spans their range in levels - 1 steps, or the coarser step whose rounding
+// error is `target_rms` (an RMS vector length: step = 2 target_rms),
+// whichever is larger.
+PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms, double levels) {
   PositionGrid grid;
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -281,7 +281,7 @@ PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms) {
   }
   for (int k = 0; k < 3; ++k) {
     grid.min[k] = lo[k];
-    grid.step[k] = hi[k] > lo[k] ? std::max((hi[k] - lo[k]) / 65535.0, 2 * target_rms) : 0.0;
+    grid.step[k] = hi[k] > lo[k] ? std::max((hi[k] - lo[k]) / (levels - 1), 2 * target_rms) : 0.0;
   }
   return grid;
 }
@@ -289,21 +289,24 @@ PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms) {
 // Positions for the page (F x 3V, the Animation layout), closed loop: frame
 // f of `positions` minus the page's own reconstruction of the reference
 // (`reference` frame f when given: the decoded animation against the
-// original as the page shows it; else the page's previous frame) as 16-bit
-// integers on the grid of that difference (GridOf, with `target_rms`);
-// without a reference, frame 0 is sent exactly, as float64. Each frame's
+// original as the page shows it; else the page's previous frame) as
+// integers on the grid of that difference (GridOf, with `target_rms`):
+// 8-bit when that grid's error stays within target_rms, else 16-bit.
+// Without a reference, frame 0 is sent exactly, as float64. Each frame's
 // error is its own rounding only; `*page` receives the positions the page
 // reconstructs (the same IEEE double operations as viewer.js: reference +
 // (min + q * step)). Returns {encoding, rms_error: the largest frame's
-// PositionGrid::RmsError, min: [F][3], step: [F][3] (null for an exact
-// frame 0)}; the integers (little-endian, frame-major) go to `bytes`, the
-// exact frame 0 (float64 little-endian) to `frame0`.
+// PositionGrid::RmsError, bits: [F] (8 or 16; 0 for an exact frame 0),
+// min: [F][3], step: [F][3] (null for an exact frame 0)}; the integers
+// (little-endian, frame-major) go to `bytes` (sent as plain base64: the
+// page reads them faster than it inflates them), the exact frame 0 (float64
+// little-endian) to `frame0` (zlib, base64).
 FiguresJson EncodePositions(const PositionMatrix& positions, const PositionMatrix* reference, double target_rms,
                             PositionMatrix* page, std::vector<uint8_t>* bytes, std::vector<uint8_t>* frame0) {
   const Eigen::Index F = positions.rows(), n = positions.cols();
   *page = PositionMatrix(F, n);
   std::vector<double> diff(static_cast<size_t>(n));
-  FiguresJson mins = FiguresJson::array(), steps = FiguresJson::array();
+  FiguresJson mins = FiguresJson::array(), steps = FiguresJson::array(), bits = FiguresJson::array();
   double rms = 0;
   for (Eigen::Index f = 0; f < F; ++f) {
     const double* x = positions.data() + f * n;
@@ -317,27 +320,33 @@ FiguresJson EncodePositions(const PositionMatrix& positions, const PositionMatri
       }
       mins.push_back(nullptr);
       steps.push_back(nullptr);
+      bits.push_back(0);
       continue;
     }
     const double* base = reference ? reference->data() + f * n : page->data() + (f - 1) * n;
     for (Eigen::Index i = 0; i < n; ++i) diff[i] = x[i] - base[i];
-    const PositionGrid grid = GridOf(diff.data(), n, target_rms);
+    PositionGrid grid = GridOf(diff.data(), n, target_rms, 256);
+    const bool wide = grid.RmsError() > target_rms * (1 + 1e-9);
+    if (wide) grid = GridOf(diff.data(), n, target_rms, 65536);
+    const double top = wide ? 65535.0 : 255.0;
     rms = std::max(rms, grid.RmsError());
     mins.push_back({grid.min[0], grid.min[1], grid.min[2]});
     steps.push_back({grid.step[0], grid.step[1], grid.step[2]});
+    bits.push_back(wide ? 16 : 8);
     for (Eigen::Index i = 0; i < n; ++i) {
       const int k = static_cast<int>(i % 3);
       const double q =
-          grid.step[k] > 0 ? std::clamp(std::round((diff[i] - grid.min[k]) / grid.step[k]), 0.0, 65535.0) : 0.0;
+          grid.step[k] > 0 ? std::clamp(std::round((diff[i] - grid.min[k]) / grid.step[k]), 0.0, top) : 0.0;
       const uint16_t v = static_cast<uint16_t>(q);
       bytes->push_back(static_cast<uint8_t>(v & 0xff));
-      bytes->push_back(static_cast<uint8_t>(v >> 8));
+      if (wide) bytes->push_back(static_cast<uint8_t>(v >> 8));
       out[i] = base[i] + (grid.min[k] + v * grid.step[k]);
     }
   }
   FiguresJson j;
-  j["encoding"] = reference ? "u16-from-original" : "u16-from-previous-frame";
+  j["encoding"] = reference ? "from-original" : "from-previous-frame";
   j["rms_error"] = rms;
+  j["bits"] = std::move(bits);
   j["min"] = std::move(mins);
   j["step"] = std::move(steps);
   return j;
@@ -376,8 +385,8 @@ struct LoadedInput {
 };
 
 // The RMS error of the positions a page shows, as a fraction of the point's
-// own RMSE: well below the tenth issue 20 allows.
-constexpr double kPageError = 0.02;
+// own RMSE: half the tenth issue 20 allows.
+constexpr double kPageError = 0.05;
 
 struct SiteFile {
   std::string path;  // relative to the site
@@ -385,45 +394,53 @@ struct SiteFile {
 };
 
 // The per-vertex error heat map of a player: e = |a - â| / diag0 in
-// thousandths (per mille) of diag0 from full-precision positions, F x V,
-// 16-bit over [0, max] (zlib, base64).
+// thousandths (per mille) of diag0, from full-precision positions, F x V,
+// sent as 8-bit levels of the colour scale [0, scale_max] (255: scale_max
+// and above; zlib, base64), with each frame's exact mean and max.
 StatusOr<FiguresJson> ErrorField(const Animation& original, const Animation& decoded) {
   const int F = original.num_frames(), V = original.num_vertices();
   const double diag0 = original.Diagonal0();
   std::vector<double> e(static_cast<size_t>(F) * V);
+  FiguresJson frame_mean = FiguresJson::array(), frame_max = FiguresJson::array();
   double max = 0;
-  for (int f = 0; f < F; ++f)
+  for (int f = 0; f < F; ++f) {
+    double sum = 0, fmax = 0;
     for (int v = 0; v < V; ++v) {
       const double x = (original.vertex(f, v) - decoded.vertex(f, v)).norm() / diag0 * 1000.0;
       e[static_cast<size_t>(f) * V + v] = x;
-      max = std::max(max, x);
+      sum += x;
+      fmax = std::max(fmax, x);
     }
+    frame_mean.push_back(sum / V);
+    frame_max.push_back(fmax);
+    max = std::max(max, fmax);
+  }
   std::vector<double> sorted = e;
   const size_t k99 = static_cast<size_t>(std::floor(0.99 * static_cast<double>(sorted.size() - 1)));
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k99), sorted.end());
   const double p99 = sorted[k99];
-  std::vector<uint8_t> bytes(e.size() * 2);
-  for (size_t i = 0; i < e.size(); ++i) {
-    const uint16_t q = max > 0 ? static_cast<uint16_t>(std::lround(e[i] / max * 65535.0)) : 0;
-    bytes[2 * i] = static_cast<uint8_t>(q & 0xff);
-    bytes[2 * i + 1] = static_cast<uint8_t>(q >> 8);
-  }
+  // The colour scale runs over [0, scale_max]; larger errors take its top colour.
+  const double scale_max = p99 > 0 ? p99 : (max > 0 ? max : 1.0);
+  std::vector<uint8_t> bytes(e.size());
+  for (size_t i = 0; i < e.size(); ++i)
+    bytes[i] = static_cast<uint8_t>(std::lround(std::min(e[i], scale_max) / scale_max * 255.0));
   FiguresJson j;
   j["unit"] = "per mille of diag0";
   j["definition"] =
       "|a - a'| / diag0 x 1000 per vertex and frame (diag0: the original frame 0's bounding-box diagonal)";
   j["max"] = max;
   j["p99"] = p99;
-  // The colour scale runs over [0, scale_max]; larger errors take its top colour.
-  j["scale_max"] = p99 > 0 ? p99 : (max > 0 ? max : 1.0);
-  j["quant_step"] = max / 65535.0;
+  j["scale_max"] = scale_max;
+  j["levels"] = 255;
+  j["frame_mean"] = std::move(frame_mean);
+  j["frame_max"] = std::move(frame_max);
   ASSIGN_OR_RETURN(j["data"], Deflate64(bytes));
   return j;
 }
 
 std::string ScriptCall(const std::string& function, const FiguresJson& data) {
-  return "// Written by famcbench report: data for the pages (docs/report.md).\n" + function +
-         "(" + JsonText(data) + ");\n";
+  return "// Written by famcbench report: data for the pages (docs/report.md).\n" + function + "(" + JsonText(data) +
+         ");\n";
 }
 
 // Checks the output before any work: not a file; if a folder, empty or a
@@ -537,7 +554,7 @@ StatusOr<LoadedInput> LoadInput(const Run& run, const std::string& sequence, con
   ASSIGN_OR_RETURN(in.json["triangles"], Deflate64(TriangleBytes(a)));
   std::vector<uint8_t> bytes, frame0;
   in.json["positions"] = EncodePositions(a.positions(), nullptr, target_rms, &in.page, &bytes, &frame0);
-  ASSIGN_OR_RETURN(in.json["positions"]["data"], Deflate64(bytes));
+  in.json["positions"]["data"] = Base64(bytes);
   ASSIGN_OR_RETURN(in.json["positions"]["frame0"], Deflate64(frame0));
   return in;
 }
@@ -679,7 +696,7 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
     PositionMatrix page;
     j["decoded"] =
         EncodePositions(decoded.positions(), &in.page, kPageError * recorded.distortion.rmse, &page, &bytes, &unused);
-    ASSIGN_OR_RETURN(j["decoded"]["data"], Deflate64(bytes));
+    j["decoded"]["data"] = Base64(bytes);
     ASSIGN_OR_RETURN(j["error"], ErrorField(in.animation, decoded));
     const std::string file = "viewers/" + j["id"].get<std::string>() + ".js";
     viewers.push_back({{"id", j["id"]},

@@ -37,21 +37,24 @@ function bytesOf(b64) {
   return out;
 }
 
-// The bytes of a data array: base64 of zlib (DecompressionStream "deflate").
+// The bytes of a zlib-compressed data array (base64; DecompressionStream "deflate").
 async function inflate(b64) {
-  const packed = bytesOf(b64);
-  const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream('deflate'));
-  return new Uint8Array(await new Response(stream).arrayBuffer());
+  const ds = new DecompressionStream('deflate');
+  const writer = ds.writable.getWriter();
+  writer.write(bytesOf(b64));
+  writer.close();
+  return new Uint8Array(await new Response(ds.readable).arrayBuffer());
 }
 
 // Positions as the report wrote them (bench/runner/report.cc
-// EncodePositions): per frame, 16-bit integers q on the grid (min, step) of
-// the difference to a reference: the page's previous frame ("u16-from-
-// previous-frame", with frame 0 exact in float64) or the page's original of
-// the same frame ("u16-from-original", `reference`). Reconstructed in
-// double precision with the report's own operations: reference + (min + q * step).
+// EncodePositions): per frame, 8- or 16-bit integers q (enc.bits[f]) on the
+// grid (min, step) of the difference to a reference: the page's previous
+// frame ("from-previous-frame", frame 0 exact in float64) or the page's
+// original of the same frame ("from-original", `reference`). Reconstructed
+// in double precision with the report's own operations:
+// reference + (min + q * step).
 async function positionsOf(enc, V, F, reference) {
-  const q = new Uint16Array((await inflate(enc.data)).buffer);
+  const q = bytesOf(enc.data);
   const out = new Float64Array(F * 3 * V);
   const n = 3 * V;
   let first = 0, at = 0;
@@ -64,10 +67,14 @@ async function positionsOf(enc, V, F, reference) {
     const o = f * n;
     const b = reference || out;
     const bo = reference ? o : o - n;
-    for (let i = 0; i < n; i += 3, at += 3) {
-      out[o + i] = b[bo + i] + (m[0] + q[at] * s[0]);
-      out[o + i + 1] = b[bo + i + 1] + (m[1] + q[at + 1] * s[1]);
-      out[o + i + 2] = b[bo + i + 2] + (m[2] + q[at + 2] * s[2]);
+    if (enc.bits[f] === 8) {
+      for (let i = 0; i < n; i += 3, at += 3) {
+        out[o + i] = b[bo + i] + (m[0] + q[at] * s[0]);
+        out[o + i + 1] = b[bo + i + 1] + (m[1] + q[at + 1] * s[1]);
+        out[o + i + 2] = b[bo + i + 2] + (m[2] + q[at + 2] * s[2]);
+      }
+    } else {
+      for (let i = 0; i < n; i++, at += 2) out[o + i] = b[bo + i] + (m[i % 3] + (q[at] | (q[at + 1] << 8)) * s[i % 3]);
     }
   }
   return out;
@@ -86,7 +93,7 @@ function centred(pos, centre) {
 
 const state = {
   F: 0, V: 0, fps: 25, frame: 0, playing: true, speed: 1, t0: 0, f0: 0,
-  orig: null, dec: null, err: null, errMax: 0, scaleMax: 1, centroids: null, offset: 0,
+  orig: null, dec: null, err: null, scaleMax: 1, centroids: null, offset: 0,
   meshes: {}, colors: null, renderer: null, scene: null, camera: null, controls: null,
   framesShown: 0, renders: 0, curve: null,
 };
@@ -98,7 +105,9 @@ function frameCentroid(pos, f, V) {
   return [x / V, y / V, z / V];
 }
 
-function vertexError(f, v) { return state.err[f * state.V + v] / 65535 * state.errMax; }
+// The error level of vertex v at frame f on the colour scale, 0..1 (the
+// report sends 255 levels of [0, scale_max]; 1 = scale_max and above).
+function errorLevel(f, v) { return state.err[f * state.V + v] / 255; }
 
 function showFrame(f) {
   const { V } = state;
@@ -116,20 +125,16 @@ function showFrame(f) {
   }
   const heat = document.getElementById('heat').checked;
   const col = state.meshes.dec.geometry.attributes.color;
-  let sum = 0, max = 0;
   for (let v = 0; v < V; v++) {
-    const e = vertexError(f, v);
-    sum += e;
-    if (e > max) max = e;
-    if (heat) heatColor(e / state.scaleMax, col.array, 3 * v);
+    if (heat) heatColor(errorLevel(f, v), col.array, 3 * v);
     else { col.array[3 * v] = 0.75; col.array[3 * v + 1] = 0.75; col.array[3 * v + 2] = 0.78; }
   }
   col.needsUpdate = true;
   document.getElementById('frame').value = f;
   document.getElementById('frame-text').textContent = `${f + 1} / ${state.F}`;
   document.getElementById('cur-frame').textContent = f + 1;
-  document.getElementById('cur-mean').textContent = fmt(sum / V);
-  document.getElementById('cur-max').textContent = fmt(max);
+  document.getElementById('cur-mean').textContent = fmt(DECODED.error.frame_mean[f]);
+  document.getElementById('cur-max').textContent = fmt(DECODED.error.frame_max[f]);
   if (state.curve && document.getElementById('show-curve').checked) {
     const marker = state.curve.data.datasets[1];
     marker.data = [{ x: f, y: marker.yMin }, { x: f, y: marker.yMax }];
@@ -221,12 +226,12 @@ function factsTable(point) {
 }
 
 function precisionNote() {
-  const say = (what, e, from) => `${what}: 16-bit integers per coordinate, on each frame's grid over its difference to ${from} (closed loop); ` +
+  const say = (what, e, from) => `${what}: 8- or 16-bit integers per coordinate, on each frame's grid over its difference to ${from} (closed loop); ` +
     `RMS rounding error at most ${fmt(e.rms_error)} input units, ${fmt(100 * e.rms_error / DECODED.rmse, 2)} % of the point's RMSE ${fmt(DECODED.rmse)}` +
     (e.rms_error < 0.1 * DECODED.rmse ? '' : ' (NOT below a tenth of it: the coder is nearly lossless here)');
   return `${say('Original', ORIGINAL.positions, 'the previous frame')}, frame 0 exact (float64). ${say('Decoded', DECODED.decoded, 'the original as shown')}. ` +
     'The decoded positions are the decoder\'s output from the stream\'s bytes: famcbench report ran the point again, and its bytes and errors equal the results file\'s. ' +
-    `Heat map: ${DECODED.error.definition}, computed from full-precision positions, stored with a step of ${fmt(DECODED.error.quant_step)} ‰.`;
+    `Heat map: ${DECODED.error.definition}, computed from full-precision positions, sent as 255 levels of the colour scale.`;
 }
 
 // Load stages, ms since the page's start (famcViewer.marks).
@@ -259,8 +264,7 @@ async function start() {
   state.dec = centred(dec64, centre);
   mark('positions');
   const eb = await inflate(DECODED.error.data);
-  state.err = new Uint16Array(eb.buffer, 0, eb.length / 2);
-  state.errMax = DECODED.error.max;
+  state.err = eb;
   state.scaleMax = DECODED.error.scale_max;
   state.centroids = [];
   let extent = 0, radius = 0;
@@ -370,7 +374,7 @@ window.famcViewer = {
   scaleMax: () => state.scaleMax,
   setPlaying,
   setFrame: (f) => { setPlaying(false); showFrame(f); render(); },
-  vertexError: (v) => vertexError(state.frame, v),
+  errorLevel: (v) => errorLevel(state.frame, v),
   vertexColor: (v) => Array.from(state.meshes.dec.geometry.attributes.color.array.slice(3 * v, 3 * v + 3)),
   // Renders and reads the canvas at once (the drawing buffer is not kept
   // after compositing): how many pixels differ from the background, and a

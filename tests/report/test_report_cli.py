@@ -36,20 +36,25 @@ def inflate(b64):
 
 def page_positions(enc, V, F, reference=None):
     """viewer.js's reconstruction, in Python: per frame reference + (min + q * step)."""
-    q = struct.unpack("<%dH" % (len(inflate(enc["data"])) // 2), inflate(enc["data"]))
+    raw = base64.b64decode(enc["data"])
     out = [[None] * (3 * V) for _ in range(F)]
     first = 0
     if reference is None:
-        f0 = struct.unpack("<%dd" % (3 * V), inflate(enc["frame0"]))
-        out[0] = list(f0)
+        out[0] = list(struct.unpack("<%dd" % (3 * V), inflate(enc["frame0"])))
         first = 1
     at = 0
     for f in range(first, F):
-        m, s = enc["min"][f], enc["step"][f]
+        m, s, bits = enc["min"][f], enc["step"][f], enc["bits"][f]
         base = reference[f] if reference is not None else out[f - 1]
         for i in range(3 * V):
-            out[f][i] = base[i] + (m[i % 3] + q[at] * s[i % 3])
-            at += 1
+            if bits == 8:
+                q = raw[at]
+                at += 1
+            else:
+                q = raw[at] | raw[at + 1] << 8
+                at += 2
+            out[f][i] = base[i] + (m[i % 3] + q * s[i % 3])
+    assert at == len(raw)
     return out
 
 
@@ -120,15 +125,23 @@ class ReportTest(unittest.TestCase):
         self.assertLess(math.sqrt(sq / (V * F)), player["decoded"]["rms_error"] + 1e-6)
         self.assertLess(worst_o, 2 * original["positions"]["rms_error"] + 1e-12)
         self.assertGreater(worst_d, 0.0)
-        # The heat map: |a - a'| / diag0 x 1000, from the original and the decoder's output.
-        err = struct.unpack("<%dH" % (V * F), inflate(player["error"]["data"]))
+        # The heat map: |a - a'| / diag0 x 1000 from the original and the
+        # decoder's output, as levels of the colour scale [0, scale_max].
+        err = inflate(player["error"]["data"])
+        self.assertEqual(len(err), V * F)
+        scale = player["error"]["scale_max"]
         diag0 = original["diag0"]
-        for f in (0, F // 2, F - 1):
-            for vtx in range(0, V, 37):
-                a, b = self.frames[f][vtx], decoded[f][vtx]
-                want = math.dist(a, b) / diag0 * 1000
-                got = err[f * V + vtx] / 65535 * player["error"]["max"]
-                self.assertAlmostEqual(got, want, delta=player["error"]["quant_step"] + 1e-6 * 1000 / diag0)
+        saturated = 0
+        for f in range(F):
+            worst = 0.0
+            for vtx in range(V):
+                want = math.dist(self.frames[f][vtx], decoded[f][vtx]) / diag0 * 1000
+                worst = max(worst, want)
+                self.assertAlmostEqual(err[f * V + vtx] / 255, min(want, scale) / scale, delta=0.5 / 255 + 1e-4)
+                saturated += want >= scale
+            self.assertAlmostEqual(player["error"]["frame_max"][f], worst, delta=1e-4 * worst + 1e-9)
+        # The scale is the 99th percentile: about 1 % of the vertex-frames saturate.
+        self.assertLess(saturated, 0.02 * V * F)
 
     def test_several_files_compare_namesakes(self):
         out = os.path.join(self.work, "site-two")
