@@ -83,6 +83,12 @@ function curves(points, xOf, yOf) {
   }));
 }
 
+// Log-axis labels at 1, 2 and 5 of each decade, in short form (1e-6, not 0.000001).
+function logTick(value) {
+  const r = Math.round(value / Math.pow(10, Math.floor(Math.log10(value) + 1e-9)));
+  return r === 1 || r === 2 || r === 5 ? fmt(value, 2) : '';
+}
+
 function makeChart(canvasId, name, datasets, xTitle, yTitle, opts = {}) {
   const old = window.famcCharts[name];
   if (old) old.destroy();
@@ -95,8 +101,10 @@ function makeChart(canvasId, name, datasets, xTitle, yTitle, opts = {}) {
       animation: false,
       interaction: { mode: 'nearest', intersect: true },
       scales: {
-        x: { type: opts.xLinear ? 'linear' : 'logarithmic', title: { display: true, text: xTitle } },
-        y: { type: opts.yLinear ? 'linear' : 'logarithmic', title: { display: true, text: yTitle }, ...(opts.y || {}) },
+        x: { type: opts.xLinear ? 'linear' : 'logarithmic', title: { display: true, text: xTitle },
+          ticks: opts.xLinear ? {} : { callback: logTick, autoSkip: false, maxRotation: 0 } },
+        y: { type: opts.yLinear ? 'linear' : 'logarithmic', title: { display: true, text: yTitle },
+          ticks: opts.yLinear ? {} : { callback: logTick }, ...(opts.y || {}) },
       },
       plugins: {
         legend: { position: 'bottom', labels: { boxWidth: 14 } },
