@@ -139,6 +139,14 @@ class BrowserTest(unittest.TestCase):
         for x, y, index in shown:
             p = self.json["points"][index]
             self.assertEqual((x, y), (p["swept"]["value"], p["rate"]["kbps"]))
+        # The per-frame plot of the chosen point: its per_frame_rmse / diag0.
+        chosen = self.driver.execute_script(
+            "const q = pointsOf('wave')[Number(document.getElementById('frame-point').value)]; return q.index")
+        series = next(e for e in self.json["per_frame"]
+                      if e["descriptor"] == self.json["points"][chosen]["descriptor"])["per_frame_rmse"]
+        shown = self.driver.execute_script("return famcCharts.per_frame.data.datasets[0].data.map(p => [p.x, p.y])")
+        diag0 = self.json["sequences"][0]["diag0"]
+        self.assertEqual(shown, [[f, v / diag0] for f, v in enumerate(series)])
         # The rate axis with frame 0.
         self.driver.find_element(By.CSS_SELECTOR, "#rate-axis option[value=kbps_with_frame0]").click()
         shown = self.driver.execute_script(
