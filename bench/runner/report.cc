@@ -298,9 +298,9 @@ PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms, double l
 // (min + q * step)). Returns {encoding, rms_error: the largest frame's
 // PositionGrid::RmsError, bits: [F] (8 or 16; 0 for an exact frame 0),
 // min: [F][3], step: [F][3] (null for an exact frame 0)}; the integers
-// (little-endian, frame-major) go to `bytes` (sent as plain base64: the
-// page reads them faster than it inflates them), the exact frame 0 (float64
-// little-endian) to `frame0` (zlib, base64).
+// (little-endian, frame-major) go to `bytes` (sent as plain base64,
+// Base64Chunks: the page reads them faster than it inflates them), the
+// exact frame 0 (float64 little-endian) to `frame0` (zlib, Base64Chunks).
 FiguresJson EncodePositions(const PositionMatrix& positions, const PositionMatrix* reference, double target_rms,
                             PositionMatrix* page, std::vector<uint8_t>* bytes, std::vector<uint8_t>* frame0) {
   const Eigen::Index F = positions.rows(), n = positions.cols();
@@ -352,14 +352,29 @@ FiguresJson EncodePositions(const PositionMatrix& positions, const PositionMatri
   return j;
 }
 
+// `bytes` as an array of base64 strings of 64 Ki characters (48 KiB each,
+// the last shorter): a page parses many short string literals several times
+// faster than one long one (measured in Chromium: 15 MB in 0.9 s against
+// 1.9 to 3 s), and decodes each on its own.
+FiguresJson Base64Chunks(const std::vector<uint8_t>& bytes) {
+  constexpr size_t kChunk = 49152;
+  FiguresJson out = FiguresJson::array();
+  for (size_t at = 0; at < bytes.size(); at += kChunk) {
+    const size_t n = std::min(kChunk, bytes.size() - at);
+    out.push_back(Base64(std::vector<uint8_t>(bytes.begin() + static_cast<std::ptrdiff_t>(at),
+                                              bytes.begin() + static_cast<std::ptrdiff_t>(at + n))));
+  }
+  return out;
+}
+
 // zlib (RFC 1950) of `bytes`, what the page's DecompressionStream("deflate") reads, base64.
-StatusOr<std::string> Deflate64(const std::vector<uint8_t>& bytes) {
+StatusOr<FiguresJson> Deflate64(const std::vector<uint8_t>& bytes) {
   uLongf size = compressBound(bytes.size());
   std::vector<uint8_t> out(size);
   if (compress2(out.data(), &size, bytes.data(), bytes.size(), 6) != Z_OK)
     return InternalError("report: zlib could not compress a data file");
   out.resize(size);
-  return Base64(out);
+  return Base64Chunks(out);
 }
 
 std::vector<uint8_t> TriangleBytes(const Animation& a) {
@@ -554,7 +569,7 @@ StatusOr<LoadedInput> LoadInput(const Run& run, const std::string& sequence, con
   ASSIGN_OR_RETURN(in.json["triangles"], Deflate64(TriangleBytes(a)));
   std::vector<uint8_t> bytes, frame0;
   in.json["positions"] = EncodePositions(a.positions(), nullptr, target_rms, &in.page, &bytes, &frame0);
-  in.json["positions"]["data"] = Base64(bytes);
+  in.json["positions"]["data"] = Base64Chunks(bytes);
   ASSIGN_OR_RETURN(in.json["positions"]["frame0"], Deflate64(frame0));
   return in;
 }
@@ -696,7 +711,7 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
     PositionMatrix page;
     j["decoded"] =
         EncodePositions(decoded.positions(), &in.page, kPageError * recorded.distortion.rmse, &page, &bytes, &unused);
-    j["decoded"]["data"] = Base64(bytes);
+    j["decoded"]["data"] = Base64Chunks(bytes);
     ASSIGN_OR_RETURN(j["error"], ErrorField(in.animation, decoded));
     const std::string file = "viewers/" + j["id"].get<std::string>() + ".js";
     viewers.push_back({{"id", j["id"]},

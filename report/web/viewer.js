@@ -29,15 +29,29 @@ function heatColor(t, out, o) {
   for (let j = 0; j < 3; j++) out[o + j] = (c0[j] + w * (c1[j] - c0[j])) / 255;
 }
 
-function bytesOf(b64) {
-  if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
+// The bytes of a data array: base64 strings of whole 3-byte groups (the
+// report splits long arrays: short string literals parse faster), each
+// decoded into its place.
+function bytesOf(chunks) {
+  const parts = chunks.map((c) => (Uint8Array.fromBase64 ? Uint8Array.fromBase64(c) : legacyBase64(c)));
+  const out = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
+  let at = 0;
+  for (const p of parts) {
+    out.set(p, at);
+    at += p.length;
+  }
+  return out;
+}
+
+// base64 without Uint8Array.fromBase64 (browsers before 2025).
+function legacyBase64(b64) {
   const s = atob(b64);
   const out = new Uint8Array(s.length);
   for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
   return out;
 }
 
-// The bytes of a zlib-compressed data array (base64; DecompressionStream "deflate").
+// The bytes of a zlib-compressed data array (base64 chunks; DecompressionStream "deflate").
 async function inflate(b64) {
   const ds = new DecompressionStream('deflate');
   const writer = ds.writable.getWriter();

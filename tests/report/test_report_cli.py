@@ -30,13 +30,18 @@ def load_call(path, function):
     return json.loads(text[start:end])
 
 
-def inflate(b64):
-    return zlib.decompress(base64.b64decode(b64))
+def unbase64(chunks):
+    """The bytes of a data array: base64 strings decoded one by one."""
+    return b"".join(base64.b64decode(c) for c in chunks)
+
+
+def inflate(chunks):
+    return zlib.decompress(unbase64(chunks))
 
 
 def page_positions(enc, V, F, reference=None):
     """viewer.js's reconstruction, in Python: per frame reference + (min + q * step)."""
-    raw = base64.b64decode(enc["data"])
+    raw = unbase64(enc["data"])
     out = [[None] * (3 * V) for _ in range(F)]
     first = 0
     if reference is None:
