@@ -60,49 +60,69 @@ async function inflate(b64) {
   return new Uint8Array(await new Response(ds.readable).arrayBuffer());
 }
 
-// Positions as the report wrote them (bench/runner/report.cc
-// EncodePositions): per frame, 8- or 16-bit integers q (enc.bits[f]) on the
-// grid (min, step) of the difference to a reference: the page's previous
-// frame ("from-previous-frame", frame 0 exact in float64) or the page's
-// original of the same frame ("from-original", `reference`). Reconstructed
-// in double precision with the report's own operations:
-// reference + (min + q * step).
-async function positionsOf(enc, V, F, reference) {
-  const q = bytesOf(enc.data);
-  const out = new Float64Array(F * 3 * V);
-  const n = 3 * V;
-  let first = 0, at = 0;
-  if (!reference) {
-    out.set(new Float64Array((await inflate(enc.frame0)).buffer));
-    first = 1;
-  }
-  for (let f = first; f < F; f++) {
-    const m = enc.min[f], s = enc.step[f];
-    const o = f * n;
-    const b = reference || out;
-    const bo = reference ? o : o - n;
-    if (enc.bits[f] === 8) {
-      for (let i = 0; i < n; i += 3, at += 3) {
-        out[o + i] = b[bo + i] + (m[0] + q[at] * s[0]);
-        out[o + i + 1] = b[bo + i + 1] + (m[1] + q[at + 1] * s[1]);
-        out[o + i + 2] = b[bo + i + 2] + (m[2] + q[at + 2] * s[2]);
-      }
-    } else {
-      for (let i = 0; i < n; i++, at += 2) out[o + i] = b[bo + i] + (m[i % 3] + (q[at] | (q[at + 1] << 8)) * s[i % 3]);
+// Adds frame f of a position array as the report wrote it
+// (bench/runner/report.cc EncodePositions) to `base`, into `out` (which may
+// be `base`): per frame, 8- or 16-bit integers q (enc.bits[f]) at `at` of
+// `q` on the grid (min, step) of the difference, with the report's own
+// double-precision operations: base + (min + q * step). Returns where the
+// next frame's integers start.
+function addFrame(out, base, enc, f, q, at, n) {
+  const m = enc.min[f], s = enc.step[f];
+  if (enc.bits[f] === 8) {
+    for (let i = 0; i < n; i += 3, at += 3) {
+      out[i] = base[i] + (m[0] + q[at] * s[0]);
+      out[i + 1] = base[i + 1] + (m[1] + q[at + 1] * s[1]);
+      out[i + 2] = base[i + 2] + (m[2] + q[at + 2] * s[2]);
     }
+  } else {
+    for (let i = 0; i < n; i++, at += 2) out[i] = base[i] + (m[i % 3] + (q[at] | (q[at + 1] << 8)) * s[i % 3]);
   }
-  return out;
+  return at;
 }
 
-// Float32 relative to `centre` (float32 keeps the detail of a mesh far from the origin).
-function centred(pos, centre) {
-  const out = new Float32Array(pos.length);
-  for (let i = 0; i < pos.length; i += 3) {
-    out[i] = pos[i] - centre[0];
-    out[i + 1] = pos[i + 1] - centre[1];
-    out[i + 2] = pos[i + 2] - centre[2];
+// Both animations as the page shows them, in one pass over the frames: the
+// original ("from-previous-frame": frame 0 exact in float64, then each
+// frame from the one before) and the decoded ("from-original": each frame
+// from the original's same frame), kept in double precision one frame at a
+// time (closed loop, as the report computed them) and stored as float32
+// relative to the original's first vertex (float32 keeps the detail of a
+// mesh far from the origin). Also each frame's centroid of the original,
+// and the largest |x - centroid| and distance to it over all frames.
+async function animationsOf(origEnc, decEnc, V, F) {
+  const n = 3 * V;
+  const qo = bytesOf(origEnc.data), qd = bytesOf(decEnc.data);
+  const o64 = new Float64Array((await inflate(origEnc.frame0)).buffer).slice(0, n);
+  const d64 = new Float64Array(n);
+  const orig = new Float32Array(F * n), dec = new Float32Array(F * n);
+  const centre = [o64[0], o64[1], o64[2]];
+  const centroids = [];
+  let ao = 0, ad = 0, extent = 0, radius = 0;
+  for (let f = 0; f < F; f++) {
+    if (f > 0) ao = addFrame(o64, o64, origEnc, f, qo, ao, n);
+    ad = addFrame(d64, o64, decEnc, f, qd, ad, n);
+    const o = f * n;
+    let cx = 0, cy = 0, cz = 0;
+    for (let i = 0; i < n; i += 3) {
+      const x = o64[i] - centre[0], y = o64[i + 1] - centre[1], z = o64[i + 2] - centre[2];
+      orig[o + i] = x;
+      orig[o + i + 1] = y;
+      orig[o + i + 2] = z;
+      dec[o + i] = d64[i] - centre[0];
+      dec[o + i + 1] = d64[i + 1] - centre[1];
+      dec[o + i + 2] = d64[i + 2] - centre[2];
+      cx += x;
+      cy += y;
+      cz += z;
+    }
+    const c = [cx / V, cy / V, cz / V];
+    centroids.push(c);
+    for (let i = 0; i < n; i += 3) {
+      const dx = orig[o + i] - c[0], dy = orig[o + i + 1] - c[1], dz = orig[o + i + 2] - c[2];
+      extent = Math.max(extent, Math.abs(dx));
+      radius = Math.max(radius, Math.sqrt(dx * dx + dy * dy + dz * dz));
+    }
   }
-  return out;
+  return { orig, dec, centroids, extent, radius };
 }
 
 const state = {
@@ -111,13 +131,6 @@ const state = {
   meshes: {}, colors: null, renderer: null, scene: null, camera: null, controls: null,
   framesShown: 0, renders: 0, curve: null,
 };
-
-function frameCentroid(pos, f, V) {
-  let x = 0, y = 0, z = 0;
-  const o = f * V * 3;
-  for (let v = 0; v < V; v++) { x += pos[o + 3 * v]; y += pos[o + 3 * v + 1]; z += pos[o + 3 * v + 2]; }
-  return [x / V, y / V, z / V];
-}
 
 // The error level of vertex v at frame f on the colour scale, 0..1 (the
 // report sends 255 levels of [0, scale_max]; 1 = scale_max and above).
@@ -269,31 +282,14 @@ async function start() {
   Object.assign(state, { F, V, fps: DECODED.fps });
   document.getElementById('subtitle').textContent = `${ORIGINAL.sequence}: ${V} vertices, ${ORIGINAL.triangles_count} triangles, ${F} frames at ${DECODED.fps} fps`;
 
-  const orig64 = await positionsOf(ORIGINAL.positions, V, F, null);
-  mark('original positions');
-  const dec64 = await positionsOf(DECODED.decoded, V, F, orig64);
-  mark('decoded positions');
-  const centre = [orig64[0], orig64[1], orig64[2]];
-  state.orig = centred(orig64, centre);
-  state.dec = centred(dec64, centre);
+  const anim = await animationsOf(ORIGINAL.positions, DECODED.decoded, V, F);
   mark('positions');
-  const eb = await inflate(DECODED.error.data);
-  state.err = eb;
+  Object.assign(state, { orig: anim.orig, dec: anim.dec, centroids: anim.centroids });
+  const extent = anim.extent, radius = anim.radius;
+  state.err = await inflate(DECODED.error.data);
   state.scaleMax = DECODED.error.scale_max;
-  state.centroids = [];
-  let extent = 0, radius = 0;
-  for (let f = 0; f < F; f++) {
-    const c = frameCentroid(state.orig, f, V);
-    state.centroids.push(c);
-    for (let v = 0; v < V; v++) {
-      const o = (f * V + v) * 3;
-      const dx = state.orig[o] - c[0], dy = state.orig[o + 1] - c[1], dz = state.orig[o + 2] - c[2];
-      extent = Math.max(extent, Math.abs(dx));
-      radius = Math.max(radius, Math.sqrt(dx * dx + dy * dy + dz * dz));
-    }
-  }
   state.offset = extent * 1.1;
-  mark('centroids');
+  mark('errors');
 
   const stage = document.getElementById('stage');
   const renderer = new THREE.WebGLRenderer({ antialias: false });
