@@ -45,6 +45,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(zstd REQUIRED CONFIG)   # quant-zstd baseline (libzstd-dev)
 find_package(draco REQUIRED CONFIG)  # draco baseline (libdraco-dev)
+find_package(TinyGLTF REQUIRED CONFIG)  # glTF 2.0 reader (libtinygltf-dev)
+find_package(assimp REQUIRED CONFIG)    # FBX, Collada, .x, ... reader (libassimp-dev)
 
 add_subdirectory(codec)
 add_subdirectory(bench)

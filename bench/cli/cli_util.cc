@@ -1,6 +1,8 @@
 #include "bench/cli/cli_util.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <iostream>
 #include <numeric>
 
@@ -32,7 +34,20 @@ std::string UnknownName(const std::string& what, const std::string& word, const 
 
 }  // namespace
 
-void AddInputFlags(CLI::App* cmd, InputFlags* flags) {
+void AddInputFlags(CLI::App* cmd, InputFlags* flags, bool with_fps) {
+  if (with_fps)
+    cmd->add_option("--fps", flags->asset.fps,
+                    "scene assets (.gltf, .glb, .fbx, ...): sampling rate, Hz (default: the animation's key spacing "
+                    "when it lies in [1, 240] Hz, else 25); other formats: the frame rate recorded for kbps");
+  cmd->add_option("--animation", flags->asset.animation,
+                  "scene assets: the animation to evaluate, by name or 0-based index (default: the first; an "
+                  "unknown one is an error listing them)");
+  cmd->add_option("--time", flags->time,
+                  "scene assets: time range START:END in seconds, either side may be empty (default: the "
+                  "animation's first to last key)");
+  cmd->add_flag("--weld,!--no-weld", flags->asset.weld,
+                "scene assets: weld vertices split for normals / UVs back by bind-pose position when their "
+                "trajectories agree (default: on; docs/asset_formats.md)");
   cmd->add_option("--mesh", flags->mesh,
                   "OBJ file whose faces give the triangles of a .pc2/.mdd input (default: none; "
                   "its vertex count must equal the cache's)");
@@ -59,7 +74,25 @@ void AddDecodeLimitFlag(CLI::App* cmd, DecodeLimits* limits) {
       ->check(CLI::Range(int64_t{1}, kMaxStreamVertexFrames));
 }
 
-StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags) {
+Status ParseTimeRange(const std::string& text, AssetOptions* options) {
+  if (text.empty()) return Status::Ok();
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) return InvalidArgumentError("--time " + text + ": must be START:END in seconds");
+  auto parse = [&](const std::string& part, std::optional<double>* out) -> Status {
+    if (part.empty()) return Status::Ok();
+    double v = 0;
+    const auto r = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (r.ec != std::errc() || r.ptr != part.data() + part.size() || !std::isfinite(v))
+      return InvalidArgumentError("--time " + text + ": '" + part + "' is not a number of seconds");
+    *out = v;
+    return Status::Ok();
+  };
+  RETURN_IF_ERROR(parse(text.substr(0, colon), &options->time_start));
+  RETURN_IF_ERROR(parse(text.substr(colon + 1), &options->time_end));
+  return options->Validate().WithPrefix("--time");
+}
+
+StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags, AssetInfo* asset_info) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   if (format == AnimationFormat::kFamc) {
     if (!flags.mesh.empty())
@@ -72,7 +105,9 @@ StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& fla
   ReadOptions options;
   options.mesh_path = flags.mesh;
   options.mdd_skip_rest_block = flags.mdd_skip_rest_block;
-  return ReadAnimation(path, options);
+  options.asset = flags.asset;
+  RETURN_IF_ERROR(ParseTimeRange(flags.time, &options.asset));
+  return ReadAnimation(path, options, asset_info);
 }
 
 std::string FormatName(const std::string& path) {

@@ -23,11 +23,19 @@ struct InputFlags {
   std::string mesh;                  // companion OBJ with the triangles of a PC2/MDD input
   bool mdd_skip_rest_block = false;  // accept an MDD with the old extra rest-pose block
   DecodeLimits limits;               // a .famc input's decoded-size limit (AddDecodeLimitFlag)
+  AssetOptions asset;                // scene assets: --fps, --animation, --weld / --no-weld
+  std::string time;                  // --time START:END in seconds (either side may be empty)
 };
 
-// Adds --mesh and --mdd-skip-rest-block to `cmd`, bound to `flags` (which
-// must outlive the parse).
-void AddInputFlags(CLI::App* cmd, InputFlags* flags);
+// Adds --mesh, --mdd-skip-rest-block and the scene-asset flags (--fps unless
+// `with_fps` is false, for a command with an --fps of its own that sets
+// flags->asset.fps itself; --animation, --time, --weld / --no-weld) to `cmd`,
+// bound to `flags` (which must outlive the parse).
+void AddInputFlags(CLI::App* cmd, InputFlags* flags, bool with_fps = true);
+
+// Parses "START:END" (seconds; an empty side keeps the animation's own end)
+// into options->time_start / time_end. Errors name --time.
+Status ParseTimeRange(const std::string& text, AssetOptions* options);
 
 // Adds --remove-stale (WriteOptions::remove_stale) to a command that writes
 // an animation; `options` must outlive the parse.
@@ -39,8 +47,8 @@ void AddDecodeLimitFlag(CLI::App* cmd, DecodeLimits* limits);
 
 // Reads `path` with ReadAnimation, or, for a .famc stream, decodes it within
 // flags.limits (then --mesh is refused: a stream carries its own triangles).
-// Errors name the file.
-StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags);
+// Errors name the file. `asset_info` as in ReadAnimation.
+StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags, AssetInfo* asset_info = nullptr);
 
 // The format name of `path` ("obj", "pc2", ...) for the figures.
 std::string FormatName(const std::string& path);

@@ -30,14 +30,19 @@ CommandRunner AddConvertCommand(CLI::App& app) {
   auto args = std::make_shared<ConvertArgs>();
   CLI::App* cmd =
       app.add_subcommand("convert", "Convert an animation between formats (positions are written as float32)");
-  cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file, or .famc: decoded)")
+  cmd->add_option(
+         "IN", args->input,
+         "input animation (.pc2, .mdd, .md2, OBJ or PLY folder/pattern/file, .gltf, .glb, a scene format assimp "
+         "reads: .fbx, .dae, .x, ..., or .famc: decoded)")
       ->required();
   cmd->add_option("OUT", args->output,
-                  "output: .pc2, .mdd, or an OBJ printf pattern such as out/f_%04d.obj "
-                  "(written atomically; a symlink is written through)")
+                  "output: .pc2, .mdd, .glb (a morph-target animation at the input's fps), or an OBJ / PLY printf "
+                  "pattern such as out/f_%04d.obj (written atomically; a symlink is written through)")
       ->required();
   AddInputFlags(cmd, &args->input_flags);
   AddWriteFlags(cmd, &args->write_options);
+  cmd->add_flag("--ply-ascii", args->write_options.ply_ascii,
+                "PLY output: ASCII with exact doubles (default: off, binary little-endian float32)");
   AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunConvert(*args); }); };
 }

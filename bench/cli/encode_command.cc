@@ -50,7 +50,9 @@ Status RunEncode(const EncodeArgs& args) {
     return InvalidArgumentError("--partition " + args.partition + ": coder '" + coder->name() +
                                 "' has no motion partition");
 
-  ASSIGN_OR_RETURN(Animation animation, LoadAnimation(args.input, args.input_flags));
+  InputFlags input_flags = args.input_flags;
+  input_flags.asset.fps = args.fps;  // a scene asset is sampled at the stream's rate
+  ASSIGN_OR_RETURN(Animation animation, LoadAnimation(args.input, input_flags));
   if (args.fps > 0) animation.mutable_metadata().fps = args.fps;
   Partition partition;
   EncodeInputs inputs;
@@ -82,7 +84,11 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
   auto args = std::make_shared<EncodeArgs>();
   CLI::App* cmd =
       app.add_subcommand("encode", "Encode an animation into a .famc stream and print bytes, kbps and encode time");
-  cmd->add_option("IN", args->input, "input animation (.pc2, .mdd, .md2, OBJ folder/pattern/file)")->required();
+  cmd->add_option(
+         "IN", args->input,
+         "input animation (.pc2, .mdd, .md2, OBJ or PLY folder/pattern/file, .gltf, .glb, or a scene format assimp "
+         "reads: .fbx, .dae, .x, ...)")
+      ->required();
   cmd->add_option("-o,--output", args->output, "output .famc stream (written atomically; a symlink is written through)")
       ->required();
   cmd->add_option("--coder", args->coder, "coder name (required); the coders and their parameters:" + CoderHelp())
@@ -92,12 +98,13 @@ CommandRunner AddEncodeCommand(CLI::App& app) {
                   "coder's parameter table; unknown keys are errors)")
       ->allow_extra_args(false);
   cmd->add_option("--fps", args->fps,
-                  "frames per second recorded in the stream and used for kbps, Hz "
-                  "(default: the input's, 25 when the format has none)");
+                  "frames per second recorded in the stream and used for kbps, Hz; a scene asset (.gltf, .glb, "
+                  ".fbx, ...) is sampled at it (default: the input's, 25 when the format has none; a scene "
+                  "asset's key spacing)");
   cmd->add_option("--partition", args->partition,
                   "motion partition to use instead of segmenting: one cluster id per line, one "
                   "line per vertex (the reference software's format; every FAMC coder with a motion model)");
-  AddInputFlags(cmd, &args->input_flags);
+  AddInputFlags(cmd, &args->input_flags, /*with_fps=*/false);
   AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunEncode(*args); }); };
 }

@@ -10,6 +10,36 @@
 namespace famc::cli {
 namespace {
 
+// The file's scene and the evaluation's figures (AssetInfo, scene_rig.h).
+FiguresJson AssetJson(const AssetInfo& info) {
+  FiguresJson animations = FiguresJson::array();
+  for (const AssetAnimationInfo& a : info.animations)
+    animations.push_back({{"name", a.name},
+                          {"start_seconds", a.start_seconds},
+                          {"end_seconds", a.end_seconds},
+                          {"duration_seconds", a.end_seconds - a.start_seconds},
+                          {"channels", a.channels},
+                          {"keys", a.keys}});
+  return {{"reader", info.reader},
+          {"nodes", info.nodes},
+          {"meshes", info.meshes},
+          {"mesh_names", info.mesh_names},
+          {"primitives", info.primitives},
+          {"skins", info.skins},
+          {"joints", info.joints},
+          {"morph_targets", info.morph_targets},
+          {"animations", animations},
+          {"evaluation",
+           {{"animation", info.animation},
+            {"start_seconds", info.start_seconds},
+            {"end_seconds", info.end_seconds},
+            {"fps", info.fps},
+            {"vertices_before_weld", info.vertices_before_weld},
+            {"vertices", info.vertices},
+            {"frames", info.frames},
+            {"triangles", info.triangles}}}};
+}
+
 struct InfoArgs {
   std::string path;
   bool json = false;
@@ -32,7 +62,9 @@ Status RunInfo(const InfoArgs& args) {
     out["stream"] = ToJson(info);
     out["rate"] = ToJson(*rate);
   } else {
-    ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.path, args.input));
+    AssetInfo asset;
+    ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.path, args.input, &asset));
+    if (IsSceneFormat(format)) out["asset"] = AssetJson(asset);
     out["animation"] = ToJson(DescribeAnimation(animation, AnimationFormatName(format)));
   }
   PrintFigures(out, args.json);
@@ -46,9 +78,13 @@ CommandRunner AddInfoCommand(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("info",
                          "Describe an animation (format, V, F, triangles, bounding boxes of frame 0 and of all "
-                         "frames, frame 0's diagonal) or a .famc stream (header, coder descriptor, bytes per "
+                         "frames, frame 0's diagonal; for a scene asset also its meshes, primitives, skins, joints, "
+                         "morph targets and animations with their durations and key counts, and what the "
+                         "evaluation produced) or a .famc stream (header, coder descriptor, bytes per "
                          "chunk and per category, rate figures with and without frame 0)");
-  cmd->add_option("FILE", args->path, "animation (.pc2, .mdd, .md2, OBJ folder/pattern/file) or .famc stream")
+  cmd->add_option("FILE", args->path,
+                  "animation (.pc2, .mdd, .md2, OBJ or PLY folder/pattern/file, .gltf, .glb, a scene format assimp "
+                  "reads: .fbx, .dae, .x, ...) or .famc stream")
       ->required();
   cmd->add_flag("--json", args->json, "print JSON instead of key: value lines (default: off)");
   AddInputFlags(cmd, &args->input);

@@ -310,6 +310,10 @@ StatusOr<std::string> FormatFramePath(const std::string& pattern, int64_t number
 }
 
 StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_pattern) {
+  return ListFrameFiles(folder_or_pattern, ".obj");
+}
+
+StatusOr<std::vector<std::string>> ListFrameFiles(const std::string& folder_or_pattern, const std::string& extension) {
   std::error_code ec;
   std::vector<std::string> files;
   if (fs::is_directory(folder_or_pattern, ec)) {
@@ -317,17 +321,17 @@ StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_
     for (const auto& entry : fs::directory_iterator(folder_or_pattern, ec)) {
       if (!entry.is_regular_file(ec)) continue;
       const std::string name = entry.path().filename().string();
-      if (io_internal::LowerExtension(name) == ".obj") names.push_back(name);
+      if (io_internal::LowerExtension(name) == extension) names.push_back(name);
     }
     if (ec) return IoError(folder_or_pattern + ": cannot list folder: " + ec.message());
-    if (names.empty()) return IoError(folder_or_pattern + ": folder has no .obj files");
+    if (names.empty()) return IoError(folder_or_pattern + ": folder has no " + extension + " files");
     std::sort(names.begin(), names.end(), NaturalLess);
     for (const std::string& n : names) files.push_back((fs::path(folder_or_pattern) / n).string());
     return files;
   }
   ParsedPattern p;
   if (!ParsePattern(folder_or_pattern, &p)) {
-    return IoError(folder_or_pattern + ": no such folder, and not a frame pattern like frame_%04d.obj");
+    return IoError(folder_or_pattern + ": no such folder, and not a frame pattern like frame_%04d" + extension);
   }
   const std::string folder = p.folder.empty() ? "." : p.folder;
   if (!fs::is_directory(folder, ec)) {
@@ -434,6 +438,11 @@ Status CheckObjSequenceOutput(const std::string& pattern) {
 }
 
 Status WriteObjSequence(const Animation& animation, const std::string& pattern, bool remove_stale) {
+  return WriteFrameFiles(animation, pattern, ".obj", remove_stale, [&](int f) { return FormatObjFrame(animation, f); });
+}
+
+Status WriteFrameFiles(const Animation& animation, const std::string& pattern, const std::string& extension,
+                       bool remove_stale, const std::function<std::string(int)>& format_frame) {
   RETURN_IF_ERROR(animation.Validate(pattern));
   RETURN_IF_ERROR(CheckObjSequenceOutput(pattern));
   const int num_frames = animation.num_frames();
@@ -442,12 +451,13 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern, 
   const bool is_pattern = ParsePattern(pattern, &parsed);
   if (is_pattern) {
     for (int f = 0; f < num_frames; ++f) targets.push_back(FormatPattern(parsed, f + 1, true));
-  } else if (io_internal::LowerExtension(pattern) == ".obj" && num_frames == 1) {
+  } else if (io_internal::LowerExtension(pattern) == extension && num_frames == 1) {
     targets.push_back(pattern);
   } else {
-    return InvalidArgumentError(pattern + ": an OBJ sequence of " + std::to_string(num_frames) +
+    return InvalidArgumentError(pattern + ": a " + extension + " sequence of " + std::to_string(num_frames) +
                                 " frames needs a printf pattern with one integer conversion, "
-                                "e.g. out/frame_%04d.obj");
+                                "e.g. out/frame_%04d" +
+                                extension);
   }
   // Before anything is written: a target that is a folder (or a link to a
   // missing folder), and the stale frames.
@@ -488,7 +498,7 @@ Status WriteObjSequence(const Animation& animation, const std::string& pattern, 
   for (int f = 0; f < num_frames; ++f) {
     AtomicFileWriter& w = *writers[static_cast<size_t>(f)];
     Status s = w.Open();
-    if (s.ok()) s = w.Write(FormatObjFrame(animation, f));
+    if (s.ok()) s = w.Write(format_frame(f));
     if (s.ok()) s = w.Close();
     status[static_cast<size_t>(f)] = std::move(s);
   }

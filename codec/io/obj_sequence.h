@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -59,6 +60,9 @@ StatusOr<std::string> FormatFramePath(const std::string& pattern, int64_t number
 // frame order. Empty folder / no match: an error naming the folder.
 StatusOr<std::vector<std::string>> ListObjSequence(const std::string& folder_or_pattern);
 
+// The same for frame files of any lower-case `extension` (".ply").
+StatusOr<std::vector<std::string>> ListFrameFiles(const std::string& folder_or_pattern, const std::string& extension);
+
 // Reads the given files as frames 0, 1, ... of one animation. `name` (the
 // folder or pattern the user gave) goes into metadata.source.
 StatusOr<Animation> ReadObjFrames(const std::vector<std::string>& files, const std::string& name);
@@ -87,5 +91,11 @@ Status CheckObjSequenceOutput(const std::string& pattern);
 // error naming them, before anything is written; with `remove_stale` they
 // are removed together with the write (and put back if it fails).
 Status WriteObjSequence(const Animation& animation, const std::string& pattern, bool remove_stale = false);
+
+// WriteObjSequence for frame files of any format: `format_frame(f)` gives the
+// bytes of frame f (called from several threads at once), `extension` the
+// one a plain one-frame path must have.
+Status WriteFrameFiles(const Animation& animation, const std::string& pattern, const std::string& extension,
+                       bool remove_stale, const std::function<std::string(int)>& format_frame);
 
 }  // namespace famc

@@ -1,0 +1,177 @@
+// Scene assets (glTF 2.0 through tinygltf, FBX / Collada / DirectX / ...
+// through assimp; docs/asset_formats.md): what both readers fill, and the one
+// evaluator that bakes a rig into a constant-connectivity Animation.
+//
+// A reader converts its file into a Rig (node hierarchy with rest TRS, the
+// chosen animation's channels, skins, and the mesh primitives instanced by
+// the scene's nodes) and describes the whole file in an AssetInfo (every
+// animation, not only the chosen one). EvaluateRig then samples the chosen
+// animation at the options' frame rate and time range:
+//
+//   node global G_n(t) = G_parent(t) · T(t) · R(t) · S(t)  (or the rest matrix)
+//   morphed   p   = bind + sum_i w_i(t) · target_i                  (glTF 3.7.2.2)
+//   skinned   p'  = sum_k weight_k · G_joint_k(t) · IBM_joint_k · p (weights normalized to sum 1)
+//   unskinned p'  = G_node(t) · p
+//
+// Vertex order: primitives in Rig order (readers document theirs), vertices
+// in each primitive's order. With AssetOptions::weld, vertices of equal
+// bind-pose position whose trajectories agree in every frame (within 1e-7 of
+// frame 0's diagonal) become one vertex, the first in that order; triangles
+// that then repeat a vertex are dropped.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "codec/core/status.h"
+#include "codec/mesh/animation.h"
+
+namespace famc {
+
+// Options of the scene readers (part of ReadOptions, animation_io.h).
+struct AssetOptions {
+  // Sampling rate, Hz, in (0, kMaxFps]; 0 = the chosen animation's key spacing
+  // (1 / the smallest gap between two keys of one channel) when that lies in
+  // [1, 240] Hz (rounded to an integer within 0.1 %), else 25.
+  double fps = 0;
+  // Animation by name, or by 0-based index when no animation has this name
+  // and it is a whole number; "" = the first. Unknown: an error listing them.
+  std::string animation;
+  // Time range in seconds, both ends sampled when on the frame grid; unset =
+  // the chosen animation's first and last key.
+  std::optional<double> time_start;
+  std::optional<double> time_end;
+  // Weld vertices split for attributes (normals, UVs) back by bind-pose
+  // position (see the top of this file). Default on: a codec sees geometry.
+  bool weld = true;
+
+  // fps in [0, kMaxFps], finite times with start <= end.
+  Status Validate() const;
+};
+
+// One animation of a file, as `famcbench info` lists it.
+struct AssetAnimationInfo {
+  std::string name;
+  double start_seconds = 0;
+  double end_seconds = 0;
+  int channels = 0;  // animated node properties
+  int64_t keys = 0;  // keys over every channel
+};
+
+// What a scene file holds and what the evaluation produced.
+struct AssetInfo {
+  std::string reader;  // "tinygltf 2.7.0" or "assimp 5.2.5"
+  int nodes = 0;
+  int meshes = 0;
+  int primitives = 0;  // instanced triangle primitives (glTF) / meshes (assimp)
+  int skins = 0;
+  int joints = 0;         // over every skin
+  int morph_targets = 0;  // over every instanced primitive
+  std::vector<std::string> mesh_names;
+  std::vector<AssetAnimationInfo> animations;
+  // The evaluation:
+  std::string animation;  // the chosen one's name ("#i" when unnamed)
+  double start_seconds = 0, end_seconds = 0, fps = 0;
+  int vertices_before_weld = 0;
+  int vertices = 0, frames = 0, triangles = 0;
+};
+
+namespace rig {
+
+enum class Interpolation { kLinear, kStep, kCubicSpline };
+
+// One animated property of a node: `width` values per key (3 translation or
+// scale, 4 rotation as x y z w, n morph weights). CUBICSPLINE keys hold
+// in-tangent, value, out-tangent (3·width values per key), as in glTF.
+struct Track {
+  std::vector<double> times;  // seconds, non-decreasing
+  std::vector<double> values;
+  int width = 0;
+  Interpolation interpolation = Interpolation::kLinear;
+  bool rotation = false;  // quaternions: LINEAR is slerp, CUBICSPLINE results are normalized
+  bool empty() const { return times.empty(); }
+};
+
+struct Node {
+  int parent = -1;  // index into Rig::nodes, -1 = a root
+  std::string name;
+  // Rest transform: TRS, or a matrix (then TRS channels replace it with the
+  // channels' values and the matrix's decomposition for the others).
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  std::optional<Eigen::Matrix4d> matrix;
+  Track translation_track, rotation_track, scale_track, weights_track;
+};
+
+struct Skin {
+  std::string name;
+  std::vector<int> joints;                    // node indices
+  std::vector<Eigen::Matrix4d> inverse_bind;  // one per joint
+};
+
+// One instanced triangle primitive (bind pose, mesh space).
+struct Primitive {
+  std::string name;  // for messages: "mesh 'body' primitive 0"
+  int node = -1;     // the node instancing it
+  int skin = -1;     // index into Rig::skins, -1 = rigid with its node
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> positions;  // V x 3
+  std::vector<int32_t> triangles;                                       // 3T local indices
+  // Skinning: `influences` (joint, weight) pairs per vertex, joints index
+  // Skin::joints; weights normalized to sum 1 by the reader.
+  int influences = 0;
+  std::vector<int> joints;      // V · influences
+  std::vector<double> weights;  // V · influences
+  // Morph targets: position offsets (V x 3 each) and the rest weights; the
+  // node's weights_track animates them.
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> targets;
+  std::vector<double> default_weights;
+};
+
+struct Rig {
+  std::vector<Node> nodes;
+  std::vector<Skin> skins;
+  std::vector<Primitive> primitives;
+  // The chosen animation: its name for messages, its time span and whether
+  // it has any channel.
+  std::string animation;
+  double start_seconds = 0, end_seconds = 0;
+};
+
+// Index of the animation `wanted` names in `names` (see AssetOptions::animation);
+// unknown: an InvalidArgument naming `file` and listing them; none at all: an
+// error that the file has no animation.
+StatusOr<int> ChooseAnimation(const std::vector<std::string>& names, const std::string& wanted,
+                              const std::string& file);
+
+// Reads animation `index` of a file: fills info->name, span, channels and
+// keys, and with `rig` non-null puts its channels into rig's node tracks.
+using ReadAnimationFn = std::function<Status(int index, AssetAnimationInfo* info, Rig* rig)>;
+
+// What both readers do once their rig holds nodes, skins and primitives:
+// lists the file's `num_animations` animations into info->animations,
+// chooses one (ChooseAnimation), reads its channels into `rig` and evaluates
+// (EvaluateRig). `info` must not be null.
+StatusOr<Animation> EvaluateChosenAnimation(Rig* rig, int num_animations, const ReadAnimationFn& read,
+                                            const AssetOptions& options, const std::string& file, AssetInfo* info);
+
+// The default frame rate of `rig`'s tracks (AssetOptions::fps = 0).
+double DefaultFps(const Rig& rig);
+
+// Checks the rig (node parents form a forest, joints and influences in
+// range, finite values), samples it (AssetOptions) and welds. Errors name
+// `file` and the node, primitive or animation. `info` (optional) gets the
+// evaluation's figures. An animation that moves no vertex is an error.
+StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, const std::string& file, AssetInfo* info);
+
+// Evaluates one track at time t into `out` (width values); exposed for tests.
+void SampleTrack(const Track& track, double t, double* out);
+
+}  // namespace rig
+}  // namespace famc
