@@ -2,14 +2,17 @@
 # Obtains the animated-mesh sequences famcbench measures (DESIGN.md §12) and
 # unpacks each into the git-ignored folder data/<name>/ (one file per frame).
 #
-#   scripts/fetch-data.sh [NAME...]     names: chicken cow dance horse-gallop crane faerie
+#   scripts/fetch-data.sh [NAME...]     names: chicken cow dance horse-gallop crane faerie fbx-skeleton
 #                                        (no name: all of them)
 # Sources, in order:
 #   1. $FAMC_DATA_DIR, a folder holding the packed files (*.objseq.tar.xz, faerie.md2)
 #   2. ../shared/data beside the checkout (the team's machines and CI)
 #   3. download: the OBJ sequences from CraGL/Hyperspectral-Inverse-Skinning on
-#      GitHub at a pinned commit (folder models/<name>/); faerie from Debian's
-#      assimp-testmodels package (apt-get download)
+#      GitHub at a pinned commit (folder models/<name>/); faerie and
+#      fbx-skeleton (FBX/animation_with_skeleton.fbx, a skinned FBX character
+#      rig) from Debian's assimp-testmodels package: its installed file when
+#      the package is installed (scripts/install-deps.sh installs it), else
+#      apt-get download of the package
 # Verification: the sha256 of a packed archive as listed in ../shared/data/README.md,
 # and in every case the per-frame sha256 manifest committed in scripts/manifests/.
 # A sequence that is already unpacked and matches its manifest is left alone.
@@ -21,7 +24,8 @@ DATA="${FAMC_DATA_OUT:-$ROOT/data}"
 MANIFESTS="$ROOT/scripts/manifests"
 COMMIT=c9ae7ad0b7cbab3c8c4cbdbe42fc179de545e0d5
 RAW_BASE="https://raw.githubusercontent.com/CraGL/Hyperspectral-Inverse-Skinning/$COMMIT/models"
-ALL=(chicken cow dance horse-gallop crane faerie)
+ALL=(chicken cow dance horse-gallop crane faerie fbx-skeleton)
+MODELS=/usr/share/assimp/models  # assimp-testmodels' installed files
 
 die() { echo "fetch-data: error: $*" >&2; exit 1; }
 
@@ -34,6 +38,7 @@ archive_of() {
     horse-gallop) echo "horse-gallop.objseq.tar.xz horse-gallop 5c5c9ca6970cd82f56b4ac28ebc189eebe87c8a2f1a65665ccc1d89cbaae2b77" ;;
     crane) echo "crane.objseq.tar.xz crane 07c1e7241ac19fae8b12b40ab17b38b6cbb9c9ad1787d491a2bb374827a5a43c" ;;
     faerie) echo "faerie.md2 - 269c88ae49b744d571941ed6065fc8de598954d20fee5d532e8b12790daec779" ;;
+    fbx-skeleton) echo "animation_with_skeleton.fbx - eb4d07ccc536aff6c7f8c1ecae82c171719b32115d4d4c30ed0be32eb7ab89e3" ;;
     *) return 1 ;;
   esac
 }
@@ -59,9 +64,9 @@ fetch_local() {  # fetch_local NAME TMPDIR -> 0 if unpacked from a local folder
     local got
     got=$(sha256sum "$src/$file" | cut -d' ' -f1)
     [ "$got" = "$sum" ] || die "$src/$file: sha256 $got, expected $sum"
-    if [ "$name" = faerie ]; then
-      cp "$src/faerie.md2" "$tmp/"
-      [ -f "$src/faerie-source.txt" ] && cp "$src/faerie-source.txt" "$tmp/"
+    if [ "$folder" = - ]; then
+      cp "$src/$file" "$tmp/"
+      [ -f "$src/faerie-source.txt" ] && [ "$name" = faerie ] && cp "$src/faerie-source.txt" "$tmp/"
     else
       tar -xJf "$src/$file" -C "$tmp" --strip-components=1 "$folder" \
         || die "$src/$file: cannot unpack"
@@ -74,6 +79,24 @@ fetch_local() {  # fetch_local NAME TMPDIR -> 0 if unpacked from a local folder
 fetch_download() {  # fetch_download NAME TMPDIR
   local name=$1 tmp=$2 file folder sum frame
   read -r file folder sum < <(archive_of "$name")
+  if [ "$name" = fbx-skeleton ]; then
+    local rel=FBX/animation_with_skeleton.fbx
+    if [ -f "$MODELS/$rel" ]; then
+      echo "fetch-data: $name: from $MODELS/$rel (Debian package assimp-testmodels)"
+      cp "$MODELS/$rel" "$tmp/" || return 1
+    else
+      command -v apt-get >/dev/null || return 1
+      echo "fetch-data: $name: downloading Debian package assimp-testmodels"
+      (cd "$tmp" && apt-get download -qq assimp-testmodels >/dev/null 2>&1) || return 1
+      dpkg-deb -x "$tmp"/assimp-testmodels_*.deb "$tmp/pkg" || return 1
+      cp "$tmp/pkg$MODELS/$rel" "$tmp/" || return 1
+      rm -rf "$tmp/pkg" "$tmp"/assimp-testmodels_*.deb
+    fi
+    local got
+    got=$(sha256sum "$tmp/$file" | cut -d' ' -f1)
+    [ "$got" = "$sum" ] || die "$name: $file has sha256 $got, expected $sum"
+    return 0
+  fi
   if [ "$name" = faerie ]; then
     command -v apt-get >/dev/null || return 1
     echo "fetch-data: faerie: downloading Debian package assimp-testmodels"

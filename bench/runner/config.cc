@@ -90,7 +90,7 @@ bool ValidName(const std::string& s) { return !s.empty() && s.find('/') == std::
 // frames is [first, end): end exclusive like every range in the codebase, so
 // [0, 100] is 100 frames and two shards of one sequence tile without overlap.
 Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& path, SequenceSpec* s) {
-  RETURN_IF_ERROR(c.Object(j, path, {"name", "data", "path", "frames"}));
+  RETURN_IF_ERROR(c.Object(j, path, {"name", "data", "path", "frames", "fps", "animation", "time", "weld"}));
   RETURN_IF_ERROR(c.String(j, path, "name", true, &s->name));
   if (!ValidName(s->name)) return c.Error(Join(path, "name"), "must not contain '/'");
   RETURN_IF_ERROR(c.String(j, path, "data", false, &s->data));
@@ -110,6 +110,35 @@ Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& 
       return c.Error(fp,
                      "end (" + std::to_string(end) + ") must be greater than first (" + std::to_string(first) + ")");
     s->frames = std::make_pair(first, end);
+  }
+  if (j.contains("fps")) {
+    double fps = 0;
+    RETURN_IF_ERROR(c.Number(j["fps"], Join(path, "fps"), &fps));
+    if (!(fps > 0 && fps <= kMaxFps)) return c.Error(Join(path, "fps"), "must be in (0, 1e6] Hz");
+    s->fps = fps;
+  }
+  if (j.contains("animation")) {
+    const FiguresJson& a = j["animation"];
+    if (a.is_number_integer() && !a.is_number_unsigned() && a.get<long long>() < 0)
+      return c.Error(Join(path, "animation"), "an index must not be negative");
+    if (a.is_number_integer())
+      s->animation = a.dump();
+    else
+      RETURN_IF_ERROR(c.String(j, path, "animation", true, &s->animation));
+  }
+  if (j.contains("time")) {
+    const std::string tp = Join(path, "time");
+    const FiguresJson& t = j["time"];
+    if (!t.is_array() || t.size() != 2) return c.Error(tp, "must be [start, end] in seconds");
+    double start = 0, end = 0;
+    RETURN_IF_ERROR(c.Number(t[0], Index(tp, 0), &start));
+    RETURN_IF_ERROR(c.Number(t[1], Index(tp, 1), &end));
+    if (end < start) return c.Error(tp, "the end must not be before the start");
+    s->time = std::make_pair(start, end);
+  }
+  if (j.contains("weld")) {
+    if (!j["weld"].is_boolean()) return c.Error(Join(path, "weld"), "must be true or false");
+    s->weld = j["weld"].get<bool>();
   }
   return Status::Ok();
 }

@@ -32,6 +32,16 @@ struct SequenceSpec {
                      // current directory, or ""
   // Frame range [first, end), 0-based; nullopt = every frame.
   std::optional<std::pair<int, int>> frames;
+  // This sequence's frames per second, Hz, (0, 1e6]: its rate figures and the
+  // rate a scene asset (.gltf, .glb, .fbx, ...) is sampled at; nullopt = the
+  // config's fps.
+  std::optional<double> fps;
+  // Scene assets only (ReadOptions::asset, docs/asset_formats.md): the
+  // animation by name or index ("" = the first), the time range in seconds
+  // (nullopt = the animation's), the weld (default on).
+  std::string animation;
+  std::optional<std::pair<double, double>> time;
+  bool weld = true;
 };
 
 // The swept parameter of a coder: one key, its values in config order.

@@ -53,7 +53,7 @@ StatusOr<PointResult> RunExternalPoint(const ExternalCoder& coder, const Animati
   RunTimes times;
   std::vector<uint8_t> first_stream;
   for (int run = 0; run < warmup + config.repetitions; ++run) {
-    ASSIGN_OR_RETURN(const ExternalEncoded encoded, RunExternalEncoder(input, config.fps, options, what));
+    ASSIGN_OR_RETURN(const ExternalEncoded encoded, RunExternalEncoder(input, input.metadata().fps, options, what));
     ASSIGN_OR_RETURN(ExternalDecoded decoded,
                      RunExternalDecoder(encoded.stream, input.num_vertices(), input.num_frames(), options, what));
     const auto t0 = Clock::now();
@@ -93,7 +93,9 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   distortion_options.surface = config.metrics.surface;
   distortion_options.surface_step_fraction = config.metrics.surface_step;
   RateOptions rate_options;
-  rate_options.fps = config.fps;
+  // The sequence's rate: the config's fps, or a sequence's own "fps"
+  // (LoadSequence), the rate a scene asset was sampled at.
+  rate_options.fps = input.metadata().fps;
 
   PointResult point;
   point.sequence = plan.sequence;

@@ -53,12 +53,15 @@ StatusOr<std::string> ResolveSequencePath(const SequenceSpec& spec, const std::s
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     const std::string ext = e.path().extension().string();
     has_obj = has_obj || ext == ".obj";
-    if (ext == ".md2" || ext == ".pc2" || ext == ".mdd") singles.push_back(e.path().string());
+    if (ext == ".md2" || ext == ".pc2" || ext == ".mdd" || ext == ".glb" || ext == ".gltf" || ext == ".fbx" ||
+        ext == ".dae")
+      singles.push_back(e.path().string());
   }
   if (has_obj) return folder.string();
   if (singles.size() == 1) return singles[0];
-  return InvalidArgumentError("data '" + spec.data + "': " + folder.string() +
-                              " holds no .obj frames and not exactly one .md2/.pc2/.mdd file (use \"path\")");
+  return InvalidArgumentError(
+      "data '" + spec.data + "': " + folder.string() +
+      " holds no .obj frames and not exactly one .md2/.pc2/.mdd/.glb/.gltf/.fbx/.dae file (use \"path\")");
 }
 
 StatusOr<LoadedSequence> LoadSequence(const SweepConfig& config, size_t index, const std::string& config_path,
@@ -70,7 +73,20 @@ StatusOr<LoadedSequence> LoadSequence(const SweepConfig& config, size_t index, c
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(*path));
   if (format == AnimationFormat::kFamc)
     return InvalidArgumentError(where + ": " + *path + " is a coded stream, not an input animation");
-  ASSIGN_OR_RETURN(Animation full, ReadAnimation(*path));
+  const double fps = spec.fps.value_or(config.fps);
+  ReadOptions read_options;
+  if (IsSceneFormat(format)) {
+    read_options.asset.fps = fps;  // sampled at the rate its figures use
+    read_options.asset.animation = spec.animation;
+    if (spec.time) read_options.asset.time_start = spec.time->first, read_options.asset.time_end = spec.time->second;
+    read_options.asset.weld = spec.weld;
+  } else if (!spec.animation.empty() || spec.time || !spec.weld) {
+    return InvalidArgumentError(where +
+                                ": \"animation\", \"time\" and \"weld\" apply only to scene assets (.gltf, "
+                                ".glb, .fbx, ...), not to " +
+                                *path);
+  }
+  ASSIGN_OR_RETURN(Animation full, ReadAnimation(*path, read_options));
   LoadedSequence out;
   if (spec.frames) {
     const auto [first, end] = *spec.frames;
@@ -82,9 +98,9 @@ StatusOr<LoadedSequence> LoadSequence(const SweepConfig& config, size_t index, c
   } else {
     out.animation = std::move(full);
   }
-  // The stream header records fps; the config's fps is the one the rate
-  // figures use, so both agree.
-  out.animation.mutable_metadata().fps = config.fps;
+  // The stream header records fps; the sequence's fps (the config's unless it
+  // has its own) is the one the rate figures use, so both agree.
+  out.animation.mutable_metadata().fps = fps;
   RETURN_IF_ERROR(out.animation.Validate(*path));
   out.result.name = spec.name;
   out.result.data = spec.data;

@@ -1,5 +1,5 @@
 // The inputs of a sweep (sweep.h): where a config's sequence is read from,
-// the sequence as its points see it (frame range applied, config fps), and
+// the sequence as its points see it (frame range applied, its fps), and
 // the hash that ties a results file to that input.
 #pragma once
 
@@ -23,7 +23,7 @@ std::string InputSha256(const Animation& animation);
 StatusOr<std::string> ResolveSequencePath(const SequenceSpec& spec, const std::string& data_dir);
 
 struct LoadedSequence {
-  Animation animation;    // frame range applied, fps = config fps, validated
+  Animation animation;    // frame range applied, fps = the sequence's (SequenceSpec::fps, else the config's), validated
   SequenceResult result;  // its entry in the results file (input_sha256 of `animation`)
 };
 

@@ -20,10 +20,19 @@ TEST_CASE("animation_io: format from extension, folder or pattern", "[io]") {
   CHECK(*FormatFromPath("b.obj") == AnimationFormat::kObjSequence);
   CHECK(*FormatFromPath("out/frame_%04d.obj") == AnimationFormat::kObjSequence);
   CHECK(*FormatFromPath(dir.str()) == AnimationFormat::kObjSequence);
-  const auto bad = FormatFromPath("clip.fbx");
+  CHECK(*FormatFromPath("b.ply") == AnimationFormat::kPly);
+  CHECK(*FormatFromPath("scan/f_%03d.ply") == AnimationFormat::kPly);
+  CHECK(*FormatFromPath("a.gltf") == AnimationFormat::kGltf);
+  CHECK(*FormatFromPath("a.GLB") == AnimationFormat::kGltf);
+  CHECK(*FormatFromPath("clip.fbx") == AnimationFormat::kAssimp);  // every extension assimp imports
+  CHECK(*FormatFromPath("clip.dae") == AnimationFormat::kAssimp);
+  CHECK(IsSceneFormat(AnimationFormat::kAssimp));
+  CHECK_FALSE(IsSceneFormat(AnimationFormat::kPly));
+  const auto bad = FormatFromPath("clip.xyzw");
   REQUIRE_FALSE(bad.ok());
   CHECK(bad.status().code() == StatusCode::kInvalidArgument);
-  CHECK_THAT(bad.status().message(), Contains("clip.fbx") && Contains(".pc2") && Contains(".mdd"));
+  CHECK_THAT(bad.status().message(),
+             Contains("clip.xyzw") && Contains(".pc2") && Contains(".mdd") && Contains(".glb") && Contains(".fbx"));
   CHECK(std::string(AnimationFormatName(AnimationFormat::kMdd)) == "mdd");
 }
 

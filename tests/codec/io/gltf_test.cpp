@@ -1,0 +1,305 @@
+// The glTF reader on hand-made files (every interpolation against the
+// reference of scene_reference.h, every kind of bad input of issue 21), the
+// .glb writer's round trip, and the assimp reader's refusal of what it cannot
+// read.
+#include "codec/io/gltf.h"
+
+#include <cmath>
+#include <limits>
+
+#include <catch2/catch.hpp>
+
+#include "codec/io/animation_io.h"
+#include "codec/io/scene_rig.h"
+#include "io_test_util.h"
+#include "scene_reference.h"
+
+namespace famc {
+namespace {
+
+using nlohmann::json;
+using testing::TempDir;
+
+std::string Base64(const std::vector<uint8_t>& b) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < b.size(); i += 3) {
+    uint32_t v = static_cast<uint32_t>(b[i]) << 16;
+    if (i + 1 < b.size()) v |= static_cast<uint32_t>(b[i + 1]) << 8;
+    if (i + 2 < b.size()) v |= b[i + 2];
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < b.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < b.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+// A triangle skinned to two joints (node 1 the root joint, node 2 its child,
+// animated in translation), with one morph target animated in weight: the
+// buffer is built here, one view per accessor.
+struct Fixture {
+  json j;
+  std::vector<uint8_t> bin;
+
+  template <class T>
+  int Add(const std::vector<T>& values, int component, const char* type, size_t count) {
+    const size_t offset = bin.size();
+    const auto* p = reinterpret_cast<const uint8_t*>(values.data());
+    bin.insert(bin.end(), p, p + values.size() * sizeof(T));
+    while (bin.size() % 4) bin.push_back(0);
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
+    json a = {
+        {"bufferView", j["bufferViews"].size() - 1}, {"componentType", component}, {"count", count}, {"type", type}};
+    j["accessors"].push_back(a);
+    return static_cast<int>(j["accessors"].size() - 1);
+  }
+
+  explicit Fixture(const std::string& interpolation = "LINEAR") {
+    j["asset"] = {{"version", "2.0"}};
+    const int pos = Add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0}, 5126, "VEC3", 3);
+    j["accessors"][pos]["min"] = {0, 0, 0};
+    j["accessors"][pos]["max"] = {1, 1, 0};
+    const int idx = Add<uint16_t>({0, 1, 2}, 5123, "SCALAR", 3);
+    const int joints = Add<uint8_t>({0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0}, 5121, "VEC4", 3);
+    const int weights = Add<float>({1, 0, 0, 0, 1, 0, 0, 0, 0.5, 0.5, 0, 0}, 5126, "VEC4", 3);
+    std::vector<float> ibm;
+    for (int m = 0; m < 2; ++m)
+      for (int k = 0; k < 16; ++k) ibm.push_back(k % 5 == 0 ? 1.0f : 0.0f);
+    const int inverse_bind = Add<float>(ibm, 5126, "MAT4", 2);
+    const int times = Add<float>({0, 1, 2}, 5126, "SCALAR", 3);
+    j["accessors"][times]["min"] = {0};
+    j["accessors"][times]["max"] = {2};
+    const bool cubic = interpolation == "CUBICSPLINE";
+    std::vector<float> tr = {0, 0, 0, 0, 2, 0, 1, 2, 0};
+    if (cubic) tr = {0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 0, 1, 0, 0, 1, 2, 0, 0, 0, 0};
+    const int translation = Add<float>(tr, 5126, "VEC3", tr.size() / 3);
+    const int target = Add<float>({0, 0, 1, 0, 0, 1, 0, 0, 1}, 5126, "VEC3", 3);
+    j["accessors"][target]["min"] = {0, 0, 1};
+    j["accessors"][target]["max"] = {0, 0, 1};
+    const int morph = Add<float>({0, 1, 0.5f}, 5126, "SCALAR", 3);
+    j["buffers"] = json::array({{{"byteLength", bin.size()}}});
+    j["meshes"] =
+        json::array({{{"name", "tri"},
+                      {"primitives",
+                       json::array({{{"attributes", {{"POSITION", pos}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}}},
+                                     {"indices", idx},
+                                     {"targets", json::array({{{"POSITION", target}}})}}})},
+                      {"weights", {0}}}});
+    j["skins"] = json::array({{{"joints", {1, 2}}, {"inverseBindMatrices", inverse_bind}}});
+    j["nodes"] = json::array({{{"mesh", 0}, {"skin", 0}}, {{"children", {2}}}, {{"name", "tip"}}});
+    j["scenes"] = json::array({{{"nodes", {0, 1}}}});
+    j["scene"] = 0;
+    j["animations"] = json::array(
+        {{{"name", "move"},
+          {"samplers", json::array({{{"input", times}, {"output", translation}, {"interpolation", interpolation}},
+                                    {{"input", times}, {"output", morph}}})},
+          {"channels", json::array({{{"sampler", 0}, {"target", {{"node", 2}, {"path", "translation"}}}},
+                                    {{"sampler", 1}, {"target", {{"node", 0}, {"path", "weights"}}}}})}}});
+  }
+
+  std::string Text() {
+    json out = j;
+    out["buffers"][0]["uri"] = "data:application/octet-stream;base64," + Base64(bin);
+    return out.dump();
+  }
+  std::vector<uint8_t> Bytes() {
+    const std::string t = Text();
+    return std::vector<uint8_t>(t.begin(), t.end());
+  }
+  // Accessor `a`'s bytes, for corrupting them.
+  uint8_t* Data(int a) {
+    return bin.data() + j["bufferViews"][j["accessors"][a]["bufferView"].get<size_t>()]["byteOffset"].get<size_t>();
+  }
+};
+
+StatusOr<Animation> Parse(Fixture& f, AssetOptions options = {}) {
+  options.fps = options.fps > 0 ? options.fps : 4;
+  return ParseGltf(f.Bytes(), "mem.gltf", options);
+}
+
+// The message of a failed parse (the test fails if it parsed).
+std::string Failure(Fixture& f, AssetOptions options = {}) {
+  auto a = Parse(f, options);
+  REQUIRE_FALSE(a.ok());
+  INFO(a.status().message());
+  CHECK(a.status().message().rfind("mem.gltf: ", 0) == 0);
+  return a.status().message();
+}
+
+void CheckAgainstReference(Fixture& f) {
+  TempDir dir;
+  const std::string path = dir / "fixture.gltf";
+  testing::WriteText(path, f.Text());
+  AssetOptions options;
+  options.fps = 8;  // keys 1 s apart: every frame between keys is interpolated
+  options.weld = false;
+  auto a = ReadGltf(path, options);
+  REQUIRE(a.ok());
+  REQUIRE(a->num_frames() == 17);
+  const testing::reference::Gltf g = testing::reference::LoadGltf(path);
+  for (int fr = 0; fr < a->num_frames(); ++fr) {
+    const std::vector<double> expected = testing::reference::EvaluateGltf(g, fr / 8.0);
+    for (int v = 0; v < 3; ++v)
+      for (int c = 0; c < 3; ++c)
+        CHECK(a->vertex(fr, v)[c] == Approx(expected[static_cast<size_t>(3 * v + c)]).margin(1e-12));
+  }
+}
+
+TEST_CASE("gltf: LINEAR, STEP and CUBICSPLINE channels with skin and morph equal the reference", "[io][gltf]") {
+  for (const char* interpolation : {"LINEAR", "STEP", "CUBICSPLINE"}) {
+    INFO(interpolation);
+    Fixture f(interpolation);
+    CheckAgainstReference(f);
+  }
+}
+
+TEST_CASE("gltf: known values of the interpolations", "[io][gltf]") {
+  rig::Track t;
+  t.times = {0, 2};
+  t.width = 1;
+  t.values = {1, 3};
+  double v = 0;
+  rig::SampleTrack(t, 0.5, &v);
+  CHECK(v == 1.5);
+  t.interpolation = rig::Interpolation::kStep;
+  rig::SampleTrack(t, 1.9, &v);
+  CHECK(v == 1);
+  rig::SampleTrack(t, 5, &v);
+  CHECK(v == 3);
+  // Hermite: values 0 and 1, tangents 0 (in, value, out per key): smoothstep.
+  t.interpolation = rig::Interpolation::kCubicSpline;
+  t.values = {0, 0, 0, 0, 1, 0};
+  rig::SampleTrack(t, 0.5, &v);  // s = 1/4: 3s^2 - 2s^3
+  CHECK(v == Approx(3.0 / 16 - 2.0 / 64));
+  // Rotations slerp: halfway between identity and 90 degrees about z is 45.
+  rig::Track r;
+  r.times = {0, 1};
+  r.width = 4;
+  r.rotation = true;
+  r.values = {0, 0, 0, 1, 0, 0, std::sqrt(0.5), std::sqrt(0.5)};
+  double q[4];
+  rig::SampleTrack(r, 0.5, q);
+  CHECK(q[2] == Approx(std::sin(M_PI / 8)));
+  CHECK(q[3] == Approx(std::cos(M_PI / 8)));
+}
+
+TEST_CASE("gltf: bad input is an error naming the file and the part", "[io][gltf]") {
+  SECTION("no animation") {
+    Fixture f;
+    f.j.erase("animations");
+    CHECK(Failure(f) == "mem.gltf: has no animation (nothing moves to benchmark)");
+  }
+  SECTION("an animation that moves nothing") {
+    Fixture f;
+    f.j["animations"][0]["channels"].erase(1);  // no morph
+    float* tr = reinterpret_cast<float*>(f.Data(6));
+    std::fill(tr, tr + 9, 0.0f);
+    CHECK(Failure(f) == "mem.gltf: animation 'move' moves nothing over the time range");
+  }
+  SECTION("a joint index out of range") {
+    Fixture f;
+    f.Data(2)[4] = 5;
+    CHECK_THAT(Failure(f),
+               Catch::Contains("mesh 'tri' primitive 0: vertex 1: joint 5 out of range: skin '#0' has 2 joints"));
+  }
+  SECTION("weights that sum to zero") {
+    Fixture f;
+    float* w = reinterpret_cast<float*>(f.Data(3));
+    std::fill(w + 4, w + 8, 0.0f);
+    CHECK_THAT(Failure(f), Catch::Contains("mesh 'tri' primitive 0: the weights of vertex 1 sum to zero"));
+  }
+  SECTION("NaN in an accessor") {
+    Fixture f;
+    reinterpret_cast<float*>(f.Data(0))[4] = std::numeric_limits<float>::quiet_NaN();
+    CHECK_THAT(Failure(f), Catch::Contains("accessor 0 (mesh 'tri' primitive 0 POSITION): element 1 is not finite"));
+  }
+  SECTION("a buffer shorter than its accessor") {
+    Fixture f;
+    f.j["accessors"][0]["count"] = 4;
+    CHECK_THAT(Failure(f), Catch::Contains("accessor 0 (mesh 'tri' primitive 0 POSITION): 4 elements of 12 bytes"));
+    CHECK_THAT(Failure(f), Catch::Contains("the buffer is shorter than the accessor"));
+  }
+  SECTION("a hostile count allocates nothing") {
+    Fixture f;
+    f.j["accessors"][0]["count"] = uint64_t{1} << 61;
+    CHECK_THAT(Failure(f), Catch::Contains("the buffer is shorter than the accessor"));
+  }
+  SECTION("a morph target count that differs between primitives") {
+    Fixture f;
+    json second = f.j["meshes"][0]["primitives"][0];
+    second.erase("targets");
+    f.j["meshes"][0]["primitives"].push_back(second);
+    CHECK(Failure(f) == "mem.gltf: mesh 'tri' primitive 1 has 0 morph targets, primitive 0 of the mesh 1");
+  }
+  SECTION("a required extension famcbench does not read") {
+    Fixture f;
+    f.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    f.j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    CHECK(Failure(f) ==
+          "mem.gltf: requires the glTF extension KHR_draco_mesh_compression, which famcbench does not read");
+  }
+  SECTION("an unknown animation lists the available ones") {
+    Fixture f;
+    AssetOptions options;
+    options.animation = "run";
+    CHECK(Failure(f, options) == "mem.gltf: no animation 'run'; the file has: 0 'move'");
+  }
+  SECTION("a node cycle") {
+    Fixture f;
+    f.j["nodes"][2]["children"] = {1};
+    CHECK(Failure(f) == "mem.gltf: node 1 is in a cycle of parents");
+  }
+  SECTION("not JSON at all") {
+    Fixture f;
+    auto a = ParseGltf(std::vector<uint8_t>{'{', 'x'}, "mem.gltf", AssetOptions());
+    REQUIRE_FALSE(a.ok());
+    CHECK(a.status().message().rfind("mem.gltf: glTF: ", 0) == 0);
+  }
+}
+
+TEST_CASE("gltf: a missing .bin names the file and the buffer", "[io][gltf]") {
+  TempDir dir;
+  Fixture f;
+  json j = f.j;
+  j["buffers"][0]["uri"] = "missing.bin";
+  const std::string path = dir / "scene.gltf";
+  testing::WriteText(path, j.dump());
+  auto a = ReadAnimation(path);
+  REQUIRE_FALSE(a.ok());
+  INFO(a.status().message());
+  CHECK(a.status().message().rfind(path + ": glTF: ", 0) == 0);
+  CHECK_THAT(a.status().message(), Catch::Contains("missing.bin"));
+}
+
+TEST_CASE("gltf: a file assimp cannot read gives its message after the file name", "[io][gltf]") {
+  TempDir dir;
+  const std::string path = dir / "broken.fbx";
+  testing::WriteText(path, "Kaydara FBX Binary  garbage");
+  auto a = ReadAnimation(path);
+  REQUIRE_FALSE(a.ok());
+  CHECK(a.status().message().rfind(path + ": assimp: ", 0) == 0);
+}
+
+TEST_CASE("gltf: the .glb writer's output reads back frame by frame", "[io][gltf]") {
+  Animation in = testing::SmallAnimation(5);
+  in.mutable_metadata().fps = 30;
+  auto bytes = EncodeGlb(in, "out.glb");
+  REQUIRE(bytes.ok());
+  AssetOptions options;
+  options.weld = false;
+  AssetInfo info;
+  auto back = ParseGltf(*bytes, "out.glb", options, &info);
+  REQUIRE(back.ok());
+  CHECK(info.fps == 30);  // from the key spacing
+  CHECK(info.morph_targets == 4);
+  REQUIRE(back->num_frames() == 5);
+  REQUIRE(back->num_vertices() == in.num_vertices());
+  CHECK(back->triangles() == in.triangles());
+  // float32 storage: base + offset within float rounding.
+  const double tol = 1e-6 * std::max(1.0, in.positions().cwiseAbs().maxCoeff());
+  CHECK((back->positions() - in.positions()).cwiseAbs().maxCoeff() <= tol);
+}
+
+}  // namespace
+}  // namespace famc
