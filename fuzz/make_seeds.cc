@@ -23,9 +23,11 @@
 #include <vector>
 
 #include "codec/core/file_io.h"
+#include "codec/io/gltf.h"
 #include "codec/io/mdd.h"
 #include "codec/io/obj_sequence.h"
 #include "codec/io/pc2.h"
+#include "codec/io/ply.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
 #include "tests/conformance/test_clip.h"
@@ -170,6 +172,14 @@ Status Run(const std::string& out) {
   ASSIGN_OR_RETURN(const std::vector<uint8_t> mdd, EncodeMdd(small, "seed.mdd"));
   RETURN_IF_ERROR(Put(out + "/mdd", "clip3.mdd", mdd));
   RETURN_IF_ERROR(Put(out + "/md2", "clip3.md2", Md2Bytes(small)));
+  // glTF: the .glb writer's morph-target animation (scripts/make-fuzz-corpus.sh
+  // adds a skinned .gltf of assimp-testmodels); PLY: one frame, both encodings.
+  ASSIGN_OR_RETURN(const std::vector<uint8_t> glb, EncodeGlb(small, "seed.glb"));
+  RETURN_IF_ERROR(Put(out + "/gltf", "clip3.glb", glb));
+  for (const bool ascii : {true, false}) {
+    const std::string ply = FormatPlyFrame(small, 0, ascii);
+    RETURN_IF_ERROR(Put(out + "/ply", ascii ? "clip-ascii.ply" : "clip-binary.ply", ply));
+  }
   std::string obj;
   for (int f = 0; f < small.num_frames(); ++f) obj += (f ? "#famc-frame\n" : "") + FormatObjFrame(small, f);
   RETURN_IF_ERROR(Put(out + "/obj", "clip3.txt", obj));

@@ -9,7 +9,7 @@
 #
 # Targets: stream, payload-CODER for every registered coder (the list comes
 # from the registry, through fuzz_payload), pc2, mdd, md2, obj, partition,
-# config, results, csv. A target name may also be a prefix ending in '*'
+# config, results, csv, gltf, ply. A target name may also be a prefix ending in '*'
 # ("payload-*").
 #
 # Environment:
@@ -74,7 +74,7 @@ for c in "${coders[@]}"; do
   fi
   targets+=("payload-$c")
 done
-targets+=(pc2 mdd md2 obj partition config results csv)
+targets+=(pc2 mdd md2 obj partition config results csv gltf ply)
 
 selected=()
 for t in "${targets[@]}"; do
@@ -96,6 +96,8 @@ dict_of() {
     config|results) echo "$ROOT/fuzz/dict/json.dict" ;;
     obj) echo "$ROOT/fuzz/dict/obj.dict" ;;
     csv) echo "$ROOT/fuzz/dict/csv.dict" ;;
+    gltf) echo "$ROOT/fuzz/dict/gltf.dict" ;;
+    ply) echo "$ROOT/fuzz/dict/ply.dict" ;;
     *) echo "" ;;
   esac
 }

@@ -19,6 +19,25 @@ case "${1:-}" in
   *) echo "install-deps: error: unknown option '$1' (known: --fuzz)" >&2; exit 2 ;;
 esac
 
+# Scene assets (issue 21): the glTF and assimp readers, the test models, and
+# node + npm for the Khronos glTF validator (install_gltf_validator below).
+PACKAGES+=(libtinygltf-dev libassimp-dev assimp-testmodels nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+# The validator of the .glb writer's test, pinned by tools/gltf-validator's
+# package-lock.json (npm ci; node_modules is git-ignored). Skipped when the
+# pinned version is already there.
+install_gltf_validator() {
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tools/gltf-validator"
+  local want have
+  want=$(node -p "require('$dir/package-lock.json').packages['node_modules/gltf-validator'].version")
+  have=$(node -p "require('$dir/node_modules/gltf-validator/package.json').version" 2>/dev/null || true)
+  [ "$have" = "$want" ] && return 0
+  echo "install-deps: installing the glTF validator $want (npm ci in $dir)"
+  npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error >/dev/null \
+    || { echo "install-deps: error: npm ci failed in $dir" >&2; exit 1; }
+}
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
@@ -28,6 +47,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
+  install_gltf_validator
   exit 0
 fi
 
@@ -50,4 +70,5 @@ if ! "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
   echo "install-deps: error: apt-get install failed for: ${missing[*]}" >&2
   exit 1
 fi
+install_gltf_validator
 echo "install-deps: done"

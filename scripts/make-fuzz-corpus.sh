@@ -24,6 +24,9 @@ WORK="$(mktemp -d "$ROOT/fuzz/.corpus-new.XXXXXX")"
 trap 'rm -rf "$WORK"' EXIT
 "$BUILD/fuzz/famc_make_fuzz_seeds" "$WORK/out"
 
+# glTF: a real skinned file with its buffer inline (Debian's assimp-testmodels,
+# installed by install-deps.sh); the target refuses external files.
+cp /usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf "$WORK/out/gltf/"
 # Configs: the project's own, and the tiny sweep's.
 mkdir -p "$WORK/out/config" "$WORK/out/results"
 cp "$ROOT"/configs/*.json "$WORK/out/config/"

@@ -12,6 +12,8 @@ Status AssetOptions::Validate() const {
     return InvalidArgumentError("fps " + std::to_string(fps) + ": must be in (0, 1e6] Hz, or 0 for the default");
   if (time_start && !std::isfinite(*time_start)) return InvalidArgumentError("time: the start must be finite");
   if (time_end && !std::isfinite(*time_end)) return InvalidArgumentError("time: the end must be finite");
+  if (max_vertex_frames < 1 || max_vertex_frames > kMaxStreamVertexFrames)
+    return InvalidArgumentError("max_vertex_frames " + std::to_string(max_vertex_frames) + ": must be in [1, 2^28]");
   if (time_start && time_end && *time_end < *time_start)
     return InvalidArgumentError("time: the end (" + std::to_string(*time_end) + " s) is before the start (" +
                                 std::to_string(*time_start) + " s)");
@@ -28,6 +30,8 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 // the same for the weld and a vertex counts as not moving: about float32's
 // precision, since every asset stores float32.
 constexpr double kSameRelative = 1e-7;
+// Distinct trajectories at one bind position a vertex is compared with.
+constexpr size_t kWeldCandidates = 16;
 
 int KeysPerValue(const Track& t) { return t.interpolation == Interpolation::kCubicSpline ? 3 : 1; }
 
@@ -93,17 +97,26 @@ Matrix4 LocalMatrix(const Node& n, double t) {
   return Compose(tr, ro, sc);
 }
 
-// Parent-first order of the nodes; a cycle is an error.
+// Parent-first order of the nodes; a cycle is an error. O(nodes): each
+// node's depth is computed once, walking up to the first known one.
 StatusOr<std::vector<int>> TopologicalOrder(const std::vector<Node>& nodes, const std::string& file) {
   const int n = static_cast<int>(nodes.size());
-  std::vector<int> depth(nodes.size(), -1);
+  constexpr int kUnknown = -1, kOnPath = -2;
+  std::vector<int> depth(nodes.size(), kUnknown);
+  std::vector<int> path;
   for (int i = 0; i < n; ++i) {
-    int d = 0;
-    for (int p = nodes[static_cast<size_t>(i)].parent; p >= 0; p = nodes[static_cast<size_t>(p)].parent) {
-      if (p >= n) return CorruptStreamError(file + ": node " + std::to_string(i) + ": parent out of range");
-      if (++d > n) return CorruptStreamError(file + ": node " + std::to_string(i) + " is in a cycle of parents");
+    path.clear();
+    int p = i;
+    while (p >= 0 && depth[static_cast<size_t>(p)] == kUnknown) {
+      depth[static_cast<size_t>(p)] = kOnPath;
+      path.push_back(p);
+      p = nodes[static_cast<size_t>(p)].parent;
+      if (p >= n) return CorruptStreamError(file + ": node " + std::to_string(path.back()) + ": parent out of range");
     }
-    depth[static_cast<size_t>(i)] = d;
+    if (p >= 0 && depth[static_cast<size_t>(p)] == kOnPath)
+      return CorruptStreamError(file + ": node " + std::to_string(p) + " is in a cycle of parents");
+    int d = p < 0 ? -1 : depth[static_cast<size_t>(p)];
+    for (auto it = path.rbegin(); it != path.rend(); ++it) depth[static_cast<size_t>(*it)] = ++d;
   }
   std::vector<int> order(nodes.size());
   std::iota(order.begin(), order.end(), 0);
@@ -295,10 +308,11 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
                                 " s) before it starts (" + std::to_string(start) + " s)");
   const double fps = options.fps > 0 ? options.fps : DefaultFps(rig);
   const double span_frames = std::floor((end - start) * fps + 1e-6) + 1;
-  if (!(span_frames * static_cast<double>(raw_vertices) <= static_cast<double>(kMaxStreamVertexFrames)))
+  if (!(span_frames * static_cast<double>(raw_vertices) <= static_cast<double>(options.max_vertex_frames)))
     return InvalidArgumentError(file + ": " + anim + ": " + std::to_string(end - start) + " s at " +
                                 std::to_string(fps) + " fps for " + std::to_string(raw_vertices) +
-                                " vertices is more than 2^28 vertex positions");
+                                " vertices is more than the limit of " + std::to_string(options.max_vertex_frames) +
+                                " vertex positions (V x F); choose a shorter time range or a lower fps");
   const int num_frames = static_cast<int>(span_frames);
   const int nv = static_cast<int>(raw_vertices);
 
@@ -387,8 +401,8 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
       for (size_t k = i; k < j; ++k) {
         const int v = sorted[k];
         int rep = v;
-        for (int r : reps)
-          if (same_trajectory(r, v)) {
+        for (size_t r_i = 0; r_i < std::min<size_t>(reps.size(), kWeldCandidates); ++r_i)
+          if (const int r = reps[r_i]; same_trajectory(r, v)) {
             rep = r;
             break;
           }

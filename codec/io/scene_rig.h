@@ -16,8 +16,10 @@
 // Vertex order: primitives in Rig order (readers document theirs), vertices
 // in each primitive's order. With AssetOptions::weld, vertices of equal
 // bind-pose position whose trajectories agree in every frame (within 1e-7 of
-// frame 0's diagonal) become one vertex, the first in that order; triangles
-// that then repeat a vertex are dropped.
+// frame 0's diagonal) become one vertex, the first in that order (a vertex is
+// compared with the first 16 distinct trajectories at its position, which
+// bounds the work on hostile files); triangles that then repeat a vertex are
+// dropped.
 #pragma once
 
 #include <cstdint>
@@ -50,8 +52,14 @@ struct AssetOptions {
   // Weld vertices split for attributes (normals, UVs) back by bind-pose
   // position (see the top of this file). Default on: a codec sees geometry.
   bool weld = true;
+  // The most vertex positions (V x F) the evaluation may produce: a small
+  // file can claim a long animation, so this bounds what it expands to
+  // before anything is allocated. Default 2^25 (about 800 MB), the decoding
+  // limit of a .famc stream (DecodeLimits); at most kMaxStreamVertexFrames.
+  int64_t max_vertex_frames = int64_t{1} << 25;
 
-  // fps in [0, kMaxFps], finite times with start <= end.
+  // fps in [0, kMaxFps], finite times with start <= end, max_vertex_frames
+  // in [1, kMaxStreamVertexFrames].
   Status Validate() const;
 };
 

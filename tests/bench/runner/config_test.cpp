@@ -213,3 +213,50 @@ TEST_CASE("config: booleans and enumerations by name give the canonical text of 
   CHECK_THAT(ErrorOf(j), Catch::Contains("coders[3].params.ldPred: coder 'ld': parameter 'ldPred': value 'curly' is "
                                          "not one of the values"));
 }
+
+TEST_CASE("config: a sequence's scene-asset keys (fps, animation, time, weld) are checked", "[runner]") {
+  FiguresJson j = Base();
+  j["sequences"][1] = FiguresJson::parse(
+      R"({"name": "fbx", "path": "rig.fbx", "fps": 30, "animation": "Walk", "time": [0.5, 2], "weld": false})");
+  auto c = ParseConfig(j, "cfg.json");
+  REQUIRE(c.ok());
+  const SequenceSpec& s = c->sequences[1];
+  CHECK(s.fps == 30.0);
+  CHECK(s.animation == "Walk");
+  REQUIRE(s.time);
+  CHECK(s.time->first == 0.5);
+  CHECK(s.time->second == 2.0);
+  CHECK_FALSE(s.weld);
+  j["sequences"][1]["animation"] = 2;  // an index
+  c = ParseConfig(j, "cfg.json");
+  REQUIRE(c.ok());
+  CHECK(c->sequences[1].animation == "2");
+  CHECK_FALSE(c->sequences[0].fps);  // the config's
+  CHECK(c->sequences[0].weld);
+
+  SECTION("an unknown key still lists the known ones") {
+    j["sequences"][1]["weld_tolerance"] = 1;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].weld_tolerance: unknown key (known keys: name, data, path, "
+                                           "frames, fps, animation, time, weld)"));
+  }
+  SECTION("fps out of range") {
+    j["sequences"][1]["fps"] = 0;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].fps: must be in (0, 1e6] Hz"));
+  }
+  SECTION("time backwards") {
+    j["sequences"][1]["time"] = FiguresJson::array({2, 1});
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].time: the end must not be before the start"));
+  }
+  SECTION("time not a pair") {
+    j["sequences"][1]["time"] = 3;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].time: must be [start, end] in seconds"));
+  }
+  SECTION("weld not a boolean") {
+    j["sequences"][1]["weld"] = 1;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].weld: must be true or false"));
+  }
+  SECTION("a negative animation index") {
+    j["sequences"][1]["animation"] = -1;
+    CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].animation: an index must not be negative"));
+  }
+}
