@@ -193,6 +193,8 @@ Status ParsePly(std::span<const uint8_t> bytes, const std::string& name, PlyMesh
       return CorruptStreamError(name + ": PLY element '" + e.name + "' declares " + std::to_string(e.count) +
                                 " records, more than the " + std::to_string(body.left()) + " bytes left can hold");
     const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    // An element without properties has no bytes to read, whatever its count.
+    if (e.properties.empty() && !is_vertex && !is_face) continue;
     int xyz[3] = {-1, -1, -1};
     int indices = -1;
     for (size_t i = 0; i < e.properties.size(); ++i) {

@@ -83,6 +83,10 @@ TEST_CASE("ply: bad files are errors naming the file", "[io][ply]") {
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
   CHECK(ParseText(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").ok());
+  // An element without properties holds no bytes, whatever its count (no loop over it).
+  std::string empty_element = head;
+  empty_element.insert(empty_element.find("end_header"), "element nothing 18446744073709551615\n");
+  CHECK(ParseText(empty_element + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").ok());
   CHECK(ParseText("plx\n").status().message() == "m.ply: not a PLY file: it does not start with \"ply\"");
   CHECK_THAT(ParseText(head + "0 0 0\n1 0 0\n").status().message(), Catch::Contains("ends early"));
   CHECK_THAT(ParseText(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").status().message(),
