@@ -42,7 +42,7 @@ TEST_CASE("scene cli: info describes a skinned FBX and its evaluation", "[cli][s
   CHECK(k["animation"]["num_frames"] == 6);
 }
 
-TEST_CASE("scene cli: convert and encode take glTF and FBX directly; the .glb reads back", "[cli][scene]") {
+TEST_CASE("scene cli: convert and encode take glTF and FBX directly, and the .glb reads back", "[cli][scene]") {
   SceneDir d;
   const std::string gltf = kModels + "glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf";
   REQUIRE(d.Famcbench("convert '" + gltf + "' '" + d.Path("cube.pc2") + "'").exit_status == 0);
