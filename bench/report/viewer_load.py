@@ -4,7 +4,9 @@ Chromium (issue 20: a 400-frame, 3000-vertex sequence loads in under 2 s and
 plays at the animation's fps). A benchmark, not a test: run it on an idle
 machine and quote what it prints.
 
-Opens REPORT/viewer.html?v=ID RUNS times in a fresh page and reports:
+Opens REPORT/viewer.html?v=ID RUNS times in a fresh page, each time through
+another symbolic link to REPORT (so another address: nothing the browser
+cached of an earlier load, compiled scripts included, is used), and reports:
   load      ms from the navigation's start to the first rendered frame
             (famcViewer.loadMs: data scripts read, positions and errors
             decoded, meshes built), and its stages;
@@ -13,14 +15,19 @@ Opens REPORT/viewer.html?v=ID RUNS times in a fresh page and reports:
             second, and the renders per second.
 
 Usage: viewer_load.py REPORT_DIR [--viewer v1] [--runs 5] [--seconds 10]
-       [--window 1400x1000]
+       [--window 1400x1000] [--cold]
+  --cold   a fresh browser for every load (what opening the report first
+           costs: process start, the GPU process, cold caches); default one
+           browser, a fresh page per load.
 Needs Debian's chromium, chromium-driver and python3-selenium
 (scripts/install-deps.sh).
 """
 import argparse
 import json
+import os
 import statistics
 import sys
+import tempfile
 import time
 
 from selenium import webdriver
@@ -52,12 +59,21 @@ def main(argv):
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--window", default="1400x1000")
+    parser.add_argument("--cold", action="store_true")
     args = parser.parse_args(argv)
-    url = "file://%s/viewer.html?v=%s" % (args.report.rstrip("/"), args.viewer)
+    links = tempfile.mkdtemp(prefix="viewer-load-")
+    report = os.path.abspath(args.report)
+    urls = []
+    for i in range(args.runs):
+        os.symlink(report, os.path.join(links, "report-%d" % i))
+        urls.append("file://%s/report-%d/viewer.html?v=%s" % (links, i, args.viewer))
     driver = browser(args.window)
     try:
         loads, stages = [], []
-        for _ in range(args.runs):
+        for url in urls:
+            if args.cold:
+                driver.quit()
+                driver = browser(args.window)
             driver.get("about:blank")
             driver.get(url)
             wait_ready(driver)
@@ -91,6 +107,9 @@ def main(argv):
         }
     finally:
         driver.quit()
+        for i in range(args.runs):
+            os.unlink(os.path.join(links, "report-%d" % i))
+        os.rmdir(links)
     print(json.dumps(result, indent=1))
     return 0
 

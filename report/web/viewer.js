@@ -266,6 +266,7 @@ function mark(name) { window.famcViewer.marks.push([name, performance.now()]); }
 
 async function start() {
   const t = performance.now();
+  mark('start');
   if (!FAMC.data) throw new Error('data/report.js did not load: the report folder is incomplete');
   const id = pageArg('v');
   const entry = FAMC.data.viewers.find((v) => v.id === id);
