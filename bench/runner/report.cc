@@ -291,12 +291,12 @@ PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms, double l
 // (`reference` frame f when given: the decoded animation against the
 // original as the page shows it; else the page's previous frame) as
 // integers on the grid of that difference (GridOf, with `target_rms`):
-// 8-bit when that grid's error stays within target_rms, else 16-bit.
+// 8, 16 or 24 bits, the fewest whose grid keeps the error within target_rms.
 // Without a reference, frame 0 is sent exactly, as float64. Each frame's
 // error is its own rounding only; `*page` receives the positions the page
 // reconstructs (the same IEEE double operations as viewer.js: reference +
 // (min + q * step)). Returns {encoding, rms_error: the largest frame's
-// PositionGrid::RmsError, bits: [F] (8 or 16; 0 for an exact frame 0),
+// PositionGrid::RmsError, bits: [F] (8, 16 or 24; 0 for an exact frame 0),
 // min: [F][3], step: [F][3] (null for an exact frame 0)}; the integers
 // (little-endian, frame-major) go to `bytes` (sent as plain base64,
 // Base64Chunks: the page reads them faster than it inflates them), the
@@ -325,21 +325,24 @@ FiguresJson EncodePositions(const PositionMatrix& positions, const PositionMatri
     }
     const double* base = reference ? reference->data() + f * n : page->data() + (f - 1) * n;
     for (Eigen::Index i = 0; i < n; ++i) diff[i] = x[i] - base[i];
+    // The fewest bits (8, 16 or 24) whose grid keeps the error within target_rms.
+    int width = 1;
     PositionGrid grid = GridOf(diff.data(), n, target_rms, 256);
-    const bool wide = grid.RmsError() > target_rms * (1 + 1e-9);
-    if (wide) grid = GridOf(diff.data(), n, target_rms, 65536);
-    const double top = wide ? 65535.0 : 255.0;
+    while (width < 3 && grid.RmsError() > target_rms * (1 + 1e-9)) {
+      ++width;
+      grid = GridOf(diff.data(), n, target_rms, std::ldexp(1.0, 8 * width));
+    }
+    const double top = std::ldexp(1.0, 8 * width) - 1;
     rms = std::max(rms, grid.RmsError());
     mins.push_back({grid.min[0], grid.min[1], grid.min[2]});
     steps.push_back({grid.step[0], grid.step[1], grid.step[2]});
-    bits.push_back(wide ? 16 : 8);
+    bits.push_back(8 * width);
     for (Eigen::Index i = 0; i < n; ++i) {
       const int k = static_cast<int>(i % 3);
       const double q =
           grid.step[k] > 0 ? std::clamp(std::round((diff[i] - grid.min[k]) / grid.step[k]), 0.0, top) : 0.0;
-      const uint16_t v = static_cast<uint16_t>(q);
-      bytes->push_back(static_cast<uint8_t>(v & 0xff));
-      if (wide) bytes->push_back(static_cast<uint8_t>(v >> 8));
+      const uint32_t v = static_cast<uint32_t>(q);
+      for (int b = 0; b < width; ++b) bytes->push_back(static_cast<uint8_t>(v >> (8 * b)));
       out[i] = base[i] + (grid.min[k] + v * grid.step[k]);
     }
   }
@@ -400,8 +403,11 @@ struct LoadedInput {
 };
 
 // The RMS error of the positions a page shows, as a fraction of the point's
-// own RMSE: half the tenth issue 20 allows.
+// own RMSE (of the lowest among a sequence's players, for its original):
+// below the tenth issue 20 allows. The decoded positions are coded against
+// the original as shown, so their error is their own.
 constexpr double kPageError = 0.05;
+constexpr double kOriginalPageError = 0.09;
 
 struct SiteFile {
   std::string path;  // relative to the site
@@ -671,7 +677,7 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
         if (o.run == c.run && run.file.points[o.point].sequence == recorded.sequence)
           rmse = std::min(rmse, run.file.points[o.point].distortion.rmse);
       ASSIGN_OR_RETURN(LoadedInput in,
-                       LoadInput(run, recorded.sequence, what, kPageError * rmse, options.data_dir, registry));
+                       LoadInput(run, recorded.sequence, what, kOriginalPageError * rmse, options.data_dir, registry));
       in.file = "viewers/original-" + std::to_string(loaded.size() + 1) + ".js";
       loaded.emplace(key, std::move(in));
     }

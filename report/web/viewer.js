@@ -62,7 +62,7 @@ async function inflate(b64) {
 
 // Adds frame f of a position array as the report wrote it
 // (bench/runner/report.cc EncodePositions) to `base`, into `out` (which may
-// be `base`): per frame, 8- or 16-bit integers q (enc.bits[f]) at `at` of
+// be `base`): per frame, 8-, 16- or 24-bit integers q (enc.bits[f]) at `at` of
 // `q` on the grid (min, step) of the difference, with the report's own
 // double-precision operations: base + (min + q * step). Returns where the
 // next frame's integers start.
@@ -74,8 +74,10 @@ function addFrame(out, base, enc, f, q, at, n) {
       out[i + 1] = base[i + 1] + (m[1] + q[at + 1] * s[1]);
       out[i + 2] = base[i + 2] + (m[2] + q[at + 2] * s[2]);
     }
-  } else {
+  } else if (enc.bits[f] === 16) {
     for (let i = 0; i < n; i++, at += 2) out[i] = base[i] + (m[i % 3] + (q[at] | (q[at + 1] << 8)) * s[i % 3]);
+  } else {
+    for (let i = 0; i < n; i++, at += 3) out[i] = base[i] + (m[i % 3] + (q[at] | (q[at + 1] << 8) | (q[at + 2] << 16)) * s[i % 3]);
   }
   return at;
 }
@@ -253,7 +255,7 @@ function factsTable(point) {
 }
 
 function precisionNote() {
-  const say = (what, e, from) => `${what}: 8- or 16-bit integers per coordinate, on each frame's grid over its difference to ${from} (closed loop); ` +
+  const say = (what, e, from) => `${what}: 8-, 16- or 24-bit integers per coordinate, on each frame's grid over its difference to ${from} (closed loop); ` +
     `RMS rounding error at most ${fmt(e.rms_error)} input units, ${fmt(100 * e.rms_error / DECODED.rmse, 2)} % of the point's RMSE ${fmt(DECODED.rmse)}` +
     (e.rms_error < 0.1 * DECODED.rmse ? '' : ' (NOT below a tenth of it: the coder is nearly lossless here)');
   return `${say('Original', ORIGINAL.positions, 'the previous frame')}, frame 0 exact (float64). ${say('Decoded', DECODED.decoded, 'the original as shown')}. ` +

@@ -52,12 +52,9 @@ def page_positions(enc, V, F, reference=None):
         m, s, bits = enc["min"][f], enc["step"][f], enc["bits"][f]
         base = reference[f] if reference is not None else out[f - 1]
         for i in range(3 * V):
-            if bits == 8:
-                q = raw[at]
-                at += 1
-            else:
-                q = raw[at] | raw[at + 1] << 8
-                at += 2
+            width = bits // 8
+            q = int.from_bytes(raw[at:at + width], "little")
+            at += width
             out[f][i] = base[i] + (m[i % 3] + q * s[i % 3])
     assert at == len(raw)
     return out
