@@ -713,6 +713,12 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
     j["default"] = c.by_default;
     j["fps"] = in.config.fps;
     j["rmse"] = recorded.distortion.rmse;
+    // What the player shows of the point, so that its page need not load
+    // data/report.js: the point as the results file has it, its per-frame
+    // series, its colour.
+    j["point_json"] = run.json["points"][c.point];
+    j["per_frame_rmse"] = run.json["per_frame"][c.point]["per_frame_rmse"];
+    j["color"] = ColorOf(colors, BaseLabel(CurveName(runs, c.run, recorded.label), several));
     std::vector<uint8_t> bytes, unused;
     PositionMatrix page;
     j["decoded"] =
@@ -750,17 +756,23 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
   data["against"] = against;
   data["viewers"] = viewers;
   files.push_back({"data/report.js", ScriptCall("famcReportLoaded", data)});
+  // The players' pages load only this: the sequences and the players.
+  std::vector<std::string> sequence_names;  // in order of first appearance
+  for (const Run& r : runs)
+    for (const SequenceResult& sq : r.file.sequences)
+      if (std::find(sequence_names.begin(), sequence_names.end(), sq.name) == sequence_names.end())
+        sequence_names.push_back(sq.name);
+  FiguresJson nav;
+  nav["sequences"] = sequence_names;
+  nav["viewers"] = viewers;
+  files.push_back({"data/nav.js", ScriptCall("famcNavLoaded", nav)});
   files.push_back({kReportMarker, "famcbench report: this folder is replaced by the next report written here\n"});
 
   ASSIGN_OR_RETURN(const uint64_t bytes, WriteSite(options.output_dir, files, copies));
   ReportSummary summary;
   summary.runs = runs.size();
-  std::set<std::string> names;
-  for (const Run& r : runs) {
-    for (const SequenceResult& s : r.file.sequences) names.insert(s.name);
-    summary.points += r.file.points.size();
-  }
-  summary.sequences = names.size();
+  for (const Run& r : runs) summary.points += r.file.points.size();
+  summary.sequences = sequence_names.size();
   for (const ViewerChoice& c : choices) summary.viewers.push_back(c.name);
   summary.bytes = bytes;
   return summary;

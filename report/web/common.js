@@ -4,9 +4,12 @@
 // every data file is a script that calls a function of the page.
 'use strict';
 
-const FAMC = { data: null };
+const FAMC = { data: null, nav: null };
 
 function famcReportLoaded(data) { FAMC.data = data; }
+// data/nav.js: the sequences' names and the players (what a player's page
+// loads instead of the whole data/report.js).
+function famcNavLoaded(nav) { FAMC.nav = nav; }
 
 // Escapes text for HTML.
 function esc(text) {
@@ -66,13 +69,15 @@ function fmt(x, digits = 4) {
 }
 function fmtBytes(n) { return n.toLocaleString('en-US') + ' B'; }
 
-// The navigation bar of every page.
+// The navigation bar of every page (from data/report.js, or data/nav.js).
 function navBar(here) {
+  const names = FAMC.data ? sequences().map((s) => s.name) : FAMC.nav.sequences;
+  const viewers = FAMC.data ? FAMC.data.viewers : FAMC.nav.viewers;
   const parts = ['<span class="brand">famcbench report</span>', `<a href="index.html" class="${here === 'index' ? 'here' : ''}">Index</a>`];
-  for (const s of sequences()) {
-    parts.push(`<a href="sequence.html?s=${encodeURIComponent(s.name)}" class="${here === 'seq:' + s.name ? 'here' : ''}">${esc(s.name)}</a>`);
+  for (const name of names) {
+    parts.push(`<a href="sequence.html?s=${encodeURIComponent(name)}" class="${here === 'seq:' + name ? 'here' : ''}">${esc(name)}</a>`);
   }
-  if (FAMC.data.viewers.length) parts.push(`<span class="note">${FAMC.data.viewers.length} 3D player(s): see the index</span>`);
+  if (viewers.length) parts.push(`<span class="note">${viewers.length} 3D player(s): see the index</span>`);
   const h = document.createElement('header');
   h.className = 'top';
   h.innerHTML = parts.join('');

@@ -231,7 +231,7 @@ function buildCurve(perFrame, diag0) {
   state.curve = new Chart(document.getElementById('chart-frame-error'), {
     type: 'scatter',
     data: { datasets: [
-      { label: 'vertex RMSE / diag0', data: ys.map((y, f) => ({ x: f, y })), showLine: true, pointRadius: 0, borderColor: colorOf(DECODED.label), borderWidth: 1.5 },
+      { label: 'vertex RMSE / diag0', data: ys.map((y, f) => ({ x: f, y })), showLine: true, pointRadius: 0, borderColor: DECODED.color, borderWidth: 1.5 },
       { label: 'current frame', data: [], showLine: true, pointRadius: 0, borderColor: '#d62728', borderWidth: 1.5, yMin, yMax },
     ] },
     options: { responsive: true, maintainAspectRatio: false, animation: false,
@@ -243,7 +243,7 @@ function buildCurve(perFrame, diag0) {
 function factsTable(point) {
   const r = point.rate, d = point.distortion;
   const rows = [
-    ['curve', `<span class="swatch" style="background:${colorOf(DECODED.label)}"></span>${esc(DECODED.label)}`],
+    ['curve', `<span class="swatch" style="background:${DECODED.color}"></span>${esc(DECODED.label)}`],
     ['descriptor', `<code>${esc(point.descriptor)}</code>`],
     ['rate', `${fmt(r.kbps)} kbps (frame 0 excluded), ${fmtBytes(r.bytes)} in all`],
     ['KG', fmt(d.kg) + ' %'],
@@ -269,18 +269,17 @@ function mark(name) { window.famcViewer.marks.push([name, performance.now()]); }
 async function start() {
   const t = performance.now();
   mark('start');
-  if (!FAMC.data) throw new Error('data/report.js did not load: the report folder is incomplete');
+  if (!FAMC.nav) throw new Error('data/nav.js did not load: the report folder is incomplete');
   const id = pageArg('v');
-  const entry = FAMC.data.viewers.find((v) => v.id === id);
+  const entry = FAMC.nav.viewers.find((v) => v.id === id);
   navBar('viewer');
-  if (!entry) throw new Error(`no player '${id}' in this report (players: ${FAMC.data.viewers.map((v) => v.id + ' = ' + v.name).join(', ') || 'none'})`);
+  if (!entry) throw new Error(`no player '${id}' in this report (players: ${FAMC.nav.viewers.map((v) => v.id + ' = ' + v.name).join(', ') || 'none'})`);
   document.title = 'famcbench report: ' + entry.name;
   document.getElementById('title').textContent = entry.name;
   await Promise.all([loadScript(entry.original), loadScript(entry.file)]);
   mark('scripts');
-  const run = FAMC.data.runs.find((r) => r.name === entry.run);
-  const point = run.results.points[entry.point];
-  const perFrame = run.results.per_frame[entry.point].per_frame_rmse;
+  const point = DECODED.point_json;
+  const perFrame = DECODED.per_frame_rmse;
   const F = ORIGINAL.frames, V = ORIGINAL.vertices;
   Object.assign(state, { F, V, fps: DECODED.fps });
   document.getElementById('subtitle').textContent = `${ORIGINAL.sequence}: ${V} vertices, ${ORIGINAL.triangles_count} triangles, ${F} frames at ${DECODED.fps} fps`;
@@ -343,9 +342,13 @@ async function start() {
   document.getElementById('speed').addEventListener('change', (e) => { state.speed = Number(e.target.value); setPlaying(state.playing); });
   for (const id2 of ['layout', 'shading']) document.getElementById(id2).addEventListener('change', refreshMaterials);
   for (const id2 of ['heat', 'follow']) document.getElementById(id2).addEventListener('change', () => showFrame(state.frame));
-  document.getElementById('show-curve').addEventListener('change', (e) => {
+  // Chart.js is loaded with the curve, not before: a player opens faster.
+  document.getElementById('show-curve').addEventListener('change', async (e) => {
     document.getElementById('curve-box').style.display = e.target.checked ? '' : 'none';
-    if (e.target.checked && !state.curve) buildCurve(perFrame, ORIGINAL.diag0);
+    if (e.target.checked && !state.curve) {
+      if (!window.Chart) await loadScript('lib/chart.min.js');
+      buildCurve(perFrame, ORIGINAL.diag0);
+    }
     showFrame(state.frame);
   });
   window.addEventListener('keydown', (e) => {
@@ -388,6 +391,9 @@ window.famcViewer = {
   setPlaying,
   setFrame: (f) => { setPlaying(false); showFrame(f); render(); },
   errorLevel: (v) => errorLevel(state.frame, v),
+  // The per-frame error curve as drawn ([frame, value] pairs), once shown.
+  curveData: () => (state.curve ? state.curve.data.datasets[0].data.map((p) => [p.x, p.y]) : null),
+  curveMarker: () => (state.curve ? state.curve.data.datasets[1].data.map((p) => p.x) : null),
   vertexColor: (v) => Array.from(state.meshes.dec.geometry.attributes.color.array.slice(3 * v, 3 * v + 3)),
   // Renders and reads the canvas at once (the drawing buffer is not kept
   // after compositing): how many pixels differ from the background, and a

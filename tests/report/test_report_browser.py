@@ -254,6 +254,14 @@ class BrowserTest(unittest.TestCase):
         want = [255 * c for c in expected(math.dist(self.frames[25][front], decoded[25][front]) / diag0 * 1000)]
         for j in range(3):
             self.assertAlmostEqual(px[j], want[j], delta=40, msg="pixel of vertex %d" % front)
+        # The per-frame error curve (Chart.js loaded on demand): the JSON's
+        # per-frame RMSE over diag0, the current frame marked.
+        drv.find_element(By.ID, "show-curve").click()
+        self.wait("return famcViewer.curveData() !== null", 10)
+        series = next(e for e in self.json["per_frame"] if e["descriptor"] == point["descriptor"])["per_frame_rmse"]
+        self.assertEqual(drv.execute_script("return famcViewer.curveData()"), [[f, v / diag0] for f, v in enumerate(series)])
+        drv.execute_script("famcViewer.setFrame(7)")
+        self.assertEqual(drv.execute_script("return famcViewer.curveMarker()"), [7, 7])
         # Play runs the animation's clock.
         drv.execute_script("famcViewer.setPlaying(true)")
         f0 = drv.execute_script("return [famcViewer.framesShown(), performance.now()]")

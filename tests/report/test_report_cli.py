@@ -86,7 +86,7 @@ class ReportTest(unittest.TestCase):
         p = self.report(out, "--viewer", "wave/pca:target_kbps=40")
         self.assertIn("3D player(s)", p.stderr)
         for name in ["index.html", "sequence.html", "viewer.html", "report.css", "common.js", "lib/three.min.js",
-                     "lib/OrbitControls.js", "lib/chart.min.js", "data/report.js", ".famcbench-report"]:
+                     "lib/OrbitControls.js", "lib/chart.min.js", "data/report.js", "data/nav.js", ".famcbench-report"]:
             self.assertTrue(os.path.isfile(os.path.join(out, name)), name)
         data = load_call(os.path.join(out, "data/report.js"), "famcReportLoaded")
         # The pages read the results file as it is.
