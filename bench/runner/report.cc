@@ -26,12 +26,33 @@
 namespace famc {
 namespace fs = std::filesystem;
 
+Status ReportOptions::Validate() const {
+  if (results.empty()) return InvalidArgumentError("report: no results file given");
+  if (output_dir.empty()) return InvalidArgumentError("report: no output folder given (-o DIR)");
+  if (assets.web_dir.empty() || assets.js_dir.empty())
+    return InvalidArgumentError("report: the asset folders are not set");
+  return Status::Ok();
+}
+
+namespace {
+
+// The grid of one frame's integers: per axis, min and step (0 when the axis
+// is flat: every value is min).
+struct PositionGrid {
+  double min[3] = {0, 0, 0};
+  double step[3] = {0, 0, 0};
+  // RMS length of the rounding error of a uniform quantizer on this grid:
+  // sqrt(sum_k step_k^2 / 12).
+  double RmsError() const;
+};
+
 double PositionGrid::RmsError() const {
   double s = 0;
   for (double st : step) s += st * st / 12.0;
   return std::sqrt(s);
 }
 
+// Standard base64 (RFC 4648, with padding) of `bytes`.
 std::string Base64(const std::vector<uint8_t>& bytes) {
   static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -53,16 +74,6 @@ std::string Base64(const std::vector<uint8_t>& bytes) {
   }
   return out;
 }
-
-Status ReportOptions::Validate() const {
-  if (results.empty()) return InvalidArgumentError("report: no results file given");
-  if (output_dir.empty()) return InvalidArgumentError("report: no output folder given (-o DIR)");
-  if (assets.web_dir.empty() || assets.js_dir.empty())
-    return InvalidArgumentError("report: the asset folders are not set");
-  return Status::Ok();
-}
-
-namespace {
 
 // The library files the pages load, relative to ReportAssets::js_dir, and
 // where they go in the site; the Debian package that has each.
@@ -102,14 +113,6 @@ StatusOr<Colors> ReadColors(const std::string& path) {
     c.extra.push_back(v.get<std::string>());
   }
   return c;
-}
-
-// The label a colour is keyed by: a curve "NAME/label" of several runs has
-// the colour of `label` (the runs differ by line style on the page).
-std::string BaseLabel(const std::string& label, bool several_runs) {
-  if (!several_runs) return label;
-  const size_t slash = label.find('/');
-  return slash == std::string::npos ? label : label.substr(slash + 1);
 }
 
 std::string ColorOf(const Colors& colors, const std::string& label) {
@@ -718,7 +721,7 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
     // series, its colour.
     j["point_json"] = run.json["points"][c.point];
     j["per_frame_rmse"] = run.json["per_frame"][c.point]["per_frame_rmse"];
-    j["color"] = ColorOf(colors, BaseLabel(CurveName(runs, c.run, recorded.label), several));
+    j["color"] = ColorOf(colors, recorded.label);
     std::vector<uint8_t> bytes, unused;
     PositionMatrix page;
     j["decoded"] =
@@ -744,7 +747,8 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
   for (size_t r = 0; r < runs.size(); ++r) {
     for (const PointResult& p : runs[r].file.points) {
       const std::string curve = CurveName(runs, r, p.label);
-      if (!color_map.contains(curve)) color_map[curve] = ColorOf(colors, BaseLabel(curve, several));
+      // Keyed by the file's own label: namesakes of several files share it.
+      if (!color_map.contains(curve)) color_map[curve] = ColorOf(colors, p.label);
     }
     run_list.push_back({{"name", runs[r].input.name}, {"path", runs[r].input.path}, {"results", runs[r].json}});
   }

@@ -87,17 +87,4 @@ struct ReportSummary {
 StatusOr<ReportSummary> WriteReport(const ReportOptions& options,
                                     const CoderRegistry& registry = CoderRegistry::Builtin());
 
-// The 16-bit grid of one frame's positions: per axis, min and step =
-// (max - min) / 65535 (0 when the axis is flat: every value is min).
-struct PositionGrid {
-  double min[3] = {0, 0, 0};
-  double step[3] = {0, 0, 0};
-  // RMS length of the rounding error of a uniform quantizer on this grid:
-  // sqrt(sum_k step_k^2 / 12).
-  double RmsError() const;
-};
-
-// Standard base64 (RFC 4648, with padding) of `bytes`.
-std::string Base64(const std::vector<uint8_t>& bytes);
-
 }  // namespace famc
