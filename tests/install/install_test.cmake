@@ -37,7 +37,8 @@ if(NOT n EQUAL 2)
   famc_fail("expected famcbenchConfig.cmake and famcbenchConfigVersion.cmake under ${prefix}, found: ${config_files}")
 endif()
 foreach(f include/famcbench/codec/core/status.h include/famcbench/codec/pipeline/registry.h
-          include/famcbench/bench/runner/sweep.h bin/famcbench)
+          include/famcbench/bench/runner/sweep.h bin/famcbench share/famcbench/report-web/index.html
+          share/famcbench/report-web/viewer.js share/famcbench/report-web/colors.json)
   if(NOT EXISTS "${prefix}/${f}")
     famc_fail("${prefix}/${f} was not installed")
   endif()
@@ -132,4 +133,16 @@ if(NOT count_uniform-quant EQUAL 3 OR NOT count_quant-zstd EQUAL 3 OR NOT count_
   famc_fail("results.json: ${count_uniform-quant} uniform-quant, ${count_quant-zstd} quant-zstd and ${count_lift} "
             "lift points, expected 3 of each")
 endif()
+# 5. The installed tool writes a report (its pages are installed under
+# share/famcbench/report-web, checked in step 1, and found beside the binary:
+# bench/cli/report_command.cc) of a results file that has a coder it does
+# not know.
+famc_run("famcbench report" 0 "${prefix}/bin/famcbench" report "${out}/results.json" -o "${out}/report"
+         --no-default-viewers)
+foreach(f index.html sequence.html viewer.html lib/three.min.js data/report.js)
+  if(NOT EXISTS "${out}/report/${f}")
+    famc_fail("famcbench report: ${out}/report/${f} was not written")
+  endif()
+endforeach()
+
 message(STATUS "install test: ${num_points} points in ${out}/results.json, uniform-quant beside quant-zstd and lift")
