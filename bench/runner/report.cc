@@ -298,7 +298,8 @@ PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms, double l
 // Without a reference, frame 0 is sent exactly, as float64. Each frame's
 // error is its own rounding only; `*page` receives the positions the page
 // reconstructs (the same IEEE double operations as viewer.js: reference +
-// (min + q * step)). Returns {encoding, rms_error: the largest frame's
+// (min + q * step)), needed only without a reference: with one, `page` and
+// `frame0` may be nullptr. Returns {encoding, rms_error: the largest frame's
 // PositionGrid::RmsError, bits: [F] (8, 16 or 24; 0 for an exact frame 0),
 // min: [F][3], step: [F][3] (null for an exact frame 0)}; the integers
 // (little-endian, frame-major) go to `bytes` (sent as plain base64,
@@ -307,13 +308,13 @@ PositionGrid GridOf(const double* d, Eigen::Index n, double target_rms, double l
 FiguresJson EncodePositions(const PositionMatrix& positions, const PositionMatrix* reference, double target_rms,
                             PositionMatrix* page, std::vector<uint8_t>* bytes, std::vector<uint8_t>* frame0) {
   const Eigen::Index F = positions.rows(), n = positions.cols();
-  *page = PositionMatrix(F, n);
-  std::vector<double> diff(static_cast<size_t>(n));
+  if (page != nullptr) *page = PositionMatrix(F, n);
+  std::vector<double> diff(static_cast<size_t>(n)), scratch(page ? 0 : static_cast<size_t>(n));
   FiguresJson mins = FiguresJson::array(), steps = FiguresJson::array(), bits = FiguresJson::array();
   double rms = 0;
   for (Eigen::Index f = 0; f < F; ++f) {
     const double* x = positions.data() + f * n;
-    double* out = page->data() + f * n;
+    double* out = page ? page->data() + f * n : scratch.data();
     if (reference == nullptr && f == 0) {
       for (Eigen::Index i = 0; i < n; ++i) {
         out[i] = x[i];
@@ -722,10 +723,9 @@ StatusOr<ReportSummary> WriteReport(const ReportOptions& options, const CoderReg
     j["point_json"] = run.json["points"][c.point];
     j["per_frame_rmse"] = run.json["per_frame"][c.point]["per_frame_rmse"];
     j["color"] = ColorOf(colors, recorded.label);
-    std::vector<uint8_t> bytes, unused;
-    PositionMatrix page;
+    std::vector<uint8_t> bytes;
     j["decoded"] =
-        EncodePositions(decoded.positions(), &in.page, kPageError * recorded.distortion.rmse, &page, &bytes, &unused);
+        EncodePositions(decoded.positions(), &in.page, kPageError * recorded.distortion.rmse, nullptr, &bytes, nullptr);
     j["decoded"]["data"] = Base64Chunks(bytes);
     ASSIGN_OR_RETURN(j["error"], ErrorField(in.animation, decoded));
     const std::string file = "viewers/" + j["id"].get<std::string>() + ".js";

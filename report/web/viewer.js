@@ -130,7 +130,7 @@ async function animationsOf(origEnc, decEnc, V, F) {
 const state = {
   F: 0, V: 0, fps: 25, frame: 0, playing: true, speed: 1, t0: 0, f0: 0,
   orig: null, dec: null, err: null, scaleMax: 1, centroids: null, offset: 0,
-  meshes: {}, colors: null, renderer: null, scene: null, camera: null, controls: null,
+  meshes: {}, renderer: null, scene: null, camera: null, controls: null,
   framesShown: 0, renders: 0, curve: null,
 };
 
@@ -267,7 +267,6 @@ function precisionNote() {
 function mark(name) { window.famcViewer.marks.push([name, performance.now()]); }
 
 async function start() {
-  const t = performance.now();
   mark('start');
   if (!FAMC.nav) throw new Error('data/nav.js did not load: the report folder is incomplete');
   const id = pageArg('v');
@@ -370,7 +369,6 @@ async function start() {
   setPlaying(true);
   render();
   window.famcViewer.loadMs = performance.now();
-  window.famcViewer.setupMs = performance.now() - t;
   window.famcViewer.ready = true;
   requestAnimationFrame(tick);
 }
