@@ -3,6 +3,7 @@
 
 #include "bench/cli/cli_util.h"
 #include "bench/cli/commands.h"
+#include "codec/mesh/refine.h"
 
 namespace famc::cli {
 namespace {
@@ -12,6 +13,8 @@ struct ConvertArgs {
   std::string output;
   InputFlags input_flags;
   WriteOptions write_options;
+  int subdivide = 0;
+  int stretch = 1;
 };
 
 Status RunConvert(const ConvertArgs& args) {
@@ -20,7 +23,17 @@ Status RunConvert(const ConvertArgs& args) {
     return InvalidArgumentError(args.output + ": use `famcbench encode --coder none` to write a .famc stream");
   if (out_format == AnimationFormat::kMd2) return InvalidArgumentError(args.output + ": MD2 is read-only");
   RETURN_IF_ERROR(CheckAnimationOutput(args.output));
-  ASSIGN_OR_RETURN(const Animation animation, LoadAnimation(args.input, args.input_flags));
+  ASSIGN_OR_RETURN(Animation animation, LoadAnimation(args.input, args.input_flags));
+  if (args.subdivide > 0) {
+    auto refined = SubdivideAnimation(animation, args.subdivide);
+    if (!refined.ok()) return refined.status().WithPrefix(args.input);
+    animation = std::move(*refined);
+  }
+  if (args.stretch > 1) {
+    auto stretched = StretchAnimation(animation, args.stretch);
+    if (!stretched.ok()) return stretched.status().WithPrefix(args.input);
+    animation = std::move(*stretched);
+  }
   return WriteAnimation(animation, args.output, args.write_options);
 }
 
@@ -43,6 +56,15 @@ CommandRunner AddConvertCommand(CLI::App& app) {
   AddWriteFlags(cmd, &args->write_options);
   cmd->add_flag("--ply-ascii", args->write_options.ply_ascii,
                 "PLY output: ASCII with exact doubles (default: off, binary little-endian float32)");
+  cmd->add_option("--subdivide", args->subdivide,
+                  "split every triangle into four at its edge midpoints this many times, for scaling measurements "
+                  "(about 4x the vertices per level; a midpoint moves as the mean of its edge's ends; "
+                  "codec/mesh/refine.h), count in [0, 6] (default: 0)")
+      ->check(CLI::Range(0, kMaxSubdivideLevels));
+  cmd->add_option("--stretch", args->stretch,
+                  "after --subdivide: (F - 1) x this + 1 frames, linearly interpolated between the input's "
+                  "(each kept exactly), factor in [1, 64] (default: 1)")
+      ->check(CLI::Range(1, kMaxStretchFactor));
   AddDecodeLimitFlag(cmd, &args->input_flags.limits);
   return [args] { return RunCommand([&] { return RunConvert(*args); }); };
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "codec/core/file_io.h"
+#include "codec/mesh/refine.h"
 
 namespace famc {
 namespace {
@@ -90,7 +91,8 @@ bool ValidName(const std::string& s) { return !s.empty() && s.find('/') == std::
 // frames is [first, end): end exclusive like every range in the codebase, so
 // [0, 100] is 100 frames and two shards of one sequence tile without overlap.
 Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& path, SequenceSpec* s) {
-  RETURN_IF_ERROR(c.Object(j, path, {"name", "data", "path", "frames", "fps", "animation", "time", "weld"}));
+  RETURN_IF_ERROR(c.Object(j, path, {"name", "data", "path", "frames", "fps", "animation", "time", "weld",
+                                            "subdivide", "stretch"}));
   RETURN_IF_ERROR(c.String(j, path, "name", true, &s->name));
   if (!ValidName(s->name)) return c.Error(Join(path, "name"), "must not contain '/'");
   RETURN_IF_ERROR(c.String(j, path, "data", false, &s->data));
@@ -140,6 +142,10 @@ Status ParseSequence(const Checker& c, const FiguresJson& j, const std::string& 
     if (!j["weld"].is_boolean()) return c.Error(Join(path, "weld"), "must be true or false");
     s->weld = j["weld"].get<bool>();
   }
+  if (j.contains("subdivide"))
+    RETURN_IF_ERROR(c.Integer(j["subdivide"], Join(path, "subdivide"), 0, kMaxSubdivideLevels, &s->subdivide));
+  if (j.contains("stretch"))
+    RETURN_IF_ERROR(c.Integer(j["stretch"], Join(path, "stretch"), 1, kMaxStretchFactor, &s->stretch));
   return Status::Ok();
 }
 

@@ -42,6 +42,11 @@ struct SequenceSpec {
   std::string animation;
   std::optional<std::pair<double, double>> time;
   bool weld = true;
+  // Made larger for scaling measurements (codec/mesh/refine.h), after the
+  // frame range: each subdivide level splits every triangle into four
+  // (0..6), stretch interpolates (F - 1) x stretch + 1 frames (1..64).
+  int subdivide = 0;
+  int stretch = 1;
 };
 
 // The swept parameter of a coder: one key, its values in config order.

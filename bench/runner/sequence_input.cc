@@ -9,6 +9,7 @@
 
 #include "bench/runner/sha256.h"
 #include "codec/io/animation_io.h"
+#include "codec/mesh/refine.h"
 
 namespace fs = std::filesystem;
 
@@ -97,6 +98,16 @@ StatusOr<LoadedSequence> LoadSequence(const SweepConfig& config, size_t index, c
     out.animation = Animation(std::move(rows), full.triangles(), full.metadata());
   } else {
     out.animation = std::move(full);
+  }
+  if (spec.subdivide > 0) {
+    auto refined = SubdivideAnimation(out.animation, spec.subdivide);
+    if (!refined.ok()) return refined.status().WithPrefix(where);
+    out.animation = std::move(*refined);
+  }
+  if (spec.stretch > 1) {
+    auto stretched = StretchAnimation(out.animation, spec.stretch);
+    if (!stretched.ok()) return stretched.status().WithPrefix(where);
+    out.animation = std::move(*stretched);
   }
   // The stream header records fps; the sequence's fps (the config's unless it
   // has its own) is the one the rate figures use, so both agree.

@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <numeric>
 #include <queue>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
 
 #include "codec/segmentation/affine_fit.h"
+#include "codec/segmentation/component_links.h"
 
 namespace famc {
 
@@ -33,6 +34,9 @@ Status SegmentationOptions::Validate() const {
   if (cross_component_candidates < 1 || cross_component_candidates > 64) {
     return InvalidArgumentError("segmentation: cross_component_candidates " +
                                 std::to_string(cross_component_candidates) + " must be in [1, 64]");
+  }
+  if (eager_degree < 1) {
+    return InvalidArgumentError("segmentation: eager_degree " + std::to_string(eager_degree) + " must be >= 1");
   }
   if (!(overshoot >= 1.0 && overshoot <= 8.0)) {
     return InvalidArgumentError("segmentation: overshoot " + std::to_string(overshoot) + " must be in [1, 8]");
@@ -111,6 +115,10 @@ struct Cluster {
   int32_t count = 1;
   int32_t vertex = -1;  // the vertex while count == 1
   uint32_t version = 0;
+  // When it last changed (Merger's merge count, 0 = never) and whether that
+  // merge queued all of its pairs (see MergeBest).
+  int64_t stamp = 0;
+  bool queued = true;
   bool alive = true;
   double sum_sq = 0.0;                          // sum over members and frames of |x|^2
   double error = 0.0;                           // regularised fit error E
@@ -140,8 +148,9 @@ class Merger {
  public:
   // Clusters from labels in [0, num_clusters) (every cluster non-empty); a
   // single-vertex cluster keeps the rank-1 shortcut (no stored moments).
-  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels, int num_clusters)
-      : tr_(tr), lambda_(lambda) {
+  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels, int num_clusters,
+         int eager_degree)
+      : tr_(tr), lambda_(lambda), eager_degree_(eager_degree) {
     const int nv = tr.num_vertices, nf = tr.num_frames;
     clusters_.resize(static_cast<size_t>(num_clusters));
     parent_.resize(static_cast<size_t>(num_clusters));
@@ -179,6 +188,12 @@ class Merger {
   // Adds symmetric candidate links (pairs of cluster ids, any order,
   // duplicates allowed) and queues their merge costs.
   void Seed(std::vector<std::pair<int32_t, int32_t>> pairs) {
+    Link(std::move(pairs));
+    QueueAll();
+  }
+
+  // Adds the links without queueing (Coarsen, then QueueAll).
+  void Link(std::vector<std::pair<int32_t, int32_t>> pairs) {
     for (auto& [a, b] : pairs) {
       if (a > b) std::swap(a, b);
     }
@@ -194,8 +209,11 @@ class Merger {
       std::sort(c.neighbours.begin(), c.neighbours.end());
       c.neighbours.erase(std::unique(c.neighbours.begin(), c.neighbours.end()), c.neighbours.end());
     }
-    QueuePairs(pairs);
   }
+
+  // Queues every linked pair of live clusters. The heap's order on
+  // (cost, a, b) is total, so the merges do not depend on the push order.
+  void QueueAll() { QueuePairs(LivePairs()); }
 
   // Target mode, no adjacent pair left: links every live cluster to its
   // nearest live clusters by frame-0 barycenter, then queues those pairs.
@@ -238,22 +256,60 @@ class Merger {
   }
 
   // Pops stale entries; returns false when no valid candidate is left.
+  // Pops stale entries; returns false when no valid candidate is left. A
+  // stale entry whose pair (by the clusters the two now belong to) has no
+  // valid entry, because the cluster that changed last did not queue its
+  // pairs (MergeBest, above eager_degree), is queued again at its cost now.
   bool PeekBest(Candidate* best) {
     while (!heap_.empty()) {
-      const Candidate& c = heap_.top();
+      const Candidate c = heap_.top();
       if (clusters_[c.a].alive && clusters_[c.b].alive && clusters_[c.a].version == c.va &&
           clusters_[c.b].version == c.vb) {
         *best = c;
         return true;
       }
       heap_.pop();
+      int32_t a = Root(c.a), b = Root(c.b);
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      const Cluster& ca = clusters_[a];
+      const Cluster& cb = clusters_[b];
+      const int64_t changed = std::max(ca.stamp, cb.stamp);
+      if ((ca.stamp >= cb.stamp ? ca.queued : cb.queued)) continue;  // queued when it changed
+      const uint64_t key = (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
+      auto [it, inserted] = requeued_at_.try_emplace(key, changed);
+      if (!inserted) {
+        if (it->second == changed) continue;  // already queued again since that change
+        it->second = changed;
+      }
+      if (!std::binary_search(ca.neighbours.begin(), ca.neighbours.end(), b)) continue;
+      heap_.push({MergeCost(a, b), a, b, ca.version, cb.version});
     }
     return false;
   }
 
+  // Merges the best pair and queues the merged cluster's pairs at their new
+  // costs, or, above eager_degree_ neighbours, leaves them to PeekBest: each
+  // pair then keeps its entry at the cost it had, and is costed again only
+  // when that entry comes to the top. Queueing every pair is what makes the
+  // merging superlinear on large meshes (a cluster of 1,000 neighbours that
+  // absorbs them one by one costs 1,000 x 1,000 pair costs of O(F) each);
+  // up to eager_degree_ the merges are exactly the greedy order.
   void MergeBest(const Candidate& best) {
     heap_.pop();
-    const int32_t a = best.a, b = best.b;
+    Merge(best.a, best.b);
+    Cluster& ca = clusters_[best.a];
+    ca.stamp = ++merges_;
+    ca.queued = static_cast<int>(ca.neighbours.size()) <= eager_degree_;
+    if (!ca.queued) return;
+    std::vector<std::pair<int32_t, int32_t>> pairs;
+    pairs.reserve(ca.neighbours.size());
+    for (int32_t c : ca.neighbours) pairs.emplace_back(std::min(best.a, c), std::max(best.a, c));
+    QueuePairs(pairs);
+  }
+
+  // Merges b into a (both alive and linked): moments, error, links.
+  void Merge(int32_t a, int32_t b) {
     Cluster& ca = clusters_[a];
     Cluster& cb = clusters_[b];
     // The cross term is recomputed rather than cached in the heap entry:
@@ -295,11 +351,6 @@ class Merger {
     }
     ca.neighbours = std::move(merged_nb);
     std::vector<int32_t>().swap(cb.neighbours);
-
-    std::vector<std::pair<int32_t, int32_t>> pairs;
-    pairs.reserve(ca.neighbours.size());
-    for (int32_t c : ca.neighbours) pairs.emplace_back(std::min(a, c), std::max(a, c));
-    QueuePairs(pairs);
   }
 
   // Root cluster of every vertex (union-find with path halving).
@@ -317,6 +368,17 @@ class Merger {
   }
 
  private:
+  // Every link (a, b) with a < b between live clusters, sorted.
+  std::vector<std::pair<int32_t, int32_t>> LivePairs() const {
+    std::vector<std::pair<int32_t, int32_t>> pairs;
+    for (int32_t a = 0; a < static_cast<int32_t>(clusters_.size()); ++a) {
+      if (!clusters_[a].alive) continue;
+      for (int32_t b : clusters_[a].neighbours)
+        if (b > a) pairs.emplace_back(a, b);
+    }
+    return pairs;
+  }
+
   static void InsertSorted(std::vector<int32_t>* v, int32_t x) {
     const auto it = std::lower_bound(v->begin(), v->end(), x);
     if (it == v->end() || *it != x) v->insert(it, x);
@@ -408,8 +470,21 @@ class Merger {
     }
   }
 
+  // The cluster a merged-away id now belongs to (union-find, path halving).
+  int32_t Root(int32_t x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+
   const Trajectories& tr_;
   double lambda_;
+  int eager_degree_;
+  int64_t merges_ = 0;
+  // Pair (a << 32 | b) -> the change after which PeekBest queued it again.
+  std::unordered_map<uint64_t, int64_t> requeued_at_;
   std::vector<Cluster> clusters_;
   std::vector<int32_t> parent_;
   std::priority_queue<Candidate, std::vector<Candidate>, CandidateAfter> heap_;
@@ -519,30 +594,14 @@ std::vector<int32_t> Components(const CsrAdjacency& adj, int* count) {
   return comp;
 }
 
-// Every vertex linked to its nearest frame-0 vertex in another component.
-// Linking every vertex (not just one pair per component) lets each part of a
-// component merge with whatever piece it actually moves with.
-// (brute force, O(V^2) but only when there are several components).
+// Every vertex linked to its nearest frame-0 vertex in another component
+// (component_links.h: exact, O(V log V)). Linking every vertex (not just one
+// pair per component) lets each part of a component merge with whatever
+// piece it actually moves with.
 std::vector<std::pair<int32_t, int32_t>> ProximityLinks(const Trajectories& tr, const std::vector<int32_t>& comp) {
-  const int nv = tr.num_vertices;
-  std::vector<int32_t> nearest(static_cast<size_t>(nv), -1);
-#pragma omp parallel for schedule(dynamic, 32)
-  for (int v = 0; v < nv; ++v) {
-    const double* hv = tr.hom(v);
-    double best = std::numeric_limits<double>::infinity();
-    for (int u = 0; u < nv; ++u) {
-      if (comp[u] == comp[v]) continue;
-      const double* hu = tr.hom(u);
-      const double d =
-          (hv[0] - hu[0]) * (hv[0] - hu[0]) + (hv[1] - hu[1]) * (hv[1] - hu[1]) + (hv[2] - hu[2]) * (hv[2] - hu[2]);
-      if (d < best) {
-        best = d;
-        nearest[v] = u;
-      }
-    }
-  }
+  const std::vector<int32_t> nearest = NearestInOtherComponent(tr.h.data(), tr.num_vertices, 4, comp);
   std::vector<std::pair<int32_t, int32_t>> links;
-  for (int v = 0; v < nv; ++v) {
+  for (int v = 0; v < tr.num_vertices; ++v) {
     if (nearest[v] >= 0) links.emplace_back(v, nearest[v]);
   }
   return links;
@@ -630,14 +689,15 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
   std::iota(singles.begin(), singles.end(), 0);
   Partition partition;
   {
-    Merger merger(tr, lambda, singles, nv);
-    merger.Seed(graph);
+    Merger merger(tr, lambda, singles, nv, options.eager_degree);
+    merger.Link(graph);
     MergeGoal first = goal;
     if (by_count && options.refine_iterations > 0) {
       first.target = static_cast<int>(std::min<double>(nv, std::ceil(options.overshoot * options.target_clusters)));
     } else if (by_count) {
       first.target = options.target_clusters;
     }
+    merger.QueueAll();
     RunMerges(first, &merger);
     ASSIGN_OR_RETURN(partition, MakePartition(merger.Labels()));
   }
@@ -649,7 +709,7 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
                        RefinePass(animation, vertex_adjacency, lambda, /*allow_empty=*/true, &partition));
       if (moves == 0) break;
     }
-    Merger merger(tr, lambda, partition.cluster_of_vertex, partition.num_clusters);
+    Merger merger(tr, lambda, partition.cluster_of_vertex, partition.num_clusters, options.eager_degree);
     merger.Seed(ClusterPairs(graph, partition.cluster_of_vertex));
     MergeGoal second = goal;
     second.target = by_count ? options.target_clusters : 0;

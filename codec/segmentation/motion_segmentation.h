@@ -14,7 +14,16 @@
 //      candidate pair; the cheapest is merged, the costs of the merged
 //      cluster's neighbours are recomputed, stale entries are skipped (lazy
 //      invalidation by per-cluster version numbers). Ties go to the smaller
-//      (a, b) ids, so the result is deterministic.
+//      (a, b) ids, so the result is deterministic. A merged cluster with more
+//      than eager_degree neighbours does not recompute them: each of its
+//      pairs keeps its entry at the old cost and is costed again when that
+//      entry reaches the top (lazy greedy). Recomputing them all is what
+//      grows faster than V·F: on the twice-subdivided Chicken (46k vertices,
+//      clusters of ~1,000 neighbours absorbing them one by one) it took 196 s
+//      against 0.44 s for Chicken. Every real sequence here stays below the
+//      default 512 neighbours (whole Chicken 155, its first 30 frames more
+//      than 192, Dance 143) or ends in the same partition (Horse gallop,
+//      853), so their streams are unchanged.
 //   3. Stop at target_clusters, or (target_clusters = 0) before the merge that
 //      would push the global RMSE sqrt(sum_k E_k / (V F)) / diag0 above
 //      global_rmse.
@@ -78,6 +87,11 @@ struct SegmentationOptions {
   // Fallback across components: nearest clusters added as candidates per
   // cluster when no candidate pair is left (count, 1..64).
   int cross_component_candidates = 4;
+  // A merge whose cluster has at most this many candidate neighbours queues
+  // every pair at its new cost (the exact greedy order); above it, the
+  // pairs keep their old entries and are costed again only when one comes
+  // to the top of the queue (step 2; count, >= 1).
+  int eager_degree = 512;
   // Target mode with refinement: merge first to overshoot x target_clusters,
   // refine (clusters may dissolve), then merge on to the target (factor, 1..8).
   double overshoot = 2.0;

@@ -2,9 +2,13 @@
 // config and the JSON path of the bad key.
 #include "bench/runner/config.h"
 
+#include <filesystem>
 #include <string>
 
 #include <catch2/catch.hpp>
+
+#include "bench/runner/sequence_input.h"
+#include "codec/mesh/refine.h"
 
 using namespace famc;
 
@@ -237,7 +241,7 @@ TEST_CASE("config: a sequence's scene-asset keys (fps, animation, time, weld) ar
   SECTION("an unknown key still lists the known ones") {
     j["sequences"][1]["weld_tolerance"] = 1;
     CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].weld_tolerance: unknown key (known keys: name, data, path, "
-                                           "frames, fps, animation, time, weld)"));
+                                           "frames, fps, animation, time, weld, subdivide, stretch)"));
   }
   SECTION("fps out of range") {
     j["sequences"][1]["fps"] = 0;
@@ -259,4 +263,53 @@ TEST_CASE("config: a sequence's scene-asset keys (fps, animation, time, weld) ar
     j["sequences"][1]["animation"] = -1;
     CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[1].animation: an index must not be negative"));
   }
+}
+
+TEST_CASE("config: the scaling keys subdivide and stretch are integers in their ranges", "[runner]") {
+  FiguresJson j = Base();
+  j["sequences"][0]["subdivide"] = 2;
+  j["sequences"][0]["stretch"] = 4;
+  auto c = ParseConfig(j, "cfg.json");
+  INFO(c.status().ToString());
+  REQUIRE(c.ok());
+  CHECK(c->sequences[0].subdivide == 2);
+  CHECK(c->sequences[0].stretch == 4);
+  CHECK(c->sequences[1].subdivide == 0);
+  CHECK(c->sequences[1].stretch == 1);
+  j["sequences"][0]["subdivide"] = 7;
+  CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[0].subdivide"));
+  CHECK_THAT(ErrorOf(j), Catch::Contains("outside [0, 6]"));
+  j["sequences"][0]["subdivide"] = 1.5;
+  CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[0].subdivide"));
+  j["sequences"][0]["subdivide"] = 1;
+  j["sequences"][0]["stretch"] = 0;
+  CHECK_THAT(ErrorOf(j), Catch::Contains("sequences[0].stretch"));
+  CHECK_THAT(ErrorOf(j), Catch::Contains("outside [1, 64]"));
+}
+
+TEST_CASE("a sequence with subdivide and stretch is the refined animation, with its own input hash",
+          "[runner][refine]") {
+  const std::string faerie = FAMC_DATA_DIR "/faerie/faerie.md2";
+  INFO("the Faerie model is missing: run scripts/fetch-data.sh faerie (looked for " << faerie << ")");
+  REQUIRE(std::filesystem::exists(faerie));
+  FiguresJson j = FiguresJson::parse(R"({"name": "t", "sequences": [], "coders": [{"coder": "none"}]})");
+  j["sequences"].push_back({{"name", "plain"}, {"path", faerie}, {"frames", {0, 8}}});
+  j["sequences"].push_back({{"name", "big"}, {"path", faerie}, {"frames", {0, 8}}, {"subdivide", 1}, {"stretch", 3}});
+  auto c = ParseConfig(j, "cfg.json");
+  INFO(c.status().ToString());
+  REQUIRE(c.ok());
+  auto plain = LoadSequence(*c, 0, "cfg.json", "");
+  auto big = LoadSequence(*c, 1, "cfg.json", "");
+  REQUIRE(plain.ok());
+  INFO(big.status().ToString());
+  REQUIRE(big.ok());
+  auto expected = StretchAnimation(SubdivideAnimation(plain->animation, 1).value(), 3).value();
+  CHECK(big->animation.num_frames() == 22);
+  CHECK(big->animation.num_vertices() == expected.num_vertices());
+  CHECK(big->animation.num_vertices() > 3 * plain->animation.num_vertices());
+  CHECK(big->animation.positions() == expected.positions());
+  CHECK(big->animation.triangles() == expected.triangles());
+  CHECK(big->result.facts.num_vertices == expected.num_vertices());
+  CHECK(big->result.input_sha256 != plain->result.input_sha256);
+  CHECK(big->result.input_sha256 == InputSha256(expected));
 }

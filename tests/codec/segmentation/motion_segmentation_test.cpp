@@ -325,3 +325,43 @@ TEST_CASE("motion_segmentation: Chicken, fit error falls as K grows", "[segmenta
   CHECK(*rmse <= threshold.global_rmse);
   CHECK(p->num_clusters > 1);
 }
+
+TEST_CASE("motion_segmentation: the lazy greedy above eager_degree fits as well as the exact order",
+          "[segmentation][real]") {
+  // Chicken's first 30 frames: with the default eager_degree it is the exact
+  // greedy's partition (no cluster above 512 neighbours; 192 would not be).
+  // With every merge lazy (eager_degree 1, far beyond what a real mesh
+  // needs) the partition is valid, has K clusters and fits within 30 % of
+  // the exact greedy's RMSE (measured: 21 %).
+  const std::string folder = FAMC_DATA_DIR "/chicken";
+  if (!std::filesystem::exists(folder + "/1.obj")) {
+    FAIL(folder << " is missing: run scripts/fetch-data.sh");
+  }
+  auto files = ListObjSequence(folder);
+  REQUIRE(files.ok());
+  files->resize(30);
+  const auto anim = ReadObjFrames(*files, folder);
+  REQUIRE(anim.ok());
+  SegmentationOptions exact;
+  exact.target_clusters = 30;
+  exact.eager_degree = 1 << 30;
+  SegmentationOptions lazy = exact;
+  lazy.eager_degree = 1;
+  SegmentationOptions standard = exact;
+  standard.eager_degree = SegmentationOptions().eager_degree;
+  const auto pe = SegmentMotion(*anim, exact);
+  const auto pl = SegmentMotion(*anim, lazy);
+  const auto ps = SegmentMotion(*anim, standard);
+  REQUIRE(pe.ok());
+  REQUIRE(pl.ok());
+  REQUIRE(ps.ok());
+  CHECK(ps->cluster_of_vertex == pe->cluster_of_vertex);
+  REQUIRE(pl->Validate("lazy").ok());
+  CHECK(pl->num_clusters == 30);
+  const double re = PartitionFitRmse(*anim, *pe).value();
+  const double rl = PartitionFitRmse(*anim, *pl).value();
+  INFO("exact rmse/diag0 " << re << ", lazy " << rl);
+  CHECK(rl <= 1.3 * re);
+  exact.eager_degree = 0;
+  CHECK_THAT(SegmentMotion(*anim, exact).status().message(), Catch::Contains("eager_degree 0 must be >= 1"));
+}
