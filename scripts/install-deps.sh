@@ -5,6 +5,9 @@
 #
 #   scripts/install-deps.sh          what building, sweeping and plotting need
 #   scripts/install-deps.sh --fuzz   also clang and its libFuzzer runtime (scripts/fuzz.sh)
+#   scripts/install-deps.sh --slurm  also Slurm (slurmctld, slurmd, sbatch) and munge, for
+#                                    `famcbench slurm` and scripts/test-slurm.sh
+# (options combine: --fuzz --slurm)
 set -euo pipefail
 
 PACKAGES=(
@@ -16,11 +19,16 @@ PACKAGES=(
   # browser its tests drive (tests/report)
   zlib1g-dev libjs-three libjs-chart.js chromium chromium-driver python3-selenium
 )
-case "${1:-}" in
-  "") ;;
-  --fuzz) PACKAGES+=(clang libclang-rt-dev) ;;
-  *) echo "install-deps: error: unknown option '$1' (known: --fuzz)" >&2; exit 2 ;;
-esac
+for option in "$@"; do
+  case "$option" in
+    --fuzz) PACKAGES+=(clang libclang-rt-dev) ;;
+    # A single-node cluster needs no more: the controller, the node daemon,
+    # the client commands (slurm-wlm pulls all three) and munge for their
+    # authentication. Nothing is started or configured here.
+    --slurm) PACKAGES+=(slurm-wlm munge) ;;
+    *) echo "install-deps: error: unknown option '$option' (known: --fuzz, --slurm)" >&2; exit 2 ;;
+  esac
+done
 
 # Scene assets (issue 21): the glTF and assimp readers, the test models, and
 # node + npm for the Khronos glTF validator (install_gltf_validator below).

@@ -28,6 +28,7 @@ CommandRunner AddConvertCommand(CLI::App& app);
 CommandRunner AddBdrateCommand(CLI::App& app);
 CommandRunner AddSweepCommand(CLI::App& app);
 CommandRunner AddMergeCommand(CLI::App& app);
+CommandRunner AddSlurmCommand(CLI::App& app);
 CommandRunner AddCompareCommand(CLI::App& app);
 CommandRunner AddCheckCommand(CLI::App& app);
 CommandRunner AddExportCommand(CLI::App& app);

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   add(&AddBdrateCommand);
   add(&AddSweepCommand);
   add(&AddMergeCommand);
+  add(&AddSlurmCommand);
   add(&AddCompareCommand);
   add(&AddCheckCommand);
   add(&AddExportCommand);

@@ -23,6 +23,10 @@ CommandRunner AddMergeCommand(CLI::App& app) {
   cmd->add_flag("--force", options->force,
                 "merge even if the config hashes or git commits differ (default: off; each input is listed in "
                 "provenance.merged_from either way)");
+  cmd->add_option("--shard-plan", options->shard_plan_path,
+                  "PLAN: also check completeness against this shard plan (famcbench slurm): every point in exactly "
+                  "one input (a failed point counts, and is listed), every input from the plan's config; else exit 2 "
+                  "listing each missing point with its shard task, and write nothing (default: none)");
   AddVerbosityFlags(cmd, verbosity.get(), "each input's shard, git commit and config hash");
   return [options, verbosity] {
     return RunCommand([&]() -> Status {
@@ -33,6 +37,12 @@ CommandRunner AddMergeCommand(CLI::App& app) {
             << (in.git_dirty ? " (with uncommitted changes)" : "") << ", config_sha256 " << in.config_sha256 << "\n";
       Notes(*verbosity) << options->output_path << ": " << merged.points.size() << " points from "
                         << options->inputs.size() << " files\n";
+      if (!merged.failed.empty()) {
+        std::cerr << "famcbench: " << merged.failed.size() << " failed point" << (merged.failed.size() == 1 ? "" : "s")
+                  << " (in " << options->output_path << "'s failed_points; a resumed sweep runs them again):\n";
+        for (const FailedPoint& f : merged.failed)
+          std::cerr << "  " << f.sequence << "/" << f.label << " (" << f.descriptor << "): " << f.message << "\n";
+      }
       return Status::Ok();
     });
   };

@@ -17,6 +17,7 @@ struct SweepArgs {
   std::string output;
   int jobs = 1;
   std::string shard = "1/1";
+  std::string shard_plan;
   bool resume = false;
   std::string filter;
   std::string data_dir;
@@ -41,6 +42,7 @@ int RunSweepCommand(const SweepArgs& args) {
   options.jobs = args.jobs;
   options.resume = args.resume;
   options.filter = args.filter;
+  options.shard_plan_path = args.shard_plan;
   if (!args.data_dir.empty())
     options.data_dir = args.data_dir;
   else if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0')
@@ -52,7 +54,8 @@ int RunSweepCommand(const SweepArgs& args) {
   options.progress_detail = args.verbosity == Verbosity::kVerbose;
   Notes(args.verbosity, Verbosity::kVerbose)
       << "famcbench sweep " << args.config << " -o " << args.output << " --jobs " << args.jobs << " --shard "
-      << args.shard << (args.resume ? " --resume" : "")
+      << args.shard << (args.shard_plan.empty() ? "" : " --shard-plan " + args.shard_plan)
+      << (args.resume ? " --resume" : "")
       << (args.filter.empty() ? "" : " --filter '" + args.filter + "'") << " --data-dir " << options.data_dir << "\n";
   options.cancel = &g_cancel;
   std::signal(SIGINT, OnSignal);
@@ -100,6 +103,10 @@ CommandRunner AddSweepCommand(CLI::App& app) {
   cmd->add_option("--shard", args->shard,
                   "i/N: run only the points whose index in the full point list is i-1 modulo N, for N independent "
                   "jobs merged later with `famcbench merge` (default: 1/1)");
+  cmd->add_option("--shard-plan", args->shard_plan,
+                  "PLAN: with --shard i/N, run exactly the points this shard plan (written by famcbench slurm, "
+                  "balanced by expected cost) gives shard i instead of index modulo N; the plan must be CONFIG's "
+                  "(config hash) and have N shards (default: none)");
   cmd->add_flag("--resume", args->resume,
                 "continue an existing RESULTS made from the same config bytes, commit and shard: its points are "
                 "not run again (default: off)");

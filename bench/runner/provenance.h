@@ -56,6 +56,7 @@ struct MergedFrom {
   std::string config_sha256;  // that file's provenance.config_sha256
   std::string shard;          // that file's provenance.shard
   Machine machine;            // that file's provenance.machine (a shard may run on another node)
+  std::string shard_plan_sha256;  // that file's provenance.shard_plan_sha256 ("" when it has none)
   bool operator==(const MergedFrom&) const = default;
 };
 
@@ -70,6 +71,9 @@ struct Provenance {
   std::string config_path;              // as given on the command line
   std::string config_sha256;            // SHA-256 of the config file's bytes, 64 hex digits
   std::string shard = "1/1";            // "i/N" of --shard, or "merged"
+  // SHA-256 of the --shard-plan file that chose this shard's points
+  // (shard_plan.h); "" for --shard alone (index modulo N) and not written then.
+  std::string shard_plan_sha256;
   Machine machine;                      // where the points ran (a v1 file: every field unknown)
   Versions versions;                    // what made the figures (a v1 file: every field unknown)
   std::vector<MergedFrom> merged_from;  // inputs of `merge` (empty otherwise)

@@ -284,6 +284,7 @@ Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, int
   for (const auto& [key, out] : strings) RETURN_IF_ERROR(r.String(j, at, key, out));
   RETURN_IF_ERROR(r.Bool(j, at, "git_dirty", &p->git_dirty));
   RETURN_IF_ERROR(r.Int(j, at, "threads", &p->threads));
+  if (j.contains("shard_plan_sha256")) RETURN_IF_ERROR(r.String(j, at, "shard_plan_sha256", &p->shard_plan_sha256));
   if (version >= 2) {
     RETURN_IF_ERROR(ReadMachine(r, j, at, &p->machine));
     RETURN_IF_ERROR(ReadVersions(r, j, at, &p->versions));
@@ -298,6 +299,8 @@ Status ReadProvenance(const Reader& r, const Json& j, const std::string& at, int
         {"file", &m.file}, {"git_commit", &m.git_commit}, {"config_sha256", &m.config_sha256}, {"shard", &m.shard}};
     for (const auto& [key, out] : fields) RETURN_IF_ERROR(r.String((*list)[i], e, key, out));
     RETURN_IF_ERROR(r.Bool((*list)[i], e, "git_dirty", &m.git_dirty));
+    if ((*list)[i].contains("shard_plan_sha256"))
+      RETURN_IF_ERROR(r.String((*list)[i], e, "shard_plan_sha256", &m.shard_plan_sha256));
     if (version >= 2) RETURN_IF_ERROR(ReadMachine(r, (*list)[i], e, &m.machine));
     p->merged_from.push_back(std::move(m));
   }
@@ -502,18 +505,23 @@ Json ToJson(const Provenance& p) {
             {"date", p.date},
             {"config_path", p.config_path},
             {"config_sha256", p.config_sha256},
-            {"shard", p.shard},
-            {"machine", ToJson(p.machine)},
-            {"versions", ToJson(p.versions)}};
+            {"shard", p.shard}};
+  // Only a planned shard has it: a --shard i/N file keeps its bytes.
+  if (!p.shard_plan_sha256.empty()) j["shard_plan_sha256"] = p.shard_plan_sha256;
+  j["machine"] = ToJson(p.machine);
+  j["versions"] = ToJson(p.versions);
   if (!p.merged_from.empty()) {
     Json list = Json::array();
-    for (const MergedFrom& m : p.merged_from)
-      list.push_back({{"file", m.file},
-                      {"git_commit", m.git_commit},
-                      {"git_dirty", m.git_dirty},
-                      {"config_sha256", m.config_sha256},
-                      {"shard", m.shard},
-                      {"machine", ToJson(m.machine)}});
+    for (const MergedFrom& m : p.merged_from) {
+      Json e = {{"file", m.file},
+                {"git_commit", m.git_commit},
+                {"git_dirty", m.git_dirty},
+                {"config_sha256", m.config_sha256},
+                {"shard", m.shard}};
+      if (!m.shard_plan_sha256.empty()) e["shard_plan_sha256"] = m.shard_plan_sha256;
+      e["machine"] = ToJson(m.machine);
+      list.push_back(std::move(e));
+    }
     j["merged_from"] = list;
   }
   return j;

@@ -19,6 +19,7 @@
 #include "bench/runner/point_runner.h"
 #include "bench/runner/provenance.h"
 #include "bench/runner/sequence_input.h"
+#include "bench/runner/shard_plan.h"
 #include "bench/runner/sha256.h"
 #include "codec/core/file_io.h"
 #include "codec/core/thread_exceptions.h"
@@ -145,29 +146,48 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
   ASSIGN_OR_RETURN(const SweepConfig config, ReadConfig(options.config_path, registry, &config_bytes));
   ASSIGN_OR_RETURN(const std::vector<PlannedPoint> plan, PlanPoints(config, registry));
 
+  const std::string config_sha256 =
+      Sha256Hex(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(config_bytes.data()), config_bytes.size()));
+  // A shard plan replaces the modulo rule by its own assignment (shard_plan.h).
+  std::vector<int> planned_shard;  // by plan index; empty = index modulo N
+  std::string shard_plan_sha256;
+  if (!options.shard_plan_path.empty()) {
+    ASSIGN_OR_RETURN(const ShardPlan shard_plan, ReadShardPlan(options.shard_plan_path, &shard_plan_sha256));
+    RETURN_IF_ERROR(CheckShardPlan(shard_plan, options.shard_plan_path, options.config_path, config_sha256, plan));
+    if (shard_plan.shards != options.shard_count)
+      return InvalidArgumentError(options.shard_plan_path + ": the plan has " + std::to_string(shard_plan.shards) +
+                                  " shards, but --shard is " + std::to_string(options.shard_index) + "/" +
+                                  std::to_string(options.shard_count));
+    planned_shard.assign(plan.size(), 0);
+    for (const ShardPlanPoint& p : shard_plan.points) planned_shard[p.index] = p.shard;
+  }
+  auto in_shard = [&](const PlannedPoint& p) {
+    if (!planned_shard.empty()) return planned_shard[p.index] == options.shard_index;
+    return static_cast<int>(p.index % options.shard_count) == options.shard_index - 1;
+  };
+
   SweepSummary summary;
   summary.planned = plan.size();
   // The shard split uses the index in the FULL plan, so N shards partition
   // the points whatever --filter each job uses.
   std::vector<const PlannedPoint*> selected;
   for (const PlannedPoint& p : plan)
-    if (static_cast<int>(p.index % options.shard_count) == options.shard_index - 1 &&
-        MatchFilter(options.filter, p.sequence, p.label))
-      selected.push_back(&p);
+    if (in_shard(p) && MatchFilter(options.filter, p.sequence, p.label)) selected.push_back(&p);
   summary.selected = selected.size();
   if (selected.empty())
     return InvalidArgumentError(options.config_path + ": no point of " + std::to_string(plan.size()) +
                                 " matches --shard " + std::to_string(options.shard_index) + "/" +
                                 std::to_string(options.shard_count) +
+                                (options.shard_plan_path.empty() ? "" : " of " + options.shard_plan_path) +
                                 (options.filter.empty() ? "" : " and --filter '" + options.filter + "'"));
 
   ResultsFile results;
   results.provenance = CurrentProvenance();
   results.provenance.threads = config.threads > 0 ? config.threads : omp_get_num_procs();
   results.provenance.config_path = options.config_path;
-  results.provenance.config_sha256 =
-      Sha256Hex(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(config_bytes.data()), config_bytes.size()));
+  results.provenance.config_sha256 = config_sha256;
   results.provenance.shard = std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
+  results.provenance.shard_plan_sha256 = shard_plan_sha256;
   results.config = config.json;
 
   // An existing output is the user's: refused without --resume, and with it
@@ -191,6 +211,9 @@ StatusOr<SweepSummary> RunSweep(const SweepOptions& options, const CoderRegistry
     if (op.git_commit != results.provenance.git_commit)
       return mismatch("git_commit", op.git_commit, results.provenance.git_commit);
     if (op.shard != results.provenance.shard) return mismatch("shard", op.shard, results.provenance.shard);
+    if (op.shard_plan_sha256 != results.provenance.shard_plan_sha256)
+      return mismatch("shard_plan_sha256", op.shard_plan_sha256.empty() ? "absent" : op.shard_plan_sha256,
+                      results.provenance.shard_plan_sha256.empty() ? "absent" : results.provenance.shard_plan_sha256);
     for (SequenceResult& s : old.sequences) sequence_results[s.name] = std::move(s);
     for (PointResult& p : old.points) {
       present.insert(PointIdentity(p.sequence, p.descriptor));

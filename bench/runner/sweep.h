@@ -14,7 +14,8 @@
 //    once naming it, whatever its --filter or --shard.
 //  - An existing output is never overwritten without `resume`; with it, the
 //    existing file must come from the same config bytes (config_sha256), the
-//    same git commit and shard, and its points are not recomputed.
+//    same git commit and shard (and shard plan), and its points are not
+//    recomputed.
 //  - Sequences are read once each (frame range applied) and shared by the
 //    points; an input whose hash changed since the resumed file is an error.
 //  - Errors name the config (and key path) or the point; non-OK statuses are
@@ -39,6 +40,11 @@ struct SweepOptions {
                                       // each point uses the config's `threads` OpenMP threads
   int shard_index = 1;                // run only points with plan index % shard_count == shard_index - 1
   int shard_count = 1;                // 1 <= shard_index <= shard_count
+  // A shard plan file (shard_plan.h), or "": then shard i/N runs exactly the
+  // points the plan gives shard i instead of index modulo N. The plan must
+  // be this config's (config_sha256) and have N shards; its SHA-256 goes
+  // into provenance.shard_plan_sha256, and --resume requires the same plan.
+  std::string shard_plan_path;
   bool resume = false;                // continue an existing output instead of refusing it
   std::string filter;                 // "SEQ/LABEL" with '*' wildcards ("cow100/*"); "" = every point
   std::ostream* progress = nullptr;   // progress stream (stderr in the CLI); nullptr = silent
