@@ -20,10 +20,27 @@
 #                              external: results/external/ from
 #                              configs/external.json (FAMC_EXTERNAL=0 skips it)
 #
+# Named parts run instead of the default job (after the same install, build
+# and fetch):
+#
+#   scripts/run.sh scale       configs/scale.json (every FAMC coder on Chicken
+#                              refined up to 180k vertices and stretched to 4x
+#                              its frames, and on the real sequences; one point
+#                              at a time, 2 threads) into results/scale/:
+#                              results.json, plots/scale_time.png and
+#                              plots/scale.md (scripts/plot_scale.py: time per
+#                              vertex-frame against V x F for every coder and
+#                              stage); about 25 minutes here
+#
 # The sweep writes into a fresh temporary file next to the outputs; only a
 # finished run replaces results/paper/results.json, so a failed or
 # interrupted run leaves the previous results as they were.
 set -euo pipefail
+PART="${1:-default}"
+case "$PART" in
+  default|scale) ;;
+  *) echo "run.sh: unknown part '$PART' (parts: scale; no argument: the main job)" >&2; exit 2 ;;
+esac
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${FAMC_BUILD_DIR:-$ROOT/build}"
 OUT="${FAMC_RESULTS_DIR:-$ROOT/results/paper}"
@@ -39,6 +56,22 @@ cmake --build "$BUILD" -j"$JOBS" --target famcbench bench_micro
 "$ROOT/scripts/fetch-data.sh"
 
 FAMC="$BUILD/bench/cli/famcbench"
+
+if [ "$PART" = scale ]; then
+  SOUT="$ROOT/results/scale"
+  mkdir -p "$SOUT"
+  TMPS="$(mktemp -d "$SOUT/.run.XXXXXX")"
+  trap 'rm -rf "$TMPS"' EXIT
+  echo "== famcbench sweep $ROOT/configs/scale.json (--jobs 1: each point alone, with 2 threads)"
+  "$FAMC" sweep "$ROOT/configs/scale.json" -o "$TMPS/results.json" --jobs 1 --data-dir "$ROOT/data"
+  /usr/bin/python3 "$ROOT/scripts/plot_scale.py" "$TMPS/results.json" -o "$TMPS/plots"
+  rm -rf "$SOUT/plots"
+  mv -f "$TMPS/results.json" "$SOUT/"
+  mv "$TMPS/plots" "$SOUT/plots"
+  echo "run scale: $(( $(date +%s) - START )) s; results in $SOUT (results.json, plots/scale_time.png, plots/scale.md)"
+  exit 0
+fi
+
 mkdir -p "$OUT"
 TMP="$(mktemp -d "$OUT/.run.XXXXXX")"
 TMPB=""
