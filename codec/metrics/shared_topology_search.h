@@ -7,25 +7,29 @@
 // frame's triangle t is the seed. It is convex in s's barycentric
 // coordinates, so it is at most R_t = the largest distance from t's corners
 // to that triangle. Only triangles whose boxes come within R_t of t's box
-// (one TriangleGrid query over the union of both frames' boxes, shared by the
-// two directions and by 4 consecutive triangles of a spatial order) and that
-// no separating direction (t's normal and edge normals, the candidate's plane
-// and edge lines) keeps farther than R_t can hold a nearer point. For each
-// candidate c the signed distance to c's plane, the signed distances to its
-// edge lines and the positions along its edges are affine in (u, v): the
-// exact distance follows from them in closed form, two or four doubles at a
-// time (SurfaceKernel), and so do lower bounds. Samples go in runs of 8, taken
-// in a compact order (row by row, upward and downward samples of a row
-// interleaved, rows back and forth, so a run covers a small (u, v) box); a
-// run skips c when the bound over the run's box reaches the run's largest
-// distance so far, or when every sample's own bound reaches its distance.
-// Rounding is covered by a slack of 1e-12 x the largest coordinate magnitude
-// (it only keeps more candidates), so the result is the brute-force minimum
-// up to rounding.
+// can hold a nearer point: one pass over a tree of the triangles (in a
+// spatial order) lists them for every triangle and both directions. For
+// each candidate c the signed distance to c's plane, the signed distances to
+// its edge lines and the positions along its edges are affine in (u, v):
+// the exact distance follows from them in closed form, 2, 4 or 8 doubles at
+// a time (SurfaceKernel), and so do lower bounds. Samples go in runs of 8,
+// taken in a compact order (row by row, upward and downward samples of a
+// row interleaved, rows back and forth, so a run covers a small (u, v) box).
+// Most candidates (a triangle's edge neighbours and most of those around
+// its corners) lie beyond the plane through one of the own triangle's edges
+// along its normal: such a candidate is at least as far as that plane and
+// as its extent along the edge, which are affine in (u, v) too, so it is
+// looked at only for the runs with a sample near that edge and its extent
+// and never gets its own functions otherwise. The others are skipped
+// whole when their bound over the triangle reaches R_t. Then a run skips c
+// when the bound over the run's box reaches the run's largest distance, or
+// when every sample's own bound reaches its distance. Rounding is covered by
+// a slack of 1e-12 x the largest coordinate magnitude (it only keeps more
+// candidates), so the result is the brute-force minimum up to rounding.
 //
-// The kernels are compiled once per instruction set (SSE2 baseline and an
-// AVX2 target region, shared_topology_search.inc) and chosen at run time;
-// every one gives the same bits.
+// The kernels are compiled once per instruction set (SSE2 baseline, AVX2
+// and AVX-512F target regions, shared_topology_search.inc) and chosen at run
+// time; every one gives the same bits.
 #pragma once
 
 #include "codec/mesh/animation.h"

@@ -58,7 +58,7 @@ StatusOr<SurfaceDistance> internal::ComputeSurfaceDistanceWith(SurfaceKernel ker
                                                                const ConstVertexMap& b_vertices,
                                                                const TriangleMatrix& b_triangles, double step) {
   if (!SurfaceKernelAvailable(kernel)) {
-    return UnimplementedError("surface distance: the AVX2 kernels are not built for, or not run by, this CPU");
+    return UnimplementedError("surface distance: the AVX2 or AVX-512 kernels are not built for, or not run by, this CPU");
   }
   if (!std::isfinite(step) || step <= 0) {
     return InvalidArgumentError("surface distance: sampling step " + std::to_string(step) + " must be finite and > 0");

@@ -90,11 +90,13 @@ StatusOr<SurfaceDistance> ComputeSurfaceDistance(const ConstVertexMap& a_vertice
 
 namespace internal {
 // The instruction sets the shared-topology kernels are built for. Every one
-// does the same IEEE operations in each lane in the same order (packs of 2
-// or 4 doubles, no fused multiply-add), so all give the same bits (tested).
-// kAuto, what the functions above use, takes AVX2 when the CPU has it.
-enum class SurfaceKernel { kAuto, kBaseline, kAvx2 };
-// False only for kAvx2 on a build (non-GCC or non-x86-64) or CPU without it.
+// does the same IEEE operations in each lane in the same order (packs of 2,
+// 4 or 8 doubles, no fused multiply-add), so all give the same bits
+// (tested). kAuto, what the functions above use, takes AVX-512 when the CPU
+// has it, else AVX2 when it has that.
+enum class SurfaceKernel { kAuto, kBaseline, kAvx2, kAvx512 };
+// False only for kAvx2 or kAvx512 on a build (non-GCC or non-x86-64) or CPU
+// without it.
 bool SurfaceKernelAvailable(SurfaceKernel kernel);
 // ComputeSurfaceDistance with the given kernels; Unimplemented when they are
 // not available.

@@ -331,12 +331,12 @@ void CheckSameBits(const SurfaceDistance& x, const SurfaceDistance& y) {
 }
 }  // namespace
 
-TEST_CASE("surface_distance: the AVX2 and baseline kernels give the same bits", "[metrics]") {
-  // Both builds of the shared-topology kernels do the same operations per
+TEST_CASE("surface_distance: the AVX2, AVX-512 and baseline kernels give the same bits", "[metrics]") {
+  // Every build of the shared-topology kernels does the same operations per
   // lane, so every figure is bit-identical; checked on meshes with many
   // candidates per triangle, with zero-area triangles, and against brute
-  // force. Where AVX2 is missing, asking for it is an error, never a silent
-  // fallback.
+  // force. Where a kernel is missing, asking for it is an error, never a
+  // silent fallback.
   using internal::SurfaceKernel;
   const Animation a = WavyGrid(9, 8, 1, 0.02, 81);
   Animation b = famc::testing::AddNoise(a, 0.03, 82);
@@ -352,19 +352,21 @@ TEST_CASE("surface_distance: the AVX2 and baseline kernels give the same bits", 
   auto automatic = run(SurfaceKernel::kAuto);
   REQUIRE(automatic.ok());
   CheckSameBits(*automatic, *base);
-  if (!internal::SurfaceKernelAvailable(SurfaceKernel::kAvx2)) {
-    WARN("this CPU or build has no AVX2 kernels: only their refusal is checked");
-    CHECK(run(SurfaceKernel::kAvx2).status().code() == StatusCode::kUnimplemented);
-    return;
+  for (SurfaceKernel kernel : {SurfaceKernel::kAvx2, SurfaceKernel::kAvx512}) {
+    if (!internal::SurfaceKernelAvailable(kernel)) {
+      WARN("this CPU or build lacks kernel " << static_cast<int>(kernel) << ": only its refusal is checked");
+      CHECK(run(kernel).status().code() == StatusCode::kUnimplemented);
+      continue;
+    }
+    auto wide = run(kernel);
+    REQUIRE(wide.ok());
+    CheckSameBits(*wide, *base);
   }
-  auto avx2 = run(SurfaceKernel::kAvx2);
-  REQUIRE(avx2.ok());
-  CheckSameBits(*avx2, *base);
 }
 
-TEST_CASE("surface_distance: the AVX2 and baseline kernels agree on Chicken frame 0", "[metrics]") {
+TEST_CASE("surface_distance: the AVX2, AVX-512 and baseline kernels agree on Chicken frame 0", "[metrics]") {
   // Real data, noise like a mid-rate coder's (the benchmark's pair): many
-  // blocks take the own-inside fast path, the rest the candidate search.
+  // runs take the own-inside fast path, the rest the candidate search.
   const std::string path = FAMC_DATA_DIR "/chicken/1.obj";
   auto anim = ReadAnimation(path);
   if (!anim.ok()) FAIL("cannot read " << path << " (run scripts/fetch-data.sh): " << anim.status().ToString());
@@ -379,11 +381,13 @@ TEST_CASE("surface_distance: the AVX2 and baseline kernels agree on Chicken fram
   REQUIRE(base.ok());
   CHECK(base->a_to_b.num_samples > 200000);
   CHECK(base->rms > 0);
-  if (!internal::SurfaceKernelAvailable(SurfaceKernel::kAvx2)) {
-    WARN("this CPU or build has no AVX2 kernels");
-    return;
+  for (SurfaceKernel kernel : {SurfaceKernel::kAvx2, SurfaceKernel::kAvx512}) {
+    if (!internal::SurfaceKernelAvailable(kernel)) {
+      WARN("this CPU or build lacks kernel " << static_cast<int>(kernel));
+      continue;
+    }
+    auto wide = run(kernel);
+    REQUIRE(wide.ok());
+    CheckSameBits(*wide, *base);
   }
-  auto avx2 = run(SurfaceKernel::kAvx2);
-  REQUIRE(avx2.ok());
-  CheckSameBits(*avx2, *base);
 }
