@@ -1,6 +1,7 @@
 // Micro-benchmarks of the metrics (codec/metrics). The speed target of
-// da_surface: the whole Chicken (3030 V, 5664 T, 400 F), decoded = original +
-// small noise, under 10 s on the 2-core team machine (Release, OpenMP):
+// da_surface (issue 22): the whole Chicken (3030 V, 5664 T, 400 F), decoded =
+// original + small noise, at most 1 s with 2 threads on the 2-core team
+// machine (Release, OpenMP):
 //   bench_micro --benchmark_filter=Surface
 #include <cstdio>
 #include <cstdlib>
@@ -79,6 +80,29 @@ void BM_SurfaceDistanceChickenOneFrame(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SurfaceDistanceChickenOneFrame)->Unit(benchmark::kMillisecond);
+
+// One frame, single thread, with each build of the shared-topology kernels
+// (1 = SSE2 baseline, 2 = AVX2, 3 = AVX-512F; what the CPU lacks is skipped):
+// all give the same bits, this shows what the wider packs buy.
+void BM_SurfaceDistanceChickenOneFrameKernel(benchmark::State& state) {
+  const auto kernel = static_cast<famc::internal::SurfaceKernel>(state.range(0));
+  if (!famc::internal::SurfaceKernelAvailable(kernel)) {
+    state.SkipWithError("kernel not available on this CPU or build");
+    return;
+  }
+  const ChickenPair& c = Chicken();
+  const double step = 0.005 * c.original.Diagonal0();
+  for (auto _ : state) {
+    auto d = famc::internal::ComputeSurfaceDistanceWith(kernel, c.original.frame(0), c.original.triangles(),
+                                                        c.decoded.frame(0), c.original.triangles(), step);
+    if (!d.ok()) {
+      state.SkipWithError(d.status().ToString().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(d->rms);
+  }
+}
+BENCHMARK(BM_SurfaceDistanceChickenOneFrameKernel)->DenseRange(1, 3)->Unit(benchmark::kMillisecond);
 
 // The vertex figures only (kg, rmse, da_vertex, max_err) on the whole Chicken.
 void BM_DistortionVertexChicken(benchmark::State& state) {

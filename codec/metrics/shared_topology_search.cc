@@ -261,16 +261,32 @@ class NearLists {
         if (2 * i + 1 < down.size()) up[i].Add(down[2 * i + 1]);
       }
     }
-    auto box_within = [](const FrameTriangle& from, const FrameTriangle& to, double radius) {
+    // Squared distance between the boxes of x in frame A and y in frame B:
+    // the test of A to B for x and of B to A for y.
+    auto box_distance2 = [](const FrameTriangle& x, const FrameTriangle& y) {
       double d2 = 0;
       for (int k = 0; k < 3; ++k) {
-        const double gap = std::max(std::max(to.lo[k] - from.hi[k], from.lo[k] - to.hi[k]), 0.0);
+        const double gap = std::max(std::max(y.lo[k] - x.hi[k], x.lo[k] - y.hi[k]), 0.0);
         d2 += gap * gap;
       }
-      return d2 <= radius * radius;
+      return d2;
     };
-    pairs_ab_.clear();
-    pairs_ba_.clear();
+    // The leaves' triangle boxes as columns (padding: empty boxes), so that a
+    // triangle meets a leaf in one branch-free pass.
+    leaf_box_.resize(num_leaves);
+    for (int i = 0; i < num_leaves; ++i) {
+      for (int l = 0; l < kLeaf; ++l) {
+        const int t = i * kLeaf + l;
+        for (int k = 0; k < 3; ++k) {
+          leaf_box_[i].lo[k][l] = t < num_tris ? box_[t].lo[k] : kInf;
+          leaf_box_[i].hi[k][l] = t < num_tris ? box_[t].hi[k] : -kInf;
+        }
+      }
+    }
+    // Every pair adds at most two entries to each direction; the entries are
+    // written unconditionally and kept by advancing the count.
+    size_t count_ab = 0, count_ba = 0;
+    const bool both = r_ba != nullptr;
     const int top = static_cast<int>(levels_.size()) - 1;
     for (int i = 0; i < num_leaves; ++i) {
       const Box& leaf = levels_[0][i];
@@ -289,18 +305,36 @@ class NearLists {
           continue;
         }
         // Leaves i and n >= i: every pair of their triangles once.
+        if (pairs_ab_.size() < count_ab + 2 * kLeaf * kLeaf) pairs_ab_.resize(2 * pairs_ab_.size() + 4 * kLeaf * kLeaf);
+        if (pairs_ba_.size() < count_ba + 2 * kLeaf * kLeaf) pairs_ba_.resize(2 * pairs_ba_.size() + 4 * kLeaf * kLeaf);
+        const LeafBoxes& other = leaf_box_[n];
         for (int t = i * kLeaf; t < std::min(num_tris, (i + 1) * kLeaf); ++t) {
-          for (int s = std::max(n * kLeaf, t + 1); s < std::min(num_tris, (n + 1) * kLeaf); ++s) {
-            if (!box_[t].Overlaps(box_[s])) continue;
-            if (box_within(a[t], b[s], r_ab[t])) pairs_ab_.push_back({t, s});
-            if (box_within(a[s], b[t], r_ab[s])) pairs_ab_.push_back({s, t});
-            if (r_ba == nullptr) continue;
-            if (box_within(b[t], a[s], (*r_ba)[t])) pairs_ba_.push_back({t, s});
-            if (box_within(b[s], a[t], (*r_ba)[s])) pairs_ba_.push_back({s, t});
+          const Box& bt = box_[t];
+          unsigned mask = 0;
+          for (int m = 0; m < kLeaf; ++m) {
+            bool overlap = true;
+            for (int k = 0; k < 3; ++k) overlap &= (bt.lo[k] <= other.hi[k][m]) & (other.lo[k][m] <= bt.hi[k]);
+            mask |= static_cast<unsigned>(overlap) << m;
+          }
+          if (n == i) mask &= ~0u << (t - i * kLeaf + 1);  // s > t
+          for (; mask != 0; mask &= mask - 1) {
+            const int s = n * kLeaf + __builtin_ctz(mask);
+            const double ts = box_distance2(a[t], b[s]), st = box_distance2(a[s], b[t]);
+            pairs_ab_[count_ab] = {t, s};
+            count_ab += ts <= r_ab[t] * r_ab[t];
+            pairs_ab_[count_ab] = {s, t};
+            count_ab += st <= r_ab[s] * r_ab[s];
+            if (!both) continue;
+            pairs_ba_[count_ba] = {t, s};
+            count_ba += st <= (*r_ba)[t] * (*r_ba)[t];
+            pairs_ba_[count_ba] = {s, t};
+            count_ba += ts <= (*r_ba)[s] * (*r_ba)[s];
           }
         }
       }
     }
+    pairs_ab_.resize(count_ab);
+    pairs_ba_.resize(count_ba);
     ToLists(num_tris, pairs_ab_, &start_ab_, &list_ab_, &fill_);
     ToLists(num_tris, pairs_ba_, &start_ba_, &list_ba_, &fill_);
   }
@@ -339,7 +373,11 @@ class NearLists {
     for (const auto& p : pairs) (*list)[(*fill)[p.first]++] = p.second;
   }
 
+  struct LeafBoxes {
+    double lo[3][kLeaf], hi[3][kLeaf];
+  };
   std::vector<Box> box_;                  // widened boxes over both frames, by triangle
+  std::vector<LeafBoxes> leaf_box_;       // the same by leaf, as columns
   std::vector<std::vector<Box>> levels_;  // the tree, leaves first
   std::vector<std::pair<int32_t, int32_t>> pairs_ab_, pairs_ba_;
   std::vector<int32_t> start_ab_, list_ab_, start_ba_, list_ba_, fill_;

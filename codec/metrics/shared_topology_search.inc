@@ -162,10 +162,11 @@ inline Separation SeparatingEdge(const FrameTriangle& own, const FrameTriangle& 
     beyond |= LessMask(limit, high) << j;
   }
   Separation out;
-  const int edges = ~(beyond >> 1) & 7;  // functions 1-3: the edge planes
-  if (edges == 0) return out;
-  out.edge = __builtin_ctz(static_cast<unsigned>(edges));
-  const int j = 4 + out.edge;  // along the edge
+  // Functions 1-3: the edge planes (bit 3 stands for "none": no branch on
+  // it, the range along edge 0 is computed and not used).
+  const int first = __builtin_ctz(static_cast<unsigned>((~(beyond >> 1) & 7) | 8));
+  out.edge = first < 3 ? first : -1;
+  const int j = 4 + (first & 3 & -static_cast<int>(first < 3));  // along the edge
   for (int v = 0; v < 3; ++v) {
     const Eigen::Vector3d& p = c.tri.corner(v);
     const double t = (own.w[0][j] * p[0] + own.w[1][j] * p[1] + own.w[2][j] * p[2]) - own.offset[j];
