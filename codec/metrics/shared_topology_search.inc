@@ -192,7 +192,7 @@ inline void EdgeFunctionsOf(const FrameTriangle& c, const SampleFrame& x, double
 }
 
 // False when no sample (u[i], v[i]) can come nearer to c than best[i]:
-// per sample, h² + max(0, −s_edge)² (the bound of CandidateSet::LowerBounds
+// per sample, h² + max(0, −s_edge)² (the bound of BlockBounds
 // at a point) already reaches best[i]. Lowered by `slack` for rounding.
 // `flat`: c's coefficients (kNumCoefficients).
 inline bool MayImprove(const double* flat, int edge, const double* u, const double* v, const double* best, Pack slack) {
