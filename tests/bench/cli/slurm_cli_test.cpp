@@ -50,7 +50,7 @@ nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(
 
 }  // namespace
 
-TEST_CASE("slurm cli: submits the array and the merge after it; the scripts give the local sweep's points", "[cli]") {
+TEST_CASE("slurm cli: submits the array and the merge after it, and the scripts give the local sweep's points", "[cli]") {
   ScratchDir dir("famc_slurm_cli");
   InstallFakeSbatch(dir);
   const std::string cfg = dir.Write("c.json", famc::test::FaerieConfig("[4, 5, 6, 7]"));
@@ -111,7 +111,7 @@ TEST_CASE("slurm cli: submits the array and the merge after it; the scripts give
   CHECK_THAT(r.out, Catch::Contains("nothing to submit"));
 }
 
-TEST_CASE("slurm cli: a lost shard makes the merge exit 2 naming its points and task; --resume reruns it", "[cli]") {
+TEST_CASE("slurm cli: a lost shard makes the merge exit 2 naming its points and task, and --resume reruns it", "[cli]") {
   ScratchDir dir("famc_slurm_cli");
   InstallFakeSbatch(dir);
   const std::string cfg = dir.Write("c.json", famc::test::FaerieConfig("[4, 5, 6, 7]"));

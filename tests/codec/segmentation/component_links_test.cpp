@@ -54,7 +54,7 @@ TEST_CASE("nearest point in another component equals the brute-force scan", "[se
   }
 }
 
-TEST_CASE("one component has no links; two coincident points link to each other", "[segmentation][links]") {
+TEST_CASE("one component has no links, and two coincident points link to each other", "[segmentation][links]") {
   const std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 1, 0, 0, 0};  // stride 3: (0,0,0) (1,0,0) (1,0,0) ...
   REQUIRE(NearestInOtherComponent(xyz.data(), 3, 3, {0, 0, 0}) == std::vector<int32_t>{-1, -1, -1});
   REQUIRE(NearestInOtherComponent(xyz.data(), 3, 3, {0, 1, 2}) == std::vector<int32_t>{1, 2, 1});
