@@ -29,7 +29,7 @@ echo "| level | V | F | V x F | encode s | peak RSS MiB | bytes per vertex posit
 echo "|---:|---:|---:|---:|---:|---:|---:|"
 for level in $(seq 0 "$LEVELS"); do
   "$FAMC" convert "$TMP/frames" "$TMP/in.glb" --subdivide "$level"
-  /usr/bin/time -f "%e %M" -o "$TMP/time" "$FAMC" encode "$TMP/in.glb" --no-weld -o "$TMP/out.famc" --coder "$CODER" \
+  /usr/bin/time -f "%e %M" -o "$TMP/time" "$FAMC" encode "$TMP/in.glb" --no-weld --max-vertex-frames 268435456 -o "$TMP/out.famc" --coder "$CODER" \
     "${SETS[@]/#/--set=}" >/dev/null
   read -r seconds kib < "$TMP/time"
   info="$("$FAMC" info "$TMP/out.famc")"

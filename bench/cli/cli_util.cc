@@ -65,8 +65,9 @@ void AddWriteFlags(CLI::App* cmd, WriteOptions* options) {
 
 void AddDecodeLimitFlag(CLI::App* cmd, DecodeLimits* limits) {
   cmd->add_option("--max-vertex-frames", limits->max_vertex_frames,
-                  "decoding a .famc: the most vertex positions (V x F) and triangles its header may declare; "
-                  "a larger stream is refused before anything is allocated (default " +
+                  "decoding a .famc or evaluating a scene asset (.gltf, .glb, .fbx, ...): the most vertex "
+                  "positions (V x F) (and, for a .famc, triangles) its header or animation may declare; a larger "
+                  "one is refused before anything is allocated (default " +
                       std::to_string(DecodeLimits::kDefaultMaxVertexFrames) +
                       " = 2^25, about 800 MB decoded; "
                       "range [1, " +
@@ -106,6 +107,9 @@ StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& fla
   options.mesh_path = flags.mesh;
   options.mdd_skip_rest_block = flags.mdd_skip_rest_block;
   options.asset = flags.asset;
+  // One limit for what a small file may expand to: a stream's header or a
+  // scene asset's evaluation.
+  options.asset.max_vertex_frames = flags.limits.max_vertex_frames;
   RETURN_IF_ERROR(ParseTimeRange(flags.time, &options.asset));
   return ReadAnimation(path, options, asset_info);
 }

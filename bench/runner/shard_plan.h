@@ -54,10 +54,10 @@ inline constexpr int kShardPlanSchemaVersion = 1;
 // thread (see the file comment); kDefaultCostWeight for a coder not in the table.
 double CoderCostWeight(const std::string& coder);
 inline constexpr double kDefaultCostWeight = 1.0e-6;  // s per vertex-frame: about lift's
-// da_surface at the default step: about 9 s per whole-Chicken point
-// (1.21 M vertex-frames, 2 threads) in configs/README.md, so 7.4e-6 s per
-// vertex-frame; re-measure when the metric gets faster (issue 22 §4).
-inline constexpr double kSurfaceCostWeight = 7.4e-6;
+// da_surface at the default step: 5.5 s per whole-Chicken point (1.21 M
+// vertex-frames, 2 threads; bench_micro BM_SurfaceDistanceChicken on an
+// idle machine), so 4.5e-6 s per vertex-frame.
+inline constexpr double kSurfaceCostWeight = 4.5e-6;
 
 // Expected seconds of `point` of `config` on a sequence of `vertex_frames` (V x F).
 double ExpectedPointSeconds(const SweepConfig& config, const PlannedPoint& point, uint64_t vertex_frames);

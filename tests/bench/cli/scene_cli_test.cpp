@@ -97,6 +97,18 @@ TEST_CASE("scene cli: bad input exits 2 naming the file and writes nothing", "[c
   CHECK_FALSE(std::filesystem::exists(out));
 }
 
+TEST_CASE("scene cli: --max-vertex-frames bounds what a scene asset's evaluation may produce", "[cli][scene]") {
+  SceneDir d;
+  // 256 vertices before the weld x 32 frames at 20 fps: 8,192 positions.
+  const std::string fbx = kModels + "FBX/huesitos.fbx";
+  const std::string out = d.Path("h.pc2");
+  const auto refused = d.Famcbench("convert '" + fbx + "' '" + out + "' --fps 20 --max-vertex-frames 8191");
+  CHECK(refused.exit_status == 2);
+  CHECK_THAT(refused.err, Catch::Contains("more than the limit of 8191 vertex positions"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  CHECK(d.Famcbench("convert '" + fbx + "' '" + out + "' --fps 20 --max-vertex-frames 8192").exit_status == 0);
+}
+
 TEST_CASE("scene cli: a sweep takes a scene asset with its options", "[cli][scene]") {
   SceneDir d;
   const std::string config = d.Write(
