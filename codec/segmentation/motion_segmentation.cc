@@ -188,12 +188,6 @@ class Merger {
   // Adds symmetric candidate links (pairs of cluster ids, any order,
   // duplicates allowed) and queues their merge costs.
   void Seed(std::vector<std::pair<int32_t, int32_t>> pairs) {
-    Link(std::move(pairs));
-    QueueAll();
-  }
-
-  // Adds the links without queueing (Coarsen, then QueueAll).
-  void Link(std::vector<std::pair<int32_t, int32_t>> pairs) {
     for (auto& [a, b] : pairs) {
       if (a > b) std::swap(a, b);
     }
@@ -209,11 +203,8 @@ class Merger {
       std::sort(c.neighbours.begin(), c.neighbours.end());
       c.neighbours.erase(std::unique(c.neighbours.begin(), c.neighbours.end()), c.neighbours.end());
     }
+    QueuePairs(pairs);
   }
-
-  // Queues every linked pair of live clusters. The heap's order on
-  // (cost, a, b) is total, so the merges do not depend on the push order.
-  void QueueAll() { QueuePairs(LivePairs()); }
 
   // Target mode, no adjacent pair left: links every live cluster to its
   // nearest live clusters by frame-0 barycenter, then queues those pairs.
@@ -255,7 +246,6 @@ class Merger {
     QueuePairs(pairs);
   }
 
-  // Pops stale entries; returns false when no valid candidate is left.
   // Pops stale entries; returns false when no valid candidate is left. A
   // stale entry whose pair (by the clusters the two now belong to) has no
   // valid entry, because the cluster that changed last did not queue its
@@ -368,17 +358,6 @@ class Merger {
   }
 
  private:
-  // Every link (a, b) with a < b between live clusters, sorted.
-  std::vector<std::pair<int32_t, int32_t>> LivePairs() const {
-    std::vector<std::pair<int32_t, int32_t>> pairs;
-    for (int32_t a = 0; a < static_cast<int32_t>(clusters_.size()); ++a) {
-      if (!clusters_[a].alive) continue;
-      for (int32_t b : clusters_[a].neighbours)
-        if (b > a) pairs.emplace_back(a, b);
-    }
-    return pairs;
-  }
-
   static void InsertSorted(std::vector<int32_t>* v, int32_t x) {
     const auto it = std::lower_bound(v->begin(), v->end(), x);
     if (it == v->end() || *it != x) v->insert(it, x);
@@ -690,14 +669,13 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
   Partition partition;
   {
     Merger merger(tr, lambda, singles, nv, options.eager_degree);
-    merger.Link(graph);
+    merger.Seed(graph);
     MergeGoal first = goal;
     if (by_count && options.refine_iterations > 0) {
       first.target = static_cast<int>(std::min<double>(nv, std::ceil(options.overshoot * options.target_clusters)));
     } else if (by_count) {
       first.target = options.target_clusters;
     }
-    merger.QueueAll();
     RunMerges(first, &merger);
     ASSIGN_OR_RETURN(partition, MakePartition(merger.Labels()));
   }
