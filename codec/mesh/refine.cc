@@ -1,9 +1,12 @@
 #include "codec/mesh/refine.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace famc {
 namespace {
