@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <numeric>
 
@@ -91,6 +92,12 @@ Status ParseTimeRange(const std::string& text, AssetOptions* options) {
   RETURN_IF_ERROR(parse(text.substr(0, colon), &options->time_start));
   RETURN_IF_ERROR(parse(text.substr(colon + 1), &options->time_end));
   return options->Validate().WithPrefix("--time");
+}
+
+std::string DataDirOr(const std::string& given, const std::string& fallback) {
+  if (!given.empty()) return given;
+  if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  return fallback;
 }
 
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags, AssetInfo* asset_info) {

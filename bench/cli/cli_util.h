@@ -48,6 +48,10 @@ void AddDecodeLimitFlag(CLI::App* cmd, DecodeLimits* limits);
 // Reads `path` with ReadAnimation, or, for a .famc stream, decodes it within
 // flags.limits (then --mesh is refused: a stream carries its own triangles).
 // Errors name the file. `asset_info` as in ReadAnimation.
+// The folder of the "data" sequence names: `given` (--data-dir) when not
+// empty, else $FAMC_DATA_DIR when set and not empty, else `fallback`.
+std::string DataDirOr(const std::string& given, const std::string& fallback);
+
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags, AssetInfo* asset_info = nullptr);
 
 // The format name of `path` ("obj", "pc2", ...) for the figures.

@@ -24,17 +24,9 @@ Status RunConvert(const ConvertArgs& args) {
   if (out_format == AnimationFormat::kMd2) return InvalidArgumentError(args.output + ": MD2 is read-only");
   RETURN_IF_ERROR(CheckAnimationOutput(args.output));
   ASSIGN_OR_RETURN(Animation animation, LoadAnimation(args.input, args.input_flags));
-  if (args.subdivide > 0) {
-    auto refined = SubdivideAnimation(animation, args.subdivide);
-    if (!refined.ok()) return refined.status().WithPrefix(args.input);
-    animation = std::move(*refined);
-  }
-  if (args.stretch > 1) {
-    auto stretched = StretchAnimation(animation, args.stretch);
-    if (!stretched.ok()) return stretched.status().WithPrefix(args.input);
-    animation = std::move(*stretched);
-  }
-  return WriteAnimation(animation, args.output, args.write_options);
+  auto refined = RefineAnimation(std::move(animation), args.subdivide, args.stretch);
+  if (!refined.ok()) return refined.status().WithPrefix(args.input);
+  return WriteAnimation(*refined, args.output, args.write_options);
 }
 
 }  // namespace

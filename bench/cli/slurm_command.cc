@@ -48,8 +48,7 @@ CommandRunner AddSlurmCommand(CLI::App& app) {
                 "missing, lacks points or has failed ones, then the merge (default: off)");
   return [options, cmd] {
     SlurmOptions o = *options;
-    if (cmd->count("--data-dir") == 0)
-      if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0') o.data_dir = env;
+    o.data_dir = DataDirOr(cmd->count("--data-dir") != 0 ? o.data_dir : "", o.data_dir);
     // The tasks run this very binary.
     std::error_code ec;
     o.famcbench_path = std::filesystem::read_symlink("/proc/self/exe", ec).string();

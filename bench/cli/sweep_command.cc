@@ -43,10 +43,7 @@ int RunSweepCommand(const SweepArgs& args) {
   options.resume = args.resume;
   options.filter = args.filter;
   options.shard_plan_path = args.shard_plan;
-  if (!args.data_dir.empty())
-    options.data_dir = args.data_dir;
-  else if (const char* env = std::getenv("FAMC_DATA_DIR"); env != nullptr && *env != '\0')
-    options.data_dir = env;
+  options.data_dir = DataDirOr(args.data_dir, options.data_dir);
   if (Status s = ParseShard(args.shard, &options.shard_index, &options.shard_count); !s.ok()) return ReportError(s);
   // --quiet: no progress; --verbose: a detailed line per point, even on a terminal.
   options.progress = args.verbosity >= Verbosity::kNormal ? &std::cerr : nullptr;

@@ -67,11 +67,11 @@ const famc::Animation& Sized(Axis axis, int arg) {
   };
   famc::StatusOr<famc::Animation> made = famc::InvalidArgumentError("no size");
   if (axis == Axis::kVertices) {
-    made = famc::SubdivideAnimation(first(50), arg);
+    made = famc::RefineAnimation(first(50), arg, 1);
   } else if (arg <= c.num_frames()) {
     made = first(arg);
   } else {
-    made = famc::StretchAnimation(c, (arg - 1) / (c.num_frames() - 1));
+    made = famc::RefineAnimation(c, 0, (arg - 1) / (c.num_frames() - 1));
   }
   if (!made.ok()) {
     std::fprintf(stderr, "scale_bench: %s\n", made.status().ToString().c_str());

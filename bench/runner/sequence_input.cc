@@ -99,16 +99,9 @@ StatusOr<LoadedSequence> LoadSequence(const SweepConfig& config, size_t index, c
   } else {
     out.animation = std::move(full);
   }
-  if (spec.subdivide > 0) {
-    auto refined = SubdivideAnimation(out.animation, spec.subdivide);
-    if (!refined.ok()) return refined.status().WithPrefix(where);
-    out.animation = std::move(*refined);
-  }
-  if (spec.stretch > 1) {
-    auto stretched = StretchAnimation(out.animation, spec.stretch);
-    if (!stretched.ok()) return stretched.status().WithPrefix(where);
-    out.animation = std::move(*stretched);
-  }
+  auto refined = RefineAnimation(std::move(out.animation), spec.subdivide, spec.stretch);
+  if (!refined.ok()) return refined.status().WithPrefix(where);
+  out.animation = std::move(*refined);
   // The stream header records fps; the sequence's fps (the config's unless it
   // has its own) is the one the rate figures use, so both agree.
   out.animation.mutable_metadata().fps = fps;

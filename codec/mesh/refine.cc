@@ -78,9 +78,10 @@ StatusOr<Animation> SubdivideAnimation(const Animation& animation, int levels) {
     t *= 4;
     if (v > std::numeric_limits<int32_t>::max()) break;
   }
-  if (levels > 0) RETURN_IF_ERROR(CheckSize("subdivide", v, animation.num_frames()));
-  Animation out = animation;
-  for (int l = 0; l < levels; ++l) out = SplitOnce(out);
+  if (levels == 0) return animation;
+  RETURN_IF_ERROR(CheckSize("subdivide", v, animation.num_frames()));
+  Animation out = SplitOnce(animation);
+  for (int l = 1; l < levels; ++l) out = SplitOnce(out);
   return out;
 }
 
@@ -105,6 +106,16 @@ StatusOr<Animation> StretchAnimation(const Animation& animation, int factor) {
     }
   }
   return Animation(std::move(pos), animation.triangles(), animation.metadata());
+}
+
+StatusOr<Animation> RefineAnimation(Animation animation, int levels, int factor) {
+  if (levels != 0) {
+    ASSIGN_OR_RETURN(animation, SubdivideAnimation(animation, levels));
+  }
+  if (factor != 1) {
+    ASSIGN_OR_RETURN(animation, StretchAnimation(animation, factor));
+  }
+  return animation;
 }
 
 }  // namespace famc

@@ -29,5 +29,9 @@ inline constexpr int kMaxStretchFactor = 64;
 StatusOr<Animation> SubdivideAnimation(const Animation& animation, int levels);
 // factor in [1, kMaxStretchFactor]; 1 returns a copy.
 StatusOr<Animation> StretchAnimation(const Animation& animation, int factor);
+// Subdivided `levels` times, then stretched `factor` times (the order of the
+// sequence keys and of `famcbench convert`); the input itself when both are
+// no-ops. Errors are those of the two functions above.
+StatusOr<Animation> RefineAnimation(Animation animation, int levels, int factor);
 
 }  // namespace famc
