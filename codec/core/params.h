@@ -70,6 +70,11 @@ struct ParamInfo {
   std::optional<double> sentinel;
   std::string sentinel_meaning;
   std::vector<EnumName> enum_names;  // kEnum: every allowed value
+  // A parameter added after streams and results were written with the
+  // coder: Coder::Values() (the stream header, the descriptor) leaves it out
+  // while it has its default, so every earlier setting keeps its bytes and
+  // its descriptor; a stream without it decodes with the default.
+  bool recorded_only_when_set = false;
 
   bool numeric() const { return kind != ParamKind::kString; }
   bool integer() const { return kind != ParamKind::kReal && kind != ParamKind::kString; }
@@ -142,6 +147,13 @@ ParamField<Options> StringParam(std::string key, std::string help, std::string O
   f.info = {std::move(key), "", std::move(help), ParamKind::kString, {}, 0, 0};
   f.get = [member](const Options& o) { return ParamValue{0, o.*member}; };
   f.set = [member](Options& o, const ParamValue& v) { o.*member = v.text; };
+  return f;
+}
+
+// Marks a field ParamInfo::recorded_only_when_set.
+template <class Options>
+ParamField<Options> RecordedOnlyWhenSet(ParamField<Options> f) {
+  f.info.recorded_only_when_set = true;
   return f;
 }
 

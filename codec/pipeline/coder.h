@@ -121,7 +121,8 @@ class Coder {
   // naming the key and listing this coder's keys; a bad value names the
   // coder, the key, the value and the allowed values (ParseParamValue).
   virtual Status Set(std::string_view key, std::string_view value) = 0;
-  // Every parameter, in table order, in canonical text form.
+  // Every parameter, in table order, in canonical text form (but one
+  // marked ParamInfo::recorded_only_when_set while it has its default).
   virtual std::vector<CoderParamValue> Values() const = 0;
   // Every parameter against its table entry (options changed in code may
   // break a range), then the options' own cross-field Validate().
@@ -216,8 +217,11 @@ class TypedCoder final : public Coder {
 
   std::vector<CoderParamValue> Values() const override {
     std::vector<CoderParamValue> out;
-    for (const auto& f : shared_->table.fields())
-      out.push_back({f.info.key, FormatParamValue(f.info, f.get(options_))});
+    for (const auto& f : shared_->table.fields()) {
+      const ParamValue v = f.get(options_);
+      if (f.info.recorded_only_when_set && v == f.info.default_value) continue;
+      out.push_back({f.info.key, FormatParamValue(f.info, v)});
+    }
     return out;
   }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +54,10 @@ class StageClock {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+// motion=rdo's dead zone on the affine levels (AffineSteps::rounding): a
+// level is kept only when |c| / step >= 1 - kRdoAffineRounding.
+constexpr double kRdoAffineRounding = 0.35;
+
 // What every pass shares: frame 0, global motion, the motion model's target
 // and the partition (the segmentation runs once per encode).
 struct FamcHead {
@@ -70,7 +75,45 @@ struct FamcHead {
   AffineMotion fitted;
   std::vector<ControlFrame> control;
   CsrAdjacency cluster_adjacency;
+  // motion=rdo: the decoded frame 0's bounding-box diagonal and each
+  // cluster's affine gain (RdoAffineGains).
+  double diag0 = 0;
+  std::vector<double> affine_gain;
 };
+
+// How much a unit error of one control-point coordinate of cluster k moves
+// its vertices, in squared error summed over them: a vertex at reference
+// position p follows Q0 + sum_a beta_a (Q_a - Q0), beta_a = (p_a - c_a) / d_a
+// (affine_motion.h), so an error e_i on point i moves it by beta_i e_i,
+// beta_0 = 1 - sum_a beta_a. The gain is the mean over the 4 points of
+// sum_v beta_i(v)^2. Equal error per bit in the vertex domain (the
+// Lagrangian optimum of independent uniform quantizers) takes the step of
+// cluster k as delta / sqrt(gain_k) (docs/motion.md).
+std::vector<double> RdoAffineGains(const VertexPositions& reference, const Partition& partition,
+                                   const std::vector<ControlFrame>& frames) {
+  std::vector<double> gain(static_cast<size_t>(partition.num_clusters), 0.0);
+  for (int v = 0; v < partition.num_vertices(); ++v) {
+    const int k = partition.cluster_of_vertex[static_cast<size_t>(v)];
+    const ControlFrame& f = frames[static_cast<size_t>(k)];
+    double b0 = 1, sum = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double b = (reference(v, a) - f.center[a]) / f.extent[a];
+      b0 -= b;
+      sum += b * b;
+    }
+    gain[static_cast<size_t>(k)] += (sum + b0 * b0) / 4.0;
+  }
+  return gain;
+}
+
+// motion=rdo: the affine steps at ladder position `qat` (delta = diag0 / 2^qat).
+AffineSteps RdoAffineSteps(const FamcHead& h, int qat) {
+  AffineSteps s;
+  s.rounding = kRdoAffineRounding;
+  const double delta = std::ldexp(h.diag0 > 0 ? h.diag0 : 1.0, -qat);
+  for (const double g : h.affine_gain) s.step.push_back(delta / std::sqrt(std::max(g, 1e-12)));
+  return s;
+}
 
 // The per-qAT part: affine motion, weights, prediction and the residual.
 struct FamcMotion {
@@ -128,6 +171,10 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
   ASSIGN_OR_RETURN(h.fitted, FitAffineMotion(h.target, h.partition));
   ASSIGN_OR_RETURN(h.control, ComputeControlFrames(h.reference, h.partition));
   ASSIGN_OR_RETURN(h.cluster_adjacency, BuildClusterAdjacency(h.partition, h.vertex_adjacency));
+  if (options.motion == MotionMode::kRdo) {
+    h.diag0 = (h.frame0.colwise().maxCoeff() - h.frame0.colwise().minCoeff()).norm();
+    h.affine_gain = RdoAffineGains(h.reference, h.partition, h.control);
+  }
   clock->Lap("affine");
   return h;
 }
@@ -135,7 +182,9 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
                                   StageClock* clock) {
   FamcMotion m;
-  ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat));
+  const AffineSteps rdo_steps = options.motion == MotionMode::kRdo ? RdoAffineSteps(h, qat) : AffineSteps{};
+  ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat,
+                                                            options.motion == MotionMode::kRdo ? &rdo_steps : nullptr));
   m.chunks.push_back({ChunkType::kAffine, std::move(affine.bytes)});
   clock->Lap("affine");
   const CsrAdjacency& cluster_adjacency = h.cluster_adjacency;
@@ -192,6 +241,17 @@ class FamcMotionCandidates final : public MotionCandidates {
   void Discard(int qat) override {
     std::erase_if(entries_, [qat](const std::unique_ptr<Entry>& e) { return e->candidate.qat == qat; });
   }
+  // The prediction and side bytes of a qAT already coded (nullptr if not).
+  const PositionMatrix* Prediction(int qat) const {
+    for (const auto& e : entries_)
+      if (e->candidate.qat == qat) return &e->prediction;
+    return nullptr;
+  }
+  int64_t SideBytesAt(int qat) const {
+    for (const auto& e : entries_)
+      if (e->candidate.qat == qat) return e->candidate.side_bytes;
+    return 0;
+  }
   // The chunks and prediction of a qAT the coder chose (At() was called).
   StatusOr<FamcMotion> Take(int qat) {
     for (auto& e : entries_)
@@ -213,6 +273,152 @@ class FamcMotionCandidates final : public MotionCandidates {
   StageClock* clock_;
   std::vector<std::unique_ptr<Entry>> entries_;
 };
+
+// One try of motion=rdo's search: the residual coded for real against the
+// motion at `qat`.
+struct RdoTrial {
+  int qat = 0;
+  ResidualChoice choice;
+  double sse = 0;     // squared error of frames 1..F-1 as decoded, against the target
+  int64_t bytes = 0;  // side bytes + the residual payload
+};
+
+// Squared error of frames 1..F-1 that the decoder rebuilds (prediction +
+// residual) against the motion model's target (the input without global
+// motion: the same error as the input against the output).
+double TrialError(const Animation& target, const PositionMatrix& prediction, const SignalBlock& residual) {
+  const int f_count = target.num_frames();
+  if (f_count < 2) return 0;
+  return (target.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1) - residual).squaredNorm();
+}
+
+// motion=rdo (docs/motion.md): the residual coded for real against several
+// motion models, and the one kept that costs least. A model is a cluster
+// count K and a position qAT of the rdo ladder (affine steps
+// diag0 / 2^qAT / sqrt(gain_k)). Cost:
+//   - rate-targeted coders: the least error among the tries that meet the
+//     target;
+//   - the others: J = SSE + lambda bits, lambda = (ln 2 / 6) step^2 per bit
+//     with the residual quantizer's step (ResidualEncoding::step; a uniform
+//     quantizer's slope of error against rate, which at low rates is far
+//     steeper than 2 ln 2 MSE: most levels are 0 there), or 2 ln 2 MSE
+//     when the coder has no step.
+// Tries, at the user's K: kRdoFirstQat (coarser by 3 while a target cannot
+// pay for it); then the qAT whose affine step matches the residual's
+// (delta = step, or sqrt(12) RMS error without one: the affine
+// coefficients then cost what the residual's do per bit); then the best
+// one's untried neighbour, coarser first, if the last try improved. Then
+// K' = round(kRdoFewerClusters K) at the best qAT (fewer clusters: the
+// affine chunk shrinks with K, the residual grows), unless a partition was
+// given or K comes from globalRMSE.
+constexpr int kRdoFirstQat = 14;
+constexpr int kRdoQatTrials = 3;
+constexpr double kRdoFewerClusters = 0.4;
+
+// One motion model family of the search: a head (partition at one K) and
+// its motion at any qAT.
+struct RdoModel {
+  FamcHead head;
+  ResidualContext ctx;
+  std::unique_ptr<FamcMotionCandidates> motion;
+};
+
+struct RdoPick {
+  size_t model = 0;
+  RdoTrial trial;
+};
+
+class RdoSearch {
+ public:
+  RdoSearch(const ResidualEncoder& residual, const ResidualContext& ctx) : residual_(residual) {
+    samples_ = std::max<double>(1.0, 3.0 * ctx.num_vertices * (ctx.num_frames - 1.0));
+  }
+
+  // Codes at (model, qat); false when the target cannot be met there.
+  StatusOr<bool> Attempt(std::vector<RdoModel>& models, size_t model, int qat) {
+    RdoModel& m = models[model];
+    ASSIGN_OR_RETURN(ResidualEncoder::CodedOrShortfall r, residual_.EncodeAt(m.ctx, qat, *m.motion));
+    if (auto* s = std::get_if<BudgetShortfall>(&r)) {
+      shortfall_ = std::move(*s);
+      m.motion->Discard(qat);
+      return false;
+    }
+    Entry e;
+    e.model = model;
+    e.trial.qat = qat;
+    e.trial.choice = std::get<ResidualChoice>(std::move(r));
+    const PositionMatrix* prediction = m.motion->Prediction(qat);
+    if (!prediction) return InternalError("famc encoder: motion=rdo lost the prediction of qAT " + std::to_string(qat));
+    e.trial.sse = TrialError(m.head.target, *prediction, e.trial.choice.encoding.reconstruction);
+    e.trial.bytes = m.motion->SideBytesAt(qat) + static_cast<int64_t>(e.trial.choice.encoding.bytes.size());
+    entries_.push_back(std::move(e));
+    // Only the best so far keeps its prediction and reconstruction.
+    const Entry* b = Best();
+    for (Entry& u : entries_)
+      if (&u != b && !u.discarded) {
+        models[u.model].motion->Discard(u.trial.qat);
+        u.trial.choice.encoding.reconstruction = SignalBlock();
+        u.discarded = true;
+      }
+    return true;
+  }
+  bool Tried(size_t model, int qat) const {
+    return std::any_of(entries_.begin(), entries_.end(),
+                       [&](const Entry& e) { return e.model == model && e.trial.qat == qat; });
+  }
+  bool empty() const { return entries_.empty(); }
+  size_t tries(size_t model) const {
+    return static_cast<size_t>(std::count_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.model == model; }));
+  }
+  size_t best_model() const { return Best()->model; }
+  int best_qat() const { return Best()->trial.qat; }
+  bool last_is_best() const { return Best() == &entries_.back(); }
+  const RdoTrial& last() const { return entries_.back().trial; }
+  const std::optional<BudgetShortfall>& shortfall() const { return shortfall_; }
+  double samples() const { return samples_; }
+  RdoPick Take() {
+    Entry* b = Best();
+    return RdoPick{b->model, std::move(b->trial)};
+  }
+
+ private:
+  struct Entry {
+    size_t model = 0;
+    RdoTrial trial;
+    bool discarded = false;
+  };
+  double Cost(const Entry& e) const {
+    if (residual_.RateTargeted()) return e.trial.sse;
+    double step = 0, least_sse = e.trial.sse;
+    for (const Entry& u : entries_) {
+      const double s = u.trial.choice.encoding.step;
+      if (s > 0 && (step == 0 || s < step)) step = s;
+      least_sse = std::min(least_sse, u.trial.sse);
+    }
+    const double lambda = step > 0 ? std::log(2.0) / 6.0 * step * step : 2.0 * std::log(2.0) * least_sse / samples_;
+    return e.trial.sse + lambda * 8.0 * static_cast<double>(e.trial.bytes);
+  }
+  const Entry* Best() const {
+    const Entry* b = nullptr;
+    for (const Entry& e : entries_)
+      if (!b || Cost(e) < Cost(*b)) b = &e;
+    return b;
+  }
+  Entry* Best() { return const_cast<Entry*>(static_cast<const RdoSearch*>(this)->Best()); }
+
+  const ResidualEncoder& residual_;
+  double samples_ = 1;
+  std::vector<Entry> entries_;
+  std::optional<BudgetShortfall> shortfall_;  // of the last try that fell short
+};
+
+// The qAT whose affine step matches the residual of `t` (see above).
+int RdoMatchedQat(const FamcHead& head, const RdoTrial& t, double samples) {
+  const double step = t.choice.encoding.step;
+  const double delta = step > 0 ? step : std::sqrt(12.0 * t.sse / samples);
+  if (!(delta > 0) || !(head.diag0 > 0)) return kMaxQat;
+  return std::clamp(static_cast<int>(std::lround(std::log2(head.diag0 / delta))), kMinQat, kMaxQat);
+}
 
 // Without a motion model: every qAT offers the same static residual,
 // x_t - decoded frame 0 (famc_shared.h StaticPrediction), computed once.
@@ -283,15 +489,73 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   }
   EncoderOutput out;
   StageClock clock(&out.stages);
-  ASSIGN_OR_RETURN(const FamcHead head, EncodeHead(animation, options, inputs.partition, &clock));
-  clock.Reserve({"weights", "prediction", "residual"});
-  ctx.vertex_adjacency = &head.vertex_adjacency;
-  ctx.partition = &head.partition;
   const int qweights = options.qWeights != 0 ? options.qWeights : residual.MatchedQweights();
-  FamcMotionCandidates motion(head, options, qweights, inputs.container_header_bytes, &clock);
-  ASSIGN_OR_RETURN(ResidualChoice choice, residual.Encode(ctx, options.qAT, motion));
+  std::vector<RdoModel> models;
+  // Adds the model of `model_options` (its K) to `models`.
+  auto add_model = [&](const FamcMotionOptions& model_options) -> Status {
+    RdoModel m;
+    ASSIGN_OR_RETURN(m.head, EncodeHead(animation, model_options, inputs.partition, &clock));
+    models.push_back(std::move(m));
+    RdoModel& added = models.back();
+    added.ctx = ctx;
+    added.ctx.vertex_adjacency = &added.head.vertex_adjacency;
+    added.ctx.partition = &added.head.partition;
+    added.motion = std::make_unique<FamcMotionCandidates>(added.head, options, qweights,
+                                                          inputs.container_header_bytes, &clock);
+    return Status::Ok();
+  };
+  models.reserve(2);  // the contexts point into the heads: no reallocation
+  RETURN_IF_ERROR(add_model(options));
+  clock.Reserve({"weights", "prediction", "residual"});
+  size_t chosen_model = 0;
+  ResidualChoice choice;
+  if (options.motion == MotionMode::kRdo) {
+    RdoSearch search(residual, ctx);
+    if (options.qAT != 0 || f_count == 1) {
+      ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 0, options.qAT != 0 ? options.qAT : kRdoFirstQat));
+      if (!ok) return InvalidArgumentError(search.shortfall()->message);
+    } else {
+      int first = kRdoFirstQat;
+      for (;;) {
+        ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 0, first));
+        if (ok || first == kMinQat) break;
+        first = std::max(kMinQat, first - 3);
+      }
+      if (!search.empty()) {
+        const int matched = RdoMatchedQat(models[0].head, search.last(), search.samples());
+        if (!search.Tried(0, matched)) RETURN_IF_ERROR(search.Attempt(models, 0, matched).status());
+        if (search.last_is_best() && search.tries(0) < kRdoQatTrials) {
+          const int b = search.best_qat();
+          for (const int q : {b - 1, b + 1})
+            if (q >= kMinQat && q <= kMaxQat && !search.Tried(0, q)) {
+              RETURN_IF_ERROR(search.Attempt(models, 0, q).status());
+              break;
+            }
+        }
+      }
+      const int fewer = std::max(1, static_cast<int>(std::lround(kRdoFewerClusters * options.clusters)));
+      if (!inputs.partition && options.clusters > 0 && fewer < models[0].head.partition.num_clusters) {
+        FamcMotionOptions fewer_options = options;
+        fewer_options.clusters = fewer;
+        RETURN_IF_ERROR(add_model(fewer_options));
+        ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 1, search.empty() ? kMinQat : search.best_qat()));
+        (void)ok;
+      }
+      if (search.empty())
+        return InvalidArgumentError(search.shortfall()->message + " (motion=rdo also tried qAT " +
+                                    std::to_string(kMinQat) + ", its coarsest, and " +
+                                    std::to_string(models.back().head.partition.num_clusters) +
+                                    " clusters: the smallest motion model it codes)");
+    }
+    RdoPick pick = search.Take();
+    chosen_model = pick.model;
+    choice = std::move(pick.trial.choice);
+  } else {
+    ASSIGN_OR_RETURN(choice, residual.Encode(models[0].ctx, options.qAT, *models[0].motion));
+  }
   clock.Lap("residual");
-  ASSIGN_OR_RETURN(FamcMotion chosen, motion.Take(choice.qat));
+  const FamcHead& head = models[chosen_model].head;
+  ASSIGN_OR_RETURN(FamcMotion chosen, models[chosen_model].motion->Take(choice.qat));
   out.chunks = head.chunks;
   for (Chunk& c : chosen.chunks) out.chunks.push_back(std::move(c));
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});

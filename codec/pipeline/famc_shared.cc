@@ -8,6 +8,10 @@ namespace famc {
 std::vector<ParamField<FamcMotionOptions>> FamcMotionParams() {
   using O = FamcMotionOptions;
   return {
+      RecordedOnlyWhenSet(EnumParam<O>("motion",
+                                       "motion side information: famc (the standard's rules) or rdo (chosen by "
+                                       "rate-distortion cost, docs/motion.md)",
+                                       {{"famc", 0}, {"rdo", 1}}, &O::motion)),
       WithSentinel(
           IntParam<O>("qAT", "bits", "control-point trajectory DCT quantization (0: chosen by the residual coder)",
                       kMinQat, kMaxQat, &O::qAT),

@@ -39,7 +39,19 @@ namespace famc {
 // own struct (codec/residual/residual_coder.h).
 inline constexpr int kMinQat = 4, kMaxQat = 24;  // bits of the affine DCT coefficients
 inline constexpr int kMaxClusters = 1000000;
+// How the motion side information is chosen (docs/motion.md):
+//   kFamc  the standard's rules: K = clusters, one step per cluster from its
+//          largest AC coefficient at qAT bits, qAT from the residual coder's
+//          matched rule or rate control (the paper's configuration);
+//   kRdo   rate-distortion optimized: steps that give every cluster the same
+//          error per bit in the vertex domain, a dead zone, and qAT (and K)
+//          searched with the residual coded for real, kept by a Lagrangian
+//          cost of the stream's bytes and the decoded error.
+// Both decode with the same decoder: every choice is in the chunks.
+enum class MotionMode { kFamc = 0, kRdo = 1 };
+
 struct FamcMotionOptions {
+  MotionMode motion = MotionMode::kFamc;
   int qAT = 0;                 // bits of the control-point DCT coefficients, [kMinQat, kMaxQat];
                                // 0 = chosen by the residual coder (its matched rule or rate control)
   int clusters = 30;           // target cluster count K, [0, kMaxClusters]; 0 = use globalRMSE

@@ -30,12 +30,14 @@ StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bi
   for (int j = 0; j < 3; ++j) {
     ASSIGN_OR_RETURN(const FamcDctQuantizer quant, FamcDctQuantizer::Fit(ComponentValues(coeff, j), bits));
     w.PutF64LE(quant.max_abs());
+    out.step += quant.step() * quant.step() / 3.0;
     for (Eigen::Index r = 0; r < coeff.rows(); ++r)
       for (Eigen::Index c = j; c < coeff.cols(); c += 3) {
         q(r, c) = quant.QuantizeValue(coeff(r, c));
         out.reconstruction(r, c) = quant.DequantizeValue(q(r, c));
       }
   }
+  out.step = std::sqrt(out.step);
   RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
   w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(coeff.rows())), spatial));
   out.bytes = w.Take();

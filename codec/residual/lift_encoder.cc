@@ -28,6 +28,7 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
                      FamcLiftQuantizer::FitZeroOnGrid(ComponentValues(residual, j), bits));
     w.PutF64LE(quant.min());
     w.PutF64LE(quant.max());
+    out.step += quant.step() * quant.step() / 3.0;
     const int32_t zero = quant.QuantizeValue(0.0);
     for (Eigen::Index r = 0; r < residual.rows(); ++r)
       for (Eigen::Index c = j; c < residual.cols(); c += 3) {
@@ -40,6 +41,7 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
         q(r, c) = level - zero;
       }
   }
+  out.step = std::sqrt(out.step);
   RETURN_IF_ERROR(ForwardLiftingInt(q));
   const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(residual.rows())), spatial);
   w.PutBytes(coded);

@@ -70,6 +70,16 @@ StatusOr<RateTargetedResult> RateTargetedResidualEncoder::Attempt(MotionCandidat
   return CodeAt(candidate, ctx, std::get<int64_t>(budget), may_preview, consume);
 }
 
+StatusOr<ResidualEncoder::CodedOrShortfall> RateTargetedResidualEncoder::EncodeAt(const ResidualContext& ctx, int qat,
+                                                                         MotionCandidates& motion) const {
+  RETURN_IF_ERROR(target_.Validate());
+  ASSIGN_OR_RETURN(MotionCandidate * c, motion.At(qat));
+  if (ctx.num_frames == 1) return CodedOrShortfall(ResidualChoice{qat, {}});
+  ASSIGN_OR_RETURN(RateTargetedResult r, Attempt(*c, ctx, /*may_preview=*/false, /*consume=*/true));
+  if (auto* s = std::get_if<BudgetShortfall>(&r)) return CodedOrShortfall(std::move(*s));
+  return CodedOrShortfall(ResidualChoice{qat, std::get<RateTargetedCoding>(std::move(r)).encoding});
+}
+
 StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualContext& ctx, int qat_option,
                                                              MotionCandidates& motion) const {
   RETURN_IF_ERROR(target_.Validate());

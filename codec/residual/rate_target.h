@@ -89,6 +89,8 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
   RateTargetedResidualEncoder(std::string coder_name, RateTargetOptions target)
       : coder_name_(std::move(coder_name)), target_(target) {}
   StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option, MotionCandidates& motion) const final;
+  StatusOr<CodedOrShortfall> EncodeAt(const ResidualContext& ctx, int qat, MotionCandidates& motion) const final;
+  bool RateTargeted() const final { return true; }
 
  protected:
   // Codes candidate.residual ((F-1) x 3V, F >= 2) in at most about

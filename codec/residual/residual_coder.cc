@@ -2,6 +2,12 @@
 
 namespace famc {
 
+StatusOr<ResidualEncoder::CodedOrShortfall> ResidualEncoder::EncodeAt(const ResidualContext& ctx, int qat,
+                                                             MotionCandidates& motion) const {
+  ASSIGN_OR_RETURN(ResidualChoice choice, Encode(ctx, qat, motion));
+  return CodedOrShortfall(std::move(choice));
+}
+
 StatusOr<ResidualChoice> QuantizedResidualEncoder::Encode(const ResidualContext& ctx, int qat_option,
                                                           MotionCandidates& motion) const {
   const int qat = qat_option != 0 ? qat_option : MatchedQat();

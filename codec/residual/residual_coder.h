@@ -107,6 +107,18 @@ class ResidualEncoder {
   // Errors are real failures (bad input, a target that nothing fits).
   virtual StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option,
                                           MotionCandidates& motion) const = 0;
+
+  // For motion=rdo's search (codec/pipeline/famc_encoder.cc), which tries
+  // several motion candidates and keeps one by its cost: codes the residual
+  // against the candidate at `qat` only, with no rate control of its own.
+  // A rate-targeted coder answers BudgetShortfall where its target cannot
+  // be met (Encode would fail); the default is Encode(ctx, qat, motion).
+  using CodedOrShortfall = std::variant<ResidualChoice, BudgetShortfall>;
+  virtual StatusOr<CodedOrShortfall> EncodeAt(const ResidualContext& ctx, int qat, MotionCandidates& motion) const;
+  // Whether the coder meets a rate target: the search then keeps the least
+  // error among the candidates that meet it, instead of the least
+  // Lagrangian cost.
+  virtual bool RateTargeted() const { return false; }
 };
 
 class ResidualDecoder {

@@ -29,6 +29,10 @@ using IntSignalBlockRef = Eigen::Ref<IntSignalBlock, 0, Eigen::OuterStride<>>;
 struct ResidualEncoding {
   std::vector<uint8_t> bytes;  // the payload of the residual chunk
   SignalBlock reconstruction;  // N x 3V, exactly what the decoder returns
+  // The quantizer step in the block's units, RMS over x, y, z (a coder with
+  // one uniform step per component: dct, lift, ld); 0 when it has none.
+  // motion=rdo takes its Lagrange multiplier from it (docs/motion.md).
+  double step = 0;
 };
 
 }  // namespace famc

@@ -189,9 +189,18 @@ StatusOr<Partition> DecodePartition(std::span<const uint8_t> bytes, int num_vert
 }
 
 StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std::vector<ControlFrame>& frames,
-                                           int bits) {
+                                           int bits, const AffineSteps* steps) {
   if (bits < 4 || bits > 24) return InvalidArgumentError("affine motion: bits outside [4, 24]");
   const int k_count = motion.num_clusters, f_count = motion.num_frames;
+  if (steps) {
+    if (steps->step.size() != static_cast<size_t>(k_count))
+      return InvalidArgumentError("affine motion: " + std::to_string(steps->step.size()) + " steps for " +
+                                  std::to_string(k_count) + " clusters");
+    for (const double st : steps->step)
+      if (!(std::isfinite(st) && st > 0)) return InvalidArgumentError("affine motion: a step is not finite and > 0");
+    if (!(steps->rounding > 0 && steps->rounding <= 0.5))
+      return InvalidArgumentError("affine motion: rounding outside (0, 0.5]");
+  }
   ASSIGN_OR_RETURN(const ControlPointTrajectories points, AffineToControlPoints(motion, frames));
   SignalBlock c(f_count, 12 * k_count);
   for (int k = 0; k < k_count; ++k)
@@ -216,10 +225,20 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std
     const double ac_max = f_count > 1 ? cols.bottomRows(f_count - 1).cwiseAbs().maxCoeff() : 0.0;
     const double all_max = cols.cwiseAbs().maxCoeff();
     const double levels = std::ldexp(1.0, bits) - 1.0;
-    double step = (ac_max > 0 ? ac_max : all_max) / levels;
+    double step = steps ? steps->step[static_cast<size_t>(k)] : (ac_max > 0 ? ac_max : all_max) / levels;
     // Levels stay below kMaxAffineLevel in magnitude.
     if (step > 0 && all_max / step > kMaxAffineLevel) step = all_max / kMaxAffineLevel;
     w.PutF64LE(step);
+    if (steps) {
+      const double rounding = steps->rounding;
+      for (int t = 0; t < f_count; ++t)
+        for (int m = 12 * k; m < 12 * k + 12; ++m) {
+          const double a = std::floor(std::abs(c(t, m)) / step + rounding);
+          q(t, m) = static_cast<int32_t>(c(t, m) < 0 ? -a : a);
+          rec(t, m) = q(t, m) * step;
+        }
+      continue;
+    }
     for (int t = 0; t < f_count; ++t)
       for (int m = 12 * k; m < 12 * k + 12; ++m) {
         q(t, m) = step > 0 ? static_cast<int32_t>(std::round(c(t, m) / step)) : 0;

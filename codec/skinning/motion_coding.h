@@ -65,9 +65,22 @@ struct EncodedAffine {
   std::vector<uint8_t> bytes;
   AffineMotion decoded;  // K x F transforms rebuilt from the decoded points
 };
+// The encoder's other choice of steps (motion=rdo, docs/motion.md): the
+// payload layout and the decoder are the same, only the steps and the
+// rounding differ.
+struct AffineSteps {
+  std::vector<double> step;  // K steps, > 0 and finite (levels stay below 2^30: coarsened if not)
+  // level = sign(c) floor(|c| / step + rounding); 0.5 rounds to nearest,
+  // less is a dead zone, in (0, 0.5].
+  double rounding = 0.5;
+};
+
 // motion: K x F; frames: K control frames from the DECODED reference frame.
+// Without `steps`, the standard's rule (one step per cluster from its
+// largest AC coefficient at `bits`); with them, those steps (`bits` is
+// still written, as the stream's qAT).
 StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std::vector<ControlFrame>& frames,
-                                           int bits);
+                                           int bits, const AffineSteps* steps = nullptr);
 StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const std::vector<ControlFrame>& frames,
                                           int num_frames, const std::string& name);
 

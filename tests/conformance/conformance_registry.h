@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -33,6 +34,37 @@ inline std::unique_ptr<Coder> ConfiguredCoder(const std::string& name) {
   auto coder = ConformanceRegistry().Create(name, (*probe)->TestSettings());
   REQUIRE(coder.ok());
   return std::move(coder).value();
+}
+
+// Whether a coder has the FAMC motion parameter (famc_shared.h MotionMode).
+inline bool HasMotionParam(const Coder& coder) {
+  for (const ParamInfo& p : coder.Params())
+    if (p.key == "motion") return true;
+  return false;
+}
+
+// What the conformance checks run on: every coder of ConformanceRegistry()
+// with its TestSettings() (label = its name), and every one with a motion
+// parameter once more with motion=rdo (label "<name>-rdo"), so both motion
+// modes of a coder added later are covered too.
+struct ConformanceCase {
+  std::string label;
+  std::unique_ptr<Coder> coder;
+};
+inline std::vector<ConformanceCase> ConformanceCases() {
+  std::vector<ConformanceCase> out;
+  for (const std::string& name : ConformanceRegistry().Names()) {
+    std::unique_ptr<Coder> coder = ConfiguredCoder(name);
+    if (HasMotionParam(*coder)) {
+      std::unique_ptr<Coder> rdo = coder->Clone();
+      REQUIRE(rdo->Set("motion", "rdo").ok());
+      out.push_back({name, std::move(coder)});
+      out.push_back({name + "-rdo", std::move(rdo)});
+    } else {
+      out.push_back({name, std::move(coder)});
+    }
+  }
+  return out;
 }
 
 }  // namespace famc::testing

@@ -70,9 +70,10 @@ TEST_CASE("conformance: the suite covers every coder of `famcbench encode --help
 }
 
 TEST_CASE("conformance: closed loop, descriptor round trip and thread-independent bytes", "[conformance]") {
-  for (const std::string& name : Registry().Names()) {
+  for (const testing::ConformanceCase& c : testing::ConformanceCases()) {
+    const std::string& name = c.label;
     INFO("coder " << name);
-    const std::unique_ptr<Coder> coder = Configured(name);
+    const std::unique_ptr<Coder>& coder = c.coder;
     auto enc = Encode(Clip(), *coder);
     REQUIRE(enc.ok());
     // Closed loop: the encoder's reconstruction is what the decoder returns.
@@ -125,9 +126,10 @@ TEST_CASE("conformance: every parameter's range is enforced, naming coder, key, 
 }
 
 TEST_CASE("conformance: corrupted payloads are rejected cleanly", "[conformance]") {
-  for (const std::string& name : Registry().Names()) {
+  for (const testing::ConformanceCase& c : testing::ConformanceCases()) {
+    const std::string& name = c.label;
     INFO("coder " << name);
-    const std::unique_ptr<Coder> coder = Configured(name);
+    const std::unique_ptr<Coder>& coder = c.coder;
     auto enc = Encode(Clip(), *coder);
     REQUIRE(enc.ok());
     testing::ExpectCorruptionsRejected(*coder, enc->bytes, Registry(), name == "none" ? 0.5 : 0.75);
@@ -141,7 +143,12 @@ TEST_CASE("conformance: every built-in coder's golden stream decodes to its reco
   REQUIRE(read.ok());
   const FiguresJson& manifest = *read;
   REQUIRE(manifest.at("format_version").get<int>() == kFormatVersion);
+  std::vector<std::string> names;
   for (const std::string& name : CoderRegistry::Builtin().StreamCoderNames()) {
+    names.push_back(name);
+    if (testing::HasMotionParam(*CoderRegistry::Builtin().Create(name).value())) names.push_back(name + "-rdo");
+  }
+  for (const std::string& name : names) {
     INFO("coder " << name << " (regenerate with scripts/make-goldens.sh, CONTRIBUTING.md)");
     REQUIRE(manifest.at("coders").contains(name));
     const FiguresJson& entry = manifest.at("coders").at(name);

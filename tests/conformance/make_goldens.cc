@@ -6,6 +6,8 @@
 //   famc_make_goldens OUT_DIR
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -28,9 +30,21 @@ famc::Status Run(const std::string& out_dir) {
   manifest["clip"] = "tests/conformance/test_clip.h ConformanceClip(): " + std::to_string(clip.num_vertices()) +
                      " vertices, " + std::to_string(clip.num_frames()) + " frames";
   manifest["decoded_sha256"] = "sha256 of the decoded positions (float64 LE, frame by frame) then triangles (int32 LE)";
+  // Every stream coder with its TestSettings(), and each FAMC coder once more
+  // with motion=rdo as "<name>-rdo".
+  std::vector<std::pair<std::string, std::vector<CoderParamValue>>> streams;
   for (const std::string& name : registry.StreamCoderNames()) {
     ASSIGN_OR_RETURN(const std::unique_ptr<Coder> probe, registry.Create(name));
-    ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.Create(name, probe->TestSettings()));
+    streams.push_back({name, probe->TestSettings()});
+    for (const ParamInfo& p : probe->Params())
+      if (p.key == "motion") {
+        streams.push_back({name + "-rdo", probe->TestSettings()});
+        streams.back().second.push_back({"motion", "rdo"});
+      }
+  }
+  for (const auto& [name, settings] : streams) {
+    ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder,
+                     registry.Create(name.ends_with("-rdo") ? name.substr(0, name.size() - 4) : name, settings));
     ASSIGN_OR_RETURN(const EncodedStream enc, Encode(clip, *coder));
     ASSIGN_OR_RETURN(const Animation dec, Decode(enc.bytes, name + ".famc"));
     RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/" + name + ".famc", enc.bytes));

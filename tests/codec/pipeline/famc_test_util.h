@@ -10,6 +10,7 @@
 #include "bench/micro/synthetic_motion.h"
 #include "codec/io/obj_sequence.h"
 #include "codec/mesh/animation.h"
+#include "codec/metrics/distortion.h"
 
 namespace famc::testing {
 
@@ -41,6 +42,15 @@ inline Animation ReadFirstFrames(const std::string& folder, int num_frames) {
     for (int i = 0; i < 3 * v; ++i) out.mutable_positions()(f, i) = mesh->positions[static_cast<size_t>(i)];
   }
   return out;
+}
+
+// The distortion of `decoded` against `original` without the surface metric.
+inline Distortion VertexDistortion(const Animation& original, const Animation& decoded) {
+  DistortionOptions o;
+  o.surface = false;
+  auto d = ComputeDistortion(original, decoded, o);
+  REQUIRE(d.ok());
+  return *d;
 }
 
 }  // namespace famc::testing

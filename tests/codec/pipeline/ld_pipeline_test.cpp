@@ -24,13 +24,7 @@ EncodedStream EncodeWith(const Animation& anim, const std::string& coder,
   return std::move(enc).value();
 }
 
-double Rmse(const Animation& a, const Animation& b) {
-  DistortionOptions o;
-  o.surface = false;
-  auto d = ComputeDistortion(a, b, o);
-  REQUIRE(d.ok());
-  return d->rmse;
-}
+double Rmse(const Animation& a, const Animation& b) { return testing::VertexDistortion(a, b).rmse; }
 
 TEST_CASE("ld pipeline: decode equals the reconstruction, with and without skinning", "[pipeline][data]") {
   const Animation anim = testing::ReadFirstFrames(FAMC_DATA_DIR "/chicken", 17);
