@@ -13,13 +13,18 @@
 // Chicken within 1.5x of lift": chicken_lift9 against chicken_liftopt334,
 // lift-opt at the 334.21 kbps lift reaches at qCoord 9 (results/paper);
 // run them with OMP_NUM_THREADS=1 for the one-thread comparison.
+// Issue 18's "Chicken encode with motion=rdo within 3x of motion=famc for
+// each coder, decode within 10 %": Motion/<coder>/<famc|rdo>/<encode|decode>,
+// every FAMC coder at a low-to-middle rate, where the motion matters most.
 //
 //   bench_micro --benchmark_filter=Famc
+//   bench_micro --benchmark_filter=Motion/
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <benchmark/benchmark.h>
 
@@ -86,6 +91,30 @@ void BM_FamcDecode(benchmark::State& state, const std::string& sequence, const s
   }
   state.counters["stream_bytes"] = static_cast<double>(s->bytes.size());
 }
+
+// Motion/<coder>/<mode>/<encode|decode> on Chicken (issue 18).
+const int kMotionRegistered = [] {
+  const std::pair<const char*, const char*> settings[] = {{"dct", "dct:qDCT=4"},
+                                                          {"lift", "lift:qCoord=5"},
+                                                          {"ld", "ld:qLD=7"},
+                                                          {"pca", "pca:target_kbps=80"},
+                                                          {"lift-opt", "lift-opt:target_kbps=80"}};
+  for (const auto& [name, descriptor] : settings)
+    for (const char* mode : {"famc", "rdo"}) {
+      const std::string d = std::string(descriptor) + ",motion=" + mode;
+      const std::string base = std::string("Motion/") + name + "/" + mode;
+      benchmark::RegisterBenchmark((base + "/encode").c_str(),
+                                   [d](benchmark::State& s) { BM_FamcEncode(s, "chicken", d); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->Iterations(3);
+      benchmark::RegisterBenchmark((base + "/decode").c_str(),
+                                   [d](benchmark::State& s) { BM_FamcDecode(s, "chicken", d); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  return 0;
+}();
 
 BENCHMARK_CAPTURE(BM_FamcEncode, chicken_lift8, "chicken", "lift:qCoord=8")
     ->Unit(benchmark::kMillisecond)

@@ -17,6 +17,17 @@ class LdResidualEncoder final : public QuantizedResidualEncoder {
 
  private:
   int MatchedQat() const override { return LdMatchedQat(options_.params.qLD); }
+  double QuantizerStep(const SignalBlock& residual) const override {
+    double sum = 0;
+    for (int j = 0; j < 3; ++j) {
+      const double* d = residual.data();  // row-major: value k is coordinate k % 3
+      double lo = d[j], hi = d[j];
+      for (Eigen::Index k = j; k < residual.size(); k += 3) lo = std::min(lo, d[k]), hi = std::max(hi, d[k]);
+      const double bin = std::ldexp(hi - lo, -options_.params.qLD);
+      sum += bin * bin / 3.0;
+    }
+    return std::sqrt(sum);
+  }
   StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeLdResidual(residual, *ctx.triangles, options_.params);
   }

@@ -96,7 +96,8 @@ StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const Tri
   // decoder will have them; the levels are entropy coded afterwards.
   ld_internal::RunClosedLoop(layers, h, frames, layers.num_layers, &signal, &levels, &out.reconstruction);
   ChooseRice(layers, frames, levels, &h);
-  out.step = std::sqrt((h.bin[0] * h.bin[0] + h.bin[1] * h.bin[1] + h.bin[2] * h.bin[2]) / 3.0);
+  for (int j = 0; j < 3; ++j) out.step += h.bin[j] * h.bin[j] / 3.0;
+  out.step = std::sqrt(out.step);
 
   // The streams are independent (own contexts, own coder): coding them in
   // parallel cannot change a byte.

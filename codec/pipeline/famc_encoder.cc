@@ -112,6 +112,7 @@ AffineSteps RdoAffineSteps(const FamcHead& h, int qat) {
   s.rounding = kRdoAffineRounding;
   const double delta = std::ldexp(h.diag0 > 0 ? h.diag0 : 1.0, -qat);
   for (const double g : h.affine_gain) s.step.push_back(delta / std::sqrt(std::max(g, 1e-12)));
+  s.cluster_adjacency = &h.cluster_adjacency;
   return s;
 }
 
@@ -179,6 +180,53 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
   return h;
 }
 
+// motion=rdo's skinning weights (docs/motion.md): the solved weights at
+// each of kRdoWeightBits and the matched bits, and no blending at all (every
+// vertex rigid to its cluster), the one kept with the least
+// J = SSE + lambda bits, lambda = (ln 2 / 6) delta^2 per bit (the affine
+// steps' slope at this qAT). SSE is the prediction's error against the
+// target on every kRdoWeightFrameStride-th frame (scaled to all frames):
+// what the weights change is the same in every frame, so a sample ranks the
+// choices as all frames would at a fraction of the cost.
+constexpr int kRdoWeightBits[] = {12, 9, 7, 5};
+constexpr int kRdoWeightFrames = 24;
+
+StatusOr<EncodedWeights> RdoWeights(const FamcHead& h, const AffineMotion& decoded_affine,
+                                    const SkinningWeights& solved, int qat, int matched_bits) {
+  const int f_count = h.target.num_frames();
+  const int stride = std::max(1, (f_count - 1) / kRdoWeightFrames);
+  std::vector<int> frames;
+  for (int t = f_count > 1 ? 1 : 0; t < f_count; t += stride) frames.push_back(t);
+  AffineMotion sub;
+  sub.num_clusters = decoded_affine.num_clusters;
+  sub.num_frames = static_cast<int>(frames.size());
+  sub.coefficients.resize(static_cast<size_t>(12) * sub.num_clusters * sub.num_frames);
+  for (int k = 0; k < sub.num_clusters; ++k)
+    for (size_t i = 0; i < frames.size(); ++i) sub.transform(k, static_cast<int>(i)) = decoded_affine.transform(k, frames[i]);
+  const double delta = std::ldexp(h.diag0 > 0 ? h.diag0 : 1.0, -qat);
+  const double lambda = std::log(2.0) / 6.0 * delta * delta;
+  const double scale = static_cast<double>(std::max(1, f_count - 1)) / static_cast<double>(frames.size());
+  auto cost = [&](const EncodedWeights& w) -> StatusOr<double> {
+    ASSIGN_OR_RETURN(const PositionMatrix p, PredictPositions(h.reference, sub, w.decoded));
+    double sse = 0;
+    for (size_t i = 0; i < frames.size(); ++i)
+      sse += (h.target.positions().row(frames[i]) - p.row(static_cast<Eigen::Index>(i))).squaredNorm();
+    return sse * scale + lambda * 8.0 * static_cast<double>(w.bytes.size());
+  };
+  ASSIGN_OR_RETURN(EncodedWeights best, EncodeWeights(solved, h.partition, h.cluster_adjacency, matched_bits));
+  ASSIGN_OR_RETURN(double best_cost, cost(best));
+  auto consider = [&](const SkinningWeights& weights, int bits) -> Status {
+    ASSIGN_OR_RETURN(EncodedWeights w, EncodeWeights(weights, h.partition, h.cluster_adjacency, bits));
+    ASSIGN_OR_RETURN(const double c, cost(w));
+    if (c < best_cost) best_cost = c, best = std::move(w);
+    return Status::Ok();
+  };
+  for (const int bits : kRdoWeightBits)
+    if (bits < matched_bits) RETURN_IF_ERROR(consider(solved, bits));
+  RETURN_IF_ERROR(consider(HardAssignmentWeights(h.partition), matched_bits));
+  return best;
+}
+
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
                                   StageClock* clock) {
   FamcMotion m;
@@ -192,7 +240,12 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& op
   w_options.ratio_weights = options.ratioWeights;
   ASSIGN_OR_RETURN(const SkinningWeights solved, ComputeSkinningWeights(h.reference, h.target, h.partition,
                                                                         cluster_adjacency, affine.decoded, w_options));
-  ASSIGN_OR_RETURN(EncodedWeights weights, EncodeWeights(solved, h.partition, cluster_adjacency, qweights));
+  EncodedWeights weights;
+  if (options.motion == MotionMode::kRdo && options.qWeights == 0) {
+    ASSIGN_OR_RETURN(weights, RdoWeights(h, affine.decoded, solved, qat, qweights));
+  } else {
+    ASSIGN_OR_RETURN(weights, EncodeWeights(solved, h.partition, cluster_adjacency, qweights));
+  }
   m.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
   clock->Lap("weights");
   ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
@@ -303,17 +356,28 @@ double TrialError(const Animation& target, const PositionMatrix& prediction, con
 //     quantizer's slope of error against rate, which at low rates is far
 //     steeper than 2 ln 2 MSE: most levels are 0 there), or 2 ln 2 MSE
 //     when the coder has no step.
-// Tries, at the user's K: kRdoFirstQat (coarser by 3 while a target cannot
-// pay for it); then the qAT whose affine step matches the residual's
-// (delta = step, or sqrt(12) RMS error without one: the affine
-// coefficients then cost what the residual's do per bit); then the best
-// one's untried neighbour, coarser first, if the last try improved. Then
-// K' = round(kRdoFewerClusters K) at the best qAT (fewer clusters: the
-// affine chunk shrinks with K, the residual grows), unless a partition was
-// given or K comes from globalRMSE.
+// Tries, at the user's K: the qAT whose affine step matches the residual's
+// (delta = the quantizer's step, from QuantizerStep on the residual at
+// kRdoFirstQat without coding it; for a coder without one, the residual is
+// coded at kRdoFirstQat (coarser by 3 while a target cannot pay for it) and
+// delta = sqrt(12) x its RMS error): the affine coefficients then cost what
+// the residual's do per bit. Then the best one's untried neighbour, coarser
+// first, while the last try was the best, up to kRdoQatTrialsStep /
+// kRdoQatTrialsTargeted tries in all. Then
+// for a rate-targeted coder, K' = round(kRdoFewerClusters K) at the best
+// qAT (fewer clusters: the affine chunk shrinks with K, the residual
+// grows), unless a partition was given or K comes from globalRMSE. The
+// fixed-quantizer coders skip it: their step grows with the residual's
+// range, so a coarser motion model costs them error at every rate (on the
+// five sequences of configs/motion.json it was never kept for dct, lift or
+// ld; pca kept it at 7 of 35 points).
 constexpr int kRdoFirstQat = 14;
-constexpr int kRdoQatTrials = 3;
+// Tries at the user's K: rate-targeted coders (their first try measures the
+// error) and the others (QuantizerStep gives it for free).
+constexpr int kRdoQatTrialsTargeted = 3;
+constexpr int kRdoQatTrialsStep = 2;
 constexpr double kRdoFewerClusters = 0.4;
+constexpr double kRdoMoreClusters = 1.6;
 
 // One motion model family of the search: a head (partition at one K) and
 // its motion at any qAT.
@@ -412,33 +476,18 @@ class RdoSearch {
   std::optional<BudgetShortfall> shortfall_;  // of the last try that fell short
 };
 
-// The qAT whose affine step matches the residual of `t` (see above).
-int RdoMatchedQat(const FamcHead& head, const RdoTrial& t, double samples) {
+// The vertex-domain step of the residual of `t`: its quantizer's, else
+// sqrt(12) x its RMS error (a uniform quantizer's step at that error).
+double RdoTrialDelta(const RdoTrial& t, double samples) {
   const double step = t.choice.encoding.step;
-  const double delta = step > 0 ? step : std::sqrt(12.0 * t.sse / samples);
+  return step > 0 ? step : std::sqrt(12.0 * t.sse / samples);
+}
+
+// The qAT whose affine step delta = diag0 / 2^qAT is the residual's `delta`.
+int RdoMatchedQat(const FamcHead& head, double delta) {
   if (!(delta > 0) || !(head.diag0 > 0)) return kMaxQat;
   return std::clamp(static_cast<int>(std::lround(std::log2(head.diag0 / delta))), kMinQat, kMaxQat);
 }
-
-// Without a motion model: every qAT offers the same static residual,
-// x_t - decoded frame 0 (famc_shared.h StaticPrediction), computed once.
-class StaticMotionCandidates final : public MotionCandidates {
- public:
-  StaticMotionCandidates(const Animation& animation, const PositionMatrix& prediction, int64_t side_bytes) {
-    const int f_count = animation.num_frames();
-    candidate_.side_bytes = side_bytes;
-    if (f_count > 1)
-      candidate_.residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
-  }
-  StatusOr<MotionCandidate*> At(int qat) override {
-    candidate_.qat = qat;
-    return &candidate_;
-  }
-  void Discard(int) override {}
-
- private:
-  MotionCandidate candidate_;
-};
 
 // A residual coder without a motion model (UsesMotionModel false): frame 0,
 // then the residual coder on x_t minus decoded frame 0.
@@ -452,7 +501,13 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
   const int f_count = animation.num_frames();
   const PositionMatrix prediction = StaticPrediction(frame0, f_count);
   const BarycenterTrajectory zero = BarycenterTrajectory::Zero(f_count, 3);
-  StaticMotionCandidates motion(animation, prediction, SideBytes(container_header_bytes, out.chunks, {}));
+  // Every qAT offers the same static residual, x_t - decoded frame 0
+  // (famc_shared.h StaticPrediction), computed once.
+  MotionCandidate still;
+  still.side_bytes = SideBytes(container_header_bytes, out.chunks, {});
+  if (f_count > 1)
+    still.residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
+  FixedMotionCandidates motion(std::move(still));
   ASSIGN_OR_RETURN(ResidualChoice choice, residual.Encode(ctx, options.qAT, motion));
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
   clock.Lap("residual");
@@ -504,7 +559,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
                                                           inputs.container_header_bytes, &clock);
     return Status::Ok();
   };
-  models.reserve(2);  // the contexts point into the heads: no reallocation
+  models.reserve(3);  // the contexts point into the heads: no reallocation
   RETURN_IF_ERROR(add_model(options));
   clock.Reserve({"weights", "prediction", "residual"});
   size_t chosen_model = 0;
@@ -515,30 +570,54 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
       ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 0, options.qAT != 0 ? options.qAT : kRdoFirstQat));
       if (!ok) return InvalidArgumentError(search.shortfall()->message);
     } else {
-      int first = kRdoFirstQat;
-      for (;;) {
-        ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 0, first));
-        if (ok || first == kMinQat) break;
-        first = std::max(kMinQat, first - 3);
+      // A coder with a quantizer step gives it without coding (the step
+      // hardly depends on qAT); the others are coded once to measure.
+      int matched = 0;
+      ASSIGN_OR_RETURN(MotionCandidate * probe, models[0].motion->At(kRdoFirstQat));
+      const double step = f_count > 1 ? residual.QuantizerStep(probe->residual) : 0.0;
+      if (step > 0) {
+        matched = RdoMatchedQat(models[0].head, step);
+        if (matched != kRdoFirstQat) models[0].motion->Discard(kRdoFirstQat);
+      } else {
+        int first = kRdoFirstQat;
+        for (;;) {
+          ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 0, first));
+          if (ok || first == kMinQat) break;
+          first = std::max(kMinQat, first - 3);
+        }
+        if (!search.empty()) matched = RdoMatchedQat(models[0].head, RdoTrialDelta(search.last(), search.samples()));
       }
-      if (!search.empty()) {
-        const int matched = RdoMatchedQat(models[0].head, search.last(), search.samples());
+      if (matched != 0) {
         if (!search.Tried(0, matched)) RETURN_IF_ERROR(search.Attempt(models, 0, matched).status());
-        if (search.last_is_best() && search.tries(0) < kRdoQatTrials) {
+        const size_t budget = static_cast<size_t>(step > 0 ? kRdoQatTrialsStep : kRdoQatTrialsTargeted);
+        while (search.last_is_best() && search.tries(0) < budget) {
           const int b = search.best_qat();
+          int next = 0;
           for (const int q : {b - 1, b + 1})
-            if (q >= kMinQat && q <= kMaxQat && !search.Tried(0, q)) {
-              RETURN_IF_ERROR(search.Attempt(models, 0, q).status());
-              break;
-            }
+            if (next == 0 && q >= kMinQat && q <= kMaxQat && !search.Tried(0, q)) next = q;
+          if (next == 0) break;
+          ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 0, next));
+          if (!ok) break;
         }
       }
       const int fewer = std::max(1, static_cast<int>(std::lround(kRdoFewerClusters * options.clusters)));
-      if (!inputs.partition && options.clusters > 0 && fewer < models[0].head.partition.num_clusters) {
+      if (residual.RateTargeted() && !inputs.partition && options.clusters > 0 &&
+          fewer < models[0].head.partition.num_clusters) {
         FamcMotionOptions fewer_options = options;
         fewer_options.clusters = fewer;
+        clock.Lap("residual");  // the tries so far
         RETURN_IF_ERROR(add_model(fewer_options));
         ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 1, search.empty() ? kMinQat : search.best_qat()));
+        // Fewer did not pay: more clusters, where the target pays for them.
+        const int more = static_cast<int>(std::lround(kRdoMoreClusters * options.clusters));
+        if (!search.empty() && search.best_model() == 0 && more > models[0].head.partition.num_clusters &&
+            more <= animation.num_vertices()) {
+          FamcMotionOptions more_options = options;
+          more_options.clusters = more;
+          clock.Lap("residual");
+          RETURN_IF_ERROR(add_model(more_options));
+          RETURN_IF_ERROR(search.Attempt(models, 2, search.best_qat()).status());
+        }
         (void)ok;
       }
       if (search.empty())

@@ -8,10 +8,6 @@ namespace famc {
 std::vector<ParamField<FamcMotionOptions>> FamcMotionParams() {
   using O = FamcMotionOptions;
   return {
-      RecordedOnlyWhenSet(EnumParam<O>("motion",
-                                       "motion side information: famc (the standard's rules) or rdo (chosen by "
-                                       "rate-distortion cost, docs/motion.md)",
-                                       {{"famc", 0}, {"rdo", 1}}, &O::motion)),
       WithSentinel(
           IntParam<O>("qAT", "bits", "control-point trajectory DCT quantization (0: chosen by the residual coder)",
                       kMinQat, kMaxQat, &O::qAT),
@@ -25,6 +21,10 @@ std::vector<ParamField<FamcMotionOptions>> FamcMotionParams() {
                    0, "matched"),
       IntParam<O>("qFrame0", "bits", "frame-0 quantization per coordinate", 4, 24, &O::qFrame0),
       IntParam<O>("qGlobal", "bits", "global-motion DCT quantization", 4, 24, &O::qGlobal),
+      RecordedOnlyWhenSet(EnumParam<O>("motion",
+                                       "motion side information: famc (the standard's rules) or rdo (chosen by "
+                                       "rate-distortion cost, docs/motion.md)",
+                                       {{"famc", 0}, {"rdo", 1}}, &O::motion)),
   };
 }
 

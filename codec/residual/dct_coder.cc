@@ -1,9 +1,12 @@
 #include "codec/residual/dct_coder.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "codec/residual/dct_decoder.h"
 #include "codec/residual/dct_encoder.h"
+#include "codec/signal/dct_transform.h"
+#include "codec/signal/residual_quantizer.h"
 
 namespace famc {
 namespace {
@@ -15,6 +18,19 @@ class DctResidualEncoder final : public QuantizedResidualEncoder {
 
  private:
   int MatchedQat() const override { return DctMatchedQat(options_.qDCT); }
+  double QuantizerStep(const SignalBlock& residual) const override {
+    auto plan = DctPlan::Create(static_cast<int>(residual.rows()));
+    if (!plan.ok()) return 0;
+    SignalBlock coeff = residual;
+    if (!plan->Forward(coeff).ok()) return 0;
+    double sum = 0;
+    for (int j = 0; j < 3; ++j) {
+      auto q = FamcDctQuantizer::Fit(ComponentValues(coeff, j), options_.qDCT);
+      if (!q.ok()) return 0;
+      sum += q->step() * q->step() / 3.0;
+    }
+    return std::sqrt(sum);
+  }
   StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeDctResidual(residual, options_.qDCT, ctx.vertex_adjacency);
   }

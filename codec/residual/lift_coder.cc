@@ -1,9 +1,11 @@
 #include "codec/residual/lift_coder.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "codec/residual/lift_decoder.h"
 #include "codec/residual/lift_encoder.h"
+#include "codec/signal/residual_quantizer.h"
 
 namespace famc {
 namespace {
@@ -14,6 +16,15 @@ class LiftResidualEncoder final : public QuantizedResidualEncoder {
 
  private:
   int MatchedQat() const override { return LiftMatchedQat(options_.qCoord); }
+  double QuantizerStep(const SignalBlock& residual) const override {
+    double sum = 0;
+    for (int j = 0; j < 3; ++j) {
+      auto q = FamcLiftQuantizer::FitZeroOnGrid(ComponentValues(residual, j), options_.qCoord);
+      if (!q.ok()) return 0;
+      sum += q->step() * q->step() / 3.0;
+    }
+    return std::sqrt(sum);
+  }
   StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeLiftResidual(residual, options_.qCoord, ctx.vertex_adjacency);
   }

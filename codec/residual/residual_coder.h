@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "codec/core/status.h"
@@ -84,6 +85,21 @@ class MotionCandidates {
   virtual void Discard(int qat) = 0;
 };
 
+// One candidate offered at every qAT (a coder without a motion model in
+// famc_encoder.cc; tests that hand a coder a residual of their own).
+class FixedMotionCandidates final : public MotionCandidates {
+ public:
+  explicit FixedMotionCandidates(MotionCandidate candidate) : candidate_(std::move(candidate)) {}
+  StatusOr<MotionCandidate*> At(int qat) override {
+    candidate_.qat = qat;
+    return &candidate_;
+  }
+  void Discard(int) override {}
+
+ private:
+  MotionCandidate candidate_;
+};
+
 // What the encoder chose: the qAT the stream carries and the residual coded
 // against the motion at that qAT (empty when F = 1).
 struct ResidualChoice {
@@ -115,6 +131,13 @@ class ResidualEncoder {
   // be met (Encode would fail); the default is Encode(ctx, qat, motion).
   using CodedOrShortfall = std::variant<ResidualChoice, BudgetShortfall>;
   virtual StatusOr<CodedOrShortfall> EncodeAt(const ResidualContext& ctx, int qat, MotionCandidates& motion) const;
+  // ResidualEncoding::step of coding `residual` ((F-1) x 3V), found without
+  // coding it; 0 when the coder has no such step (motion=rdo then codes the
+  // residual once to measure its error instead).
+  virtual double QuantizerStep(const SignalBlock& residual) const {
+    (void)residual;
+    return 0;
+  }
   // Whether the coder meets a rate target: the search then keeps the least
   // error among the candidates that meet it, instead of the least
   // Lagrangian cost.

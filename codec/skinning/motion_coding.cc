@@ -77,6 +77,117 @@ std::vector<uint8_t> ChoosePointDifferences(const IntSignalBlock& q) {
   return flags;
 }
 
+// The extended affine layout (motion=rdo): byte 0 is bits | kReferencedLayout
+// and K varints follow the flags, ref(k) + 1 (0: none), motion_coding.h.
+constexpr uint8_t kReferencedLayout = 0x80;
+
+// w(i, j): control point i of cluster k as an affine combination of the
+// control points j of cluster r in frame 0 (beta of affine_motion.h in r's
+// frame), so A^r q_i(k) = sum_j w(i, j) Q_j(r) and the same holds for the
+// displacements and their DCT coefficients (linear, and the w of each row sum
+// to 1).
+Eigen::Matrix4d ReferenceWeights(const ControlFrame& k_frame, const ControlFrame& r_frame) {
+  Eigen::Matrix4d w;
+  for (int i = 0; i < 4; ++i) {
+    double b0 = 1;
+    for (int a = 0; a < 3; ++a) {
+      const double u = (ControlPoint0(k_frame, i, a) - r_frame.center[a]) / r_frame.extent[a];
+      w(i, a + 1) = u;
+      b0 -= u;
+    }
+    w(i, 0) = b0;
+  }
+  return w;
+}
+
+// Coefficient (t, point i, axis a) of cluster k predicted from cluster r's
+// reconstructed coefficients `rec` (F x 12K): both sides call this, in the
+// same order of operations.
+inline double ReferencePrediction(const SignalBlock& rec, int r, const Eigen::Matrix4d& w, Eigen::Index t, int i,
+                                  int a) {
+  double x = 0;
+  for (int j = 0; j < 4; ++j) x += w(i, j) * rec(t, 12 * r + 3 * j + a);
+  return x;
+}
+
+// The order clusters are reconstructed in: by depth in the reference forest
+// (a root has depth 0), then by id. Empty when the references have a cycle
+// or name a cluster outside [0, K) or the cluster itself.
+std::vector<int> ReferenceOrder(const std::vector<int>& ref) {
+  const int k_count = static_cast<int>(ref.size());
+  std::vector<int> depth(static_cast<size_t>(k_count), -1);
+  for (int k = 0; k < k_count; ++k) {
+    // Walk up to a cluster of known depth; more than K steps is a cycle.
+    std::vector<int> path;
+    int c = k;
+    while (depth[static_cast<size_t>(c)] < 0) {
+      const int r = ref[static_cast<size_t>(c)];
+      if (r == -1) {
+        depth[static_cast<size_t>(c)] = 0;
+        break;
+      }
+      if (r < 0 || r >= k_count || r == c || static_cast<int>(path.size()) > k_count) return {};
+      path.push_back(c);
+      c = r;
+    }
+    int d = depth[static_cast<size_t>(c)];
+    for (auto it = path.rbegin(); it != path.rend(); ++it) depth[static_cast<size_t>(*it)] = ++d;
+  }
+  std::vector<int> order(static_cast<size_t>(k_count));
+  for (int k = 0; k < k_count; ++k) order[static_cast<size_t>(k)] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return depth[static_cast<size_t>(a)] < depth[static_cast<size_t>(b)]; });
+  return order;
+}
+
+// The encoder's reference forest: for each cluster the neighbour whose
+// prediction lowers sum bit_width(|level|) the most (levels at the cluster's
+// step, predicted from the neighbour's unquantized coefficients), kept
+// greedily by gain while it joins two trees (union-find): no cycle.
+std::vector<int> ChooseReferences(const SignalBlock& c, const std::vector<ControlFrame>& frames,
+                                  const std::vector<double>& steps, const CsrAdjacency& adjacency) {
+  const int k_count = static_cast<int>(frames.size());
+  auto width = [](double level) {
+    return static_cast<int64_t>(std::bit_width(static_cast<uint64_t>(std::llround(std::min(std::abs(level), 1e18)))));
+  };
+  struct Edge {
+    int64_t gain;
+    int k, r;
+  };
+  std::vector<Edge> edges;
+  for (int k = 0; k < k_count; ++k) {
+    const double inv = 1.0 / steps[static_cast<size_t>(k)];
+    int64_t alone = 0;
+    for (Eigen::Index t = 0; t < c.rows(); ++t)
+      for (int m = 12 * k; m < 12 * k + 12; ++m) alone += width(c(t, m) * inv);
+    for (const int32_t r : adjacency.of(k)) {
+      const Eigen::Matrix4d w = ReferenceWeights(frames[static_cast<size_t>(k)], frames[static_cast<size_t>(r)]);
+      int64_t predicted = 0;
+      for (Eigen::Index t = 0; t < c.rows() && predicted < alone; ++t)
+        for (int i = 0; i < 4; ++i)
+          for (int a = 0; a < 3; ++a)
+            predicted += width((c(t, 12 * k + 3 * i + a) - ReferencePrediction(c, r, w, t, i, a)) * inv);
+      if (predicted < alone) edges.push_back({alone - predicted, k, r});
+    }
+  }
+  std::stable_sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.gain > b.gain; });
+  std::vector<int> root(static_cast<size_t>(k_count));
+  for (int k = 0; k < k_count; ++k) root[static_cast<size_t>(k)] = k;
+  auto find = [&](int x) {
+    while (root[static_cast<size_t>(x)] != x) x = root[static_cast<size_t>(x)] = root[static_cast<size_t>(root[static_cast<size_t>(x)])];
+    return x;
+  };
+  std::vector<int> ref(static_cast<size_t>(k_count), -1);
+  for (const Edge& e : edges) {
+    if (ref[static_cast<size_t>(e.k)] != -1) continue;
+    const int a = find(e.k), b = find(e.r);
+    if (a == b) continue;
+    ref[static_cast<size_t>(e.k)] = e.r;
+    root[static_cast<size_t>(a)] = b;
+  }
+  return ref;
+}
+
 }  // namespace
 
 StatusOr<EncodedGlobalMotion> EncodeGlobalMotion(const BarycenterTrajectory& g, int bits) {
@@ -212,10 +323,11 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std
   ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(f_count));
   RETURN_IF_ERROR(plan.Forward(c));
   ByteWriter w;
-  w.PutU8(static_cast<uint8_t>(bits));
+  w.PutU8(static_cast<uint8_t>(steps ? bits | kReferencedLayout : bits));
   w.PutVarint(static_cast<uint64_t>(k_count));
   IntSignalBlock q(f_count, 12 * k_count);
   SignalBlock rec(f_count, 12 * k_count);
+  std::vector<double> used_steps(static_cast<size_t>(steps ? k_count : 0));
   for (int k = 0; k < k_count; ++k) {
     // One step per cluster, set by the largest AC coefficient: the DC (the
     // mean displacement) is often far larger and would otherwise make the
@@ -230,14 +342,8 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std
     if (step > 0 && all_max / step > kMaxAffineLevel) step = all_max / kMaxAffineLevel;
     w.PutF64LE(step);
     if (steps) {
-      const double rounding = steps->rounding;
-      for (int t = 0; t < f_count; ++t)
-        for (int m = 12 * k; m < 12 * k + 12; ++m) {
-          const double a = std::floor(std::abs(c(t, m)) / step + rounding);
-          q(t, m) = static_cast<int32_t>(c(t, m) < 0 ? -a : a);
-          rec(t, m) = q(t, m) * step;
-        }
-      continue;
+      used_steps[static_cast<size_t>(k)] = step;
+      continue;  // quantized below, in reference order
     }
     for (int t = 0; t < f_count; ++t)
       for (int m = 12 * k; m < 12 * k + 12; ++m) {
@@ -245,10 +351,40 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std
         rec(t, m) = q(t, m) * step;
       }
   }
+  std::vector<int> ref;
+  if (steps) {
+    // Dead-zone quantization, each cluster after its reference (predicted
+    // from the reference's reconstruction: closed loop).
+    ref = steps->cluster_adjacency && steps->cluster_adjacency->size() == k_count
+              ? ChooseReferences(c, frames, used_steps, *steps->cluster_adjacency)
+              : std::vector<int>(static_cast<size_t>(k_count), -1);
+    const std::vector<int> order = ReferenceOrder(ref);
+    if (order.empty()) return InternalError("affine motion: the chosen references have a cycle");
+    const double rounding = steps->rounding;
+    for (const int k : order) {
+      const int r = ref[static_cast<size_t>(k)];
+      const Eigen::Matrix4d wr =
+          r >= 0 ? ReferenceWeights(frames[static_cast<size_t>(k)], frames[static_cast<size_t>(r)]) : Eigen::Matrix4d();
+      const double step = used_steps[static_cast<size_t>(k)];
+      for (int t = 0; t < f_count; ++t)
+        for (int i = 0; i < 4; ++i)
+          for (int a = 0; a < 3; ++a) {
+            const int m = 12 * k + 3 * i + a;
+            const double pred = r >= 0 ? ReferencePrediction(rec, r, wr, t, i, a) : 0.0;
+            const double e = c(t, m) - pred;
+            const double level = std::min(std::floor(std::abs(e) / step + rounding), kMaxAffineLevel);
+            q(t, m) = static_cast<int32_t>(e < 0 ? -level : level);
+            rec(t, m) = pred + q(t, m) * step;
+          }
+    }
+  }
   RETURN_IF_ERROR(plan.Inverse(rec));
   const std::vector<uint8_t> flags = ChoosePointDifferences(q);
   if (!ApplyPointDifferences(flags, +1, &q)) return InternalError("affine motion: level difference leaves int32");
   w.PutBytes(flags);
+  if (steps) {
+    for (const int r : ref) w.PutVarint(static_cast<uint64_t>(r + 1));
+  }
   w.PutBytes(EncodeCoefficients(q, DctBands(f_count)));
   ControlPointTrajectories decoded_points{k_count, f_count,
                                           std::vector<double>(static_cast<size_t>(12) * k_count * f_count)};
@@ -267,8 +403,10 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std
 StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const std::vector<ControlFrame>& frames,
                                           int num_frames, const std::string& name) {
   ByteReader r(bytes, name);
-  uint8_t bits = 0;
-  RETURN_IF_ERROR(r.GetU8(&bits));
+  uint8_t byte0 = 0;
+  RETURN_IF_ERROR(r.GetU8(&byte0));
+  const bool referenced = (byte0 & kReferencedLayout) != 0;
+  const int bits = byte0 & ~kReferencedLayout;
   if (bits < 4 || bits > 24) return Corrupt(name, "byte 0: bits " + std::to_string(bits) + " outside [4, 24]");
   uint64_t k = 0;
   RETURN_IF_ERROR(r.GetVarint(&k));
@@ -289,18 +427,40 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const 
   if (k_count * kDiffPoints % 8 != 0 && (flags.back() >> (k_count * kDiffPoints % 8)) != 0)
     return Corrupt(
         name, "byte " + std::to_string(r.position() - 1) + ": padding bits of the point-difference flags are not zero");
+  std::vector<int> ref(static_cast<size_t>(k_count), -1);
+  if (referenced) {
+    for (int c = 0; c < k_count; ++c) {
+      uint64_t v = 0;
+      RETURN_IF_ERROR(r.GetVarint(&v));
+      if (v > static_cast<uint64_t>(k_count) || v == static_cast<uint64_t>(c) + 1)
+        return Corrupt(name, "cluster " + std::to_string(c) + ": reference " + std::to_string(v) +
+                                 " is not 0 (none) or another cluster's id + 1 in [1, " + std::to_string(k_count) +
+                                 "]");
+      ref[static_cast<size_t>(c)] = static_cast<int>(v) - 1;
+    }
+  }
+  const std::vector<int> order = ReferenceOrder(ref);
+  if (order.empty()) return Corrupt(name, "the cluster references form a cycle");
   RETURN_IF_ERROR(CheckCoefficientCount(bytes, num_frames, 12 * int64_t{k_count}, name));
   IntSignalBlock q;
   RETURN_IF_ERROR(DecodeCoefficients(bytes.subspan(r.position()), DctBands(num_frames), 12 * k_count, name, &q));
   if (!ApplyPointDifferences(flags, -1, &q)) return Corrupt(name, "control-point level outside int32");
   SignalBlock rec(num_frames, 12 * k_count);
-  for (int c = 0; c < k_count; ++c)
+  for (const int c : order) {
+    const int rc = ref[static_cast<size_t>(c)];
+    const Eigen::Matrix4d wr = rc >= 0 ? ReferenceWeights(frames[static_cast<size_t>(c)], frames[static_cast<size_t>(rc)])
+                                       : Eigen::Matrix4d();
     for (int t = 0; t < num_frames; ++t)
-      for (int m = 12 * c; m < 12 * c + 12; ++m) {
-        if (std::abs(int64_t{q(t, m)}) > kMaxAffineLevel)
-          return Corrupt(name, "cluster " + std::to_string(c) + ": level out of range");
-        rec(t, m) = q(t, m) * steps[static_cast<size_t>(c)];
-      }
+      for (int i = 0; i < 4; ++i)
+        for (int a = 0; a < 3; ++a) {
+          const int m = 12 * c + 3 * i + a;
+          if (std::abs(int64_t{q(t, m)}) > kMaxAffineLevel)
+            return Corrupt(name, "cluster " + std::to_string(c) + ": level out of range");
+          const double pred = rc >= 0 ? ReferencePrediction(rec, rc, wr, t, i, a) : 0.0;
+          rec(t, m) = pred + q(t, m) * steps[static_cast<size_t>(c)];
+        }
+  }
+  if (!rec.allFinite()) return Corrupt(name, "the cluster references give a coefficient that is not finite");
   ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(num_frames));
   RETURN_IF_ERROR(plan.Inverse(rec));
   ControlPointTrajectories pts{k_count, num_frames,

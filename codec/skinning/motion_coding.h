@@ -27,6 +27,16 @@
 //                  lossless on the levels); the encoder sets it where that
 //                  lowers Σ bit_width(|level|) (a mostly translating cluster
 //                  moves its 4 points alike; Cow, qAT 10: 40.8 -> 36.3 KB).
+//                  Referenced layout (motion=rdo, AffineSteps): byte 0 is
+//                  bits | 0x80, and after the flags come K varints
+//                  ref(k) + 1 (0: no reference, else a cluster other than k;
+//                  the references form a forest). Clusters are rebuilt by
+//                  depth in that forest, then id: cluster k's coefficient
+//                  (t, point i, axis) is sum_j w(i, j) rec(t, ref, point j,
+//                  axis) + level * step_k, w = point i of k in ref's
+//                  control frame (A^ref q_i(k) = sum_j w(i, j) Q_j(ref):
+//                  the neighbour's motion applied to k). Levels there are a
+//                  dead-zone quantization of the prediction error.
 //   weights        u8 bits; f32 min; f32 max; u8 k; arithmetic: per vertex
 //                  the "blended" flag (context = previous flag), then for
 //                  every entry of a blended vertex the signed difference of
@@ -73,6 +83,10 @@ struct AffineSteps {
   // level = sign(c) floor(|c| / step + rounding); 0.5 rounds to nearest,
   // less is a dead zone, in (0, 0.5].
   double rounding = 0.5;
+  // When given (the partition's cluster adjacency, K rows): each cluster's
+  // coefficients may be predicted from one neighbour's reconstruction
+  // (the referenced layout above), chosen by the encoder.
+  const CsrAdjacency* cluster_adjacency = nullptr;
 };
 
 // motion: K x F; frames: K control frames from the DECODED reference frame.

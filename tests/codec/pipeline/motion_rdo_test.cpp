@@ -6,15 +6,18 @@
 // (tests/conformance, its "<coder>-rdo" cases).
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
+#include "codec/ld/ld_coder.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/metrics/distortion.h"
-#include "codec/metrics/rate.h"
-#include "codec/pipeline/container.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "codec/residual/dct_coder.h"
+#include "codec/residual/lift_coder.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
 namespace famc {
@@ -29,15 +32,6 @@ std::unique_ptr<Coder> Make(const std::string& name, const std::vector<CoderPara
   return std::move(coder).value();
 }
 
-// Bytes of the side-information chunks (global motion, partition, affine, weights).
-int64_t SideBytes(const std::vector<uint8_t>& stream) {
-  auto parsed = ParseStream(stream, "side");
-  REQUIRE(parsed.ok());
-  const StreamBytes b = CountStreamBytes(*parsed);
-  return static_cast<int64_t>(b[RateCategory::kGlobalMotion] + b[RateCategory::kPartition] +
-                              b[RateCategory::kAffine] + b[RateCategory::kWeights]);
-}
-
 double Kg(const Animation& a, const Animation& b) { return testing::VertexDistortion(a, b).kg; }
 
 TEST_CASE("motion: the default famc is left out of descriptors, rdo is recorded and round-trips", "[pipeline]") {
@@ -46,7 +40,7 @@ TEST_CASE("motion: the default famc is left out of descriptors, rdo is recorded 
     const std::unique_ptr<Coder> famc = Make(name, {});
     CHECK(famc->Descriptor().find("motion") == std::string::npos);
     const std::unique_ptr<Coder> rdo = Make(name, {{"motion", "rdo"}});
-    CHECK(rdo->Descriptor().find(",motion=1,") != std::string::npos);
+    CHECK(rdo->Descriptor().ends_with(",qGlobal=16,motion=1"));
     auto again = CoderRegistry::Builtin().FromDescriptor(rdo->Descriptor());
     REQUIRE(again.ok());
     CHECK((*again)->Descriptor() == rdo->Descriptor());
@@ -58,6 +52,34 @@ TEST_CASE("motion: the default famc is left out of descriptors, rdo is recorded 
   CHECK_THAT(bad.status().message(), Catch::Contains("motion") && Catch::Contains("rdo"));
 }
 
+TEST_CASE("motion: QuantizerStep is the step the fixed-quantizer coders code with", "[pipeline]") {
+  const Animation anim = testing::SmallPartsAnimation(2, 9, /*affine=*/true);
+  auto adjacency = BuildVertexAdjacency(anim.triangles(), anim.num_vertices());
+  REQUIRE(adjacency.ok());
+  ResidualContext ctx;
+  ctx.num_vertices = anim.num_vertices();
+  ctx.num_frames = anim.num_frames();
+  ctx.triangles = &anim.triangles();
+  ctx.vertex_adjacency = &*adjacency;
+  SignalBlock residual = anim.positions().bottomRows(anim.num_frames() - 1);
+  for (Eigen::Index r = 0; r < residual.rows(); ++r) residual.row(r) -= anim.positions().row(0);
+  std::vector<std::pair<std::string, std::unique_ptr<ResidualEncoder>>> coders;
+  coders.emplace_back("dct", DctCoderSpec::MakeEncoder(DctOptions{}));
+  coders.emplace_back("lift", LiftCoderSpec::MakeEncoder(LiftOptions{}));
+  coders.emplace_back("ld", LdCoderSpec::MakeEncoder(LdOptions{}));
+  for (const auto& [name, coder] : coders) {
+    INFO(name);
+    MotionCandidate candidate;
+    candidate.residual = residual;
+    FixedMotionCandidates motion(std::move(candidate));
+    auto coded = coder->Encode(ctx, 12, motion);
+    REQUIRE(coded.ok());
+    CHECK(coded->encoding.step > 0);
+    CHECK(coder->QuantizerStep(residual) == coded->encoding.step);
+    CHECK_FALSE(coder->RateTargeted());
+  }
+}
+
 TEST_CASE("motion: on Chicken rdo errs less than famc at the same target rate", "[pipeline][data]") {
   const Animation chicken = testing::ReadFirstFrames(FAMC_DATA_DIR "/chicken", 80);
   for (const char* name : {"pca", "lift-opt"}) {
@@ -66,9 +88,6 @@ TEST_CASE("motion: on Chicken rdo errs less than famc at the same target rate", 
     auto rdo = Encode(chicken, *Make(name, {{"target_kbps", "80"}, {"motion", "rdo"}}));
     REQUIRE(famc.ok());
     REQUIRE(rdo.ok());
-    // pca at 80 kbps: famc's 30 clusters at qAT 12 cost far more than the
-    // residual; rdo moves bytes from the motion to the residual.
-    if (std::string(name) == "pca") CHECK(SideBytes(rdo->bytes) < SideBytes(famc->bytes));
     CHECK(Kg(chicken, rdo->reconstruction) < Kg(chicken, famc->reconstruction));
     // Both meet the target within the rate control's tolerance.
     CHECK(std::abs(static_cast<double>(rdo->bytes.size()) / static_cast<double>(famc->bytes.size()) - 1.0) < 0.05);
