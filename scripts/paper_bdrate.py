@@ -18,7 +18,11 @@ frame-0 bytes, so its kbps is null), that pair is compared on
 kbps_with_frame0 and its row says so. Failed points ("failed_points") are in
 no curve; a line under the table counts them.
 
-Usage: paper_bdrate.py RESULTS.json FAMCBENCH [-o OUT.md]
+--suffix S compares the labels with S appended instead (e.g. --suffix=-rdo:
+pca-rdo vs dct-rdo, ... in results/motion, the paper's claims with
+motion=rdo).
+
+Usage: paper_bdrate.py RESULTS.json FAMCBENCH [--suffix S] [-o OUT.md]
 """
 import argparse
 import json
@@ -86,6 +90,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results")
     ap.add_argument("famcbench")
+    ap.add_argument("--suffix", default="", help="compare '<label><suffix>' curves (e.g. -rdo)")
     ap.add_argument("-o", "--output")
     a = ap.parse_args()
     with open(a.results) as f:
@@ -95,6 +100,7 @@ def main():
              "|---|---|---|---:|---:|"]
     for seq, labels in c.items():
         for test, anchor in PAIRS:
+            test, anchor = test + a.suffix, anchor + a.suffix
             if test not in labels or anchor not in labels:
                 continue
             # One rate for both curves: with frame 0 when a point lacks its count.

@@ -31,6 +31,17 @@
 #                              plots/scale.md (scripts/plot_scale.py: time per
 #                              vertex-frame against V x F for every coder and
 #                              stage); about 25 minutes here
+#   scripts/run.sh motion      configs/motion.json (every FAMC coder with
+#                              motion=famc and motion=rdo on Chicken, Cow,
+#                              Dance, Horse gallop and Crane; docs/motion.md)
+#                              into results/motion/: results.json,
+#                              motion_bdrate.md (scripts/motion_bdrate.py:
+#                              rdo against famc per coder, side-information
+#                              shares, BD-rate against the MPEG reference),
+#                              paper_bdrate.md with motion=famc and with
+#                              motion=rdo, and plots/ (RD curves and the
+#                              chunk share of side information against rate
+#                              for each sequence); about 10 minutes here
 #
 # The sweep writes into a fresh temporary file next to the outputs; only a
 # finished run replaces results/paper/results.json, so a failed or
@@ -38,8 +49,8 @@
 set -euo pipefail
 PART="${1:-default}"
 case "$PART" in
-  default|scale) ;;
-  *) echo "run.sh: unknown part '$PART' (parts: scale; no argument: the main job)" >&2; exit 2 ;;
+  default|scale|motion) ;;
+  *) echo "run.sh: unknown part '$PART' (parts: scale, motion; no argument: the main job)" >&2; exit 2 ;;
 esac
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${FAMC_BUILD_DIR:-$ROOT/build}"
@@ -69,6 +80,29 @@ if [ "$PART" = scale ]; then
   mv -f "$TMPS/results.json" "$SOUT/"
   mv "$TMPS/plots" "$SOUT/plots"
   echo "run scale: $(( $(date +%s) - START )) s; results in $SOUT (results.json, plots/scale_time.png, plots/scale.md)"
+  exit 0
+fi
+
+if [ "$PART" = motion ]; then
+  MOUT="$ROOT/results/motion"
+  mkdir -p "$MOUT"
+  TMPM="$(mktemp -d "$MOUT/.run.XXXXXX")"
+  trap 'rm -rf "$TMPM"' EXIT
+  echo "== famcbench sweep $ROOT/configs/motion.json (--jobs $JOBS)"
+  "$FAMC" sweep "$ROOT/configs/motion.json" -o "$TMPM/results.json" --jobs "$JOBS" --data-dir "$ROOT/data"
+  ANCHOR_ARGS=()
+  [ -f "$ROOT/../shared/anchors/openfamc_rd.json" ] && ANCHOR_ARGS=(--anchors "$ROOT/../shared/anchors/openfamc_rd.json")
+  (
+    cd "$TMPM"
+    /usr/bin/python3 "$ROOT/scripts/motion_bdrate.py" results.json "$FAMC" "${ANCHOR_ARGS[@]}" -o motion_bdrate.md
+    /usr/bin/python3 "$ROOT/scripts/paper_bdrate.py" results.json "$FAMC" -o paper_bdrate.md
+    /usr/bin/python3 "$ROOT/scripts/paper_bdrate.py" results.json "$FAMC" --suffix=-rdo -o paper_bdrate_rdo.md
+  )
+  /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMPM/results.json" -o "$TMPM/plots" --formats png
+  rm -rf "$MOUT/plots"
+  for f in results.json motion_bdrate.md paper_bdrate.md paper_bdrate_rdo.md; do mv -f "$TMPM/$f" "$MOUT/$f"; done
+  mv "$TMPM/plots" "$MOUT/plots"
+  echo "run motion: $(( $(date +%s) - START )) s; results in $MOUT (results.json, motion_bdrate.md, paper_bdrate*.md, plots/)"
   exit 0
 fi
 

@@ -364,13 +364,15 @@ double TrialError(const Animation& target, const PositionMatrix& prediction, con
 // the residual's do per bit. Then the best one's untried neighbour, coarser
 // first, while the last try was the best, up to kRdoQatTrialsStep /
 // kRdoQatTrialsTargeted tries in all. Then
-// for a rate-targeted coder, K' = round(kRdoFewerClusters K) at the best
-// qAT (fewer clusters: the affine chunk shrinks with K, the residual
-// grows), unless a partition was given or K comes from globalRMSE. The
-// fixed-quantizer coders skip it: their step grows with the residual's
-// range, so a coarser motion model costs them error at every rate (on the
-// five sequences of configs/motion.json it was never kept for dct, lift or
-// ld; pca kept it at 7 of 35 points).
+// for a rate-targeted coder, one other cluster count at the best qAT:
+// K' = round(kRdoFewerClusters K) when side information is more than
+// kRdoSideHeavyShare of the best try's bytes (the affine chunk shrinks with
+// K, the residual grows), else round(kRdoMoreClusters K); not when a
+// partition was given or K comes from globalRMSE. The fixed-quantizer coders
+// skip it: their step grows with the residual's range, so a coarser motion
+// model costs them error at every rate (where every coder tried 0.4 K on
+// the five sequences of configs/motion.json, no dct, lift, ld or lift-opt
+// point kept it; pca kept it at 7 of 35).
 constexpr int kRdoFirstQat = 14;
 // Tries at the user's K: rate-targeted coders (their first try measures the
 // error) and the others (QuantizerStep gives it for free).
@@ -378,6 +380,7 @@ constexpr int kRdoQatTrialsTargeted = 3;
 constexpr int kRdoQatTrialsStep = 2;
 constexpr double kRdoFewerClusters = 0.4;
 constexpr double kRdoMoreClusters = 1.6;
+constexpr double kRdoSideHeavyShare = 0.5;
 
 // One motion model family of the search: a head (partition at one K) and
 // its motion at any qAT.
@@ -414,7 +417,8 @@ class RdoSearch {
     const PositionMatrix* prediction = m.motion->Prediction(qat);
     if (!prediction) return InternalError("famc encoder: motion=rdo lost the prediction of qAT " + std::to_string(qat));
     e.trial.sse = TrialError(m.head.target, *prediction, e.trial.choice.encoding.reconstruction);
-    e.trial.bytes = m.motion->SideBytesAt(qat) + static_cast<int64_t>(e.trial.choice.encoding.bytes.size());
+    e.side_bytes = m.motion->SideBytesAt(qat);
+    e.trial.bytes = e.side_bytes + static_cast<int64_t>(e.trial.choice.encoding.bytes.size());
     entries_.push_back(std::move(e));
     // Only the best so far keeps its prediction and reconstruction.
     const Entry* b = Best();
@@ -438,6 +442,11 @@ class RdoSearch {
   int best_qat() const { return Best()->trial.qat; }
   bool last_is_best() const { return Best() == &entries_.back(); }
   const RdoTrial& last() const { return entries_.back().trial; }
+  // Side bytes over all bytes (without frame 0) of the best try.
+  double best_side_share() const {
+    const Entry* b = Best();
+    return b->trial.bytes > 0 ? static_cast<double>(b->side_bytes) / static_cast<double>(b->trial.bytes) : 0.0;
+  }
   const std::optional<BudgetShortfall>& shortfall() const { return shortfall_; }
   double samples() const { return samples_; }
   RdoPick Take() {
@@ -449,6 +458,7 @@ class RdoSearch {
   struct Entry {
     size_t model = 0;
     RdoTrial trial;
+    int64_t side_bytes = 0;
     bool discarded = false;
   };
   double Cost(const Entry& e) const {
@@ -559,7 +569,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
                                                           inputs.container_header_bytes, &clock);
     return Status::Ok();
   };
-  models.reserve(3);  // the contexts point into the heads: no reallocation
+  models.reserve(2);  // the contexts point into the heads: no reallocation
   RETURN_IF_ERROR(add_model(options));
   clock.Reserve({"weights", "prediction", "residual"});
   size_t chosen_model = 0;
@@ -600,25 +610,22 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
           if (!ok) break;
         }
       }
-      const int fewer = std::max(1, static_cast<int>(std::lround(kRdoFewerClusters * options.clusters)));
-      if (residual.RateTargeted() && !inputs.partition && options.clusters > 0 &&
-          fewer < models[0].head.partition.num_clusters) {
-        FamcMotionOptions fewer_options = options;
-        fewer_options.clusters = fewer;
-        clock.Lap("residual");  // the tries so far
-        RETURN_IF_ERROR(add_model(fewer_options));
-        ASSIGN_OR_RETURN(const bool ok, search.Attempt(models, 1, search.empty() ? kMinQat : search.best_qat()));
-        // Fewer did not pay: more clusters, where the target pays for them.
-        const int more = static_cast<int>(std::lround(kRdoMoreClusters * options.clusters));
-        if (!search.empty() && search.best_model() == 0 && more > models[0].head.partition.num_clusters &&
-            more <= animation.num_vertices()) {
-          FamcMotionOptions more_options = options;
-          more_options.clusters = more;
-          clock.Lap("residual");
-          RETURN_IF_ERROR(add_model(more_options));
-          RETURN_IF_ERROR(search.Attempt(models, 2, search.best_qat()).status());
+      // One other cluster count for a rate-targeted coder: fewer when the
+      // side information is most of the best try's stream (or nothing met
+      // the target), else more.
+      if (residual.RateTargeted() && !inputs.partition && options.clusters > 0) {
+        const bool side_heavy = search.empty() || search.best_side_share() > kRdoSideHeavyShare;
+        const int other = static_cast<int>(
+            std::lround((side_heavy ? kRdoFewerClusters : kRdoMoreClusters) * options.clusters));
+        const int current = models[0].head.partition.num_clusters;
+        if (other >= 1 && other != current && other <= animation.num_vertices() &&
+            (side_heavy ? other < current : other > current)) {
+          FamcMotionOptions other_options = options;
+          other_options.clusters = other;
+          clock.Lap("residual");  // the tries so far
+          RETURN_IF_ERROR(add_model(other_options));
+          RETURN_IF_ERROR(search.Attempt(models, 1, search.empty() ? kMinQat : search.best_qat()).status());
         }
-        (void)ok;
       }
       if (search.empty())
         return InvalidArgumentError(search.shortfall()->message + " (motion=rdo also tried qAT " +
