@@ -68,11 +68,18 @@ cmake --build "$BUILD" -j"$JOBS" --target famcbench bench_micro
 
 FAMC="$BUILD/bench/cli/famcbench"
 
+# A named part writes into a fresh folder beside its outputs ($1), removed on
+# exit; only a finished run moves its files over the previous ones.
+part_tmp() {
+  mkdir -p "$1"
+  PART_TMP="$(mktemp -d "$1/.run.XXXXXX")"
+  trap 'rm -rf "$PART_TMP"' EXIT
+}
+
 if [ "$PART" = scale ]; then
   SOUT="$ROOT/results/scale"
-  mkdir -p "$SOUT"
-  TMPS="$(mktemp -d "$SOUT/.run.XXXXXX")"
-  trap 'rm -rf "$TMPS"' EXIT
+  part_tmp "$SOUT"
+  TMPS="$PART_TMP"
   echo "== famcbench sweep $ROOT/configs/scale.json (--jobs 1: each point alone, with 2 threads)"
   "$FAMC" sweep "$ROOT/configs/scale.json" -o "$TMPS/results.json" --jobs 1 --data-dir "$ROOT/data"
   /usr/bin/python3 "$ROOT/scripts/plot_scale.py" "$TMPS/results.json" -o "$TMPS/plots"
@@ -85,9 +92,8 @@ fi
 
 if [ "$PART" = motion ]; then
   MOUT="$ROOT/results/motion"
-  mkdir -p "$MOUT"
-  TMPM="$(mktemp -d "$MOUT/.run.XXXXXX")"
-  trap 'rm -rf "$TMPM"' EXIT
+  part_tmp "$MOUT"
+  TMPM="$PART_TMP"
   echo "== famcbench sweep $ROOT/configs/motion.json (--jobs $JOBS)"
   "$FAMC" sweep "$ROOT/configs/motion.json" -o "$TMPM/results.json" --jobs "$JOBS" --data-dir "$ROOT/data"
   ANCHOR_ARGS=()

@@ -185,7 +185,7 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
 // vertex rigid to its cluster), the one kept with the least
 // J = SSE + lambda bits, lambda = (ln 2 / 6) delta^2 per bit (the affine
 // steps' slope at this qAT). SSE is the prediction's error against the
-// target on every kRdoWeightFrameStride-th frame (scaled to all frames):
+// target on kRdoWeightFrames frames spread over the sequence (scaled to all):
 // what the weights change is the same in every frame, so a sample ranks the
 // choices as all frames would at a fraction of the cost.
 constexpr int kRdoWeightBits[] = {12, 9, 7, 5};
@@ -202,7 +202,8 @@ StatusOr<EncodedWeights> RdoWeights(const FamcHead& h, const AffineMotion& decod
   sub.num_frames = static_cast<int>(frames.size());
   sub.coefficients.resize(static_cast<size_t>(12) * sub.num_clusters * sub.num_frames);
   for (int k = 0; k < sub.num_clusters; ++k)
-    for (size_t i = 0; i < frames.size(); ++i) sub.transform(k, static_cast<int>(i)) = decoded_affine.transform(k, frames[i]);
+    for (size_t i = 0; i < frames.size(); ++i)
+      sub.transform(k, static_cast<int>(i)) = decoded_affine.transform(k, frames[i]);
   const double delta = std::ldexp(h.diag0 > 0 ? h.diag0 : 1.0, -qat);
   const double lambda = std::log(2.0) / 6.0 * delta * delta;
   const double scale = static_cast<double>(std::max(1, f_count - 1)) / static_cast<double>(frames.size());
@@ -352,7 +353,7 @@ double TrialError(const Animation& target, const PositionMatrix& prediction, con
 //   - rate-targeted coders: the least error among the tries that meet the
 //     target;
 //   - the others: J = SSE + lambda bits, lambda = (ln 2 / 6) step^2 per bit
-//     with the residual quantizer's step (ResidualEncoding::step; a uniform
+//     with the residual quantizer's step at the first try (ResidualEncoding::step; a uniform
 //     quantizer's slope of error against rate, which at low rates is far
 //     steeper than 2 ln 2 MSE: most levels are 0 there), or 2 ln 2 MSE
 //     when the coder has no step.
@@ -419,6 +420,10 @@ class RdoSearch {
     e.trial.sse = TrialError(m.head.target, *prediction, e.trial.choice.encoding.reconstruction);
     e.side_bytes = m.motion->SideBytesAt(qat);
     e.trial.bytes = e.side_bytes + static_cast<int64_t>(e.trial.choice.encoding.bytes.size());
+    if (entries_.empty()) {
+      const double step = e.trial.choice.encoding.step;
+      lambda_ = step > 0 ? std::log(2.0) / 6.0 * step * step : 2.0 * std::log(2.0) * e.trial.sse / samples_;
+    }
     entries_.push_back(std::move(e));
     // Only the best so far keeps its prediction and reconstruction.
     const Entry* b = Best();
@@ -436,7 +441,8 @@ class RdoSearch {
   }
   bool empty() const { return entries_.empty(); }
   size_t tries(size_t model) const {
-    return static_cast<size_t>(std::count_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.model == model; }));
+    return static_cast<size_t>(
+        std::count_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.model == model; }));
   }
   size_t best_model() const { return Best()->model; }
   int best_qat() const { return Best()->trial.qat; }
@@ -461,16 +467,11 @@ class RdoSearch {
     int64_t side_bytes = 0;
     bool discarded = false;
   };
+  // lambda_ is set by the first try and kept: later tries never reorder the
+  // earlier ones, so a try discarded as not the best stays so.
   double Cost(const Entry& e) const {
     if (residual_.RateTargeted()) return e.trial.sse;
-    double step = 0, least_sse = e.trial.sse;
-    for (const Entry& u : entries_) {
-      const double s = u.trial.choice.encoding.step;
-      if (s > 0 && (step == 0 || s < step)) step = s;
-      least_sse = std::min(least_sse, u.trial.sse);
-    }
-    const double lambda = step > 0 ? std::log(2.0) / 6.0 * step * step : 2.0 * std::log(2.0) * least_sse / samples_;
-    return e.trial.sse + lambda * 8.0 * static_cast<double>(e.trial.bytes);
+    return e.trial.sse + lambda_ * 8.0 * static_cast<double>(e.trial.bytes);
   }
   const Entry* Best() const {
     const Entry* b = nullptr;
@@ -482,6 +483,7 @@ class RdoSearch {
 
   const ResidualEncoder& residual_;
   double samples_ = 1;
+  double lambda_ = 0;  // per bit, of the first try (Cost)
   std::vector<Entry> entries_;
   std::optional<BudgetShortfall> shortfall_;  // of the last try that fell short
 };
@@ -515,8 +517,7 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
   // (famc_shared.h StaticPrediction), computed once.
   MotionCandidate still;
   still.side_bytes = SideBytes(container_header_bytes, out.chunks, {});
-  if (f_count > 1)
-    still.residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
+  if (f_count > 1) still.residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
   FixedMotionCandidates motion(std::move(still));
   ASSIGN_OR_RETURN(ResidualChoice choice, residual.Encode(ctx, options.qAT, motion));
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
@@ -565,8 +566,8 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
     added.ctx = ctx;
     added.ctx.vertex_adjacency = &added.head.vertex_adjacency;
     added.ctx.partition = &added.head.partition;
-    added.motion = std::make_unique<FamcMotionCandidates>(added.head, options, qweights,
-                                                          inputs.container_header_bytes, &clock);
+    added.motion =
+        std::make_unique<FamcMotionCandidates>(added.head, options, qweights, inputs.container_header_bytes, &clock);
     return Status::Ok();
   };
   models.reserve(2);  // the contexts point into the heads: no reallocation
@@ -615,8 +616,8 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
       // the target), else more.
       if (residual.RateTargeted() && !inputs.partition && options.clusters > 0) {
         const bool side_heavy = search.empty() || search.best_side_share() > kRdoSideHeavyShare;
-        const int other = static_cast<int>(
-            std::lround((side_heavy ? kRdoFewerClusters : kRdoMoreClusters) * options.clusters));
+        const int other =
+            static_cast<int>(std::lround((side_heavy ? kRdoFewerClusters : kRdoMoreClusters) * options.clusters));
         const int current = models[0].head.partition.num_clusters;
         if (other >= 1 && other != current && other <= animation.num_vertices() &&
             (side_heavy ? other < current : other > current)) {

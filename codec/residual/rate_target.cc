@@ -71,7 +71,7 @@ StatusOr<RateTargetedResult> RateTargetedResidualEncoder::Attempt(MotionCandidat
 }
 
 StatusOr<ResidualEncoder::CodedOrShortfall> RateTargetedResidualEncoder::EncodeAt(const ResidualContext& ctx, int qat,
-                                                                         MotionCandidates& motion) const {
+                                                                                  MotionCandidates& motion) const {
   RETURN_IF_ERROR(target_.Validate());
   ASSIGN_OR_RETURN(MotionCandidate * c, motion.At(qat));
   if (ctx.num_frames == 1) return CodedOrShortfall(ResidualChoice{qat, {}});

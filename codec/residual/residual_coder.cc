@@ -3,7 +3,7 @@
 namespace famc {
 
 StatusOr<ResidualEncoder::CodedOrShortfall> ResidualEncoder::EncodeAt(const ResidualContext& ctx, int qat,
-                                                             MotionCandidates& motion) const {
+                                                                      MotionCandidates& motion) const {
   ASSIGN_OR_RETURN(ResidualChoice choice, Encode(ctx, qat, motion));
   return CodedOrShortfall(std::move(choice));
 }

@@ -174,7 +174,8 @@ std::vector<int> ChooseReferences(const SignalBlock& c, const std::vector<Contro
   std::vector<int> root(static_cast<size_t>(k_count));
   for (int k = 0; k < k_count; ++k) root[static_cast<size_t>(k)] = k;
   auto find = [&](int x) {
-    while (root[static_cast<size_t>(x)] != x) x = root[static_cast<size_t>(x)] = root[static_cast<size_t>(root[static_cast<size_t>(x)])];
+    while (root[static_cast<size_t>(x)] != x)
+      x = root[static_cast<size_t>(x)] = root[static_cast<size_t>(root[static_cast<size_t>(x)])];
     return x;
   };
   std::vector<int> ref(static_cast<size_t>(k_count), -1);
@@ -448,8 +449,8 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const 
   SignalBlock rec(num_frames, 12 * k_count);
   for (const int c : order) {
     const int rc = ref[static_cast<size_t>(c)];
-    const Eigen::Matrix4d wr = rc >= 0 ? ReferenceWeights(frames[static_cast<size_t>(c)], frames[static_cast<size_t>(rc)])
-                                       : Eigen::Matrix4d();
+    const Eigen::Matrix4d wr =
+        rc >= 0 ? ReferenceWeights(frames[static_cast<size_t>(c)], frames[static_cast<size_t>(rc)]) : Eigen::Matrix4d();
     for (int t = 0; t < num_frames; ++t)
       for (int i = 0; i < 4; ++i)
         for (int a = 0; a < 3; ++a) {

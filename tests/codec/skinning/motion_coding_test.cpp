@@ -189,10 +189,10 @@ TEST_CASE("affine motion: references that are not a forest of other clusters are
     std::vector<uint8_t> refs;
     const char* says;
   };
-  const Case cases[] = {{{1, 0, 0, 0}, "reference 1"},         // cluster 0 names itself
-                        {{2, 1, 0, 0}, "cycle"},               // 0 -> 1 -> 0
-                        {{0, 0, 0, 5}, "reference 5"},         // beyond K
-                        {{0, 3, 4, 2}, "cycle"}};              // 1 -> 2 -> 3 -> 1
+  const Case cases[] = {{{1, 0, 0, 0}, "reference 1"},  // cluster 0 names itself
+                        {{2, 1, 0, 0}, "cycle"},        // 0 -> 1 -> 0
+                        {{0, 0, 0, 5}, "reference 5"},  // beyond K
+                        {{0, 3, 4, 2}, "cycle"}};       // 1 -> 2 -> 3 -> 1
   for (const Case& c : cases) {
     std::vector<uint8_t> bad = enc->bytes;
     for (int k = 0; k < k_count; ++k) bad[at + static_cast<size_t>(k)] = c.refs[static_cast<size_t>(k)];
