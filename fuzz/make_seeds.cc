@@ -6,7 +6,8 @@
 //
 //   famc_make_fuzz_seeds OUT_DIR
 //
-// Streams: every registered coder, at its TestSettings() and at its defaults,
+// Streams: every registered coder, at its TestSettings() and at its defaults
+// (and a FAMC coder at its TestSettings() with motion=rdo too),
 // on the conformance clip (192 vertices, 12 frames), on a tiny tube (24
 // vertices, 4 frames) and on the clip's first frame alone; the `payload-NAME`
 // corpora hold the tiny and one-frame streams behind the control byte of
@@ -131,7 +132,11 @@ Status Run(const std::string& out) {
     ASSIGN_OR_RETURN(const std::unique_ptr<Coder> probe, registry.Create(name));
     words.insert(name);
     for (const ParamInfo& p : probe->Params()) words.insert(p.key);
-    const std::vector<std::vector<CoderParamValue>> settings = {probe->TestSettings(), {}};
+    std::vector<std::vector<CoderParamValue>> settings = {probe->TestSettings(), {}};
+    if (HasParam(*probe, "motion")) {  // the motion=rdo layouts (the referenced affine chunk)
+      settings.push_back(probe->TestSettings());
+      settings.back().push_back(ParseKeyValue("motion=rdo").value());
+    }
     int n = 0;
     for (const auto& setting : settings) {
       ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.Create(name, setting));
