@@ -375,7 +375,7 @@ StatusOr<EncodedAffine> EncodeAffineMotion(const AffineMotion& motion, const std
             const double e = c(t, m) - pred;
             const double level = std::min(std::floor(std::abs(e) / step + rounding), kMaxAffineLevel);
             q(t, m) = static_cast<int32_t>(e < 0 ? -level : level);
-            rec(t, m) = pred + q(t, m) * step;
+            rec(t, m) = r >= 0 ? pred + q(t, m) * step : q(t, m) * step;  // as the decoder
           }
     }
   }
@@ -457,8 +457,10 @@ StatusOr<AffineMotion> DecodeAffineMotion(std::span<const uint8_t> bytes, const 
           const int m = 12 * c + 3 * i + a;
           if (std::abs(int64_t{q(t, m)}) > kMaxAffineLevel)
             return Corrupt(name, "cluster " + std::to_string(c) + ": level out of range");
-          const double pred = rc >= 0 ? ReferencePrediction(rec, rc, wr, t, i, a) : 0.0;
-          rec(t, m) = pred + q(t, m) * steps[static_cast<size_t>(c)];
+          // An unreferenced cluster's value is the level times its step, as
+          // in the standard's layout (no +0.0 that would turn a -0.0 into +0.0).
+          const double value = q(t, m) * steps[static_cast<size_t>(c)];
+          rec(t, m) = rc >= 0 ? ReferencePrediction(rec, rc, wr, t, i, a) + value : value;
         }
   }
   if (!rec.allFinite()) return Corrupt(name, "the cluster references give a coefficient that is not finite");
