@@ -135,6 +135,9 @@ StatusOr<VertexPositions> EncodeKeyChunks(const Animation& animation, const Famc
   return std::move(kf.reconstruction);
 }
 
+Status SegmentHead(const FamcMotionOptions& options, const Partition* given_partition, StageClock* clock,
+                   FamcHead* head);
+
 StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOptions& options,
                               const Partition* given_partition, StageClock* clock) {
   const int v_count = animation.num_vertices();
@@ -155,6 +158,18 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
   h.target.frame(0) = h.reference;
   clock->Lap("global_motion");
   ASSIGN_OR_RETURN(h.vertex_adjacency, BuildVertexAdjacency(animation.triangles(), v_count));
+  RETURN_IF_ERROR(SegmentHead(options, given_partition, clock, &h));
+  return h;
+}
+
+// The partition and what follows from it (the partition chunk, the fitted
+// motion, control frames, cluster adjacency, rdo gains) on a head whose
+// frame 0, global motion, target and vertex adjacency are set: EncodeHead's
+// second half, and all motion=rdo redoes for another cluster count.
+Status SegmentHead(const FamcMotionOptions& options, const Partition* given_partition, StageClock* clock,
+                   FamcHead* head) {
+  FamcHead& h = *head;
+  const int v_count = h.target.num_vertices();
   if (given_partition) {
     if (given_partition->num_vertices() != v_count)
       return InvalidArgumentError("famc encoder: partition has " + std::to_string(given_partition->num_vertices()) +
@@ -177,6 +192,22 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
     h.affine_gain = RdoAffineGains(h.reference, h.partition, h.control);
   }
   clock->Lap("affine");
+  return Status::Ok();
+}
+
+// The head of `base` at another cluster count: its frame 0, global motion,
+// target and vertex adjacency, segmented again.
+StatusOr<FamcHead> ResegmentHead(const FamcHead& base, const FamcMotionOptions& options, StageClock* clock) {
+  FamcHead h;
+  for (const Chunk& c : base.chunks)
+    if (c.type != ChunkType::kPartition) h.chunks.push_back(c);
+  h.triangles = base.triangles;
+  h.frame0 = base.frame0;
+  h.barycenters = base.barycenters;
+  h.reference = base.reference;
+  h.target = base.target;
+  h.vertex_adjacency = base.vertex_adjacency;
+  RETURN_IF_ERROR(SegmentHead(options, nullptr, clock, &h));
   return h;
 }
 
@@ -557,10 +588,15 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   StageClock clock(&out.stages);
   const int qweights = options.qWeights != 0 ? options.qWeights : residual.MatchedQweights();
   std::vector<RdoModel> models;
-  // Adds the model of `model_options` (its K) to `models`.
+  // Adds a model: the first from the animation, another (another K) from
+  // the first's head.
   auto add_model = [&](const FamcMotionOptions& model_options) -> Status {
     RdoModel m;
-    ASSIGN_OR_RETURN(m.head, EncodeHead(animation, model_options, inputs.partition, &clock));
+    if (models.empty()) {
+      ASSIGN_OR_RETURN(m.head, EncodeHead(animation, model_options, inputs.partition, &clock));
+    } else {
+      ASSIGN_OR_RETURN(m.head, ResegmentHead(models[0].head, model_options, &clock));
+    }
     models.push_back(std::move(m));
     RdoModel& added = models.back();
     added.ctx = ctx;
