@@ -56,6 +56,7 @@ Status RunEncode(const EncodeArgs& args) {
   if (args.fps > 0) animation.mutable_metadata().fps = args.fps;
   Partition partition;
   EncodeInputs inputs;
+  inputs.reconstruction = false;  // only the bytes are written
   if (!args.partition.empty()) {
     ASSIGN_OR_RETURN(partition, ReadPartitionFile(args.partition, animation.num_vertices()));
     inputs.partition = &partition;

@@ -110,8 +110,7 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   point.params = std::move(typed.params);
   point.swept = std::move(typed.swept);
   if (const auto* external = dynamic_cast<const ExternalCoder*>(coder.get()))
-    return RunExternalPoint(*external, input, config, distortion_options, rate_options, std::move(point),
-                            decoded_out);
+    return RunExternalPoint(*external, input, config, distortion_options, rate_options, std::move(point), decoded_out);
 
   const int warmup = config.repetitions > 1 ? 1 : 0;
   std::vector<double> encode_s, decode_s, metrics_s;
@@ -121,7 +120,11 @@ StatusOr<PointResult> RunPoint(const PlannedPoint& plan, const Animation& input,
   const std::string stream_name = plan.sequence + "/" + point.descriptor;
   for (int run = 0; run < warmup + config.repetitions; ++run) {
     auto t0 = Clock::now();
-    ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(input, *coder));
+    // The distortion is measured on what the decoder makes of the bytes, so
+    // the encoder builds no reconstruction of its own (less memory).
+    EncodeInputs encode_inputs;
+    encode_inputs.reconstruction = false;
+    ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(input, *coder, encode_inputs));
     const double encode_seconds = Since(t0);
     t0 = Clock::now();
     // Its own stream: the decoding limit admits the sequence's own size.

@@ -56,6 +56,13 @@ struct EncodeInputs {
   // (pipeline.h) before it calls the coder, so that rate-targeted coders
   // count every byte of the stream; 0 when a caller encodes on its own.
   size_t container_header_bytes = 0;
+  // Whether the caller wants EncoderOutput::reconstruction. A caller that
+  // only writes or decodes the stream (`famcbench encode`, the sweep) says
+  // false: the FAMC coders then build none and keep no prediction or
+  // reconstructed residual for it, which lowers the encoder's peak memory
+  // by one to three copies of the animation; the bytes are the same. Other
+  // coders may fill it anyway (Encode of pipeline.h drops it then).
+  bool reconstruction = true;
 };
 
 // The decoded-size limit (docs/hostile_input.md, "Decoding limits"). A
@@ -101,7 +108,7 @@ struct DecodeInputs {
 // triangles, as Decode() will return them).
 struct EncoderOutput {
   std::vector<Chunk> chunks;
-  Animation reconstruction;
+  Animation reconstruction;  // empty when EncodeInputs::reconstruction is false
   // Wall time of the encoder's stages in the order they ran ("segmentation",
   // "affine", "weights", "residual", ...); a coder without stages leaves it
   // empty. The runner reports them next to the whole encode time.

@@ -259,8 +259,10 @@ StatusOr<EncodedWeights> RdoWeights(const FamcHead& h, const AffineMotion& decod
   return best;
 }
 
+// keep_prediction: false when only the residual is wanted (then the
+// prediction is never held whole: FamcMotion::prediction stays empty).
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
-                                  StageClock* clock) {
+                                  bool keep_prediction, StageClock* clock) {
   FamcMotion m;
   const AffineSteps rdo_steps = options.motion == MotionMode::kRdo ? RdoAffineSteps(h, qat) : AffineSteps{};
   ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat,
@@ -280,9 +282,15 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& op
   }
   m.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
   clock->Lap("weights");
-  ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
   const int f_count = h.target.num_frames();
   // Residuals of frames 1..F-1 (famc_shared.h).
+  if (!keep_prediction && f_count > 1) {
+    ASSIGN_OR_RETURN(m.residual,
+                     PredictionResidual(h.reference, affine.decoded, weights.decoded, h.target.positions()));
+    clock->Lap("prediction");
+    return m;
+  }
+  ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
   if (f_count > 1) m.residual = h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1);
   clock->Lap("prediction");
   return m;
@@ -302,9 +310,20 @@ int64_t SideBytes(size_t container_header_bytes, const std::vector<Chunk>& head,
 // The motion model at every qAT the residual coder asks for.
 class FamcMotionCandidates final : public MotionCandidates {
  public:
+  // keep_prediction: false when nothing will read the predictions (no
+  // reconstruction is wanted and no search measures errors). free_target:
+  // the head's target, to free once the first candidate is made, when the
+  // coder asks for one only and nothing else reads the target (nullptr:
+  // kept).
   FamcMotionCandidates(const FamcHead& head, const FamcMotionOptions& options, int qweights,
-                       size_t container_header_bytes, StageClock* clock)
-      : head_(head), options_(options), qweights_(qweights), header_bytes_(container_header_bytes), clock_(clock) {}
+                       size_t container_header_bytes, bool keep_prediction, Animation* free_target, StageClock* clock)
+      : head_(head),
+        options_(options),
+        qweights_(qweights),
+        header_bytes_(container_header_bytes),
+        keep_prediction_(keep_prediction),
+        free_target_(free_target),
+        clock_(clock) {}
 
   StatusOr<MotionCandidate*> At(int qat) override {
     if (qat < kMinQat || qat > kMaxQat)
@@ -312,14 +331,21 @@ class FamcMotionCandidates final : public MotionCandidates {
                            std::to_string(kMinQat) + ", " + std::to_string(kMaxQat) + "]");
     for (const auto& e : entries_)
       if (e->candidate.qat == qat) return &e->candidate;
+    if (target_freed_)
+      return InternalError("famc encoder: a coder that codes one candidate asked for a second (qAT " +
+                           std::to_string(qat) + ")");
     clock_->Lap("residual");  // the residual coder's time before this call
-    ASSIGN_OR_RETURN(FamcMotion m, EncodeMotion(head_, options_, qat, qweights_, clock_));
+    ASSIGN_OR_RETURN(FamcMotion m, EncodeMotion(head_, options_, qat, qweights_, keep_prediction_, clock_));
+    if (free_target_ != nullptr) {
+      *free_target_ = Animation();
+      target_freed_ = true;
+    }
     auto e = std::make_unique<Entry>();
     e->candidate.qat = qat;
     e->candidate.side_bytes = SideBytes(header_bytes_, head_.chunks, m.chunks);
     e->candidate.residual = std::move(m.residual);
     e->chunks = std::move(m.chunks);
-    e->prediction = std::move(m.prediction);
+    if (keep_prediction_) e->prediction = std::move(m.prediction);
     entries_.push_back(std::move(e));
     return &entries_.back()->candidate;
   }
@@ -355,6 +381,9 @@ class FamcMotionCandidates final : public MotionCandidates {
   const FamcMotionOptions& options_;
   const int qweights_;
   const size_t header_bytes_;
+  const bool keep_prediction_;
+  Animation* const free_target_;
+  bool target_freed_ = false;
   StageClock* clock_;
   std::vector<std::unique_ptr<Entry>> entries_;
 };
@@ -536,7 +565,7 @@ int RdoMatchedQat(const FamcHead& head, double delta) {
 // then the residual coder on x_t minus decoded frame 0.
 StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const FamcMotionOptions& options,
                                             const ResidualEncoder& residual, const ResidualContext& ctx,
-                                            size_t container_header_bytes) {
+                                            const EncodeInputs& inputs) {
   EncoderOutput out;
   StageClock clock(&out.stages);
   ASSIGN_OR_RETURN(const VertexPositions frame0, EncodeKeyChunks(animation, options, &out.chunks));
@@ -547,12 +576,13 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
   // Every qAT offers the same static residual, x_t - decoded frame 0
   // (famc_shared.h StaticPrediction), computed once.
   MotionCandidate still;
-  still.side_bytes = SideBytes(container_header_bytes, out.chunks, {});
+  still.side_bytes = SideBytes(inputs.container_header_bytes, out.chunks, {});
   if (f_count > 1) still.residual = animation.positions().bottomRows(f_count - 1) - prediction.bottomRows(f_count - 1);
   FixedMotionCandidates motion(std::move(still));
   ASSIGN_OR_RETURN(ResidualChoice choice, residual.Encode(ctx, options.qAT, motion));
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
   clock.Lap("residual");
+  if (!inputs.reconstruction) return out;
   out.reconstruction = AssembleFamcReconstruction(frame0, prediction, choice.encoding.reconstruction, zero);
   out.reconstruction.set_triangles(animation.triangles());
   out.reconstruction.mutable_metadata() = animation.metadata();
@@ -577,12 +607,14 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   ctx.num_vertices = v_count;
   ctx.num_frames = f_count;
   ctx.triangles = &animation.triangles();
+  // motion=rdo measures every try's error from its reconstruction.
+  ctx.reconstruction = inputs.reconstruction || options.motion == MotionMode::kRdo;
   if (!residual.UsesMotionModel()) {
     if (inputs.partition)
       return InvalidArgumentError("coder '" + coder_name + "' without a motion model has no motion partition to give");
     ASSIGN_OR_RETURN(const CsrAdjacency adjacency, BuildVertexAdjacency(animation.triangles(), v_count));
     ctx.vertex_adjacency = &adjacency;
-    return EncodeWithoutMotion(animation, options, residual, ctx, inputs.container_header_bytes);
+    return EncodeWithoutMotion(animation, options, residual, ctx, inputs);
   }
   EncoderOutput out;
   StageClock clock(&out.stages);
@@ -602,8 +634,12 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
     added.ctx = ctx;
     added.ctx.vertex_adjacency = &added.head.vertex_adjacency;
     added.ctx.partition = &added.head.partition;
+    // Without a reconstruction to build, under motion=famc, a coder that
+    // codes one candidate leaves nothing that reads the target after it.
+    const bool one_use = !ctx.reconstruction && options.motion == MotionMode::kFamc && residual.CodesOneCandidate();
     added.motion =
-        std::make_unique<FamcMotionCandidates>(added.head, options, qweights, inputs.container_header_bytes, &clock);
+        std::make_unique<FamcMotionCandidates>(added.head, options, qweights, inputs.container_header_bytes,
+                                               ctx.reconstruction, one_use ? &added.head.target : nullptr, &clock);
     return Status::Ok();
   };
   models.reserve(2);  // the contexts point into the heads: no reallocation
@@ -682,6 +718,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   out.chunks = head.chunks;
   for (Chunk& c : chosen.chunks) out.chunks.push_back(std::move(c));
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
+  if (!inputs.reconstruction) return out;
   out.reconstruction =
       AssembleFamcReconstruction(head.frame0, chosen.prediction, choice.encoding.reconstruction, head.barycenters);
   out.reconstruction.set_triangles(animation.triangles());

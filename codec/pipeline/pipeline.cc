@@ -35,7 +35,7 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, c
   // Counted from the serialized bytes, exactly as InspectStream counts them.
   ASSIGN_OR_RETURN(const ParsedStream parsed, ParseStream(result.bytes, what));
   result.stream_bytes = CountStreamBytes(parsed);
-  result.reconstruction = std::move(out.reconstruction);
+  if (inputs.reconstruction) result.reconstruction = std::move(out.reconstruction);
   result.descriptor = coder.Descriptor();
   result.stages = std::move(out.stages);
   return result;

@@ -23,7 +23,7 @@ namespace famc {
 
 struct EncodedStream {
   std::vector<uint8_t> bytes;     // the whole .famc stream
-  Animation reconstruction;       // what Decode(bytes) returns, bit for bit
+  Animation reconstruction;       // what Decode(bytes) returns, bit for bit; empty unless EncodeInputs::reconstruction
   StreamBytes stream_bytes;       // bytes per rate category; sums to bytes.size()
   std::string descriptor;         // the coder's full descriptor (Coder::Descriptor)
   std::vector<StageTime> stages;  // the encoder's stage timings (EncoderOutput)

@@ -31,7 +31,8 @@ class DctResidualEncoder final : public QuantizedResidualEncoder {
     }
     return std::sqrt(sum);
   }
-  StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
+  StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const override {
+    if (!ctx.reconstruction) return EncodeDctResidualInPlace(&residual, options_.qDCT, ctx.vertex_adjacency);
     return EncodeDctResidual(residual, options_.qDCT, ctx.vertex_adjacency);
   }
   DctOptions options_;

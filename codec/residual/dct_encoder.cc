@@ -9,7 +9,9 @@
 
 namespace famc {
 
-StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
+namespace {
+
+Status CheckDctInput(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
   if (bits < kMinDctBits || bits > kMaxDctBits)
     return InvalidArgumentError("dct residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinDctBits) + ", " + std::to_string(kMaxDctBits) + "]");
@@ -19,14 +21,21 @@ StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bi
   if (spatial && 3 * spatial->size() != residual.cols())
     return InvalidArgumentError("dct residual: adjacency of " + std::to_string(spatial->size()) +
                                 " vertices for a block of " + std::to_string(residual.cols() / 3));
-  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(static_cast<int>(residual.rows())));
-  SignalBlock coeff = residual;
+  return Status::Ok();
+}
+
+// Codes *coeff (checked, transformed in place); the reconstruction only
+// when `reconstruct`.
+StatusOr<ResidualEncoding> EncodeTransformed(SignalBlock* coeff_block, int bits, const CsrAdjacency* spatial,
+                                             bool reconstruct) {
+  SignalBlock& coeff = *coeff_block;
+  ASSIGN_OR_RETURN(const DctPlan plan, DctPlan::Create(static_cast<int>(coeff.rows())));
   RETURN_IF_ERROR(plan.Forward(coeff));
   ByteWriter w;
   w.PutU8(static_cast<uint8_t>(bits));
   IntSignalBlock q(coeff.rows(), coeff.cols());
   ResidualEncoding out;
-  out.reconstruction.resize(coeff.rows(), coeff.cols());
+  if (reconstruct) out.reconstruction.resize(coeff.rows(), coeff.cols());
   for (int j = 0; j < 3; ++j) {
     ASSIGN_OR_RETURN(const FamcDctQuantizer quant, FamcDctQuantizer::Fit(ComponentValues(coeff, j), bits));
     w.PutF64LE(quant.max_abs());
@@ -34,14 +43,27 @@ StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bi
     for (Eigen::Index r = 0; r < coeff.rows(); ++r)
       for (Eigen::Index c = j; c < coeff.cols(); c += 3) {
         q(r, c) = quant.QuantizeValue(coeff(r, c));
-        out.reconstruction(r, c) = quant.DequantizeValue(q(r, c));
+        if (reconstruct) out.reconstruction(r, c) = quant.DequantizeValue(q(r, c));
       }
   }
   out.step = std::sqrt(out.step);
-  RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
+  if (reconstruct) RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
   w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(coeff.rows())), spatial));
   out.bytes = w.Take();
   return out;
+}
+
+}  // namespace
+
+StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
+  RETURN_IF_ERROR(CheckDctInput(residual, bits, spatial));
+  SignalBlock coeff = residual;
+  return EncodeTransformed(&coeff, bits, spatial, /*reconstruct=*/true);
+}
+
+StatusOr<ResidualEncoding> EncodeDctResidualInPlace(SignalBlock* residual, int bits, const CsrAdjacency* spatial) {
+  RETURN_IF_ERROR(CheckDctInput(*residual, bits, spatial));
+  return EncodeTransformed(residual, bits, spatial, /*reconstruct=*/false);
 }
 
 }  // namespace famc

@@ -16,4 +16,10 @@ namespace famc {
 StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bits,
                                              const CsrAdjacency* spatial = nullptr);
 
+// The same bytes without the reconstruction (left empty) and without a copy
+// of the block: *residual is transformed in place (its values are then the
+// DCT coefficients).
+StatusOr<ResidualEncoding> EncodeDctResidualInPlace(SignalBlock* residual, int bits,
+                                                    const CsrAdjacency* spatial = nullptr);
+
 }  // namespace famc

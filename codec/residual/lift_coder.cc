@@ -25,7 +25,8 @@ class LiftResidualEncoder final : public QuantizedResidualEncoder {
     }
     return std::sqrt(sum);
   }
-  StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
+  StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const override {
+    if (!ctx.reconstruction) return EncodeLiftResidualInPlace(&residual, options_.qCoord, ctx.vertex_adjacency);
     return EncodeLiftResidual(residual, options_.qCoord, ctx.vertex_adjacency);
   }
   LiftOptions options_;

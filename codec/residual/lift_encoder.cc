@@ -9,7 +9,12 @@
 
 namespace famc {
 
-StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
+namespace {
+
+// EncodeLiftResidual; when `consumed` is given (it is &residual), the block
+// is freed once quantized and no reconstruction is made.
+StatusOr<ResidualEncoding> Encode(const SignalBlock& residual, int bits, const CsrAdjacency* spatial, bool reconstruct,
+                                  SignalBlock* consumed) {
   if (bits < kMinLiftBits || bits > kMaxLiftBits)
     return InvalidArgumentError("lift residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinLiftBits) + ", " + std::to_string(kMaxLiftBits) + "]");
@@ -22,7 +27,7 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
   w.PutU8(static_cast<uint8_t>(bits));
   IntSignalBlock q(residual.rows(), residual.cols());
   ResidualEncoding out;
-  out.reconstruction.resize(residual.rows(), residual.cols());
+  if (reconstruct) out.reconstruction.resize(residual.rows(), residual.cols());
   for (int j = 0; j < 3; ++j) {
     ASSIGN_OR_RETURN(const FamcLiftQuantizer quant,
                      FamcLiftQuantizer::FitZeroOnGrid(ComponentValues(residual, j), bits));
@@ -37,16 +42,29 @@ StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int b
           return InvalidArgumentError("lift residual: value (" + std::to_string(r) + ", " + std::to_string(c) +
                                       ") is not finite");
         const int32_t level = quant.QuantizeValue(x);
-        out.reconstruction(r, c) = quant.DequantizeValue(level);
+        if (reconstruct) out.reconstruction(r, c) = quant.DequantizeValue(level);
         q(r, c) = level - zero;
       }
   }
   out.step = std::sqrt(out.step);
+  const Eigen::Index rows = residual.rows();
+  if (consumed != nullptr) *consumed = SignalBlock();  // `residual` is gone from here on
   RETURN_IF_ERROR(ForwardLiftingInt(q));
-  const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(residual.rows())), spatial);
+  const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(rows)), spatial);
   w.PutBytes(coded);
   out.bytes = w.Take();
   return out;
+}
+
+}  // namespace
+
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial,
+                                              bool reconstruct) {
+  return Encode(residual, bits, spatial, reconstruct, nullptr);
+}
+
+StatusOr<ResidualEncoding> EncodeLiftResidualInPlace(SignalBlock* residual, int bits, const CsrAdjacency* spatial) {
+  return Encode(*residual, bits, spatial, /*reconstruct=*/false, residual);
 }
 
 }  // namespace famc

@@ -16,6 +16,8 @@ StatusOr<ResidualChoice> QuantizedResidualEncoder::Encode(const ResidualContext&
   choice.qat = qat;
   if (ctx.num_frames > 1) {
     ASSIGN_OR_RETURN(choice.encoding, EncodeBlock(candidate->residual, ctx));
+    // Nothing reads a block the coder may have transformed in place.
+    if (!ctx.reconstruction) candidate->residual = SignalBlock();
   }
   return choice;
 }

@@ -46,6 +46,12 @@ struct ResidualContext {
   const TriangleMatrix* triangles = nullptr;       // T x 3, always given
   const CsrAdjacency* vertex_adjacency = nullptr;  // of the triangles, always given
   const Partition* partition = nullptr;            // the motion partition; nullptr without a motion model
+  // Whether the caller reads ResidualEncoding::reconstruction. When false a
+  // coder may leave it empty and may transform the candidate's residual in
+  // place (its bytes stay the same): the pipeline then builds no
+  // reconstruction (EncodeInputs::reconstruction), which saves a copy of
+  // the animation or two at the encoder's peak memory.
+  bool reconstruction = true;
 };
 
 // The explicit "the rate target cannot pay for this": a rate-targeted coder
@@ -142,6 +148,11 @@ class ResidualEncoder {
   // error among the candidates that meet it, instead of the least
   // Lagrangian cost.
   virtual bool RateTargeted() const { return false; }
+  // Whether Encode asks MotionCandidates::At for one qAT only (the
+  // fixed-quantization coders): the pipeline may then free, once that
+  // candidate is made, what only another one would need (the motion
+  // model's target, a copy of the animation). Never asked by EncodeAt.
+  virtual bool CodesOneCandidate() const { return false; }
 };
 
 class ResidualDecoder {
@@ -163,13 +174,16 @@ class ResidualDecoder {
 class QuantizedResidualEncoder : public ResidualEncoder {
  public:
   StatusOr<ResidualChoice> Encode(const ResidualContext& ctx, int qat_option, MotionCandidates& motion) const final;
+  bool CodesOneCandidate() const final { return true; }
 
  protected:
   // The qAT matched to the residual quantization (famc_shared.h: the affine
   // noise should stay below the residual's).
   virtual int MatchedQat() const = 0;
-  // Codes a (F-1) x 3V block, F >= 2.
-  virtual StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const = 0;
+  // Codes a (F-1) x 3V block, F >= 2. The block is the candidate's own:
+  // the coder may transform it in place when !ctx.reconstruction (nothing
+  // reads it afterwards then), and must leave it as it is otherwise.
+  virtual StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const = 0;
 };
 
 }  // namespace famc

@@ -384,8 +384,13 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   if (!spatial) return EncodePredicted(input, bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);
   std::vector<uint8_t> weights;
-  const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
-  std::vector<uint8_t> best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
+  std::vector<uint8_t> best;
+  {
+    // Freed before the trials below: at most one predicted copy of the
+    // levels is alive at a time (the encoder's peak memory).
+    const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
+    best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
+  }
   if (!try_weights || std::none_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; })) return best;
   // The bit-width proxy cannot see what the sign and significance contexts
   // take from neighbours of equal sign in the sparse bands (coarse levels,

@@ -4,8 +4,13 @@
 
 namespace famc {
 
-StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const AffineMotion& motion,
-                                          const SkinningWeights& weights) {
+namespace {
+
+// The prediction of frames [first, F) of every vertex, handed to
+// put(t, v, predicted) in parallel over vertices (each (t, v) once).
+template <typename Put>
+Status ForEachPrediction(ConstVertexPositionsRef frame0, const AffineMotion& motion, const SkinningWeights& weights,
+                         int first, Put&& put) {
   RETURN_IF_ERROR(motion.Validate("prediction"));
   RETURN_IF_ERROR(weights.Validate("prediction", motion.num_clusters));
   const int nv = static_cast<int>(frame0.rows());
@@ -14,7 +19,6 @@ StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const 
     return InvalidArgumentError("prediction: weights of " + std::to_string(weights.num_vertices()) +
                                 " vertices for a frame 0 of " + std::to_string(nv));
   }
-  PositionMatrix out(nf, 3 * static_cast<Eigen::Index>(nv));
   // Vertex-parallel: each output coordinate is written by exactly one thread.
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < nv; ++v) {
@@ -22,15 +26,41 @@ StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const 
     const auto clusters = weights.clusters_of(v);
     const auto w = weights.weights_of(v);
     // Fixed order of the weighted sum: encoder and decoder get the same bits.
-    for (int t = 0; t < nf; ++t) {
+    for (int t = first; t < nf; ++t) {
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       for (size_t j = 0; j < clusters.size(); ++j) {
         const auto a = motion.transform(clusters[j], t);
         sum += w[j] * (a.leftCols<3>() * p0 + a.col(3));
       }
-      out.block<1, 3>(t, 3 * static_cast<Eigen::Index>(v)) = sum.transpose();
+      put(t, v, sum);
     }
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                          const SkinningWeights& weights) {
+  PositionMatrix out(motion.num_frames, 3 * static_cast<Eigen::Index>(frame0.rows()));
+  RETURN_IF_ERROR(ForEachPrediction(frame0, motion, weights, 0, [&out](int t, int v, const Eigen::Vector3d& p) {
+    out.block<1, 3>(t, 3 * static_cast<Eigen::Index>(v)) = p.transpose();
+  }));
+  return out;
+}
+
+StatusOr<PositionMatrix> PredictionResidual(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                            const SkinningWeights& weights, const PositionMatrix& target) {
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(frame0.rows());
+  if (motion.num_frames < 2 || target.rows() != motion.num_frames || target.cols() != cols)
+    return InvalidArgumentError("prediction residual: a target of " + std::to_string(target.rows()) + " x " +
+                                std::to_string(target.cols()) + " for " + std::to_string(motion.num_frames) +
+                                " frames of " + std::to_string(frame0.rows()) + " vertices (at least 2 frames)");
+  PositionMatrix out(motion.num_frames - 1, cols);
+  RETURN_IF_ERROR(ForEachPrediction(frame0, motion, weights, 1, [&](int t, int v, const Eigen::Vector3d& p) {
+    const Eigen::Index c = 3 * static_cast<Eigen::Index>(v);
+    out.block<1, 3>(t - 1, c) = target.block<1, 3>(t, c) - p.transpose();
+  }));
   return out;
 }
 

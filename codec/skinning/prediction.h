@@ -28,6 +28,13 @@ using BarycenterTrajectory = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::Row
 StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const AffineMotion& motion,
                                           const SkinningWeights& weights);
 
+// The residual of frames 1..F-1 against that prediction, (F-1) x 3V:
+// target.row(t) - PredictPositions(...).row(t) for t >= 1, the same doubles,
+// without the F x 3V prediction ever being held (the encoder's peak memory
+// when nothing else needs the prediction). `target` is F x 3V; F >= 2.
+StatusOr<PositionMatrix> PredictionResidual(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                            const SkinningWeights& weights, const PositionMatrix& target);
+
 // Per-frame barycenters of an animation (the global motion the reference
 // codes before everything else). Summed in vertex order: deterministic.
 BarycenterTrajectory FrameBarycenters(const Animation& animation);

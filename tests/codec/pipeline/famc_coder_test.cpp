@@ -48,6 +48,45 @@ TEST_CASE("famc: decoder output equals the encoder reconstruction bit for bit", 
   }
 }
 
+TEST_CASE("famc: without a reconstruction the bytes are the same and none is built", "[pipeline]") {
+  // EncodeInputs::reconstruction = false (famcbench encode, the sweep)
+  // frees the target, the prediction and the residual early and makes no
+  // reconstruction; nothing of the stream may change.
+  const Animation anim = testing::SmallPartsAnimation(3, 12, /*affine=*/true);
+  struct Case {
+    const char* name;
+    std::vector<CoderParamValue> settings;
+  };
+  const std::vector<Case> cases = {
+      {"dct", {{"clusters", "3"}}},
+      {"lift", {{"clusters", "3"}}},
+      {"ld", {{"clusters", "3"}}},
+      {"ld", {{"skinning", "0"}}},
+      {"pca", {{"clusters", "3"}, {"target_bpvf", "24"}}},
+      {"lift-opt", {{"clusters", "3"}, {"target_bpvf", "24"}}},
+      {"dct", {{"clusters", "3"}, {"motion", "rdo"}}},
+      {"lift", {{"clusters", "3"}, {"motion", "rdo"}}},
+      {"pca", {{"clusters", "3"}, {"target_bpvf", "24"}, {"motion", "rdo"}}},
+  };
+  for (const Case& c : cases) {
+    auto coder = MakeFamc(c.name, c.settings);
+    INFO(coder->Descriptor());
+    auto with = Encode(anim, *coder);
+    EncodeInputs bare;
+    bare.reconstruction = false;
+    auto without = Encode(anim, *coder, bare);
+    INFO(with.status().ToString());
+    REQUIRE(with.ok());
+    REQUIRE(without.ok());
+    CHECK(with->bytes == without->bytes);
+    CHECK(with->reconstruction.num_frames() == anim.num_frames());
+    CHECK(without->reconstruction.num_frames() == 0);
+    auto dec = Decode(without->bytes, "mem.famc");
+    REQUIRE(dec.ok());
+    CHECK(dec->positions() == with->reconstruction.positions());
+  }
+}
+
 TEST_CASE("famc: the stream is byte-identical with 1 and 2 OpenMP threads", "[pipeline]") {
   const Animation anim = testing::SmallPartsAnimation(3, 10, /*affine=*/false);
   const int saved = omp_get_max_threads();

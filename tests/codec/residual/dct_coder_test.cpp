@@ -29,6 +29,26 @@ TEST_CASE("dct coder: decode equals the encoder reconstruction bit for bit", "[r
   }
 }
 
+TEST_CASE("dct coder: the in-place encoding gives the same bytes without a copy", "[residual]") {
+  for (int n : {1, 7, 64}) {
+    INFO("n = " << n);
+    const SignalBlock r = MakeSmoothResidual(n, 6);
+    auto enc = EncodeDctResidual(r, 8);
+    REQUIRE(enc.ok());
+    SignalBlock transformed = r;
+    auto in_place = EncodeDctResidualInPlace(&transformed, 8);
+    REQUIRE(in_place.ok());
+    CHECK(in_place->bytes == enc->bytes);
+    CHECK(in_place->step == enc->step);
+    CHECK(in_place->reconstruction.size() == 0);
+    CHECK(transformed.rows() == n);
+    if (n > 1) CHECK(transformed != r);  // the block now holds the coefficients
+  }
+  SignalBlock bad = MakeSmoothResidual(4, 2);
+  bad(1, 1) = NAN;
+  CHECK_FALSE(EncodeDctResidualInPlace(&bad, 8).ok());
+}
+
 // Orthonormal DCT: the time-domain squared error equals the coefficient
 // squared error, at most (step/2)^2 per coefficient.
 TEST_CASE("dct coder: error bounded by the coefficient quantization step", "[residual]") {

@@ -59,6 +59,21 @@ TEST_CASE("lift coder: more bits give more bytes and less error", "[residual]") 
   }
 }
 
+TEST_CASE("lift coder: the in-place encoding gives the same bytes and frees the block", "[residual]") {
+  for (int bits : {2, 6, 12}) {
+    const SignalBlock r = MakeResidual(20, 10);
+    auto enc = EncodeLiftResidual(r, bits);
+    REQUIRE(enc.ok());
+    SignalBlock consumed = r;
+    auto in_place = EncodeLiftResidualInPlace(&consumed, bits);
+    REQUIRE(in_place.ok());
+    CHECK(in_place->bytes == enc->bytes);
+    CHECK(in_place->step == enc->step);
+    CHECK(in_place->reconstruction.size() == 0);
+    CHECK(consumed.size() == 0);
+  }
+}
+
 TEST_CASE("lift coder: bad bits and non-finite input are errors", "[residual]") {
   SignalBlock r = MakeResidual(8, 2);
   CHECK_FALSE(EncodeLiftResidual(r, 0).ok());

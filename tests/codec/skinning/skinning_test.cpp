@@ -218,6 +218,25 @@ TEST_CASE("skinning_weights: blending lowers the error of a skinned animation", 
   CHECK(PredictionRmse(anim, pruned.blended) == Approx(hard).epsilon(1e-12));
 }
 
+TEST_CASE("prediction: the residual without the prediction is the same doubles", "[skinning]") {
+  // PredictionResidual (the encoder's path when nothing keeps the
+  // prediction) subtracts the same sums as target - PredictPositions.
+  std::vector<int32_t> truth;
+  const Animation anim = testing::BlendedTube({}, 20, 0.4, &truth);
+  const auto partition = MakePartition(truth);
+  REQUIRE(partition.ok());
+  const Model m = RunModel(anim, *partition);
+  const int f = anim.num_frames();
+  const auto residual = PredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions());
+  REQUIRE(residual.ok());
+  const PositionMatrix expected = anim.positions().bottomRows(f - 1) - m.blended.bottomRows(f - 1);
+  CHECK(*residual == expected);
+  CHECK(residual->cwiseAbs().maxCoeff() > 0);
+  // A target of the wrong size, or one frame only, is an error.
+  CHECK_FALSE(PredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions().topRows(f - 1)).ok());
+  CHECK_FALSE(PredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions().leftCols(3)).ok());
+}
+
 TEST_CASE("skinning_weights: quantization round trip agrees on both sides", "[skinning]") {
   SkinningWeights w;
   w.offsets = {0, 1, 3, 6};
