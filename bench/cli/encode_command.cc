@@ -61,12 +61,14 @@ Status RunEncode(const EncodeArgs& args) {
     ASSIGN_OR_RETURN(partition, ReadPartitionFile(args.partition, animation.num_vertices()));
     inputs.partition = &partition;
   }
-  const auto start = std::chrono::steady_clock::now();
-  ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(animation, *coder, inputs));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int num_vertices = animation.num_vertices(), num_frames = animation.num_frames();
   RateOptions rate_options;
   rate_options.fps = animation.metadata().fps;
-  auto rate = ComputeRate(encoded.stream_bytes, animation.num_vertices(), animation.num_frames(), rate_options);
+  const auto start = std::chrono::steady_clock::now();
+  // Given up: the encoder may use the animation's storage (peak memory).
+  ASSIGN_OR_RETURN(const EncodedStream encoded, Encode(std::move(animation), *coder, inputs));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  auto rate = ComputeRate(encoded.stream_bytes, num_vertices, num_frames, rate_options);
   if (!rate.ok()) return rate.status().WithPrefix(args.input);
   RETURN_IF_ERROR(WriteFileAtomic(args.output, encoded.bytes));
   char line[512];

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <sys/stat.h>
 #include <tiny_gltf.h>
@@ -72,7 +73,10 @@ bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, std::string file) : m_(model), file_(std::move(file)) {}
+  // release: called once the rig holds everything (before evaluation), to
+  // free the model's buffers and the file's bytes; may be empty.
+  GltfReader(const tinygltf::Model& model, std::string file, std::function<void()> release = {})
+      : m_(model), file_(std::move(file)), release_(std::move(release)) {}
 
   StatusOr<Animation> Read(const AssetOptions& options, AssetInfo* info) {
     for (const std::string& e : m_.extensionsRequired)
@@ -93,7 +97,8 @@ class GltfReader {
     for (const auto& mesh : m_.meshes) out.mesh_names.push_back(mesh.name);
     return rig::EvaluateChosenAnimation(
         &rig_, static_cast<int>(m_.animations.size()),
-        [this](int a, AssetAnimationInfo* ai, Rig* rig) { return ReadAnimation(a, ai, rig); }, options, file_, &out);
+        [this](int a, AssetAnimationInfo* ai, Rig* rig) { return ReadAnimation(a, ai, rig); }, options, file_, &out,
+        release_);
   }
 
  private:
@@ -526,11 +531,15 @@ class GltfReader {
 
   const tinygltf::Model& m_;
   std::string file_;
+  std::function<void()> release_;
   Rig rig_;
 };
 
+// owned: the vector `bytes` views when the caller lets it go (freed once
+// tinygltf has its own copy), else nullptr.
 StatusOr<Animation> LoadAndRead(std::span<const uint8_t> bytes, const std::string& name, const std::string& base_dir,
-                                bool allow_files, const AssetOptions& options, AssetInfo* info) {
+                                bool allow_files, const AssetOptions& options, AssetInfo* info,
+                                std::vector<uint8_t>* owned = nullptr) {
   RETURN_IF_ERROR(options.Validate());
   FsContext context;
   context.allow_files = allow_files;
@@ -552,7 +561,9 @@ StatusOr<Animation> LoadAndRead(std::span<const uint8_t> bytes, const std::strin
       if (c == '\n') c = ';';
     return CorruptStreamError(name + ": glTF: " + (err.empty() ? std::string("cannot be read") : err));
   }
-  GltfReader reader(model, name);
+  if (owned != nullptr) std::vector<uint8_t>().swap(*owned);  // tinygltf holds its own copy now
+  // The rig copies what it needs: the buffers go before the evaluation.
+  GltfReader reader(model, name, [&model] { std::vector<tinygltf::Buffer>().swap(model.buffers); });
   return reader.Read(options, info);
 }
 
@@ -572,10 +583,10 @@ void AppendPod(std::vector<uint8_t>* out, T v) {
 }  // namespace
 
 StatusOr<Animation> ReadGltf(const std::string& path, const AssetOptions& options, AssetInfo* info) {
-  ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(path));
+  ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadFileBytes(path));
   std::string base = std::filesystem::path(path).parent_path().string();
   if (base.empty()) base = ".";
-  return LoadAndRead(bytes, path, base, true, options, info);
+  return LoadAndRead(bytes, path, base, true, options, info, &bytes);
 }
 
 StatusOr<Animation> ParseGltf(std::span<const uint8_t> bytes, const std::string& name, const AssetOptions& options,

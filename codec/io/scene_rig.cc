@@ -247,7 +247,8 @@ StatusOr<int> ChooseAnimation(const std::vector<std::string>& names, const std::
 }
 
 StatusOr<Animation> EvaluateChosenAnimation(Rig* rig, int num_animations, const ReadAnimationFn& read,
-                                            const AssetOptions& options, const std::string& file, AssetInfo* info) {
+                                            const AssetOptions& options, const std::string& file, AssetInfo* info,
+                                            const std::function<void()>& before_evaluation) {
   std::vector<std::string> names;
   for (int a = 0; a < num_animations; ++a) {
     AssetAnimationInfo ai;
@@ -262,6 +263,7 @@ StatusOr<Animation> EvaluateChosenAnimation(Rig* rig, int num_animations, const 
   rig->end_seconds = ai.end_seconds;
   AssetAnimationInfo unused;
   RETURN_IF_ERROR(read(chosen, &unused, rig));
+  if (before_evaluation) before_evaluation();
   return EvaluateRig(*rig, options, file, info);
 }
 
@@ -320,6 +322,7 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
   std::vector<Matrix4> globals;
   std::vector<std::vector<Matrix4>> skin_matrices(rig.skins.size());
   std::vector<double> weights;
+  std::vector<size_t> active;  // the morph targets of nonzero weight at this frame
   for (int f = 0; f < num_frames; ++f) {
     const double t = start + f / fps;
     Globals(rig.nodes, order, t, false, &globals);
@@ -334,9 +337,26 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
       const Node& node = rig.nodes[static_cast<size_t>(p.node)];
       weights = p.default_weights;
       if (!node.weights_track.empty()) SampleTrack(node.weights_track, t, weights.data());
+      // A target of weight 0 adds +-0 (its offsets are finite): it can
+      // only change the sign of a zero sum. So the sum runs over the others,
+      // and a coordinate whose sum is zero is summed again over all, in
+      // order, for the bits of the full sum (a sequence stored as one morph
+      // target per frame has F targets and one weight of 1: O(V F), not
+      // O(V F^2)).
+      active.clear();
+      for (size_t i = 0; i < p.targets.size(); ++i)
+        if (weights[i] != 0) active.push_back(i);
       for (Eigen::Index v = 0; v < p.positions.rows(); ++v, row += 3) {
         Eigen::Vector4d q(p.positions(v, 0), p.positions(v, 1), p.positions(v, 2), 1);
-        for (size_t i = 0; i < p.targets.size(); ++i) q.head<3>() += weights[i] * p.targets[i].row(v).transpose();
+        for (const size_t i : active) q.head<3>() += weights[i] * p.targets[i].row(v).transpose();
+        if (active.size() < p.targets.size()) {
+          for (int c = 0; c < 3; ++c) {
+            if (q[c] != 0) continue;
+            double full = p.positions(v, c);
+            for (size_t i = 0; i < p.targets.size(); ++i) full += weights[i] * p.targets[i](v, c);
+            q[c] = full;
+          }
+        }
         Eigen::Vector4d out = Eigen::Vector4d::Zero();
         if (p.skin >= 0) {
           const std::vector<Matrix4>& m = skin_matrices[static_cast<size_t>(p.skin)];
@@ -417,10 +437,17 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
   int num_out = 0;
   for (int v = 0; v < nv; ++v)
     if (map[static_cast<size_t>(v)] == v) out_index[static_cast<size_t>(v)] = num_out++;
-  PositionMatrix positions(num_frames, 3 * static_cast<Eigen::Index>(num_out));
-  for (int v = 0; v < nv; ++v) {
-    const int o = out_index[static_cast<size_t>(v)];
-    if (o >= 0) positions.middleCols(3 * o, 3) = raw.middleCols(3 * v, 3);
+  // Nothing welded: the evaluated positions are the output (no second copy
+  // of the animation at the reader's peak).
+  PositionMatrix positions;
+  if (num_out == nv) {
+    positions = std::move(raw);
+  } else {
+    positions.resize(num_frames, 3 * static_cast<Eigen::Index>(num_out));
+    for (int v = 0; v < nv; ++v) {
+      const int o = out_index[static_cast<size_t>(v)];
+      if (o >= 0) positions.middleCols(3 * o, 3) = raw.middleCols(3 * v, 3);
+    }
   }
   std::vector<int32_t> tris;
   Eigen::Index v0 = 0;

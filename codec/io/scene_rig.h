@@ -165,9 +165,13 @@ using ReadAnimationFn = std::function<Status(int index, AssetAnimationInfo* info
 // What both readers do once their rig holds nodes, skins and primitives:
 // lists the file's `num_animations` animations into info->animations,
 // chooses one (ChooseAnimation), reads its channels into `rig` and evaluates
-// (EvaluateRig). `info` must not be null.
+// (EvaluateRig). `info` must not be null. `before_evaluation`, when given,
+// runs once the chosen animation is in the rig, before it is evaluated: a
+// reader frees its file's data there (the rig holds all that is needed), so
+// the file and the evaluated animation are not in memory at once.
 StatusOr<Animation> EvaluateChosenAnimation(Rig* rig, int num_animations, const ReadAnimationFn& read,
-                                            const AssetOptions& options, const std::string& file, AssetInfo* info);
+                                            const AssetOptions& options, const std::string& file, AssetInfo* info,
+                                            const std::function<void()>& before_evaluation = {});
 
 // The default frame rate of `rig`'s tracks (AssetOptions::fps = 0).
 double DefaultFps(const Rig& rig);

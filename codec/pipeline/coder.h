@@ -63,6 +63,12 @@ struct EncodeInputs {
   // by one to three copies of the animation; the bytes are the same. Other
   // coders may fill it anyway (Encode of pipeline.h drops it then).
   bool reconstruction = true;
+  // The animation being encoded, when its owner gave it up (Encode of
+  // pipeline.h with an rvalue): the coder may then change or free it once
+  // it has read what it needs (the FAMC coders make it their motion
+  // model's target instead of a copy). nullptr: the animation is the
+  // caller's and stays as it is.
+  Animation* consumable = nullptr;
 };
 
 // The decoded-size limit (docs/hostile_input.md, "Decoding limits"). A

@@ -138,8 +138,10 @@ StatusOr<VertexPositions> EncodeKeyChunks(const Animation& animation, const Famc
 Status SegmentHead(const FamcMotionOptions& options, const Partition* given_partition, StageClock* clock,
                    FamcHead* head);
 
+// consumable: `animation` itself when its owner gave it up (it becomes the
+// target instead of a copy; `animation` is not read after), else nullptr.
 StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOptions& options,
-                              const Partition* given_partition, StageClock* clock) {
+                              const Partition* given_partition, Animation* consumable, StageClock* clock) {
   const int v_count = animation.num_vertices();
   FamcHead h;
   h.triangles = animation.triangles();
@@ -153,11 +155,15 @@ StatusOr<FamcHead> EncodeHead(const Animation& animation, const FamcMotionOption
   // The target of the motion model: the input without the decoded global
   // motion, with frame 0 replaced by the reference the decoder has, so the
   // fitted transforms map exactly what both sides hold.
-  h.target = animation;
+  if (consumable != nullptr) {
+    h.target = std::move(*consumable);
+  } else {
+    h.target = animation;
+  }
   RETURN_IF_ERROR(SubtractGlobalMotion(h.barycenters, &h.target));
   h.target.frame(0) = h.reference;
   clock->Lap("global_motion");
-  ASSIGN_OR_RETURN(h.vertex_adjacency, BuildVertexAdjacency(animation.triangles(), v_count));
+  ASSIGN_OR_RETURN(h.vertex_adjacency, BuildVertexAdjacency(h.triangles, v_count));
   RETURN_IF_ERROR(SegmentHead(options, given_partition, clock, &h));
   return h;
 }
@@ -619,19 +625,24 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   EncoderOutput out;
   StageClock clock(&out.stages);
   const int qweights = options.qWeights != 0 ? options.qWeights : residual.MatchedQweights();
+  // Given up by its owner (EncodeInputs::consumable): the first head takes
+  // it as its target, and `animation` is not read after that.
+  Animation* const consumable = inputs.consumable == &animation ? inputs.consumable : nullptr;
+  const AnimationMetadata metadata = animation.metadata();
   std::vector<RdoModel> models;
   // Adds a model: the first from the animation, another (another K) from
   // the first's head.
   auto add_model = [&](const FamcMotionOptions& model_options) -> Status {
     RdoModel m;
     if (models.empty()) {
-      ASSIGN_OR_RETURN(m.head, EncodeHead(animation, model_options, inputs.partition, &clock));
+      ASSIGN_OR_RETURN(m.head, EncodeHead(animation, model_options, inputs.partition, consumable, &clock));
     } else {
       ASSIGN_OR_RETURN(m.head, ResegmentHead(models[0].head, model_options, &clock));
     }
     models.push_back(std::move(m));
     RdoModel& added = models.back();
     added.ctx = ctx;
+    added.ctx.triangles = &added.head.triangles;  // `animation` may be consumed by now
     added.ctx.vertex_adjacency = &added.head.vertex_adjacency;
     added.ctx.partition = &added.head.partition;
     // Without a reconstruction to build, under motion=famc, a coder that
@@ -691,8 +702,7 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
         const int other =
             static_cast<int>(std::lround((side_heavy ? kRdoFewerClusters : kRdoMoreClusters) * options.clusters));
         const int current = models[0].head.partition.num_clusters;
-        if (other >= 1 && other != current && other <= animation.num_vertices() &&
-            (side_heavy ? other < current : other > current)) {
+        if (other >= 1 && other != current && other <= v_count && (side_heavy ? other < current : other > current)) {
           FamcMotionOptions other_options = options;
           other_options.clusters = other;
           clock.Lap("residual");  // the tries so far
@@ -721,8 +731,8 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   if (!inputs.reconstruction) return out;
   out.reconstruction =
       AssembleFamcReconstruction(head.frame0, chosen.prediction, choice.encoding.reconstruction, head.barycenters);
-  out.reconstruction.set_triangles(animation.triangles());
-  out.reconstruction.mutable_metadata() = animation.metadata();
+  out.reconstruction.set_triangles(head.triangles);
+  out.reconstruction.mutable_metadata() = metadata;
   return out;
 }
 

@@ -2,7 +2,15 @@
 
 namespace famc {
 
+StatusOr<EncodedStream> Encode(Animation&& animation, const Coder& coder, const EncodeInputs& inputs) {
+  EncodeInputs given_up = inputs;
+  given_up.consumable = &animation;
+  return Encode(static_cast<const Animation&>(animation), coder, given_up);
+}
+
 StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs) {
+  if (inputs.consumable != nullptr && inputs.consumable != &animation)
+    return InvalidArgumentError("encode: EncodeInputs::consumable is not the animation being encoded");
   const std::string what = animation.metadata().source.empty() ? "animation" : animation.metadata().source;
   RETURN_IF_ERROR(animation.Validate(what));
   // Every coder's stream stores float32 or quantizes from it, and none can
@@ -24,6 +32,7 @@ StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, c
   EncodeInputs with_header = inputs;
   with_header.container_header_bytes = bare->size();
 
+  // Nothing reads `animation` after the coder: it may have consumed it.
   auto encoded = coder.Encode(animation, with_header);
   if (!encoded.ok()) return encoded.status().WithPrefix(what);
   EncoderOutput& out = *encoded;

@@ -53,6 +53,11 @@ struct StreamInfo {
 // metadata().fps and the coder's id, name and every parameter.
 // `inputs` (coder.h) may give a motion partition (checked against V).
 StatusOr<EncodedStream> Encode(const Animation& animation, const Coder& coder, const EncodeInputs& inputs = {});
+// The same bytes from an animation the caller gives up (EncodeInputs::
+// consumable): a coder may reuse its storage, which saves a copy of the
+// animation at the encoder's peak memory (`famcbench encode`). The
+// animation is left in an unspecified state.
+StatusOr<EncodedStream> Encode(Animation&& animation, const Coder& coder, const EncodeInputs& inputs = {});
 
 // Decodes a stream from its bytes alone. `name_for_errors` (usually the file
 // name) starts every error message. The header's V·F and T are checked

@@ -48,10 +48,11 @@ TEST_CASE("famc: decoder output equals the encoder reconstruction bit for bit", 
   }
 }
 
-TEST_CASE("famc: without a reconstruction the bytes are the same and none is built", "[pipeline]") {
+TEST_CASE("famc: without a reconstruction and from a given-up animation the bytes are the same", "[pipeline]") {
   // EncodeInputs::reconstruction = false (famcbench encode, the sweep)
   // frees the target, the prediction and the residual early and makes no
-  // reconstruction; nothing of the stream may change.
+  // reconstruction; Encode(Animation&&) (famcbench encode) makes the
+  // animation itself the target. Nothing of the stream may change.
   const Animation anim = testing::SmallPartsAnimation(3, 12, /*affine=*/true);
   struct Case {
     const char* name;
@@ -84,7 +85,23 @@ TEST_CASE("famc: without a reconstruction the bytes are the same and none is bui
     auto dec = Decode(without->bytes, "mem.famc");
     REQUIRE(dec.ok());
     CHECK(dec->positions() == with->reconstruction.positions());
+    for (const bool reconstruction : {true, false}) {
+      Animation given_up = anim;
+      EncodeInputs in;
+      in.reconstruction = reconstruction;
+      auto consumed = Encode(std::move(given_up), *coder, in);
+      REQUIRE(consumed.ok());
+      CHECK(consumed->bytes == with->bytes);
+      if (reconstruction) CHECK(consumed->reconstruction.positions() == with->reconstruction.positions());
+      if (reconstruction) CHECK(consumed->reconstruction.triangles() == anim.triangles());
+    }
   }
+  // A consumable that is not the animation encoded is refused.
+  auto coder = MakeFamc("lift", {{"clusters", "3"}});
+  Animation other = anim;
+  EncodeInputs wrong;
+  wrong.consumable = &other;
+  CHECK(Encode(anim, *coder, wrong).status().code() == StatusCode::kInvalidArgument);
 }
 
 TEST_CASE("famc: the stream is byte-identical with 1 and 2 OpenMP threads", "[pipeline]") {
