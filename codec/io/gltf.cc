@@ -403,7 +403,7 @@ class GltfReader {
                          std::to_string(nv) + " vertices");
           offsets = Eigen::Map<Points>(v.data(), static_cast<Eigen::Index>(nv), 3);
         }
-        p.targets.push_back(std::move(offsets));
+        p.targets.emplace_back(offsets);
       }
       const std::vector<double>& w = !node.weights.empty() ? node.weights : mesh.weights;
       p.default_weights = w.empty() ? std::vector<double>(num_targets, 0.0) : w;

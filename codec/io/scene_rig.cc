@@ -165,7 +165,7 @@ Status CheckPrimitive(const Rig& rig, const Primitive& p, const std::string& fil
   if (p.default_weights.size() != p.targets.size())
     return CorruptStreamError(where + ": " + std::to_string(p.default_weights.size()) + " default weights for " +
                               std::to_string(p.targets.size()) + " morph targets");
-  for (const Points& t : p.targets)
+  for (const MorphOffsets& t : p.targets)
     if (t.rows() != nv || !t.allFinite())
       return CorruptStreamError(where + ": a morph target has not " + std::to_string(nv) + " finite offsets");
   const Track& w = rig.nodes[static_cast<size_t>(p.node)].weights_track;
@@ -348,7 +348,7 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
         if (weights[i] != 0) active.push_back(i);
       for (Eigen::Index v = 0; v < p.positions.rows(); ++v, row += 3) {
         Eigen::Vector4d q(p.positions(v, 0), p.positions(v, 1), p.positions(v, 2), 1);
-        for (const size_t i : active) q.head<3>() += weights[i] * p.targets[i].row(v).transpose();
+        for (const size_t i : active) q.head<3>() += weights[i] * p.targets[i].row(v);
         if (active.size() < p.targets.size()) {
           for (int c = 0; c < 3; ++c) {
             if (q[c] != 0) continue;

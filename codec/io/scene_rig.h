@@ -124,6 +124,41 @@ struct Skin {
   std::vector<Eigen::Matrix4d> inverse_bind;  // one per joint
 };
 
+// A morph target's position offsets (V x 3), kept as float32 when every
+// value is one (what a glTF FLOAT accessor holds: half the memory of the
+// file's largest part when it stores one target per frame), else as
+// float64; read as doubles either way, the same values.
+class MorphOffsets {
+ public:
+  using Doubles = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  MorphOffsets() = default;
+  explicit MorphOffsets(const Doubles& offsets) {
+    const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> f = offsets.cast<float>();
+    if (f.cast<double>() == offsets) {
+      floats_ = f;
+      rows_ = offsets.rows();
+    } else {
+      doubles_ = offsets;
+      rows_ = offsets.rows();
+      is_float_ = false;
+    }
+  }
+  Eigen::Index rows() const { return rows_; }
+  double operator()(Eigen::Index v, int c) const { return is_float_ ? double{floats_(v, c)} : doubles_(v, c); }
+  Eigen::Vector3d row(Eigen::Index v) const {
+    return is_float_ ? Eigen::Vector3d(floats_.row(v).transpose().cast<double>())
+                     : Eigen::Vector3d(doubles_.row(v).transpose());
+  }
+  bool allFinite() const { return is_float_ ? floats_.allFinite() : doubles_.allFinite(); }
+  bool is_float() const { return is_float_; }
+
+ private:
+  Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> floats_;
+  Doubles doubles_;
+  Eigen::Index rows_ = 0;
+  bool is_float_ = true;
+};
+
 // One instanced triangle primitive (bind pose, mesh space).
 struct Primitive {
   std::string name;  // for messages: "mesh 'body' primitive 0"
@@ -138,7 +173,7 @@ struct Primitive {
   std::vector<double> weights;  // V · influences
   // Morph targets: position offsets (V x 3 each) and the rest weights; the
   // node's weights_track animates them.
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> targets;
+  std::vector<MorphOffsets> targets;
   std::vector<double> default_weights;
 };
 

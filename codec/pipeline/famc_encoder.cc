@@ -186,7 +186,7 @@ Status SegmentHead(const FamcMotionOptions& options, const Partition* given_part
     SegmentationOptions seg;
     seg.target_clusters = options.clusters;
     seg.global_rmse = options.globalRMSE;
-    ASSIGN_OR_RETURN(h.partition, SegmentMotion(h.target, h.vertex_adjacency, seg));
+    ASSIGN_OR_RETURN(h.partition, SegmentMotionInPlace(&h.target, h.vertex_adjacency, seg));
   }
   h.chunks.push_back({ChunkType::kPartition, EncodePartition(h.partition)});
   clock->Lap("segmentation");
@@ -267,8 +267,11 @@ StatusOr<EncodedWeights> RdoWeights(const FamcHead& h, const AffineMotion& decod
 
 // keep_prediction: false when only the residual is wanted (then the
 // prediction is never held whole: FamcMotion::prediction stays empty).
+// consume_target: h.target's positions, when this is their last use (the
+// residual is then formed in their storage; they are left empty), or
+// nullptr.
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
-                                  bool keep_prediction, StageClock* clock) {
+                                  bool keep_prediction, PositionMatrix* consume_target, StageClock* clock) {
   FamcMotion m;
   const AffineSteps rdo_steps = options.motion == MotionMode::kRdo ? RdoAffineSteps(h, qat) : AffineSteps{};
   ASSIGN_OR_RETURN(EncodedAffine affine, EncodeAffineMotion(h.fitted, h.control, qat,
@@ -291,8 +294,14 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& op
   const int f_count = h.target.num_frames();
   // Residuals of frames 1..F-1 (famc_shared.h).
   if (!keep_prediction && f_count > 1) {
-    ASSIGN_OR_RETURN(m.residual,
-                     PredictionResidual(h.reference, affine.decoded, weights.decoded, h.target.positions()));
+    if (consume_target != nullptr) {
+      ASSIGN_OR_RETURN(m.residual, PredictionResidualInPlace(h.reference, affine.decoded, weights.decoded,
+                                                             std::move(*consume_target)));
+      *consume_target = PositionMatrix();
+    } else {
+      ASSIGN_OR_RETURN(m.residual,
+                       PredictionResidual(h.reference, affine.decoded, weights.decoded, h.target.positions()));
+    }
     clock->Lap("prediction");
     return m;
   }
@@ -341,7 +350,9 @@ class FamcMotionCandidates final : public MotionCandidates {
       return InternalError("famc encoder: a coder that codes one candidate asked for a second (qAT " +
                            std::to_string(qat) + ")");
     clock_->Lap("residual");  // the residual coder's time before this call
-    ASSIGN_OR_RETURN(FamcMotion m, EncodeMotion(head_, options_, qat, qweights_, keep_prediction_, clock_));
+    ASSIGN_OR_RETURN(FamcMotion m,
+                     EncodeMotion(head_, options_, qat, qweights_, keep_prediction_,
+                                  free_target_ != nullptr ? &free_target_->mutable_positions() : nullptr, clock_));
     if (free_target_ != nullptr) {
       *free_target_ = Animation();
       target_freed_ = true;

@@ -107,6 +107,14 @@ StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualConte
   if (probe != kProbeQat) return done(probe, std::move(probe_coding));
   // 2. The matched qAT, or the finest below it that the target pays for.
   const auto [range, error] = RangeAndError(probe_motion->residual, probe_coding.encoding.reconstruction);
+  // Nobody reads them again when the caller wants no reconstruction: the
+  // probe's reconstruction, and its residual unless a continuation still
+  // codes from it, are freed before the matched qAT is coded (the
+  // encoder's peak memory).
+  if (!ctx.reconstruction) {
+    probe_coding.encoding.reconstruction = SignalBlock();
+    if (!probe_coding.finish) probe_motion->residual = SignalBlock();
+  }
   for (int qat = MatchedQatForError(range, error); qat > probe; --qat) {
     ASSIGN_OR_RETURN(MotionCandidate * c, motion.At(qat));
     ASSIGN_OR_RETURN(RateTargetedResult matched, Attempt(*c, ctx, /*may_preview=*/false, /*consume=*/true));

@@ -34,10 +34,10 @@ Affine3x4 SolveAffine(const Eigen::Matrix4d& gram, const Affine3x4& moment, doub
   return llt.solve(moment.transpose()).transpose();
 }
 
-StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation, const std::vector<int32_t>& labels,
-                                                      int num_clusters, double lambda) {
-  const int num_frames = animation.num_frames();
-  const int num_vertices = animation.num_vertices();
+namespace {
+
+Status CheckLabels(const std::vector<int32_t>& labels, int num_vertices, int num_clusters, int num_frames,
+                   double lambda) {
   if (static_cast<int>(labels.size()) != num_vertices) {
     return InvalidArgumentError("affine fit: " + std::to_string(labels.size()) + " labels for " +
                                 std::to_string(num_vertices) + " vertices");
@@ -51,18 +51,21 @@ StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation
                                   " out of range [0, " + std::to_string(num_clusters) + ")");
     }
   }
-  // Per-frame barycenters: centring keeps sum |x|^2 - tr(...) well conditioned.
-  std::vector<Eigen::Vector3d> centre(static_cast<size_t>(num_frames));
-#pragma omp parallel for schedule(static)
-  for (int t = 0; t < num_frames; ++t) {
-    centre[t] = animation.frame(t).colwise().sum().transpose() / num_vertices;
-  }
-  const auto frame0 = animation.frame(0);
+  return Status::Ok();
+}
+
+// The fit from the per-frame centres and position(v, t) (a pointer to the 3
+// coordinates of vertex v at frame t), whatever the layout behind it: the
+// same sums in the same order (vertex order for every cluster and frame).
+template <typename Position>
+std::vector<Affine3x4> FitFromCentres(int num_vertices, int num_frames, const std::vector<Eigen::Vector3d>& centre,
+                                      Position position, const std::vector<int32_t>& labels, int num_clusters,
+                                      double lambda) {
   std::vector<Eigen::Matrix4d> gram(static_cast<size_t>(num_clusters), Eigen::Matrix4d::Zero());
   std::vector<int> count(static_cast<size_t>(num_clusters), 0);
   for (int v = 0; v < num_vertices; ++v) {
     Eigen::Vector4d h;
-    h << frame0.row(v).transpose() - centre[0], 1.0;
+    h << Eigen::Map<const Eigen::Vector3d>(position(v, 0)) - centre[0], 1.0;
     gram[labels[v]] += h * h.transpose();
     ++count[labels[v]];
   }
@@ -72,13 +75,13 @@ StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation
   std::vector<double> moment(kf * 12, 0.0);
 #pragma omp parallel for schedule(static)
   for (int t = 0; t < num_frames; ++t) {
-    const auto frame = animation.frame(t);
     for (int v = 0; v < num_vertices; ++v) {
-      const double h[4] = {frame0(v, 0) - centre[0].x(), frame0(v, 1) - centre[0].y(), frame0(v, 2) - centre[0].z(),
-                           1.0};
+      const double* p0 = position(v, 0);
+      const double* pt = position(v, t);
+      const double h[4] = {p0[0] - centre[0].x(), p0[1] - centre[0].y(), p0[2] - centre[0].z(), 1.0};
       double* m = moment.data() + (static_cast<size_t>(labels[v]) * num_frames + t) * 12;
       for (int r = 0; r < 3; ++r) {
-        const double x = frame(v, r) - centre[t][r];
+        const double x = pt[r] - centre[t][r];
         for (int j = 0; j < 4; ++j) m[r * 4 + j] += x * h[j];
       }
     }
@@ -99,6 +102,48 @@ StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation
     }
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> FrameCentres(const Animation& animation) {
+  std::vector<Eigen::Vector3d> centre(static_cast<size_t>(animation.num_frames()));
+  const int num_vertices = animation.num_vertices();
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < animation.num_frames(); ++t) {
+    centre[t] = animation.frame(t).colwise().sum().transpose() / num_vertices;
+  }
+  return centre;
+}
+
+StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation, const std::vector<int32_t>& labels,
+                                                      int num_clusters, double lambda) {
+  const int num_frames = animation.num_frames();
+  const int num_vertices = animation.num_vertices();
+  RETURN_IF_ERROR(CheckLabels(labels, num_vertices, num_clusters, num_frames, lambda));
+  // Per-frame barycenters: centring keeps sum |x|^2 - tr(...) well conditioned.
+  const std::vector<Eigen::Vector3d> centre = FrameCentres(animation);
+  const double* data = animation.positions().data();
+  const Eigen::Index stride = animation.positions().cols();
+  return FitFromCentres(
+      num_vertices, num_frames, centre, [data, stride](int v, int t) { return data + t * stride + 3 * v; }, labels,
+      num_clusters, lambda);
+}
+
+StatusOr<std::vector<Affine3x4>> FitClusterTransformsVertexMajor(const double* positions, int num_vertices,
+                                                                 int num_frames,
+                                                                 const std::vector<Eigen::Vector3d>& centre,
+                                                                 const std::vector<int32_t>& labels, int num_clusters,
+                                                                 double lambda) {
+  RETURN_IF_ERROR(CheckLabels(labels, num_vertices, num_clusters, num_frames, lambda));
+  if (static_cast<int>(centre.size()) != num_frames)
+    return InvalidArgumentError("affine fit: " + std::to_string(centre.size()) + " centres for " +
+                                std::to_string(num_frames) + " frames");
+  const size_t per_vertex = static_cast<size_t>(num_frames) * 3;
+  return FitFromCentres(
+      num_vertices, num_frames, centre,
+      [positions, per_vertex](int v, int t) { return positions + static_cast<size_t>(v) * per_vertex + 3 * t; }, labels,
+      num_clusters, lambda);
 }
 
 }  // namespace famc

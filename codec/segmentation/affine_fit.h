@@ -64,4 +64,17 @@ Affine3x4 SolveAffine(const Eigen::Matrix4d& gram, const Affine3x4& moment, doub
 StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation, const std::vector<int32_t>& labels,
                                                       int num_clusters, double lambda);
 
+// Frame t's barycenter, as FitClusterTransforms centres the frames (the
+// same doubles).
+std::vector<Eigen::Vector3d> FrameCentres(const Animation& animation);
+
+// FitClusterTransforms of the same animation held vertex-major
+// (positions[(v * F + t) * 3 + r]), given its FrameCentres: the same
+// transforms, bit for bit (the same sums in the same order).
+StatusOr<std::vector<Affine3x4>> FitClusterTransformsVertexMajor(const double* positions, int num_vertices,
+                                                                 int num_frames,
+                                                                 const std::vector<Eigen::Vector3d>& centre,
+                                                                 const std::vector<int32_t>& labels, int num_clusters,
+                                                                 double lambda);
+
 }  // namespace famc

@@ -14,6 +14,7 @@
 
 #include "codec/segmentation/affine_fit.h"
 #include "codec/segmentation/component_links.h"
+#include "codec/segmentation/transpose.h"
 
 namespace famc {
 
@@ -73,40 +74,83 @@ StatusOr<double> PartitionFitRmse(const Animation& animation, const Partition& p
 
 namespace {
 
-// Centred trajectories, vertex-major: vertex v's frames are 3F contiguous
+// The trajectories, vertex-major: vertex v's frames are 3F contiguous
 // doubles, so the cross terms of single vertices stream through memory.
+// Held as they are (not centred), with the frames' barycenters beside them:
+// the merging centres each value as it reads it (x - c, the same doubles a
+// centred copy would hold), and the refinement reads them as they are, so
+// this one copy serves the whole segmentation (SegmentMotionInPlace frees
+// the animation's own while it runs).
 struct Trajectories {
   int num_vertices = 0;
   int num_frames = 0;
-  std::vector<double> x;  // V x F x 3
-  std::vector<double> h;  // V x 4: centred frame-0 position, 1
+  PositionMatrix x;                     // V x 3F (row v: vertex v's frames), as in the animation
+  std::vector<double> c;                // F x 3: frame t's barycenter (FrameCentres), at [3t + r]
+  std::vector<Eigen::Vector3d> centre;  // the same, as FitClusterTransformsVertexMajor takes them
+  std::vector<double> h;                // V x 4: centred frame-0 position, 1
+  double diag0 = 0;                     // the animation's Diagonal0
   const double* of(int v) const { return x.data() + static_cast<size_t>(v) * num_frames * 3; }
   const double* hom(int v) const { return h.data() + static_cast<size_t>(v) * 4; }
 };
 
-Trajectories CentredTrajectories(const Animation& animation) {
+// h of every vertex: its centred frame-0 position, 1.
+void SetHomogeneous(Trajectories* tr) {
+  tr->h.resize(static_cast<size_t>(tr->num_vertices) * 4);
+  for (int v = 0; v < tr->num_vertices; ++v) {
+    const double* p = tr->of(v);
+    for (int r = 0; r < 3; ++r) tr->h[4 * static_cast<size_t>(v) + r] = p[r] - tr->c[r];
+    tr->h[4 * static_cast<size_t>(v) + 3] = 1.0;
+  }
+}
+
+Trajectories MakeTrajectories(const Animation& animation) {
   Trajectories tr;
   tr.num_vertices = animation.num_vertices();
   tr.num_frames = animation.num_frames();
+  tr.diag0 = animation.Diagonal0();
   const int nv = tr.num_vertices, nf = tr.num_frames;
-  tr.x.resize(static_cast<size_t>(nv) * nf * 3);
-  tr.h.resize(static_cast<size_t>(nv) * 4);
-  std::vector<Eigen::Vector3d> centre(static_cast<size_t>(nf));
-#pragma omp parallel for schedule(static)
-  for (int t = 0; t < nf; ++t) {
-    centre[t] = animation.frame(t).colwise().sum().transpose() / nv;
-  }
+  tr.centre = FrameCentres(animation);
+  tr.c.resize(static_cast<size_t>(nf) * 3);
+  for (int t = 0; t < nf; ++t)
+    for (int r = 0; r < 3; ++r) tr.c[3 * static_cast<size_t>(t) + r] = tr.centre[t][r];
+  tr.x.resize(nv, 3 * static_cast<Eigen::Index>(nf));
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < nv; ++v) {
     double* out = tr.x.data() + static_cast<size_t>(v) * nf * 3;
     for (int t = 0; t < nf; ++t) {
       const auto p = animation.vertex(t, v);
-      for (int r = 0; r < 3; ++r) out[3 * t + r] = p[r] - centre[t][r];
+      for (int r = 0; r < 3; ++r) out[3 * t + r] = p[r];
     }
-    for (int r = 0; r < 3; ++r) tr.h[4 * static_cast<size_t>(v) + r] = out[r];
-    tr.h[4 * static_cast<size_t>(v) + 3] = 1.0;
   }
+  SetHomogeneous(&tr);
   return tr;
+}
+
+// The same from the animation's own positions, which it takes (transposed
+// in place: one copy of the positions is ever held); PutBack returns them.
+Trajectories TakeTrajectories(Animation* animation) {
+  Trajectories tr;
+  tr.num_vertices = animation->num_vertices();
+  tr.num_frames = animation->num_frames();
+  tr.diag0 = animation->Diagonal0();
+  tr.centre = FrameCentres(*animation);
+  const int nv = tr.num_vertices, nf = tr.num_frames;
+  tr.c.resize(static_cast<size_t>(nf) * 3);
+  for (int t = 0; t < nf; ++t)
+    for (int r = 0; r < 3; ++r) tr.c[3 * static_cast<size_t>(t) + r] = tr.centre[t][r];
+  tr.x = std::move(animation->mutable_positions());
+  TransposeVectorsInPlace(tr.x.data(), nf, nv);
+  tr.x.resize(nv, 3 * static_cast<Eigen::Index>(nf));  // the same storage, read vertex-major
+  SetHomogeneous(&tr);
+  return tr;
+}
+
+// The positions back into the animation TakeTrajectories took them from.
+void PutBack(Trajectories* tr, Animation* animation) {
+  TransposeVectorsInPlace(tr->x.data(), tr->num_vertices, tr->num_frames);
+  tr->x.resize(tr->num_frames, 3 * static_cast<Eigen::Index>(tr->num_vertices));
+  animation->mutable_positions() = std::move(tr->x);
+  tr->x = PositionMatrix();
 }
 
 // A live or merged-away cluster. Single vertices keep no moments: with V
@@ -148,8 +192,7 @@ class Merger {
  public:
   // Clusters from labels in [0, num_clusters) (every cluster non-empty); a
   // single-vertex cluster keeps the rank-1 shortcut (no stored moments).
-  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels, int num_clusters,
-         int eager_degree)
+  Merger(const Trajectories& tr, double lambda, const std::vector<int32_t>& labels, int num_clusters, int eager_degree)
       : tr_(tr), lambda_(lambda), eager_degree_(eager_degree) {
     const int nv = tr.num_vertices, nf = tr.num_frames;
     clusters_.resize(static_cast<size_t>(num_clusters));
@@ -167,8 +210,12 @@ class Merger {
         const Eigen::Map<const Eigen::Vector4d> h(tr.hom(v));
         c.s += h * h.transpose();
         const double* x = tr.of(v);
-        for (int i = 0; i < 3 * nf; ++i) c.sum_sq += x[i] * x[i];
-        if (c.count > 1) AddOuter(x, tr.hom(v), nf, c.m.data());
+        const double* centre = tr.c.data();
+        for (int i = 0; i < 3 * nf; ++i) {
+          const double xi = x[i] - centre[i];
+          c.sum_sq += xi * xi;
+        }
+        if (c.count > 1) AddOuter(x, centre, tr.hom(v), nf, c.m.data());
       }
       if (c.count == 1) {
         c.g = c.s * c.sum_sq;
@@ -308,7 +355,7 @@ class Merger {
     const int nf = tr_.num_frames;
     if (ca.m.empty()) Materialise(&ca);
     if (cb.m.empty()) {
-      AddOuter(tr_.of(cb.vertex), tr_.hom(cb.vertex), nf, ca.m.data());
+      AddOuter(tr_.of(cb.vertex), tr_.c.data(), tr_.hom(cb.vertex), nf, ca.m.data());
     } else {
       for (size_t i = 0; i < ca.m.size(); ++i) ca.m[i] += cb.m[i];
     }
@@ -364,17 +411,19 @@ class Merger {
   }
 
   // m_t += x_t h^T for every frame.
-  static void AddOuter(const double* x, const double* h, int nf, double* m) {
+  // m_t += (x_t - c_t) h^T for every frame (x as held, c the barycenters).
+  static void AddOuter(const double* x, const double* c, const double* h, int nf, double* m) {
     for (int t = 0; t < nf; ++t) {
       for (int r = 0; r < 3; ++r) {
-        for (int j = 0; j < 4; ++j) m[12 * t + 4 * r + j] += x[3 * t + r] * h[j];
+        const double xr = x[3 * t + r] - c[3 * t + r];
+        for (int j = 0; j < 4; ++j) m[12 * t + 4 * r + j] += xr * h[j];
       }
     }
   }
 
   void Materialise(Cluster* c) const {
     c->m.assign(static_cast<size_t>(tr_.num_frames) * 12, 0.0);
-    AddOuter(tr_.of(c->vertex), tr_.hom(c->vertex), tr_.num_frames, c->m.data());
+    AddOuter(tr_.of(c->vertex), tr_.c.data(), tr_.hom(c->vertex), tr_.num_frames, c->m.data());
   }
 
   // E = sum |x|^2 - tr(S^-1 G) (affine_fit.h): one 4x4 Cholesky whatever F.
@@ -389,8 +438,9 @@ class Merger {
     if (a.m.empty() && b.m.empty()) {
       const double* xa = tr_.of(a.vertex);
       const double* xb = tr_.of(b.vertex);
+      const double* c = tr_.c.data();
       double dot = 0.0;
-      for (int i = 0; i < 3 * nf; ++i) dot += xa[i] * xb[i];
+      for (int i = 0; i < 3 * nf; ++i) dot += (xa[i] - c[i]) * (xb[i] - c[i]);
       const Eigen::Map<const Eigen::Vector4d> ha(tr_.hom(a.vertex)), hb(tr_.hom(b.vertex));
       return ha * hb.transpose() * dot;
     }
@@ -398,11 +448,12 @@ class Merger {
       const Cluster& multi = a.m.empty() ? b : a;
       const Cluster& single = a.m.empty() ? a : b;
       const double* x = tr_.of(single.vertex);
+      const double* centre = tr_.c.data();
       double w[4] = {0, 0, 0, 0};
       const double* m = multi.m.data();
       for (int t = 0; t < nf; ++t) {
         for (int r = 0; r < 3; ++r) {
-          const double xr = x[3 * t + r];
+          const double xr = x[3 * t + r] - centre[3 * t + r];
           for (int j = 0; j < 4; ++j) w[j] += m[12 * t + 4 * r + j] * xr;
         }
       }
@@ -473,12 +524,13 @@ class Merger {
 
 // One refinement pass (see the header, step 5). Returns the number of moves.
 // allow_empty: clusters every vertex leaves disappear (ids then compacted).
-StatusOr<int> RefinePass(const Animation& animation, const CsrAdjacency& adj, double lambda, bool allow_empty,
+StatusOr<int> RefinePass(const Trajectories& tr, const CsrAdjacency& adj, double lambda, bool allow_empty,
                          Partition* partition) {
-  const int nf = animation.num_frames();
-  const int nv = animation.num_vertices();
+  const int nf = tr.num_frames;
+  const int nv = tr.num_vertices;
   const int kc = partition->num_clusters;
-  ASSIGN_OR_RETURN(auto transforms, FitClusterTransforms(animation, partition->cluster_of_vertex, kc, lambda));
+  ASSIGN_OR_RETURN(auto transforms, FitClusterTransformsVertexMajor(tr.x.data(), nv, nf, tr.centre,
+                                                                    partition->cluster_of_vertex, kc, lambda));
   const std::vector<int32_t>& label = partition->cluster_of_vertex;
   std::vector<int32_t> proposal(label);
 #pragma omp parallel for schedule(dynamic, 64)
@@ -491,12 +543,13 @@ StatusOr<int> RefinePass(const Animation& animation, const CsrAdjacency& adj, do
     if (cand.empty()) continue;
     std::sort(cand.begin(), cand.end());
     cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-    const Eigen::Vector3d p0 = animation.vertex(0, v);
+    const double* x = tr.of(v);
+    const Eigen::Vector3d p0 = Eigen::Map<const Eigen::Vector3d>(x);
     auto error_of = [&](int32_t k) {
       double e = 0.0;
       const Affine3x4* a = transforms.data() + static_cast<size_t>(k) * nf;
       for (int t = 0; t < nf; ++t) {
-        e += (a[t].leftCols<3>() * p0 + a[t].col(3) - animation.vertex(t, v)).squaredNorm();
+        e += (a[t].leftCols<3>() * p0 + a[t].col(3) - Eigen::Map<const Eigen::Vector3d>(x + 3 * t)).squaredNorm();
       }
       return e;
     };
@@ -620,25 +673,34 @@ std::vector<std::pair<int32_t, int32_t>> ClusterPairs(const std::vector<std::pai
 
 }  // namespace
 
-StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency& vertex_adjacency,
-                                  const SegmentationOptions& options) {
+namespace {
+
+// What SegmentMotion checks before it makes the trajectories.
+Status CheckSegmentationInput(const Animation& animation, const CsrAdjacency& vertex_adjacency,
+                              const SegmentationOptions& options) {
   RETURN_IF_ERROR(options.Validate());
   const int nv = animation.num_vertices();
-  const int nf = animation.num_frames();
-  if (nv <= 0 || nf <= 0) return InvalidArgumentError("segmentation: empty animation");
+  if (nv <= 0 || animation.num_frames() <= 0) return InvalidArgumentError("segmentation: empty animation");
   if (vertex_adjacency.size() != nv) {
     return InvalidArgumentError("segmentation: adjacency of " + std::to_string(vertex_adjacency.size()) +
                                 " vertices for " + std::to_string(nv));
   }
+  return Status::Ok();
+}
+
+// The segmentation itself, on checked input's trajectories.
+StatusOr<Partition> SegmentTrajectories(const Trajectories& tr, const CsrAdjacency& vertex_adjacency,
+                                        const SegmentationOptions& options) {
+  const int nv = tr.num_vertices;
+  const int nf = tr.num_frames;
   const bool by_count = options.target_clusters > 0;
   if (!by_count && !options.link_components && vertex_adjacency.neighbours.empty() && nv > 1) {
     return InvalidArgumentError(
         "segmentation: the mesh has no edges; without link_components the threshold mode merges "
         "only adjacent clusters, so set target_clusters");
   }
-  const double diag0 = animation.Diagonal0();
+  const double diag0 = tr.diag0;
   const double lambda = RidgeLambda(AffineFitOptions{options.ridge}, diag0);
-  const Trajectories tr = CentredTrajectories(animation);
 
   // The candidate graph: mesh edges, plus proximity links between components.
   // Kept at vertex level so that phase 3 can map it onto any partition.
@@ -683,8 +745,7 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
   // (glued early, when tiny clusters fit anything); phase 3 merges on from there.
   if (options.refine_iterations > 0 && partition.num_clusters > 1) {
     for (int pass = 0; pass < options.refine_iterations; ++pass) {
-      ASSIGN_OR_RETURN(const int moves,
-                       RefinePass(animation, vertex_adjacency, lambda, /*allow_empty=*/true, &partition));
+      ASSIGN_OR_RETURN(const int moves, RefinePass(tr, vertex_adjacency, lambda, /*allow_empty=*/true, &partition));
       if (moves == 0) break;
     }
     Merger merger(tr, lambda, partition.cluster_of_vertex, partition.num_clusters, options.eager_degree);
@@ -699,12 +760,28 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency
   }
   // Phase 4: final refinement at the chosen cluster count.
   for (int pass = 0; pass < options.refine_iterations && partition.num_clusters > 1; ++pass) {
-    ASSIGN_OR_RETURN(const int moves,
-                     RefinePass(animation, vertex_adjacency, lambda, /*allow_empty=*/false, &partition));
+    ASSIGN_OR_RETURN(const int moves, RefinePass(tr, vertex_adjacency, lambda, /*allow_empty=*/false, &partition));
     if (moves == 0) break;
   }
   // Refinement keeps every cluster non-empty; renumber in order of first vertex.
   return MakePartition(partition.cluster_of_vertex);
+}
+
+}  // namespace
+
+StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency& vertex_adjacency,
+                                  const SegmentationOptions& options) {
+  RETURN_IF_ERROR(CheckSegmentationInput(animation, vertex_adjacency, options));
+  return SegmentTrajectories(MakeTrajectories(animation), vertex_adjacency, options);
+}
+
+StatusOr<Partition> SegmentMotionInPlace(Animation* animation, const CsrAdjacency& vertex_adjacency,
+                                         const SegmentationOptions& options) {
+  RETURN_IF_ERROR(CheckSegmentationInput(*animation, vertex_adjacency, options));
+  Trajectories tr = TakeTrajectories(animation);
+  StatusOr<Partition> partition = SegmentTrajectories(tr, vertex_adjacency, options);
+  PutBack(&tr, animation);
+  return partition;
 }
 
 }  // namespace famc

@@ -104,6 +104,12 @@ StatusOr<Partition> SegmentMotion(const Animation& animation, const Segmentation
 // The same with a vertex adjacency the caller already has (size V).
 StatusOr<Partition> SegmentMotion(const Animation& animation, const CsrAdjacency& vertex_adjacency,
                                   const SegmentationOptions& options);
+// The same partition, holding one copy of the positions instead of two
+// (the encoder's peak memory): the animation's own are freed while the
+// segmentation runs on its vertex-major copy, and put back (the same
+// doubles) before it returns, error or not.
+StatusOr<Partition> SegmentMotionInPlace(Animation* animation, const CsrAdjacency& vertex_adjacency,
+                                         const SegmentationOptions& options);
 
 // The global affine-fit RMSE of a partition, relative to diag0 (the quantity
 // global_rmse bounds), with the same ridge. For tests and reports.

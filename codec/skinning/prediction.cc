@@ -64,6 +64,25 @@ StatusOr<PositionMatrix> PredictionResidual(ConstVertexPositionsRef frame0, cons
   return out;
 }
 
+StatusOr<PositionMatrix> PredictionResidualInPlace(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                                   const SkinningWeights& weights, PositionMatrix&& target) {
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(frame0.rows());
+  if (motion.num_frames < 2 || target.rows() != motion.num_frames || target.cols() != cols)
+    return InvalidArgumentError("prediction residual: a target of " + std::to_string(target.rows()) + " x " +
+                                std::to_string(target.cols()) + " for " + std::to_string(motion.num_frames) +
+                                " frames of " + std::to_string(frame0.rows()) + " vertices (at least 2 frames)");
+  PositionMatrix out = std::move(target);
+  // Each vertex's columns are one thread's, and its frames go in order:
+  // row t - 1 of them is written after row t - 1 was read (the step before).
+  RETURN_IF_ERROR(ForEachPrediction(frame0, motion, weights, 1, [&](int t, int v, const Eigen::Vector3d& p) {
+    const Eigen::Index c = 3 * static_cast<Eigen::Index>(v);
+    const Eigen::RowVector3d x = out.block<1, 3>(t, c);
+    out.block<1, 3>(t - 1, c) = x - p.transpose();
+  }));
+  out.conservativeResize(motion.num_frames - 1, cols);  // drops the last row, in place (row-major)
+  return out;
+}
+
 BarycenterTrajectory FrameBarycenters(const Animation& animation) {
   const int nf = animation.num_frames();
   const int nv = animation.num_vertices();

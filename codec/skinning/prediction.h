@@ -34,6 +34,11 @@ StatusOr<PositionMatrix> PredictPositions(ConstVertexPositionsRef frame0, const 
 // when nothing else needs the prediction). `target` is F x 3V; F >= 2.
 StatusOr<PositionMatrix> PredictionResidual(ConstVertexPositionsRef frame0, const AffineMotion& motion,
                                             const SkinningWeights& weights, const PositionMatrix& target);
+// The same residual in the target's own storage (the target is consumed:
+// row t - 1 is overwritten once row t is read, then the last row dropped),
+// so that only one F x 3V matrix is ever held.
+StatusOr<PositionMatrix> PredictionResidualInPlace(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                                   const SkinningWeights& weights, PositionMatrix&& target);
 
 // Per-frame barycenters of an animation (the global motion the reference
 // codes before everything else). Summed in vertex order: deterministic.
