@@ -1,5 +1,6 @@
 #include "codec/segmentation/affine_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -57,7 +58,10 @@ Status CheckLabels(const std::vector<int32_t>& labels, int num_vertices, int num
 // The fit from the per-frame centres and position(v, t) (a pointer to the 3
 // coordinates of vertex v at frame t), whatever the layout behind it: the
 // same sums in the same order (vertex order for every cluster and frame).
-template <typename Position>
+// kVertexMajor: the positions of a vertex are contiguous, so the moments
+// are taken a block of frames at a time, vertex by vertex within it (the
+// same order for each (cluster, frame) sum), instead of frame by frame.
+template <bool kVertexMajor, typename Position>
 std::vector<Affine3x4> FitFromCentres(int num_vertices, int num_frames, const std::vector<Eigen::Vector3d>& centre,
                                       Position position, const std::vector<int32_t>& labels, int num_clusters,
                                       double lambda) {
@@ -73,16 +77,21 @@ std::vector<Affine3x4> FitFromCentres(int num_vertices, int num_frames, const st
   // in vertex order, so the result does not depend on the thread count.
   const size_t kf = static_cast<size_t>(num_clusters) * static_cast<size_t>(num_frames);
   std::vector<double> moment(kf * 12, 0.0);
+  constexpr int kFrames = kVertexMajor ? 16 : 1;  // frames per block
+  const int num_blocks = (num_frames + kFrames - 1) / kFrames;
 #pragma omp parallel for schedule(static)
-  for (int t = 0; t < num_frames; ++t) {
+  for (int b = 0; b < num_blocks; ++b) {
+    const int first = b * kFrames, last = std::min(num_frames, first + kFrames);
     for (int v = 0; v < num_vertices; ++v) {
       const double* p0 = position(v, 0);
-      const double* pt = position(v, t);
       const double h[4] = {p0[0] - centre[0].x(), p0[1] - centre[0].y(), p0[2] - centre[0].z(), 1.0};
-      double* m = moment.data() + (static_cast<size_t>(labels[v]) * num_frames + t) * 12;
-      for (int r = 0; r < 3; ++r) {
-        const double x = pt[r] - centre[t][r];
-        for (int j = 0; j < 4; ++j) m[r * 4 + j] += x * h[j];
+      for (int t = first; t < last; ++t) {
+        const double* pt = position(v, t);
+        double* m = moment.data() + (static_cast<size_t>(labels[v]) * num_frames + t) * 12;
+        for (int r = 0; r < 3; ++r) {
+          const double x = pt[r] - centre[t][r];
+          for (int j = 0; j < 4; ++j) m[r * 4 + j] += x * h[j];
+        }
       }
     }
   }
@@ -125,7 +134,7 @@ StatusOr<std::vector<Affine3x4>> FitClusterTransforms(const Animation& animation
   const std::vector<Eigen::Vector3d> centre = FrameCentres(animation);
   const double* data = animation.positions().data();
   const Eigen::Index stride = animation.positions().cols();
-  return FitFromCentres(
+  return FitFromCentres<false>(
       num_vertices, num_frames, centre, [data, stride](int v, int t) { return data + t * stride + 3 * v; }, labels,
       num_clusters, lambda);
 }
@@ -140,7 +149,7 @@ StatusOr<std::vector<Affine3x4>> FitClusterTransformsVertexMajor(const double* p
     return InvalidArgumentError("affine fit: " + std::to_string(centre.size()) + " centres for " +
                                 std::to_string(num_frames) + " frames");
   const size_t per_vertex = static_cast<size_t>(num_frames) * 3;
-  return FitFromCentres(
+  return FitFromCentres<true>(
       num_vertices, num_frames, centre,
       [positions, per_vertex](int v, int t) { return positions + static_cast<size_t>(v) * per_vertex + 3 * t; }, labels,
       num_clusters, lambda);
