@@ -48,7 +48,9 @@ StatusOr<ResidualEncoding> EncodeTransformed(SignalBlock* coeff_block, int bits,
   }
   out.step = std::sqrt(out.step);
   if (reconstruct) RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
-  w.PutBytes(EncodeCoefficients(q, DctBands(static_cast<int>(coeff.rows())), spatial));
+  const int rows = static_cast<int>(coeff.rows());
+  if (!reconstruct) coeff = SignalBlock();  // the caller's block, not needed past the levels
+  w.PutBytes(EncodeCoefficients(q, DctBands(rows), spatial));
   out.bytes = w.Take();
   return out;
 }

@@ -17,8 +17,8 @@ StatusOr<ResidualEncoding> EncodeDctResidual(const SignalBlock& residual, int bi
                                              const CsrAdjacency* spatial = nullptr);
 
 // The same bytes without the reconstruction (left empty) and without a copy
-// of the block: *residual is transformed in place (its values are then the
-// DCT coefficients).
+// of the block: *residual is transformed in place and freed (left empty)
+// once quantized.
 StatusOr<ResidualEncoding> EncodeDctResidualInPlace(SignalBlock* residual, int bits,
                                                     const CsrAdjacency* spatial = nullptr);
 

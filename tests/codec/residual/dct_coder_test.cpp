@@ -29,7 +29,7 @@ TEST_CASE("dct coder: decode equals the encoder reconstruction bit for bit", "[r
   }
 }
 
-TEST_CASE("dct coder: the in-place encoding gives the same bytes without a copy", "[residual]") {
+TEST_CASE("dct coder: the in-place encoding gives the same bytes without a copy and frees the block", "[residual]") {
   for (int n : {1, 7, 64}) {
     INFO("n = " << n);
     const SignalBlock r = MakeSmoothResidual(n, 6);
@@ -41,8 +41,7 @@ TEST_CASE("dct coder: the in-place encoding gives the same bytes without a copy"
     CHECK(in_place->bytes == enc->bytes);
     CHECK(in_place->step == enc->step);
     CHECK(in_place->reconstruction.size() == 0);
-    CHECK(transformed.rows() == n);
-    if (n > 1) CHECK(transformed != r);  // the block now holds the coefficients
+    CHECK(transformed.size() == 0);  // freed once quantized
   }
   SignalBlock bad = MakeSmoothResidual(4, 2);
   bad(1, 1) = NAN;
