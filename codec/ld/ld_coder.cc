@@ -28,7 +28,7 @@ class LdResidualEncoder final : public QuantizedResidualEncoder {
     }
     return std::sqrt(sum);
   }
-  StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const override {
+  StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeLdResidual(residual, *ctx.triangles, options_.params);
   }
   LdOptions options_;

@@ -327,9 +327,9 @@ class FamcMotionCandidates final : public MotionCandidates {
  public:
   // keep_prediction: false when nothing will read the predictions (no
   // reconstruction is wanted and no search measures errors). free_target:
-  // the head's target, to free once the first candidate is made, when the
-  // coder asks for one only and nothing else reads the target (nullptr:
-  // kept).
+  // the head's target when the coder asks for one candidate only and
+  // nothing else reads the target: that candidate's residual is made in its
+  // storage, and it is freed (nullptr: kept).
   FamcMotionCandidates(const FamcHead& head, const FamcMotionOptions& options, int qweights,
                        size_t container_header_bytes, bool keep_prediction, Animation* free_target, StageClock* clock)
       : head_(head),
@@ -362,7 +362,7 @@ class FamcMotionCandidates final : public MotionCandidates {
     e->candidate.side_bytes = SideBytes(header_bytes_, head_.chunks, m.chunks);
     e->candidate.residual = std::move(m.residual);
     e->chunks = std::move(m.chunks);
-    if (keep_prediction_) e->prediction = std::move(m.prediction);
+    e->prediction = std::move(m.prediction);  // empty unless keep_prediction_
     entries_.push_back(std::move(e));
     return &entries_.back()->candidate;
   }

@@ -31,9 +31,11 @@ class DctResidualEncoder final : public QuantizedResidualEncoder {
     }
     return std::sqrt(sum);
   }
-  StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const override {
-    if (!ctx.reconstruction) return EncodeDctResidualInPlace(&residual, options_.qDCT, ctx.vertex_adjacency);
+  StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeDctResidual(residual, options_.qDCT, ctx.vertex_adjacency);
+  }
+  StatusOr<ResidualEncoding> EncodeBlockInPlace(SignalBlock& residual, const ResidualContext& ctx) const override {
+    return EncodeDctResidualInPlace(&residual, options_.qDCT, ctx.vertex_adjacency);
   }
   DctOptions options_;
 };

@@ -25,9 +25,11 @@ class LiftResidualEncoder final : public QuantizedResidualEncoder {
     }
     return std::sqrt(sum);
   }
-  StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const override {
-    if (!ctx.reconstruction) return EncodeLiftResidualInPlace(&residual, options_.qCoord, ctx.vertex_adjacency);
+  StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeLiftResidual(residual, options_.qCoord, ctx.vertex_adjacency);
+  }
+  StatusOr<ResidualEncoding> EncodeBlockInPlace(SignalBlock& residual, const ResidualContext& ctx) const override {
+    return EncodeLiftResidualInPlace(&residual, options_.qCoord, ctx.vertex_adjacency);
   }
   LiftOptions options_;
 };

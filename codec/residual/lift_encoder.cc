@@ -13,8 +13,9 @@ namespace {
 
 // EncodeLiftResidual; when `consumed` is given (it is &residual), the block
 // is freed once quantized and no reconstruction is made.
-StatusOr<ResidualEncoding> Encode(const SignalBlock& residual, int bits, const CsrAdjacency* spatial, bool reconstruct,
+StatusOr<ResidualEncoding> Encode(const SignalBlock& residual, int bits, const CsrAdjacency* spatial,
                                   SignalBlock* consumed) {
+  const bool reconstruct = consumed == nullptr;
   if (bits < kMinLiftBits || bits > kMaxLiftBits)
     return InvalidArgumentError("lift residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinLiftBits) + ", " + std::to_string(kMaxLiftBits) + "]");
@@ -58,13 +59,12 @@ StatusOr<ResidualEncoding> Encode(const SignalBlock& residual, int bits, const C
 
 }  // namespace
 
-StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial,
-                                              bool reconstruct) {
-  return Encode(residual, bits, spatial, reconstruct, nullptr);
+StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits, const CsrAdjacency* spatial) {
+  return Encode(residual, bits, spatial, nullptr);
 }
 
 StatusOr<ResidualEncoding> EncodeLiftResidualInPlace(SignalBlock* residual, int bits, const CsrAdjacency* spatial) {
-  return Encode(*residual, bits, spatial, /*reconstruct=*/false, residual);
+  return Encode(*residual, bits, spatial, residual);
 }
 
 }  // namespace famc

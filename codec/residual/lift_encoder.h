@@ -14,10 +14,9 @@ namespace famc {
 // residual: N x 3V (N >= 1, V >= 1), finite. bits in [kMinLiftBits,
 // kMaxLiftBits]. Peak error per coordinate: half a quantization step,
 // (max_j - min_j) / (2 (2^bits - 1)).
-// `spatial`: as EncodeDctResidual (dct_encoder.h). Without `reconstruct`
-// the reconstruction is left empty (the bytes are the same).
+// `spatial`: as EncodeDctResidual (dct_encoder.h).
 StatusOr<ResidualEncoding> EncodeLiftResidual(const SignalBlock& residual, int bits,
-                                              const CsrAdjacency* spatial = nullptr, bool reconstruct = true);
+                                              const CsrAdjacency* spatial = nullptr);
 
 // The same bytes without the reconstruction (left empty), freeing *residual
 // (left empty) as soon as it is quantized.

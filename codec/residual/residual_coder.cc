@@ -15,9 +15,12 @@ StatusOr<ResidualChoice> QuantizedResidualEncoder::Encode(const ResidualContext&
   ResidualChoice choice;
   choice.qat = qat;
   if (ctx.num_frames > 1) {
-    ASSIGN_OR_RETURN(choice.encoding, EncodeBlock(candidate->residual, ctx));
-    // Nothing reads a block the coder may have transformed in place.
-    if (!ctx.reconstruction) candidate->residual = SignalBlock();
+    if (ctx.reconstruction) {
+      ASSIGN_OR_RETURN(choice.encoding, EncodeBlock(candidate->residual, ctx));
+    } else {
+      ASSIGN_OR_RETURN(choice.encoding, EncodeBlockInPlace(candidate->residual, ctx));
+      candidate->residual = SignalBlock();  // nothing reads what the coder left of it
+    }
   }
   return choice;
 }

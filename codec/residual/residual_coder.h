@@ -180,10 +180,15 @@ class QuantizedResidualEncoder : public ResidualEncoder {
   // The qAT matched to the residual quantization (famc_shared.h: the affine
   // noise should stay below the residual's).
   virtual int MatchedQat() const = 0;
-  // Codes a (F-1) x 3V block, F >= 2. The block is the candidate's own:
-  // the coder may transform it in place when !ctx.reconstruction (nothing
-  // reads it afterwards then), and must leave it as it is otherwise.
-  virtual StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext& ctx) const = 0;
+  // Codes a (F-1) x 3V block, F >= 2.
+  virtual StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const = 0;
+  // The same bytes when nothing reads the block afterwards
+  // (!ctx.reconstruction): the coder may transform or free the block (the
+  // candidate's own) and leave the reconstruction empty. The default codes
+  // it as EncodeBlock does.
+  virtual StatusOr<ResidualEncoding> EncodeBlockInPlace(SignalBlock& residual, const ResidualContext& ctx) const {
+    return EncodeBlock(residual, ctx);
+  }
 };
 
 }  // namespace famc

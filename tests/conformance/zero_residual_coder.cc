@@ -9,7 +9,7 @@ class ZeroResidualEncoder final : public QuantizedResidualEncoder {
 
  private:
   int MatchedQat() const override { return options_.qat; }
-  StatusOr<ResidualEncoding> EncodeBlock(SignalBlock& residual, const ResidualContext&) const override {
+  StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext&) const override {
     return ResidualEncoding{{}, SignalBlock::Zero(residual.rows(), residual.cols())};
   }
   ZeroResidualOptions options_;
