@@ -131,15 +131,10 @@ struct Skin {
 class MorphOffsets {
  public:
   using Doubles = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  MorphOffsets() = default;
-  explicit MorphOffsets(const Doubles& offsets) {
-    const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> f = offsets.cast<float>();
-    if (f.cast<double>() == offsets) {
-      floats_ = f;
-      rows_ = offsets.rows();
-    } else {
+  explicit MorphOffsets(const Doubles& offsets) : floats_(offsets.cast<float>()), rows_(offsets.rows()) {
+    if (floats_.cast<double>() != offsets) {
+      floats_.resize(0, 3);
       doubles_ = offsets;
-      rows_ = offsets.rows();
       is_float_ = false;
     }
   }
@@ -150,7 +145,6 @@ class MorphOffsets {
                      : Eigen::Vector3d(doubles_.row(v).transpose());
   }
   bool allFinite() const { return is_float_ ? floats_.allFinite() : doubles_.allFinite(); }
-  bool is_float() const { return is_float_; }
 
  private:
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> floats_;

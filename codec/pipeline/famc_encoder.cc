@@ -297,7 +297,6 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& op
     if (consume_target != nullptr) {
       ASSIGN_OR_RETURN(m.residual, PredictionResidualInPlace(h.reference, affine.decoded, weights.decoded,
                                                              std::move(*consume_target)));
-      *consume_target = PositionMatrix();
     } else {
       ASSIGN_OR_RETURN(m.residual,
                        PredictionResidual(h.reference, affine.decoded, weights.decoded, h.target.positions()));

@@ -103,16 +103,22 @@ void SetHomogeneous(Trajectories* tr) {
   }
 }
 
-Trajectories MakeTrajectories(const Animation& animation) {
+// Everything but the positions and h: sizes, diag0 and the barycenters.
+Trajectories FrameFigures(const Animation& animation) {
   Trajectories tr;
   tr.num_vertices = animation.num_vertices();
   tr.num_frames = animation.num_frames();
   tr.diag0 = animation.Diagonal0();
-  const int nv = tr.num_vertices, nf = tr.num_frames;
   tr.centre = FrameCentres(animation);
-  tr.c.resize(static_cast<size_t>(nf) * 3);
-  for (int t = 0; t < nf; ++t)
+  tr.c.resize(static_cast<size_t>(tr.num_frames) * 3);
+  for (int t = 0; t < tr.num_frames; ++t)
     for (int r = 0; r < 3; ++r) tr.c[3 * static_cast<size_t>(t) + r] = tr.centre[t][r];
+  return tr;
+}
+
+Trajectories MakeTrajectories(const Animation& animation) {
+  Trajectories tr = FrameFigures(animation);
+  const int nv = tr.num_vertices, nf = tr.num_frames;
   tr.x.resize(nv, 3 * static_cast<Eigen::Index>(nf));
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < nv; ++v) {
@@ -129,18 +135,10 @@ Trajectories MakeTrajectories(const Animation& animation) {
 // The same from the animation's own positions, which it takes (transposed
 // in place: one copy of the positions is ever held); PutBack returns them.
 Trajectories TakeTrajectories(Animation* animation) {
-  Trajectories tr;
-  tr.num_vertices = animation->num_vertices();
-  tr.num_frames = animation->num_frames();
-  tr.diag0 = animation->Diagonal0();
-  tr.centre = FrameCentres(*animation);
-  const int nv = tr.num_vertices, nf = tr.num_frames;
-  tr.c.resize(static_cast<size_t>(nf) * 3);
-  for (int t = 0; t < nf; ++t)
-    for (int r = 0; r < 3; ++r) tr.c[3 * static_cast<size_t>(t) + r] = tr.centre[t][r];
+  Trajectories tr = FrameFigures(*animation);
   tr.x = std::move(animation->mutable_positions());
-  TransposeVectorsInPlace(tr.x.data(), nf, nv);
-  tr.x.resize(nv, 3 * static_cast<Eigen::Index>(nf));  // the same storage, read vertex-major
+  TransposeVectorsInPlace(tr.x.data(), tr.num_frames, tr.num_vertices);
+  tr.x.resize(tr.num_vertices, 3 * static_cast<Eigen::Index>(tr.num_frames));  // the same storage, read vertex-major
   SetHomogeneous(&tr);
   return tr;
 }
@@ -150,7 +148,6 @@ void PutBack(Trajectories* tr, Animation* animation) {
   TransposeVectorsInPlace(tr->x.data(), tr->num_vertices, tr->num_frames);
   tr->x.resize(tr->num_frames, 3 * static_cast<Eigen::Index>(tr->num_vertices));
   animation->mutable_positions() = std::move(tr->x);
-  tr->x = PositionMatrix();
 }
 
 // A live or merged-away cluster. Single vertices keep no moments: with V
