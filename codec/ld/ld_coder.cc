@@ -31,6 +31,9 @@ class LdResidualEncoder final : public QuantizedResidualEncoder {
   StatusOr<ResidualEncoding> EncodeBlock(const SignalBlock& residual, const ResidualContext& ctx) const override {
     return EncodeLdResidual(residual, *ctx.triangles, options_.params);
   }
+  StatusOr<ResidualEncoding> EncodeBlockInPlace(SignalBlock& residual, const ResidualContext& ctx) const override {
+    return EncodeLdResidualInPlace(&residual, *ctx.triangles, options_.params);
+  }
   LdOptions options_;
 };
 

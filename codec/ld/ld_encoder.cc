@@ -57,10 +57,10 @@ std::vector<uint8_t> EncodeStream(const LdLayers& layers, const LdHeader& h, con
   return enc.Finish();
 }
 
-}  // namespace
-
-StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const TriangleMatrix& triangles,
-                                            const LdParams& params) {
+// EncodeLdResidual; when `consumed` is given (it is &signal), the closed loop
+// runs in it and it is freed once the levels are set.
+StatusOr<ResidualEncoding> Encode(const SignalBlock& signal, const TriangleMatrix& triangles, const LdParams& params,
+                                  SignalBlock* consumed) {
   RETURN_IF_ERROR(params.Validate());
   if (signal.rows() < 1 || signal.cols() < 3 || signal.cols() % 3 != 0)
     return InvalidArgumentError("ld residual: block must be N x 3V with N, V >= 1 (got " +
@@ -91,10 +91,12 @@ StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const Tri
   const std::vector<PlannedFrame> frames = ld_internal::PlanFrames(rows, params.p_distance);
   IntSignalBlock levels = IntSignalBlock::Zero(signal.rows(), signal.cols());
   ResidualEncoding out;
-  out.reconstruction = SignalBlock::Zero(signal.rows(), signal.cols());
+  if (consumed == nullptr) out.reconstruction = SignalBlock::Zero(signal.rows(), signal.cols());
   // Closed loop: every prediction uses reconstructed values, exactly as the
   // decoder will have them; the levels are entropy coded afterwards.
-  ld_internal::RunClosedLoop(layers, h, frames, layers.num_layers, &signal, &levels, &out.reconstruction);
+  ld_internal::RunClosedLoop(layers, h, frames, layers.num_layers, &signal, &levels,
+                             consumed != nullptr ? consumed : &out.reconstruction);
+  if (consumed != nullptr) *consumed = SignalBlock();  // `signal` is gone from here on
   ChooseRice(layers, frames, levels, &h);
   for (int j = 0; j < 3; ++j) out.step += h.bin[j] * h.bin[j] / 3.0;
   out.step = std::sqrt(out.step);
@@ -126,6 +128,18 @@ StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const Tri
   for (const std::vector<uint8_t>& s : streams) w.PutBytes(s);
   out.bytes = w.Take();
   return out;
+}
+
+}  // namespace
+
+StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const TriangleMatrix& triangles,
+                                            const LdParams& params) {
+  return Encode(signal, triangles, params, nullptr);
+}
+
+StatusOr<ResidualEncoding> EncodeLdResidualInPlace(SignalBlock* signal, const TriangleMatrix& triangles,
+                                                   const LdParams& params) {
+  return Encode(*signal, triangles, params, signal);
 }
 
 }  // namespace famc

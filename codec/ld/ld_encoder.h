@@ -18,4 +18,11 @@ namespace famc {
 StatusOr<ResidualEncoding> EncodeLdResidual(const SignalBlock& signal, const TriangleMatrix& triangles,
                                             const LdParams& params);
 
+// The same bytes without the reconstruction (left empty), made in *signal
+// itself (each value is replaced by its reconstruction once its level is
+// set: a prediction reads only values coded before it, as the decoder's
+// does), which is freed (left empty) before the levels are entropy coded.
+StatusOr<ResidualEncoding> EncodeLdResidualInPlace(SignalBlock* signal, const TriangleMatrix& triangles,
+                                                   const LdParams& params);
+
 }  // namespace famc

@@ -150,6 +150,11 @@ void PutBack(Trajectories* tr, Animation* animation) {
   animation->mutable_positions() = std::move(tr->x);
 }
 
+// Two doubles (GCC's and Clang's vector extension): lane-wise the same IEEE
+// operations as scalar code, so sums kept in pairs give the scalar sums' bits
+// while the compiler keeps them in registers.
+typedef double DoublePair __attribute__((vector_size(16)));
+
 // A live or merged-away cluster. Single vertices keep no moments: with V
 // clusters of F x 12 doubles each, Chicken would need 116 MB up front.
 struct Cluster {
@@ -445,41 +450,124 @@ class Merger {
       const Cluster& multi = a.m.empty() ? b : a;
       const Cluster& single = a.m.empty() ? a : b;
       const double* x = tr_.of(single.vertex);
-      const double* centre = tr_.c.data();
-      double w[4] = {0, 0, 0, 0};
-      const double* m = multi.m.data();
-      for (int t = 0; t < nf; ++t) {
-        for (int r = 0; r < 3; ++r) {
-          const double xr = x[3 * t + r] - centre[3 * t + r];
-          for (int j = 0; j < 4; ++j) w[j] += m[12 * t + 4 * r + j] * xr;
-        }
-      }
-      const Eigen::Map<const Eigen::Vector4d> wv(w), h(tr_.hom(single.vertex));
-      const Eigen::Matrix4d c = wv * h.transpose();  // = sum M_multi^T M_single
-      return a.m.empty() ? Eigen::Matrix4d(c.transpose()) : c;
+      double w[1][4];
+      SingleWeights<1>(multi.m.data(), &x, w);
+      return SingleCross(w[0], single.vertex, /*single_first=*/a.m.empty());
     }
-    double c[16] = {0};
+    // c[4i + j] = sum over rows of a's moments times b's, in row order; the
+    // 16 sums as 8 pairs, held in registers.
     const double* ma = a.m.data();
     const double* mb = b.m.data();
-    for (int t = 0; t < nf; ++t) {
-      const double* pa = ma + 12 * t;
-      const double* pb = mb + 12 * t;
-      for (int r = 0; r < 3; ++r) {
-        for (int i = 0; i < 4; ++i) {
-          const double ai = pa[4 * r + i];
-          for (int j = 0; j < 4; ++j) c[4 * i + j] += ai * pb[4 * r + j];
-        }
+    DoublePair lo[4], hi[4];  // c[4i + 0..1], c[4i + 2..3]
+    for (int i = 0; i < 4; ++i) lo[i] = hi[i] = DoublePair{0.0, 0.0};
+    for (int row = 0; row < 3 * nf; ++row) {  // row = 3t + r
+      const double* pa = ma + 4 * row;
+      DoublePair blo, bhi;
+      std::memcpy(&blo, mb + 4 * row, sizeof blo);
+      std::memcpy(&bhi, mb + 4 * row + 2, sizeof bhi);
+      for (int i = 0; i < 4; ++i) {
+        const DoublePair ai = {pa[i], pa[i]};
+        lo[i] += ai * blo;
+        hi[i] += ai * bhi;
       }
     }
-    return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c);
+    Eigen::Matrix<double, 4, 4, Eigen::RowMajor> c;
+    for (int i = 0; i < 4; ++i) c(i, 0) = lo[i][0], c(i, 1) = lo[i][1], c(i, 2) = hi[i][0], c(i, 3) = hi[i][1];
+    return c;
   }
 
-  double MergeCost(int32_t a, int32_t b) const {
+  // w_k = sum over frames t and rows r of M_t[r]^T (x_k,t[r] - c_t[r]) for
+  // kGang single vertices k (trajectories x[k]) against one multi-vertex
+  // cluster's moments m: the rank-1 cross term's weights, each summed in
+  // (t, r) order exactly as one vertex alone would be. The gang's kGang
+  // independent sums are what make it faster than kGang calls: each sum is a
+  // chain of 3F dependent additions, so one alone leaves the adder idle.
+  template <int kGang>
+  void SingleWeights(const double* m, const double* const* x, double (*w)[4]) const {
+    // The 2 x kGang sums as pairs, held in registers.
+    const int nf = tr_.num_frames;
+    const double* centre = tr_.c.data();
+    DoublePair lo[kGang], hi[kGang];  // w_k[0..1], w_k[2..3]
+    for (int k = 0; k < kGang; ++k) lo[k] = hi[k] = DoublePair{0.0, 0.0};
+    for (int i = 0; i < 3 * nf; ++i) {  // i = 3t + r
+      DoublePair mlo, mhi;
+      std::memcpy(&mlo, m + 4 * i, sizeof mlo);
+      std::memcpy(&mhi, m + 4 * i + 2, sizeof mhi);
+      const double ci = centre[i];
+      for (int k = 0; k < kGang; ++k) {
+        const double xr = x[k][i] - ci;
+        const DoublePair xv = {xr, xr};
+        lo[k] += mlo * xv;
+        hi[k] += mhi * xv;
+      }
+    }
+    for (int k = 0; k < kGang; ++k) {
+      w[k][0] = lo[k][0], w[k][1] = lo[k][1], w[k][2] = hi[k][0], w[k][3] = hi[k][1];
+    }
+  }
+
+  // The cross term from a single vertex's weights: sum M_multi^T M_single,
+  // transposed when the single vertex is the pair's first cluster.
+  Eigen::Matrix4d SingleCross(const double* w, int32_t vertex, bool single_first) const {
+    const Eigen::Map<const Eigen::Vector4d> wv(w), h(tr_.hom(vertex));
+    const Eigen::Matrix4d c = wv * h.transpose();
+    return single_first ? Eigen::Matrix4d(c.transpose()) : c;
+  }
+
+  double MergeCost(int32_t a, int32_t b) const { return MergeCostWith(a, b, Cross(clusters_[a], clusters_[b])); }
+
+  double MergeCostWith(int32_t a, int32_t b, const Eigen::Matrix4d& cross) const {
     const Cluster& ca = clusters_[a];
     const Cluster& cb = clusters_[b];
-    const Eigen::Matrix4d cross = Cross(ca, cb);
     const Eigen::Matrix4d g = ca.g + cb.g + cross + cross.transpose();
     return FitError(ca.s + cb.s, g, ca.sum_sq + cb.sum_sq) - ca.error - cb.error;
+  }
+
+  // cost[i] = MergeCost(pairs[i]) for i in [begin, end), the same doubles.
+  // Pairs that join one multi-vertex cluster to single vertices (all of a
+  // merged cluster's pairs, mostly) go kGang at a time through one pass over
+  // its moments.
+  void CostPairs(const std::vector<std::pair<int32_t, int32_t>>& pairs, int begin, int end, double* cost) const {
+    constexpr int kGang = 4;
+    // A pair of one multi-vertex cluster and a single vertex: (multi, single).
+    auto multi_single = [&](const std::pair<int32_t, int32_t>& p, int32_t* multi, int32_t* single) {
+      const bool first_single = clusters_[p.first].m.empty(), second_single = clusters_[p.second].m.empty();
+      if (first_single == second_single) return false;
+      *multi = first_single ? p.second : p.first;
+      *single = first_single ? p.first : p.second;
+      return true;
+    };
+    for (int i = begin; i < end;) {
+      int32_t multi, single;
+      if (!multi_single(pairs[i], &multi, &single)) {
+        cost[i] = MergeCost(pairs[i].first, pairs[i].second);
+        ++i;
+        continue;
+      }
+      // The next pairs with the same multi-vertex cluster, up to a gang.
+      int gang[kGang];
+      const double* x[kGang];
+      int n = 0;
+      for (int k = i; k < end && n < kGang; ++k) {
+        int32_t m2, s2;
+        if (!multi_single(pairs[k], &m2, &s2) || m2 != multi) break;
+        gang[n] = k;
+        x[n] = tr_.of(clusters_[s2].vertex);
+        ++n;
+      }
+      double w[kGang][4];
+      if (n == kGang) {
+        SingleWeights<kGang>(clusters_[multi].m.data(), x, w);
+      } else {
+        for (int k = 0; k < n; ++k) SingleWeights<1>(clusters_[multi].m.data(), &x[k], &w[k]);
+      }
+      for (int k = 0; k < n; ++k) {
+        const auto [a, b] = pairs[gang[k]];
+        const bool single_first = clusters_[a].m.empty();
+        cost[gang[k]] = MergeCostWith(a, b, SingleCross(w[k], clusters_[single_first ? a : b].vertex, single_first));
+      }
+      i = gang[n - 1] + 1;
+    }
   }
 
   // Costs in parallel into a fixed array, pushed in the given order. Only
@@ -489,8 +577,9 @@ class Merger {
   void QueuePairs(const std::vector<std::pair<int32_t, int32_t>>& pairs) {
     const int n = static_cast<int>(pairs.size());
     std::vector<double> cost(static_cast<size_t>(n));
-#pragma omp parallel for schedule(dynamic, 64) if (n >= 1024)
-    for (int i = 0; i < n; ++i) cost[i] = MergeCost(pairs[i].first, pairs[i].second);
+    constexpr int kChunk = 64;
+#pragma omp parallel for schedule(dynamic, 1) if (n >= 1024)
+    for (int i = 0; i < n; i += kChunk) CostPairs(pairs, i, std::min(n, i + kChunk), cost.data());
     for (int i = 0; i < n; ++i) {
       const auto [a, b] = pairs[i];
       heap_.push({cost[i], a, b, clusters_[a].version, clusters_[b].version});

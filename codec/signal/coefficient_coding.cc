@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <exception>
+
+#include <omp.h>
 
 #include "codec/core/byte_io.h"
 #include "codec/entropy/arithmetic_decoder.h"
@@ -384,31 +387,53 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   if (!spatial) return EncodePredicted(input, bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);
   std::vector<uint8_t> weights;
-  std::vector<uint8_t> best;
-  {
-    // Freed before the trials below: at most one predicted copy of the
-    // levels is alive at a time (the encoder's peak memory).
-    const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
-    best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
-  }
-  if (!try_weights || std::none_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; })) return best;
+  // The one predicted copy of the levels (the encoder's peak memory): the
+  // trials below turn it into theirs in place.
+  IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
+  const bool trials = try_weights && std::any_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; });
   // The bit-width proxy cannot see what the sign and significance contexts
   // take from neighbours of equal sign in the sparse bands (coarse levels,
   // where prediction mostly turns +-1 into 0 and 0 into -+1): the encoder
   // also tries predicting only the bands below B, B = num_bands - 1, ...
   // while that shortens the payload, and B = 0 (no prediction); the shortest
-  // payload wins.
-  std::vector<uint8_t> trial = weights;
-  for (int b = bands.num_bands - 1; b >= 1; --b) {
-    for (int j = 0; j < 3; ++j) trial[static_cast<size_t>(b * 3 + j)] = 0;
-    std::vector<uint8_t> bytes =
-        EncodePredicted(ApplySpatialPrediction(input, bands, earlier, trial), bands, trial, &earlier, spatial);
-    if (bytes.size() >= best.size()) break;
-    best = std::move(bytes);
+  // payload wins. A weight of 0 predicts nothing, so trial B is the
+  // predicted block with band B's rows put back as they are in `input`.
+  // The B = 0 coding depends on nothing else: with two threads it runs beside
+  // the others (the same bytes, chosen by the same rule).
+  std::vector<uint8_t> best, plain;
+  std::exception_ptr failure[2];
+  const int threads = trials ? std::min(2, omp_get_max_threads()) : 1;
+#pragma omp parallel sections num_threads(threads) if (threads > 1)
+  {
+#pragma omp section
+    {
+      try {
+        best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
+        std::vector<uint8_t> trial = weights;
+        for (int b = bands.num_bands - 1; trials && b >= 1; --b) {
+          for (int j = 0; j < 3; ++j) trial[static_cast<size_t>(b * 3 + j)] = 0;
+          for (Eigen::Index r = 0; r < predicted.rows(); ++r)
+            if (bands.band_of_row[static_cast<size_t>(r)] == b) predicted.row(r) = input.row(r);
+          std::vector<uint8_t> bytes = EncodePredicted(predicted, bands, trial, &earlier, spatial);
+          if (bytes.size() >= best.size()) break;
+          best = std::move(bytes);
+        }
+      } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
+        failure[0] = std::current_exception();
+      }
+    }
+#pragma omp section
+    {
+      try {
+        if (trials) plain = EncodePredicted(input, bands, std::vector<uint8_t>(weights.size(), 0), &earlier, spatial);
+      } catch (...) {
+        failure[1] = std::current_exception();
+      }
+    }
   }
-  std::vector<uint8_t> plain =
-      EncodePredicted(input, bands, std::vector<uint8_t>(weights.size(), 0), &earlier, spatial);
-  if (plain.size() < best.size()) best = std::move(plain);
+  for (const std::exception_ptr& f : failure)
+    if (f) std::rethrow_exception(f);
+  if (trials && plain.size() < best.size()) best = std::move(plain);
   return best;
 }
 

@@ -59,6 +59,29 @@ TEST_CASE("ld coder: decode equals the encoder reconstruction, error within half
   }
 }
 
+TEST_CASE("ld coder: the in-place encoding gives the same bytes and frees the block", "[ld]") {
+  // Its closed loop overwrites each value with its reconstruction: the same
+  // bytes prove that no prediction reads a value not yet coded.
+  const auto sphere = Icosphere(2);
+  const auto grid = Grid(9);
+  for (const auto* mesh : {&sphere, &grid})
+    for (int n : {1, 13})
+      for (LdPredictor pred : kPredictors)
+        for (auto [p, b] : {std::pair{4, 2}, std::pair{1, 0}, std::pair{8, 3}}) {
+          INFO("n " << n << " predictor " << static_cast<int>(pred) << " p " << p << " b " << b);
+          const SignalBlock s = Animate(*mesh, n);
+          auto enc = EncodeLdResidual(s, mesh->triangles, Params(7, pred, p, b));
+          REQUIRE(enc.ok());
+          SignalBlock consumed = s;
+          auto in_place = EncodeLdResidualInPlace(&consumed, mesh->triangles, Params(7, pred, p, b));
+          REQUIRE(in_place.ok());
+          CHECK(in_place->bytes == enc->bytes);
+          CHECK(in_place->step == enc->step);
+          CHECK(in_place->reconstruction.size() == 0);
+          CHECK(consumed.size() == 0);
+        }
+}
+
 TEST_CASE("ld coder: temporal prediction pays: linear beats spatial-only I coding", "[ld]") {
   const auto sphere = Icosphere(3);
   const SignalBlock s = Animate(sphere, 17);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include "codec/mesh/adjacency.h"
 #include "codec/residual/lift_opt_decoder.h"
@@ -149,6 +150,28 @@ TEST_CASE("coefficient coding: sparse levels round trip with and without the adj
       const std::vector<uint8_t> bytes = EncodeCoefficients(q, bands, spatial);
       IntSignalBlock out(rows, q.cols());
       REQUIRE(DecodeCoefficients(bytes, bands, out.cols(), "coeff", &out, spatial).ok());
+      CHECK(out == q);
+    }
+}
+
+TEST_CASE("coefficient coding: the weight trials give the same bytes on one thread as on two", "[residual]") {
+  // EncodeCoefficients codes the no-prediction trial on a second thread when
+  // it has one: the payload must not depend on that.
+  const int w = 40, h = 30, rows = 64;
+  const CsrAdjacency adj = GridAdjacency(w, h);
+  const int threads = omp_get_max_threads();
+  for (const IntSignalBlock& q : {SmoothBlock(rows, w, h, 3), SparseSignBlock(rows, w, h, true, 8)})
+    for (const CoefficientBands& bands : {DctBands(rows), LiftingBands(rows)}) {
+      omp_set_num_threads(1);
+      const std::vector<uint8_t> one = EncodeCoefficients(q, bands, &adj);
+      omp_set_num_threads(2);
+      const std::vector<uint8_t> two = EncodeCoefficients(q, bands, &adj);
+      omp_set_num_threads(threads);
+      CHECK(one == two);
+      // The trials only ever shorten the bit-width choice's payload.
+      CHECK(two.size() <= EncodeCoefficients(q, bands, &adj, /*try_weights=*/false).size());
+      IntSignalBlock out(rows, q.cols());
+      REQUIRE(DecodeCoefficients(two, bands, out.cols(), "coeff", &out, &adj).ok());
       CHECK(out == q);
     }
 }
