@@ -1,5 +1,7 @@
 #include "codec/residual/pca_coder.h"
 
+#include <utility>
+
 #include "codec/residual/pca_decoder.h"
 #include "codec/residual/pca_encoder.h"
 
@@ -12,19 +14,26 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
 
  private:
   StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
-                                      bool, bool) const override {
+                                      bool, bool consume) const override {
     const Partition& partition = *ctx.partition;
-    ASSIGN_OR_RETURN(
-        PcaResidualEncoder encoder,
-        PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex, partition.num_clusters));
-    const int64_t floor_bytes = encoder.side_info_bytes();
+    // The floor first: a shortfall leaves the candidate's residual as it was.
+    const int64_t floor_bytes = PcaResidualEncoder::SideInfoBytes(partition.num_clusters);
     if (budget_bytes < floor_bytes)
       return RateTargetedResult(BudgetShortfall{budget_bytes, floor_bytes,
                                                 "pca residual: budget " + std::to_string(budget_bytes) +
                                                     " bytes below the " + std::to_string(floor_bytes) +
                                                     " bytes its side information needs"});
+    ASSIGN_OR_RETURN(
+        PcaResidualEncoder encoder,
+        consume ? PcaResidualEncoder::Create(std::move(candidate.residual), partition.cluster_of_vertex,
+                                             partition.num_clusters)
+                : PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex, partition.num_clusters));
     PcaParams params;
     params.budget_bytes = budget_bytes;
+    // A probe (not consuming) is the one whose reconstruction the rate
+    // control reads (RangeAndError); a consuming coding's is read only when
+    // the caller wants one.
+    params.reconstruction = ctx.reconstruction || !consume;
     ASSIGN_OR_RETURN(ResidualEncoding encoding, encoder.Encode(params));
     return RateTargetedResult(RateTargetedCoding{std::move(encoding), {}});
   }

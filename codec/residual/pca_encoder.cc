@@ -392,6 +392,17 @@ PcaResidualEncoder::~PcaResidualEncoder() = default;
 
 StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& residual,
                                                         std::span<const int32_t> cluster_of_vertex, int num_clusters) {
+  return Create(residual, cluster_of_vertex, num_clusters, nullptr);
+}
+
+StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(SignalBlock&& residual,
+                                                        std::span<const int32_t> cluster_of_vertex, int num_clusters) {
+  return Create(residual, cluster_of_vertex, num_clusters, &residual);
+}
+
+StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& residual,
+                                                        std::span<const int32_t> cluster_of_vertex, int num_clusters,
+                                                        SignalBlock* consumed) {
   if (residual.rows() < 1 || residual.cols() > std::numeric_limits<int>::max())
     return InvalidArgumentError("pca residual: block must be N x 3V with N >= 1");
   if (!residual.allFinite()) return InvalidArgumentError("pca residual: the residual has non-finite values");
@@ -404,8 +415,8 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
   state->cols = residual.cols();
   state->energy = residual.squaredNorm();
   state->clusters.resize(static_cast<size_t>(num_clusters));
-  std::vector<Status> errors(static_cast<size_t>(num_clusters));
-  // The decompositions are the expensive part: one cluster per task.
+  // Every cluster's columns first, so that a consumed residual is freed
+  // before the decompositions add theirs (the encoder's peak memory).
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < num_clusters; ++k) {
     Cluster& c = state->clusters[static_cast<size_t>(k)];
@@ -413,6 +424,14 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
     const Eigen::Index d = static_cast<Eigen::Index>(c.columns.size());
     c.x.resize(n, d);
     for (Eigen::Index j = 0; j < d; ++j) c.x.col(j) = residual.col(c.columns[static_cast<size_t>(j)]);
+  }
+  if (consumed != nullptr) *consumed = SignalBlock();  // `residual` is gone from here on
+  std::vector<Status> errors(static_cast<size_t>(num_clusters));
+  // The decompositions are the expensive part: one cluster per task.
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < num_clusters; ++k) {
+    Cluster& c = state->clusters[static_cast<size_t>(k)];
+    const Eigen::Index d = c.x.cols();
     auto pca = DecomposePca(c.x);
     if (!pca.ok()) {
       errors[static_cast<size_t>(k)] = pca.status();
@@ -429,9 +448,11 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
   return PcaResidualEncoder(std::move(state));
 }
 
-int64_t PcaResidualEncoder::side_info_bytes() const {
-  return static_cast<int64_t>(WritePayload(std::vector<PcaClusterCode>(state_->clusters.size())).size());
+int64_t PcaResidualEncoder::SideInfoBytes(int num_clusters) {
+  return static_cast<int64_t>(WritePayload(std::vector<PcaClusterCode>(static_cast<size_t>(num_clusters))).size());
 }
+
+int64_t PcaResidualEncoder::side_info_bytes() const { return SideInfoBytes(static_cast<int>(state_->clusters.size())); }
 
 StatusOr<ResidualEncoding> PcaResidualEncoder::Encode(const PcaParams& params, PcaEncodeInfo* info) {
   RETURN_IF_ERROR(params.Validate());
@@ -497,11 +518,13 @@ StatusOr<ResidualEncoding> PcaResidualEncoder::Encode(const PcaParams& params, P
 
   ResidualEncoding out;
   out.bytes = std::move(best_bytes);
-  out.reconstruction.resize(state_->rows, state_->cols);
+  if (params.reconstruction) {
+    out.reconstruction.resize(state_->rows, state_->cols);
 #pragma omp parallel for schedule(dynamic)
-  for (int k = 0; k < num_clusters; ++k)
-    ReconstructPcaCluster(best_codes[static_cast<size_t>(k)], clusters[static_cast<size_t>(k)].columns,
-                          &out.reconstruction);
+    for (int k = 0; k < num_clusters; ++k)
+      ReconstructPcaCluster(best_codes[static_cast<size_t>(k)], clusters[static_cast<size_t>(k)].columns,
+                            &out.reconstruction);
+  }
   if (info != nullptr) {
     info->components.clear();
     for (const PcaClusterCode& c : best_codes) info->components.push_back(static_cast<int>(c.components.size()));

@@ -33,9 +33,10 @@
 namespace famc {
 
 struct PcaParams {
-  int64_t budget_bytes = 0;   // target size of the residual payload [bytes], > 0
-  double tolerance = 0.02;    // accepted |size - budget| / budget of the real payload [fraction], (0, 0.5]
-  int max_coding_passes = 6;  // real coding passes of the rate control [passes], 1..16
+  int64_t budget_bytes = 0;    // target size of the residual payload [bytes], > 0
+  double tolerance = 0.02;     // accepted |size - budget| / budget of the real payload [fraction], (0, 0.5]
+  int max_coding_passes = 6;   // real coding passes of the rate control [passes], 1..16
+  bool reconstruction = true;  // false: ResidualEncoding::reconstruction is left empty (the same bytes)
   Status Validate() const;
 };
 
@@ -59,9 +60,15 @@ class PcaResidualEncoder {
   // Arguments and errors as EncodePcaResidual's (below).
   static StatusOr<PcaResidualEncoder> Create(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
                                              int num_clusters);
+  // The same encoder; the residual is freed (left empty) once every cluster
+  // has its copy of its columns, before the decompositions.
+  static StatusOr<PcaResidualEncoder> Create(SignalBlock&& residual, std::span<const int32_t> cluster_of_vertex,
+                                             int num_clusters);
   StatusOr<ResidualEncoding> Encode(const PcaParams& params, PcaEncodeInfo* info = nullptr);
   // Size of the payload with r_k = 0 everywhere, the smallest budget [bytes].
   int64_t side_info_bytes() const;
+  // The same for num_clusters clusters, before any encoder is made.
+  static int64_t SideInfoBytes(int num_clusters);
 
   PcaResidualEncoder(PcaResidualEncoder&&) noexcept;
   PcaResidualEncoder& operator=(PcaResidualEncoder&&) noexcept;
@@ -70,6 +77,8 @@ class PcaResidualEncoder {
  private:
   struct State;
   explicit PcaResidualEncoder(std::unique_ptr<State> state);
+  static StatusOr<PcaResidualEncoder> Create(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
+                                             int num_clusters, SignalBlock* consumed);
   std::unique_ptr<State> state_;
 };
 

@@ -168,6 +168,29 @@ TEST_CASE("pca coder: bytes do not depend on the thread count", "[residual]") {
   CHECK(one->reconstruction == many->reconstruction);
 }
 
+TEST_CASE("pca coder: a consumed residual and no reconstruction give the same bytes", "[residual]") {
+  const SignalBlock r = Realistic(30, 120, 4);
+  const std::vector<int32_t> part = BlockPartition(120, 6);
+  PcaParams p;
+  p.budget_bytes = 3000;
+  auto kept = PcaResidualEncoder::Create(r, part, 6);
+  REQUIRE(kept.ok());
+  auto full = kept->Encode(p);
+  REQUIRE(full.ok());
+  CHECK(full->reconstruction.rows() == r.rows());
+  SignalBlock consumed = r;
+  auto taken = PcaResidualEncoder::Create(std::move(consumed), part, 6);
+  REQUIRE(taken.ok());
+  CHECK(consumed.size() == 0);  // freed once the clusters have their columns
+  CHECK(taken->side_info_bytes() == PcaResidualEncoder::SideInfoBytes(6));
+  p.reconstruction = false;
+  auto bare = taken->Encode(p);
+  REQUIRE(bare.ok());
+  CHECK(bare->bytes == full->bytes);
+  CHECK(bare->step == full->step);
+  CHECK(bare->reconstruction.size() == 0);
+}
+
 TEST_CASE("pca coder: bad parameters, budgets below the side information and bad partitions are errors", "[residual]") {
   const SignalBlock r = Realistic(10, 12, 1);
   const std::vector<int32_t> part = BlockPartition(12, 3);
