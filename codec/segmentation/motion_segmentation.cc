@@ -529,31 +529,27 @@ class Merger {
   // its moments.
   void CostPairs(const std::vector<std::pair<int32_t, int32_t>>& pairs, int begin, int end, double* cost) const {
     constexpr int kGang = 4;
-    // A pair of one multi-vertex cluster and a single vertex: (multi, single).
-    auto multi_single = [&](const std::pair<int32_t, int32_t>& p, int32_t* multi, int32_t* single) {
+    // The multi-vertex cluster of a pair of one and a single vertex, else -1.
+    auto multi_of = [&](const std::pair<int32_t, int32_t>& p) {
       const bool first_single = clusters_[p.first].m.empty(), second_single = clusters_[p.second].m.empty();
-      if (first_single == second_single) return false;
-      *multi = first_single ? p.second : p.first;
-      *single = first_single ? p.first : p.second;
-      return true;
+      return first_single == second_single ? -1 : first_single ? p.second : p.first;
     };
     for (int i = begin; i < end;) {
-      int32_t multi, single;
-      if (!multi_single(pairs[i], &multi, &single)) {
+      const int32_t multi = multi_of(pairs[i]);
+      if (multi < 0) {
         cost[i] = MergeCost(pairs[i].first, pairs[i].second);
         ++i;
         continue;
       }
-      // The next pairs with the same multi-vertex cluster, up to a gang.
-      int gang[kGang];
+      // The pairs from i on with the same multi-vertex cluster, up to a gang.
+      int n = 1;
+      while (n < kGang && i + n < end && multi_of(pairs[i + n]) == multi) ++n;
+      int32_t single[kGang];
       const double* x[kGang];
-      int n = 0;
-      for (int k = i; k < end && n < kGang; ++k) {
-        int32_t m2, s2;
-        if (!multi_single(pairs[k], &m2, &s2) || m2 != multi) break;
-        gang[n] = k;
-        x[n] = tr_.of(clusters_[s2].vertex);
-        ++n;
+      for (int k = 0; k < n; ++k) {
+        const auto [a, b] = pairs[i + k];
+        single[k] = clusters_[a == multi ? b : a].vertex;
+        x[k] = tr_.of(single[k]);
       }
       double w[kGang][4];
       if (n == kGang) {
@@ -562,11 +558,10 @@ class Merger {
         for (int k = 0; k < n; ++k) SingleWeights<1>(clusters_[multi].m.data(), &x[k], &w[k]);
       }
       for (int k = 0; k < n; ++k) {
-        const auto [a, b] = pairs[gang[k]];
-        const bool single_first = clusters_[a].m.empty();
-        cost[gang[k]] = MergeCostWith(a, b, SingleCross(w[k], clusters_[single_first ? a : b].vertex, single_first));
+        const auto [a, b] = pairs[i + k];
+        cost[i + k] = MergeCostWith(a, b, SingleCross(w[k], single[k], /*single_first=*/a != multi));
       }
-      i = gang[n - 1] + 1;
+      i += n;
     }
   }
 
