@@ -378,8 +378,12 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
       target_bits = std::clamp(NextTarget(probe_points, std::log(want)), target_bits / 16, target_bits * 16);
     }
   }
-  ASSIGN_OR_RETURN(SignalBlock reconstruction, ReconstructLiftOpt(best.levels, best.coded, best.steps, rows,
-                                                                  static_cast<int>(cols), "lift-opt encoder"));
+  coeffs = SignalBlock();  // the passes are done: only best's levels are read from here on
+  SignalBlock reconstruction;
+  if (params.reconstruction || preview_stop) {
+    ASSIGN_OR_RETURN(reconstruction, ReconstructLiftOpt(best.levels, best.coded, best.steps, rows,
+                                                        static_cast<int>(cols), "lift-opt encoder"));
+  }
   if (report) {
     report->passes = passes;
     report->probe_passes = probe_passes;

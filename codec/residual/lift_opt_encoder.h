@@ -70,6 +70,9 @@ struct LiftOptParams {
   // matched qAT from it without paying for the pass). A first pass within
   // tolerance is returned whole.
   bool preview = false;
+  // False: ResidualEncoding::reconstruction is left empty (the same bytes),
+  // except for a preview that stops, whose reconstruction is what it returns.
+  bool reconstruction = true;
   // budget_bytes > 0 and the hint's fields finite and >= 0 (the minimum for a block size is checked by the encoder).
   Status Validate() const;
 };

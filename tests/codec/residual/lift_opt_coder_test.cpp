@@ -150,6 +150,32 @@ TEST_CASE("lift-opt coder: consuming the residual gives the copying encode's str
   CHECK(refused.status().message().find("(7, 11)") != std::string::npos);
 }
 
+TEST_CASE("lift-opt coder: no reconstruction gives the same stream and a stopped preview keeps its own", "[residual]") {
+  const SignalBlock r = SmoothPlusNoise(99, 1000);
+  for (int64_t budget : {8000, 20000, 50000}) {
+    INFO("budget " << budget);
+    LiftOptParams p;
+    p.budget_bytes = budget;
+    auto full = EncodeLiftOptResidual(r, p, nullptr);
+    p.reconstruction = false;
+    auto bare = EncodeLiftOptResidual(r, p, nullptr);
+    REQUIRE((full.ok() && bare.ok()));
+    CHECK(bare->bytes == full->bytes);
+    CHECK(bare->reconstruction.size() == 0);
+    // A preview that stops returns the reconstruction it stands for, asked or not.
+    p.preview = true;
+    LiftOptReport report;
+    auto preview = EncodeLiftOptResidual(r, p, &report);
+    REQUIRE(preview.ok());
+    if (report.complete) {
+      CHECK(preview->bytes == full->bytes);
+      CHECK(preview->reconstruction.size() == 0);
+    } else {
+      CHECK(preview->reconstruction.rows() == r.rows());
+    }
+  }
+}
+
 TEST_CASE("lift-opt coder: the stream does not depend on the thread count", "[residual]") {
 #ifdef _OPENMP
   const SignalBlock r = SmoothPlusNoise(99, 300);
