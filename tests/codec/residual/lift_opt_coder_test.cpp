@@ -150,32 +150,6 @@ TEST_CASE("lift-opt coder: consuming the residual gives the copying encode's str
   CHECK(refused.status().message().find("(7, 11)") != std::string::npos);
 }
 
-TEST_CASE("lift-opt coder: no reconstruction gives the same stream and a stopped preview keeps its own", "[residual]") {
-  const SignalBlock r = SmoothPlusNoise(99, 1000);
-  for (int64_t budget : {8000, 20000, 50000}) {
-    INFO("budget " << budget);
-    LiftOptParams p;
-    p.budget_bytes = budget;
-    auto full = EncodeLiftOptResidual(r, p, nullptr);
-    p.reconstruction = false;
-    auto bare = EncodeLiftOptResidual(r, p, nullptr);
-    REQUIRE((full.ok() && bare.ok()));
-    CHECK(bare->bytes == full->bytes);
-    CHECK(bare->reconstruction.size() == 0);
-    // A preview that stops returns the reconstruction it stands for, asked or not.
-    p.preview = true;
-    LiftOptReport report;
-    auto preview = EncodeLiftOptResidual(r, p, &report);
-    REQUIRE(preview.ok());
-    if (report.complete) {
-      CHECK(preview->bytes == full->bytes);
-      CHECK(preview->reconstruction.size() == 0);
-    } else {
-      CHECK(preview->reconstruction.rows() == r.rows());
-    }
-  }
-}
-
 TEST_CASE("lift-opt coder: the stream does not depend on the thread count", "[residual]") {
 #ifdef _OPENMP
   const SignalBlock r = SmoothPlusNoise(99, 300);
@@ -316,17 +290,30 @@ TEST_CASE("lift-opt coder: a preview stands for the encode and resuming it gives
     LiftOptReport plain_report;
     auto plain = EncodeLiftOptResidual(r, p, &plain_report);
     REQUIRE(plain.ok());
-    p.preview = true;
+    // Without a reconstruction: the same stream, no reconstruction, except
+    // for a preview that stops, which returns the one it stands for.
+    LiftOptParams bare = p;
+    bare.reconstruction = false;
+    auto bare_plain = EncodeLiftOptResidual(r, bare, nullptr);
+    REQUIRE(bare_plain.ok());
+    CHECK(bare_plain->bytes == plain->bytes);
+    CHECK(bare_plain->reconstruction.size() == 0);
+    p.preview = bare.preview = true;
     LiftOptReport preview_report;
     auto preview = EncodeLiftOptResidual(r, p, &preview_report);
     REQUIRE(preview.ok());
+    auto bare_preview = EncodeLiftOptResidual(r, bare, nullptr);
+    REQUIRE(bare_preview.ok());
+    CHECK(bare_preview->bytes == preview->bytes);
     if (preview_report.complete) {
       // The first pass met the budget: the preview is the encode.
       CHECK(preview->bytes == plain->bytes);
       CHECK(preview->reconstruction == plain->reconstruction);
+      CHECK(bare_preview->reconstruction.size() == 0);
       continue;
     }
     ++previews_stopped;
+    CHECK(bare_preview->reconstruction == preview->reconstruction);
     CHECK(preview->bytes.empty());
     CHECK(preview_report.passes == 1);
     CHECK(preview_report.hint.scale > 0);
