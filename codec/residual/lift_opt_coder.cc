@@ -28,10 +28,7 @@ class LiftOptResidualEncoder final : public RateTargetedResidualEncoder {
     params.allocate = allocate_;
     params.spatial = ctx.vertex_adjacency;
     params.preview = may_preview;
-    // A probe (not consuming) is the one whose reconstruction the rate
-    // control reads (RangeAndError); a consuming coding's is read only when
-    // the caller wants one, and so is a finished preview's.
-    params.reconstruction = ctx.reconstruction || !consume;
+    params.reconstruction = ReconstructionRead(ctx, consume);
     LiftOptReport report;
     RateTargetedCoding coding;
     ASSIGN_OR_RETURN(coding.encoding, consume ? EncodeLiftOptResidual(std::move(candidate.residual), params, &report)
@@ -40,7 +37,7 @@ class LiftOptResidualEncoder final : public RateTargetedResidualEncoder {
       // The preview stopped before its pass: finishing resumes its search.
       params.preview = false;
       params.hint = report.hint;
-      params.reconstruction = ctx.reconstruction;
+      params.reconstruction = ReconstructionRead(ctx, /*consume=*/true);  // the finish moves from the residual
       coding.finish = [&candidate, params]() {
         LiftOptReport finished;
         return EncodeLiftOptResidual(std::move(candidate.residual), params, &finished);

@@ -30,10 +30,7 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
                 : PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex, partition.num_clusters));
     PcaParams params;
     params.budget_bytes = budget_bytes;
-    // A probe (not consuming) is the one whose reconstruction the rate
-    // control reads (RangeAndError); a consuming coding's is read only when
-    // the caller wants one.
-    params.reconstruction = ctx.reconstruction || !consume;
+    params.reconstruction = ReconstructionRead(ctx, consume);
     ASSIGN_OR_RETURN(ResidualEncoding encoding, encoder.Encode(params));
     return RateTargetedResult(RateTargetedCoding{std::move(encoding), {}});
   }

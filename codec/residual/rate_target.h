@@ -100,6 +100,11 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
   virtual StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx,
                                               int64_t budget_bytes, bool may_preview, bool consume) const = 0;
   virtual bool Previews() const { return false; }
+  // Whether anything reads a CodeAt's encoding.reconstruction: the caller
+  // when it wants one, and the rate control itself for a probe (a coding
+  // that does not consume: RangeAndError matches qAT to its error). A coder
+  // may leave it empty otherwise (the same bytes).
+  static bool ReconstructionRead(const ResidualContext& ctx, bool consume) { return ctx.reconstruction || !consume; }
 
  private:
   // The residual's budget at `candidate`: BudgetShortfall when the target
