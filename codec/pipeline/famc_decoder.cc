@@ -102,7 +102,8 @@ StatusOr<Animation> DecodeFamc(const ParsedStream& stream, const ResidualDecoder
     prediction = StaticPrediction(f0, f_count);
   }
 
-  Animation out = AssembleFamcReconstruction(f0, prediction, residual, g);
+  Animation out = AssembleFamcReconstruction(f0, std::move(prediction), residual, g);
+  residual = SignalBlock();
   if (!out.positions().allFinite()) return CorruptStreamError(stream.name + ": decoded positions are not finite");
   out.set_triangles(std::move(triangles));
   out.mutable_metadata().fps = h.fps;

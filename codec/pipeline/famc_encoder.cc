@@ -587,7 +587,7 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
   ASSIGN_OR_RETURN(const VertexPositions frame0, EncodeKeyChunks(animation, options, &out.chunks));
   clock.Lap("frame0");
   const int f_count = animation.num_frames();
-  const PositionMatrix prediction = StaticPrediction(frame0, f_count);
+  PositionMatrix prediction = StaticPrediction(frame0, f_count);
   const BarycenterTrajectory zero = BarycenterTrajectory::Zero(f_count, 3);
   // Every qAT offers the same static residual, x_t - decoded frame 0
   // (famc_shared.h StaticPrediction), computed once.
@@ -599,7 +599,7 @@ StatusOr<EncoderOutput> EncodeWithoutMotion(const Animation& animation, const Fa
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
   clock.Lap("residual");
   if (!inputs.reconstruction) return out;
-  out.reconstruction = AssembleFamcReconstruction(frame0, prediction, choice.encoding.reconstruction, zero);
+  out.reconstruction = AssembleFamcReconstruction(frame0, std::move(prediction), choice.encoding.reconstruction, zero);
   out.reconstruction.set_triangles(animation.triangles());
   out.reconstruction.mutable_metadata() = animation.metadata();
   return out;
@@ -739,8 +739,8 @@ StatusOr<EncoderOutput> EncodeFamc(const Animation& animation, const FamcMotionO
   for (Chunk& c : chosen.chunks) out.chunks.push_back(std::move(c));
   if (f_count > 1) out.chunks.push_back({ChunkType::kResidual, std::move(choice.encoding.bytes)});
   if (!inputs.reconstruction) return out;
-  out.reconstruction =
-      AssembleFamcReconstruction(head.frame0, chosen.prediction, choice.encoding.reconstruction, head.barycenters);
+  out.reconstruction = AssembleFamcReconstruction(head.frame0, std::move(chosen.prediction),
+                                                  choice.encoding.reconstruction, head.barycenters);
   out.reconstruction.set_triangles(head.triangles);
   out.reconstruction.mutable_metadata() = metadata;
   return out;

@@ -41,23 +41,24 @@ VertexPositions FamcReferenceFrame(const VertexPositions& frame0, const Barycent
   return r;
 }
 
-Animation AssembleFamcReconstruction(const VertexPositions& frame0, const PositionMatrix& prediction,
+Animation AssembleFamcReconstruction(const VertexPositions& frame0, PositionMatrix&& prediction,
                                      const SignalBlock& residual, const BarycenterTrajectory& barycenters) {
   const int f_count = static_cast<int>(prediction.rows());
   const int v_count = static_cast<int>(frame0.rows());
-  Animation out(f_count, v_count);
-  out.frame(0) = frame0;
+  // In the prediction's own storage: one fresh V x F buffer fewer (touching
+  // one costs more than the sums here), the same operations per value.
+  PositionMatrix positions = std::move(prediction);
+  for (int v = 0; v < v_count; ++v) positions.row(0).segment<3>(3 * v) = frame0.row(v);
   for (int t = 1; t < f_count; ++t) {
-    double* dst = out.mutable_positions().row(t).data();
-    const double* p = prediction.row(t).data();
+    double* dst = positions.row(t).data();
     const double* e = residual.row(t - 1).data();
     for (int v = 0; v < v_count; ++v)
       for (int j = 0; j < 3; ++j) {
         const size_t i = static_cast<size_t>(3 * v + j);
-        dst[i] = (p[i] + e[i]) + barycenters(t, j);
+        dst[i] = (dst[i] + e[i]) + barycenters(t, j);
       }
   }
-  return out;
+  return Animation(std::move(positions), TriangleMatrix());
 }
 
 }  // namespace famc

@@ -71,8 +71,8 @@ std::vector<ParamField<FamcMotionOptions>> FamcMotionParams();
 // Frame t of the output as both sides compute it (see the header comment):
 // out row t = (prediction row t + residual row t-1) + barycenter t, t >= 1;
 // row 0 = frame0. prediction: F x 3V; residual: (F-1) x 3V (ignored if F = 1);
-// frame0: V x 3.
-Animation AssembleFamcReconstruction(const VertexPositions& frame0, const PositionMatrix& prediction,
+// frame0: V x 3. Built in the prediction's storage, which it takes.
+Animation AssembleFamcReconstruction(const VertexPositions& frame0, PositionMatrix&& prediction,
                                      const SignalBlock& residual, const BarycenterTrajectory& barycenters);
 
 // The prediction without a motion model (ResidualEncoder::UsesMotionModel

@@ -95,10 +95,11 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
   // Reconstruct only a fully valid stream; clusters own disjoint columns, so
   // the parallel loop writes each value once and the result is the encoder's.
   SignalBlock out(rows, cols);
-#pragma omp parallel for schedule(dynamic)
+  bool finite = true;
+#pragma omp parallel for schedule(dynamic) reduction(&& : finite)
   for (int k = 0; k < num_clusters; ++k)
-    ReconstructPcaCluster(codes[static_cast<size_t>(k)], columns[static_cast<size_t>(k)], &out);
-  if (!out.allFinite()) return CorruptStreamError(name + ": pca residual: reconstruction is not finite");
+    finite = ReconstructPcaCluster(codes[static_cast<size_t>(k)], columns[static_cast<size_t>(k)], &out) && finite;
+  if (!finite) return CorruptStreamError(name + ": pca residual: reconstruction is not finite");
   return out;
 }
 

@@ -40,31 +40,74 @@ StatusOr<std::vector<std::vector<int>>> PcaClusterColumns(std::span<const int32_
   return columns;
 }
 
-void ReconstructPcaCluster(const PcaClusterCode& code, std::span<const int> columns, SignalBlock* out) {
-  const Eigen::Index rows = out->rows();
+namespace {
+
+// Columns per tile and rows per pass of ReconstructPcaCluster: a tile's part
+// of the basis and the rows' sums stay in the first-level cache.
+constexpr size_t kTile = 256;
+constexpr size_t kRows = 4;
+
+// Wider packs where the CPU has them (GCC on x86-64; the function is
+// compiled once per target and chosen at load time). Every value is the
+// same IEEE multiply and add in the same order whatever the width (no fused
+// multiply-add: ISO C++ mode does not contract), so all give the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define FAMC_PCA_CLONES __attribute__((target_clones("avx512f", "avx2", "default"), optimize("fp-contract=off")))
+#else
+#define FAMC_PCA_CLONES
+#endif
+
+// acc[k·kTile + c] += coef[i·rows + t0 + k] · basis[i·d + c0 + c] for
+// i = 0 .. r-1 in order, k < nt, c < w, skipping a zero coefficient.
+FAMC_PCA_CLONES void AccumulateTile(const double* coef, size_t rows, const double* basis, size_t d, size_t r, size_t t0,
+                                    size_t nt, size_t c0, size_t w, double* acc) {
+  for (size_t i = 0; i < r; ++i) {
+    const double* b = basis + i * d + c0;
+    for (size_t k = 0; k < nt; ++k) {
+      const double a = coef[i * rows + t0 + k];
+      if (a == 0.0) continue;
+      double* sum = acc + k * kTile;
+      for (size_t c = 0; c < w; ++c) sum[c] += a * b[c];
+    }
+  }
+}
+
+}  // namespace
+
+bool ReconstructPcaCluster(const PcaClusterCode& code, std::span<const int> columns, SignalBlock* out) {
+  const size_t rows = static_cast<size_t>(out->rows());
   const size_t d = columns.size();
+  const size_t r = code.components.size();
   // Dequantized factors, then a plain ordered sum: the same operations in the
   // same order on both sides, whatever the compiler does with Eigen products.
-  std::vector<double> eig(d), acc(d);
-  std::vector<std::vector<double>> basis, coef;
-  for (const PcaComponentCode& c : code.components) {
+  std::vector<double> basis(r * d), coef(r * rows);
+  for (size_t i = 0; i < r; ++i) {
+    const PcaComponentCode& c = code.components[i];
     const DeadZoneQuantizer qe = PcaQuantizer(c.eigen_step), qc = PcaQuantizer(c.coef_step);
-    basis.emplace_back(d);
-    coef.emplace_back(static_cast<size_t>(rows));
-    for (size_t i = 0; i < d; ++i) basis.back()[i] = qe.DequantizeValue(c.eigen_levels[i]);
-    for (Eigen::Index t = 0; t < rows; ++t)
-      coef.back()[static_cast<size_t>(t)] = qc.DequantizeValue(c.coef_levels[static_cast<size_t>(t)]);
+    for (size_t k = 0; k < d; ++k) basis[i * d + k] = qe.DequantizeValue(c.eigen_levels[k]);
+    for (size_t t = 0; t < rows; ++t) coef[i * rows + t] = qc.DequantizeValue(c.coef_levels[t]);
   }
-  for (Eigen::Index t = 0; t < rows; ++t) {
-    std::fill(acc.begin(), acc.end(), 0.0);
-    for (size_t i = 0; i < basis.size(); ++i) {
-      const double a = coef[i][static_cast<size_t>(t)];
-      if (a == 0.0) continue;
-      const std::vector<double>& b = basis[i];
-      for (size_t c = 0; c < d; ++c) acc[c] += a * b[c];
+  // A tile of columns and a few rows at a time (every value still sums
+  // i = 0, 1, ... in order).
+  std::vector<double> acc(kRows * kTile);
+  double zero_if_finite = 0;  // x·0 is 0 for a finite x, NaN otherwise
+  for (size_t c0 = 0; c0 < d; c0 += kTile) {
+    const size_t w = std::min(kTile, d - c0);
+    for (size_t t0 = 0; t0 < rows; t0 += kRows) {
+      const size_t nt = std::min(kRows, rows - t0);
+      std::fill(acc.begin(), acc.end(), 0.0);
+      AccumulateTile(coef.data(), rows, basis.data(), d, r, t0, nt, c0, w, acc.data());
+      for (size_t k = 0; k < nt; ++k) {
+        double* row = out->row(static_cast<Eigen::Index>(t0 + k)).data();
+        const double* sum = acc.data() + k * kTile;
+        for (size_t c = 0; c < w; ++c) {
+          row[columns[c0 + c]] = sum[c];
+          zero_if_finite += sum[c] * 0.0;
+        }
+      }
     }
-    for (size_t c = 0; c < d; ++c) (*out)(t, columns[c]) = acc[c];
   }
+  return zero_if_finite == 0.0;
 }
 
 int PcaRiceBitsFor(std::span<const int32_t> levels) {

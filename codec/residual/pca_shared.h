@@ -90,8 +90,9 @@ StatusOr<std::vector<std::vector<int>>> PcaClusterColumns(std::span<const int32_
 
 // Writes X̂_k into the columns `columns` of every row of *out (rows x cols,
 // the caller sized it): out(t, columns[c]) = Σ_i ĉ_i(t)·ê_i(c), summed in
-// the order i = 0, 1, ... (zero for r_k = 0).
-void ReconstructPcaCluster(const PcaClusterCode& code, std::span<const int> columns, SignalBlock* out);
+// the order i = 0, 1, ... (zero for r_k = 0). False when some value written
+// is not finite.
+bool ReconstructPcaCluster(const PcaClusterCode& code, std::span<const int> columns, SignalBlock* out);
 
 // ---- arithmetic stream layout (encoder and decoder mirror each other) ----
 

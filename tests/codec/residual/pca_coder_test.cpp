@@ -16,6 +16,7 @@
 #include "codec/io/obj_sequence.h"
 #include "codec/residual/pca_decoder.h"
 #include "codec/residual/pca_encoder.h"
+#include "codec/residual/pca_shared.h"
 
 namespace famc {
 namespace {
@@ -166,6 +167,46 @@ TEST_CASE("pca coder: bytes do not depend on the thread count", "[residual]") {
   REQUIRE(many.ok());
   CHECK(one->bytes == many->bytes);
   CHECK(one->reconstruction == many->reconstruction);
+}
+
+TEST_CASE("pca coder: the reconstruction of a cluster is the ordered sum of its components in every column",
+          "[residual]") {
+  // 700 columns (three tiles of the column loop), 9 rows, 5 components with
+  // some zero coefficients: every value must be the sum over i = 0, 1, ...
+  // of coef_i(t)·eigen_i(c), bit for bit, written to its own column only.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int32_t> level(-40, 40);
+  const int rows = 9, cols = 2200;
+  std::vector<int> columns;
+  for (int c = 5; c < cols && columns.size() < 700; c += 3) columns.push_back(c);
+  REQUIRE(columns.size() == 700);
+  PcaClusterCode code;
+  for (int i = 0; i < 5; ++i) {
+    PcaComponentCode comp;
+    comp.eigen_step = -40 + 3 * i;
+    comp.coef_step = 11 - 5 * i;
+    for (size_t c = 0; c < columns.size(); ++c) comp.eigen_levels.push_back(level(rng));
+    for (int t = 0; t < rows; ++t) comp.coef_levels.push_back(t % 4 == i % 4 ? 0 : level(rng));
+    code.components.push_back(std::move(comp));
+  }
+  SignalBlock out = SignalBlock::Constant(rows, cols, -7.0);
+  CHECK(ReconstructPcaCluster(code, columns, &out));
+  SignalBlock expected = SignalBlock::Constant(rows, cols, -7.0);
+  for (int t = 0; t < rows; ++t)
+    for (size_t c = 0; c < columns.size(); ++c) {
+      double sum = 0;
+      for (const PcaComponentCode& comp : code.components) {
+        const double a = PcaQuantizer(comp.coef_step).DequantizeValue(comp.coef_levels[static_cast<size_t>(t)]);
+        if (a != 0.0) sum += a * PcaQuantizer(comp.eigen_step).DequantizeValue(comp.eigen_levels[c]);
+      }
+      expected(t, columns[c]) = sum;
+    }
+  CHECK((out.array() == expected.array()).all());
+  // No component: zeros in the cluster's columns.
+  SignalBlock empty = SignalBlock::Constant(rows, cols, -7.0);
+  CHECK(ReconstructPcaCluster(PcaClusterCode{}, columns, &empty));
+  CHECK(empty(3, columns[350]) == 0.0);
+  CHECK(empty(3, 4) == -7.0);
 }
 
 TEST_CASE("pca coder: a consumed residual and no reconstruction give the same bytes", "[residual]") {
