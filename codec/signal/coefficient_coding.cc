@@ -1,11 +1,13 @@
 #include "codec/signal/coefficient_coding.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 
 #include <omp.h>
 
@@ -87,22 +89,22 @@ MeshNeighbourhood MeshNeighbourhoodOf(const int32_t* row, const int32_t* above, 
   return n;
 }
 
-// Visits row r of `b` in coding order and calls f(c, contexts) for every
-// value (kBins: LevelContexts) or, without kBins, f(c, magnitude class) for
-// the non-zero values only (the encoder's Rice statistics). Reads `b` as it
-// stands when each context is formed: the decoder's f may write b(r, c)
+// Visits row r of a block of `cols` columns in coding order and calls
+// f(c, contexts) for every value (kBins: LevelContexts) or, without kBins,
+// f(c, magnitude class) for the non-zero values only (the encoder's Rice
+// statistics). row_of(i) points at row i of the block; it is read as it
+// stands when each context is formed: the decoder's f may write (r, c)
 // before the next value's contexts are formed. `earlier` and `spatial`:
 // both or neither (EarlierNeighbours of the adjacency, and the adjacency).
-template <bool kBins, class Block, class F>
-void ForEachLevelContext(Block& b, const CoefficientBands& bands, Eigen::Index r, const CsrAdjacency* earlier,
-                         const CsrAdjacency* spatial, F&& f) {
-  const Eigen::Index cols = b.cols();
+template <bool kBins, class RowOf, class F>
+void ForEachLevelContext(RowOf&& row_of, Eigen::Index cols, const CoefficientBands& bands, Eigen::Index r,
+                         const CsrAdjacency* earlier, const CsrAdjacency* spatial, F&& f) {
   const int band = bands.band_of_row[static_cast<size_t>(r)];
   const bool same_band_above = r > 0 && bands.band_of_row[static_cast<size_t>(r - 1)] == band;
   const int parent = bands.parent_of_row.empty() ? -1 : bands.parent_of_row[static_cast<size_t>(r)];
-  const int32_t* row = b.data() + r * cols;
-  const int32_t* above = r > 0 ? row - cols : nullptr;
-  const int32_t* parent_row = parent >= 0 ? b.data() + parent * cols : nullptr;
+  const int32_t* row = row_of(r);
+  const int32_t* above = r > 0 ? row_of(r - 1) : nullptr;
+  const int32_t* parent_row = parent >= 0 ? row_of(parent) : nullptr;
   auto sgn = [](int64_t x) { return x > 0 ? 2 : x < 0 ? 0 : 1; };
   MeshNeighbourhood mesh;
   int mesh_vertex = -1;
@@ -339,7 +341,29 @@ namespace {
 
 // The payload of `block` (already spatially predicted with `weights`, empty
 // without an adjacency).
-std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const CoefficientBands& bands,
+// The block of one coding trial without a copy of it: the rows of the bands
+// below `predicted_bands` from the spatially predicted block, the others as
+// they are in the input (a weight of 0 predicts nothing).
+class TrialRows {
+ public:
+  TrialRows(const IntSignalBlock& predicted, const IntSignalBlock& input, const CoefficientBands& bands,
+            int predicted_bands)
+      : predicted_(predicted), input_(input), bands_(bands), predicted_bands_(predicted_bands) {}
+  Eigen::Index rows() const { return input_.rows(); }
+  Eigen::Index cols() const { return input_.cols(); }
+  const int32_t* row(Eigen::Index r) const {
+    const bool predicted = bands_.band_of_row[static_cast<size_t>(r)] < predicted_bands_;
+    return (predicted ? predicted_ : input_).data() + r * input_.cols();
+  }
+
+ private:
+  const IntSignalBlock& predicted_;
+  const IntSignalBlock& input_;
+  const CoefficientBands& bands_;
+  int predicted_bands_;
+};
+
+std::vector<uint8_t> EncodePredicted(const TrialRows& block, const CoefficientBands& bands,
                                      const std::vector<uint8_t>& weights, const CsrAdjacency* earlier,
                                      const CsrAdjacency* spatial) {
   const int classes = bands.num_bands * 3 * kNeighbourhoods;
@@ -347,9 +371,10 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
   // the typical magnitude of the values that reach it.
   std::vector<double> sum(static_cast<size_t>(classes), 0.0);
   std::vector<double> count(static_cast<size_t>(classes), 0.0);
+  const auto row_of = [&block](Eigen::Index i) { return block.row(i); };
   for (Eigen::Index r = 0; r < block.rows(); ++r)
-    ForEachLevelContext<false>(block, bands, r, earlier, spatial, [&](Eigen::Index c, size_t cls) {
-      sum[cls] += std::abs(static_cast<double>(block(r, c))) - 1.0;
+    ForEachLevelContext<false>(row_of, block.cols(), bands, r, earlier, spatial, [&](Eigen::Index c, size_t cls) {
+      sum[cls] += std::abs(static_cast<double>(block.row(r)[c])) - 1.0;
       count[cls] += 1.0;
     });
   std::vector<uint8_t> out;
@@ -364,11 +389,14 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
   std::vector<ValueContexts> ctx(static_cast<size_t>(classes));
   std::vector<ContextModel> sig_ctx(static_cast<size_t>(bands.num_bands) * 3 * kSigClasses);
   std::vector<ContextModel> sign_ctx(static_cast<size_t>(bands.num_bands) * kSignClasses);
-  ArithmeticEncoder enc(static_cast<size_t>(block.size() / 4 + 16));
-  for (Eigen::Index r = 0; r < block.rows(); ++r)
-    ForEachLevelContext<true>(block, bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
-      EncodeLevel(enc, sig_ctx[k.significance], ctx[k.magnitude], configs[k.magnitude], sign_ctx[k.sign], block(r, c));
-    });
+  ArithmeticEncoder enc(static_cast<size_t>(block.rows() * block.cols() / 4 + 16));
+  for (Eigen::Index r = 0; r < block.rows(); ++r) {
+    const int32_t* row = block.row(r);
+    ForEachLevelContext<true>(
+        row_of, block.cols(), bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
+          EncodeLevel(enc, sig_ctx[k.significance], ctx[k.magnitude], configs[k.magnitude], sign_ctx[k.sign], row[c]);
+        });
+  }
   const std::vector<uint8_t> coded = enc.Finish();
   ByteWriter w;
   w.PutBytes(weights);
@@ -384,57 +412,75 @@ std::vector<uint8_t> EncodePredicted(const IntSignalBlock& block, const Coeffici
 
 std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial, bool try_weights) {
-  if (!spatial) return EncodePredicted(input, bands, {}, nullptr, nullptr);
+  if (!spatial) return EncodePredicted(TrialRows(input, input, bands, 0), bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);
   std::vector<uint8_t> weights;
-  // The one predicted copy of the levels (the encoder's peak memory): the
-  // trials below turn it into theirs in place.
-  IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
+  // The one predicted copy of the levels (the encoder's peak memory); every
+  // trial below reads it and the input, and writes neither.
+  const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
+  const int num_bands = bands.num_bands;
+  // Trial B predicts the bands below B with the chosen weights and the
+  // others not at all (their weights 0).
+  const auto code = [&](int b) {
+    std::vector<uint8_t> trial = weights;
+    std::fill(trial.begin() + 3 * b, trial.end(), uint8_t{0});
+    return EncodePredicted(TrialRows(predicted, input, bands, b), bands, trial, &earlier, spatial);
+  };
   const bool trials = try_weights && std::any_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; });
+  if (!trials) return code(num_bands);
   // The bit-width proxy cannot see what the sign and significance contexts
   // take from neighbours of equal sign in the sparse bands (coarse levels,
   // where prediction mostly turns +-1 into 0 and 0 into -+1): the encoder
   // also tries predicting only the bands below B, B = num_bands - 1, ...
-  // while that shortens the payload, and B = 0 (no prediction); the shortest
-  // payload wins. A weight of 0 predicts nothing, so trial B is the
-  // predicted block with band B's rows put back as they are in `input`.
-  // The B = 0 coding depends on nothing else: with two threads it runs beside
-  // the others (the same bytes, chosen by the same rule).
-  std::vector<uint8_t> best, plain;
-  std::exception_ptr failure[2];
-  const int threads = trials ? std::min(2, omp_get_max_threads()) : 1;
-#pragma omp parallel sections num_threads(threads) if (threads > 1)
-  {
-#pragma omp section
-    {
-      try {
-        best = EncodePredicted(predicted, bands, weights, &earlier, spatial);
-        std::vector<uint8_t> trial = weights;
-        for (int b = bands.num_bands - 1; trials && b >= 1; --b) {
-          for (int j = 0; j < 3; ++j) trial[static_cast<size_t>(b * 3 + j)] = 0;
-          for (Eigen::Index r = 0; r < predicted.rows(); ++r)
-            if (bands.band_of_row[static_cast<size_t>(r)] == b) predicted.row(r) = input.row(r);
-          std::vector<uint8_t> bytes = EncodePredicted(predicted, bands, trial, &earlier, spatial);
-          if (bytes.size() >= best.size()) break;
-          best = std::move(bytes);
-        }
-      } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
-        failure[0] = std::current_exception();
-      }
+  // while that shortens the payload, and B = 0 (no prediction); the
+  // shortest payload wins. The trials depend on nothing but the blocks, so
+  // two threads take them in the order B = num_bands, 0, num_bands - 1,
+  // ..., 1 and skip a B once a trial above it has been found not to
+  // shorten the payload (the rule below would never read it): the same
+  // bytes on any number of threads.
+  std::vector<int> order = {num_bands, 0};
+  for (int b = num_bands - 1; b >= 1; --b) order.push_back(b);
+  std::vector<std::vector<uint8_t>> coded(static_cast<size_t>(num_bands) + 1);
+  std::unique_ptr<std::atomic<bool>[]> done(new std::atomic<bool>[static_cast<size_t>(num_bands) + 1]);
+  for (int b = 0; b <= num_bands; ++b) done[static_cast<size_t>(b)].store(false);
+  // True once the rule is known to stop above trial b (1 <= b < num_bands).
+  const auto stopped_above = [&](int b) {
+    if (!done[static_cast<size_t>(num_bands)].load(std::memory_order_acquire)) return false;
+    size_t best = coded[static_cast<size_t>(num_bands)].size();
+    for (int above = num_bands - 1; above > b; --above) {
+      if (!done[static_cast<size_t>(above)].load(std::memory_order_acquire)) return false;
+      const size_t size = coded[static_cast<size_t>(above)].size();
+      if (size >= best) return true;
+      best = size;
     }
-#pragma omp section
-    {
-      try {
-        if (trials) plain = EncodePredicted(input, bands, std::vector<uint8_t>(weights.size(), 0), &earlier, spatial);
-      } catch (...) {
-        failure[1] = std::current_exception();
+    return false;
+  };
+  std::atomic<int> next{0};
+  std::vector<std::exception_ptr> failure(2);
+  const int threads = std::min(2, omp_get_max_threads());
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    std::exception_ptr& mine = failure[static_cast<size_t>(omp_get_thread_num())];
+    try {
+      for (int i = next++; i < static_cast<int>(order.size()) && !mine; i = next++) {
+        const int b = order[static_cast<size_t>(i)];
+        if (b != 0 && b != num_bands && stopped_above(b)) continue;
+        coded[static_cast<size_t>(b)] = code(b);
+        done[static_cast<size_t>(b)].store(true, std::memory_order_release);
       }
+    } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
+      mine = std::current_exception();
     }
   }
   for (const std::exception_ptr& f : failure)
     if (f) std::rethrow_exception(f);
-  if (trials && plain.size() < best.size()) best = std::move(plain);
-  return best;
+  size_t best = static_cast<size_t>(num_bands);
+  for (int b = num_bands - 1; b >= 1; --b) {
+    if (coded[static_cast<size_t>(b)].size() >= coded[best].size()) break;
+    best = static_cast<size_t>(b);
+  }
+  if (coded[0].size() < coded[best].size()) best = 0;
+  return std::move(coded[best]);
 }
 
 Status CheckCoefficientCount(std::span<const uint8_t> bytes, int64_t rows, int64_t cols, const std::string& name) {
@@ -485,9 +531,11 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
   std::vector<ContextModel> sign_ctx(static_cast<size_t>(bands.num_bands) * kSignClasses);
   ArithmeticDecoder dec(coded, name);
   IntSignalBlock& b = *out;
+  const auto row_of = [&b](Eigen::Index i) -> const int32_t* { return b.row(i).data(); };
   for (Eigen::Index r = 0; r < b.rows(); ++r) {
-    ForEachLevelContext<true>(b, bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
-      b(r, c) = DecodeLevel(dec, sig_ctx[k.significance], ctx[k.magnitude], configs[k.magnitude], sign_ctx[k.sign]);
+    int32_t* row = b.row(r).data();
+    ForEachLevelContext<true>(row_of, cols, bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
+      row[c] = DecodeLevel(dec, sig_ctx[k.significance], ctx[k.magnitude], configs[k.magnitude], sign_ctx[k.sign]);
     });
     // A hostile stream can claim anything; stop early once it has run out
     // (bounded work either way, but this keeps fuzz loops fast).

@@ -96,8 +96,8 @@ int RiceSplitForMean(double mean, int max_split);
 // spatial prediction as above (a weight whose differences would leave int32
 // is never chosen). `try_weights`: also code the block with the other
 // weight sets above and keep the shortest payload (2-5 codings of the block
-// instead of 1; with two OpenMP threads the no-prediction coding runs on the
-// second, the same bytes either way); false keeps the bit-width choice (the
+// instead of 1, taken by up to two OpenMP threads, the same bytes on any
+// number of threads); false keeps the bit-width choice (the
 // rate search of lift-opt, which codes its block several times, and must see
 // the same coder in every pass).
 std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands,

@@ -155,8 +155,9 @@ TEST_CASE("coefficient coding: sparse levels round trip with and without the adj
 }
 
 TEST_CASE("coefficient coding: the weight trials give the same bytes on one thread as on two", "[residual]") {
-  // EncodeCoefficients codes the no-prediction trial on a second thread when
-  // it has one: the payload must not depend on that.
+  // EncodeCoefficients shares its trials between two threads when it has
+  // them (and may code one the rule then never reads): the payload must not
+  // depend on that.
   const int w = 40, h = 30, rows = 64;
   const CsrAdjacency adj = GridAdjacency(w, h);
   const int threads = omp_get_max_threads();
