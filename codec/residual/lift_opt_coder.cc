@@ -15,7 +15,8 @@ class LiftOptResidualEncoder final : public RateTargetedResidualEncoder {
   bool Previews() const override { return true; }
 
   StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
-                                      bool may_preview, bool consume) const override {
+                                      bool may_preview, bool consume,
+                                      bool /*measure_error: never asked*/) const override {
     const int rows = static_cast<int>(candidate.residual.rows());
     const int64_t minimum = LiftOptMinimumBytes(rows, ctx.vertex_adjacency != nullptr);
     if (budget_bytes < minimum)

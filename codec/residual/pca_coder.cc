@@ -13,8 +13,10 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
   explicit PcaResidualCoder(const PcaOptions& options) : RateTargetedResidualEncoder(PcaCoderSpec::kName, options) {}
 
  private:
+  bool MeasuresError() const override { return true; }
+
   StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
-                                      bool, bool consume) const override {
+                                      bool, bool consume, bool measure_error) const override {
     const Partition& partition = *ctx.partition;
     // The floor first: a shortfall leaves the candidate's residual as it was.
     const int64_t floor_bytes = PcaResidualEncoder::SideInfoBytes(partition.num_clusters);
@@ -31,8 +33,13 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
     PcaParams params;
     params.budget_bytes = budget_bytes;
     params.reconstruction = ReconstructionRead(ctx, consume);
-    ASSIGN_OR_RETURN(ResidualEncoding encoding, encoder.Encode(params));
-    return RateTargetedResult(RateTargetedCoding{std::move(encoding), {}});
+    params.release = true;  // one Encode per encoder
+    double squared_error = 0;
+    if (measure_error) params.squared_error = &squared_error;
+    RateTargetedCoding coding;
+    ASSIGN_OR_RETURN(coding.encoding, encoder.Encode(params));
+    if (measure_error) coding.squared_error = squared_error;
+    return RateTargetedResult(std::move(coding));
   }
 };
 

@@ -383,6 +383,7 @@ struct PcaResidualEncoder::State {
   Eigen::Index rows = 0, cols = 0;
   double energy = 0;              // ‖X‖² [units²]
   std::vector<Cluster> clusters;  // never resized after Create: tables point into them
+  bool released = false;          // an Encode with PcaParams::release freed them
 };
 
 PcaResidualEncoder::PcaResidualEncoder(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -456,6 +457,7 @@ int64_t PcaResidualEncoder::side_info_bytes() const { return SideInfoBytes(stati
 
 StatusOr<ResidualEncoding> PcaResidualEncoder::Encode(const PcaParams& params, PcaEncodeInfo* info) {
   RETURN_IF_ERROR(params.Validate());
+  if (state_->released) return InternalError("pca residual: Encode after an Encode that released the encoder");
   std::vector<Cluster>& clusters = state_->clusters;
   const int num_clusters = static_cast<int>(clusters.size());
   // The side-information floor: every r_k = 0.
@@ -518,13 +520,44 @@ StatusOr<ResidualEncoding> PcaResidualEncoder::Encode(const PcaParams& params, P
 
   ResidualEncoding out;
   out.bytes = std::move(best_bytes);
-  if (params.reconstruction) {
-    out.reconstruction.resize(state_->rows, state_->cols);
+  if (params.release) {
+    // What only the search read: the decompositions and their tables.
+    state_->released = true;
+    for (Cluster& c : clusters) {
+      std::vector<StepTable>().swap(c.eigen_tables);
+      std::vector<StepTable>().swap(c.coef_tables);
+      c.pca = PcaDecomposition();
+      c.coefficients = Eigen::MatrixXd();
+    }
+  }
+  if (params.reconstruction || params.squared_error != nullptr) {
+    SignalBlock reconstruction(state_->rows, state_->cols);
 #pragma omp parallel for schedule(dynamic)
     for (int k = 0; k < num_clusters; ++k)
       ReconstructPcaCluster(best_codes[static_cast<size_t>(k)], clusters[static_cast<size_t>(k)].columns,
-                            &out.reconstruction);
+                            &reconstruction);
+    if (params.squared_error != nullptr) {
+      // X̂ - X value by value (the clusters hold X's columns), in the
+      // reconstruction's storage unless it is returned, then the same sum
+      // of squares as over the expression.
+      SignalBlock difference;
+      if (params.reconstruction)
+        difference = reconstruction;
+      else
+        difference = std::move(reconstruction);
+#pragma omp parallel for schedule(dynamic)
+      for (int k = 0; k < num_clusters; ++k) {
+        const Cluster& c = clusters[static_cast<size_t>(k)];
+        for (size_t j = 0; j < c.columns.size(); ++j)
+          for (Eigen::Index t = 0; t < state_->rows; ++t)
+            difference(t, c.columns[j]) -= c.x(t, static_cast<Eigen::Index>(j));
+      }
+      *params.squared_error = difference.squaredNorm();
+    }
+    if (params.reconstruction) out.reconstruction = std::move(reconstruction);
   }
+  if (params.release)
+    for (Cluster& c : clusters) c.x = Eigen::MatrixXd();
   if (info != nullptr) {
     info->components.clear();
     for (const PcaClusterCode& c : best_codes) info->components.push_back(static_cast<int>(c.components.size()));

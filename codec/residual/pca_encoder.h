@@ -37,6 +37,14 @@ struct PcaParams {
   double tolerance = 0.02;     // accepted |size - budget| / budget of the real payload [fraction], (0, 0.5]
   int max_coding_passes = 6;   // real coding passes of the rate control [passes], 1..16
   bool reconstruction = true;  // false: ResidualEncoding::reconstruction is left empty (the same bytes)
+  // Set: *squared_error = ‖X̂ - X‖², the sum RangeAndError forms
+  // ((reconstruction - residual).squaredNorm(), bit for bit), whether or not
+  // the reconstruction is returned.
+  double* squared_error = nullptr;
+  // The encoder is not used again: its decompositions are freed once the
+  // payload is chosen, before the reconstruction or the error is formed
+  // (the encoder's peak memory); a later Encode is an error.
+  bool release = false;
   Status Validate() const;
 };
 

@@ -26,7 +26,7 @@ int MatchedQatForError(double residual_range, double rms_error) {
   return std::clamp(static_cast<int>(std::lround(q)) + 7, 12, 18);
 }
 
-std::pair<double, double> RangeAndError(const SignalBlock& residual, const SignalBlock& reconstruction) {
+double ResidualRange(const SignalBlock& residual) {
   double range = 0;
   for (int j = 0; j < 3; ++j) {
     const StridedValues v = ComponentValues(residual, j);
@@ -37,8 +37,17 @@ std::pair<double, double> RangeAndError(const SignalBlock& residual, const Signa
     }
     range += (hi - lo) / 3.0;
   }
-  const double mse = (reconstruction - residual).squaredNorm() / static_cast<double>(residual.size());
-  return {range, std::sqrt(mse)};
+  return range;
+}
+
+namespace {
+// The RMS error from ‖reconstruction - residual‖² over `values` values.
+double RmsError(double squared_error, double values) { return std::sqrt(squared_error / values); }
+}  // namespace
+
+std::pair<double, double> RangeAndError(const SignalBlock& residual, const SignalBlock& reconstruction) {
+  return {ResidualRange(residual),
+          RmsError((reconstruction - residual).squaredNorm(), static_cast<double>(residual.size()))};
 }
 
 std::variant<int64_t, BudgetShortfall> RateTargetedResidualEncoder::Budget(const ResidualContext& ctx,
@@ -64,10 +73,14 @@ std::variant<int64_t, BudgetShortfall> RateTargetedResidualEncoder::Budget(const
 
 StatusOr<RateTargetedResult> RateTargetedResidualEncoder::Attempt(MotionCandidate& candidate,
                                                                   const ResidualContext& ctx, bool may_preview,
-                                                                  bool consume) const {
+                                                                  bool consume, bool measure_error) const {
   auto budget = Budget(ctx, candidate);
   if (auto* s = std::get_if<BudgetShortfall>(&budget)) return RateTargetedResult(std::move(*s));
-  return CodeAt(candidate, ctx, std::get<int64_t>(budget), may_preview, consume);
+  ASSIGN_OR_RETURN(RateTargetedResult r,
+                   CodeAt(candidate, ctx, std::get<int64_t>(budget), may_preview, consume, measure_error));
+  if (auto* coded = std::get_if<RateTargetedCoding>(&r); coded != nullptr && measure_error && !coded->squared_error)
+    return InternalError(coder_name_ + ": asked to measure its error, the coding returned none");
+  return r;
 }
 
 StatusOr<ResidualEncoder::CodedOrShortfall> RateTargetedResidualEncoder::EncodeAt(const ResidualContext& ctx, int qat,
@@ -92,21 +105,32 @@ StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualConte
     if (auto* s = std::get_if<BudgetShortfall>(&r)) return InvalidArgumentError(s->message);
     return done(qat, std::get<RateTargetedCoding>(std::move(r)));
   }
-  // 1. The probe, coarser while its side information does not fit.
+  // 1. The probe, coarser while its side information does not fit. A coder
+  // that measures its own error codes it consuming its residual when the
+  // caller wants no reconstruction (the range is taken first); the others
+  // keep the residual for RangeAndError.
+  const bool measured = !ctx.reconstruction && MeasuresError();
   int probe = kProbeQat;
+  double probe_range = 0;
+  const auto attempt_probe = [&](MotionCandidate& c, bool may_preview) {
+    if (measured) probe_range = ResidualRange(c.residual);
+    return Attempt(c, ctx, may_preview, /*consume=*/measured, /*measure_error=*/measured);
+  };
   ASSIGN_OR_RETURN(MotionCandidate * probe_motion, motion.At(probe));
-  ASSIGN_OR_RETURN(RateTargetedResult best, Attempt(*probe_motion, ctx, Previews(), /*consume=*/false));
+  ASSIGN_OR_RETURN(RateTargetedResult best, attempt_probe(*probe_motion, Previews()));
   while (std::holds_alternative<BudgetShortfall>(best) && probe - 2 >= kMinProbeQat) {
     motion.Discard(probe);
     probe -= 2;
     ASSIGN_OR_RETURN(probe_motion, motion.At(probe));
-    ASSIGN_OR_RETURN(best, Attempt(*probe_motion, ctx, /*may_preview=*/false, /*consume=*/false));
+    ASSIGN_OR_RETURN(best, attempt_probe(*probe_motion, /*may_preview=*/false));
   }
   if (auto* s = std::get_if<BudgetShortfall>(&best)) return InvalidArgumentError(s->message);
   RateTargetedCoding& probe_coding = std::get<RateTargetedCoding>(best);
   if (probe != kProbeQat) return done(probe, std::move(probe_coding));
   // 2. The matched qAT, or the finest below it that the target pays for.
-  const auto [range, error] = RangeAndError(probe_motion->residual, probe_coding.encoding.reconstruction);
+  const double values = static_cast<double>(ctx.num_frames - 1) * (3.0 * ctx.num_vertices);
+  const auto [range, error] = measured ? std::pair(probe_range, RmsError(*probe_coding.squared_error, values))
+                                       : RangeAndError(probe_motion->residual, probe_coding.encoding.reconstruction);
   // Nobody reads them again when the caller wants no reconstruction: the
   // probe's reconstruction, and its residual unless a continuation still
   // codes from it, are freed before the matched qAT is coded (the

@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -72,6 +73,8 @@ int MatchedQatForError(double residual_range, double rms_error);
 // Mean over x, y, z of the residual's component range and the RMS error of
 // its reconstruction (MatchedQatForError's inputs).
 std::pair<double, double> RangeAndError(const SignalBlock& residual, const SignalBlock& reconstruction);
+// The first of the two alone.
+double ResidualRange(const SignalBlock& residual);
 
 // One coding of a rate-targeted coder at one motion candidate.
 struct RateTargetedCoding {
@@ -80,6 +83,9 @@ struct RateTargetedCoding {
   // Set by a preview that stopped before its final pass: codes the bytes,
   // resuming the preview's search (may move from the candidate's residual).
   std::function<StatusOr<ResidualEncoding>()> finish;
+  // Set by a coding asked to measure its error: ‖reconstruction -
+  // residual‖², the sum RangeAndError forms, bit for bit.
+  std::optional<double> squared_error;
 };
 using RateTargetedResult = std::variant<RateTargetedCoding, BudgetShortfall>;
 
@@ -96,10 +102,19 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
   // Codes candidate.residual ((F-1) x 3V, F >= 2) in at most about
   // budget_bytes (>= 1). may_preview: the coder may return a continuation
   // instead of its final pass. consume: it may move from candidate.residual.
-  // BudgetShortfall when the budget is below the least the coder needs.
+  // measure_error (only for a coder whose MeasuresError is true): set
+  // RateTargetedCoding::squared_error. BudgetShortfall when the budget is
+  // below the least the coder needs.
   virtual StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx,
-                                              int64_t budget_bytes, bool may_preview, bool consume) const = 0;
+                                              int64_t budget_bytes, bool may_preview, bool consume,
+                                              bool measure_error) const = 0;
   virtual bool Previews() const { return false; }
+  // True: the coder measures its own error (CodeAt's measure_error), so
+  // that the probe, when the caller wants no reconstruction, is coded
+  // consuming its residual and makes no reconstruction (the encoder's peak
+  // memory: the residual's range is taken before). False: the probe keeps
+  // its residual and returns its reconstruction, which RangeAndError reads.
+  virtual bool MeasuresError() const { return false; }
   // Whether anything reads a CodeAt's encoding.reconstruction: the caller
   // when it wants one, and the rate control itself for a probe (a coding
   // that does not consume: RangeAndError matches qAT to its error). A coder
@@ -111,7 +126,7 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
   // leaves nothing after the side information.
   std::variant<int64_t, BudgetShortfall> Budget(const ResidualContext& ctx, const MotionCandidate& candidate) const;
   StatusOr<RateTargetedResult> Attempt(MotionCandidate& candidate, const ResidualContext& ctx, bool may_preview,
-                                       bool consume) const;
+                                       bool consume, bool measure_error = false) const;
 
   std::string coder_name_;
   RateTargetOptions target_;

@@ -17,6 +17,7 @@
 #include "codec/residual/pca_decoder.h"
 #include "codec/residual/pca_encoder.h"
 #include "codec/residual/pca_shared.h"
+#include "codec/residual/rate_target.h"
 
 namespace famc {
 namespace {
@@ -209,27 +210,43 @@ TEST_CASE("pca coder: the reconstruction of a cluster is the ordered sum of its 
   CHECK(empty(3, 4) == -7.0);
 }
 
-TEST_CASE("pca coder: a consumed residual and no reconstruction give the same bytes", "[residual]") {
+TEST_CASE("pca coder: a consumed residual and no reconstruction give the same bytes and measured error", "[residual]") {
   const SignalBlock r = Realistic(30, 120, 4);
   const std::vector<int32_t> part = BlockPartition(120, 6);
   PcaParams p;
   p.budget_bytes = 3000;
   auto kept = PcaResidualEncoder::Create(r, part, 6);
   REQUIRE(kept.ok());
+  double with_reconstruction = -1;
+  p.squared_error = &with_reconstruction;
   auto full = kept->Encode(p);
   REQUIRE(full.ok());
   CHECK(full->reconstruction.rows() == r.rows());
+  // The measured error has the bits of the rate control's sum over the block.
+  const double expected = (full->reconstruction - r).squaredNorm();
+  CHECK(expected > 0);
+  CHECK(with_reconstruction == expected);
+  CHECK(RangeAndError(r, full->reconstruction).second == std::sqrt(expected / static_cast<double>(r.size())));
   SignalBlock consumed = r;
   auto taken = PcaResidualEncoder::Create(std::move(consumed), part, 6);
   REQUIRE(taken.ok());
   CHECK(consumed.size() == 0);  // freed once the clusters have their columns
   CHECK(taken->side_info_bytes() == PcaResidualEncoder::SideInfoBytes(6));
+  // No reconstruction, the decompositions released: the same bytes and sum.
+  double bare_error = -1;
+  p.squared_error = &bare_error;
   p.reconstruction = false;
+  p.release = true;
   auto bare = taken->Encode(p);
   REQUIRE(bare.ok());
   CHECK(bare->bytes == full->bytes);
   CHECK(bare->step == full->step);
   CHECK(bare->reconstruction.size() == 0);
+  CHECK(bare_error == expected);
+  // A released encoder codes no more.
+  auto again = taken->Encode(p);
+  REQUIRE_FALSE(again.ok());
+  CHECK_THAT(again.status().message(), Catch::Contains("released"));
 }
 
 TEST_CASE("pca coder: bad parameters, budgets below the side information and bad partitions are errors", "[residual]") {
