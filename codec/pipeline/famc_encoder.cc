@@ -121,6 +121,10 @@ struct FamcMotion {
   std::vector<Chunk> chunks;  // affine, weights
   PositionMatrix prediction;
   SignalBlock residual;  // (F-1) x 3V; empty when F = 1
+  // What the decoder rebuilds from the chunks, from which the residual
+  // can be made again (FamcMotionCandidates::Restore).
+  AffineMotion motion;
+  SkinningWeights weights;
 };
 
 // Appends the connectivity and frame-0 chunks; returns decoded frame 0.
@@ -270,6 +274,15 @@ StatusOr<EncodedWeights> RdoWeights(const FamcHead& h, const AffineMotion& decod
 // consume_target: h.target's positions, when this is their last use (the
 // residual is then formed in their storage; they are left empty), or
 // nullptr.
+// The residual of frames 1..F-1 against m's motion (F >= 2): the target
+// minus m.prediction when it is kept, else formed without a whole
+// prediction (PredictionResidual: the same doubles).
+StatusOr<SignalBlock> MotionResidual(const FamcHead& h, const FamcMotion& m) {
+  const int f_count = h.target.num_frames();
+  if (m.prediction.size() == 0) return PredictionResidual(h.reference, m.motion, m.weights, h.target.positions());
+  return SignalBlock(h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1));
+}
+
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
                                   bool keep_prediction, PositionMatrix* consume_target, StageClock* clock) {
   FamcMotion m;
@@ -292,20 +305,23 @@ StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& op
   m.chunks.push_back({ChunkType::kWeights, std::move(weights.bytes)});
   clock->Lap("weights");
   const int f_count = h.target.num_frames();
+  m.motion = std::move(affine.decoded);
+  m.weights = std::move(weights.decoded);
   // Residuals of frames 1..F-1 (famc_shared.h).
   if (!keep_prediction && f_count > 1) {
     if (consume_target != nullptr) {
-      ASSIGN_OR_RETURN(m.residual, PredictionResidualInPlace(h.reference, affine.decoded, weights.decoded,
-                                                             std::move(*consume_target)));
-    } else {
       ASSIGN_OR_RETURN(m.residual,
-                       PredictionResidual(h.reference, affine.decoded, weights.decoded, h.target.positions()));
+                       PredictionResidualInPlace(h.reference, m.motion, m.weights, std::move(*consume_target)));
+    } else {
+      ASSIGN_OR_RETURN(m.residual, MotionResidual(h, m));
     }
     clock->Lap("prediction");
     return m;
   }
-  ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, affine.decoded, weights.decoded));
-  if (f_count > 1) m.residual = h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1);
+  ASSIGN_OR_RETURN(m.prediction, PredictPositions(h.reference, m.motion, m.weights));
+  if (f_count > 1) {
+    ASSIGN_OR_RETURN(m.residual, MotionResidual(h, m));
+  }
   clock->Lap("prediction");
   return m;
 }
@@ -360,10 +376,20 @@ class FamcMotionCandidates final : public MotionCandidates {
     e->candidate.qat = qat;
     e->candidate.side_bytes = SideBytes(header_bytes_, head_.chunks, m.chunks);
     e->candidate.residual = std::move(m.residual);
-    e->chunks = std::move(m.chunks);
-    e->prediction = std::move(m.prediction);  // empty unless keep_prediction_
+    e->motion = std::move(m);  // chunks, prediction (empty unless keep_prediction_), decoded motion
     entries_.push_back(std::move(e));
     return &entries_.back()->candidate;
+  }
+  bool CanRestore() const override { return free_target_ == nullptr; }
+  Status Restore(int qat) override {
+    for (const auto& e : entries_) {
+      if (e->candidate.qat != qat) continue;
+      if (e->candidate.residual.size() > 0 || head_.target.num_frames() < 2) return Status::Ok();
+      ASSIGN_OR_RETURN(e->candidate.residual, MotionResidual(head_, e->motion));
+      return Status::Ok();
+    }
+    return InternalError("famc encoder: the residual coder asked to restore qAT " + std::to_string(qat) +
+                         ", which it was not given");
   }
   void Discard(int qat) override {
     std::erase_if(entries_, [qat](const std::unique_ptr<Entry>& e) { return e->candidate.qat == qat; });
@@ -371,7 +397,7 @@ class FamcMotionCandidates final : public MotionCandidates {
   // The prediction and side bytes of a qAT already coded (nullptr if not).
   const PositionMatrix* Prediction(int qat) const {
     for (const auto& e : entries_)
-      if (e->candidate.qat == qat) return &e->prediction;
+      if (e->candidate.qat == qat) return &e->motion.prediction;
     return nullptr;
   }
   int64_t SideBytesAt(int qat) const {
@@ -382,7 +408,8 @@ class FamcMotionCandidates final : public MotionCandidates {
   // The chunks and prediction of a qAT the coder chose (At() was called).
   StatusOr<FamcMotion> Take(int qat) {
     for (auto& e : entries_)
-      if (e->candidate.qat == qat) return FamcMotion{std::move(e->chunks), std::move(e->prediction), {}};
+      if (e->candidate.qat == qat)
+        return FamcMotion{std::move(e->motion.chunks), std::move(e->motion.prediction), {}, {}, {}};
     return InternalError("famc encoder: the residual coder chose qAT " + std::to_string(qat) +
                          " without coding the motion at it");
   }
@@ -390,8 +417,7 @@ class FamcMotionCandidates final : public MotionCandidates {
  private:
   struct Entry {
     MotionCandidate candidate;
-    std::vector<Chunk> chunks;
-    PositionMatrix prediction;
+    FamcMotion motion;  // its residual is the candidate's
   };
   const FamcHead& head_;
   const FamcMotionOptions& options_;

@@ -135,9 +135,13 @@ StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualConte
   // probe's reconstruction, and its residual unless a continuation still
   // codes from it, are freed before the matched qAT is coded (the
   // encoder's peak memory).
+  // A continuation's residual is freed too when the candidates can make it
+  // again (Restore) should the probe stand.
+  bool restore_probe = false;
   if (!ctx.reconstruction) {
     probe_coding.encoding.reconstruction = SignalBlock();
-    if (!probe_coding.finish) probe_motion->residual = SignalBlock();
+    restore_probe = probe_coding.finish && motion.CanRestore();
+    if (!probe_coding.finish || restore_probe) probe_motion->residual = SignalBlock();
   }
   for (int qat = MatchedQatForError(range, error); qat > probe; --qat) {
     ASSIGN_OR_RETURN(MotionCandidate * c, motion.At(qat));
@@ -150,6 +154,7 @@ StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualConte
   }
   // 3. The probe stands.
   if (probe_coding.finish) {
+    if (restore_probe) RETURN_IF_ERROR(motion.Restore(probe));
     ASSIGN_OR_RETURN(ResidualEncoding finished, probe_coding.finish());
     return ResidualChoice{probe, std::move(finished)};
   }

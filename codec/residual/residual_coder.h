@@ -89,6 +89,14 @@ class MotionCandidates {
   virtual StatusOr<MotionCandidate*> At(int qat) = 0;
   // The coder will not ask for this qAT again (frees its prediction).
   virtual void Discard(int qat) = 0;
+  // Whether Restore works: a coder may then free a candidate's residual
+  // that it may need again.
+  virtual bool CanRestore() const { return false; }
+  // Makes the residual of a qAT already given (At) again if it was freed:
+  // the same doubles, the candidate at the same address.
+  virtual Status Restore(int qat) {
+    return InternalError("motion candidates: qAT " + std::to_string(qat) + " cannot be restored");
+  }
 };
 
 // One candidate offered at every qAT (a coder without a motion model in

@@ -65,6 +65,11 @@ TEST_CASE("famc: without a reconstruction and from a given-up animation the byte
       {"ld", {{"skinning", "0"}}},
       {"pca", {{"clusters", "3"}, {"target_bpvf", "24"}}},
       {"lift-opt", {{"clusters", "3"}, {"target_bpvf", "24"}}},
+      // Lower targets: the probe stands, and without a reconstruction
+      // lift-opt finishes its preview from the probe's residual made again
+      // (MotionCandidates::Restore); pca measures the probe's error itself.
+      {"pca", {{"clusters", "3"}, {"target_bpvf", "12"}}},
+      {"lift-opt", {{"clusters", "3"}, {"target_bpvf", "12"}}},
       {"dct", {{"clusters", "3"}, {"motion", "rdo"}}},
       {"lift", {{"clusters", "3"}, {"motion", "rdo"}}},
       {"pca", {{"clusters", "3"}, {"target_bpvf", "24"}, {"motion", "rdo"}}},
