@@ -269,11 +269,6 @@ StatusOr<EncodedWeights> RdoWeights(const FamcHead& h, const AffineMotion& decod
   return best;
 }
 
-// keep_prediction: false when only the residual is wanted (then the
-// prediction is never held whole: FamcMotion::prediction stays empty).
-// consume_target: h.target's positions, when this is their last use (the
-// residual is then formed in their storage; they are left empty), or
-// nullptr.
 // The residual of frames 1..F-1 against m's motion (F >= 2): the target
 // minus m.prediction when it is kept, else formed without a whole
 // prediction (PredictionResidual: the same doubles).
@@ -283,6 +278,11 @@ StatusOr<SignalBlock> MotionResidual(const FamcHead& h, const FamcMotion& m) {
   return SignalBlock(h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1));
 }
 
+// keep_prediction: false when only the residual is wanted (then the
+// prediction is never held whole: FamcMotion::prediction stays empty).
+// consume_target: h.target's positions, when this is their last use (the
+// residual is then formed in their storage; they are left empty), or
+// nullptr.
 StatusOr<FamcMotion> EncodeMotion(const FamcHead& h, const FamcMotionOptions& options, int qat, int qweights,
                                   bool keep_prediction, PositionMatrix* consume_target, StageClock* clock) {
   FamcMotion m;
