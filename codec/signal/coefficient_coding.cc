@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
-#include <memory>
+#include <mutex>
 
 #include <omp.h>
 
@@ -441,19 +441,50 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   std::vector<int> order = {num_bands, 0};
   for (int b = num_bands - 1; b >= 1; --b) order.push_back(b);
   std::vector<std::vector<uint8_t>> coded(static_cast<size_t>(num_bands) + 1);
-  std::unique_ptr<std::atomic<bool>[]> done(new std::atomic<bool>[static_cast<size_t>(num_bands) + 1]);
-  for (int b = 0; b <= num_bands; ++b) done[static_cast<size_t>(b)].store(false);
-  // True once the rule is known to stop above trial b (1 <= b < num_bands).
-  const auto stopped_above = [&](int b) {
-    if (!done[static_cast<size_t>(num_bands)].load(std::memory_order_acquire)) return false;
-    size_t best = coded[static_cast<size_t>(num_bands)].size();
-    for (int above = num_bands - 1; above > b; --above) {
-      if (!done[static_cast<size_t>(above)].load(std::memory_order_acquire)) return false;
-      const size_t size = coded[static_cast<size_t>(above)].size();
-      if (size >= best) return true;
-      best = size;
+  std::vector<size_t> size(coded.size(), 0);
+  std::vector<char> done(coded.size(), 0);
+  std::mutex lock;  // guards the three above
+  // The rule's walk over what is done (lock held): the best trial so far of
+  // B = num_bands, num_bands - 1, ..., and where the walk ends: at the
+  // first trial that failed to shorten the payload (stopped) or at the
+  // first not yet done.
+  struct Walk {
+    int best = -1, end = -1;
+    bool stopped = false;
+  };
+  const auto walk = [&]() {
+    Walk w;
+    if (!done[static_cast<size_t>(num_bands)]) return Walk{-1, num_bands, false};
+    w.best = num_bands;
+    for (w.end = num_bands - 1; w.end >= 1; --w.end) {
+      if (!done[static_cast<size_t>(w.end)]) return w;
+      if (size[static_cast<size_t>(w.end)] >= size[static_cast<size_t>(w.best)]) {
+        w.stopped = true;
+        return w;
+      }
+      w.best = w.end;
     }
-    return false;
+    return w;
+  };
+  // A trial's payload is kept only while the rule may still choose it.
+  const auto finished = [&](int b, std::vector<uint8_t> bytes) {
+    const std::lock_guard<std::mutex> guard(lock);
+    size[static_cast<size_t>(b)] = bytes.size();
+    done[static_cast<size_t>(b)] = 1;
+    coded[static_cast<size_t>(b)] = std::move(bytes);
+    const Walk w = walk();
+    for (int x = num_bands; x >= 1; --x) {
+      const bool passed = w.best >= 0 && x > w.best;  // a later trial beat it
+      const bool beyond = w.stopped && x <= w.end;    // the rule stops above it
+      if (passed || beyond) std::vector<uint8_t>().swap(coded[static_cast<size_t>(x)]);
+    }
+  };
+  // Whether the rule is known to stop above trial b.
+  const auto skipped = [&](int b) {
+    if (b == 0 || b == num_bands) return false;
+    const std::lock_guard<std::mutex> guard(lock);
+    const Walk w = walk();
+    return w.stopped && w.end > b;
   };
   std::atomic<int> next{0};
   std::vector<std::exception_ptr> failure(2);
@@ -462,11 +493,9 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   {
     std::exception_ptr& mine = failure[static_cast<size_t>(omp_get_thread_num())];
     try {
-      for (int i = next++; i < static_cast<int>(order.size()) && !mine; i = next++) {
+      for (int i = next++; i < static_cast<int>(order.size()); i = next++) {
         const int b = order[static_cast<size_t>(i)];
-        if (b != 0 && b != num_bands && stopped_above(b)) continue;
-        coded[static_cast<size_t>(b)] = code(b);
-        done[static_cast<size_t>(b)].store(true, std::memory_order_release);
+        if (!skipped(b)) finished(b, code(b));
       }
     } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
       mine = std::current_exception();
@@ -474,13 +503,9 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   }
   for (const std::exception_ptr& f : failure)
     if (f) std::rethrow_exception(f);
-  size_t best = static_cast<size_t>(num_bands);
-  for (int b = num_bands - 1; b >= 1; --b) {
-    if (coded[static_cast<size_t>(b)].size() >= coded[best].size()) break;
-    best = static_cast<size_t>(b);
-  }
-  if (coded[0].size() < coded[best].size()) best = 0;
-  return std::move(coded[best]);
+  const Walk w = walk();
+  const size_t best = static_cast<size_t>(w.best);
+  return size[0] < size[best] ? std::move(coded[0]) : std::move(coded[best]);
 }
 
 Status CheckCoefficientCount(std::span<const uint8_t> bytes, int64_t rows, int64_t cols, const std::string& name) {
