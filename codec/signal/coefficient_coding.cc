@@ -1,9 +1,9 @@
 #include "codec/signal/coefficient_coding.h"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -435,15 +435,15 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   // while that shortens the payload, and B = 0 (no prediction); the
   // shortest payload wins. The trials depend on nothing but the blocks, so
   // two threads take them in the order B = num_bands, 0, num_bands - 1,
-  // ..., 1 and skip a B once a trial above it has been found not to
-  // shorten the payload (the rule below would never read it): the same
-  // bytes on any number of threads.
+  // ..., 1: the same bytes on any number of threads.
   std::vector<int> order = {num_bands, 0};
   for (int b = num_bands - 1; b >= 1; --b) order.push_back(b);
   std::vector<std::vector<uint8_t>> coded(static_cast<size_t>(num_bands) + 1);
   std::vector<size_t> size(coded.size(), 0);
-  std::vector<char> done(coded.size(), 0);
-  std::mutex lock;  // guards the three above
+  std::vector<char> done(coded.size(), 0), taken(coded.size(), 0);
+  bool failed = false;
+  std::mutex lock;                  // guards the five above
+  std::condition_variable changed;  // a trial finished or failed
   // The rule's walk over what is done (lock held): the best trial so far of
   // B = num_bands, num_bands - 1, ..., and where the walk ends: at the
   // first trial that failed to shorten the payload (stopped) or at the
@@ -466,9 +466,9 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
     }
     return w;
   };
-  // A trial's payload is kept only while the rule may still choose it.
+  // A trial's payload is kept only while the rule may still choose it (lock
+  // held).
   const auto finished = [&](int b, std::vector<uint8_t> bytes) {
-    const std::lock_guard<std::mutex> guard(lock);
     size[static_cast<size_t>(b)] = bytes.size();
     done[static_cast<size_t>(b)] = 1;
     coded[static_cast<size_t>(b)] = std::move(bytes);
@@ -479,26 +479,56 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
       if (passed || beyond) std::vector<uint8_t>().swap(coded[static_cast<size_t>(x)]);
     }
   };
-  // Whether the rule is known to stop above trial b.
-  const auto skipped = [&](int b) {
-    if (b == 0 || b == num_bands) return false;
-    const std::lock_guard<std::mutex> guard(lock);
+  // What a free thread does next (lock held): the first trial in `order`
+  // not yet taken that the rule may read and that is worth coding now, -1
+  // to wait for a trial to finish, or -2 when nothing is left. B =
+  // num_bands, 0 and num_bands - 1 are always read; a lower B is coded once
+  // the walk has reached it, or on speculation while the trial above it
+  // runs, once some trial has shortened the payload (where the first one
+  // does not, the walk stops at once, and a speculative trial would only
+  // take memory bandwidth from the one that matters).
+  const auto next_trial = [&]() {
+    if (failed) return -2;
     const Walk w = walk();
-    return w.stopped && w.end > b;
+    bool waiting = false;
+    for (const int b : order) {
+      if (taken[static_cast<size_t>(b)]) continue;
+      if (b == 0 || b >= num_bands - 1) return b;
+      if (w.stopped && w.end > b) continue;  // the rule stops above it
+      const bool improving = w.best >= 0 && w.best < num_bands;
+      if (!w.stopped && (w.end == b || (w.end == b + 1 && improving))) return b;
+      waiting = true;
+    }
+    return waiting ? -1 : -2;
   };
-  std::atomic<int> next{0};
   std::vector<std::exception_ptr> failure(2);
   const int threads = std::min(2, omp_get_max_threads());
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     std::exception_ptr& mine = failure[static_cast<size_t>(omp_get_thread_num())];
-    try {
-      for (int i = next++; i < static_cast<int>(order.size()); i = next++) {
-        const int b = order[static_cast<size_t>(i)];
-        if (!skipped(b)) finished(b, code(b));
+    std::unique_lock<std::mutex> guard(lock);
+    for (;;) {
+      const int b = next_trial();
+      if (b == -2) break;
+      if (b == -1) {
+        changed.wait(guard);
+        continue;
       }
-    } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
-      mine = std::current_exception();
+      taken[static_cast<size_t>(b)] = 1;
+      guard.unlock();
+      std::vector<uint8_t> bytes;
+      try {
+        bytes = code(b);
+      } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
+        mine = std::current_exception();
+      }
+      guard.lock();
+      if (mine) {
+        failed = true;
+      } else {
+        finished(b, std::move(bytes));
+      }
+      changed.notify_all();
     }
   }
   for (const std::exception_ptr& f : failure)
