@@ -64,21 +64,37 @@ Animation SplitOnce(const Animation& in) {
 
 }  // namespace
 
+int64_t SubdividedVertexCount(int num_vertices, const TriangleMatrix& triangles, int levels) {
+  std::vector<uint64_t> keys;
+  keys.reserve(static_cast<size_t>(triangles.rows()) * 3);
+  for (Eigen::Index r = 0; r < triangles.rows(); ++r) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = triangles(r, k), b = triangles(r, (k + 1) % 3);
+      keys.push_back((static_cast<uint64_t>(std::min(a, b)) << 32) | static_cast<uint32_t>(std::max(a, b)));
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  int64_t e = std::unique(keys.begin(), keys.end()) - keys.begin();
+  // A level adds a vertex per distinct edge, splits every edge in two and
+  // adds three edges inside every triangle, which it splits in four.
+  int64_t v = num_vertices, t = triangles.rows();
+  for (int l = 0; l < levels && v <= std::numeric_limits<int32_t>::max(); ++l) {
+    v += e;
+    e = 2 * e + 3 * t;
+    t *= 4;
+  }
+  return v;
+}
+
 StatusOr<Animation> SubdivideAnimation(const Animation& animation, int levels) {
   if (levels < 0 || levels > kMaxSubdivideLevels)
     return InvalidArgumentError("subdivide: " + std::to_string(levels) + " levels outside [0, " +
                                 std::to_string(kMaxSubdivideLevels) + "]");
   if (levels > 0 && !animation.has_triangles())
     return InvalidArgumentError("subdivide: the animation has no triangles to split");
-  // Upper bound of the result (every edge once per triangle side): checked
-  // before any level is built.
-  int64_t v = animation.num_vertices(), t = animation.num_triangles();
-  for (int l = 0; l < levels; ++l) {
-    v += 3 * t;
-    t *= 4;
-    if (v > std::numeric_limits<int32_t>::max()) break;
-  }
   if (levels == 0) return animation;
+  // Checked before any level is built.
+  const int64_t v = SubdividedVertexCount(animation.num_vertices(), animation.triangles(), levels);
   RETURN_IF_ERROR(CheckSize("subdivide", v, animation.num_frames()));
   Animation out = SplitOnce(animation);
   for (int l = 1; l < levels; ++l) out = SplitOnce(out);

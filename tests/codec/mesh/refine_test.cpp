@@ -73,11 +73,44 @@ TEST_CASE("refinement refuses bad factors and results above the stream limit", "
   REQUIRE(StretchAnimation(in, 65).status().code() == StatusCode::kInvalidArgument);
   Animation no_triangles(PositionMatrix::Zero(2, 12), TriangleMatrix(0, 3));
   REQUIRE(SubdivideAnimation(no_triangles, 1).status().message().find("no triangles") != std::string::npos);
-  // 40,000 frames of the quad subdivided 6 times (8,194 vertices): above 2^28
-  // positions, refused before building anything.
-  Animation long_one(PositionMatrix::Zero(40000, 12), Quad().triangles());
+  // 70,000 frames of the quad subdivided 6 times (65^2 = 4,225 vertices):
+  // above 2^28 positions, refused before building anything.
+  Animation long_one(PositionMatrix::Zero(70000, 12), Quad().triangles());
   const auto big = SubdivideAnimation(long_one, 6);
-  REQUIRE(big.status().message().find("above the limit") != std::string::npos);
+  REQUIRE(big.status().message().find("4225 vertices x 70000 frames is above the limit") != std::string::npos);
+  // 60,000 frames (253.5 M positions) are within it: the size is counted
+  // from the distinct edges, not bounded by three new vertices a triangle
+  // (8,194 vertices, which refused this).
+  REQUIRE(SubdividedVertexCount(4, Quad().triangles(), 6) * 60000 <= kMaxStreamVertexFrames);
+}
+
+TEST_CASE("the subdivided vertex count is the count subdivision builds", "[mesh][refine]") {
+  // The quad (an open patch), a closed tetrahedron and a mesh with a
+  // degenerate triangle and a repeated one (where the count is an upper bound).
+  TriangleMatrix tetra(4, 3);
+  tetra << 0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0;
+  TriangleMatrix odd(3, 3);
+  odd << 0, 1, 2, 0, 0, 3, 2, 1, 0;
+  const struct {
+    const char* name;
+    TriangleMatrix triangles;
+    bool exact;
+  } meshes[] = {{"quad", Quad().triangles(), true}, {"tetrahedron", tetra, true}, {"odd", odd, false}};
+  for (const auto& m : meshes) {
+    const Animation in(PositionMatrix::Random(2, 12), m.triangles);
+    for (int levels = 0; levels <= 3; ++levels) {
+      CAPTURE(m.name, levels);
+      const auto built = SubdivideAnimation(in, levels);
+      REQUIRE(built.ok());
+      const int64_t counted = SubdividedVertexCount(4, m.triangles, levels);
+      if (m.exact) {
+        REQUIRE(counted == built->num_vertices());
+      } else {
+        REQUIRE(counted >= built->num_vertices());
+      }
+    }
+  }
+  REQUIRE(SubdividedVertexCount(4, tetra, 1) == 10);  // 4 corners + 6 edges
 }
 
 }  // namespace
