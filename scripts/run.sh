@@ -24,13 +24,13 @@
 # and fetch):
 #
 #   scripts/run.sh scale       configs/scale.json (every FAMC coder on Chicken
-#                              refined up to 180k vertices and stretched to 4x
+#                              refined up to 727k vertices and stretched to 4x
 #                              its frames, and on the real sequences; one point
 #                              at a time, 2 threads) into results/scale/:
 #                              results.json, plots/scale_time.png and
 #                              plots/scale.md (scripts/plot_scale.py: time per
 #                              vertex-frame against V x F for every coder and
-#                              stage); about 25 minutes here
+#                              stage); about 23 minutes and 21 GB here
 #   scripts/run.sh motion      configs/motion.json (every FAMC coder with
 #                              motion=famc and motion=rdo on Chicken, Cow,
 #                              Dance, Horse gallop and Crane; docs/motion.md)
