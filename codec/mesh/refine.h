@@ -28,8 +28,7 @@ inline constexpr int kMaxStretchFactor = 64;
 // Vertices of SubdivideAnimation's result for a mesh of num_vertices over
 // `triangles` (levels in [0, kMaxSubdivideLevels]), without building it:
 // exact, unless a triangle repeats a corner or another triangle's corners
-// (then an upper bound);
-// saturates once above INT32_MAX.
+// (then an upper bound); saturates once above INT32_MAX.
 int64_t SubdividedVertexCount(int num_vertices, const TriangleMatrix& triangles, int levels);
 // levels in [0, kMaxSubdivideLevels]; 0 returns a copy. Needs triangles when levels > 0.
 StatusOr<Animation> SubdivideAnimation(const Animation& animation, int levels);
