@@ -490,12 +490,12 @@ std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const Coeff
   const auto next_trial = [&]() {
     if (failed) return -2;
     const Walk w = walk();
+    const bool improving = w.best >= 0 && w.best < num_bands;  // some trial shortened the payload
     bool waiting = false;
     for (const int b : order) {
       if (taken[static_cast<size_t>(b)]) continue;
       if (b == 0 || b >= num_bands - 1) return b;
       if (w.stopped && w.end > b) continue;  // the rule stops above it
-      const bool improving = w.best >= 0 && w.best < num_bands;
       if (!w.stopped && (w.end == b || (w.end == b + 1 && improving))) return b;
       waiting = true;
     }
