@@ -7,7 +7,8 @@
 //   famc_make_fuzz_seeds OUT_DIR
 //
 // Streams: every registered coder, at its TestSettings() and at its defaults
-// (and a FAMC coder at its TestSettings() with motion=rdo too),
+// (and at its TestSettings() with each variant of tests/conformance/variants.h
+// too: motion=rdo, pca's prediction=levels),
 // on the conformance clip (192 vertices, 12 frames), on a tiny tube (24
 // vertices, 4 frames) and on the clip's first frame alone; the `payload-NAME`
 // corpora hold the tiny and one-frame streams behind the control byte of
@@ -32,6 +33,7 @@
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
 #include "tests/conformance/test_clip.h"
+#include "tests/conformance/variants.h"
 
 namespace {
 
@@ -133,9 +135,11 @@ Status Run(const std::string& out) {
     words.insert(name);
     for (const ParamInfo& p : probe->Params()) words.insert(p.key);
     std::vector<std::vector<CoderParamValue>> settings = {probe->TestSettings(), {}};
-    if (HasParam(*probe, "motion")) {  // the motion=rdo layouts (the referenced affine chunk)
+    // Each variant's layouts (motion=rdo: the referenced affine chunk;
+    // prediction=levels: pca's version-2 payload).
+    for (const testing::CoderVariant& v : testing::CoderVariants(*probe)) {
       settings.push_back(probe->TestSettings());
-      settings.back().push_back(ParseKeyValue("motion=rdo").value());
+      settings.back().push_back({v.key, v.value});
     }
     int n = 0;
     for (const auto& setting : settings) {

@@ -10,7 +10,9 @@ namespace {
 
 class PcaResidualCoder final : public RateTargetedResidualEncoder {
  public:
-  explicit PcaResidualCoder(const PcaOptions& options) : RateTargetedResidualEncoder(PcaCoderSpec::kName, options) {}
+  explicit PcaResidualCoder(const PcaOptions& options)
+      : RateTargetedResidualEncoder(PcaCoderSpec::kName, options),
+        layout_{.predict_levels = options.prediction == PcaPrediction::kLevels} {}
 
  private:
   bool MeasuresError() const override { return true; }
@@ -25,11 +27,11 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
                                                 "pca residual: budget " + std::to_string(budget_bytes) +
                                                     " bytes below the " + std::to_string(floor_bytes) +
                                                     " bytes its side information needs"});
-    ASSIGN_OR_RETURN(
-        PcaResidualEncoder encoder,
-        consume ? PcaResidualEncoder::Create(std::move(candidate.residual), partition.cluster_of_vertex,
-                                             partition.num_clusters)
-                : PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex, partition.num_clusters));
+    ASSIGN_OR_RETURN(PcaResidualEncoder encoder,
+                     consume ? PcaResidualEncoder::Create(std::move(candidate.residual), partition.cluster_of_vertex,
+                                                          partition.num_clusters, layout_)
+                             : PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex,
+                                                          partition.num_clusters, layout_));
     PcaParams params;
     params.budget_bytes = budget_bytes;
     params.reconstruction = ReconstructionRead(ctx, consume);
@@ -41,6 +43,8 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
     if (measure_error) coding.squared_error = squared_error;
     return RateTargetedResult(std::move(coding));
   }
+
+  PcaLayout layout_;
 };
 
 class PcaResidualDecoder final : public ResidualDecoder {
@@ -55,7 +59,17 @@ class PcaResidualDecoder final : public ResidualDecoder {
 
 }  // namespace
 
-std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() { return RateTargetParams<PcaOptions>(); }
+std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() {
+  std::vector<ParamField<PcaOptions>> params = RateTargetParams<PcaOptions>();
+  // Added after streams were written: left out of headers and descriptors
+  // while it is `none`, so every earlier stream keeps its bytes.
+  params.push_back(RecordedOnlyWhenSet(EnumParam<PcaOptions>(
+      "prediction",
+      "level arrays coded raw (none, the paper's layout) or as the residual of each array's cheapest predictor "
+      "(levels: previous vertex / previous frames)",
+      {{"none", 0}, {"levels", 1}}, &PcaOptions::prediction)));
+  return params;
+}
 
 std::unique_ptr<ResidualEncoder> PcaCoderSpec::MakeEncoder(const Options& options) {
   return std::make_unique<PcaResidualCoder>(options);

@@ -12,7 +12,15 @@
 
 namespace famc {
 
-struct PcaOptions : RateTargetOptions {};
+// How the payload codes its level arrays (pca_shared.h): `none` is the
+// paper's layout (version 1), `levels` codes each array as the residual of
+// its cheapest predictor (version 2; docs/motion.md, "The pca coder's
+// level prediction").
+enum class PcaPrediction { kNone = 0, kLevels = 1 };
+
+struct PcaOptions : RateTargetOptions {
+  PcaPrediction prediction = PcaPrediction::kNone;
+};
 
 struct PcaCoderSpec {
   using Options = PcaOptions;

@@ -38,9 +38,10 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
   uint8_t version = 0;
   uint32_t length = 0;
   RETURN_IF_ERROR(r.GetU8(&version));
-  if (version != kPcaFormatVersion)
+  if (version != kPcaFormatVersion && version != kPcaPredictedFormatVersion)
     return CorruptStreamError(name + ": byte 0: pca residual version " + std::to_string(version) + ", expected " +
-                              std::to_string(kPcaFormatVersion));
+                              std::to_string(kPcaFormatVersion) + " or " + std::to_string(kPcaPredictedFormatVersion));
+  const bool predicted = version == kPcaPredictedFormatVersion;
   RETURN_IF_ERROR(r.GetU32LE(&length));
   if (length != r.remaining())
     return CorruptStreamError(name + ": byte 1: pca residual announces " + std::to_string(length) + " coded bytes, " +
@@ -85,10 +86,26 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
       c.coef_rice = static_cast<int>(coef_rice);
       prev_eigen = eigen;
       prev_coef = coef;
+      if (predicted) {
+        const uint32_t eigen_predictor = DecodeUeg(dec, ctx.predictor, side);
+        const uint32_t coef_predictor = DecodeUeg(dec, ctx.predictor, side);
+        if (dec.overrun()) break;
+        if (eigen_predictor > kPcaMaxEigenPredictor || coef_predictor > kPcaMaxCoefPredictor)
+          return CorruptStreamError(name + Where(dec, k, i) + ": predictor orders (" + std::to_string(eigen_predictor) +
+                                    ", " + std::to_string(coef_predictor) + ") above (" +
+                                    std::to_string(kPcaMaxEigenPredictor) + ", " +
+                                    std::to_string(kPcaMaxCoefPredictor) + ")");
+        c.eigen_predictor = static_cast<int>(eigen_predictor);
+        c.coef_predictor = static_cast<int>(coef_predictor);
+      }
       c.eigen_levels.resize(dim);
       c.coef_levels.resize(static_cast<size_t>(rows));
       DecodeLevels(dec, ctx, 0, i, c.eigen_rice, c.eigen_levels);
       DecodeLevels(dec, ctx, 1, i, c.coef_rice, c.coef_levels);
+      if (predicted && !dec.overrun() &&
+          (!PcaUndoPrediction(c.eigen_levels, c.eigen_predictor, kPcaEigenPredictorStride) ||
+           !PcaUndoPrediction(c.coef_levels, c.coef_predictor, kPcaCoefPredictorStride)))
+        return CorruptStreamError(name + Where(dec, k, i) + ": a predicted level leaves int32");
     }
   }
   RETURN_IF_ERROR(dec.Finish());

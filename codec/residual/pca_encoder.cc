@@ -83,11 +83,36 @@ double EstimateBits(std::span<const int32_t> q) {
   return bits;
 }
 
+// Estimated bits of a level array coded as the residual of the cheapest
+// predictor of order 0..max_order (pca_shared.h), and that order (the lowest
+// of equal estimates). max_order 0: EstimateBits(q), order 0.
+double EstimatePredictedBits(std::span<const int32_t> q, int max_order, int stride, int* order,
+                             std::vector<int32_t>& scratch) {
+  double best = EstimateBits(q);
+  *order = 0;
+  for (int o = 1; o <= max_order; ++o) {
+    PcaPredictionResidual(q, o, stride, &scratch);
+    const double bits = EstimateBits(scratch);
+    if (bits < best) {
+      best = bits;
+      *order = o;
+    }
+  }
+  return best;
+}
+
+// The predictors a level array may use: orders 0..max_order at `stride`.
+struct PredictorSet {
+  int max_order = 0;
+  int stride = 1;
+};
+
 // Memoised (step index -> D, R) of one array of values (an eigenvector or a
-// coefficient series), over the indices that make sense for it.
+// coefficient series), over the indices that make sense for it; R under the
+// cheapest of `predictors`.
 class StepTable {
  public:
-  StepTable(const double* x, size_t n) : x_(x), n_(n) {
+  StepTable(const double* x, size_t n, PredictorSet predictors) : x_(x), n_(n), predictors_(predictors) {
     double max_abs = 0;
     for (size_t i = 0; i < n; ++i) max_abs = std::max(max_abs, std::abs(x[i]));
     if (max_abs > 0) {
@@ -115,7 +140,12 @@ class StepTable {
       scratch.resize(n_);
       const double d = Quantize(g, scratch);
       e.distortion = static_cast<float>(std::ldexp(d, -shift_));
-      e.bits = static_cast<float>(EstimateBits(scratch));
+      int order = 0;
+      static thread_local std::vector<int32_t> residual;  // per thread: tables are many
+      e.bits =
+          static_cast<float>(predictors_.max_order == 0 ? EstimateBits(scratch)
+                                                        : EstimatePredictedBits(scratch, predictors_.max_order,
+                                                                                predictors_.stride, &order, residual));
     }
     return {std::ldexp(static_cast<double>(e.distortion), shift_), e.bits};
   }
@@ -136,6 +166,7 @@ class StepTable {
   size_t n_;
   int lo_ = 0, hi_ = 0;
   int shift_ = 0;  // stored distortion = squared error / 2^shift_ (0 unless the values are huge)
+  PredictorSet predictors_;
   std::vector<RdPoint> entries_;
 };
 
@@ -228,8 +259,9 @@ double ChooseAll(std::vector<Cluster>& clusters, double lambda, std::vector<Clus
   return TotalBits(*choices);
 }
 
-// Quantized eigenvectors, re-fitted and quantized coefficients of a choice.
-PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice) {
+// Quantized eigenvectors, re-fitted and quantized coefficients of a choice,
+// with each array's predictor (the cheapest estimate) when predict_levels.
+PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice, bool predict_levels) {
   PcaClusterCode code;
   const size_t r = choice.components.size();
   const Eigen::Index n = c.x.rows(), d = c.x.cols();
@@ -271,8 +303,19 @@ PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice) {
       // for; the quantizer saturates far beyond any real value.
       cc.coef_levels[static_cast<size_t>(t)] = std::isfinite(v) ? q.QuantizeValue(v) : 0;
     }
-    cc.eigen_rice = PcaRiceBitsFor(cc.eigen_levels);
-    cc.coef_rice = PcaRiceBitsFor(cc.coef_levels);
+    if (predict_levels) {
+      std::vector<int32_t> scratch, residual;
+      EstimatePredictedBits(cc.eigen_levels, kPcaMaxEigenPredictor, kPcaEigenPredictorStride, &cc.eigen_predictor,
+                            scratch);
+      EstimatePredictedBits(cc.coef_levels, kPcaMaxCoefPredictor, kPcaCoefPredictorStride, &cc.coef_predictor, scratch);
+      PcaPredictionResidual(cc.eigen_levels, cc.eigen_predictor, kPcaEigenPredictorStride, &residual);
+      cc.eigen_rice = PcaRiceBitsFor(residual);
+      PcaPredictionResidual(cc.coef_levels, cc.coef_predictor, kPcaCoefPredictorStride, &residual);
+      cc.coef_rice = PcaRiceBitsFor(residual);
+    } else {
+      cc.eigen_rice = PcaRiceBitsFor(cc.eigen_levels);
+      cc.coef_rice = PcaRiceBitsFor(cc.coef_levels);
+    }
   }
   return code;
 }
@@ -284,10 +327,14 @@ void EncodeLevels(ArithmeticEncoder& enc, PcaContexts& ctx, int kind, int compon
     EncodeSigned(enc, PcaLevelContext(ctx, kind, component, rice, levels, j), cfg, levels[j]);
 }
 
-std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes) {
+// The payload of `codes` in layout `version` (kPcaFormatVersion, or
+// kPcaPredictedFormatVersion: each array as its predictor's residual).
+std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes, uint8_t version) {
   ArithmeticEncoder enc;
   PcaContexts ctx;
   const UegConfig side = PcaSideConfig();
+  const bool predicted = version == kPcaPredictedFormatVersion;
+  std::vector<int32_t> residual;
   int prev_eigen = kPcaInitialEigenStep, prev_coef = kPcaInitialCoefStep;
   for (const PcaClusterCode& code : codes) {
     EncodeUeg(enc, ctx.count, side, static_cast<uint32_t>(code.components.size()));
@@ -299,13 +346,22 @@ std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes) {
       EncodeUeg(enc, ctx.rice, side, static_cast<uint32_t>(c.coef_rice));
       prev_eigen = c.eigen_step;
       prev_coef = c.coef_step;
-      EncodeLevels(enc, ctx, 0, static_cast<int>(i), c.eigen_rice, c.eigen_levels);
-      EncodeLevels(enc, ctx, 1, static_cast<int>(i), c.coef_rice, c.coef_levels);
+      if (!predicted) {
+        EncodeLevels(enc, ctx, 0, static_cast<int>(i), c.eigen_rice, c.eigen_levels);
+        EncodeLevels(enc, ctx, 1, static_cast<int>(i), c.coef_rice, c.coef_levels);
+        continue;
+      }
+      EncodeUeg(enc, ctx.predictor, side, static_cast<uint32_t>(c.eigen_predictor));
+      EncodeUeg(enc, ctx.predictor, side, static_cast<uint32_t>(c.coef_predictor));
+      PcaPredictionResidual(c.eigen_levels, c.eigen_predictor, kPcaEigenPredictorStride, &residual);
+      EncodeLevels(enc, ctx, 0, static_cast<int>(i), c.eigen_rice, residual);
+      PcaPredictionResidual(c.coef_levels, c.coef_predictor, kPcaCoefPredictorStride, &residual);
+      EncodeLevels(enc, ctx, 1, static_cast<int>(i), c.coef_rice, residual);
     }
   }
   const std::vector<uint8_t> coded = enc.Finish();
   ByteWriter w;
-  w.PutU8(kPcaFormatVersion);
+  w.PutU8(version);
   w.PutU32LE(static_cast<uint32_t>(coded.size()));
   w.PutBytes(coded);
   return w.Take();
@@ -313,14 +369,14 @@ std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes) {
 
 // One real coding pass: the payload and the codes it holds.
 std::vector<uint8_t> CodePass(const std::vector<Cluster>& clusters, const std::vector<ClusterChoice>& choices,
-                              std::vector<PcaClusterCode>* codes) {
+                              bool predict_levels, std::vector<PcaClusterCode>* codes) {
   codes->assign(clusters.size(), PcaClusterCode{});
   const int k_count = static_cast<int>(clusters.size());
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < k_count; ++k)
     (*codes)[static_cast<size_t>(k)] =
-        QuantizeCluster(clusters[static_cast<size_t>(k)], choices[static_cast<size_t>(k)]);
-  return WritePayload(*codes);
+        QuantizeCluster(clusters[static_cast<size_t>(k)], choices[static_cast<size_t>(k)], predict_levels);
+  return WritePayload(*codes, predict_levels ? kPcaPredictedFormatVersion : kPcaFormatVersion);
 }
 
 // The choice whose estimated bits come closest to `target_bits`; *lambda is
@@ -383,6 +439,7 @@ struct PcaResidualEncoder::State {
   Eigen::Index rows = 0, cols = 0;
   double energy = 0;              // ‖X‖² [units²]
   std::vector<Cluster> clusters;  // never resized after Create: tables point into them
+  bool predict_levels = false;    // PcaLayout::predict_levels
   bool released = false;          // an Encode with PcaParams::release freed them
 };
 
@@ -392,18 +449,20 @@ PcaResidualEncoder& PcaResidualEncoder::operator=(PcaResidualEncoder&&) noexcept
 PcaResidualEncoder::~PcaResidualEncoder() = default;
 
 StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& residual,
-                                                        std::span<const int32_t> cluster_of_vertex, int num_clusters) {
-  return Create(residual, cluster_of_vertex, num_clusters, nullptr);
+                                                        std::span<const int32_t> cluster_of_vertex, int num_clusters,
+                                                        const PcaLayout& layout) {
+  return Create(residual, cluster_of_vertex, num_clusters, layout, nullptr);
 }
 
 StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(SignalBlock&& residual,
-                                                        std::span<const int32_t> cluster_of_vertex, int num_clusters) {
-  return Create(residual, cluster_of_vertex, num_clusters, &residual);
+                                                        std::span<const int32_t> cluster_of_vertex, int num_clusters,
+                                                        const PcaLayout& layout) {
+  return Create(residual, cluster_of_vertex, num_clusters, layout, &residual);
 }
 
 StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& residual,
                                                         std::span<const int32_t> cluster_of_vertex, int num_clusters,
-                                                        SignalBlock* consumed) {
+                                                        const PcaLayout& layout, SignalBlock* consumed) {
   if (residual.rows() < 1 || residual.cols() > std::numeric_limits<int>::max())
     return InvalidArgumentError("pca residual: block must be N x 3V with N >= 1");
   if (!residual.allFinite()) return InvalidArgumentError("pca residual: the residual has non-finite values");
@@ -415,6 +474,11 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
   state->rows = n;
   state->cols = residual.cols();
   state->energy = residual.squaredNorm();
+  state->predict_levels = layout.predict_levels;
+  const PredictorSet eigen_predictors =
+      layout.predict_levels ? PredictorSet{kPcaMaxEigenPredictor, kPcaEigenPredictorStride} : PredictorSet{};
+  const PredictorSet coef_predictors =
+      layout.predict_levels ? PredictorSet{kPcaMaxCoefPredictor, kPcaCoefPredictorStride} : PredictorSet{};
   state->clusters.resize(static_cast<size_t>(num_clusters));
   // Every cluster's columns first, so that a consumed residual is freed
   // before the decompositions add theirs (the encoder's peak memory).
@@ -441,8 +505,8 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
     c.pca = std::move(*pca);
     c.coefficients = c.pca.temporal.leftCols(c.pca.rank) * c.pca.singular_values.head(c.pca.rank).asDiagonal();
     for (int i = 0; i < c.pca.rank; ++i) {
-      c.eigen_tables.emplace_back(c.pca.spatial.col(i).data(), static_cast<size_t>(d));
-      c.coef_tables.emplace_back(c.coefficients.col(i).data(), static_cast<size_t>(n));
+      c.eigen_tables.emplace_back(c.pca.spatial.col(i).data(), static_cast<size_t>(d), eigen_predictors);
+      c.coef_tables.emplace_back(c.coefficients.col(i).data(), static_cast<size_t>(n), coef_predictors);
     }
   }
   for (const Status& s : errors) RETURN_IF_ERROR(s);
@@ -450,7 +514,9 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
 }
 
 int64_t PcaResidualEncoder::SideInfoBytes(int num_clusters) {
-  return static_cast<int64_t>(WritePayload(std::vector<PcaClusterCode>(static_cast<size_t>(num_clusters))).size());
+  // No component: the same size in either layout.
+  return static_cast<int64_t>(
+      WritePayload(std::vector<PcaClusterCode>(static_cast<size_t>(num_clusters)), kPcaFormatVersion).size());
 }
 
 int64_t PcaResidualEncoder::side_info_bytes() const { return SideInfoBytes(static_cast<int>(state_->clusters.size())); }
@@ -462,7 +528,8 @@ StatusOr<ResidualEncoding> PcaResidualEncoder::Encode(const PcaParams& params, P
   const int num_clusters = static_cast<int>(clusters.size());
   // The side-information floor: every r_k = 0.
   std::vector<PcaClusterCode> codes(clusters.size());
-  std::vector<uint8_t> best_bytes = WritePayload(codes);
+  const uint8_t version = state_->predict_levels ? kPcaPredictedFormatVersion : kPcaFormatVersion;
+  std::vector<uint8_t> best_bytes = WritePayload(codes, version);
   std::vector<PcaClusterCode> best_codes = codes;
   const int64_t floor_bytes = static_cast<int64_t>(best_bytes.size());
   if (params.budget_bytes < floor_bytes)
@@ -491,7 +558,7 @@ StatusOr<ResidualEncoding> PcaResidualEncoder::Encode(const PcaParams& params, P
       const double estimated = TotalBits(choices);
       double distortion = 0;
       for (const ClusterChoice& ch : choices) distortion += ch.distortion;
-      const std::vector<uint8_t> bytes = CodePass(clusters, choices, &codes);
+      const std::vector<uint8_t> bytes = CodePass(clusters, choices, state_->predict_levels, &codes);
       ++passes;
       const double size = static_cast<double>(bytes.size());
       const double miss = std::abs(size - budget);

@@ -48,6 +48,14 @@ struct PcaParams {
   Status Validate() const;
 };
 
+// The payload layout (pca_shared.h).
+struct PcaLayout {
+  // Version 2: each level array coded as the residual of the predictor its
+  // estimated bits favour (the RD search estimates with them too); false:
+  // version 1, the paper's layout.
+  bool predict_levels = false;
+};
+
 // What the encoder chose (for tests, benchmarks and reports).
 struct PcaEncodeInfo {
   std::vector<int> components;      // r_k per cluster
@@ -67,11 +75,11 @@ class PcaResidualEncoder {
  public:
   // Arguments and errors as EncodePcaResidual's (below).
   static StatusOr<PcaResidualEncoder> Create(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
-                                             int num_clusters);
+                                             int num_clusters, const PcaLayout& layout = {});
   // The same encoder; the residual is freed (left empty) once every cluster
   // has its copy of its columns, before the decompositions.
   static StatusOr<PcaResidualEncoder> Create(SignalBlock&& residual, std::span<const int32_t> cluster_of_vertex,
-                                             int num_clusters);
+                                             int num_clusters, const PcaLayout& layout = {});
   StatusOr<ResidualEncoding> Encode(const PcaParams& params, PcaEncodeInfo* info = nullptr);
   // Size of the payload with r_k = 0 everywhere, the smallest budget [bytes].
   int64_t side_info_bytes() const;
@@ -86,7 +94,7 @@ class PcaResidualEncoder {
   struct State;
   explicit PcaResidualEncoder(std::unique_ptr<State> state);
   static StatusOr<PcaResidualEncoder> Create(const SignalBlock& residual, std::span<const int32_t> cluster_of_vertex,
-                                             int num_clusters, SignalBlock* consumed);
+                                             int num_clusters, const PcaLayout& layout, SignalBlock* consumed);
   std::unique_ptr<State> state_;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstdlib>
+#include <limits>
 
 #include "codec/signal/coefficient_coding.h"
 
@@ -108,6 +109,33 @@ bool ReconstructPcaCluster(const PcaClusterCode& code, std::span<const int> colu
     }
   }
   return zero_if_finite == 0.0;
+}
+
+void PcaPredictionResidual(std::span<const int32_t> levels, int order, int stride, std::vector<int32_t>* out) {
+  const size_t n = levels.size(), s = static_cast<size_t>(stride);
+  out->resize(n);
+  for (size_t j = 0; j < n; ++j) {
+    int64_t p = 0;
+    if (order >= 2 && j >= 2 * s)
+      p = 2 * int64_t{levels[j - s]} - levels[j - 2 * s];
+    else if (order >= 1 && j >= s)
+      p = levels[j - s];
+    (*out)[j] = static_cast<int32_t>(levels[j] - p);
+  }
+}
+
+bool PcaUndoPrediction(std::span<int32_t> residual, int order, int stride) {
+  const size_t n = residual.size(), s = static_cast<size_t>(stride);
+  if (order == 0) return true;
+  for (size_t j = s; j < n; ++j) {
+    // Earlier entries already hold levels (int32), so p and the sum stay
+    // far inside int64.
+    const int64_t p = order >= 2 && j >= 2 * s ? 2 * int64_t{residual[j - s]} - residual[j - 2 * s] : residual[j - s];
+    const int64_t level = residual[j] + p;
+    if (level < std::numeric_limits<int32_t>::min() || level > std::numeric_limits<int32_t>::max()) return false;
+    residual[j] = static_cast<int32_t>(level);
+  }
+  return true;
 }
 
 int PcaRiceBitsFor(std::span<const int32_t> levels) {

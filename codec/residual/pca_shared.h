@@ -28,6 +28,14 @@
 //       N levels of ĉ_i           with contexts per kind (eigenvector /
 //                                   coefficient) x component class x
 //                                   neighbourhood (PcaLevelContext)
+//
+// Version 2 (kPcaPredictedFormatVersion, the coder's prediction=levels)
+// codes each level array as the residual of a predictor chosen per array:
+// after the two Rice splits, the predictor of ê_i (UEG, predictor contexts,
+// <= kPcaMaxEigenPredictor) and that of ĉ_i (<= kPcaMaxCoefPredictor); the
+// levels that follow, and the Rice splits, are those of the residuals
+// (PcaPredictionResidual). Version 1, the paper's layout, is the same
+// without the two predictors (every array raw); both are decoded.
 #pragma once
 
 #include <cmath>
@@ -44,6 +52,7 @@
 namespace famc {
 
 inline constexpr uint8_t kPcaFormatVersion = 1;
+inline constexpr uint8_t kPcaPredictedFormatVersion = 2;
 // Bytes before the arithmetic stream: version + length.
 inline constexpr size_t kPcaHeaderBytes = 1 + 4;
 
@@ -69,12 +78,31 @@ inline bool PcaStepIndexValid(int64_t index) { return index >= kPcaMinStepIndex 
 // The quantizer at grid index `index` (precondition: PcaStepIndexValid).
 DeadZoneQuantizer PcaQuantizer(int index);
 
+// Level predictors (version 2). A level array x is coded as the residual
+//   r[j] = x[j] - p[j],  p = 0 (order 0), x[j - s] (order 1),
+//   2 x[j - s] - x[j - 2s] (order 2; order 1 where j < 2s, 0 where j < s)
+// with stride s: 3 for an eigenvector (the same coordinate of the previous
+// vertex of the cluster), 1 for a coefficient series (the previous frames).
+// Eigenvectors take orders 0-1, coefficient series 0-2.
+inline constexpr int kPcaMaxEigenPredictor = 1;
+inline constexpr int kPcaMaxCoefPredictor = 2;
+inline constexpr int kPcaEigenPredictorStride = 3;
+inline constexpr int kPcaCoefPredictorStride = 1;
+// The residual of `levels` under predictor `order` with `stride`, in *out.
+// Every |level| < 2^28 keeps every residual within int32.
+void PcaPredictionResidual(std::span<const int32_t> levels, int order, int stride, std::vector<int32_t>* out);
+// The inverse, in place (the decoder): false when a level would leave int32
+// (a corrupt stream).
+bool PcaUndoPrediction(std::span<int32_t> residual, int order, int stride);
+
 // One coded component of a cluster.
 struct PcaComponentCode {
   int eigen_step = 0;                 // grid index g_e of ê_i's step
   int coef_step = 0;                  // grid index g_c of ĉ_i's step
-  int eigen_rice = 0;                 // Rice split of the eigenvector levels [bits]
-  int coef_rice = 0;                  // Rice split of the coefficient levels [bits]
+  int eigen_rice = 0;                 // Rice split of the coded eigenvector array (the residual in version 2) [bits]
+  int coef_rice = 0;                  // Rice split of the coded coefficient array [bits]
+  int eigen_predictor = 0;            // version 2: predictor order of ê_i's levels (0 in version 1)
+  int coef_predictor = 0;             // version 2: predictor order of ĉ_i's levels
   std::vector<int32_t> eigen_levels;  // D_k levels of ê_i
   std::vector<int32_t> coef_levels;   // N levels of ĉ_i (one per frame)
 };
@@ -107,9 +135,10 @@ struct PcaContexts {
   static constexpr int kComponentClasses = 6;
   // Neighbourhood classes of the two previous levels' magnitude.
   static constexpr int kNeighbourhoods = 4;
-  ValueContexts count;  // r_k
-  ValueContexts step;   // step-index differences
-  ValueContexts rice;   // Rice splits
+  ValueContexts count;      // r_k
+  ValueContexts step;       // step-index differences
+  ValueContexts rice;       // Rice splits
+  ValueContexts predictor;  // predictor orders (version 2)
   std::vector<ValueContexts> levels = std::vector<ValueContexts>(2 * kComponentClasses * kNeighbourhoods);
 };
 // Binarization of the side information (counts, step differences, splits).

@@ -12,6 +12,7 @@
 
 #include "codec/pipeline/famc_coder.h"
 #include "codec/pipeline/registry.h"
+#include "tests/conformance/variants.h"
 #include "tests/conformance/zero_residual_coder.h"
 
 namespace famc::testing {
@@ -36,17 +37,10 @@ inline std::unique_ptr<Coder> ConfiguredCoder(const std::string& name) {
   return std::move(coder).value();
 }
 
-// Whether a coder has the FAMC motion parameter (famc_shared.h MotionMode).
-inline bool HasMotionParam(const Coder& coder) {
-  for (const ParamInfo& p : coder.Params())
-    if (p.key == "motion") return true;
-  return false;
-}
-
 // What the conformance checks run on: every coder of ConformanceRegistry()
-// with its TestSettings() (label = its name), and every one with a motion
-// parameter once more with motion=rdo (label "<name>-rdo"), so both motion
-// modes of a coder added later are covered too.
+// with its TestSettings() (label = its name), and each of its variants
+// (variants.h: motion=rdo as "<name>-rdo", pca's prediction=levels as
+// "pca-levels"), so the modes of a coder added later are covered too.
 struct ConformanceCase {
   std::string label;
   std::unique_ptr<Coder> coder;
@@ -55,13 +49,12 @@ inline std::vector<ConformanceCase> ConformanceCases() {
   std::vector<ConformanceCase> out;
   for (const std::string& name : ConformanceRegistry().Names()) {
     std::unique_ptr<Coder> coder = ConfiguredCoder(name);
-    if (HasMotionParam(*coder)) {
-      std::unique_ptr<Coder> rdo = coder->Clone();
-      REQUIRE(rdo->Set("motion", "rdo").ok());
-      out.push_back({name, std::move(coder)});
-      out.push_back({name + "-rdo", std::move(rdo)});
-    } else {
-      out.push_back({name, std::move(coder)});
+    const std::vector<CoderVariant> variants = CoderVariants(*coder);
+    out.push_back({name, coder->Clone()});
+    for (const CoderVariant& v : variants) {
+      std::unique_ptr<Coder> variant = coder->Clone();
+      REQUIRE(variant->Set(v.key, v.value).ok());
+      out.push_back({name + v.suffix, std::move(variant)});
     }
   }
   return out;

@@ -146,7 +146,8 @@ TEST_CASE("conformance: every built-in coder's golden stream decodes to its reco
   std::vector<std::string> names;
   for (const std::string& name : CoderRegistry::Builtin().StreamCoderNames()) {
     names.push_back(name);
-    if (testing::HasMotionParam(*CoderRegistry::Builtin().Create(name).value())) names.push_back(name + "-rdo");
+    for (const testing::CoderVariant& v : testing::CoderVariants(*CoderRegistry::Builtin().Create(name).value()))
+      names.push_back(name + v.suffix);
   }
   for (const std::string& name : names) {
     INFO("coder " << name << " (regenerate with scripts/make-goldens.sh, CONTRIBUTING.md)");

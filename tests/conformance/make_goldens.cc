@@ -18,6 +18,7 @@
 #include "codec/pipeline/stream_ids.h"
 #include "tests/conformance/golden.h"
 #include "tests/conformance/test_clip.h"
+#include "tests/conformance/variants.h"
 
 namespace {
 
@@ -30,21 +31,23 @@ famc::Status Run(const std::string& out_dir) {
   manifest["clip"] = "tests/conformance/test_clip.h ConformanceClip(): " + std::to_string(clip.num_vertices()) +
                      " vertices, " + std::to_string(clip.num_frames()) + " frames";
   manifest["decoded_sha256"] = "sha256 of the decoded positions (float64 LE, frame by frame) then triangles (int32 LE)";
-  // Every stream coder with its TestSettings(), and each FAMC coder once more
-  // with motion=rdo as "<name>-rdo".
-  std::vector<std::pair<std::string, std::vector<CoderParamValue>>> streams;
+  // Every stream coder with its TestSettings(), and once more per variant
+  // (variants.h: motion=rdo as "<name>-rdo", prediction=levels as "pca-levels").
+  struct Stream {
+    std::string label, coder;
+    std::vector<CoderParamValue> settings;
+  };
+  std::vector<Stream> streams;
   for (const std::string& name : registry.StreamCoderNames()) {
     ASSIGN_OR_RETURN(const std::unique_ptr<Coder> probe, registry.Create(name));
-    streams.push_back({name, probe->TestSettings()});
-    for (const ParamInfo& p : probe->Params())
-      if (p.key == "motion") {
-        streams.push_back({name + "-rdo", probe->TestSettings()});
-        streams.back().second.push_back({"motion", "rdo"});
-      }
+    streams.push_back({name, name, probe->TestSettings()});
+    for (const testing::CoderVariant& v : testing::CoderVariants(*probe)) {
+      streams.push_back({name + v.suffix, name, probe->TestSettings()});
+      streams.back().settings.push_back({v.key, v.value});
+    }
   }
-  for (const auto& [name, settings] : streams) {
-    ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder,
-                     registry.Create(name.ends_with("-rdo") ? name.substr(0, name.size() - 4) : name, settings));
+  for (const auto& [name, coder_name, settings] : streams) {
+    ASSIGN_OR_RETURN(const std::unique_ptr<Coder> coder, registry.Create(coder_name, settings));
     ASSIGN_OR_RETURN(const EncodedStream enc, Encode(clip, *coder));
     ASSIGN_OR_RETURN(const Animation dec, Decode(enc.bytes, name + ".famc"));
     RETURN_IF_ERROR(WriteFileAtomic(out_dir + "/" + name + ".famc", enc.bytes));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "codec/residual/pca_encoder.h"
 #include "codec/residual/pca_shared.h"
 #include "codec/residual/rate_target.h"
+#include "codec/signal/coefficient_coding.h"
 
 namespace famc {
 namespace {
@@ -76,6 +78,18 @@ void CheckDecodes(const Coded& c, const std::vector<int32_t>& part, int clusters
   REQUIRE(*dec == rec);
 }
 
+// One Encode of `encoder` at `budget`, checked to decode to its reconstruction.
+Coded EncodeWith(PcaResidualEncoder& encoder, const std::vector<int32_t>& part, int clusters, int64_t budget) {
+  PcaParams p;
+  p.budget_bytes = budget;
+  Coded c;
+  auto enc = encoder.Encode(p, &c.info);
+  REQUIRE(enc.ok());
+  c.enc = std::move(*enc);
+  CheckDecodes(c, part, clusters);
+  return c;
+}
+
 Coded EncodeAndCheck(const SignalBlock& r, const std::vector<int32_t>& part, int clusters, int64_t budget) {
   PcaParams p;
   p.budget_bytes = budget;
@@ -97,13 +111,7 @@ void CheckLadder(const SignalBlock& r, const std::vector<int32_t>& part, int clu
   REQUIRE(encoder.ok());
   double last_err = 1e300;
   for (const int64_t b : budgets) {
-    PcaParams p;
-    p.budget_bytes = b;
-    Coded c;
-    auto enc = encoder->Encode(p, &c.info);
-    REQUIRE(enc.ok());
-    c.enc = std::move(*enc);
-    CheckDecodes(c, part, clusters);
+    const Coded c = EncodeWith(*encoder, part, clusters, b);
     if (check_fresh && b == budgets.back()) CHECK(EncodeAndCheck(r, part, clusters, b).enc.bytes == c.enc.bytes);
     const double size = static_cast<double>(c.enc.bytes.size());
     const double err = (c.enc.reconstruction - r).squaredNorm();
@@ -273,11 +281,10 @@ TEST_CASE("pca coder: bad parameters, budgets below the side information and bad
   CHECK_FALSE(EncodePcaResidual(r, part, 3, p).ok());
 }
 
-TEST_CASE("pca coder: truncated, padded or corrupt payloads are kCorruptStream, never crashes", "[residual]") {
-  const SignalBlock r = Realistic(12, 16, 2);
-  const std::vector<int32_t> part = BlockPartition(16, 2);
-  const Coded c = EncodeAndCheck(r, part, 2, 400);
-  const std::vector<uint8_t>& b = c.enc.bytes;
+// A payload of the 12 x 48 block of 2 clusters `part` cut short, padded and
+// with every single byte flipped: kCorruptStream (naming the payload) or a
+// finite block, never a crash; some flip is caught.
+void CheckCorruptionsRejected(const std::vector<uint8_t>& b, const std::vector<int32_t>& part) {
   REQUIRE(b.size() > 50);
   for (size_t n = 0; n < b.size(); ++n) {
     auto d = DecodePcaResidual(std::span<const uint8_t>(b.data(), n), 12, 48, part, 2, "cut");
@@ -288,7 +295,6 @@ TEST_CASE("pca coder: truncated, padded or corrupt payloads are kCorruptStream, 
   std::vector<uint8_t> padded = b;
   padded.push_back(0);
   CHECK(DecodePcaResidual(padded, 12, 48, part, 2, "pad").status().code() == StatusCode::kCorruptStream);
-  // Every single-byte flip: an error or a finite block, never a crash.
   int errors = 0;
   for (size_t i = 0; i < b.size(); ++i) {
     std::vector<uint8_t> bad = b;
@@ -302,8 +308,15 @@ TEST_CASE("pca coder: truncated, padded or corrupt payloads are kCorruptStream, 
     }
   }
   CHECK(errors > 0);
+}
+
+TEST_CASE("pca coder: truncated, padded or corrupt payloads are kCorruptStream, never crashes", "[residual]") {
+  const SignalBlock r = Realistic(12, 16, 2);
+  const std::vector<int32_t> part = BlockPartition(16, 2);
+  const Coded c = EncodeAndCheck(r, part, 2, 400);
+  CheckCorruptionsRejected(c.enc.bytes, part);
   // The wrong frame count or partition for the payload is detected as well.
-  CHECK_FALSE(DecodePcaResidual(b, 11, 48, part, 2, "rows").ok());
+  CHECK_FALSE(DecodePcaResidual(c.enc.bytes, 11, 48, part, 2, "rows").ok());
 }
 
 TEST_CASE("pca coder: a component count above min(3V_k, N) is rejected naming the cluster", "[residual]") {
@@ -325,6 +338,105 @@ TEST_CASE("pca coder: a component count above min(3V_k, N) is rejected naming th
   CHECK_FALSE(DecodePcaResidual(payload, 10, 30, std::vector<int32_t>(10, 0), 1, "count").ok());
   payload[0] = 9;  // version
   CHECK(DecodePcaResidual(payload, 10, 9, part, 2, "ver").status().code() == StatusCode::kCorruptStream);
+}
+
+// ---- version 2: level prediction (PcaLayout::predict_levels) ----
+
+TEST_CASE("pca coder: a prediction residual is undone exactly and a level leaving int32 is caught", "[residual]") {
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int32_t> big(-(1 << 27) + 1, (1 << 27) - 1);
+  for (const int stride : {1, 3}) {
+    for (int order = 0; order <= 2; ++order) {
+      std::vector<int32_t> levels(50);
+      for (int32_t& v : levels) v = big(rng);
+      levels[7] = (1 << 28) - 1;  // the largest magnitude the encoder's steps allow, and beyond
+      levels[8] = -(1 << 28) + 1;
+      std::vector<int32_t> residual;
+      PcaPredictionResidual(levels, order, stride, &residual);
+      if (order == 0) CHECK(residual == levels);
+      if (order == 1) CHECK(residual[10] == levels[10] - levels[10 - stride]);
+      if (order == 2) CHECK(residual[20] == levels[20] - (2 * levels[20 - stride] - levels[20 - 2 * stride]));
+      REQUIRE(PcaUndoPrediction(residual, order, stride));
+      CHECK(residual == levels);
+    }
+  }
+  // A residual that a corrupt stream may hold: the level it gives is beyond int32.
+  std::vector<int32_t> hostile = {std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
+  CHECK_FALSE(PcaUndoPrediction(hostile, 1, 1));
+  std::vector<int32_t> hostile2 = {0, std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
+  CHECK_FALSE(PcaUndoPrediction(hostile2, 2, 1));
+}
+
+Coded EncodePredicted(const SignalBlock& r, const std::vector<int32_t>& part, int clusters, int64_t budget) {
+  auto encoder = PcaResidualEncoder::Create(r, part, clusters, PcaLayout{.predict_levels = true});
+  REQUIRE(encoder.ok());
+  return EncodeWith(*encoder, part, clusters, budget);
+}
+
+TEST_CASE("pca coder: predicted levels decode to the reconstruction and cost less on smooth motion", "[residual]") {
+  const SignalBlock r = Realistic(60, 200, 9);
+  const std::vector<int32_t> part = BlockPartition(200, 4);
+  for (const int64_t budget : {3000, 9000, 30000}) {
+    const Coded raw = EncodeAndCheck(r, part, 4, budget);
+    const Coded pred = EncodePredicted(r, part, 4, budget);
+    REQUIRE(raw.enc.bytes[0] == kPcaFormatVersion);
+    REQUIRE(pred.enc.bytes[0] == kPcaPredictedFormatVersion);
+    const double size = static_cast<double>(pred.enc.bytes.size());
+    CHECK(std::abs(size - static_cast<double>(budget)) <= 0.02 * static_cast<double>(budget));
+    // The same budget buys a smaller error: the smooth coefficient series
+    // cost less as differences.
+    const double e_raw = (raw.enc.reconstruction - r).squaredNorm();
+    const double e_pred = (pred.enc.reconstruction - r).squaredNorm();
+    INFO("budget " << budget << ": error " << e_raw << " raw, " << e_pred << " predicted");
+    CHECK(e_pred < e_raw);
+  }
+  // The bytes do not depend on the thread count.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Coded one = EncodePredicted(r, part, 4, 9000);
+  omp_set_num_threads(threads);
+  CHECK(one.enc.bytes == EncodePredicted(r, part, 4, 9000).enc.bytes);
+}
+
+TEST_CASE("pca coder: corrupt predicted payloads are kCorruptStream naming the component, never crashes",
+          "[residual]") {
+  const SignalBlock r = Realistic(12, 16, 2);
+  const std::vector<int32_t> part = BlockPartition(16, 2);
+  const Coded c = EncodePredicted(r, part, 2, 400);
+  CheckCorruptionsRejected(c.enc.bytes, part);
+  // Hand-made: one component whose coefficient predictor is 3 (the largest is 2).
+  auto payload_with = [](uint32_t eigen_predictor, uint32_t coef_predictor, int32_t first, int32_t second) {
+    ArithmeticEncoder enc;
+    PcaContexts ctx;
+    const UegConfig side = PcaSideConfig();
+    EncodeUeg(enc, ctx.count, side, 1);
+    EncodeSigned(enc, ctx.step, side, 0);
+    EncodeSigned(enc, ctx.step, side, 0);
+    EncodeUeg(enc, ctx.rice, side, 0);
+    EncodeUeg(enc, ctx.rice, side, 0);
+    EncodeUeg(enc, ctx.predictor, side, eigen_predictor);
+    EncodeUeg(enc, ctx.predictor, side, coef_predictor);
+    std::vector<int32_t> eigen(3, 0), coef = {first, second};
+    const UegConfig cfg = RiceLevelConfig(0);
+    for (size_t j = 0; j < eigen.size(); ++j) EncodeSigned(enc, PcaLevelContext(ctx, 0, 0, 0, eigen, j), cfg, 0);
+    for (size_t j = 0; j < coef.size(); ++j) EncodeSigned(enc, PcaLevelContext(ctx, 1, 0, 0, coef, j), cfg, coef[j]);
+    const std::vector<uint8_t> coded = enc.Finish();
+    std::vector<uint8_t> payload = {kPcaPredictedFormatVersion, static_cast<uint8_t>(coded.size()), 0, 0, 0};
+    payload.insert(payload.end(), coded.begin(), coded.end());
+    return payload;
+  };
+  const std::vector<int32_t> one_vertex = {0};
+  REQUIRE(DecodePcaResidual(payload_with(1, 2, 5, 7), 2, 3, one_vertex, 1, "fine").ok());
+  auto d = DecodePcaResidual(payload_with(0, 3, 5, 7), 2, 3, one_vertex, 1, "order");
+  REQUIRE_FALSE(d.ok());
+  CHECK(d.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(d.status().message(), Catch::Contains("cluster 0, component 0") && Catch::Contains("predictor orders"));
+  // Residuals that sum beyond int32 under order 1.
+  const int32_t big = std::numeric_limits<int32_t>::max() - 1;
+  d = DecodePcaResidual(payload_with(0, 1, big, big), 2, 3, one_vertex, 1, "overflow");
+  REQUIRE_FALSE(d.ok());
+  CHECK(d.status().code() == StatusCode::kCorruptStream);
+  CHECK_THAT(d.status().message(), Catch::Contains("cluster 0, component 0") && Catch::Contains("leaves int32"));
 }
 
 }  // namespace
