@@ -12,7 +12,7 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
  public:
   explicit PcaResidualCoder(const PcaOptions& options)
       : RateTargetedResidualEncoder(PcaCoderSpec::kName, options),
-        layout_{.predict_levels = options.prediction == PcaPrediction::kLevels} {}
+        predict_levels_(options.prediction == PcaPrediction::kLevels) {}
 
  private:
   bool MeasuresError() const override { return true; }
@@ -27,11 +27,12 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
                                                 "pca residual: budget " + std::to_string(budget_bytes) +
                                                     " bytes below the " + std::to_string(floor_bytes) +
                                                     " bytes its side information needs"});
+    const PcaLayout layout{.predict_levels = predict_levels_, .adjacency = ctx.vertex_adjacency};
     ASSIGN_OR_RETURN(PcaResidualEncoder encoder,
                      consume ? PcaResidualEncoder::Create(std::move(candidate.residual), partition.cluster_of_vertex,
-                                                          partition.num_clusters, layout_)
+                                                          partition.num_clusters, layout)
                              : PcaResidualEncoder::Create(candidate.residual, partition.cluster_of_vertex,
-                                                          partition.num_clusters, layout_));
+                                                          partition.num_clusters, layout));
     PcaParams params;
     params.budget_bytes = budget_bytes;
     params.reconstruction = ReconstructionRead(ctx, consume);
@@ -44,7 +45,7 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
     return RateTargetedResult(std::move(coding));
   }
 
-  PcaLayout layout_;
+  bool predict_levels_;
 };
 
 class PcaResidualDecoder final : public ResidualDecoder {
@@ -53,7 +54,7 @@ class PcaResidualDecoder final : public ResidualDecoder {
                                const PartialDecode&) const override {
     if (!ctx.partition) return InternalError(where + ": pca needs the motion partition");
     return DecodePcaResidual(payload, ctx.num_frames - 1, 3 * ctx.num_vertices, ctx.partition->cluster_of_vertex,
-                             ctx.partition->num_clusters, where);
+                             ctx.partition->num_clusters, where, ctx.vertex_adjacency);
   }
 };
 
@@ -66,7 +67,7 @@ std::vector<ParamField<PcaOptions>> PcaCoderSpec::Params() {
   params.push_back(RecordedOnlyWhenSet(EnumParam<PcaOptions>(
       "prediction",
       "level arrays coded raw (none, the paper's layout) or as the residual of each array's cheapest predictor "
-      "(levels: previous vertex / previous frames)",
+      "(levels: previous vertex or mesh neighbours / previous frames)",
       {{"none", 0}, {"levels", 1}}, &PcaOptions::prediction)));
   return params;
 }

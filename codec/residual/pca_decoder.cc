@@ -30,7 +30,7 @@ void DecodeLevels(ArithmeticDecoder& dec, PcaContexts& ctx, int kind, int compon
 
 StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows, int cols,
                                         std::span<const int32_t> cluster_of_vertex, int num_clusters,
-                                        const std::string& name) {
+                                        const std::string& name, const CsrAdjacency* adjacency) {
   if (rows < 1) return InvalidArgumentError(name + ": pca residual: " + std::to_string(rows) + " rows, need >= 1");
   ASSIGN_OR_RETURN(const std::vector<std::vector<int>> columns,
                    PcaClusterColumns(cluster_of_vertex, num_clusters, cols, name + ": pca residual"));
@@ -42,6 +42,10 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
     return CorruptStreamError(name + ": byte 0: pca residual version " + std::to_string(version) + ", expected " +
                               std::to_string(kPcaFormatVersion) + " or " + std::to_string(kPcaPredictedFormatVersion));
   const bool predicted = version == kPcaPredictedFormatVersion;
+  std::vector<PcaEarlierNeighbours> neighbours;
+  if (predicted && adjacency != nullptr) {
+    ASSIGN_OR_RETURN(neighbours, PcaClusterNeighbours(columns, *adjacency, name + ": pca residual"));
+  }
   RETURN_IF_ERROR(r.GetU32LE(&length));
   if (length != r.remaining())
     return CorruptStreamError(name + ": byte 1: pca residual announces " + std::to_string(length) + " coded bytes, " +
@@ -102,10 +106,15 @@ StatusOr<SignalBlock> DecodePcaResidual(std::span<const uint8_t> bytes, int rows
       c.coef_levels.resize(static_cast<size_t>(rows));
       DecodeLevels(dec, ctx, 0, i, c.eigen_rice, c.eigen_levels);
       DecodeLevels(dec, ctx, 1, i, c.coef_rice, c.coef_levels);
-      if (predicted && !dec.overrun() &&
-          (!PcaUndoPrediction(c.eigen_levels, c.eigen_predictor, kPcaEigenPredictorStride) ||
-           !PcaUndoPrediction(c.coef_levels, c.coef_predictor, kPcaCoefPredictorStride)))
-        return CorruptStreamError(name + Where(dec, k, i) + ": a predicted level leaves int32");
+      if (predicted && !dec.overrun()) {
+        if (c.eigen_predictor == 2 && neighbours.empty())
+          return CorruptStreamError(name + Where(dec, k, i) +
+                                    ": the eigenvector's neighbour predictor without the mesh adjacency");
+        if (!PcaUndoEigenPrediction(c.eigen_levels, c.eigen_predictor,
+                                    neighbours.empty() ? nullptr : &neighbours[static_cast<size_t>(k)]) ||
+            !PcaUndoCoefPrediction(c.coef_levels, c.coef_predictor))
+          return CorruptStreamError(name + Where(dec, k, i) + ": a predicted level leaves int32");
+      }
     }
   }
   RETURN_IF_ERROR(dec.Finish());

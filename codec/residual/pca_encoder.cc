@@ -83,15 +83,31 @@ double EstimateBits(std::span<const int32_t> q) {
   return bits;
 }
 
+// The predictors a level array may use (pca_shared.h): orders 0..max_order
+// of an eigenvector (with its cluster's neighbours) or of a coefficient
+// series.
+struct PredictorSet {
+  int max_order = 0;
+  bool eigen = false;
+  const PcaEarlierNeighbours* neighbours = nullptr;  // eigenvectors, order 2
+};
+
+void PredictionResidual(std::span<const int32_t> q, int order, const PredictorSet& set, std::vector<int32_t>* out) {
+  if (set.eigen)
+    PcaEigenResidual(q, order, set.neighbours, out);
+  else
+    PcaCoefResidual(q, order, out);
+}
+
 // Estimated bits of a level array coded as the residual of the cheapest
-// predictor of order 0..max_order (pca_shared.h), and that order (the lowest
-// of equal estimates). max_order 0: EstimateBits(q), order 0.
-double EstimatePredictedBits(std::span<const int32_t> q, int max_order, int stride, int* order,
+// predictor of `set`, and that order (the lowest of equal estimates).
+// max_order 0: EstimateBits(q), order 0.
+double EstimatePredictedBits(std::span<const int32_t> q, const PredictorSet& set, int* order,
                              std::vector<int32_t>& scratch) {
   double best = EstimateBits(q);
   *order = 0;
-  for (int o = 1; o <= max_order; ++o) {
-    PcaPredictionResidual(q, o, stride, &scratch);
+  for (int o = 1; o <= set.max_order; ++o) {
+    PredictionResidual(q, o, set, &scratch);
     const double bits = EstimateBits(scratch);
     if (bits < best) {
       best = bits;
@@ -100,12 +116,6 @@ double EstimatePredictedBits(std::span<const int32_t> q, int max_order, int stri
   }
   return best;
 }
-
-// The predictors a level array may use: orders 0..max_order at `stride`.
-struct PredictorSet {
-  int max_order = 0;
-  int stride = 1;
-};
 
 // Memoised (step index -> D, R) of one array of values (an eigenvector or a
 // coefficient series), over the indices that make sense for it; R under the
@@ -142,10 +152,9 @@ class StepTable {
       e.distortion = static_cast<float>(std::ldexp(d, -shift_));
       int order = 0;
       static thread_local std::vector<int32_t> residual;  // per thread: tables are many
-      e.bits =
-          static_cast<float>(predictors_.max_order == 0 ? EstimateBits(scratch)
-                                                        : EstimatePredictedBits(scratch, predictors_.max_order,
-                                                                                predictors_.stride, &order, residual));
+      e.bits = static_cast<float>(predictors_.max_order == 0
+                                      ? EstimateBits(scratch)
+                                      : EstimatePredictedBits(scratch, predictors_, &order, residual));
     }
     return {std::ldexp(static_cast<double>(e.distortion), shift_), e.bits};
   }
@@ -172,6 +181,10 @@ class StepTable {
 
 struct Cluster {
   std::vector<int> columns;
+  PcaEarlierNeighbours neighbours;  // with prediction=levels and a mesh adjacency
+  // The predictors its arrays may use (max_order 0: version 1); the
+  // eigenvectors' point at `neighbours`.
+  PredictorSet eigen_predictors, coef_predictors;
   Eigen::MatrixXd x;  // N x D_k, the cluster's residuals
   PcaDecomposition pca;
   Eigen::MatrixXd coefficients;  // N x rank, column i = s_i T_i
@@ -261,7 +274,9 @@ double ChooseAll(std::vector<Cluster>& clusters, double lambda, std::vector<Clus
 
 // Quantized eigenvectors, re-fitted and quantized coefficients of a choice,
 // with each array's predictor (the cheapest estimate) when predict_levels.
-PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice, bool predict_levels) {
+PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice) {
+  const PredictorSet& eigen_predictors = c.eigen_predictors;
+  const PredictorSet& coef_predictors = c.coef_predictors;
   PcaClusterCode code;
   const size_t r = choice.components.size();
   const Eigen::Index n = c.x.rows(), d = c.x.cols();
@@ -303,14 +318,13 @@ PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice, bo
       // for; the quantizer saturates far beyond any real value.
       cc.coef_levels[static_cast<size_t>(t)] = std::isfinite(v) ? q.QuantizeValue(v) : 0;
     }
-    if (predict_levels) {
+    if (coef_predictors.max_order > 0) {
       std::vector<int32_t> scratch, residual;
-      EstimatePredictedBits(cc.eigen_levels, kPcaMaxEigenPredictor, kPcaEigenPredictorStride, &cc.eigen_predictor,
-                            scratch);
-      EstimatePredictedBits(cc.coef_levels, kPcaMaxCoefPredictor, kPcaCoefPredictorStride, &cc.coef_predictor, scratch);
-      PcaPredictionResidual(cc.eigen_levels, cc.eigen_predictor, kPcaEigenPredictorStride, &residual);
+      EstimatePredictedBits(cc.eigen_levels, eigen_predictors, &cc.eigen_predictor, scratch);
+      EstimatePredictedBits(cc.coef_levels, coef_predictors, &cc.coef_predictor, scratch);
+      PredictionResidual(cc.eigen_levels, cc.eigen_predictor, eigen_predictors, &residual);
       cc.eigen_rice = PcaRiceBitsFor(residual);
-      PcaPredictionResidual(cc.coef_levels, cc.coef_predictor, kPcaCoefPredictorStride, &residual);
+      PredictionResidual(cc.coef_levels, cc.coef_predictor, coef_predictors, &residual);
       cc.coef_rice = PcaRiceBitsFor(residual);
     } else {
       cc.eigen_rice = PcaRiceBitsFor(cc.eigen_levels);
@@ -329,14 +343,17 @@ void EncodeLevels(ArithmeticEncoder& enc, PcaContexts& ctx, int kind, int compon
 
 // The payload of `codes` in layout `version` (kPcaFormatVersion, or
 // kPcaPredictedFormatVersion: each array as its predictor's residual).
-std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes, uint8_t version) {
+// `neighbours`: each cluster's (version 2 with an eigenvector of order 2).
+std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes, uint8_t version,
+                                  const std::vector<const PcaEarlierNeighbours*>& neighbours = {}) {
   ArithmeticEncoder enc;
   PcaContexts ctx;
   const UegConfig side = PcaSideConfig();
   const bool predicted = version == kPcaPredictedFormatVersion;
   std::vector<int32_t> residual;
   int prev_eigen = kPcaInitialEigenStep, prev_coef = kPcaInitialCoefStep;
-  for (const PcaClusterCode& code : codes) {
+  for (size_t k = 0; k < codes.size(); ++k) {
+    const PcaClusterCode& code = codes[k];
     EncodeUeg(enc, ctx.count, side, static_cast<uint32_t>(code.components.size()));
     for (size_t i = 0; i < code.components.size(); ++i) {
       const PcaComponentCode& c = code.components[i];
@@ -353,9 +370,9 @@ std::vector<uint8_t> WritePayload(const std::vector<PcaClusterCode>& codes, uint
       }
       EncodeUeg(enc, ctx.predictor, side, static_cast<uint32_t>(c.eigen_predictor));
       EncodeUeg(enc, ctx.predictor, side, static_cast<uint32_t>(c.coef_predictor));
-      PcaPredictionResidual(c.eigen_levels, c.eigen_predictor, kPcaEigenPredictorStride, &residual);
+      PcaEigenResidual(c.eigen_levels, c.eigen_predictor, k < neighbours.size() ? neighbours[k] : nullptr, &residual);
       EncodeLevels(enc, ctx, 0, static_cast<int>(i), c.eigen_rice, residual);
-      PcaPredictionResidual(c.coef_levels, c.coef_predictor, kPcaCoefPredictorStride, &residual);
+      PcaCoefResidual(c.coef_levels, c.coef_predictor, &residual);
       EncodeLevels(enc, ctx, 1, static_cast<int>(i), c.coef_rice, residual);
     }
   }
@@ -375,8 +392,11 @@ std::vector<uint8_t> CodePass(const std::vector<Cluster>& clusters, const std::v
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < k_count; ++k)
     (*codes)[static_cast<size_t>(k)] =
-        QuantizeCluster(clusters[static_cast<size_t>(k)], choices[static_cast<size_t>(k)], predict_levels);
-  return WritePayload(*codes, predict_levels ? kPcaPredictedFormatVersion : kPcaFormatVersion);
+        QuantizeCluster(clusters[static_cast<size_t>(k)], choices[static_cast<size_t>(k)]);
+  if (!predict_levels) return WritePayload(*codes, kPcaFormatVersion);
+  std::vector<const PcaEarlierNeighbours*> neighbours;
+  for (const Cluster& c : clusters) neighbours.push_back(c.eigen_predictors.neighbours);
+  return WritePayload(*codes, kPcaPredictedFormatVersion, neighbours);
 }
 
 // The choice whose estimated bits come closest to `target_bits`; *lambda is
@@ -475,11 +495,19 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
   state->cols = residual.cols();
   state->energy = residual.squaredNorm();
   state->predict_levels = layout.predict_levels;
-  const PredictorSet eigen_predictors =
-      layout.predict_levels ? PredictorSet{kPcaMaxEigenPredictor, kPcaEigenPredictorStride} : PredictorSet{};
-  const PredictorSet coef_predictors =
-      layout.predict_levels ? PredictorSet{kPcaMaxCoefPredictor, kPcaCoefPredictorStride} : PredictorSet{};
+  std::vector<PcaEarlierNeighbours> neighbours;
+  if (layout.predict_levels && layout.adjacency != nullptr) {
+    ASSIGN_OR_RETURN(neighbours, PcaClusterNeighbours(columns, *layout.adjacency, "pca residual"));
+  }
   state->clusters.resize(static_cast<size_t>(num_clusters));
+  for (int k = 0; k < num_clusters && layout.predict_levels; ++k) {
+    Cluster& c = state->clusters[static_cast<size_t>(k)];
+    // Without the mesh, eigenvectors use orders 0-1 only.
+    if (!neighbours.empty()) c.neighbours = std::move(neighbours[static_cast<size_t>(k)]);
+    c.eigen_predictors = {neighbours.empty() ? 1 : kPcaMaxEigenPredictor, true,
+                          neighbours.empty() ? nullptr : &c.neighbours};
+    c.coef_predictors = {kPcaMaxCoefPredictor, false, nullptr};
+  }
   // Every cluster's columns first, so that a consumed residual is freed
   // before the decompositions add theirs (the encoder's peak memory).
 #pragma omp parallel for schedule(dynamic)
@@ -505,8 +533,8 @@ StatusOr<PcaResidualEncoder> PcaResidualEncoder::Create(const SignalBlock& resid
     c.pca = std::move(*pca);
     c.coefficients = c.pca.temporal.leftCols(c.pca.rank) * c.pca.singular_values.head(c.pca.rank).asDiagonal();
     for (int i = 0; i < c.pca.rank; ++i) {
-      c.eigen_tables.emplace_back(c.pca.spatial.col(i).data(), static_cast<size_t>(d), eigen_predictors);
-      c.coef_tables.emplace_back(c.coefficients.col(i).data(), static_cast<size_t>(n), coef_predictors);
+      c.eigen_tables.emplace_back(c.pca.spatial.col(i).data(), static_cast<size_t>(d), c.eigen_predictors);
+      c.coef_tables.emplace_back(c.coefficients.col(i).data(), static_cast<size_t>(n), c.coef_predictors);
     }
   }
   for (const Status& s : errors) RETURN_IF_ERROR(s);

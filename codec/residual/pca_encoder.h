@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "codec/core/status.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/pca_shared.h"
 #include "codec/signal/signal_block.h"
 
@@ -54,6 +55,10 @@ struct PcaLayout {
   // estimated bits favour (the RD search estimates with them too); false:
   // version 1, the paper's layout.
   bool predict_levels = false;
+  // The mesh's vertex adjacency (V entries), for the eigenvectors' neighbour
+  // predictor; without it they use the raw and previous-vertex ones. The
+  // decoder must be given the same (DecodePcaResidual).
+  const CsrAdjacency* adjacency = nullptr;
 };
 
 // What the encoder chose (for tests, benchmarks and reports).

@@ -111,28 +111,102 @@ bool ReconstructPcaCluster(const PcaClusterCode& code, std::span<const int> colu
   return zero_if_finite == 0.0;
 }
 
-void PcaPredictionResidual(std::span<const int32_t> levels, int order, int stride, std::vector<int32_t>* out) {
-  const size_t n = levels.size(), s = static_cast<size_t>(stride);
-  out->resize(n);
-  for (size_t j = 0; j < n; ++j) {
-    int64_t p = 0;
-    if (order >= 2 && j >= 2 * s)
-      p = 2 * int64_t{levels[j - s]} - levels[j - 2 * s];
-    else if (order >= 1 && j >= s)
-      p = levels[j - s];
+namespace {
+
+// p of a stride-s difference predictor of order 0..2 (pca_shared.h).
+int64_t DifferencePrediction(std::span<const int32_t> x, size_t j, int order, size_t s) {
+  if (order >= 2 && j >= 2 * s) return 2 * int64_t{x[j - s]} - x[j - 2 * s];
+  if (order >= 1 && j >= s) return x[j - s];
+  return 0;
+}
+
+// p of the neighbour predictor at entry j (x holds levels at every entry
+// before j's vertex: the neighbours are earlier vertices).
+int64_t NeighbourPrediction(std::span<const int32_t> x, size_t j, const PcaEarlierNeighbours& nb) {
+  const size_t m = j / 3, a = j % 3;
+  const int64_t count = nb.offsets[m + 1] - nb.offsets[m];
+  if (count == 0) return 0;
+  int64_t sum = 0;
+  for (int32_t i = nb.offsets[m]; i < nb.offsets[m + 1]; ++i) sum += x[3 * static_cast<size_t>(nb.positions[i]) + a];
+  // floor((2 sum + c) / (2 c)): the mean rounded half up.
+  const int64_t num = 2 * sum + count, den = 2 * count;
+  int64_t q = num / den;
+  if (num % den != 0 && num < 0) --q;
+  return q;
+}
+
+bool FitsInt32(int64_t v) {
+  return v >= std::numeric_limits<int32_t>::min() && v <= std::numeric_limits<int32_t>::max();
+}
+
+}  // namespace
+
+StatusOr<std::vector<PcaEarlierNeighbours>> PcaClusterNeighbours(const std::vector<std::vector<int>>& columns,
+                                                                 const CsrAdjacency& adjacency,
+                                                                 const std::string& name) {
+  size_t num_vertices = 0;
+  for (const std::vector<int>& c : columns) num_vertices += c.size() / 3;
+  if (static_cast<size_t>(adjacency.size()) != num_vertices)
+    return InvalidArgumentError(name + ": the mesh adjacency has " + std::to_string(adjacency.size()) +
+                                " vertices, the clusters " + std::to_string(num_vertices));
+  // Each vertex's cluster and position in it.
+  std::vector<int32_t> cluster(num_vertices), position(num_vertices);
+  for (size_t k = 0; k < columns.size(); ++k)
+    for (size_t i = 0; i < columns[k].size(); i += 3) {
+      const size_t v = static_cast<size_t>(columns[k][i] / 3);
+      cluster[v] = static_cast<int32_t>(k);
+      position[v] = static_cast<int32_t>(i / 3);
+    }
+  std::vector<PcaEarlierNeighbours> out(columns.size());
+  for (size_t k = 0; k < columns.size(); ++k) {
+    PcaEarlierNeighbours& nb = out[k];
+    nb.offsets.assign(1, 0);
+    for (size_t i = 0; i < columns[k].size(); i += 3) {
+      const int v = columns[k][i] / 3;
+      for (const int32_t u : adjacency.of(v))
+        if (cluster[static_cast<size_t>(u)] == static_cast<int32_t>(k) &&
+            position[static_cast<size_t>(u)] < static_cast<int32_t>(i / 3))
+          nb.positions.push_back(position[static_cast<size_t>(u)]);
+      nb.offsets.push_back(static_cast<int32_t>(nb.positions.size()));
+    }
+  }
+  return out;
+}
+
+void PcaCoefResidual(std::span<const int32_t> levels, int order, std::vector<int32_t>* out) {
+  out->resize(levels.size());
+  for (size_t j = 0; j < levels.size(); ++j)
+    (*out)[j] = static_cast<int32_t>(levels[j] - DifferencePrediction(levels, j, order, 1));
+}
+
+void PcaEigenResidual(std::span<const int32_t> levels, int order, const PcaEarlierNeighbours* neighbours,
+                      std::vector<int32_t>* out) {
+  out->resize(levels.size());
+  for (size_t j = 0; j < levels.size(); ++j) {
+    const int64_t p =
+        order == 2 ? NeighbourPrediction(levels, j, *neighbours) : DifferencePrediction(levels, j, order, 3);
     (*out)[j] = static_cast<int32_t>(levels[j] - p);
   }
 }
 
-bool PcaUndoPrediction(std::span<int32_t> residual, int order, int stride) {
-  const size_t n = residual.size(), s = static_cast<size_t>(stride);
-  if (order == 0) return true;
-  for (size_t j = s; j < n; ++j) {
-    // Earlier entries already hold levels (int32), so p and the sum stay
-    // far inside int64.
-    const int64_t p = order >= 2 && j >= 2 * s ? 2 * int64_t{residual[j - s]} - residual[j - 2 * s] : residual[j - s];
+bool PcaUndoCoefPrediction(std::span<int32_t> residual, int order) {
+  // Entries before j already hold levels (int32), so p and the sum stay far
+  // inside int64.
+  for (size_t j = 0; j < residual.size() && order > 0; ++j) {
+    const int64_t level = residual[j] + DifferencePrediction(residual, j, order, 1);
+    if (!FitsInt32(level)) return false;
+    residual[j] = static_cast<int32_t>(level);
+  }
+  return true;
+}
+
+bool PcaUndoEigenPrediction(std::span<int32_t> residual, int order, const PcaEarlierNeighbours* neighbours) {
+  if (order == 2 && neighbours == nullptr) return false;
+  for (size_t j = 0; j < residual.size() && order > 0; ++j) {
+    const int64_t p =
+        order == 2 ? NeighbourPrediction(residual, j, *neighbours) : DifferencePrediction(residual, j, order, 3);
     const int64_t level = residual[j] + p;
-    if (level < std::numeric_limits<int32_t>::min() || level > std::numeric_limits<int32_t>::max()) return false;
+    if (!FitsInt32(level)) return false;
     residual[j] = static_cast<int32_t>(level);
   }
   return true;

@@ -34,8 +34,8 @@
 // after the two Rice splits, the predictor of ê_i (UEG, predictor contexts,
 // <= kPcaMaxEigenPredictor) and that of ĉ_i (<= kPcaMaxCoefPredictor); the
 // levels that follow, and the Rice splits, are those of the residuals
-// (PcaPredictionResidual). Version 1, the paper's layout, is the same
-// without the two predictors (every array raw); both are decoded.
+// (PcaEigenResidual, PcaCoefResidual). Version 1, the paper's layout, is the
+// same without the two predictors (every array raw); both are decoded.
 #pragma once
 
 #include <cmath>
@@ -46,6 +46,7 @@
 
 #include "codec/core/status.h"
 #include "codec/entropy/binarization.h"
+#include "codec/mesh/adjacency.h"
 #include "codec/signal/residual_quantizer.h"
 #include "codec/signal/signal_block.h"
 
@@ -79,21 +80,40 @@ inline bool PcaStepIndexValid(int64_t index) { return index >= kPcaMinStepIndex 
 DeadZoneQuantizer PcaQuantizer(int index);
 
 // Level predictors (version 2). A level array x is coded as the residual
-//   r[j] = x[j] - p[j],  p = 0 (order 0), x[j - s] (order 1),
-//   2 x[j - s] - x[j - 2s] (order 2; order 1 where j < 2s, 0 where j < s)
-// with stride s: 3 for an eigenvector (the same coordinate of the previous
-// vertex of the cluster), 1 for a coefficient series (the previous frames).
-// Eigenvectors take orders 0-1, coefficient series 0-2.
-inline constexpr int kPcaMaxEigenPredictor = 1;
-inline constexpr int kPcaMaxCoefPredictor = 2;
-inline constexpr int kPcaEigenPredictorStride = 3;
-inline constexpr int kPcaCoefPredictorStride = 1;
-// The residual of `levels` under predictor `order` with `stride`, in *out.
+// r[j] = x[j] - p[j]:
+//   coefficient series ĉ_i (PcaCoefResidual): p = 0 (order 0), x[j - 1]
+//     (order 1), 2 x[j - 1] - x[j - 2] (order 2; order 1 at j = 1);
+//   eigenvector ê_i (PcaEigenResidual; entry 3m + a = coordinate a of the
+//     cluster's m-th vertex): p = 0 (order 0), x[j - 3] (order 1: the
+//     previous vertex of the cluster), or (order 2) the mean of x[3n + a]
+//     over the vertex's mesh neighbours n < m in the same cluster, rounded
+//     half up (floor((2 sum + c) / (2 c)) for c of them; 0 when c = 0).
 // Every |level| < 2^28 keeps every residual within int32.
-void PcaPredictionResidual(std::span<const int32_t> levels, int order, int stride, std::vector<int32_t>* out);
-// The inverse, in place (the decoder): false when a level would leave int32
-// (a corrupt stream).
-bool PcaUndoPrediction(std::span<int32_t> residual, int order, int stride);
+inline constexpr int kPcaMaxEigenPredictor = 2;
+inline constexpr int kPcaMaxCoefPredictor = 2;
+
+// A cluster's earlier mesh neighbours: for its m-th vertex, the positions
+// n < m (ascending) of its neighbours in the same cluster.
+struct PcaEarlierNeighbours {
+  std::vector<int32_t> offsets;    // M + 1
+  std::vector<int32_t> positions;  // offsets[M]
+};
+// Every cluster's, from the columns of PcaClusterColumns and the vertex
+// adjacency of the mesh (V = its size; InvalidArgument naming `name` when it
+// does not match the columns).
+StatusOr<std::vector<PcaEarlierNeighbours>> PcaClusterNeighbours(const std::vector<std::vector<int>>& columns,
+                                                                 const CsrAdjacency& adjacency,
+                                                                 const std::string& name);
+
+// The residual of `levels` under predictor `order`, in *out.
+void PcaCoefResidual(std::span<const int32_t> levels, int order, std::vector<int32_t>* out);
+// Order 2 reads `neighbours` (the array's cluster's; precondition: given then).
+void PcaEigenResidual(std::span<const int32_t> levels, int order, const PcaEarlierNeighbours* neighbours,
+                      std::vector<int32_t>* out);
+// The inverses, in place (the decoder): false when a level would leave
+// int32 (a corrupt stream).
+bool PcaUndoCoefPrediction(std::span<int32_t> residual, int order);
+bool PcaUndoEigenPrediction(std::span<int32_t> residual, int order, const PcaEarlierNeighbours* neighbours);
 
 // One coded component of a cluster.
 struct PcaComponentCode {

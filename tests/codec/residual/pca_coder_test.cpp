@@ -2,6 +2,7 @@
 // monotonicity, rate control against real coded sizes (synthetic and a
 // Chicken proxy), bit-exact decoding, thread-count independence, and hostile
 // payloads.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -345,32 +346,114 @@ TEST_CASE("pca coder: a component count above min(3V_k, N) is rejected naming th
 TEST_CASE("pca coder: a prediction residual is undone exactly and a level leaving int32 is caught", "[residual]") {
   std::mt19937_64 rng(3);
   std::uniform_int_distribution<int32_t> big(-(1 << 27) + 1, (1 << 27) - 1);
-  for (const int stride : {1, 3}) {
-    for (int order = 0; order <= 2; ++order) {
-      std::vector<int32_t> levels(50);
-      for (int32_t& v : levels) v = big(rng);
-      levels[7] = (1 << 28) - 1;  // the largest magnitude the encoder's steps allow, and beyond
-      levels[8] = -(1 << 28) + 1;
-      std::vector<int32_t> residual;
-      PcaPredictionResidual(levels, order, stride, &residual);
-      if (order == 0) CHECK(residual == levels);
-      if (order == 1) CHECK(residual[10] == levels[10] - levels[10 - stride]);
-      if (order == 2) CHECK(residual[20] == levels[20] - (2 * levels[20 - stride] - levels[20 - 2 * stride]));
-      REQUIRE(PcaUndoPrediction(residual, order, stride));
-      CHECK(residual == levels);
-    }
+  // 17 vertices in one cluster, vertex v adjacent to v - 1, v + 1 and v + 5.
+  std::vector<std::vector<int>> columns(1);
+  for (int c = 0; c < 51; ++c) columns[0].push_back(c);
+  TriangleMatrix tris(15, 3);
+  for (int t = 0; t < 15; ++t) tris.row(t) << t, t + 1, std::min(16, t + 5);
+  auto adjacency = BuildVertexAdjacency(tris, 17);
+  REQUIRE(adjacency.ok());
+  auto neighbours = PcaClusterNeighbours(columns, *adjacency, "test");
+  REQUIRE(neighbours.ok());
+  const PcaEarlierNeighbours& nb = (*neighbours)[0];
+  // Vertex 6 is in triangles (1, 2, 6), (5, 6, 10) and (6, 7, 11): its earlier neighbours are 1, 2 and 5.
+  CHECK(std::vector<int32_t>(nb.positions.begin() + nb.offsets[6], nb.positions.begin() + nb.offsets[7]) ==
+        std::vector<int32_t>{1, 2, 5});
+  for (int order = 0; order <= 2; ++order) {
+    std::vector<int32_t> levels(51);
+    for (int32_t& v : levels) v = big(rng);
+    levels[7] = (1 << 28) - 1;  // the largest magnitude the encoder's steps allow
+    levels[8] = -(1 << 28) + 1;
+    std::vector<int32_t> residual;
+    PcaCoefResidual(levels, order, &residual);
+    if (order == 0) CHECK(residual == levels);
+    if (order == 1) CHECK(residual[10] == levels[10] - levels[9]);
+    if (order == 2) CHECK(residual[20] == levels[20] - (2 * levels[19] - levels[18]));
+    REQUIRE(PcaUndoCoefPrediction(residual, order));
+    CHECK(residual == levels);
+    PcaEigenResidual(levels, order, &nb, &residual);
+    if (order == 1) CHECK(residual[10] == levels[10] - levels[7]);
+    // Coordinate 1 of vertex 6: the mean of vertices 1, 2 and 5, rounded half up.
+    const int64_t sum = int64_t{levels[4]} + levels[7] + levels[16];
+    if (order == 2) CHECK(residual[19] == levels[19] - static_cast<int32_t>(std::floor((2.0 * sum + 3) / 6)));
+    REQUIRE(PcaUndoEigenPrediction(residual, order, &nb));
+    CHECK(residual == levels);
   }
+  // Half-up rounding of negative means. Vertex 1's earlier neighbour is 0,
+  // vertex 2's are 0 and 1; coordinate 0 of the three is -1, -2 and 0.
+  const std::vector<int32_t> three = {-1, 0, 0, -2, 0, 0, 0, 0, 0};
+  const PcaEarlierNeighbours chain{{0, 0, 1, 3}, {0, 0, 1}};
+  std::vector<int32_t> out;
+  PcaEigenResidual(three, 2, &chain, &out);
+  CHECK(out[3] == -2 - (-1));  // mean -1
+  CHECK(out[6] == 0 - (-1));   // mean -1.5 rounds half up to -1
   // A residual that a corrupt stream may hold: the level it gives is beyond int32.
   std::vector<int32_t> hostile = {std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
-  CHECK_FALSE(PcaUndoPrediction(hostile, 1, 1));
+  CHECK_FALSE(PcaUndoCoefPrediction(hostile, 1));
   std::vector<int32_t> hostile2 = {0, std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
-  CHECK_FALSE(PcaUndoPrediction(hostile2, 2, 1));
+  CHECK_FALSE(PcaUndoCoefPrediction(hostile2, 2));
+  std::vector<int32_t> hostile3(6, std::numeric_limits<int32_t>::max());
+  CHECK_FALSE(PcaUndoEigenPrediction(hostile3, 1, nullptr));
+  CHECK_FALSE(PcaUndoEigenPrediction(hostile3, 2, nullptr));  // the neighbour predictor needs the neighbours
+  // An adjacency of another size is an error naming it.
+  auto wrong = PcaClusterNeighbours(columns, *BuildVertexAdjacency(tris, 18), "test");
+  REQUIRE_FALSE(wrong.ok());
+  CHECK_THAT(wrong.status().message(), Catch::Contains("18 vertices"));
 }
 
-Coded EncodePredicted(const SignalBlock& r, const std::vector<int32_t>& part, int clusters, int64_t budget) {
-  auto encoder = PcaResidualEncoder::Create(r, part, clusters, PcaLayout{.predict_levels = true});
+Coded EncodePredicted(const SignalBlock& r, const std::vector<int32_t>& part, int clusters, int64_t budget,
+                      const CsrAdjacency* adjacency = nullptr) {
+  auto encoder =
+      PcaResidualEncoder::Create(r, part, clusters, PcaLayout{.predict_levels = true, .adjacency = adjacency});
   REQUIRE(encoder.ok());
-  return EncodeWith(*encoder, part, clusters, budget);
+  PcaParams p;
+  p.budget_bytes = budget;
+  Coded c;
+  auto enc = encoder->Encode(p, &c.info);
+  REQUIRE(enc.ok());
+  c.enc = std::move(*enc);
+  auto dec = DecodePcaResidual(c.enc.bytes, static_cast<int>(r.rows()), static_cast<int>(r.cols()), part, clusters,
+                               "pca", adjacency);
+  REQUIRE(dec.ok());
+  REQUIRE(*dec == c.enc.reconstruction);
+  return c;
+}
+
+TEST_CASE("pca coder: the eigenvectors' neighbour predictor follows the mesh, not the vertex order", "[residual]") {
+  // Realistic() is smooth along its vertex index; here vertex v takes the
+  // place perm[v] of that order, and the mesh is a strip along the places,
+  // so the previous vertex of a cluster is anywhere while its mesh
+  // neighbours are near.
+  const int vertices = 200;
+  const SignalBlock smooth = Realistic(60, vertices, 9);
+  std::vector<int> perm(vertices);
+  for (int v = 0; v < vertices; ++v) perm[static_cast<size_t>(v)] = v;
+  std::shuffle(perm.begin(), perm.end(), std::mt19937(4));
+  std::vector<int> at(vertices);  // the vertex at each place
+  for (int v = 0; v < vertices; ++v) at[static_cast<size_t>(perm[static_cast<size_t>(v)])] = v;
+  SignalBlock r(smooth.rows(), smooth.cols());
+  for (int v = 0; v < vertices; ++v)
+    for (int a = 0; a < 3; ++a) r.col(3 * v + a) = smooth.col(3 * perm[static_cast<size_t>(v)] + a);
+  TriangleMatrix tris(vertices - 2, 3);
+  for (int i = 0; i + 2 < vertices; ++i)
+    tris.row(i) << at[static_cast<size_t>(i)], at[static_cast<size_t>(i + 1)], at[static_cast<size_t>(i + 2)];
+  auto adjacency = BuildVertexAdjacency(tris, vertices);
+  REQUIRE(adjacency.ok());
+  const std::vector<int32_t> part = BlockPartition(vertices, 2);
+  for (const int64_t budget : {3000, 9000}) {
+    const Coded without = EncodePredicted(r, part, 2, budget);
+    const Coded with = EncodePredicted(r, part, 2, budget, &*adjacency);
+    const double e_without = (without.enc.reconstruction - r).squaredNorm();
+    const double e_with = (with.enc.reconstruction - r).squaredNorm();
+    INFO("budget " << budget << ": error " << e_without << " without the mesh, " << e_with << " with it");
+    CHECK(e_with < e_without);
+    // It uses the neighbours: without the adjacency the decoder cannot.
+    auto blind =
+        DecodePcaResidual(with.enc.bytes, static_cast<int>(r.rows()), static_cast<int>(r.cols()), part, 2, "blind");
+    REQUIRE_FALSE(blind.ok());
+    CHECK(blind.status().code() == StatusCode::kCorruptStream);
+    CHECK_THAT(blind.status().message(), Catch::Contains("neighbour predictor without the mesh adjacency"));
+  }
 }
 
 TEST_CASE("pca coder: predicted levels decode to the reconstruction and cost less on smooth motion", "[residual]") {
