@@ -15,7 +15,8 @@
 // run them with OMP_NUM_THREADS=1 for the one-thread comparison.
 // Issue 18's "Chicken encode with motion=rdo within 3x of motion=famc for
 // each coder, decode within 10 %": Motion/<coder>/<famc|rdo>/<encode|decode>,
-// every FAMC coder at a low-to-middle rate, where the motion matters most.
+// every FAMC coder at a low-to-middle rate, where the motion matters most
+// (and pca with prediction=levels as "pca-levels").
 //
 //   bench_micro --benchmark_filter=Famc
 //   bench_micro --benchmark_filter=Motion/
@@ -98,6 +99,7 @@ const int kMotionRegistered = [] {
                                                           {"lift", "lift:qCoord=5"},
                                                           {"ld", "ld:qLD=7"},
                                                           {"pca", "pca:target_kbps=80"},
+                                                          {"pca-levels", "pca:target_kbps=80,prediction=levels"},
                                                           {"lift-opt", "lift-opt:target_kbps=80"}};
   for (const auto& [name, descriptor] : settings)
     for (const char* mode : {"famc", "rdo"}) {
