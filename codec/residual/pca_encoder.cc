@@ -273,7 +273,8 @@ double ChooseAll(std::vector<Cluster>& clusters, double lambda, std::vector<Clus
 }
 
 // Quantized eigenvectors, re-fitted and quantized coefficients of a choice,
-// with each array's predictor (the cheapest estimate) when predict_levels.
+// with each array's predictor (the cheapest estimate) when the cluster's
+// predictor sets allow any (prediction=levels).
 PcaClusterCode QuantizeCluster(const Cluster& c, const ClusterChoice& choice) {
   const PredictorSet& eigen_predictors = c.eigen_predictors;
   const PredictorSet& coef_predictors = c.coef_predictors;

@@ -8,7 +8,8 @@
 // ĉ = c + δc, D_i ≈ s_i²·‖δe‖² + ‖δc‖² when kept and s_i² when dropped, so at
 // high rate Δ_c = sqrt(6λ/ln 2) and Δ_e = Δ_c / s_i. The encoder tries the
 // grid steps within ±2 of those (measured D, R estimated as the levels'
-// zero-order entropy under the coder's binarization), keeps the prefix r_k
+// zero-order entropy under the coder's binarization, of the cheapest
+// predictor's residual with PcaLayout::predict_levels), keeps the prefix r_k
 // with the largest gain Σ (s_i² - D_i - λ·R_i), and bisects log λ until the
 // estimated total meets the budget, mixing the two bracketing choices
 // cluster by cluster. Coefficients are then re-fitted on the quantized basis
