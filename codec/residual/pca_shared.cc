@@ -121,18 +121,15 @@ int64_t DifferencePrediction(std::span<const int32_t> x, size_t j, int order, si
 }
 
 // p of the neighbour predictor at entry j (x holds levels at every entry
-// before j's vertex: the neighbours are earlier vertices).
+// before j's vertex: the neighbours are earlier vertices): the mean, as the
+// coefficient coder's spatial prediction at full weight forms it.
 int64_t NeighbourPrediction(std::span<const int32_t> x, size_t j, const PcaEarlierNeighbours& nb) {
   const size_t m = j / 3, a = j % 3;
-  const int64_t count = nb.offsets[m + 1] - nb.offsets[m];
+  const int count = nb.offsets[m + 1] - nb.offsets[m];
   if (count == 0) return 0;
   int64_t sum = 0;
   for (int32_t i = nb.offsets[m]; i < nb.offsets[m + 1]; ++i) sum += x[3 * static_cast<size_t>(nb.positions[i]) + a];
-  // floor((2 sum + c) / (2 c)): the mean rounded half up.
-  const int64_t num = 2 * sum + count, den = 2 * count;
-  int64_t q = num / den;
-  if (num % den != 0 && num < 0) --q;
-  return q;
+  return SpatialPrediction(sum, count, 4);
 }
 
 bool FitsInt32(int64_t v) {
@@ -149,7 +146,9 @@ StatusOr<std::vector<PcaEarlierNeighbours>> PcaClusterNeighbours(const std::vect
   if (static_cast<size_t>(adjacency.size()) != num_vertices)
     return InvalidArgumentError(name + ": the mesh adjacency has " + std::to_string(adjacency.size()) +
                                 " vertices, the clusters " + std::to_string(num_vertices));
-  // Each vertex's cluster and position in it.
+  // Each vertex's cluster and position in it. Positions ascend with the
+  // vertex index within a cluster, so a cluster's earlier neighbours are
+  // the mesh's earlier neighbours (u < v) in the same cluster.
   std::vector<int32_t> cluster(num_vertices), position(num_vertices);
   for (size_t k = 0; k < columns.size(); ++k)
     for (size_t i = 0; i < columns[k].size(); i += 3) {
@@ -157,15 +156,14 @@ StatusOr<std::vector<PcaEarlierNeighbours>> PcaClusterNeighbours(const std::vect
       cluster[v] = static_cast<int32_t>(k);
       position[v] = static_cast<int32_t>(i / 3);
     }
+  const CsrAdjacency earlier = EarlierNeighbours(adjacency);
   std::vector<PcaEarlierNeighbours> out(columns.size());
   for (size_t k = 0; k < columns.size(); ++k) {
     PcaEarlierNeighbours& nb = out[k];
     nb.offsets.assign(1, 0);
     for (size_t i = 0; i < columns[k].size(); i += 3) {
-      const int v = columns[k][i] / 3;
-      for (const int32_t u : adjacency.of(v))
-        if (cluster[static_cast<size_t>(u)] == static_cast<int32_t>(k) &&
-            position[static_cast<size_t>(u)] < static_cast<int32_t>(i / 3))
+      for (const int32_t u : earlier.of(columns[k][i] / 3))
+        if (cluster[static_cast<size_t>(u)] == static_cast<int32_t>(k))
           nb.positions.push_back(position[static_cast<size_t>(u)]);
       nb.offsets.push_back(static_cast<int32_t>(nb.positions.size()));
     }

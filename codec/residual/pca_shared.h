@@ -87,7 +87,8 @@ DeadZoneQuantizer PcaQuantizer(int index);
 //     cluster's m-th vertex): p = 0 (order 0), x[j - 3] (order 1: the
 //     previous vertex of the cluster), or (order 2) the mean of x[3n + a]
 //     over the vertex's mesh neighbours n < m in the same cluster, rounded
-//     half up (floor((2 sum + c) / (2 c)) for c of them; 0 when c = 0).
+//     to nearest, halves away from zero (SpatialPrediction of
+//     coefficient_coding.h at full weight; 0 without such neighbours).
 // Every |level| < 2^28 keeps every residual within int32.
 inline constexpr int kPcaMaxEigenPredictor = 2;
 inline constexpr int kPcaMaxCoefPredictor = 2;

@@ -180,24 +180,6 @@ int32_t DecodeLevel(ArithmeticDecoder& dec, ContextModel& sig, ValueContexts& ct
 // Spatial prediction (coefficient_coding.h): weights k/4, k in [0, kMaxWeight].
 constexpr int kMaxWeight = 4;
 
-// v's neighbours u < v, the ones decoded before it (CSR, vertex order).
-CsrAdjacency EarlierNeighbours(const CsrAdjacency& a) {
-  CsrAdjacency e;
-  e.offsets.assign(a.offsets.size(), 0);
-  for (int v = 0; v < a.size(); ++v) {
-    for (int32_t u : a.of(v))
-      if (u < v) e.neighbours.push_back(u);
-    e.offsets[static_cast<size_t>(v) + 1] = static_cast<int32_t>(e.neighbours.size());
-  }
-  return e;
-}
-
-// k·sum / (4·n), rounded to nearest, halves away from zero (exact integers).
-int64_t Prediction(int64_t sum, int n, int k) {
-  const int64_t num = sum * k, den = int64_t{4} * n;
-  return num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
-}
-
 // Visits every (row r, vertex v with earlier neighbours, coordinate j) in
 // coding order and calls f(r, band, j, i = 3v + j, sum of column 3u + j of
 // row r over v's earlier neighbours u, their count), reading `block` as it
@@ -237,7 +219,7 @@ IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBa
     const int64_t x = block(r, i);
     const size_t g = static_cast<size_t>(band * 3 + j) * (kMaxWeight + 1);
     for (int k = 0; k <= kMaxWeight; ++k) {
-      const int64_t d = x - Prediction(sum, n, k);
+      const int64_t d = x - SpatialPrediction(sum, n, k);
       if (d < INT32_MIN || d > INT32_MAX) overflow[g + static_cast<size_t>(k)] = 1;
       cost[g + static_cast<size_t>(k)] += static_cast<uint64_t>(std::bit_width(static_cast<uint64_t>(d < 0 ? -d : d)));
     }
@@ -262,7 +244,7 @@ IntSignalBlock ApplySpatialPrediction(const IntSignalBlock& block, const Coeffic
   IntSignalBlock out = block;
   ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
     const int k = weights[static_cast<size_t>(band * 3 + j)];
-    out(r, i) = static_cast<int32_t>(block(r, i) - Prediction(sum, n, k));
+    out(r, i) = static_cast<int32_t>(block(r, i) - SpatialPrediction(sum, n, k));
     return true;
   });
   return out;
@@ -273,7 +255,7 @@ Status UndoSpatialPrediction(const CoefficientBands& bands, const CsrAdjacency& 
                              std::span<const uint8_t> weights, const std::string& name, IntSignalBlock* block) {
   Status status = Status::Ok();
   ForEachPrediction(*block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
-    const int64_t x = int64_t{(*block)(r, i)} + Prediction(sum, n, weights[static_cast<size_t>(band * 3 + j)]);
+    const int64_t x = int64_t{(*block)(r, i)} + SpatialPrediction(sum, n, weights[static_cast<size_t>(band * 3 + j)]);
     if (x < INT32_MIN || x > INT32_MAX) {
       status = CorruptStreamError(name + ": row " + std::to_string(r) + ", signal " + std::to_string(i) +
                                   ": spatially predicted value outside int32");
@@ -599,6 +581,22 @@ Status DecodeCoefficients(std::span<const uint8_t> bytes, const CoefficientBands
   RETURN_IF_ERROR(dec.Finish());
   if (!spatial) return Status::Ok();
   return UndoSpatialPrediction(bands, earlier_list, weights, name, out);
+}
+
+CsrAdjacency EarlierNeighbours(const CsrAdjacency& a) {
+  CsrAdjacency e;
+  e.offsets.assign(a.offsets.size(), 0);
+  for (int v = 0; v < a.size(); ++v) {
+    for (int32_t u : a.of(v))
+      if (u < v) e.neighbours.push_back(u);
+    e.offsets[static_cast<size_t>(v) + 1] = static_cast<int32_t>(e.neighbours.size());
+  }
+  return e;
+}
+
+int64_t SpatialPrediction(int64_t sum, int n, int k) {
+  const int64_t num = sum * k, den = int64_t{4} * n;
+  return num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
 }
 
 }  // namespace famc

@@ -86,6 +86,14 @@ inline constexpr int kMaxCoefficientOrder = 24;
 // low bits in bypass. One definition for every coder of quantized levels
 // (this file, the `ld` coder).
 UegConfig RiceLevelConfig(int rice_bits);
+// The spatial prediction above, for other coders of levels on a mesh (the
+// pca coder's eigenvectors): v's neighbours u < v, the ones decoded before
+// it (CSR, vertex order), and the prediction at weight k/4 from the sum of
+// their values and their count n >= 1: k·sum / (4·n), rounded to nearest,
+// halves away from zero (exact integers; |sum| below 2^60).
+CsrAdjacency EarlierNeighbours(const CsrAdjacency& a);
+int64_t SpatialPrediction(int64_t sum, int n, int k);
+
 // The Rice split for levels whose mean |v| - 1 is `mean`: a b-bit suffix is
 // cheapest when 2^b is about half the typical magnitude, so
 // floor(log2(mean)) - 1 (0 for mean <= 2), clamped to [0, max_split].

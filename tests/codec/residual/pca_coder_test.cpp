@@ -373,20 +373,20 @@ TEST_CASE("pca coder: a prediction residual is undone exactly and a level leavin
     CHECK(residual == levels);
     PcaEigenResidual(levels, order, &nb, &residual);
     if (order == 1) CHECK(residual[10] == levels[10] - levels[7]);
-    // Coordinate 1 of vertex 6: the mean of vertices 1, 2 and 5, rounded half up.
+    // Coordinate 1 of vertex 6: the mean of vertices 1, 2 and 5, rounded to nearest.
     const int64_t sum = int64_t{levels[4]} + levels[7] + levels[16];
-    if (order == 2) CHECK(residual[19] == levels[19] - static_cast<int32_t>(std::floor((2.0 * sum + 3) / 6)));
+    if (order == 2) CHECK(residual[19] == levels[19] - static_cast<int32_t>(std::llround(sum / 3.0)));
     REQUIRE(PcaUndoEigenPrediction(residual, order, &nb));
     CHECK(residual == levels);
   }
-  // Half-up rounding of negative means. Vertex 1's earlier neighbour is 0,
-  // vertex 2's are 0 and 1; coordinate 0 of the three is -1, -2 and 0.
+  // Halves round away from zero. Vertex 1's earlier neighbour is 0, vertex
+  // 2's are 0 and 1; coordinate 0 of the three is -1, -2 and 0.
   const std::vector<int32_t> three = {-1, 0, 0, -2, 0, 0, 0, 0, 0};
   const PcaEarlierNeighbours chain{{0, 0, 1, 3}, {0, 0, 1}};
   std::vector<int32_t> out;
   PcaEigenResidual(three, 2, &chain, &out);
   CHECK(out[3] == -2 - (-1));  // mean -1
-  CHECK(out[6] == 0 - (-1));   // mean -1.5 rounds half up to -1
+  CHECK(out[6] == 0 - (-2));   // mean -1.5 rounds to -2
   // A residual that a corrupt stream may hold: the level it gives is beyond int32.
   std::vector<int32_t> hostile = {std::numeric_limits<int32_t>::max(), std::numeric_limits<int32_t>::max()};
   CHECK_FALSE(PcaUndoCoefPrediction(hostile, 1));
