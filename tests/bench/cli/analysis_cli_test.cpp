@@ -421,3 +421,55 @@ TEST_CASE("analysis_cli: ladders_table.py and paper_bdrate.py take the rate with
   // The pair without the external curve stays on kbps.
   CHECK_THAT(r.out, Catch::Contains("| cow100 | pca vs lift | da_vertex |"));
 }
+
+TEST_CASE("analysis_cli: segments_experiment.py sums the segments' bytes and refuses what it cannot cut", "[cli]") {
+  AnalysisDir d;
+  // A 5 x 5 grid waving over 12 frames, as an OBJ folder.
+  std::filesystem::create_directories(d.Path("data/grid"));
+  for (int t = 0; t < 12; ++t) {
+    std::ostringstream obj;
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i) obj << "v " << i << " " << j << " " << 0.3 * std::sin(0.7 * i + 0.4 * t) << "\n";
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        const int a = j * 5 + i + 1;
+        obj << "f " << a << " " << a + 1 << " " << a + 6 << "\nf " << a << " " << a + 6 << " " << a + 5 << "\n";
+      }
+    d.Write("data/grid/" + std::to_string(t + 1) + ".obj", obj.str());
+  }
+  const std::string script = "'" FAMC_SOURCE_DIR "/scripts/segments_experiment.py' '" FAMC_CLI_PATH "' ";
+  const std::string args = "--data-dir '" + d.Path("data") + "' --coder lift --set clusters=2 --ladder qCoord=3,5 ";
+  RunResult r =
+      d.Exec("/usr/bin/python3", script + args + "--sequence grid --segments 2 3 -o '" + d.Path("t.md") + "'");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  CHECK_THAT(r.out, Catch::Contains("| 2 | 6–6 | "));
+  CHECK_THAT(r.out, Catch::Contains("| 3 | 4–4 | "));
+  CHECK(d.Slurp(d.Path("t.md")) == r.out);
+
+  // The one-segment column is the whole sequence's stream without frame 0.
+  r = d.Famcbench("encode '" + d.Path("data/grid") + "' -o '" + d.Path("s.famc") +
+                  "' --coder lift --set qCoord=3 --set clusters=2");
+  REQUIRE(r.exit_status == 0);
+  r = d.Famcbench("info '" + d.Path("s.famc") + "' --json");
+  REQUIRE(r.exit_status == 0);
+  const nlohmann::json info = nlohmann::json::parse(r.out);
+  const int without_frame0 =
+      info["stream"]["bytes"].get<int>() - info["stream"]["bytes_by_category"]["frame0"].get<int>();
+  CHECK_THAT(d.Slurp(d.Path("t.md")), Catch::Contains("| 3 | " + std::to_string(without_frame0) + ", "));
+
+  r = d.Exec("/usr/bin/python3", script + args + "--sequence grid --segments 1");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--segments: every count must be >= 2"));
+  r = d.Exec("/usr/bin/python3", script + args + "--sequence grid --segments 7");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("grid has 12 frames, at most 6 segments"));
+  std::filesystem::create_directories(d.Path("data/gap"));
+  d.Write("data/gap/1.obj", "");
+  d.Write("data/gap/3.obj", "");
+  r = d.Exec("/usr/bin/python3", script + args + "--sequence gap --segments 2 -o '" + d.Path("t.md") + "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("gap: not an OBJ folder of frames 1.obj .. F.obj"));
+  // A failed run leaves the table of the last good one.
+  CHECK_THAT(d.Slurp(d.Path("t.md")), Catch::Contains("| 3 | " + std::to_string(without_frame0) + ", "));
+}
