@@ -159,10 +159,11 @@ def main():
         with open(config_path, "w") as f:
             json.dump(config, f, indent=1)
         results_path = os.path.join(workdir, "results.json")
+        # The sweep's progress and errors go to stderr as they come.
         run = subprocess.run([args.famcbench, "sweep", config_path, "-o", results_path, "--data-dir", workdir,
-                              "--jobs", str(args.jobs)], capture_output=True, text=True)
+                              "--jobs", str(args.jobs)], stdout=subprocess.DEVNULL)
         if run.returncode != 0:
-            fail(f"famcbench sweep: {run.stderr.strip()}")
+            fail(f"famcbench sweep of the segments failed (exit status {run.returncode}, its message above)")
         with open(results_path) as f:
             results = json.load(f)
         if results.get("failed_points"):

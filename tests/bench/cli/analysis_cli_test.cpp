@@ -464,6 +464,10 @@ TEST_CASE("analysis_cli: segments_experiment.py sums the segments' bytes and ref
   r = d.Exec("/usr/bin/python3", script + args + "--sequence grid --segments 7");
   CHECK(r.exit_status == 2);
   CHECK_THAT(r.err, Catch::Contains("grid has 12 frames, at most 6 segments"));
+  r = d.Exec("/usr/bin/python3", script + args + "--set bogus=1 --sequence grid --segments 2");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("unknown parameter 'bogus'"));
+  CHECK_THAT(r.err, Catch::Contains("famcbench sweep of the segments failed (exit status 2"));
   std::filesystem::create_directories(d.Path("data/gap"));
   d.Write("data/gap/1.obj", "");
   d.Write("data/gap/3.obj", "");
