@@ -32,7 +32,9 @@ import subprocess
 import sys
 import tempfile
 
-SIDE = ["global_motion", "partition", "affine", "weights"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from anchor_bdrate import emit  # noqa: E402
+from motion_bdrate import SIDE  # noqa: E402  (the side-information chunks)
 
 
 def fail(msg):
@@ -190,13 +192,7 @@ def main():
     for i, v in enumerate(ladder):
         cells = [f"{curves[n][i][0]}, {curves[n][i][1]:.3e}, {100 * curves[n][i][2]:.0f} %" for n in layouts]
         lines.append(f"| {v} | " + " | ".join(cells) + " |")
-    text = "\n".join(lines) + "\n"
-    print(text, end="")
-    if args.output:
-        tmp_out = args.output + ".tmp"
-        with open(tmp_out, "w") as f:
-            f.write(text)
-        os.replace(tmp_out, args.output)
+    emit("\n".join(lines) + "\n", args.output)
 
 
 if __name__ == "__main__":
