@@ -52,9 +52,8 @@ if [ -n "$runs" ]; then
 fi
 
 "$ROOT/scripts/install-deps.sh" --fuzz >&2
+source "$ROOT/scripts/ccache.sh"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
-  LAUNCHER=()
-  command -v ccache >/dev/null 2>&1 && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" "${LAUNCHER[@]}" -DFAMC_FUZZ=ON -DFAMC_BUILD_TESTS=OFF \
     -DFAMC_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" >/dev/null

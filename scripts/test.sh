@@ -22,8 +22,7 @@ JOBS="${FAMC_JOBS:-2}"
 "$ROOT/scripts/fetch-data.sh"
 
 # ccache, when the machine has it, makes a rebuild from a fresh clone cheap.
-LAUNCHER=()
-command -v ccache >/dev/null 2>&1 && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+source "$ROOT/scripts/ccache.sh"
 # -O1 keeps the sanitized suite fast enough; the sanitizers abort on the first report.
 cmake -S "$ROOT" -B "$BUILD" "${LAUNCHER[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFAMC_SANITIZE=ON \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DFAMC_DATA_DIR="$ROOT/data" >/dev/null
