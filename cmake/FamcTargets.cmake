@@ -61,10 +61,9 @@ function(famc_add_test_dir name)
   endif()
   add_executable(${name} ${srcs})
   target_link_libraries(${name} PRIVATE famc_catch_main ${ARGN})
-  target_compile_definitions(${name} PRIVATE
-    FAMC_DATA_DIR="${FAMC_DATA_DIR}"
-    FAMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FAMC_CLI_PATH="$<TARGET_FILE:famcbench>")
+  # famc_test_paths.h (tests/CMakeLists.txt): FAMC_DATA_DIR, FAMC_SOURCE_DIR
+  # and FAMC_CLI_PATH for the test files that include it.
+  target_include_directories(${name} PRIVATE "${PROJECT_BINARY_DIR}/generated")
   # --warn NoTests: a CTest name that matches no test case (CTest splits names
   # at ';') fails instead of passing with nothing run.
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 900)

@@ -16,6 +16,7 @@
 #include "codec/core/file_io.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "famc_test_paths.h"
 #include "tests/conformance/conformance_registry.h"
 #include "tests/conformance/corruption.h"
 #include "tests/conformance/golden.h"

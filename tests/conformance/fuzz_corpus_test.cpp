@@ -11,6 +11,7 @@
 #include "codec/core/file_io.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "famc_test_paths.h"
 
 namespace famc {
 namespace {

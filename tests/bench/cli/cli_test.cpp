@@ -16,6 +16,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "famc_test_paths.h"
+
 namespace fs = std::filesystem;
 
 namespace {

@@ -12,6 +12,7 @@
 
 #include "codec/core/file_io.h"
 #include "codec/pipeline/container.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 
 namespace {

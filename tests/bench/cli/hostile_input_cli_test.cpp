@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "codec/core/byte_io.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 
 namespace fs = std::filesystem;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "codec/io/animation_io.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/cli/sweep_config.h"
 #include "tests/codec/io/io_test_util.h"

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 
 namespace {

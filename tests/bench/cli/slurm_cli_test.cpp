@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/cli/sweep_config.h"
 
@@ -50,7 +51,8 @@ nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(
 
 }  // namespace
 
-TEST_CASE("slurm cli: submits the array and the merge after it, and the scripts give the local sweep's points", "[cli]") {
+TEST_CASE("slurm cli: submits the array and the merge after it, and the scripts give the local sweep's points",
+          "[cli]") {
   ScratchDir dir("famc_slurm_cli");
   InstallFakeSbatch(dir);
   const std::string cfg = dir.Write("c.json", famc::test::FaerieConfig("[4, 5, 6, 7]"));
@@ -111,7 +113,8 @@ TEST_CASE("slurm cli: submits the array and the merge after it, and the scripts 
   CHECK_THAT(r.out, Catch::Contains("nothing to submit"));
 }
 
-TEST_CASE("slurm cli: a lost shard makes the merge exit 2 naming its points and task, and --resume reruns it", "[cli]") {
+TEST_CASE("slurm cli: a lost shard makes the merge exit 2 naming its points and task, and --resume reruns it",
+          "[cli]") {
   ScratchDir dir("famc_slurm_cli");
   InstallFakeSbatch(dir);
   const std::string cfg = dir.Write("c.json", famc::test::FaerieConfig("[4, 5, 6, 7]"));

@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "famc_test_paths.h"
+
 namespace famc::test {
 
 inline const std::string kFaerie = FAMC_DATA_DIR "/faerie/faerie.md2";

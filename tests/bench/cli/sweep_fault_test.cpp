@@ -20,6 +20,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/cli/sweep_config.h"
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "codec/pipeline/stream_ids.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/cli/sweep_config.h"
 

@@ -9,6 +9,7 @@
 
 #include "bench/runner/sequence_input.h"
 #include "codec/mesh/refine.h"
+#include "famc_test_paths.h"
 
 using namespace famc;
 

@@ -23,6 +23,7 @@
 #include "bench/runner/sweep.h"
 #include "codec/metrics/distortion.h"
 #include "codec/pipeline/registry.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/runner/sweep_test_util.h"
 

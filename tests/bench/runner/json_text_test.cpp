@@ -13,6 +13,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "famc_test_paths.h"
+
 using namespace famc;
 
 namespace {

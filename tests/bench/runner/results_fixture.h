@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/runner/rd_table.h"
+#include "famc_test_paths.h"
 
 namespace famc::test {
 

@@ -15,6 +15,7 @@
 #include "bench/runner/sha256.h"
 #include "codec/core/file_io.h"
 #include "codec/pipeline/stream_ids.h"
+#include "famc_test_paths.h"
 #include "tests/bench/runner/results_test_util.h"
 
 using namespace famc;

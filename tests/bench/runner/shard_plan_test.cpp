@@ -19,6 +19,7 @@
 
 #include "bench/runner/merge.h"
 #include "bench/runner/sha256.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/runner/sweep_test_util.h"
 
@@ -113,7 +114,8 @@ TEST_CASE("shard plan: the greedy balance puts every point in one shard, within 
   CHECK(BalanceByCost({1, 1, 1, 1}, 4) == std::vector<int>{1, 2, 3, 4});
 }
 
-TEST_CASE("shard plan: costs follow V x F x the coder's weight, and --shards outside [1, points] is refused", "[runner]") {
+TEST_CASE("shard plan: costs follow V x F x the coder's weight, and --shards outside [1, points] is refused",
+          "[runner]") {
   ScratchDir dir("famc_shard_plan");
   const std::string cfg = WriteConfig(dir);
   auto config = ReadConfig(cfg);

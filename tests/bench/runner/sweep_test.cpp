@@ -17,6 +17,7 @@
 #include "bench/runner/sha256.h"
 #include "codec/core/file_io.h"
 #include "codec/pipeline/registry.h"
+#include "famc_test_paths.h"
 #include "tests/bench/cli/scratch_dir.h"
 #include "tests/bench/runner/sweep_test_util.h"
 #include "tests/codec/pipeline/fake_coder.h"

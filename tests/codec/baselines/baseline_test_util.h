@@ -16,6 +16,7 @@
 #include "codec/baselines/baseline_stream.h"
 #include "codec/io/animation_io.h"
 #include "codec/pipeline/pipeline.h"
+#include "famc_test_paths.h"
 
 namespace famc::testing {
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "codec/io/animation_io.h"
+#include "famc_test_paths.h"
 #include "io_test_util.h"
 
 namespace famc {

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "codec/core/file_io.h"
+#include "famc_test_paths.h"
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;

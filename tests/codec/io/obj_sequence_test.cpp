@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "codec/io/animation_io.h"
+#include "famc_test_paths.h"
 #include "tests/codec/io/io_test_util.h"
 
 using namespace famc;

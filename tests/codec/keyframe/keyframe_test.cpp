@@ -6,6 +6,7 @@
 #include "codec/keyframe/connectivity_coder.h"
 #include "codec/keyframe/keyframe_decoder.h"
 #include "codec/keyframe/keyframe_encoder.h"
+#include "famc_test_paths.h"
 
 using namespace famc;
 

@@ -7,6 +7,7 @@
 
 #include "codec/ld/ld_decoder.h"
 #include "codec/ld/ld_encoder.h"
+#include "famc_test_paths.h"
 #include "tests/codec/ld/ld_test_util.h"
 
 namespace famc {

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "codec/io/animation_io.h"
+#include "famc_test_paths.h"
 #include "tests/codec/ld/ld_test_util.h"
 
 namespace famc {

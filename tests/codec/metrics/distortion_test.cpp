@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "codec/io/animation_io.h"
+#include "famc_test_paths.h"
 #include "tests/codec/metrics/metrics_test_util.h"
 
 using namespace famc;

@@ -10,6 +10,7 @@
 #include "codec/io/animation_io.h"
 #include "codec/metrics/triangle_geometry.h"
 #include "codec/metrics/triangle_index.h"
+#include "famc_test_paths.h"
 #include "tests/codec/metrics/metrics_test_util.h"
 
 using namespace famc;

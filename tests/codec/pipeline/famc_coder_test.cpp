@@ -16,6 +16,7 @@
 #include "codec/residual/lift_coder.h"
 #include "codec/residual/lift_decoder.h"
 #include "codec/skinning/motion_coding.h"
+#include "famc_test_paths.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
 namespace famc {

@@ -10,6 +10,7 @@
 #include "codec/metrics/distortion.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "famc_test_paths.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
 namespace famc {

@@ -18,6 +18,7 @@
 #include "codec/pipeline/registry.h"
 #include "codec/residual/dct_coder.h"
 #include "codec/residual/lift_coder.h"
+#include "famc_test_paths.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
 namespace famc {

@@ -12,6 +12,7 @@
 #include "codec/metrics/rate.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/registry.h"
+#include "famc_test_paths.h"
 #include "tests/codec/pipeline/famc_test_util.h"
 
 namespace famc {

@@ -16,6 +16,7 @@
 #include "codec/rate/gg_model.h"
 #include "codec/residual/lift_opt_decoder.h"
 #include "codec/residual/lift_opt_encoder.h"
+#include "famc_test_paths.h"
 #include "tests/codec/residual/corrupt_payload_for_test.h"
 
 namespace famc {

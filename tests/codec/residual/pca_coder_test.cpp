@@ -21,6 +21,7 @@
 #include "codec/residual/pca_shared.h"
 #include "codec/residual/rate_target.h"
 #include "codec/signal/coefficient_coding.h"
+#include "famc_test_paths.h"
 
 namespace famc {
 namespace {

@@ -12,6 +12,7 @@
 #include "codec/io/obj_sequence.h"
 #include "codec/io/partition_file.h"
 #include "codec/segmentation/affine_fit.h"
+#include "famc_test_paths.h"
 
 using namespace famc;
 

@@ -13,6 +13,7 @@
 #include "codec/skinning/affine_motion.h"
 #include "codec/skinning/prediction.h"
 #include "codec/skinning/skinning_weights.h"
+#include "famc_test_paths.h"
 
 using namespace famc;
 
