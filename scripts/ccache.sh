@@ -1,4 +1,4 @@
-# Sourced by scripts/test.sh, fuzz.sh and run.sh (with ROOT set): when the
+# Sourced by scripts/test.sh and fuzz.sh (with ROOT set): when the
 # machine has ccache (scripts/install-deps.sh installs it), LAUNCHER holds
 # the CMake option that compiles through it, else nothing. Paths under the
 # clone are hashed relative to it and the working directory is left out of

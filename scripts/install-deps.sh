@@ -13,7 +13,7 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make pkg-config
   # the compiler cache: a build in a fresh clone (the tests', CI's) reuses
-  # the objects of earlier builds (scripts/test.sh, fuzz.sh, run.sh)
+  # the objects of earlier builds (scripts/test.sh, fuzz.sh)
   ccache
   libeigen3-dev nlohmann-json3-dev catch2 libbenchmark-dev libcli11-dev
   libzstd-dev libdraco-dev draco xz-utils tar
