@@ -22,7 +22,13 @@ no curve; a line under the table counts them.
 pca-rdo vs dct-rdo, ... in results/motion, the paper's claims with
 motion=rdo).
 
-Usage: paper_bdrate.py RESULTS.json FAMCBENCH [--suffix S] [-o OUT.md]
+--metrics M1,M2,... names the error metrics, in the table's order (default
+da_vertex,kg; also da_surface, the paper's own Da between surfaces, which a
+sweep has only with metrics.surface on, and kg_vertex_mean, rmse_rel). A
+point of a compared curve without a value for one of them is an error
+naming the point (exit 2, nothing written).
+
+Usage: paper_bdrate.py RESULTS.json FAMCBENCH [--suffix S] [--metrics M,...] [-o OUT.md]
 """
 import argparse
 import json
@@ -34,16 +40,23 @@ import tempfile
 
 PAIRS = [("pca", "dct"), ("pca", "lift"), ("lift-opt", "lift"), ("lift-opt", "dct"),
          ("ld", "dct"), ("ld", "lift")]
-METRICS = ["da_vertex", "kg"]
+DEFAULT_METRICS = ["da_vertex", "kg"]
+KNOWN_METRICS = ["da_surface", "da_vertex", "kg", "kg_vertex_mean", "rmse_rel"]
 
 
-def curves(results):
+def fail(message):
+    sys.stderr.write(f"paper_bdrate.py: {message}\n")
+    sys.exit(2)
+
+
+def curves(results, metrics):
     """{sequence: {label: [point]}}, each point {"kbps", "kbps_with_frame0",
-    "frame0_known", metric: error}."""
+    "frame0_known", "descriptor", metric: error or None}."""
     out = {}
     for p in results["points"]:
         err, rate = p["distortion"], p["rate"]
-        point = {m: err[m] for m in METRICS}
+        point = {m: err.get(m) for m in metrics}
+        point["descriptor"] = p.get("descriptor", "?")
         point.update({"kbps": rate["kbps"], "kbps_with_frame0": rate.get("kbps_with_frame0"),
                       "frame0_known": rate.get("frame0_known", True)})
         out.setdefault(p["sequence"], {}).setdefault(p["label"], []).append(point)
@@ -91,11 +104,40 @@ def main():
     ap.add_argument("results")
     ap.add_argument("famcbench")
     ap.add_argument("--suffix", default="", help="compare '<label><suffix>' curves (e.g. -rdo)")
+    ap.add_argument("--metrics", default=",".join(DEFAULT_METRICS),
+                    help="comma list of error metrics, in the table's order (default %(default)s; "
+                         "known: " + ", ".join(KNOWN_METRICS) + ")")
     ap.add_argument("-o", "--output")
     a = ap.parse_args()
-    with open(a.results) as f:
-        results = json.load(f)
-    c = curves(results)
+    metrics = [m.strip() for m in a.metrics.split(",") if m.strip()]
+    if not metrics:
+        fail("--metrics: no metric named")
+    for m in metrics:
+        if m not in KNOWN_METRICS:
+            fail(f"--metrics: unknown metric '{m}' (known: {', '.join(KNOWN_METRICS)})")
+    if len(set(metrics)) != len(metrics):
+        fail(f"--metrics: a metric is named twice in '{a.metrics}'")
+    try:
+        with open(a.results) as f:
+            results = json.load(f)
+        c = curves(results, metrics)
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        fail(f"{a.results}: not a famcbench results file ({type(e).__name__}: {e})")
+    # Every compared curve must have every metric asked for: checked before
+    # any BD-rate, so that nothing is written for a file that lacks one.
+    for seq, labels in c.items():
+        for test, anchor in PAIRS:
+            test, anchor = test + a.suffix, anchor + a.suffix
+            if test not in labels or anchor not in labels:
+                continue
+            for label in (anchor, test):
+                for p in labels[label]:
+                    for m in metrics:
+                        v = p[m]
+                        if not isinstance(v, (int, float)) or isinstance(v, bool) or not v > 0:
+                            hint = " (a sweep has it only with metrics.surface on)" if m == "da_surface" else ""
+                            fail(f"{a.results}: point {seq} / {label} ({p['descriptor']}) has no positive "
+                                 f"{m}: {json.dumps(v)}{hint}")
     lines = ["| sequence | test vs anchor | metric | BD-rate, whole overlap | BD-rate, low-rate half |",
              "|---|---|---|---:|---:|"]
     for seq, labels in c.items():
@@ -106,7 +148,7 @@ def main():
             # One rate for both curves: with frame 0 when a point lacks its count.
             both = labels[anchor] + labels[test]
             rate = "kbps" if all(p["frame0_known"] is not False for p in both) else "kbps_with_frame0"
-            for m in METRICS:
+            for m in metrics:
                 at = [(p[rate], p[m]) for p in labels[anchor]]
                 tt = [(p[rate], p[m]) for p in labels[test]]
                 whole, why = bdrate(a.famcbench, at, tt)

@@ -42,6 +42,19 @@
 #                              motion=rdo, and plots/ (RD curves and the
 #                              chunk share of side information against rate
 #                              for each sequence); about 10 minutes here
+#   scripts/run.sh surface     configs/surface.json (the paper's figures with
+#                              the paper's metric: configs/paper.json's FAMC
+#                              coders and ladders on Chicken and Cow with the
+#                              surface-to-surface Da error on) into
+#                              results/surface/: results.json, bdrate.txt
+#                              (BD-rate against lift on da_surface, da_vertex
+#                              and kg), paper_bdrate.md (the paper's
+#                              comparisons on the three), same_streams.txt
+#                              (famcbench check: every point's bytes and
+#                              vertex errors equal results/paper's) and
+#                              plots/ (<seq>_rd_da_surface.png among them);
+#                              about 8 minutes here (da_surface is 10 s of one
+#                              thread per Chicken point, 3 s per Cow point)
 #
 # The sweep writes into a fresh temporary file next to the outputs; only a
 # finished run replaces results/paper/results.json, so a failed or
@@ -49,8 +62,8 @@
 set -euo pipefail
 PART="${1:-default}"
 case "$PART" in
-  default|scale|motion) ;;
-  *) echo "run.sh: unknown part '$PART' (parts: scale, motion; no argument: the main job)" >&2; exit 2 ;;
+  default|scale|motion|surface) ;;
+  *) echo "run.sh: unknown part '$PART' (parts: scale, motion, surface; no argument: the main job)" >&2; exit 2 ;;
 esac
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${FAMC_BUILD_DIR:-$ROOT/build}"
@@ -76,17 +89,31 @@ part_tmp() {
   trap 'rm -rf "$PART_TMP"' EXIT
 }
 
+# A named part's sweep of configs/$PART.json into $PART_TMP/results.json,
+# $1 points at a time.
+part_sweep() {
+  echo "== famcbench sweep $ROOT/configs/$PART.json (--jobs $1)"
+  "$FAMC" sweep "$ROOT/configs/$PART.json" -o "$PART_TMP/results.json" --jobs "$1" --data-dir "$ROOT/data"
+}
+
+# A named part's end: its files and plots/ from $PART_TMP over the previous
+# ones in $1, then the time and what it wrote.
+part_finish() {
+  local out="$1" f
+  shift
+  rm -rf "$out/plots"
+  for f in "$@"; do mv -f "$PART_TMP/$f" "$out/$f"; done
+  mv "$PART_TMP/plots" "$out/plots"
+  echo "run $PART: $(( $(date +%s) - START )) s; results in $out ($*, plots/)"
+}
+
 if [ "$PART" = scale ]; then
   SOUT="$ROOT/results/scale"
   part_tmp "$SOUT"
   TMPS="$PART_TMP"
-  echo "== famcbench sweep $ROOT/configs/scale.json (--jobs 1: each point alone, with 2 threads)"
-  "$FAMC" sweep "$ROOT/configs/scale.json" -o "$TMPS/results.json" --jobs 1 --data-dir "$ROOT/data"
+  part_sweep 1  # each point alone, with the config's 2 threads
   /usr/bin/python3 "$ROOT/scripts/plot_scale.py" "$TMPS/results.json" -o "$TMPS/plots"
-  rm -rf "$SOUT/plots"
-  mv -f "$TMPS/results.json" "$SOUT/"
-  mv "$TMPS/plots" "$SOUT/plots"
-  echo "run scale: $(( $(date +%s) - START )) s; results in $SOUT (results.json, plots/scale_time.png, plots/scale.md)"
+  part_finish "$SOUT" results.json
   exit 0
 fi
 
@@ -94,8 +121,7 @@ if [ "$PART" = motion ]; then
   MOUT="$ROOT/results/motion"
   part_tmp "$MOUT"
   TMPM="$PART_TMP"
-  echo "== famcbench sweep $ROOT/configs/motion.json (--jobs $JOBS)"
-  "$FAMC" sweep "$ROOT/configs/motion.json" -o "$TMPM/results.json" --jobs "$JOBS" --data-dir "$ROOT/data"
+  part_sweep "$JOBS"
   ANCHOR_ARGS=()
   [ -f "$ROOT/../shared/anchors/openfamc_rd.json" ] && ANCHOR_ARGS=(--anchors "$ROOT/../shared/anchors/openfamc_rd.json")
   (
@@ -105,10 +131,40 @@ if [ "$PART" = motion ]; then
     /usr/bin/python3 "$ROOT/scripts/paper_bdrate.py" results.json "$FAMC" --suffix=-rdo -o paper_bdrate_rdo.md
   )
   /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMPM/results.json" -o "$TMPM/plots" --formats png
-  rm -rf "$MOUT/plots"
-  for f in results.json motion_bdrate.md paper_bdrate.md paper_bdrate_rdo.md; do mv -f "$TMPM/$f" "$MOUT/$f"; done
-  mv "$TMPM/plots" "$MOUT/plots"
-  echo "run motion: $(( $(date +%s) - START )) s; results in $MOUT (results.json, motion_bdrate.md, paper_bdrate*.md, plots/)"
+  part_finish "$MOUT" results.json motion_bdrate.md paper_bdrate.md paper_bdrate_rdo.md
+  exit 0
+fi
+
+if [ "$PART" = surface ]; then
+  SFOUT="$ROOT/results/surface"
+  part_tmp "$SFOUT"
+  TMPS="$PART_TMP"
+  part_sweep "$JOBS"
+  (
+    cd "$TMPS"
+    for metric in da_surface da_vertex kg; do
+      echo "## anchor lift, $metric vs kbps"
+      "$FAMC" compare results.json --metric "$metric"
+      echo
+    done | tee bdrate.txt
+    /usr/bin/python3 "$ROOT/scripts/paper_bdrate.py" results.json "$FAMC" --metrics da_surface,da_vertex,kg \
+      -o paper_bdrate.md
+  )
+  # The same streams as the paper sweep's: every point of this sweep must be
+  # in results/paper/results.json with the same bytes and vertex errors.
+  # A difference (results/paper made by another build) is reported in
+  # same_streams.txt, not an error: these figures are this build's own.
+  echo "== famcbench check results/paper/results.json --against this sweep (zero tolerances, da_surface aside)"
+  printf '%s\n' '{"bytes_rel": 0, "distortion_rel": 0, "distortion_metrics": ["kg", "kg_vertex_mean", "rmse_rel",' \
+    '"da_vertex"], "bd_rate_margin_pct": 0, "require_all_points": true}' > "$TMPS/zero.json"
+  STATUS=0
+  (cd "$TMPS" && "$FAMC" check "$ROOT/results/paper/results.json" --against results.json --tolerances zero.json) \
+    > "$TMPS/same_streams.txt" || STATUS=$?
+  cat "$TMPS/same_streams.txt"
+  [ "$STATUS" -le 1 ] || { echo "run.sh: famcbench check failed (exit $STATUS)" >&2; exit "$STATUS"; }
+  [ "$STATUS" = 0 ] || echo "run.sh: note: results/paper/results.json differs from this build's streams (same_streams.txt)"
+  /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMPS/results.json" -o "$TMPS/plots" --formats png
+  part_finish "$SFOUT" results.json bdrate.txt paper_bdrate.md same_streams.txt
   exit 0
 fi
 

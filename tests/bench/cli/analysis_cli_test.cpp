@@ -2,6 +2,7 @@
 // scripts/plot_rd.py on the hand-made fixture
 // tests/bench/runner/testdata/results_small.json and doctored copies of it.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -421,6 +422,62 @@ TEST_CASE("analysis_cli: ladders_table.py and paper_bdrate.py take the rate with
   CHECK_THAT(r.out, Catch::Contains("\n1 failed point(s) of " + ext + " are in no curve"));
   // The pair without the external curve stays on kbps.
   CHECK_THAT(r.out, Catch::Contains("| cow100 | pca vs lift | da_vertex |"));
+}
+
+TEST_CASE("analysis_cli: paper_bdrate.py --metrics takes da_surface and refuses a curve without it", "[cli]") {
+  AnalysisDir d;
+  // cow100 has da_surface on every point, chicken40 on none. Its lift curve
+  // stands in for pca, so that "pca vs dct" is a pair whose curves overlap.
+  nlohmann::json j = famc::test::FixtureJson();
+  nlohmann::json cow = j;
+  cow["points"] = nlohmann::json::array();
+  for (auto p : j["points"]) {
+    if (p["sequence"] != "cow100") continue;
+    if (p["label"] == "pca") continue;
+    if (p["label"] == "lift") p["label"] = "pca";
+    cow["points"].push_back(p);
+  }
+  const std::string with = d.Write("cow.json", cow.dump());
+  const std::string script = "'" FAMC_SOURCE_DIR "/scripts/paper_bdrate.py' ";
+  RunResult r = d.Exec("/usr/bin/python3", script + "'" + with + "' '" FAMC_CLI_PATH "' --metrics da_surface,kg");
+  INFO(r.err);
+  REQUIRE(r.exit_status == 0);
+  // The same figure as famcbench compare on da_surface (lift against dct: +11.1 %).
+  RunResult c = d.Famcbench("compare '" + kFixture + "' --anchor dct --metric da_surface --json");
+  REQUIRE(c.exit_status == 0);
+  const nlohmann::json compared = nlohmann::json::parse(c.out);
+  double lift_vs_dct = 0;
+  for (const auto& row : compared["sequences"])
+    if (row["sequence"] == "cow100")
+      for (const auto& res : row["results"])
+        if (res["label"] == "lift") lift_vs_dct = res["bd_rate_percent"].get<double>();
+  char figure[32];
+  std::snprintf(figure, sizeof figure, "%+.1f %%", lift_vs_dct);
+  CHECK(lift_vs_dct > 5);
+  CHECK_THAT(r.out, Catch::Contains("| cow100 | pca vs dct | da_surface | " + std::string(figure) + " | "));
+  // Rows in the order the metrics are named; da_vertex is not asked for.
+  CHECK(r.out.find("| pca vs dct | da_surface |") < r.out.find("| pca vs dct | kg |"));
+  CHECK_FALSE(Catch::Contains("da_vertex").match(r.out));
+
+  // A curve with a point without da_surface: exit 2 naming it, nothing written.
+  const std::string out = d.Write("table.md", "the previous table\n");
+  r = d.Exec("/usr/bin/python3",
+             script + "'" + kFixture + "' '" FAMC_CLI_PATH "' --metrics kg,da_surface -o '" + out + "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err,
+             Catch::Contains("point chicken40 / dct (dct:") &&
+                 Catch::Contains("has no positive da_surface: null (a sweep has it only with metrics.surface on)"));
+  CHECK(r.out.empty());
+  CHECK(d.Slurp(out) == "the previous table\n");
+  r = d.Exec("/usr/bin/python3", script + "'" + with + "' '" FAMC_CLI_PATH "' --metrics kg,da_surfaces");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--metrics: unknown metric 'da_surfaces' (known: da_surface, da_vertex, kg,"));
+  r = d.Exec("/usr/bin/python3", script + "'" + with + "' '" FAMC_CLI_PATH "' --metrics kg,kg");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--metrics: a metric is named twice in 'kg,kg'"));
+  r = d.Exec("/usr/bin/python3", script + "'" + d.Write("bad.json", "{\"points\": 3") + "' '" FAMC_CLI_PATH "'");
+  CHECK(r.exit_status == 2);
+  CHECK_THAT(r.err, Catch::Contains("bad.json: not a famcbench results file (JSONDecodeError"));
 }
 
 TEST_CASE("analysis_cli: segments_experiment.py sums the segments' bytes and refuses what it cannot cut", "[cli]") {
