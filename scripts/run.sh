@@ -52,7 +52,8 @@
 #                              comparisons on the three), same_streams.txt
 #                              (famcbench check: every point's bytes and
 #                              vertex errors equal results/paper's) and
-#                              plots/ (<seq>_rd_da_surface.png among them);
+#                              plots/ (<seq>_rd_da_surface.png among them),
+#                              and its report/ site (not committed);
 #                              about 8 minutes here (da_surface is 10 s of one
 #                              thread per Chicken point, 3 s per Cow point)
 #
@@ -96,15 +97,20 @@ part_sweep() {
   "$FAMC" sweep "$ROOT/configs/$PART.json" -o "$PART_TMP/results.json" --jobs "$1" --data-dir "$ROOT/data"
 }
 
-# A named part's end: its files and plots/ from $PART_TMP over the previous
-# ones in $1, then the time and what it wrote.
+# A named part's end: its files and folders (the rest of the arguments)
+# from $PART_TMP over the previous ones in $1; part_done then prints the
+# time and what it wrote.
 part_finish() {
   local out="$1" f
   shift
-  rm -rf "$out/plots"
-  for f in "$@"; do mv -f "$PART_TMP/$f" "$out/$f"; done
-  mv "$PART_TMP/plots" "$out/plots"
-  echo "run $PART: $(( $(date +%s) - START )) s; results in $out ($*, plots/)"
+  for f in "$@"; do
+    if [ -d "$PART_TMP/$f" ]; then rm -rf "${out:?}/$f"; fi
+    mv -f "$PART_TMP/$f" "$out/$f"
+  done
+  PART_WROTE="$out ($*)"
+}
+part_done() {
+  echo "run $PART: $(( $(date +%s) - START )) s; results in $PART_WROTE${1:+, $1}"
 }
 
 if [ "$PART" = scale ]; then
@@ -113,7 +119,8 @@ if [ "$PART" = scale ]; then
   TMPS="$PART_TMP"
   part_sweep 1  # each point alone, with the config's 2 threads
   /usr/bin/python3 "$ROOT/scripts/plot_scale.py" "$TMPS/results.json" -o "$TMPS/plots"
-  part_finish "$SOUT" results.json
+  part_finish "$SOUT" results.json plots
+  part_done
   exit 0
 fi
 
@@ -131,7 +138,8 @@ if [ "$PART" = motion ]; then
     /usr/bin/python3 "$ROOT/scripts/paper_bdrate.py" results.json "$FAMC" --suffix=-rdo -o paper_bdrate_rdo.md
   )
   /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMPM/results.json" -o "$TMPM/plots" --formats png
-  part_finish "$MOUT" results.json motion_bdrate.md paper_bdrate.md paper_bdrate_rdo.md
+  part_finish "$MOUT" results.json motion_bdrate.md paper_bdrate.md paper_bdrate_rdo.md plots
+  part_done
   exit 0
 fi
 
@@ -164,7 +172,10 @@ if [ "$PART" = surface ]; then
   [ "$STATUS" -le 1 ] || { echo "run.sh: famcbench check failed (exit $STATUS)" >&2; exit "$STATUS"; }
   [ "$STATUS" = 0 ] || echo "run.sh: note: results/paper/results.json differs from this build's streams (same_streams.txt)"
   /usr/bin/python3 "$ROOT/scripts/plot_rd.py" "$TMPS/results.json" -o "$TMPS/plots" --formats png
-  part_finish "$SFOUT" results.json bdrate.txt paper_bdrate.md same_streams.txt
+  part_finish "$SFOUT" results.json bdrate.txt paper_bdrate.md same_streams.txt plots
+  echo "== famcbench report: $SFOUT/report (interactive plots with Da between surfaces, 3D players)"
+  "$FAMC" report "$SFOUT/results.json" -o "$SFOUT/report" --data-dir "$ROOT/data"
+  part_done "report/index.html"
   exit 0
 fi
 
