@@ -35,7 +35,7 @@ TEST_CASE("external cli: encode --coder external exits 2 before reading anything
   ScratchDir dir("famc_external_cli");
   const std::string out = dir.Path("out.famc");
   // The input does not exist: the refusal comes first.
-  for (const std::string sets :
+  for (const std::string& sets :
        {std::string(""), std::string(" --set 'encode=cp {input} {stream}' --set 'decode=cp {stream} {output}'")}) {
     INFO(sets);
     const RunResult r = dir.Exec(

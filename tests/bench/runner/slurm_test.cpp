@@ -85,7 +85,7 @@ TEST_CASE("slurm: the batch scripts run the planned shard with --resume and the 
                              folder.ShardFile(1) + " " + folder.ShardFile(2) + " -o " + dir.Path("out.json") + "\n"));
   CHECK(b.array_command.front() == "sbatch");
   CHECK(b.array_command.back() == folder.array_script);
-  for (const std::string& a :
+  for (const char* a :
        {"--parsable", "--array=1-2", "--job-name=famc-slurm_test", "--chdir=/work/here", "--partition=short",
         "--time=0:30:00", "--mem=4G", "--cpus-per-task=2", "--account=proj", "--requeue", "--open-mode=append"})
     CHECK(Contains(b.array_command, a));
