@@ -54,10 +54,11 @@ inline constexpr int kShardPlanSchemaVersion = 1;
 // thread (see the file comment); kDefaultCostWeight for a coder not in the table.
 double CoderCostWeight(const std::string& coder);
 inline constexpr double kDefaultCostWeight = 1.0e-6;  // s per vertex-frame: about lift's
-// da_surface at the default step: 5.5 s per whole-Chicken point (1.21 M
-// vertex-frames, 2 threads; bench_micro BM_SurfaceDistanceChicken on an
-// idle machine), so 4.5e-6 s per vertex-frame.
-inline constexpr double kSurfaceCostWeight = 4.5e-6;
+// da_surface at the default step, one thread as the coders' weights: the
+// mean over Chicken and Cow of what it adds to a point's metrics seconds
+// per vertex-frame, results/surface/results.json against the same points of
+// results/paper/results.json (8.8e-6 on Chicken, 5.1e-6 on Cow).
+inline constexpr double kSurfaceCostWeight = 7.0e-6;
 
 // Expected seconds of `point` of `config` on a sequence of `vertex_frames` (V x F).
 double ExpectedPointSeconds(const SweepConfig& config, const PlannedPoint& point, uint64_t vertex_frames);
