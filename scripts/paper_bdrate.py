@@ -63,6 +63,16 @@ def curves(results, metrics):
     return out
 
 
+def compared_pairs(curves_by_seq, suffix):
+    """(sequence, its curves, test label, anchor label) of every pair of
+    PAIRS (labels with suffix appended) whose two curves are in the file."""
+    for seq, labels in curves_by_seq.items():
+        for test, anchor in PAIRS:
+            test, anchor = test + suffix, anchor + suffix
+            if test in labels and anchor in labels:
+                yield seq, labels, test, anchor
+
+
 def bdrate(famcbench, anchor, test):
     with tempfile.TemporaryDirectory() as d:
         files = []
@@ -125,38 +135,30 @@ def main():
         fail(f"{a.results}: not a famcbench results file ({type(e).__name__}: {e})")
     # Every compared curve must have every metric asked for: checked before
     # any BD-rate, so that nothing is written for a file that lacks one.
-    for seq, labels in c.items():
-        for test, anchor in PAIRS:
-            test, anchor = test + a.suffix, anchor + a.suffix
-            if test not in labels or anchor not in labels:
-                continue
-            for label in (anchor, test):
-                for p in labels[label]:
-                    for m in metrics:
-                        v = p[m]
-                        if not isinstance(v, (int, float)) or isinstance(v, bool) or not v > 0:
-                            hint = " (a sweep has it only with metrics.surface on)" if m == "da_surface" else ""
-                            fail(f"{a.results}: point {seq} / {label} ({p['descriptor']}) has no positive "
-                                 f"{m}: {json.dumps(v)}{hint}")
+    for seq, labels, test, anchor in compared_pairs(c, a.suffix):
+        for label in (anchor, test):
+            for p in labels[label]:
+                for m in metrics:
+                    v = p[m]
+                    if not isinstance(v, (int, float)) or isinstance(v, bool) or not v > 0:
+                        hint = " (a sweep has it only with metrics.surface on)" if m == "da_surface" else ""
+                        fail(f"{a.results}: point {seq} / {label} ({p['descriptor']}) has no positive "
+                             f"{m}: {json.dumps(v)}{hint}")
     lines = ["| sequence | test vs anchor | metric | BD-rate, whole overlap | BD-rate, low-rate half |",
              "|---|---|---|---:|---:|"]
-    for seq, labels in c.items():
-        for test, anchor in PAIRS:
-            test, anchor = test + a.suffix, anchor + a.suffix
-            if test not in labels or anchor not in labels:
-                continue
-            # One rate for both curves: with frame 0 when a point lacks its count.
-            both = labels[anchor] + labels[test]
-            rate = "kbps" if all(p["frame0_known"] is not False for p in both) else "kbps_with_frame0"
-            for m in metrics:
-                at = [(p[rate], p[m]) for p in labels[anchor]]
-                tt = [(p[rate], p[m]) for p in labels[test]]
-                whole, why = bdrate(a.famcbench, at, tt)
-                la, lt = low_half(at, tt)
-                low, why_low = bdrate(a.famcbench, la, lt) if la else (None, "no overlap")
-                fmt = lambda v, w: f"{v:+.1f} %" if v is not None else f"n/a ({w})"
-                what = m if rate == "kbps" else f"{m} (vs kbps with frame 0: a frame-0 share unknown)"
-                lines.append(f"| {seq} | {test} vs {anchor} | {what} | {fmt(whole, why)} | {fmt(low, why_low)} |")
+    for seq, labels, test, anchor in compared_pairs(c, a.suffix):
+        # One rate for both curves: with frame 0 when a point lacks its count.
+        both = labels[anchor] + labels[test]
+        rate = "kbps" if all(p["frame0_known"] is not False for p in both) else "kbps_with_frame0"
+        for m in metrics:
+            at = [(p[rate], p[m]) for p in labels[anchor]]
+            tt = [(p[rate], p[m]) for p in labels[test]]
+            whole, why = bdrate(a.famcbench, at, tt)
+            la, lt = low_half(at, tt)
+            low, why_low = bdrate(a.famcbench, la, lt) if la else (None, "no overlap")
+            fmt = lambda v, w: f"{v:+.1f} %" if v is not None else f"n/a ({w})"
+            what = m if rate == "kbps" else f"{m} (vs kbps with frame 0: a frame-0 share unknown)"
+            lines.append(f"| {seq} | {test} vs {anchor} | {what} | {fmt(whole, why)} | {fmt(low, why_low)} |")
     failed = results.get("failed_points") or []
     if failed:
         lines += ["", f"{len(failed)} failed point(s) of {a.results} are in no curve (see its \"failed_points\")."]

@@ -54,8 +54,9 @@
 #                              vertex errors equal results/paper's) and
 #                              plots/ (<seq>_rd_da_surface.png among them),
 #                              and its report/ site (not committed);
-#                              about 8 minutes here (da_surface is 10 s of one
-#                              thread per Chicken point, 3 s per Cow point)
+#                              6 to 7 minutes here (da_surface is about 10 s
+#                              of one thread per Chicken point, 3 s per Cow
+#                              point)
 #
 # The sweep writes into a fresh temporary file next to the outputs; only a
 # finished run replaces results/paper/results.json, so a failed or
