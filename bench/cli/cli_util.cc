@@ -7,6 +7,10 @@
 #include <iostream>
 #include <numeric>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "bench/cli/commands.h"
 #include "bench/runner/json_text.h"
 #include "bench/runner/provenance.h"
@@ -100,6 +104,23 @@ std::string DataDirOr(const std::string& given, const std::string& fallback) {
   return fallback;
 }
 
+namespace {
+
+// A reader's temporaries below glibc's mmap threshold (main.cc holds it at
+// 32 MiB) come from the heap, and once freed stay resident wherever a live
+// block above them keeps the heap from shrinking: a .glb with one morph
+// target per frame holds V x 12 bytes per frame, 1.75 GB at 727k vertices x
+// 200 frames, which stayed resident through the whole encode and put its
+// peak (in the segmentation) at 44 bytes per position. malloc_trim hands
+// the free pages back; what comes after faults in the pages it touches.
+void ReturnFreedHeap() {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+  ::malloc_trim(0);
+#endif
+}
+
+}  // namespace
+
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags, AssetInfo* asset_info) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   if (format == AnimationFormat::kFamc) {
@@ -118,7 +139,9 @@ StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& fla
   // scene asset's evaluation.
   options.asset.max_vertex_frames = flags.limits.max_vertex_frames;
   RETURN_IF_ERROR(ParseTimeRange(flags.time, &options.asset));
-  return ReadAnimation(path, options, asset_info);
+  StatusOr<Animation> animation = ReadAnimation(path, options, asset_info);
+  ReturnFreedHeap();
+  return animation;
 }
 
 std::string FormatName(const std::string& path) {

@@ -3,6 +3,10 @@
 // full Chicken / Dance sequences to 30 clusters. Release build:
 //   bench_micro --benchmark_filter=Segment
 // Targets: Chicken (3030 V, 400 F) to 20-30 clusters well under 1.5 s.
+// BM_SegmentRefinedChicken/L: Chicken's first 200 frames with every triangle
+// split in four L times (L = 2: 46k vertices, 3: 182k, 4: 727k), the sizes where the
+// merging's stored moments peak (docs/scaling.md, "Memory").
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -10,6 +14,7 @@
 
 #include "bench/micro/synthetic_motion.h"
 #include "codec/io/animation_io.h"
+#include "codec/mesh/refine.h"
 #include "codec/segmentation/motion_segmentation.h"
 
 namespace {
@@ -84,5 +89,31 @@ BENCHMARK_CAPTURE(BM_SegmentSequence, dance, std::string("dance"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
+
+void BM_SegmentRefinedChicken(benchmark::State& state) {
+  const int levels = static_cast<int>(state.range(0));
+  static famc::Animation cached;
+  static int cached_levels = -1;
+  if (cached_levels != levels) {
+    auto anim = famc::ReadAnimation(FAMC_DATA_DIR "/chicken");
+    if (!anim.ok()) {
+      state.SkipWithError(anim.status().ToString().c_str());
+      return;
+    }
+    const int frames = std::min(200, anim->num_frames());
+    const famc::Animation first(anim->positions().topRows(frames), anim->triangles());
+    auto refined = famc::SubdivideAnimation(first, levels);
+    if (!refined.ok()) {
+      state.SkipWithError(refined.status().ToString().c_str());
+      return;
+    }
+    cached = std::move(refined).value();
+    cached_levels = levels;
+  }
+  Run(cached, 30, state);
+  state.counters["V"] = cached.num_vertices();
+  state.counters["F"] = cached.num_frames();
+}
+BENCHMARK(BM_SegmentRefinedChicken)->DenseRange(2, 4)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

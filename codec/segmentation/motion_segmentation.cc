@@ -156,10 +156,17 @@ void PutBack(Trajectories* tr, Animation* animation) {
 typedef double DoublePair __attribute__((vector_size(16)));
 
 // A live or merged-away cluster. Single vertices keep no moments: with V
-// clusters of F x 12 doubles each, Chicken would need 116 MB up front.
+// clusters of F x 12 doubles each, Chicken would need 116 MB up front. Nor
+// does a pair of single vertices merged with each other (a "lazy pair"):
+// its moments are formed again where they are read (Merger::Moments), with
+// the operations that would have stored them, so the same doubles. Most
+// clusters early in the merging are such pairs: on Chicken's first 200
+// frames refined four times (727k vertices) the stored moments peaked at
+// 1.59 GB, 11 bytes per position, before.
 struct Cluster {
   int32_t count = 1;
-  int32_t vertex = -1;  // the vertex while count == 1
+  int32_t vertex = -1;  // the vertex while count == 1; a lazy pair's first vertex
+  int32_t second = -1;  // a lazy pair's second vertex (the one merged into the first), else -1
   uint32_t version = 0;
   // When it last changed (Merger's merge count, 0 = never) and whether that
   // merge queued all of its pairs (see MergeBest).
@@ -170,7 +177,7 @@ struct Cluster {
   double error = 0.0;                           // regularised fit error E
   Eigen::Matrix4d s = Eigen::Matrix4d::Zero();  // sum h h^T
   Eigen::Matrix4d g = Eigen::Matrix4d::Zero();  // sum_t M_t^T M_t
-  std::vector<double> m;                        // F x 12 (3x4 row-major); empty while count == 1
+  std::vector<double> m;                        // F x 12 (3x4 row-major); empty while count == 1 or a lazy pair
   std::vector<int32_t> neighbours;              // sorted candidate clusters
 };
 
@@ -355,11 +362,23 @@ class Merger {
     // 16 doubles per entry for O(F) work once per merge is not worth it.
     const Eigen::Matrix4d cross = Cross(ca, cb);
     const int nf = tr_.num_frames;
-    if (ca.m.empty()) Materialise(&ca);
-    if (cb.m.empty()) {
-      AddOuter(tr_.of(cb.vertex), tr_.c.data(), tr_.hom(cb.vertex), nf, ca.m.data());
+    const bool lazy_pair = ca.count == 1 && cb.count == 1;
+    if (lazy_pair) {
+      ca.second = cb.vertex;  // the moments of Materialise(a), then AddOuter(b), formed when read
     } else {
-      for (size_t i = 0; i < ca.m.size(); ++i) ca.m[i] += cb.m[i];
+      if (ca.count == 1) {
+        Materialise(&ca);
+      } else if (ca.m.empty()) {
+        ca.m.resize(static_cast<size_t>(nf) * 12);
+        PairMoments(ca, ca.m.data());
+        ca.vertex = ca.second = -1;
+      }
+      if (cb.count == 1) {
+        AddOuter(tr_.of(cb.vertex), tr_.c.data(), tr_.hom(cb.vertex), nf, ca.m.data());
+      } else {
+        const double* mb = Moments(cb, scratch_b_);
+        for (size_t i = 0; i < ca.m.size(); ++i) ca.m[i] += mb[i];
+      }
     }
     ca.g = ca.g + cb.g + cross + cross.transpose();
     ca.s += cb.s;
@@ -368,7 +387,7 @@ class Merger {
     total_error_ += merged - ca.error - cb.error;
     ca.error = merged;
     ca.count += cb.count;
-    ca.vertex = -1;
+    if (!lazy_pair) ca.vertex = -1;
     ++ca.version;
     ++cb.version;
     cb.alive = false;
@@ -428,6 +447,24 @@ class Merger {
     AddOuter(tr_.of(c->vertex), tr_.c.data(), tr_.hom(c->vertex), tr_.num_frames, c->m.data());
   }
 
+  // The moments a lazy pair would have stored (Materialise of its first
+  // vertex, then AddOuter of its second) into m (F x 12).
+  void PairMoments(const Cluster& c, double* m) const {
+    const int nf = tr_.num_frames;
+    std::fill(m, m + static_cast<size_t>(nf) * 12, 0.0);
+    AddOuter(tr_.of(c.vertex), tr_.c.data(), tr_.hom(c.vertex), nf, m);
+    AddOuter(tr_.of(c.second), tr_.c.data(), tr_.hom(c.second), nf, m);
+  }
+
+  // The moments of a cluster of two or more vertices: its own, or a lazy
+  // pair's formed in *scratch (resized to F x 12; one per caller and thread).
+  const double* Moments(const Cluster& c, std::vector<double>& scratch) const {
+    if (!c.m.empty()) return c.m.data();
+    scratch.resize(static_cast<size_t>(tr_.num_frames) * 12);
+    PairMoments(c, scratch.data());
+    return scratch.data();
+  }
+
   // E = sum |x|^2 - tr(S^-1 G) (affine_fit.h): one 4x4 Cholesky whatever F.
   double FitError(const Eigen::Matrix4d& s, const Eigen::Matrix4d& g, double sum_sq) const {
     const Eigen::LLT<Eigen::Matrix4d> llt(RegularisedGram(s, lambda_));
@@ -437,7 +474,7 @@ class Merger {
   // sum_t M_a,t^T M_b,t (4x4): O(F), with the rank-1 shortcuts for single vertices.
   Eigen::Matrix4d Cross(const Cluster& a, const Cluster& b) const {
     const int nf = tr_.num_frames;
-    if (a.m.empty() && b.m.empty()) {
+    if (a.count == 1 && b.count == 1) {
       const double* xa = tr_.of(a.vertex);
       const double* xb = tr_.of(b.vertex);
       const double* c = tr_.c.data();
@@ -446,18 +483,19 @@ class Merger {
       const Eigen::Map<const Eigen::Vector4d> ha(tr_.hom(a.vertex)), hb(tr_.hom(b.vertex));
       return ha * hb.transpose() * dot;
     }
-    if (b.m.empty() || a.m.empty()) {
-      const Cluster& multi = a.m.empty() ? b : a;
-      const Cluster& single = a.m.empty() ? a : b;
+    if (b.count == 1 || a.count == 1) {
+      const Cluster& multi = a.count == 1 ? b : a;
+      const Cluster& single = a.count == 1 ? a : b;
       const double* x = tr_.of(single.vertex);
       double w[1][4];
-      SingleWeights<1>(multi.m.data(), &x, w);
-      return SingleCross(w[0], single.vertex, /*single_first=*/a.m.empty());
+      SingleWeights<1>(multi, &x, w);
+      return SingleCross(w[0], single.vertex, /*single_first=*/a.count == 1);
     }
     // c[4i + j] = sum over rows of a's moments times b's, in row order; the
     // 16 sums as 8 pairs, held in registers.
-    const double* ma = a.m.data();
-    const double* mb = b.m.data();
+    thread_local std::vector<double> scratch_a, scratch_b;
+    const double* ma = Moments(a, scratch_a);
+    const double* mb = Moments(b, scratch_b);
     DoublePair lo[4], hi[4];  // c[4i + 0..1], c[4i + 2..3]
     for (int i = 0; i < 4; ++i) lo[i] = hi[i] = DoublePair{0.0, 0.0};
     for (int row = 0; row < 3 * nf; ++row) {  // row = 3t + r
@@ -482,18 +520,46 @@ class Merger {
   // (t, r) order exactly as one vertex alone would be. The gang's kGang
   // independent sums are what make it faster than kGang calls: each sum is a
   // chain of 3F dependent additions, so one alone leaves the adder idle.
+  //
+  // The cluster is `multi`: its stored moments, or a lazy pair's formed row
+  // by row as they are read (PairMoments' operations, in registers).
   template <int kGang>
-  void SingleWeights(const double* m, const double* const* x, double (*w)[4]) const {
+  void SingleWeights(const Cluster& multi, const double* const* x, double (*w)[4]) const {
+    if (!multi.m.empty()) {
+      SingleWeights<kGang, false>(multi.m.data(), multi, x, w);
+    } else {
+      SingleWeights<kGang, true>(nullptr, multi, x, w);
+    }
+  }
+  template <int kGang, bool kPair>
+  void SingleWeights(const double* m, const Cluster& multi, const double* const* x, double (*w)[4]) const {
     // The 2 x kGang sums as pairs, held in registers.
     const int nf = tr_.num_frames;
     const double* centre = tr_.c.data();
     DoublePair lo[kGang], hi[kGang];  // w_k[0..1], w_k[2..3]
     for (int k = 0; k < kGang; ++k) lo[k] = hi[k] = DoublePair{0.0, 0.0};
+    const double* x1 = kPair ? tr_.of(multi.vertex) : nullptr;
+    const double* x2 = kPair ? tr_.of(multi.second) : nullptr;
+    DoublePair h1lo{}, h1hi{}, h2lo{}, h2hi{};
+    if constexpr (kPair) {
+      std::memcpy(&h1lo, tr_.hom(multi.vertex), sizeof h1lo);
+      std::memcpy(&h1hi, tr_.hom(multi.vertex) + 2, sizeof h1hi);
+      std::memcpy(&h2lo, tr_.hom(multi.second), sizeof h2lo);
+      std::memcpy(&h2hi, tr_.hom(multi.second) + 2, sizeof h2hi);
+    }
     for (int i = 0; i < 3 * nf; ++i) {  // i = 3t + r
       DoublePair mlo, mhi;
-      std::memcpy(&mlo, m + 4 * i, sizeof mlo);
-      std::memcpy(&mhi, m + 4 * i + 2, sizeof mhi);
       const double ci = centre[i];
+      if constexpr (kPair) {
+        // AddOuter of the first vertex onto zeros, then of the second.
+        const double xr1 = x1[i] - ci, xr2 = x2[i] - ci;
+        const DoublePair xv1 = {xr1, xr1}, xv2 = {xr2, xr2}, zero = {0.0, 0.0};
+        mlo = (zero + xv1 * h1lo) + xv2 * h2lo;
+        mhi = (zero + xv1 * h1hi) + xv2 * h2hi;
+      } else {
+        std::memcpy(&mlo, m + 4 * i, sizeof mlo);
+        std::memcpy(&mhi, m + 4 * i + 2, sizeof mhi);
+      }
       for (int k = 0; k < kGang; ++k) {
         const double xr = x[k][i] - ci;
         const DoublePair xv = {xr, xr};
@@ -531,7 +597,7 @@ class Merger {
     constexpr int kGang = 4;
     // The multi-vertex cluster of a pair of one and a single vertex, else -1.
     auto multi_of = [&](const std::pair<int32_t, int32_t>& p) {
-      const bool first_single = clusters_[p.first].m.empty(), second_single = clusters_[p.second].m.empty();
+      const bool first_single = clusters_[p.first].count == 1, second_single = clusters_[p.second].count == 1;
       return first_single == second_single ? -1 : first_single ? p.second : p.first;
     };
     for (int i = begin; i < end;) {
@@ -553,9 +619,9 @@ class Merger {
       }
       double w[kGang][4];
       if (n == kGang) {
-        SingleWeights<kGang>(clusters_[multi].m.data(), x, w);
+        SingleWeights<kGang>(clusters_[multi], x, w);
       } else {
-        for (int k = 0; k < n; ++k) SingleWeights<1>(clusters_[multi].m.data(), &x[k], &w[k]);
+        for (int k = 0; k < n; ++k) SingleWeights<1>(clusters_[multi], &x[k], &w[k]);
       }
       for (int k = 0; k < n; ++k) {
         const auto [a, b] = pairs[i + k];
@@ -594,6 +660,7 @@ class Merger {
   double lambda_;
   int eager_degree_;
   int64_t merges_ = 0;
+  std::vector<double> scratch_b_;  // Merge's copy of a lazy pair's moments
   // Pair (a << 32 | b) -> the change after which PeekBest queued it again.
   std::unordered_map<uint64_t, int64_t> requeued_at_;
   std::vector<Cluster> clusters_;
