@@ -110,9 +110,10 @@ namespace {
 // 32 MiB) come from the heap, and once freed stay resident wherever a live
 // block above them keeps the heap from shrinking: a .glb with one morph
 // target per frame holds V x 12 bytes per frame, 1.75 GB at 727k vertices x
-// 200 frames, which stayed resident through the whole encode and put its
-// peak (in the segmentation) at 44 bytes per position. malloc_trim hands
-// the free pages back; what comes after faults in the pages it touches.
+// 200 frames, which stayed resident through the whole encode (part of its
+// 44 bytes per position of peak memory before, docs/scaling.md).
+// malloc_trim hands the free pages back; what comes after faults in the
+// pages it touches.
 void ReturnFreedHeap() {
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   ::malloc_trim(0);

@@ -376,7 +376,7 @@ class Merger {
       if (cb.count == 1) {
         AddOuter(tr_.of(cb.vertex), tr_.c.data(), tr_.hom(cb.vertex), nf, ca.m.data());
       } else {
-        const double* mb = Moments(cb, scratch_b_);
+        const double* mb = Moments(cb, 0);
         for (size_t i = 0; i < ca.m.size(); ++i) ca.m[i] += mb[i];
       }
     }
@@ -457,9 +457,12 @@ class Merger {
   }
 
   // The moments of a cluster of two or more vertices: its own, or a lazy
-  // pair's formed in *scratch (resized to F x 12; one per caller and thread).
-  const double* Moments(const Cluster& c, std::vector<double>& scratch) const {
+  // pair's formed in this thread's scratch buffer `slot` (0 or 1: a cross
+  // term reads two at once), valid until the next call with that slot.
+  const double* Moments(const Cluster& c, int slot) const {
     if (!c.m.empty()) return c.m.data();
+    thread_local std::vector<double> buffers[2];
+    std::vector<double>& scratch = buffers[slot];
     scratch.resize(static_cast<size_t>(tr_.num_frames) * 12);
     PairMoments(c, scratch.data());
     return scratch.data();
@@ -493,9 +496,8 @@ class Merger {
     }
     // c[4i + j] = sum over rows of a's moments times b's, in row order; the
     // 16 sums as 8 pairs, held in registers.
-    thread_local std::vector<double> scratch_a, scratch_b;
-    const double* ma = Moments(a, scratch_a);
-    const double* mb = Moments(b, scratch_b);
+    const double* ma = Moments(a, 0);
+    const double* mb = Moments(b, 1);
     DoublePair lo[4], hi[4];  // c[4i + 0..1], c[4i + 2..3]
     for (int i = 0; i < 4; ++i) lo[i] = hi[i] = DoublePair{0.0, 0.0};
     for (int row = 0; row < 3 * nf; ++row) {  // row = 3t + r
@@ -660,7 +662,6 @@ class Merger {
   double lambda_;
   int eager_degree_;
   int64_t merges_ = 0;
-  std::vector<double> scratch_b_;  // Merge's copy of a lazy pair's moments
   // Pair (a << 32 | b) -> the change after which PeekBest queued it again.
   std::unordered_map<uint64_t, int64_t> requeued_at_;
   std::vector<Cluster> clusters_;
