@@ -7,14 +7,11 @@
 #include <iostream>
 #include <numeric>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include "bench/cli/commands.h"
 #include "bench/runner/json_text.h"
 #include "bench/runner/provenance.h"
 #include "codec/core/file_io.h"
+#include "codec/core/memory.h"
 #include "codec/pipeline/pipeline.h"
 #include "codec/pipeline/stream_ids.h"
 
@@ -104,24 +101,6 @@ std::string DataDirOr(const std::string& given, const std::string& fallback) {
   return fallback;
 }
 
-namespace {
-
-// A reader's temporaries below glibc's mmap threshold (main.cc holds it at
-// 32 MiB) come from the heap, and once freed stay resident wherever a live
-// block above them keeps the heap from shrinking: a .glb with one morph
-// target per frame holds V x 12 bytes per frame, 1.75 GB at 727k vertices x
-// 200 frames, which stayed resident through the whole encode (part of its
-// 44 bytes per position of peak memory before, docs/scaling.md).
-// malloc_trim hands the free pages back; what comes after faults in the
-// pages it touches.
-void ReturnFreedHeap() {
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-  ::malloc_trim(0);
-#endif
-}
-
-}  // namespace
-
 StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& flags, AssetInfo* asset_info) {
   ASSIGN_OR_RETURN(const AnimationFormat format, FormatFromPath(path));
   if (format == AnimationFormat::kFamc) {
@@ -141,6 +120,10 @@ StatusOr<Animation> LoadAnimation(const std::string& path, const InputFlags& fla
   options.asset.max_vertex_frames = flags.limits.max_vertex_frames;
   RETURN_IF_ERROR(ParseTimeRange(flags.time, &options.asset));
   StatusOr<Animation> animation = ReadAnimation(path, options, asset_info);
+  // A reader's temporaries below the mmap threshold (main.cc holds it at 32
+  // MiB) came from the heap: a .glb with one morph target per frame holds V
+  // x 12 bytes per frame, 1.75 GB at 727k vertices x 200 frames, which
+  // stayed resident through the whole encode before (docs/scaling.md).
   ReturnFreedHeap();
   return animation;
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "codec/core/memory.h"
+
 namespace famc {
 
 Status AssetOptions::Validate() const {
@@ -264,7 +266,7 @@ StatusOr<Animation> EvaluateChosenAnimation(Rig* rig, int num_animations, const 
   AssetAnimationInfo unused;
   RETURN_IF_ERROR(read(chosen, &unused, rig));
   if (before_evaluation) before_evaluation();
-  return EvaluateRig(*rig, options, file, info);
+  return EvaluateRigReleasingTargets(rig, options, file, info);
 }
 
 double DefaultFps(const Rig& rig) {
@@ -285,7 +287,33 @@ double DefaultFps(const Rig& rig) {
   return fps;
 }
 
-StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, const std::string& file, AssetInfo* info) {
+void MorphOffsets::ReleaseValues() {
+  if (released_) return;
+  sign_bits_.assign((3 * static_cast<size_t>(rows_) + 63) / 64, 0);
+  for (Eigen::Index v = 0; v < rows_; ++v)
+    for (int c = 0; c < 3; ++c)
+      if (std::signbit((*this)(v, c))) {
+        const size_t i = 3 * static_cast<size_t>(v) + static_cast<size_t>(c);
+        sign_bits_[i / 64] |= uint64_t{1} << (i % 64);
+      }
+  // A target of a long sequence is below the mmap threshold, so its block
+  // would stay resident in the heap once freed: its pages go back first.
+  if (is_float_) {
+    ReleasePages(floats_.data(), static_cast<size_t>(floats_.size()) * sizeof(float));
+    floats_.resize(0, 3);
+  } else {
+    ReleasePages(doubles_.data(), static_cast<size_t>(doubles_.size()) * sizeof(double));
+    doubles_.resize(0, 3);
+  }
+  released_ = true;
+}
+
+namespace {
+
+// EvaluateRig; with `consumable` (it is &rig) each morph target's values are
+// released after the last frame that gives it a nonzero weight.
+StatusOr<Animation> Evaluate(const Rig& rig, Rig* consumable, const AssetOptions& options, const std::string& file,
+                             AssetInfo* info) {
   RETURN_IF_ERROR(options.Validate());
   ASSIGN_OR_RETURN(const std::vector<int> order, TopologicalOrder(rig.nodes, file));
   const std::string anim = "animation '" + rig.animation + "'";
@@ -323,6 +351,30 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
   std::vector<std::vector<Matrix4>> skin_matrices(rig.skins.size());
   std::vector<double> weights;
   std::vector<size_t> active;  // the morph targets of nonzero weight at this frame
+  // With a consumable rig: the last frame that gives each target of each
+  // primitive a nonzero weight (-1: none), after which its values go.
+  std::vector<std::vector<int>> last_active;
+  const auto release_after = [&](int frame) {
+    for (size_t pi = 0; pi < last_active.size(); ++pi)
+      for (size_t i = 0; i < last_active[pi].size(); ++i)
+        if (last_active[pi][i] == frame) consumable->primitives[pi].targets[i].ReleaseValues();
+  };
+  if (consumable != nullptr) {
+    last_active.resize(rig.primitives.size());
+    for (size_t pi = 0; pi < rig.primitives.size(); ++pi) {
+      const Primitive& p = rig.primitives[pi];
+      last_active[pi].assign(p.targets.size(), -1);
+      if (p.targets.empty()) continue;
+      const Node& node = rig.nodes[static_cast<size_t>(p.node)];
+      for (int f = 0; f < num_frames; ++f) {
+        weights = p.default_weights;
+        if (!node.weights_track.empty()) SampleTrack(node.weights_track, start + f / fps, weights.data());
+        for (size_t i = 0; i < p.targets.size(); ++i)
+          if (weights[i] != 0) last_active[pi][i] = f;
+      }
+    }
+    release_after(-1);
+  }
   for (int f = 0; f < num_frames; ++f) {
     const double t = start + f / fps;
     Globals(rig.nodes, order, t, false, &globals);
@@ -353,7 +405,7 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
           for (int c = 0; c < 3; ++c) {
             if (q[c] != 0) continue;
             double full = p.positions(v, c);
-            for (size_t i = 0; i < p.targets.size(); ++i) full += weights[i] * p.targets[i](v, c);
+            for (size_t i = 0; i < p.targets.size(); ++i) full += p.targets[i].Term(weights[i], v, c);
             q[c] = full;
           }
         }
@@ -370,6 +422,7 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
         row[0] = out[0], row[1] = out[1], row[2] = out[2];
       }
     }
+    if (consumable != nullptr) release_after(f);
   }
   if (!raw.allFinite()) return CorruptStreamError(file + ": " + anim + ": the evaluation gives non-finite positions");
 
@@ -477,6 +530,17 @@ StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, con
     info->triangles = static_cast<int>(triangles.rows());
   }
   return Animation(std::move(positions), std::move(triangles), std::move(metadata));
+}
+
+}  // namespace
+
+StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, const std::string& file, AssetInfo* info) {
+  return Evaluate(rig, nullptr, options, file, info);
+}
+
+StatusOr<Animation> EvaluateRigReleasingTargets(Rig* rig, const AssetOptions& options, const std::string& file,
+                                                AssetInfo* info) {
+  return Evaluate(*rig, rig, options, file, info);
 }
 
 }  // namespace rig

@@ -22,6 +22,7 @@
 // dropped.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -128,6 +129,13 @@ struct Skin {
 // value is one (what a glTF FLOAT accessor holds: half the memory of the
 // file's largest part when it stores one target per frame), else as
 // float64; read as doubles either way, the same values.
+//
+// Once no frame left to evaluate gives the target a nonzero weight, its
+// values can be released (ReleaseValues): all that a later frame takes
+// from it is the term weight x offset with a weight of +-0, a zero whose
+// sign is the XOR of the two signs (Term), and that needs one bit per
+// value. A sequence stored as one target per frame then holds the targets
+// still to come, not all of them, beside the evaluated frames.
 class MorphOffsets {
  public:
   using Doubles = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
@@ -139,6 +147,7 @@ class MorphOffsets {
     }
   }
   Eigen::Index rows() const { return rows_; }
+  // The values: not after ReleaseValues.
   double operator()(Eigen::Index v, int c) const { return is_float_ ? double{floats_(v, c)} : doubles_(v, c); }
   Eigen::Vector3d row(Eigen::Index v) const {
     return is_float_ ? Eigen::Vector3d(floats_.row(v).transpose().cast<double>())
@@ -146,11 +155,26 @@ class MorphOffsets {
   }
   bool allFinite() const { return is_float_ ? floats_.allFinite() : doubles_.allFinite(); }
 
+  // weight x value (v, c), the same double before and after ReleaseValues;
+  // after it, `weight` must be +-0.
+  double Term(double weight, Eigen::Index v, int c) const {
+    if (!released_) return weight * (*this)(v, c);
+    const size_t i = 3 * static_cast<size_t>(v) + static_cast<size_t>(c);
+    const bool negative = std::signbit(weight) != (((sign_bits_[i / 64] >> (i % 64)) & 1) != 0);
+    return negative ? -0.0 : 0.0;
+  }
+  // Keeps the sign of every value and frees the values (their pages go
+  // back to the system at once).
+  void ReleaseValues();
+  bool released() const { return released_; }
+
  private:
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> floats_;
   Doubles doubles_;
+  std::vector<uint64_t> sign_bits_;  // after ReleaseValues: bit 3v + c is signbit of (v, c)
   Eigen::Index rows_ = 0;
   bool is_float_ = true;
+  bool released_ = false;
 };
 
 // One instanced triangle primitive (bind pose, mesh space).
@@ -210,6 +234,11 @@ double DefaultFps(const Rig& rig);
 // `file` and the node, primitive or animation. `info` (optional) gets the
 // evaluation's figures. An animation that moves no vertex is an error.
 StatusOr<Animation> EvaluateRig(const Rig& rig, const AssetOptions& options, const std::string& file, AssetInfo* info);
+// The same animation, releasing each morph target's values once no frame
+// left to evaluate gives it a nonzero weight (MorphOffsets::ReleaseValues):
+// *rig's morph targets are spent afterwards.
+StatusOr<Animation> EvaluateRigReleasingTargets(Rig* rig, const AssetOptions& options, const std::string& file,
+                                                AssetInfo* info);
 
 // Evaluates one track at time t into `out` (width values); exposed for tests.
 void SampleTrack(const Track& track, double t, double* out);

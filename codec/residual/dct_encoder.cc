@@ -1,10 +1,12 @@
 #include "codec/residual/dct_encoder.h"
 
 #include <cmath>
+#include <vector>
 
 #include "codec/core/byte_io.h"
 #include "codec/signal/coefficient_coding.h"
 #include "codec/signal/dct_transform.h"
+#include "codec/signal/levels_in_place.h"
 #include "codec/signal/residual_quantizer.h"
 
 namespace famc {
@@ -33,24 +35,32 @@ StatusOr<ResidualEncoding> EncodeTransformed(SignalBlock* coeff_block, int bits,
   RETURN_IF_ERROR(plan.Forward(coeff));
   ByteWriter w;
   w.PutU8(static_cast<uint8_t>(bits));
-  IntSignalBlock q(coeff.rows(), coeff.cols());
   ResidualEncoding out;
-  if (reconstruct) out.reconstruction.resize(coeff.rows(), coeff.cols());
-  for (int j = 0; j < 3; ++j) {
-    ASSIGN_OR_RETURN(const FamcDctQuantizer quant, FamcDctQuantizer::Fit(ComponentValues(coeff, j), bits));
-    w.PutF64LE(quant.max_abs());
-    out.step += quant.step() * quant.step() / 3.0;
-    for (Eigen::Index r = 0; r < coeff.rows(); ++r)
-      for (Eigen::Index c = j; c < coeff.cols(); c += 3) {
-        q(r, c) = quant.QuantizeValue(coeff(r, c));
-        if (reconstruct) out.reconstruction(r, c) = quant.DequantizeValue(q(r, c));
-      }
+  std::vector<FamcDctQuantizer> quant;
+  for (int j = 0; j < 3; ++j) {  // Fit rejects a non-finite value
+    ASSIGN_OR_RETURN(FamcDctQuantizer fit, FamcDctQuantizer::Fit(ComponentValues(coeff, j), bits));
+    quant.push_back(fit);
+    w.PutF64LE(fit.max_abs());
+    out.step += fit.step() * fit.step() / 3.0;
   }
   out.step = std::sqrt(out.step);
-  if (reconstruct) RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
   const int rows = static_cast<int>(coeff.rows());
-  if (!reconstruct) coeff = SignalBlock();  // the caller's block, not needed past the levels
-  w.PutBytes(EncodeCoefficients(q, DctBands(rows), spatial));
+  if (!reconstruct) {
+    // The caller's block, not needed past the levels: its storage holds them.
+    LevelsInPlace q = LevelsInPlace::Narrow(&coeff, [&](int j, double x) { return quant[j].QuantizeValue(x); });
+    w.PutBytes(EncodeCoefficients(q.levels(), DctBands(rows), spatial));
+  } else {
+    IntSignalBlock q(coeff.rows(), coeff.cols());
+    out.reconstruction.resize(coeff.rows(), coeff.cols());
+    for (Eigen::Index r = 0; r < coeff.rows(); ++r)
+      for (Eigen::Index c = 0; c < coeff.cols(); ++c) {
+        const int j = static_cast<int>(c % 3);
+        q(r, c) = quant[j].QuantizeValue(coeff(r, c));
+        out.reconstruction(r, c) = quant[j].DequantizeValue(q(r, c));
+      }
+    RETURN_IF_ERROR(plan.Inverse(out.reconstruction));
+    w.PutBytes(EncodeCoefficients(q, DctBands(rows), spatial));
+  }
   out.bytes = w.Take();
   return out;
 }

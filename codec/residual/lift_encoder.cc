@@ -1,9 +1,11 @@
 #include "codec/residual/lift_encoder.h"
 
 #include <cmath>
+#include <vector>
 
 #include "codec/core/byte_io.h"
 #include "codec/signal/coefficient_coding.h"
+#include "codec/signal/levels_in_place.h"
 #include "codec/signal/lifting_transform.h"
 #include "codec/signal/residual_quantizer.h"
 
@@ -11,11 +13,10 @@ namespace famc {
 
 namespace {
 
-// EncodeLiftResidual; when `consumed` is given (it is &residual), the block
-// is freed once quantized and no reconstruction is made.
+// EncodeLiftResidual; when `consumed` is given (it is &residual), the levels
+// are written over the block (LevelsInPlace) and no reconstruction is made.
 StatusOr<ResidualEncoding> Encode(const SignalBlock& residual, int bits, const CsrAdjacency* spatial,
                                   SignalBlock* consumed) {
-  const bool reconstruct = consumed == nullptr;
   if (bits < kMinLiftBits || bits > kMaxLiftBits)
     return InvalidArgumentError("lift residual: bits " + std::to_string(bits) + " outside [" +
                                 std::to_string(kMinLiftBits) + ", " + std::to_string(kMaxLiftBits) + "]");
@@ -26,33 +27,39 @@ StatusOr<ResidualEncoding> Encode(const SignalBlock& residual, int bits, const C
                                 " vertices for a block of " + std::to_string(residual.cols() / 3));
   ByteWriter w;
   w.PutU8(static_cast<uint8_t>(bits));
-  IntSignalBlock q(residual.rows(), residual.cols());
   ResidualEncoding out;
-  if (reconstruct) out.reconstruction.resize(residual.rows(), residual.cols());
-  for (int j = 0; j < 3; ++j) {
-    ASSIGN_OR_RETURN(const FamcLiftQuantizer quant,
-                     FamcLiftQuantizer::FitZeroOnGrid(ComponentValues(residual, j), bits));
-    w.PutF64LE(quant.min());
-    w.PutF64LE(quant.max());
-    out.step += quant.step() * quant.step() / 3.0;
-    const int32_t zero = quant.QuantizeValue(0.0);
-    for (Eigen::Index r = 0; r < residual.rows(); ++r)
-      for (Eigen::Index c = j; c < residual.cols(); c += 3) {
-        const double x = residual(r, c);
-        if (!std::isfinite(x))
-          return InvalidArgumentError("lift residual: value (" + std::to_string(r) + ", " + std::to_string(c) +
-                                      ") is not finite");
-        const int32_t level = quant.QuantizeValue(x);
-        if (reconstruct) out.reconstruction(r, c) = quant.DequantizeValue(level);
-        q(r, c) = level - zero;
-      }
+  std::vector<FamcLiftQuantizer> quant;
+  int32_t zero[3];
+  for (int j = 0; j < 3; ++j) {  // Fit rejects a non-finite value
+    ASSIGN_OR_RETURN(FamcLiftQuantizer fit, FamcLiftQuantizer::FitZeroOnGrid(ComponentValues(residual, j), bits));
+    quant.push_back(fit);
+    w.PutF64LE(quant[j].min());
+    w.PutF64LE(quant[j].max());
+    out.step += quant[j].step() * quant[j].step() / 3.0;
+    zero[j] = quant[j].QuantizeValue(0.0);
   }
   out.step = std::sqrt(out.step);
   const Eigen::Index rows = residual.rows();
-  if (consumed != nullptr) *consumed = SignalBlock();  // `residual` is gone from here on
-  RETURN_IF_ERROR(ForwardLiftingInt(q));
-  const std::vector<uint8_t> coded = EncodeCoefficients(q, LiftingBands(static_cast<int>(rows)), spatial);
-  w.PutBytes(coded);
+  const CoefficientBands bands = LiftingBands(static_cast<int>(rows));
+  if (consumed != nullptr) {
+    // `residual` is gone from here on: its storage holds the levels.
+    LevelsInPlace q =
+        LevelsInPlace::Narrow(consumed, [&](int j, double x) { return quant[j].QuantizeValue(x) - zero[j]; });
+    RETURN_IF_ERROR(ForwardLiftingInt(q.levels()));
+    w.PutBytes(EncodeCoefficients(q.levels(), bands, spatial));
+  } else {
+    IntSignalBlock q(rows, residual.cols());
+    out.reconstruction.resize(rows, residual.cols());
+    for (Eigen::Index r = 0; r < rows; ++r)
+      for (Eigen::Index c = 0; c < residual.cols(); ++c) {
+        const int j = static_cast<int>(c % 3);
+        const int32_t level = quant[j].QuantizeValue(residual(r, c));
+        out.reconstruction(r, c) = quant[j].DequantizeValue(level);
+        q(r, c) = level - zero[j];
+      }
+    RETURN_IF_ERROR(ForwardLiftingInt(q));
+    w.PutBytes(EncodeCoefficients(q, bands, spatial));
+  }
   out.bytes = w.Take();
   return out;
 }

@@ -12,6 +12,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "codec/core/memory.h"
 #include "codec/segmentation/affine_fit.h"
 #include "codec/segmentation/component_links.h"
 #include "codec/segmentation/transpose.h"
@@ -796,6 +797,13 @@ struct MergeGoal {
 };
 
 void RunMerges(const MergeGoal& goal, Merger* merger) {
+  // The merging frees as it goes what it stored for the clusters merged
+  // away (moments, neighbour lists: blocks from the C heap), so the heap's
+  // free pages grow while it runs; on Chicken's first 200 frames refined 4
+  // times (727k vertices) 1.1 GB of them stayed resident by the end, beside
+  // 0.46 GB in use. Handed back every so many merges (docs/scaling.md).
+  constexpr int64_t kReturnHeapEvery = 1 << 16;
+  int64_t merges = 0;
   while (true) {
     if (goal.target > 0 && merger->alive() <= goal.target) break;
     Candidate best;
@@ -806,6 +814,7 @@ void RunMerges(const MergeGoal& goal, Merger* merger) {
     }
     if (goal.target == 0 && merger->total_error() + best.cost > goal.limit) break;
     merger->MergeBest(best);
+    if (++merges % kReturnHeapEvery == 0) ReturnFreedHeap();
   }
 }
 

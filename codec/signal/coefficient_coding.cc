@@ -204,13 +204,13 @@ bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdj
   return true;
 }
 
-IntSignalBlock ApplySpatialPrediction(const IntSignalBlock& block, const CoefficientBands& bands,
+IntSignalBlock ApplySpatialPrediction(IntSignalBlockConstRef block, const CoefficientBands& bands,
                                       const CsrAdjacency& earlier, const std::vector<uint8_t>& weights);
 
 // Chooses the weight of every (band, coordinate) and returns the block of
 // differences, with the weights.
-IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBands& bands, const CsrAdjacency& earlier,
-                                std::vector<uint8_t>* weights) {
+IntSignalBlock PredictSpatially(IntSignalBlockConstRef block, const CoefficientBands& bands,
+                                const CsrAdjacency& earlier, std::vector<uint8_t>* weights) {
   const int groups = bands.num_bands * 3;
   // cost[g][k]: Σ bit_width(|difference|); overflow[g][k]: a difference leaves int32.
   std::vector<uint64_t> cost(static_cast<size_t>(groups) * (kMaxWeight + 1), 0);
@@ -239,7 +239,7 @@ IntSignalBlock PredictSpatially(const IntSignalBlock& block, const CoefficientBa
 }
 
 // `block` minus its spatial predictions with `weights` (no weight leaves int32).
-IntSignalBlock ApplySpatialPrediction(const IntSignalBlock& block, const CoefficientBands& bands,
+IntSignalBlock ApplySpatialPrediction(IntSignalBlockConstRef block, const CoefficientBands& bands,
                                       const CsrAdjacency& earlier, const std::vector<uint8_t>& weights) {
   IntSignalBlock out = block;
   ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
@@ -328,19 +328,19 @@ namespace {
 // they are in the input (a weight of 0 predicts nothing).
 class TrialRows {
  public:
-  TrialRows(const IntSignalBlock& predicted, const IntSignalBlock& input, const CoefficientBands& bands,
+  TrialRows(IntSignalBlockConstRef predicted, IntSignalBlockConstRef input, const CoefficientBands& bands,
             int predicted_bands)
       : predicted_(predicted), input_(input), bands_(bands), predicted_bands_(predicted_bands) {}
   Eigen::Index rows() const { return input_.rows(); }
   Eigen::Index cols() const { return input_.cols(); }
   const int32_t* row(Eigen::Index r) const {
     const bool predicted = bands_.band_of_row[static_cast<size_t>(r)] < predicted_bands_;
-    return (predicted ? predicted_ : input_).data() + r * input_.cols();
+    return predicted ? predicted_.row(r).data() : input_.row(r).data();
   }
 
  private:
-  const IntSignalBlock& predicted_;
-  const IntSignalBlock& input_;
+  IntSignalBlockConstRef predicted_;  // views (no copy: the blocks are contiguous)
+  IntSignalBlockConstRef input_;
   const CoefficientBands& bands_;
   int predicted_bands_;
 };
@@ -392,7 +392,7 @@ std::vector<uint8_t> EncodePredicted(const TrialRows& block, const CoefficientBa
 
 }  // namespace
 
-std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& input, const CoefficientBands& bands,
+std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial, bool try_weights) {
   if (!spatial) return EncodePredicted(TrialRows(input, input, bands, 0), bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);

@@ -108,7 +108,7 @@ int RiceSplitForMean(double mean, int max_split);
 // number of threads); false keeps the bit-width choice (the
 // rate search of lift-opt, which codes its block several times, and must see
 // the same coder in every pass).
-std::vector<uint8_t> EncodeCoefficients(const IntSignalBlock& block, const CoefficientBands& bands,
+std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef block, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial = nullptr, bool try_weights = true);
 
 // Decodes an N x C block (N = bands.band_of_row.size(), C = `cols`) into

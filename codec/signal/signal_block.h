@@ -23,6 +23,8 @@ using SignalBlockRef = Eigen::Ref<SignalBlock, 0, Eigen::OuterStride<>>;
 // N x C integers (quantized residuals, lifting coefficients), row t = time t.
 using IntSignalBlock = Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using IntSignalBlockRef = Eigen::Ref<IntSignalBlock, 0, Eigen::OuterStride<>>;
+// Read-only: a block, a Map over memory holding one (LevelsInPlace), or a row range.
+using IntSignalBlockConstRef = Eigen::Ref<const IntSignalBlock, 0, Eigen::OuterStride<>>;
 
 // A coded residual block: the payload of its chunk and, bit for bit, what
 // the decoder rebuilds from it (closed loop, DESIGN.md §4.5).

@@ -281,6 +281,34 @@ TEST_CASE("gltf: a file assimp cannot read gives its message after the file name
   CHECK(a.status().message().rfind(path + ": assimp: ", 0) == 0);
 }
 
+TEST_CASE("gltf: a released morph target gives the same zero terms, sign included", "[io][gltf]") {
+  // Every sign of weight and offset, zeros of both signs among the offsets
+  // and the float64 storage (a value float32 cannot hold) as well.
+  const double values[] = {1.5, -2.0, 0.0, -0.0, 3.0, -1e-300};
+  for (const bool as_float : {true, false}) {
+    rig::MorphOffsets::Doubles d(2, 3);
+    for (int i = 0; i < 6; ++i) d(i / 3, i % 3) = values[i];
+    if (as_float) d(1, 2) = -0.25;
+    rig::MorphOffsets t(d);
+    std::vector<double> before;
+    for (const double w : {0.0, -0.0})
+      for (int v = 0; v < 2; ++v)
+        for (int c = 0; c < 3; ++c) before.push_back(t.Term(w, v, c));
+    CHECK_FALSE(t.released());
+    t.ReleaseValues();
+    CHECK(t.released());
+    size_t k = 0;
+    for (const double w : {0.0, -0.0})
+      for (int v = 0; v < 2; ++v)
+        for (int c = 0; c < 3; ++c, ++k) {
+          INFO("float " << as_float << ", weight " << w << ", value (" << v << ", " << c << ")");
+          const double after = t.Term(w, v, c);
+          CHECK(after == 0.0);
+          CHECK(std::signbit(after) == std::signbit(before[k]));
+        }
+  }
+}
+
 TEST_CASE("gltf: the .glb writer's output reads back frame by frame", "[io][gltf]") {
   Animation in = testing::SmallAnimation(5);
   in.mutable_metadata().fps = 30;

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -30,9 +31,10 @@ TEST_CASE("dct coder: decode equals the encoder reconstruction bit for bit", "[r
 }
 
 TEST_CASE("dct coder: the in-place encoding gives the same bytes without a copy and frees the block", "[residual]") {
-  for (int n : {1, 7, 64}) {
-    INFO("n = " << n);
-    const SignalBlock r = MakeSmoothResidual(n, 6);
+  // The last block spans many pages (the half past the levels is released).
+  for (const auto& [n, v] : std::vector<std::pair<int, int>>{{1, 6}, {7, 6}, {64, 6}, {64, 3000}}) {
+    INFO("n = " << n << ", v = " << v);
+    const SignalBlock r = MakeSmoothResidual(n, v);
     auto enc = EncodeDctResidual(r, 8);
     REQUIRE(enc.ok());
     SignalBlock transformed = r;

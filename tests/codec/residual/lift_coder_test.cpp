@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "codec/mesh/adjacency.h"
 #include "codec/residual/lift_decoder.h"
 #include "codec/residual/lift_encoder.h"
 #include "codec/signal/coefficient_coding.h"
@@ -70,6 +71,23 @@ TEST_CASE("lift coder: the in-place encoding gives the same bytes and frees the 
     CHECK(in_place->bytes == enc->bytes);
     CHECK(in_place->step == enc->step);
     CHECK(in_place->reconstruction.size() == 0);
+    CHECK(consumed.size() == 0);
+  }
+  // Blocks of many pages (the half past the levels is released), with and
+  // without the spatial prediction of a triangle strip.
+  const int v = 3000;
+  TriangleMatrix strip(v - 2, 3);
+  for (int i = 0; i + 2 < v; ++i) strip.row(i) << i, i + 1, i + 2;
+  const StatusOr<CsrAdjacency> adjacency = BuildVertexAdjacency(strip, v);
+  REQUIRE(adjacency.ok());
+  for (const CsrAdjacency* spatial : {static_cast<const CsrAdjacency*>(nullptr), &*adjacency}) {
+    const SignalBlock r = MakeResidual(64, v);
+    auto enc = EncodeLiftResidual(r, 8, spatial);
+    REQUIRE(enc.ok());
+    SignalBlock consumed = r;
+    auto in_place = EncodeLiftResidualInPlace(&consumed, 8, spatial);
+    REQUIRE(in_place.ok());
+    CHECK(in_place->bytes == enc->bytes);
     CHECK(consumed.size() == 0);
   }
 }
