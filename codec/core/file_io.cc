@@ -170,6 +170,40 @@ StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path) {
   return bytes;
 }
 
+StatusOr<SequentialFile> SequentialFile::Open(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return IoError(path + ": is a directory");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return IoError(path + ": cannot open: " + ErrnoText(errno));
+  long size = -1;
+  if (std::fseek(f, 0, SEEK_END) == 0) size = std::ftell(f);
+  if (size < 0 || std::fseek(f, 0, SEEK_SET) != 0) {
+    std::fclose(f);
+    return IoError(path + ": cannot find the file's size (not a regular file?)");
+  }
+  return SequentialFile(path, f, static_cast<uint64_t>(size));
+}
+
+SequentialFile::SequentialFile(SequentialFile&& other) noexcept
+    : path_(std::move(other.path_)), file_(other.file_), size_(other.size_), read_(other.read_) {
+  other.file_ = nullptr;
+}
+
+SequentialFile::~SequentialFile() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+Status SequentialFile::Read(std::span<uint8_t> out) {
+  const size_t n = out.empty() ? 0 : std::fread(out.data(), 1, out.size(), file_);
+  if (n != out.size()) {
+    if (std::ferror(file_)) return IoError(path_ + ": read failed at byte " + std::to_string(read_ + n));
+    return IoError(path_ + ": the file ends at byte " + std::to_string(read_ + n) + ", not at the " +
+                   std::to_string(size_) + " it had when opened (it changed while read)");
+  }
+  read_ += n;
+  return Status::Ok();
+}
+
 StatusOr<std::string> ResolveOutputPath(const std::string& path) {
   std::string p = path;
   for (int hops = 0;; ++hops) {

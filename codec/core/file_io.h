@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <span>
 #include <string>
@@ -38,6 +39,30 @@ namespace famc {
 
 // Reads a whole file. Errors name the file.
 StatusOr<std::vector<uint8_t>> ReadFileBytes(const std::string& path);
+
+// Reads a file front to back in pieces, for a reader that converts as it
+// goes rather than holding the file's bytes beside what it makes of them.
+// Errors name the file; a file that ends before size() bytes (it changed
+// while read) is an error saying so.
+class SequentialFile {
+ public:
+  static StatusOr<SequentialFile> Open(const std::string& path);
+  SequentialFile(SequentialFile&& other) noexcept;
+  SequentialFile& operator=(SequentialFile&&) = delete;
+  SequentialFile(const SequentialFile&) = delete;
+  ~SequentialFile();
+
+  uint64_t size() const { return size_; }  // at Open
+  // The next out.size() bytes.
+  Status Read(std::span<uint8_t> out);
+
+ private:
+  SequentialFile(std::string path, std::FILE* file, uint64_t size) : path_(std::move(path)), file_(file), size_(size) {}
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  uint64_t size_ = 0;
+  uint64_t read_ = 0;
+};
 
 // The path that writing to `path` changes: `path` itself, or, when it is a
 // symlink, the end of its chain of links (relative link text is taken from

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "codec/core/byte_io.h"
+#include "codec/core/memory.h"
 #include "codec/entropy/arithmetic_encoder.h"
 #include "codec/entropy/binarization.h"
 
@@ -89,13 +90,43 @@ StatusOr<ResidualEncoding> Encode(const SignalBlock& signal, const TriangleMatri
     h.bin[j] = bin;
   }
   const std::vector<PlannedFrame> frames = ld_internal::PlanFrames(rows, params.p_distance);
-  IntSignalBlock levels = IntSignalBlock::Zero(signal.rows(), signal.cols());
+  // Each row of levels is zeroed just before its frame is coded (the loop
+  // reads and writes a frame's own row only), so its pages are touched as
+  // the loop goes rather than all at once.
+  IntSignalBlock levels(signal.rows(), signal.cols());
   ResidualEncoding out;
   if (consumed == nullptr) out.reconstruction = SignalBlock::Zero(signal.rows(), signal.cols());
+  // In place, a row of the block (the input, then its reconstruction) goes
+  // back to the system after the last frame that reads it: the frame
+  // itself or one predicted from it. Then the block and the levels are not
+  // both held in full (24 and 12 bytes per position).
+  std::vector<size_t> last_use(static_cast<size_t>(rows), 0);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const PlannedFrame& f = frames[i];
+    for (const int r : {f.row, f.ref0, f.ref1})
+      if (r >= 0) last_use[static_cast<size_t>(r)] = i;
+  }
+  std::vector<std::vector<int>> released_after(frames.size());
+  for (int r = 0; r < rows; ++r) released_after[last_use[static_cast<size_t>(r)]].push_back(r);
+  std::vector<char> coded(static_cast<size_t>(rows), 0);
+  const auto frame_hook = [&](size_t i, bool done) {
+    const int t = frames[i].row;
+    if (!done) {
+      levels.row(t).setZero();
+      coded[static_cast<size_t>(t)] = 1;
+      return;
+    }
+    if (consumed == nullptr) return;
+    for (const int r : released_after[i])
+      ReleasePages(consumed->data() + static_cast<Eigen::Index>(r) * consumed->cols(),
+                   static_cast<size_t>(consumed->cols()) * sizeof(double));
+  };
   // Closed loop: every prediction uses reconstructed values, exactly as the
   // decoder will have them; the levels are entropy coded afterwards.
   ld_internal::RunClosedLoop(layers, h, frames, layers.num_layers, &signal, &levels,
-                             consumed != nullptr ? consumed : &out.reconstruction);
+                             consumed != nullptr ? consumed : &out.reconstruction, frame_hook);
+  for (int r = 0; r < rows; ++r)  // a row no frame codes keeps zero levels
+    if (!coded[static_cast<size_t>(r)]) levels.row(r).setZero();
   if (consumed != nullptr) *consumed = SignalBlock();  // `signal` is gone from here on
   ChooseRice(layers, frames, levels, &h);
   for (int j = 0; j < 3; ++j) out.step += h.bin[j] * h.bin[j] / 3.0;

@@ -143,9 +143,12 @@ std::vector<PlannedFrame> PlanFrames(int rows, int p_distance) {
 }
 
 void RunClosedLoop(const LdLayers& layers, const LdHeader& header, const std::vector<PlannedFrame>& frames,
-                   int decoded_layers, const SignalBlock* input, IntSignalBlock* levels, SignalBlock* recon) {
+                   int decoded_layers, const SignalBlock* input, IntSignalBlock* levels, SignalBlock* recon,
+                   const std::function<void(size_t, bool)>& frame_hook) {
   constexpr double kMaxLevel = 1073741824.0;  // 2^30: far beyond any sane residual, never overflows int32
-  for (const PlannedFrame& f : frames) {
+  for (size_t index = 0; index < frames.size(); ++index) {
+    const PlannedFrame& f = frames[index];
+    if (frame_hook) frame_hook(index, false);
     const int t = f.row;
     int refs[2] = {f.ref0, f.ref1};
     const int num_refs = f.type == FrameType::kI ? 0 : (f.type == FrameType::kP ? 1 : 2);
@@ -199,6 +202,7 @@ void RunClosedLoop(const LdLayers& layers, const LdHeader& header, const std::ve
         }
       }
     }
+    if (frame_hook) frame_hook(index, true);
   }
 }
 

@@ -64,6 +64,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -138,8 +139,11 @@ struct LdHeader {
 // levels are computed from it and written to `levels`; otherwise (decoder)
 // they are read from `levels`. `recon` (N x 3V) receives x̂. Frames of
 // `frames` not listed are left untouched.
+// `frame_hook`, when given, is called with (i, false) before frames[i] is
+// coded and with (i, true) after it.
 void RunClosedLoop(const LdLayers& layers, const LdHeader& header, const std::vector<PlannedFrame>& frames,
-                   int decoded_layers, const SignalBlock* input, IntSignalBlock* levels, SignalBlock* recon);
+                   int decoded_layers, const SignalBlock* input, IntSignalBlock* levels, SignalBlock* recon,
+                   const std::function<void(size_t, bool)>& frame_hook = {});
 
 // Places the vertices of layers [first_layer, num_layers) of frame row at
 // the mean of their rings (partial decoding).

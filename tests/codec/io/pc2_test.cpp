@@ -105,6 +105,45 @@ TEST_CASE("pc2: hostile header counts fail fast without allocating", "[io]") {
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));
 }
 
+TEST_CASE("pc2: a file read in pieces gives what its bytes parse to, and its errors", "[io]") {
+  // 300,000 points: 3.6 MB a frame, two frames per 8 MiB piece, so the
+  // five frames take three pieces and the last is short.
+  const int32_t points = 300000, samples = 5;
+  std::vector<float> floats(static_cast<size_t>(points) * 3 * samples);
+  for (size_t i = 0; i < floats.size(); ++i) floats[i] = static_cast<float>(i % 1000) * 0.125f - 7;
+  TempDir dir;
+  const std::string path = dir / "big.pc2";
+  const std::vector<uint8_t> bytes = Pc2Bytes(points, samples, floats);
+  testing::WriteBytes(path, bytes);
+  const auto parsed = ParsePc2(bytes, path);
+  REQUIRE(parsed.ok());
+  const auto read = ReadPc2(path);
+  REQUIRE(read.ok());
+  CHECK(read->positions() == parsed->positions());
+  CHECK(read->metadata().start_frame == 3.0);
+  CHECK(read->metadata().source == path);
+
+  // A NaN in the last piece names its frame and vertex.
+  std::vector<float> bad = floats;
+  bad[static_cast<size_t>(4) * points * 3 + 3 * 1234 + 2] = std::numeric_limits<float>::quiet_NaN();
+  testing::WriteBytes(path, Pc2Bytes(points, samples, bad));
+  const auto nan = ReadPc2(path);
+  REQUIRE_FALSE(nan.ok());
+  CHECK_THAT(nan.status().message(), Contains(path + ": frame 4, vertex 1234") && Contains("not finite"));
+
+  // A cut file is refused from its size before any piece is read, as parsed.
+  std::vector<uint8_t> cut = bytes;
+  cut.resize(cut.size() - 4);
+  testing::WriteBytes(path, cut);
+  const auto short_read = ReadPc2(path);
+  REQUIRE_FALSE(short_read.ok());
+  CHECK_THAT(short_read.status().message(), Contains(path) && Contains("implies " + std::to_string(bytes.size())));
+  testing::WriteBytes(path, {'P', 'O'});
+  const auto tiny = ReadPc2(path);
+  REQUIRE_FALSE(tiny.ok());
+  CHECK_THAT(tiny.status().message(), Contains("truncated PC2 header: file has 2 bytes"));
+}
+
 TEST_CASE("pc2: writing refuses values float32 cannot hold and leaves no file", "[io]") {
   TempDir dir;
   Animation a = SmallAnimation();
