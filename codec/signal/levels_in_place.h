@@ -10,12 +10,13 @@
 // it goes: they belong to double i / 2, which has been read by then (i / 2
 // <= i), so one forward pass turns the doubles into the levels with nothing
 // but the block's storage. The half past the levels is then handed back to
-// the system (its whole pages: ReleasePages, codec/core/memory.h), so what stays resident is the
-// levels' 12 bytes per position.
+// the system (its whole pages: ReleasePages, codec/core/memory.h), so what
+// stays resident is the levels' 12 bytes per position.
 #pragma once
 
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #include "codec/core/memory.h"
 #include "codec/signal/signal_block.h"
@@ -24,9 +25,10 @@ namespace famc {
 
 class LevelsInPlace {
  public:
-  // Takes *block (left empty) and writes level(j, x) of every value x, j =
-  // its column % 3 (the coordinate), in place. level must not fail: the
-  // values are checked before (the quantizers' Fit rejects non-finite ones).
+  // Takes *block (N x 3V; left empty) and writes level(j, x) of every value
+  // x, j = its column % 3 (the coordinate), in place. level must not fail:
+  // the values are checked before (the quantizers' Fit rejects non-finite
+  // ones).
   template <class Level>
   static LevelsInPlace Narrow(SignalBlock* block, Level&& level) {
     LevelsInPlace out;
