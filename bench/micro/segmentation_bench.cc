@@ -7,7 +7,9 @@
 // split in four L times (L = 2: 46k vertices, 3: 182k, 4: 727k), the sizes where the
 // merging's stored moments peak (docs/scaling.md, "Memory").
 #include <algorithm>
+#include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -16,6 +18,7 @@
 #include "codec/io/animation_io.h"
 #include "codec/mesh/refine.h"
 #include "codec/segmentation/motion_segmentation.h"
+#include "codec/segmentation/transpose.h"
 
 namespace {
 
@@ -115,5 +118,46 @@ void BM_SegmentRefinedChicken(benchmark::State& state) {
   state.counters["F"] = cached.num_frames();
 }
 BENCHMARK(BM_SegmentRefinedChicken)->DenseRange(2, 4)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// The positions' transposition between frame-major and vertex-major (the
+// segmentation's first and last step), 200 frames x V vertices, against the
+// plain cycle-following it replaced (one cache miss at a time), side by side.
+void CycleFollowingBaseline(double* data, int64_t rows, int64_t cols) {
+  const int64_t n = rows * cols;
+  std::vector<bool> moved(static_cast<size_t>(n), false);
+  for (int64_t start = 0; start < n; ++start) {
+    if (moved[static_cast<size_t>(start)]) continue;
+    double carry[3];
+    std::memcpy(carry, data + 3 * start, sizeof(carry));
+    int64_t i = start;
+    do {
+      const int64_t j = (i % cols) * rows + i / cols;
+      for (int k = 0; k < 3; ++k) std::swap(carry[k], data[3 * j + k]);
+      moved[static_cast<size_t>(j)] = true;
+      i = j;
+    } while (i != start);
+  }
+}
+
+template <bool kBaseline>
+void BM_TransposePositions(benchmark::State& state) {
+  const int64_t frames = 200, vertices = state.range(0);
+  std::vector<double> data(static_cast<size_t>(frames * vertices * 3));
+  for (size_t i = 0; i < data.size(); ++i) data[i] = static_cast<double>(i);
+  int64_t rows = frames, cols = vertices;
+  for (auto _ : state) {
+    if constexpr (kBaseline) {
+      CycleFollowingBaseline(data.data(), rows, cols);
+    } else {
+      famc::TransposeVectorsInPlace(data.data(), rows, cols);
+    }
+    std::swap(rows, cols);
+    benchmark::DoNotOptimize(data.data());
+  }
+  state.counters["positions_per_s"] =
+      benchmark::Counter(static_cast<double>(frames * vertices), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_TEMPLATE(BM_TransposePositions, false)->Arg(3030)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_TransposePositions, true)->Arg(3030)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 }  // namespace

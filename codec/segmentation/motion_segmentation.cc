@@ -1,16 +1,23 @@
 #include "codec/segmentation/motion_segmentation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <exception>
+#include <mutex>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <omp.h>
 
 #include "codec/core/memory.h"
 #include "codec/segmentation/affine_fit.h"
@@ -198,7 +205,66 @@ struct CandidateAfter {
   }
 };
 
+class Merger;
+
+// A second thread that takes a share of the pair costs each merge queues
+// (Merger::QueuePairs), so that the merging, whose order is sequential,
+// spends two cores on its O(F) work. Each cost is computed as it would be
+// alone and stored at its pair's index, and the pairs are pushed in their
+// order, so the merges do not depend on it.
+//
+// The calling thread never waits for the helper to start: both claim chunks
+// of pairs from one counter, and the caller waits only for chunks the
+// helper has claimed. So a descheduled helper (a loaded machine) costs at
+// most the chunk it holds. Between batches the helper spins a while (the
+// next merge is microseconds away), then sleeps until woken.
+class PairCostHelper {
+ public:
+  explicit PairCostHelper(const Merger* merger) : merger_(merger), thread_([this] { Serve(); }) {}
+  PairCostHelper(const PairCostHelper&) = delete;
+  PairCostHelper& operator=(const PairCostHelper&) = delete;
+  ~PairCostHelper() {
+    {
+      std::lock_guard<std::mutex> guard(lock_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+
+  // cost[i] = MergeCost(pairs[i]) for every i, on both threads.
+  void Cost(const std::vector<std::pair<int32_t, int32_t>>& pairs, double* cost);
+
+ private:
+  static constexpr int kChunk = 8;  // pairs per claim
+  static constexpr int kSpins = 1 << 14;
+
+  void Serve();
+  // Claims and costs chunks of batch `id` until none is left or another
+  // batch has begun. Returns the exception one of them threw, if any (the
+  // helper also leaves it in error_).
+  std::exception_ptr Work(uint32_t id, const std::vector<std::pair<int32_t, int32_t>>* pairs, int n, double* cost,
+                          int chunks, bool helper);
+
+  const Merger* merger_;
+  std::mutex lock_;
+  std::condition_variable wake_;
+  // The batch (guarded by lock_): published with `next_`'s batch id.
+  const std::vector<std::pair<int32_t, int32_t>>* pairs_ = nullptr;
+  double* cost_ = nullptr;
+  int size_ = 0, chunks_ = 0;
+  uint32_t batch_ = 0;
+  bool sleeping_ = false, stop_ = false;
+  // (batch id << 32) | next chunk to claim.
+  std::atomic<uint64_t> next_{0};
+  std::atomic<int> done_{0};  // chunks of the current batch costed
+  std::exception_ptr error_;  // the helper's failure in the current batch (guarded by lock_)
+  std::thread thread_;
+};
+
 class Merger {
+  friend class PairCostHelper;  // CostPairs
+
  public:
   // Clusters from labels in [0, num_clusters) (every cluster non-empty); a
   // single-vertex cluster keeps the rank-1 shortcut (no stored moments).
@@ -240,6 +306,8 @@ class Merger {
   }
 
   int alive() const { return alive_; }
+  // The thread that shares QueuePairs' costs, or none (nullptr).
+  void set_helper(PairCostHelper* helper) { helper_ = helper; }
   double total_error() const { return total_error_; }
 
   // Adds symmetric candidate links (pairs of cluster ids, any order,
@@ -638,12 +706,17 @@ class Merger {
   // large batches (the seeding) go parallel: a parallel region per merge
   // costs more than it saves, and on a loaded machine every region waits for
   // a descheduled thread (measured: 30x slower on the shared 2-core box).
+  // Smaller batches (each merge's) go to the helper thread, when there is one.
   void QueuePairs(const std::vector<std::pair<int32_t, int32_t>>& pairs) {
     const int n = static_cast<int>(pairs.size());
     std::vector<double> cost(static_cast<size_t>(n));
     constexpr int kChunk = 64;
+    if (helper_ && n < 1024) {
+      helper_->Cost(pairs, cost.data());
+    } else {
 #pragma omp parallel for schedule(dynamic, 1) if (n >= 1024)
-    for (int i = 0; i < n; i += kChunk) CostPairs(pairs, i, std::min(n, i + kChunk), cost.data());
+      for (int i = 0; i < n; i += kChunk) CostPairs(pairs, i, std::min(n, i + kChunk), cost.data());
+    }
     for (int i = 0; i < n; ++i) {
       const auto [a, b] = pairs[i];
       heap_.push({cost[i], a, b, clusters_[a].version, clusters_[b].version});
@@ -668,9 +741,99 @@ class Merger {
   std::vector<Cluster> clusters_;
   std::vector<int32_t> parent_;
   std::priority_queue<Candidate, std::vector<Candidate>, CandidateAfter> heap_;
+  PairCostHelper* helper_ = nullptr;
   double total_error_ = 0.0;
   int alive_ = 0;
 };
+
+void PairCostHelper::Cost(const std::vector<std::pair<int32_t, int32_t>>& pairs, double* cost) {
+  const int n = static_cast<int>(pairs.size());
+  const int chunks = (n + kChunk - 1) / kChunk;
+  if (chunks < 2) {
+    merger_->CostPairs(pairs, 0, n, cost);
+    return;
+  }
+  uint32_t id = 0;
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> guard(lock_);
+    pairs_ = &pairs;
+    cost_ = cost;
+    size_ = n;
+    chunks_ = chunks;
+    id = ++batch_;
+    error_ = nullptr;
+    done_.store(0, std::memory_order_relaxed);
+    next_.store(static_cast<uint64_t>(id) << 32, std::memory_order_release);
+    wake = sleeping_;
+  }
+  if (wake) wake_.notify_one();
+  const std::exception_ptr mine = Work(id, &pairs, n, cost, chunks, /*helper=*/false);
+  while (done_.load(std::memory_order_acquire) < chunks) std::this_thread::yield();
+  if (mine) std::rethrow_exception(mine);
+  std::exception_ptr theirs;
+  {
+    std::lock_guard<std::mutex> guard(lock_);
+    theirs = error_;
+  }
+  if (theirs) std::rethrow_exception(theirs);
+}
+
+std::exception_ptr PairCostHelper::Work(uint32_t id, const std::vector<std::pair<int32_t, int32_t>>* pairs, int n,
+                                        double* cost, int chunks, bool helper) {
+  // `pairs` is read only once a chunk is claimed: the batch may be over
+  // (and its pairs gone) by the time the helper gets here.
+  std::exception_ptr failure;
+  uint64_t state = next_.load(std::memory_order_relaxed);
+  while (static_cast<uint32_t>(state >> 32) == id && static_cast<int>(state & 0xffffffffu) < chunks) {
+    if (!next_.compare_exchange_weak(state, state + 1, std::memory_order_acq_rel)) continue;
+    const int begin = static_cast<int>(state & 0xffffffffu) * kChunk;
+    if (!failure) {
+      try {
+        merger_->CostPairs(*pairs, begin, std::min(n, begin + kChunk), cost);
+      } catch (...) {  // nothing may leave a thread (thread_exceptions.h): the caller rethrows it
+        failure = std::current_exception();
+        if (helper) {
+          std::lock_guard<std::mutex> guard(lock_);
+          error_ = failure;  // before this chunk counts as done: the caller reads it after
+        }
+      }
+    }
+    done_.fetch_add(1, std::memory_order_release);
+    state = next_.load(std::memory_order_relaxed);
+  }
+  return failure;
+}
+
+void PairCostHelper::Serve() {
+  uint32_t seen = 0;
+  for (;;) {
+    int spins = 0;
+    while (static_cast<uint32_t>(next_.load(std::memory_order_acquire) >> 32) == seen && ++spins < kSpins) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    const std::vector<std::pair<int32_t, int32_t>>* pairs = nullptr;
+    double* cost = nullptr;
+    int n = 0, chunks = 0;
+    uint32_t id = 0;
+    {
+      std::unique_lock<std::mutex> guard(lock_);
+      if (batch_ == seen && !stop_) {
+        sleeping_ = true;
+        wake_.wait(guard, [&] { return batch_ != seen || stop_; });
+        sleeping_ = false;
+      }
+      if (stop_) return;
+      pairs = pairs_, cost = cost_, n = size_, chunks = chunks_, id = batch_;
+    }
+    seen = id;
+    // A chunk is claimed only while `id` is the batch (the caller then
+    // waits for it), so the batch read above stays valid for every claim.
+    Work(id, pairs, n, cost, chunks, /*helper=*/true);
+  }
+}
 
 // One refinement pass (see the header, step 5). Returns the number of moves.
 // allow_empty: clusters every vertex leaves disappear (ids then compacted).
@@ -804,6 +967,9 @@ void RunMerges(const MergeGoal& goal, Merger* merger) {
   // 0.46 GB in use. Handed back every so many merges (docs/scaling.md).
   constexpr int64_t kReturnHeapEvery = 1 << 16;
   int64_t merges = 0;
+  std::optional<PairCostHelper> helper;
+  if (omp_get_max_threads() > 1) helper.emplace(merger);
+  merger->set_helper(helper ? &*helper : nullptr);
   while (true) {
     if (goal.target > 0 && merger->alive() <= goal.target) break;
     Candidate best;
@@ -816,6 +982,7 @@ void RunMerges(const MergeGoal& goal, Merger* merger) {
     merger->MergeBest(best);
     if (++merges % kReturnHeapEvery == 0) ReturnFreedHeap();
   }
+  merger->set_helper(nullptr);
 }
 
 // Candidate pairs between the clusters of `labels` from vertex-level pairs.

@@ -36,6 +36,18 @@ std::string Lines(int count, const std::string& value = "0") {
   return s;
 }
 
+// Chicken's first `frames` frames (the data that scripts/fetch-data.sh gets).
+StatusOr<Animation> ChickenFirstFrames(size_t frames) {
+  const std::string folder = FAMC_DATA_DIR "/chicken";
+  if (!std::filesystem::exists(folder + "/1.obj")) {
+    FAIL(folder << " is missing: run scripts/fetch-data.sh");
+  }
+  auto files = ListObjSequence(folder);
+  REQUIRE(files.ok());
+  files->resize(frames);
+  return ReadObjFrames(*files, folder);
+}
+
 }  // namespace
 
 TEST_CASE("motion_segmentation: rigid parts on a tube are recovered", "[segmentation]") {
@@ -334,14 +346,7 @@ TEST_CASE("motion_segmentation: the lazy greedy above eager_degree fits as well 
   // With every merge lazy (eager_degree 1, far beyond what a real mesh
   // needs) the partition is valid, has K clusters and fits within 30 % of
   // the exact greedy's RMSE (measured: 21 %).
-  const std::string folder = FAMC_DATA_DIR "/chicken";
-  if (!std::filesystem::exists(folder + "/1.obj")) {
-    FAIL(folder << " is missing: run scripts/fetch-data.sh");
-  }
-  auto files = ListObjSequence(folder);
-  REQUIRE(files.ok());
-  files->resize(30);
-  const auto anim = ReadObjFrames(*files, folder);
+  const auto anim = ChickenFirstFrames(30);
   REQUIRE(anim.ok());
   SegmentationOptions exact;
   exact.target_clusters = 30;
@@ -365,4 +370,32 @@ TEST_CASE("motion_segmentation: the lazy greedy above eager_degree fits as well 
   CHECK(rl <= 1.3 * re);
   exact.eager_degree = 0;
   CHECK_THAT(SegmentMotion(*anim, exact).status().message(), Catch::Contains("eager_degree 0 must be >= 1"));
+}
+
+TEST_CASE("motion_segmentation: the second thread's share of the merges' pair costs changes no merge",
+          "[segmentation][real]") {
+  // With two threads a helper costs part of each merge's pairs
+  // (PairCostHelper); on one thread nothing does. Chicken's first 30 frames
+  // merge clusters of dozens of neighbours, so most batches are shared.
+  // Every eager_degree: the exact greedy, the default, every merge lazy.
+  const auto anim = ChickenFirstFrames(30);
+  REQUIRE(anim.ok());
+  const int saved = omp_get_max_threads();
+  for (const int eager : {1 << 30, SegmentationOptions().eager_degree, 8, 1}) {
+    for (const int clusters : {30, 0}) {
+      SegmentationOptions options;
+      options.target_clusters = clusters;
+      options.eager_degree = eager;
+      INFO("eager_degree " << eager << ", target_clusters " << clusters);
+      omp_set_num_threads(1);
+      const auto one = SegmentMotion(*anim, options);
+      omp_set_num_threads(2);
+      const auto two = SegmentMotion(*anim, options);
+      omp_set_num_threads(saved);
+      REQUIRE(one.ok());
+      REQUIRE(two.ok());
+      CHECK(one->num_clusters > 1);
+      CHECK(one->cluster_of_vertex == two->cluster_of_vertex);
+    }
+  }
 }

@@ -1,10 +1,10 @@
+#include "codec/segmentation/transpose.h"
+
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include <catch2/catch.hpp>
-
-#include "codec/segmentation/transpose.h"
 
 namespace famc {
 namespace {
@@ -12,7 +12,8 @@ namespace {
 TEST_CASE("transpose: in place equals the copy, and back gives the original", "[segmentation]") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
-  const int shapes[][2] = {{1, 1}, {1, 5}, {5, 1}, {2, 3}, {3, 2}, {7, 13}, {13, 7}, {64, 64}, {200, 31}, {3, 1000}};
+  const int shapes[][2] = {{1, 1},   {1, 5},    {5, 1},    {2, 3},      {3, 2},      {7, 13},   {13, 7},
+                           {64, 64}, {200, 31}, {3, 1000}, {200, 1500}, {1500, 200}, {17, 4099}};
   for (const auto& shape : shapes) {
     const int rows = shape[0], cols = shape[1];
     INFO(rows << " x " << cols);
