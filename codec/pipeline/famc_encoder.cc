@@ -278,6 +278,21 @@ StatusOr<SignalBlock> MotionResidual(const FamcHead& h, const FamcMotion& m) {
   return SignalBlock(h.target.positions().bottomRows(f_count - 1) - m.prediction.bottomRows(f_count - 1));
 }
 
+// *x -= MotionResidual(h, m), value by value, without making it whole.
+Status SubtractMotionResidual(const FamcHead& h, const FamcMotion& m, SignalBlock* x) {
+  const PositionMatrix& target = h.target.positions();
+  if (m.prediction.size() == 0) return SubtractPredictionResidual(h.reference, m.motion, m.weights, target, x);
+  if (x->rows() != target.rows() - 1 || x->cols() != target.cols())
+    return InternalError("famc encoder: a block of " + std::to_string(x->rows()) + " x " + std::to_string(x->cols()) +
+                         " against a residual of " + std::to_string(target.rows() - 1) + " x " +
+                         std::to_string(target.cols()));
+  for (Eigen::Index t = 1; t < target.rows(); ++t) {
+    const Eigen::RowVectorXd residual = target.row(t) - m.prediction.row(t);
+    x->row(t - 1) -= residual;
+  }
+  return Status::Ok();
+}
+
 // keep_prediction: false when only the residual is wanted (then the
 // prediction is never held whole: FamcMotion::prediction stays empty).
 // consume_target: h.target's positions, when this is their last use (the
@@ -389,6 +404,18 @@ class FamcMotionCandidates final : public MotionCandidates {
       return Status::Ok();
     }
     return InternalError("famc encoder: the residual coder asked to restore qAT " + std::to_string(qat) +
+                         ", which it was not given");
+  }
+  Status SubtractResidual(int qat, SignalBlock* x) override {
+    for (const auto& e : entries_) {
+      if (e->candidate.qat != qat) continue;
+      if (e->candidate.residual.size() > 0) {
+        *x -= e->candidate.residual;
+        return Status::Ok();
+      }
+      return SubtractMotionResidual(head_, e->motion, x);
+    }
+    return InternalError("famc encoder: the residual coder asked for the residual of qAT " + std::to_string(qat) +
                          ", which it was not given");
   }
   void Discard(int qat) override {

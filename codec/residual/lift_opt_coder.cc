@@ -13,10 +13,11 @@ class LiftOptResidualEncoder final : public RateTargetedResidualEncoder {
 
  private:
   bool Previews() const override { return true; }
+  bool ConsumesRestorableProbe() const override { return true; }
 
   StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
-                                      bool may_preview, bool consume,
-                                      bool /*measure_error: never asked*/) const override {
+                                      bool may_preview, bool consume, bool /*measure_error: never asked*/,
+                                      bool reconstruct) const override {
     const int rows = static_cast<int>(candidate.residual.rows());
     const int64_t minimum = LiftOptMinimumBytes(rows, ctx.vertex_adjacency != nullptr);
     if (budget_bytes < minimum)
@@ -29,7 +30,7 @@ class LiftOptResidualEncoder final : public RateTargetedResidualEncoder {
     params.allocate = allocate_;
     params.spatial = ctx.vertex_adjacency;
     params.preview = may_preview;
-    params.reconstruction = ReconstructionRead(ctx, consume);
+    params.reconstruction = reconstruct;
     LiftOptReport report;
     RateTargetedCoding coding;
     ASSIGN_OR_RETURN(coding.encoding, consume ? EncodeLiftOptResidual(std::move(candidate.residual), params, &report)
@@ -38,7 +39,7 @@ class LiftOptResidualEncoder final : public RateTargetedResidualEncoder {
       // The preview stopped before its pass: finishing resumes its search.
       params.preview = false;
       params.hint = report.hint;
-      params.reconstruction = ReconstructionRead(ctx, /*consume=*/true);  // the finish moves from the residual
+      params.reconstruction = ctx.reconstruction;  // only the caller reads the finish's
       coding.finish = [&candidate, params]() {
         LiftOptReport finished;
         return EncodeLiftOptResidual(std::move(candidate.residual), params, &finished);

@@ -114,7 +114,11 @@ void QuantizePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row
   }
 }
 
-// QuantizePass, then the step table and the coded levels.
+// QuantizePass, then the step table and the coded levels. The coding
+// consumes the levels (EncodeCoefficientsInPlace): afterwards pass->levels
+// holds their spatial prediction's differences, and only its storage is
+// of use (the next pass's). QuantizePass with the same steps gives the
+// levels again.
 void CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
               const std::vector<SubbandMoments>& moments, const std::vector<double>& steps, const CsrAdjacency* spatial,
               Pass* pass, const std::vector<char>* keep = nullptr) {
@@ -123,7 +127,7 @@ void CodePass(const SignalBlock& coeffs, const std::vector<int>& band_of_row,
   ByteWriter w;
   for (double step : p.steps) w.PutF32LE(static_cast<float>(step));
   // One coding per pass (no weight trials): the rate search compares passes.
-  w.PutBytes(EncodeCoefficients(p.levels, p.coded.bands, spatial, /*try_weights=*/false));
+  w.PutBytes(EncodeCoefficientsInPlace(&p.levels, p.coded.bands, spatial));
   p.bytes = w.Take();
 }
 
@@ -346,8 +350,10 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
     // A preview stops before the first full pass whose target rests on a
     // calibrated scale, or else before the second.
     if (params.preview && (calibrated || full == 1)) {
-      // This pass's levels stand for the encode's (header comment).
-      QuantizePass(coeffs, band_of_row, moments, alloc.steps, &best);
+      // This pass's levels stand for the encode's (header comment); they
+      // take the storage of the coded passes' levels.
+      QuantizePass(coeffs, band_of_row, moments, alloc.steps, &current);
+      best = std::move(current);
       best_alloc = alloc;
       best_target = target_bits;
       preview_stop = true;
@@ -362,7 +368,12 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
     const bool at_cap = alloc.finest && size < budget;
     const bool close = std::abs(size - budget) <= kLiftOptSizeTolerance * budget || at_cap;
     if (better) {
-      std::swap(best, current);
+      // All but the levels, which coding consumed: one level block lives
+      // through the search (current's), and the best pass's levels are
+      // quantized again below if they are read.
+      best.steps = current.steps;
+      std::swap(best.bytes, current.bytes);
+      best.coded = current.coded;
       have_best = true;
       best_alloc = alloc;
       best_target = target_bits;
@@ -378,9 +389,19 @@ StatusOr<ResidualEncoding> EncodeLiftOptResidual(SignalBlock&& consumed, const L
       target_bits = std::clamp(NextTarget(probe_points, std::log(want)), target_bits / 16, target_bits * 16);
     }
   }
+  const bool reconstruct = params.reconstruction || preview_stop;
+  if (reconstruct && !preview_stop) {
+    // The best coded pass's levels, as it coded them (the same steps give
+    // the same levels), in the storage of the search's.
+    std::vector<uint8_t> bytes = std::move(best.bytes);
+    best.levels = std::move(current.levels);
+    QuantizePass(coeffs, band_of_row, moments, best_alloc.steps, &best);
+    best.bytes = std::move(bytes);
+  }
+  current = Pass();
   coeffs = SignalBlock();  // the passes are done: only best's levels are read from here on
   SignalBlock reconstruction;
-  if (params.reconstruction || preview_stop) {
+  if (reconstruct) {
     ASSIGN_OR_RETURN(reconstruction, ReconstructLiftOpt(best.levels, best.coded, best.steps, rows,
                                                         static_cast<int>(cols), "lift-opt encoder"));
   }

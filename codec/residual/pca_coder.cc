@@ -18,7 +18,7 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
   bool MeasuresError() const override { return true; }
 
   StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx, int64_t budget_bytes,
-                                      bool, bool consume, bool measure_error) const override {
+                                      bool, bool consume, bool measure_error, bool reconstruct) const override {
     const Partition& partition = *ctx.partition;
     // The floor first: a shortfall leaves the candidate's residual as it was.
     const int64_t floor_bytes = PcaResidualEncoder::SideInfoBytes(partition.num_clusters);
@@ -35,7 +35,7 @@ class PcaResidualCoder final : public RateTargetedResidualEncoder {
                                                           partition.num_clusters, layout));
     PcaParams params;
     params.budget_bytes = budget_bytes;
-    params.reconstruction = ReconstructionRead(ctx, consume);
+    params.reconstruction = reconstruct;
     params.release = true;  // one Encode per encoder
     double squared_error = 0;
     if (measure_error) params.squared_error = &squared_error;

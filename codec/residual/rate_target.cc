@@ -73,11 +73,12 @@ std::variant<int64_t, BudgetShortfall> RateTargetedResidualEncoder::Budget(const
 
 StatusOr<RateTargetedResult> RateTargetedResidualEncoder::Attempt(MotionCandidate& candidate,
                                                                   const ResidualContext& ctx, bool may_preview,
-                                                                  bool consume, bool measure_error) const {
+                                                                  bool consume, bool measure_error,
+                                                                  std::optional<bool> reconstruct) const {
   auto budget = Budget(ctx, candidate);
   if (auto* s = std::get_if<BudgetShortfall>(&budget)) return RateTargetedResult(std::move(*s));
-  ASSIGN_OR_RETURN(RateTargetedResult r,
-                   CodeAt(candidate, ctx, std::get<int64_t>(budget), may_preview, consume, measure_error));
+  ASSIGN_OR_RETURN(RateTargetedResult r, CodeAt(candidate, ctx, std::get<int64_t>(budget), may_preview, consume,
+                                                measure_error, reconstruct.value_or(ctx.reconstruction || !consume)));
   if (auto* coded = std::get_if<RateTargetedCoding>(&r); coded != nullptr && measure_error && !coded->squared_error)
     return InternalError(coder_name_ + ": asked to measure its error, the coding returned none");
   return r;
@@ -107,14 +108,20 @@ StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualConte
   }
   // 1. The probe, coarser while its side information does not fit. A coder
   // that measures its own error codes it consuming its residual when the
-  // caller wants no reconstruction (the range is taken first); the others
-  // keep the residual for RangeAndError.
+  // caller wants no reconstruction (the range is taken first), as does one
+  // whose probe the candidates can make again; the others keep the residual
+  // for RangeAndError.
   const bool measured = !ctx.reconstruction && MeasuresError();
+  // A probe that consumes its residual and returns its reconstruction, from
+  // which the residual made again is subtracted for the error (the range is
+  // taken first; ConsumesRestorableProbe).
+  const bool restored = !ctx.reconstruction && !measured && ConsumesRestorableProbe() && motion.CanRestore();
   int probe = kProbeQat;
   double probe_range = 0;
   const auto attempt_probe = [&](MotionCandidate& c, bool may_preview) {
-    if (measured) probe_range = ResidualRange(c.residual);
-    return Attempt(c, ctx, may_preview, /*consume=*/measured, /*measure_error=*/measured);
+    if (measured || restored) probe_range = ResidualRange(c.residual);
+    return Attempt(c, ctx, may_preview, /*consume=*/measured || restored, /*measure_error=*/measured,
+                   /*reconstruct=*/ctx.reconstruction || !measured);
   };
   ASSIGN_OR_RETURN(MotionCandidate * probe_motion, motion.At(probe));
   ASSIGN_OR_RETURN(RateTargetedResult best, attempt_probe(*probe_motion, Previews()));
@@ -129,8 +136,18 @@ StatusOr<ResidualChoice> RateTargetedResidualEncoder::Encode(const ResidualConte
   if (probe != kProbeQat) return done(probe, std::move(probe_coding));
   // 2. The matched qAT, or the finest below it that the target pays for.
   const double values = static_cast<double>(ctx.num_frames - 1) * (3.0 * ctx.num_vertices);
-  const auto [range, error] = measured ? std::pair(probe_range, RmsError(*probe_coding.squared_error, values))
-                                       : RangeAndError(probe_motion->residual, probe_coding.encoding.reconstruction);
+  double restored_squared_error = 0;
+  if (restored) {
+    // reconstruction - residual in the reconstruction's storage (nobody
+    // reads it again), the residual made again value by value: the sum
+    // RangeAndError forms, bit for bit.
+    SignalBlock difference = std::move(probe_coding.encoding.reconstruction);
+    RETURN_IF_ERROR(motion.SubtractResidual(probe, &difference));
+    restored_squared_error = difference.squaredNorm();
+  }
+  const auto [range, error] = measured   ? std::pair(probe_range, RmsError(*probe_coding.squared_error, values))
+                              : restored ? std::pair(probe_range, RmsError(restored_squared_error, values))
+                                         : RangeAndError(probe_motion->residual, probe_coding.encoding.reconstruction);
   // Nobody reads them again when the caller wants no reconstruction: the
   // probe's reconstruction, and its residual unless a continuation still
   // codes from it, are freed before the matched qAT is coded (the

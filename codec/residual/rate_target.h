@@ -103,11 +103,13 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
   // budget_bytes (>= 1). may_preview: the coder may return a continuation
   // instead of its final pass. consume: it may move from candidate.residual.
   // measure_error (only for a coder whose MeasuresError is true): set
-  // RateTargetedCoding::squared_error. BudgetShortfall when the budget is
-  // below the least the coder needs.
+  // RateTargetedCoding::squared_error. reconstruct: somebody reads
+  // encoding.reconstruction (else the coder may leave it empty: the same
+  // bytes). BudgetShortfall when the budget is below the least the coder
+  // needs, with candidate.residual as it was.
   virtual StatusOr<RateTargetedResult> CodeAt(MotionCandidate& candidate, const ResidualContext& ctx,
-                                              int64_t budget_bytes, bool may_preview, bool consume,
-                                              bool measure_error) const = 0;
+                                              int64_t budget_bytes, bool may_preview, bool consume, bool measure_error,
+                                              bool reconstruct) const = 0;
   virtual bool Previews() const { return false; }
   // True: the coder measures its own error (CodeAt's measure_error), so
   // that the probe, when the caller wants no reconstruction, is coded
@@ -115,18 +117,27 @@ class RateTargetedResidualEncoder : public ResidualEncoder {
   // memory: the residual's range is taken before). False: the probe keeps
   // its residual and returns its reconstruction, which RangeAndError reads.
   virtual bool MeasuresError() const { return false; }
-  // Whether anything reads a CodeAt's encoding.reconstruction: the caller
-  // when it wants one, and the rate control itself for a probe (a coding
-  // that does not consume: RangeAndError matches qAT to its error). A coder
-  // may leave it empty otherwise (the same bytes).
-  static bool ReconstructionRead(const ResidualContext& ctx, bool consume) { return ctx.reconstruction || !consume; }
+  // True (for a coder that does not measure its error): when the caller
+  // wants no reconstruction and the candidates can make a residual again
+  // (MotionCandidates::CanRestore), the probe is coded consuming its
+  // residual (its range taken before), still returning its reconstruction,
+  // from which the rate control subtracts the residual made again value by
+  // value (MotionCandidates::SubtractResidual) for the error: the coder's
+  // transform works in the residual's own storage instead of a copy, and
+  // the residual is never whole next to the reconstruction (the encoder's
+  // peak memory; the same doubles, so the same error and bytes).
+  virtual bool ConsumesRestorableProbe() const { return false; }
 
  private:
   // The residual's budget at `candidate`: BudgetShortfall when the target
   // leaves nothing after the side information.
   std::variant<int64_t, BudgetShortfall> Budget(const ResidualContext& ctx, const MotionCandidate& candidate) const;
+  // CodeAt with the budget at `candidate`. reconstruct: as CodeAt's; by
+  // default what the caller wants, and for a coding that keeps its residual
+  // (a probe: RangeAndError matches qAT to its error) always.
   StatusOr<RateTargetedResult> Attempt(MotionCandidate& candidate, const ResidualContext& ctx, bool may_preview,
-                                       bool consume, bool measure_error = false) const;
+                                       bool consume, bool measure_error = false,
+                                       std::optional<bool> reconstruct = std::nullopt) const;
 
   std::string coder_name_;
   RateTargetOptions target_;

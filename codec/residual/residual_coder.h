@@ -97,6 +97,13 @@ class MotionCandidates {
   virtual Status Restore(int qat) {
     return InternalError("motion candidates: qAT " + std::to_string(qat) + " cannot be restored");
   }
+  // *x -= the residual of a qAT already given (At), value by value, without
+  // making the residual whole (when CanRestore): the values of x minus the
+  // residual Restore would make, bit for bit. x is (F-1) x 3V.
+  virtual Status SubtractResidual(int qat, SignalBlock* x) {
+    (void)x;
+    return InternalError("motion candidates: qAT " + std::to_string(qat) + " cannot be made again");
+  }
 };
 
 // One candidate offered at every qAT (a coder without a motion model in

@@ -180,15 +180,19 @@ int32_t DecodeLevel(ArithmeticDecoder& dec, ContextModel& sig, ValueContexts& ct
 // Spatial prediction (coefficient_coding.h): weights k/4, k in [0, kMaxWeight].
 constexpr int kMaxWeight = 4;
 
-// Visits every (row r, vertex v with earlier neighbours, coordinate j) in
-// coding order and calls f(r, band, j, i = 3v + j, sum of column 3u + j of
-// row r over v's earlier neighbours u, their count), reading `block` as it
-// stands when f runs: an in-place inverse sees the neighbours it has
-// already restored (all of v's are, before any coordinate of v: one walk
-// gives the three sums). f returns false to stop; then so does this.
+// Visits every (row r, vertex v with earlier neighbours, coordinate j) of
+// rows [first, end) (all rows by default) in coding order and calls f(r,
+// band, j, i = 3v + j, sum of column 3u + j of row r over v's earlier
+// neighbours u, their count), reading `block` as it stands when f runs: an
+// in-place inverse sees the neighbours it has already restored (all of v's
+// are, before any coordinate of v: one walk gives the three sums). f
+// returns false to stop; then so does this. A prediction reads its own row
+// only, so row ranges are independent of each other.
 template <class Block, class F>
-bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdjacency& earlier, F&& f) {
-  for (Eigen::Index r = 0; r < block.rows(); ++r) {
+bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdjacency& earlier, F&& f,
+                       Eigen::Index first = 0, Eigen::Index end = -1) {
+  if (end < 0) end = block.rows();
+  for (Eigen::Index r = first; r < end; ++r) {
     const int32_t* row = block.row(r).data();
     const int band = bands.band_of_row[static_cast<size_t>(r)];
     for (int v = 0; v < earlier.size(); ++v) {
@@ -204,28 +208,58 @@ bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdj
   return true;
 }
 
-IntSignalBlock ApplySpatialPrediction(IntSignalBlockConstRef block, const CoefficientBands& bands,
-                                      const CsrAdjacency& earlier, const std::vector<uint8_t>& weights);
+// How many threads share the spatial prediction of a block: its rows are
+// independent (ForEachPrediction), so they are split into one contiguous
+// range per thread, which also spreads the first touch of a fresh block's
+// pages (the kernel clears them on the thread that writes first). Small
+// blocks take one.
+int PredictionThreads(IntSignalBlockConstRef block) {
+  constexpr Eigen::Index kMinValuesToShare = Eigen::Index{1} << 20;
+  if (block.size() < kMinValuesToShare || block.rows() < 2) return 1;
+  return static_cast<int>(std::min<Eigen::Index>(std::min(2, omp_get_max_threads()), block.rows()));
+}
 
-// Chooses the weight of every (band, coordinate) and returns the block of
-// differences, with the weights.
-IntSignalBlock PredictSpatially(IntSignalBlockConstRef block, const CoefficientBands& bands,
-                                const CsrAdjacency& earlier, std::vector<uint8_t>* weights) {
+// The first row of part t when `rows` rows are split into `parts` contiguous parts.
+Eigen::Index PartStart(Eigen::Index rows, int parts, int t) { return rows * t / parts; }
+
+// Chooses the weight of every (band, coordinate) of `block`'s prediction.
+std::vector<uint8_t> ChooseSpatialWeights(IntSignalBlockConstRef block, const CoefficientBands& bands,
+                                          const CsrAdjacency& earlier) {
   const int groups = bands.num_bands * 3;
-  // cost[g][k]: Σ bit_width(|difference|); overflow[g][k]: a difference leaves int32.
-  std::vector<uint64_t> cost(static_cast<size_t>(groups) * (kMaxWeight + 1), 0);
-  std::vector<char> overflow(cost.size(), 0);
-  ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
-    const int64_t x = block(r, i);
-    const size_t g = static_cast<size_t>(band * 3 + j) * (kMaxWeight + 1);
-    for (int k = 0; k <= kMaxWeight; ++k) {
-      const int64_t d = x - SpatialPrediction(sum, n, k);
-      if (d < INT32_MIN || d > INT32_MAX) overflow[g + static_cast<size_t>(k)] = 1;
-      cost[g + static_cast<size_t>(k)] += static_cast<uint64_t>(std::bit_width(static_cast<uint64_t>(d < 0 ? -d : d)));
+  const int threads = PredictionThreads(block);
+  // cost[g][k]: Σ bit_width(|difference|); overflow[g][k]: a difference
+  // leaves int32. One pair per thread over its rows; the sums are exact
+  // integers, so their total does not depend on the split.
+  const size_t entries = static_cast<size_t>(groups) * (kMaxWeight + 1);
+  std::vector<std::vector<uint64_t>> costs(static_cast<size_t>(threads), std::vector<uint64_t>(entries, 0));
+  std::vector<std::vector<char>> overflows(static_cast<size_t>(threads), std::vector<char>(entries, 0));
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    std::vector<uint64_t>& cost = costs[static_cast<size_t>(t)];
+    std::vector<char>& overflow = overflows[static_cast<size_t>(t)];
+    ForEachPrediction(
+        block, bands, earlier,
+        [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
+          const int64_t x = block(r, i);
+          const size_t g = static_cast<size_t>(band * 3 + j) * (kMaxWeight + 1);
+          for (int k = 0; k <= kMaxWeight; ++k) {
+            const int64_t d = x - SpatialPrediction(sum, n, k);
+            if (d < INT32_MIN || d > INT32_MAX) overflow[g + static_cast<size_t>(k)] = 1;
+            cost[g + static_cast<size_t>(k)] +=
+                static_cast<uint64_t>(std::bit_width(static_cast<uint64_t>(d < 0 ? -d : d)));
+          }
+          return true;
+        },
+        PartStart(block.rows(), threads, t), PartStart(block.rows(), threads, t + 1));
+  }
+  std::vector<uint64_t>& cost = costs[0];
+  std::vector<char>& overflow = overflows[0];
+  for (size_t t = 1; t < costs.size(); ++t)
+    for (size_t e = 0; e < entries; ++e) {
+      cost[e] += costs[t][e];
+      overflow[e] = static_cast<char>(overflow[e] | overflows[t][e]);
     }
-    return true;
-  });
-  weights->assign(static_cast<size_t>(groups), 0);
+  std::vector<uint8_t> weights(static_cast<size_t>(groups), 0);
   for (int g = 0; g < groups; ++g) {
     const size_t base = static_cast<size_t>(g) * (kMaxWeight + 1);
     int best = 0;
@@ -233,21 +267,59 @@ IntSignalBlock PredictSpatially(IntSignalBlockConstRef block, const CoefficientB
       if (!overflow[base + static_cast<size_t>(k)] &&
           cost[base + static_cast<size_t>(k)] < cost[base + static_cast<size_t>(best)])
         best = k;
-    (*weights)[static_cast<size_t>(g)] = static_cast<uint8_t>(best);
+    weights[static_cast<size_t>(g)] = static_cast<uint8_t>(best);
   }
-  return ApplySpatialPrediction(block, bands, earlier, *weights);
+  return weights;
 }
 
-// `block` minus its spatial predictions with `weights` (no weight leaves int32).
+// `block` minus its spatial predictions with `weights` (no weight leaves
+// int32), each thread writing its own rows, copied first.
 IntSignalBlock ApplySpatialPrediction(IntSignalBlockConstRef block, const CoefficientBands& bands,
                                       const CsrAdjacency& earlier, const std::vector<uint8_t>& weights) {
-  IntSignalBlock out = block;
-  ForEachPrediction(block, bands, earlier, [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
-    const int k = weights[static_cast<size_t>(band * 3 + j)];
-    out(r, i) = static_cast<int32_t>(block(r, i) - SpatialPrediction(sum, n, k));
-    return true;
-  });
+  IntSignalBlock out(block.rows(), block.cols());
+  const int threads = PredictionThreads(block);
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    const Eigen::Index first = PartStart(block.rows(), threads, t), end = PartStart(block.rows(), threads, t + 1);
+    for (Eigen::Index r = first; r < end; ++r) out.row(r) = block.row(r);
+    ForEachPrediction(
+        block, bands, earlier,
+        [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
+          const int k = weights[static_cast<size_t>(band * 3 + j)];
+          out(r, i) = static_cast<int32_t>(block(r, i) - SpatialPrediction(sum, n, k));
+          return true;
+        },
+        first, end);
+  }
   return out;
+}
+
+// ApplySpatialPrediction in `block`'s own storage: each row in reverse
+// vertex order, so that a vertex's earlier neighbours (u < v) still hold
+// their own values when v's prediction reads them. The same differences.
+void ApplySpatialPredictionInPlace(IntSignalBlock* block, const CoefficientBands& bands, const CsrAdjacency& earlier,
+                                   const std::vector<uint8_t>& weights) {
+  const int threads = PredictionThreads(*block);
+  const Eigen::Index rows = block->rows();
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+  for (int t = 0; t < threads; ++t) {
+    for (Eigen::Index r = PartStart(rows, threads, t); r < PartStart(rows, threads, t + 1); ++r) {
+      int32_t* row = block->row(r).data();
+      const int band = bands.band_of_row[static_cast<size_t>(r)];
+      for (int v = earlier.size() - 1; v >= 0; --v) {
+        const int n = earlier.degree(v);
+        if (n == 0) continue;
+        int64_t sums[3] = {};
+        for (int32_t u : earlier.of(v))
+          for (int j = 0; j < 3; ++j) sums[j] += row[3 * static_cast<size_t>(u) + static_cast<size_t>(j)];
+        for (int j = 0; j < 3; ++j) {
+          const int k = weights[static_cast<size_t>(band * 3 + j)];
+          int32_t& x = row[3 * static_cast<size_t>(v) + static_cast<size_t>(j)];
+          x = static_cast<int32_t>(x - SpatialPrediction(sums[j], n, k));
+        }
+      }
+    }
+  }
 }
 
 // The decoder's inverse, in vertex order (earlier neighbours are final).
@@ -399,7 +471,8 @@ std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const Coef
   std::vector<uint8_t> weights;
   // The one predicted copy of the levels (the encoder's peak memory); every
   // trial below reads it and the input, and writes neither.
-  const IntSignalBlock predicted = PredictSpatially(input, bands, earlier, &weights);
+  weights = ChooseSpatialWeights(input, bands, earlier);
+  const IntSignalBlock predicted = ApplySpatialPrediction(input, bands, earlier, weights);
   const int num_bands = bands.num_bands;
   // Trial B predicts the bands below B with the chosen weights and the
   // others not at all (their weights 0).
@@ -518,6 +591,16 @@ std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const Coef
   const Walk w = walk();
   const size_t best = static_cast<size_t>(w.best);
   return size[0] < size[best] ? std::move(coded[0]) : std::move(coded[best]);
+}
+
+std::vector<uint8_t> EncodeCoefficientsInPlace(IntSignalBlock* block, const CoefficientBands& bands,
+                                               const CsrAdjacency* spatial) {
+  if (!spatial) return EncodePredicted(TrialRows(*block, *block, bands, 0), bands, {}, nullptr, nullptr);
+  const CsrAdjacency earlier = EarlierNeighbours(*spatial);
+  const std::vector<uint8_t> weights = ChooseSpatialWeights(*block, bands, earlier);
+  ApplySpatialPredictionInPlace(block, bands, earlier, weights);
+  // EncodeCoefficients without trials: every band predicted.
+  return EncodePredicted(TrialRows(*block, *block, bands, bands.num_bands), bands, weights, &earlier, spatial);
 }
 
 Status CheckCoefficientCount(std::span<const uint8_t> bytes, int64_t rows, int64_t cols, const std::string& name) {

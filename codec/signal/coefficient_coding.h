@@ -111,6 +111,14 @@ int RiceSplitForMean(double mean, int max_split);
 std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef block, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial = nullptr, bool try_weights = true);
 
+// EncodeCoefficients(*block, bands, spatial, /*try_weights=*/false), the
+// same bytes, with the spatial prediction formed in the block's own storage
+// instead of a copy of it: afterwards *block holds the differences, not the
+// levels (for a caller that codes its levels once and then drops them:
+// lift-opt's rate search).
+std::vector<uint8_t> EncodeCoefficientsInPlace(IntSignalBlock* block, const CoefficientBands& bands,
+                                               const CsrAdjacency* spatial = nullptr);
+
 // Decodes an N x C block (N = bands.band_of_row.size(), C = `cols`) into
 // `out`, which it sizes only once the arithmetic stream is known to be long
 // enough for N·C levels (every level takes at least its significance bin:

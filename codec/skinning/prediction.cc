@@ -64,6 +64,22 @@ StatusOr<PositionMatrix> PredictionResidual(ConstVertexPositionsRef frame0, cons
   return out;
 }
 
+Status SubtractPredictionResidual(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                  const SkinningWeights& weights, const PositionMatrix& target, PositionMatrix* x) {
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(frame0.rows());
+  if (motion.num_frames < 2 || target.rows() != motion.num_frames || target.cols() != cols ||
+      x->rows() != motion.num_frames - 1 || x->cols() != cols)
+    return InvalidArgumentError("prediction residual: a target of " + std::to_string(target.rows()) + " x " +
+                                std::to_string(target.cols()) + " and a block of " + std::to_string(x->rows()) + " x " +
+                                std::to_string(x->cols()) + " for " + std::to_string(motion.num_frames) +
+                                " frames of " + std::to_string(frame0.rows()) + " vertices (at least 2 frames)");
+  return ForEachPrediction(frame0, motion, weights, 1, [&](int t, int v, const Eigen::Vector3d& p) {
+    const Eigen::Index c = 3 * static_cast<Eigen::Index>(v);
+    const Eigen::RowVector3d residual = target.block<1, 3>(t, c) - p.transpose();
+    x->block<1, 3>(t - 1, c) -= residual;
+  });
+}
+
 StatusOr<PositionMatrix> PredictionResidualInPlace(ConstVertexPositionsRef frame0, const AffineMotion& motion,
                                                    const SkinningWeights& weights, PositionMatrix&& target) {
   const Eigen::Index cols = 3 * static_cast<Eigen::Index>(frame0.rows());

@@ -37,6 +37,11 @@ StatusOr<PositionMatrix> PredictionResidual(ConstVertexPositionsRef frame0, cons
 // The same residual in the target's own storage (the target is consumed:
 // row t - 1 is overwritten once row t is read, then the last row dropped),
 // so that only one F x 3V matrix is ever held.
+// *x -= PredictionResidual(frame0, motion, weights, target), value by value
+// (the same doubles as subtracting the residual made whole), without making
+// the residual; x is (F-1) x 3V.
+Status SubtractPredictionResidual(ConstVertexPositionsRef frame0, const AffineMotion& motion,
+                                  const SkinningWeights& weights, const PositionMatrix& target, PositionMatrix* x);
 StatusOr<PositionMatrix> PredictionResidualInPlace(ConstVertexPositionsRef frame0, const AffineMotion& motion,
                                                    const SkinningWeights& weights, PositionMatrix&& target);
 

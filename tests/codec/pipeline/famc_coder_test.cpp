@@ -69,6 +69,9 @@ TEST_CASE("famc: without a reconstruction and from a given-up animation the byte
       // Lower targets: the probe stands, and without a reconstruction
       // lift-opt finishes its preview from the probe's residual made again
       // (MotionCandidates::Restore); pca measures the probe's error itself.
+      // Without a reconstruction lift-opt's probe also consumes its
+      // residual, which the rate control makes again for the probe's
+      // error (ConsumesRestorableProbe).
       {"pca", {{"clusters", "3"}, {"target_bpvf", "12"}}},
       {"lift-opt", {{"clusters", "3"}, {"target_bpvf", "12"}}},
       {"dct", {{"clusters", "3"}, {"motion", "rdo"}}},

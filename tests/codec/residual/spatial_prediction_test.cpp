@@ -177,6 +177,63 @@ TEST_CASE("coefficient coding: the weight trials give the same bytes on one thre
     }
 }
 
+TEST_CASE("spatial prediction: a block shared between two threads gives the same bytes as on one", "[residual]") {
+  // From 2^20 values on, the choice of the weights and the predicted copy
+  // are split by rows between two threads (an odd row count: unequal
+  // parts); the bytes must not depend on it.
+  const int w = 64, h = 48, rows = 129;
+  const CsrAdjacency adj = GridAdjacency(w, h);
+  const IntSignalBlock q = SmoothBlock(rows, w, h, 5);
+  REQUIRE(q.size() >= (Eigen::Index{1} << 20));
+  const int threads = omp_get_max_threads();
+  for (const CoefficientBands& bands : {DctBands(rows), LiftingBands(rows)}) {
+    omp_set_num_threads(1);
+    const std::vector<uint8_t> one = EncodeCoefficients(q, bands, &adj, /*try_weights=*/false);
+    omp_set_num_threads(2);
+    const std::vector<uint8_t> two = EncodeCoefficients(q, bands, &adj, /*try_weights=*/false);
+    omp_set_num_threads(threads);
+    CHECK(one == two);
+    IntSignalBlock out(rows, q.cols());
+    REQUIRE(DecodeCoefficients(two, bands, out.cols(), "coeff", &out, &adj).ok());
+    CHECK(out == q);
+  }
+}
+
+TEST_CASE("coefficient coding: coding in place gives the bytes of coding a copy", "[residual]") {
+  // EncodeCoefficientsInPlace predicts in the block's own storage, each row
+  // in reverse vertex order; the bytes must be those of EncodeCoefficients
+  // without trials, and the block must hold the differences afterwards (a
+  // large block too: its rows are split between two threads).
+  const int threads = omp_get_max_threads();
+  struct Shape {
+    int w, h, rows;
+  };
+  for (const Shape shape : {Shape{9, 7, 40}, Shape{64, 48, 129}}) {
+    const CsrAdjacency adj = GridAdjacency(shape.w, shape.h);
+    const IntSignalBlock smooth = SmoothBlock(shape.rows, shape.w, shape.h, 6);
+    for (const IntSignalBlock& q : {smooth, SparseSignBlock(shape.rows, shape.w, shape.h, true, 9)})
+      for (const CoefficientBands& bands : {DctBands(shape.rows), LiftingBands(shape.rows)})
+        for (const CsrAdjacency* spatial : {&adj, static_cast<const CsrAdjacency*>(nullptr)})
+          for (const int t : {1, 2}) {
+            INFO("grid " << shape.w << " x " << shape.h << ", " << shape.rows << " rows, adjacency "
+                         << (spatial != nullptr) << ", threads " << t);
+            omp_set_num_threads(t);
+            const std::vector<uint8_t> copy = EncodeCoefficients(q, bands, spatial, /*try_weights=*/false);
+            IntSignalBlock block = q;
+            const std::vector<uint8_t> in_place = EncodeCoefficientsInPlace(&block, bands, spatial);
+            omp_set_num_threads(threads);
+            CHECK(in_place == copy);
+            // Without the adjacency nothing is predicted; the smooth block's
+            // prediction pays, so its block holds differences.
+            if (spatial == nullptr) CHECK(block == q);
+            if (spatial != nullptr && q == smooth) CHECK(block != q);
+            IntSignalBlock out;
+            REQUIRE(DecodeCoefficients(in_place, bands, q.cols(), "coeff", &out, spatial).ok());
+            CHECK(out == q);
+          }
+  }
+}
+
 TEST_CASE("spatial prediction: lift-opt with the adjacency round trips and meets its budget", "[residual]") {
   const int w = 30, h = 30, rows = 40;
   const CsrAdjacency adj = GridAdjacency(w, h);

@@ -219,7 +219,8 @@ TEST_CASE("skinning_weights: blending lowers the error of a skinned animation", 
   CHECK(PredictionRmse(anim, pruned.blended) == Approx(hard).epsilon(1e-12));
 }
 
-TEST_CASE("prediction: the residual without the prediction is the same doubles", "[skinning]") {
+TEST_CASE("prediction: the residual without the prediction, and subtracted value by value, is the same doubles",
+          "[skinning]") {
   // PredictionResidual (the encoder's path when nothing keeps the
   // prediction) subtracts the same sums as target - PredictPositions.
   std::vector<int32_t> truth;
@@ -236,6 +237,20 @@ TEST_CASE("prediction: the residual without the prediction is the same doubles",
   // A target of the wrong size, or one frame only, is an error.
   CHECK_FALSE(PredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions().topRows(f - 1)).ok());
   CHECK_FALSE(PredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions().leftCols(3)).ok());
+  // SubtractPredictionResidual (the rate control's probe error, without the
+  // residual made whole) gives the doubles of x - the residual, and so the
+  // same sum of squares as over that expression. x stands in for a
+  // reconstruction: the residual rounded to a coarse grid.
+  const PositionMatrix x = (*residual * 64.0).array().round() / 64.0;
+  PositionMatrix difference = x;
+  REQUIRE(SubtractPredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions(), &difference).ok());
+  CHECK(difference == PositionMatrix(x - *residual));
+  CHECK(difference.squaredNorm() == (x - *residual).squaredNorm());
+  CHECK(difference.cwiseAbs().maxCoeff() > 0);
+  PositionMatrix short_block = x.topRows(f - 2);
+  CHECK_FALSE(SubtractPredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions(), &short_block).ok());
+  CHECK_FALSE(
+      SubtractPredictionResidual(anim.frame(0), m.motion, m.weights, anim.positions().leftCols(3), &difference).ok());
 }
 
 TEST_CASE("skinning_weights: quantization round trip agrees on both sides", "[skinning]") {
