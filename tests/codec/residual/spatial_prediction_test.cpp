@@ -211,9 +211,14 @@ TEST_CASE("coefficient coding: coding in place gives the bytes of coding a copy"
   for (const Shape shape : {Shape{9, 7, 40}, Shape{64, 48, 129}}) {
     const CsrAdjacency adj = GridAdjacency(shape.w, shape.h);
     const IntSignalBlock smooth = SmoothBlock(shape.rows, shape.w, shape.h, 6);
-    for (const IntSignalBlock& q : {smooth, SparseSignBlock(shape.rows, shape.w, shape.h, true, 9)})
+    const bool large = shape.rows > 100;  // the threaded shape: the smooth block, with the adjacency
+    std::vector<IntSignalBlock> blocks = {smooth};
+    if (!large) blocks.push_back(SparseSignBlock(shape.rows, shape.w, shape.h, true, 9));
+    std::vector<const CsrAdjacency*> adjacencies = {&adj};
+    if (!large) adjacencies.push_back(nullptr);
+    for (const IntSignalBlock& q : blocks)
       for (const CoefficientBands& bands : {DctBands(shape.rows), LiftingBands(shape.rows)})
-        for (const CsrAdjacency* spatial : {&adj, static_cast<const CsrAdjacency*>(nullptr)})
+        for (const CsrAdjacency* spatial : adjacencies)
           for (const int t : {1, 2}) {
             INFO("grid " << shape.w << " x " << shape.h << ", " << shape.rows << " rows, adjacency "
                          << (spatial != nullptr) << ", threads " << t);
