@@ -187,15 +187,18 @@ constexpr int kMaxWeight = 4;
 // in-place inverse sees the neighbours it has already restored (all of v's
 // are, before any coordinate of v: one walk gives the three sums). f
 // returns false to stop; then so does this. A prediction reads its own row
-// only, so row ranges are independent of each other.
-template <class Block, class F>
+// only, so row ranges are independent of each other. kReverse: each row's
+// vertices in reverse order, so that a forward prediction in place sees its
+// earlier neighbours still as they were.
+template <bool kReverse = false, class Block, class F>
 bool ForEachPrediction(Block& block, const CoefficientBands& bands, const CsrAdjacency& earlier, F&& f,
                        Eigen::Index first = 0, Eigen::Index end = -1) {
   if (end < 0) end = block.rows();
   for (Eigen::Index r = first; r < end; ++r) {
     const int32_t* row = block.row(r).data();
     const int band = bands.band_of_row[static_cast<size_t>(r)];
-    for (int v = 0; v < earlier.size(); ++v) {
+    for (int i = 0; i < earlier.size(); ++i) {
+      const int v = kReverse ? earlier.size() - 1 - i : i;
       const int n = earlier.degree(v);
       if (n == 0) continue;
       int64_t sums[3] = {};
@@ -302,24 +305,15 @@ void ApplySpatialPredictionInPlace(IntSignalBlock* block, const CoefficientBands
   const int threads = PredictionThreads(*block);
   const Eigen::Index rows = block->rows();
 #pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
-  for (int t = 0; t < threads; ++t) {
-    for (Eigen::Index r = PartStart(rows, threads, t); r < PartStart(rows, threads, t + 1); ++r) {
-      int32_t* row = block->row(r).data();
-      const int band = bands.band_of_row[static_cast<size_t>(r)];
-      for (int v = earlier.size() - 1; v >= 0; --v) {
-        const int n = earlier.degree(v);
-        if (n == 0) continue;
-        int64_t sums[3] = {};
-        for (int32_t u : earlier.of(v))
-          for (int j = 0; j < 3; ++j) sums[j] += row[3 * static_cast<size_t>(u) + static_cast<size_t>(j)];
-        for (int j = 0; j < 3; ++j) {
+  for (int t = 0; t < threads; ++t)
+    ForEachPrediction<true>(
+        *block, bands, earlier,
+        [&](Eigen::Index r, int band, int j, Eigen::Index i, int64_t sum, int n) {
           const int k = weights[static_cast<size_t>(band * 3 + j)];
-          int32_t& x = row[3 * static_cast<size_t>(v) + static_cast<size_t>(j)];
-          x = static_cast<int32_t>(x - SpatialPrediction(sums[j], n, k));
-        }
-      }
-    }
-  }
+          (*block)(r, i) = static_cast<int32_t>((*block)(r, i) - SpatialPrediction(sum, n, k));
+          return true;
+        },
+        PartStart(rows, threads, t), PartStart(rows, threads, t + 1));
 }
 
 // The decoder's inverse, in vertex order (earlier neighbours are final).
