@@ -1,13 +1,16 @@
 #include "codec/signal/coefficient_coding.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 #include <mutex>
+#include <optional>
 
 #include <omp.h>
 
@@ -410,9 +413,13 @@ class TrialRows {
   int predicted_bands_;
 };
 
-std::vector<uint8_t> EncodePredicted(const TrialRows& block, const CoefficientBands& bands,
-                                     const std::vector<uint8_t>& weights, const CsrAdjacency* earlier,
-                                     const CsrAdjacency* spatial) {
+// With `give_up_at`, the coding stops (nullopt) at the first row after which
+// the payload already has at least that many bytes: the whole payload would
+// be at least as long (coding only appends bytes, and Finish() adds one).
+std::optional<std::vector<uint8_t>> EncodePredicted(const TrialRows& block, const CoefficientBands& bands,
+                                                    const std::vector<uint8_t>& weights, const CsrAdjacency* earlier,
+                                                    const CsrAdjacency* spatial,
+                                                    const std::atomic<size_t>* give_up_at = nullptr) {
   const int classes = bands.num_bands * 3 * kNeighbourhoods;
   // The order k of each class: a UEG-k suffix is cheapest when 2^k is near
   // the typical magnitude of the values that reach it.
@@ -437,7 +444,11 @@ std::vector<uint8_t> EncodePredicted(const TrialRows& block, const CoefficientBa
   std::vector<ContextModel> sig_ctx(static_cast<size_t>(bands.num_bands) * 3 * kSigClasses);
   std::vector<ContextModel> sign_ctx(static_cast<size_t>(bands.num_bands) * kSignClasses);
   ArithmeticEncoder enc(static_cast<size_t>(block.rows() * block.cols() / 4 + 16));
+  // The weights, the class orders and the coded length come before the
+  // arithmetic-coded bytes.
+  const size_t framing = weights.size() + out.size() + 4;
   for (Eigen::Index r = 0; r < block.rows(); ++r) {
+    if (give_up_at && framing + enc.bytes_written() >= give_up_at->load(std::memory_order_relaxed)) return std::nullopt;
     const int32_t* row = block.row(r);
     ForEachLevelContext<true>(
         row_of, block.cols(), bands, r, earlier, spatial, [&](Eigen::Index c, const LevelContexts& k) {
@@ -459,7 +470,7 @@ std::vector<uint8_t> EncodePredicted(const TrialRows& block, const CoefficientBa
 
 std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial, bool try_weights, std::span<int32_t> scratch) {
-  if (!spatial) return EncodePredicted(TrialRows(input, input, bands, 0), bands, {}, nullptr, nullptr);
+  if (!spatial) return *EncodePredicted(TrialRows(input, input, bands, 0), bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);
   std::vector<uint8_t> weights;
   // The one predicted copy of the levels (the encoder's peak memory); every
@@ -473,13 +484,18 @@ std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const Coef
   const int num_bands = bands.num_bands;
   // Trial B predicts the bands below B with the chosen weights and the
   // others not at all (their weights 0).
+  // A trial other than B = num_bands gives up once its payload reaches
+  // give_up[B] bytes (see `finished`).
+  std::vector<std::atomic<size_t>> give_up(static_cast<size_t>(num_bands) + 1);
+  for (std::atomic<size_t>& g : give_up) g.store(std::numeric_limits<size_t>::max(), std::memory_order_relaxed);
   const auto code = [&](int b) {
     std::vector<uint8_t> trial = weights;
     std::fill(trial.begin() + 3 * b, trial.end(), uint8_t{0});
-    return EncodePredicted(TrialRows(predicted, input, bands, b), bands, trial, &earlier, spatial);
+    return EncodePredicted(TrialRows(predicted, input, bands, b), bands, trial, &earlier, spatial,
+                           b == num_bands ? nullptr : &give_up[static_cast<size_t>(b)]);
   };
   const bool trials = try_weights && std::any_of(weights.begin(), weights.end(), [](uint8_t k) { return k != 0; });
-  if (!trials) return code(num_bands);
+  if (!trials) return *code(num_bands);
   // The bit-width proxy cannot see what the sign and significance contexts
   // take from neighbours of equal sign in the sparse bands (coarse levels,
   // where prediction mostly turns +-1 into 0 and 0 into -+1): the encoder
@@ -525,17 +541,31 @@ std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const Coef
     return w;
   };
   // A trial's payload is kept only while the rule may still choose it (lock
-  // held).
-  const auto finished = [&](int b, std::vector<uint8_t> bytes) {
-    size[static_cast<size_t>(b)] = bytes.size();
+  // held). A trial that gave up (nullopt) counts as the longest payload.
+  //
+  // Then the bounds at which the trials still running give up, each no
+  // larger than the payload it would have to beat: B = 0 is chosen only if
+  // shorter than the walk's final best, which is never longer than its
+  // best so far; 1 <= B < num_bands only matters if the walk reaches it,
+  // and then only if shorter than every trial above it, so any of those
+  // that is done bounds it. A trial that gives up thus leaves the rule's
+  // choice, and the bytes, as they were.
+  const auto finished = [&](int b, std::optional<std::vector<uint8_t>> bytes) {
+    size[static_cast<size_t>(b)] = bytes ? bytes->size() : std::numeric_limits<size_t>::max();
     done[static_cast<size_t>(b)] = 1;
-    coded[static_cast<size_t>(b)] = std::move(bytes);
+    if (bytes) coded[static_cast<size_t>(b)] = std::move(*bytes);
     const Walk w = walk();
     for (int x = num_bands; x >= 1; --x) {
       const bool passed = w.best >= 0 && x > w.best;  // a later trial beat it
       const bool beyond = w.stopped && x <= w.end;    // the rule stops above it
       if (passed || beyond) std::vector<uint8_t>().swap(coded[static_cast<size_t>(x)]);
     }
+    size_t above = std::numeric_limits<size_t>::max();  // the shortest done of the trials above x
+    for (int x = num_bands - 1; x >= 1; --x) {
+      if (done[static_cast<size_t>(x) + 1]) above = std::min(above, size[static_cast<size_t>(x) + 1]);
+      give_up[static_cast<size_t>(x)].store(above, std::memory_order_relaxed);
+    }
+    if (w.best >= 0) give_up[0].store(size[static_cast<size_t>(w.best)], std::memory_order_relaxed);
   };
   // What a free thread does next (lock held): the first trial in `order`
   // not yet taken that the rule may read and that is worth coding now, -1
@@ -574,7 +604,7 @@ std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const Coef
       }
       taken[static_cast<size_t>(b)] = 1;
       guard.unlock();
-      std::vector<uint8_t> bytes;
+      std::optional<std::vector<uint8_t>> bytes;
       try {
         bytes = code(b);
       } catch (...) {  // nothing may leave an OpenMP region (thread_exceptions.h)
@@ -596,14 +626,26 @@ std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef input, const Coef
   return size[0] < size[best] ? std::move(coded[0]) : std::move(coded[best]);
 }
 
+std::vector<uint8_t> EncodeCoefficientTrial(IntSignalBlockConstRef input, const CoefficientBands& bands,
+                                            const CsrAdjacency& spatial, int predicted_bands) {
+  const CsrAdjacency earlier = EarlierNeighbours(spatial);
+  std::vector<uint8_t> weights = ChooseSpatialWeights(input, bands, earlier);
+  IntSignalBlock copy(input.rows(), input.cols());
+  const Eigen::Map<IntSignalBlock> predicted(copy.data(), input.rows(), input.cols());
+  ApplySpatialPrediction(input, bands, earlier, weights, predicted);
+  const int b = std::clamp(predicted_bands, 0, bands.num_bands);
+  std::fill(weights.begin() + 3 * b, weights.end(), uint8_t{0});
+  return *EncodePredicted(TrialRows(copy, input, bands, b), bands, weights, &earlier, &spatial);
+}
+
 std::vector<uint8_t> EncodeCoefficientsInPlace(IntSignalBlock* block, const CoefficientBands& bands,
                                                const CsrAdjacency* spatial) {
-  if (!spatial) return EncodePredicted(TrialRows(*block, *block, bands, 0), bands, {}, nullptr, nullptr);
+  if (!spatial) return *EncodePredicted(TrialRows(*block, *block, bands, 0), bands, {}, nullptr, nullptr);
   const CsrAdjacency earlier = EarlierNeighbours(*spatial);
   const std::vector<uint8_t> weights = ChooseSpatialWeights(*block, bands, earlier);
   ApplySpatialPredictionInPlace(block, bands, earlier, weights);
   // EncodeCoefficients without trials: every band predicted.
-  return EncodePredicted(TrialRows(*block, *block, bands, bands.num_bands), bands, weights, &earlier, spatial);
+  return *EncodePredicted(TrialRows(*block, *block, bands, bands.num_bands), bands, weights, &earlier, spatial);
 }
 
 Status CheckCoefficientCount(std::span<const uint8_t> bytes, int64_t rows, int64_t cols, const std::string& name) {

@@ -105,7 +105,8 @@ int RiceSplitForMean(double mean, int max_split);
 // is never chosen). `try_weights`: also code the block with the other
 // weight sets above and keep the shortest payload (2-5 codings of the block
 // instead of 1, taken by up to two OpenMP threads, the same bytes on any
-// number of threads); false keeps the bit-width choice (the
+// number of threads; a trial stops coding once its bytes so far show it
+// cannot be chosen); false keeps the bit-width choice (the
 // rate search of lift-opt, which codes its block several times, and must see
 // the same coder in every pass). `scratch`, when it has room for
 // block.size() values, holds the spatially predicted copy of the block
@@ -114,6 +115,14 @@ int RiceSplitForMean(double mean, int max_split);
 std::vector<uint8_t> EncodeCoefficients(IntSignalBlockConstRef block, const CoefficientBands& bands,
                                         const CsrAdjacency* spatial = nullptr, bool try_weights = true,
                                         std::span<int32_t> scratch = {});
+
+// The payload of one of EncodeCoefficients' trials, coded in full: the
+// bands below `predicted_bands` (clamped to 0..num_bands) predicted with the
+// chosen weights, the others not at all. EncodeCoefficients returns the
+// trial its rule picks from these (for tests of that rule, whose trials may
+// stop early, and for analysis).
+std::vector<uint8_t> EncodeCoefficientTrial(IntSignalBlockConstRef block, const CoefficientBands& bands,
+                                            const CsrAdjacency& spatial, int predicted_bands);
 
 // EncodeCoefficients(*block, bands, spatial, /*try_weights=*/false), the
 // same bytes, with the spatial prediction formed in the block's own storage

@@ -178,6 +178,45 @@ TEST_CASE("coefficient coding: the weight trials give the same bytes on one thre
     }
 }
 
+TEST_CASE("coefficient coding: the trials that stop early leave the rule's choice of the full trials", "[residual]") {
+  // The rule over every trial coded in full (EncodeCoefficientTrial): B =
+  // num_bands, then num_bands - 1, ... while the payload shortens, and B = 0
+  // if shorter still. EncodeCoefficients stops a trial once its bytes reach
+  // a payload it would have to beat; it must still pick this one.
+  const int w = 30, h = 20, rows = 48;
+  const CsrAdjacency adj = GridAdjacency(w, h);
+  const int threads = omp_get_max_threads();
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> wide(-40, 40);
+  IntSignalBlock noise(rows, 3 * w * h);
+  for (Eigen::Index i = 0; i < noise.size(); ++i) noise.data()[i] = wide(rng);
+  int b0_chosen = 0, b0_far_behind = 0, chain_past_first = 0;
+  for (const IntSignalBlock& q :
+       {SmoothBlock(rows, w, h, 3), SparseSignBlock(rows, w, h, true, 8), SparseSignBlock(rows, w, h, false, 9), noise})
+    for (const CoefficientBands& bands : {DctBands(rows), LiftingBands(rows)}) {
+      const int nb = bands.num_bands;
+      std::vector<std::vector<uint8_t>> full;
+      for (int b = 0; b <= nb; ++b) full.push_back(EncodeCoefficientTrial(q, bands, adj, b));
+      int best = nb;
+      for (int b = nb - 1; b >= 1 && full[b].size() < full[best].size(); --b) best = b;
+      const std::vector<uint8_t>& rule = full[0].size() < full[best].size() ? full[0] : full[best];
+      b0_chosen += &rule == &full[0];
+      b0_far_behind += full[0].size() > full[best].size() * 5 / 4;
+      chain_past_first += best < nb;
+      for (const int t : {1, 2}) {
+        omp_set_num_threads(t);
+        const std::vector<uint8_t> coded = EncodeCoefficients(q, bands, &adj);
+        omp_set_num_threads(threads);
+        CHECK(coded == rule);
+      }
+    }
+  // The blocks cover a B = 0 that wins, one that loses by far (it stops
+  // early) and a walk past its first step.
+  CHECK(b0_chosen > 0);
+  CHECK(b0_far_behind > 0);
+  CHECK(chain_past_first > 0);
+}
+
 TEST_CASE("spatial prediction: a block shared between two threads gives the same bytes as on one", "[residual]") {
   // From 2^20 values on, the choice of the weights and the predicted copy
   // are split by rows between two threads (an odd row count: unequal
