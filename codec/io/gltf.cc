@@ -1,6 +1,7 @@
 #include "codec/io/gltf.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -10,8 +11,12 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
+#include <string_view>
 #include <sys/stat.h>
 #include <tiny_gltf.h>
+
+#include <nlohmann/json.hpp>
 
 #include "codec/core/file_io.h"
 #include "codec/io/io_util.h"
@@ -33,9 +38,23 @@ bool HarmlessExtension(const std::string& e) {
 
 // tinygltf's file callbacks: no path expansion, our reader, images skipped,
 // and no file at all for bytes given in memory.
+// The name under which a .glb's BIN chunk, read into a vector of its own
+// (ReadGlbParts), is handed to tinygltf as buffer 0's external file: no
+// ':' path of a real file is looked up while it is set (ReadGlbParts
+// falls back when any uri of the file is this one).
+constexpr char kBinChunkUri[] = "famc:glb-bin-chunk";
+
 struct FsContext {
   bool allow_files = true;
+  // The BIN chunk, until tinygltf reads bin_path (buffer 0's file
+  // kBinChunkUri under the base directory) once: swapped in, not copied.
+  std::vector<unsigned char>* bin = nullptr;
+  std::string bin_path;
 };
+
+bool IsBinChunk(const std::string& path, const FsContext& context) {
+  return context.bin != nullptr && path == context.bin_path;
+}
 
 bool IsImagePath(const std::string& path) {
   const std::string ext = io_internal::LowerExtension(path);
@@ -43,12 +62,19 @@ bool IsImagePath(const std::string& path) {
 }
 
 bool FsFileExists(const std::string& path, void* user) {
+  if (IsBinChunk(path, *static_cast<FsContext*>(user))) return true;
   if (!static_cast<FsContext*>(user)->allow_files) return false;
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 std::string FsExpand(const std::string& path, void*) { return path; }
 bool FsRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  FsContext& context = *static_cast<FsContext*>(user);
+  if (IsBinChunk(path, context)) {
+    out->swap(*context.bin);  // no copy
+    context.bin = nullptr;
+    return true;
+  }
   if (!static_cast<FsContext*>(user)->allow_files) {
     *err = "external file '" + path + "' refused (bytes given in memory)";
     return false;
@@ -602,12 +628,17 @@ class GltfReader {
 
 // owned: the vector `bytes` views when the caller lets it go (freed once
 // tinygltf has its own copy), else nullptr.
+// bin: the BIN chunk of a .glb whose JSON (`bytes`) names it as buffer 0's
+// file kBinChunkUri (ReadGlbParts), else nullptr.
 StatusOr<Animation> LoadAndRead(std::span<const uint8_t> bytes, const std::string& name, const std::string& base_dir,
                                 bool allow_files, const AssetOptions& options, AssetInfo* info,
-                                std::vector<uint8_t>* owned = nullptr) {
+                                std::vector<uint8_t>* owned = nullptr, std::vector<unsigned char>* bin = nullptr) {
   RETURN_IF_ERROR(options.Validate());
   FsContext context;
   context.allow_files = allow_files;
+  context.bin = bin;
+  if (bin != nullptr)
+    context.bin_path = base_dir + (base_dir.ends_with('/') ? "" : "/") + kBinChunkUri;  // tinygltf's JoinPath
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(SkipImage, nullptr);
   loader.SetFsCallbacks(tinygltf::FsCallbacks{FsFileExists, FsExpand, FsRead, FsWrite, &context});
@@ -616,10 +647,17 @@ StatusOr<Animation> LoadAndRead(std::span<const uint8_t> bytes, const std::strin
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   // tinygltf's sizes are unsigned int.
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) return CorruptStreamError(name + ": file too large");
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                                       static_cast<unsigned int>(bytes.size()), base_dir)
-                         : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                                      static_cast<unsigned int>(bytes.size()), base_dir);
+  bool ok = false;
+  // tinygltf throws on some input (a .glb buffer of byteLength 0 is
+  // std::vector::at(0) of an empty vector): its message, as an error.
+  try {
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                              static_cast<unsigned int>(bytes.size()), base_dir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                             static_cast<unsigned int>(bytes.size()), base_dir);
+  } catch (const std::exception& e) {
+    return CorruptStreamError(name + ": glTF: cannot be read (" + e.what() + ")");
+  }
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     for (char& c : err)
@@ -630,6 +668,83 @@ StatusOr<Animation> LoadAndRead(std::span<const uint8_t> bytes, const std::strin
   // The rig copies what it needs: the buffers go before the evaluation.
   GltfReader reader(model, name, [&model] { std::vector<tinygltf::Buffer>().swap(model.buffers); });
   return reader.Read(options, info);
+}
+
+// A .glb of the common layout, its JSON chunk and then its BIN chunk, with
+// buffer 0 (no uri) in that chunk: the JSON with buffer 0 named
+// kBinChunkUri, and the chunk's first byteLength bytes read into a vector
+// of their own, which tinygltf then takes without a copy (it copies a
+// .glb's BIN chunk out of the file's bytes otherwise: at 640k x 200 a
+// second 1.5 GB of fresh pages). nullopt for anything else, or anything
+// wrong: the caller then reads the file whole, the way that finds and names
+// every error. Each length is checked against the file's size before it is
+// read or allocated.
+struct GlbParts {
+  std::string json;
+  std::vector<unsigned char> bin;
+};
+
+std::optional<GlbParts> ReadGlbParts(const std::string& path) {
+  StatusOr<SequentialFile> opened = SequentialFile::Open(path);
+  if (!opened.ok()) return std::nullopt;
+  SequentialFile& file = *opened;
+  const uint64_t size = file.size();
+  const auto u32 = [](const uint8_t* p) {
+    return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
+  };
+  std::array<uint8_t, 20> head{};
+  // tinygltf's sizes are unsigned int; LoadAndRead names a larger file.
+  if (size < 28 || size > std::numeric_limits<unsigned int>::max() || !file.Read(head).ok()) return std::nullopt;
+  if (std::memcmp(head.data(), "glTF", 4) != 0 || u32(&head[4]) != 2 || u32(&head[8]) != size) return std::nullopt;
+  const uint64_t json_length = u32(&head[12]);
+  // tinygltf's own checks of the chunks, so that what it would refuse goes
+  // the whole-file way and gets its message.
+  if (u32(&head[16]) != 0x4E4F534Au || json_length < 1 || json_length % 4 != 0 || json_length > size - 28)
+    return std::nullopt;  // "JSON"
+  GlbParts parts;
+  parts.json.resize(static_cast<size_t>(json_length));
+  std::array<uint8_t, 8> bin_head{};
+  if (!file.Read({reinterpret_cast<uint8_t*>(parts.json.data()), parts.json.size()}).ok() || !file.Read(bin_head).ok())
+    return std::nullopt;
+  const uint64_t bin_length = u32(&bin_head[0]);
+  if (u32(&bin_head[4]) != 0x004E4942u || bin_length < 4 || bin_length % 4 != 0 ||
+      28 + json_length + bin_length != size)
+    return std::nullopt;  // "BIN\0"
+  nlohmann::json j = nlohmann::json::parse(parts.json, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return std::nullopt;
+  const auto buffers = j.find("buffers");
+  if (buffers == j.end() || !buffers->is_array() || buffers->empty() || !(*buffers)[0].is_object()) return std::nullopt;
+  nlohmann::json& buffer = (*buffers)[0];
+  const auto length = buffer.find("byteLength");
+  if (buffer.contains("uri") || length == buffer.end() || !length->is_number_unsigned()) return std::nullopt;
+  const uint64_t byte_length = length->get<uint64_t>();
+  if (byte_length == 0 || byte_length > bin_length) return std::nullopt;
+  // tinygltf gives a .glb's BIN chunk to every buffer without a uri, a
+  // .gltf's none: the others must name theirs.
+  for (size_t b = 1; b < buffers->size(); ++b) {
+    const nlohmann::json& other = (*buffers)[b];
+    const auto uri = other.is_object() ? other.find("uri") : other.end();
+    if (!other.is_object() || uri == other.end() || !uri->is_string() || uri->get<std::string>().empty())
+      return std::nullopt;
+  }
+  for (const char* list : {"buffers", "images"}) {
+    const auto it = j.find(list);
+    if (it == j.end() || !it->is_array()) continue;
+    for (const nlohmann::json& item : *it) {
+      if (!item.is_object()) continue;
+      const auto uri = item.find("uri");
+      if (uri != item.end() && uri->is_string() && uri->get<std::string>() == kBinChunkUri) return std::nullopt;
+    }
+  }
+  buffer["uri"] = kBinChunkUri;
+  try {
+    parts.json = j.dump();
+    parts.bin.resize(static_cast<size_t>(byte_length));
+  } catch (const std::exception&) {  // a string that is not UTF-8, or no memory: the whole-file path says which
+    return std::nullopt;
+  }
+  if (!file.Read(parts.bin).ok()) return std::nullopt;
+  return parts;
 }
 
 // glTF JSON and GLB writing helpers.
@@ -648,9 +763,13 @@ void AppendPod(std::vector<uint8_t>* out, T v) {
 }  // namespace
 
 StatusOr<Animation> ReadGltf(const std::string& path, const AssetOptions& options, AssetInfo* info) {
-  ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadFileBytes(path));
   std::string base = std::filesystem::path(path).parent_path().string();
   if (base.empty()) base = ".";
+  if (std::optional<GlbParts> parts = ReadGlbParts(path)) {
+    const std::span<const uint8_t> json(reinterpret_cast<const uint8_t*>(parts->json.data()), parts->json.size());
+    return LoadAndRead(json, path, base, true, options, info, nullptr, &parts->bin);
+  }
+  ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, ReadFileBytes(path));
   return LoadAndRead(bytes, path, base, true, options, info, &bytes);
 }
 
@@ -658,6 +777,12 @@ StatusOr<Animation> ParseGltf(std::span<const uint8_t> bytes, const std::string&
                               AssetInfo* info) {
   return LoadAndRead(bytes, name, "", false, options, info);
 }
+
+namespace gltf_internal {
+
+bool ReadsBinChunkApart(const std::string& path) { return ReadGlbParts(path).has_value(); }
+
+}  // namespace gltf_internal
 
 StatusOr<std::vector<uint8_t>> EncodeGlb(const Animation& animation, const std::string& name) {
   RETURN_IF_ERROR(animation.Validate(name));

@@ -33,7 +33,10 @@
 namespace famc {
 
 // Reads a .gltf (its external buffers from its folder) or .glb file.
-// `info` (optional) describes the file and the evaluation.
+// `info` (optional) describes the file and the evaluation. A .glb of the
+// usual layout (a JSON chunk, then a BIN chunk that holds buffer 0) has its
+// BIN chunk read into the buffer without a second copy; any other file is
+// read whole, with the same result and the same errors as ParseGltf.
 StatusOr<Animation> ReadGltf(const std::string& path, const AssetOptions& options, AssetInfo* info = nullptr);
 
 // The same from bytes (a .glb when they start with "glTF", else glTF JSON);
@@ -52,5 +55,12 @@ StatusOr<std::vector<uint8_t>> EncodeGlb(const Animation& animation, const std::
 
 // EncodeGlb, then an atomic write.
 Status WriteGlb(const Animation& animation, const std::string& path);
+
+namespace gltf_internal {
+
+// Whether ReadGltf reads `path`'s BIN chunk apart (above), for the tests.
+bool ReadsBinChunkApart(const std::string& path);
+
+}  // namespace gltf_internal
 
 }  // namespace famc

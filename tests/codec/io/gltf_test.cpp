@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 
 #include <catch2/catch.hpp>
@@ -350,6 +351,153 @@ TEST_CASE("gltf: the .glb writer's output reads back frame by frame", "[io][gltf
   // float32 storage: base + offset within float rounding.
   const double tol = 1e-6 * std::max(1.0, in.positions().cwiseAbs().maxCoeff());
   CHECK((back->positions() - in.positions()).cwiseAbs().maxCoeff() <= tol);
+}
+
+uint32_t Get32(const std::vector<uint8_t>& b, size_t at) {
+  return uint32_t{b[at]} | uint32_t{b[at + 1]} << 8 | uint32_t{b[at + 2]} << 16 | uint32_t{b[at + 3]} << 24;
+}
+void Put32(std::vector<uint8_t>* b, size_t at, uint32_t v) {
+  for (int k = 0; k < 4; ++k) (*b)[at + static_cast<size_t>(k)] = static_cast<uint8_t>(v >> (8 * k));
+}
+
+// A .glb of the fixture: its JSON (buffer 0 without a uri, padded with
+// spaces to a multiple of 4, or to one more when `align_json` is false) and
+// its buffer as the BIN chunk, `bin_extra` bytes of zeros after it. The
+// lengths are the ones a writer would put; the tests below change them.
+std::vector<uint8_t> Glb(const json& j, const std::vector<uint8_t>& bin, bool align_json = true, size_t bin_extra = 0) {
+  std::string text = j.dump();
+  while (text.size() % 4 != (align_json ? 0 : 1)) text += ' ';
+  std::vector<uint8_t> payload = bin;
+  payload.resize(bin.size() + bin_extra, 0);
+  while (payload.size() % 4) payload.push_back(0);
+  std::vector<uint8_t> out;
+  const auto u32 = [&out](size_t v) {
+    for (int k = 0; k < 4; ++k) out.push_back(static_cast<uint8_t>(v >> (8 * k)));
+  };
+  out.insert(out.end(), {'g', 'l', 'T', 'F'});
+  u32(2);
+  u32(28 + text.size() + payload.size());
+  u32(text.size());
+  u32(0x4E4F534A);
+  out.insert(out.end(), text.begin(), text.end());
+  u32(payload.size());
+  u32(0x004E4942);
+  out.insert(out.end(), payload.begin(), payload.end());
+  return out;
+}
+
+// ReadGltf of the bytes as a file against ParseGltf of the same bytes (the
+// whole-file way): the same animation or the same message. Returns whether
+// ReadGltf took the BIN chunk apart.
+bool ReadsLikeParse(const std::vector<uint8_t>& bytes, const std::string& name = "scene.glb") {
+  TempDir dir;
+  const std::string path = dir / name;
+  testing::WriteBytes(path, bytes);
+  AssetOptions options;
+  options.fps = 4;
+  options.weld = false;
+  AssetInfo read_info, parse_info;
+  auto read = ReadGltf(path, options, &read_info);
+  auto parsed = ParseGltf(bytes, path, options, &parse_info);
+  REQUIRE(read.ok() == parsed.ok());
+  if (!read.ok()) {
+    CHECK(read.status().message() == parsed.status().message());
+  } else {
+    CHECK(read->positions() == parsed->positions());  // exactly
+    CHECK(read->triangles() == parsed->triangles());
+    CHECK(read_info.nodes == parse_info.nodes);
+    CHECK(read_info.morph_targets == parse_info.morph_targets);
+    CHECK(read_info.joints == parse_info.joints);
+    CHECK(read_info.frames == parse_info.frames);
+  }
+  return gltf_internal::ReadsBinChunkApart(path);
+}
+
+TEST_CASE("gltf: a .glb read with its BIN chunk apart equals the whole-file read, errors included", "[io][gltf]") {
+  SECTION("the usual layout is read apart, with the same animation") {
+    Fixture f;
+    CHECK(ReadsLikeParse(Glb(f.j, f.bin)));
+    CHECK(ReadsLikeParse(Glb(f.j, f.bin, true, 8)));  // a BIN chunk longer than the buffer
+    for (const char* interpolation : {"STEP", "CUBICSPLINE"}) {
+      Fixture g(interpolation);
+      CHECK(ReadsLikeParse(Glb(g.j, g.bin)));
+    }
+    // The writer's own .glb.
+    auto bytes = EncodeGlb(testing::SmallAnimation(5), "small.glb");
+    REQUIRE(bytes.ok());
+    CHECK(ReadsLikeParse(*bytes));
+  }
+  SECTION("errors in the content are named alike") {
+    // Each change, and whether the BIN chunk is still read apart.
+    const std::vector<std::pair<std::function<void(Fixture&)>, bool>> breaks = {
+        {[](Fixture& f) { reinterpret_cast<float*>(f.Data(0))[4] = std::numeric_limits<float>::quiet_NaN(); }, true},
+        {[](Fixture& f) { reinterpret_cast<float*>(f.Data(7))[4] = std::numeric_limits<float>::quiet_NaN(); }, true},
+        {[](Fixture& f) { f.j["bufferViews"][7]["byteLength"] = 24; }, true},
+        {[](Fixture& f) { f.j["accessors"][0]["count"] = uint64_t{1} << 61; }, true},
+        {[](Fixture& f) { f.Data(2)[4] = 5; }, true},
+        {[](Fixture& f) { f.j["nodes"][2]["children"] = {1}; }, true},
+        {[](Fixture& f) { f.j["buffers"][0]["byteLength"] = f.bin.size() + 4; }, false},  // longer than the chunk
+        {[](Fixture& f) { f.j["buffers"][0]["byteLength"] = 0; }, false},
+        {[](Fixture& f) { f.j["buffers"][0]["byteLength"] = -4; }, false},
+        {[](Fixture& f) { f.j["buffers"][0]["byteLength"] = "12"; }, false},
+        {[](Fixture& f) { f.j["buffers"][0]["uri"] = "famc:glb-bin-chunk"; }, false},  // no such file
+        {[](Fixture& f) {
+           f.j["buffers"].push_back({{"byteLength", 4}});
+         },
+         false},  // a second buffer in the chunk
+        {[](Fixture& f) {
+           f.j["images"] = json::array({{{"uri", "famc:glb-bin-chunk"}}});
+         },
+         false},
+        {[](Fixture& f) { f.j.erase("buffers"); }, false},
+    };
+    for (size_t b = 0; b < breaks.size(); ++b) {
+      INFO("break " << b);
+      Fixture f;
+      breaks[b].first(f);
+      CHECK(ReadsLikeParse(Glb(f.j, f.bin)) == breaks[b].second);
+    }
+  }
+  SECTION("a buffer of byteLength 0, on which tinygltf throws, is an error naming the file") {
+    Fixture f;
+    f.j["buffers"][0]["byteLength"] = 0;
+    auto a = ParseGltf(Glb(f.j, f.bin), "mem.glb", AssetOptions());
+    REQUIRE_FALSE(a.ok());
+    CHECK(a.status().message().rfind("mem.glb: glTF: ", 0) == 0);
+  }
+  SECTION("a container tinygltf refuses, or one of another layout, is read whole") {
+    Fixture f;
+    const std::vector<uint8_t> good = Glb(f.j, f.bin);
+    const size_t bin_at = 20 + Get32(good, 12);
+    std::vector<std::vector<uint8_t>> variants;
+    variants.push_back(Glb(f.j, f.bin, false));           // a JSON chunk whose end is not aligned
+    variants.emplace_back(good.begin(), good.end() - 4);  // truncated
+    std::vector<uint8_t> trailing = good;
+    trailing.insert(trailing.end(), 8, 0);  // bytes after the length in the header
+    variants.push_back(trailing);
+    std::vector<uint8_t> long_bin = good;
+    Put32(&long_bin, bin_at, Get32(good, bin_at) + 4);  // a BIN chunk past the end
+    variants.push_back(long_bin);
+    std::vector<uint8_t> odd_bin = good;
+    Put32(&odd_bin, bin_at, Get32(good, bin_at) - 1);  // a BIN chunk not a multiple of 4
+    variants.push_back(odd_bin);
+    std::vector<uint8_t> bad_type = good;
+    bad_type[bin_at + 4] = 'X';
+    variants.push_back(bad_type);
+    std::vector<uint8_t> version = good;
+    Put32(&version, 4, 1);
+    variants.push_back(version);
+    std::vector<uint8_t> no_bin(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(bin_at));
+    Put32(&no_bin, 8, static_cast<uint32_t>(bin_at));
+    variants.push_back(no_bin);
+    std::vector<uint8_t> hostile = good;
+    Put32(&hostile, 12, 0xFFFFFFFFu);  // a JSON chunk of 4 GB
+    variants.push_back(hostile);
+    for (size_t v = 0; v < variants.size(); ++v) {
+      INFO("variant " << v);
+      CHECK_FALSE(ReadsLikeParse(variants[v]));
+    }
+  }
 }
 
 TEST_CASE("gltf: a large primitive evaluates to the same doubles on one and on two threads", "[io][gltf]") {
