@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "codec/core/byte_io.h"
 #include "codec/core/file_io.h"
 #include "codec/io/io_util.h"
 
@@ -689,26 +690,29 @@ std::optional<GlbParts> ReadGlbParts(const std::string& path) {
   if (!opened.ok()) return std::nullopt;
   SequentialFile& file = *opened;
   const uint64_t size = file.size();
-  const auto u32 = [](const uint8_t* p) {
-    return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
-  };
   std::array<uint8_t, 20> head{};
   // tinygltf's sizes are unsigned int; LoadAndRead names a larger file.
   if (size < 28 || size > std::numeric_limits<unsigned int>::max() || !file.Read(head).ok()) return std::nullopt;
-  if (std::memcmp(head.data(), "glTF", 4) != 0 || u32(&head[4]) != 2 || u32(&head[8]) != size) return std::nullopt;
-  const uint64_t json_length = u32(&head[12]);
+  ByteReader header(head, path);
+  uint32_t version = 0, file_length = 0, json_length = 0, json_type = 0;
+  if (!header.Skip(4).ok() || !header.GetU32LE(&version).ok() || !header.GetU32LE(&file_length).ok() ||
+      !header.GetU32LE(&json_length).ok() || !header.GetU32LE(&json_type).ok())
+    return std::nullopt;
+  if (std::memcmp(head.data(), "glTF", 4) != 0 || version != 2 || file_length != size) return std::nullopt;
   // tinygltf's own checks of the chunks, so that what it would refuse goes
   // the whole-file way and gets its message.
-  if (u32(&head[16]) != 0x4E4F534Au || json_length < 1 || json_length % 4 != 0 || json_length > size - 28)
+  if (json_type != 0x4E4F534Au || json_length < 1 || json_length % 4 != 0 || json_length > size - 28)
     return std::nullopt;  // "JSON"
   GlbParts parts;
-  parts.json.resize(static_cast<size_t>(json_length));
+  parts.json.resize(json_length);
   std::array<uint8_t, 8> bin_head{};
   if (!file.Read({reinterpret_cast<uint8_t*>(parts.json.data()), parts.json.size()}).ok() || !file.Read(bin_head).ok())
     return std::nullopt;
-  const uint64_t bin_length = u32(&bin_head[0]);
-  if (u32(&bin_head[4]) != 0x004E4942u || bin_length < 4 || bin_length % 4 != 0 ||
-      28 + json_length + bin_length != size)
+  ByteReader chunk(bin_head, path);
+  uint32_t bin_length = 0, bin_type = 0;
+  if (!chunk.GetU32LE(&bin_length).ok() || !chunk.GetU32LE(&bin_type).ok()) return std::nullopt;
+  if (bin_type != 0x004E4942u || bin_length < 4 || bin_length % 4 != 0 ||
+      uint64_t{28} + json_length + bin_length != size)
     return std::nullopt;  // "BIN\0"
   nlohmann::json j = nlohmann::json::parse(parts.json, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object()) return std::nullopt;
