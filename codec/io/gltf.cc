@@ -40,9 +40,9 @@ bool HarmlessExtension(const std::string& e) {
 // tinygltf's file callbacks: no path expansion, our reader, images skipped,
 // and no file at all for bytes given in memory.
 // The name under which a .glb's BIN chunk, read into a vector of its own
-// (ReadGlbParts), is handed to tinygltf as buffer 0's external file: no
-// ':' path of a real file is looked up while it is set (ReadGlbParts
-// falls back when any uri of the file is this one).
+// (ReadGlbParts), is handed to tinygltf as buffer 0's external file, under
+// the file's folder. ReadGlbParts falls back when a uri of the file is
+// already this name, so no other buffer or image can be served the chunk.
 constexpr char kBinChunkUri[] = "famc:glb-bin-chunk";
 
 struct FsContext {
@@ -724,20 +724,19 @@ std::optional<GlbParts> ReadGlbParts(const std::string& path) {
   const uint64_t byte_length = length->get<uint64_t>();
   if (byte_length == 0 || byte_length > bin_length) return std::nullopt;
   // tinygltf gives a .glb's BIN chunk to every buffer without a uri, a
-  // .gltf's none: the others must name theirs.
+  // .gltf's none: the others must name theirs, and no one the chunk's name.
   for (size_t b = 1; b < buffers->size(); ++b) {
     const nlohmann::json& other = (*buffers)[b];
     const auto uri = other.is_object() ? other.find("uri") : other.end();
-    if (!other.is_object() || uri == other.end() || !uri->is_string() || uri->get<std::string>().empty())
+    if (!other.is_object() || uri == other.end() || !uri->is_string() || uri->get<std::string>().empty() ||
+        uri->get<std::string>() == kBinChunkUri)
       return std::nullopt;
   }
-  for (const char* list : {"buffers", "images"}) {
-    const auto it = j.find(list);
-    if (it == j.end() || !it->is_array()) continue;
-    for (const nlohmann::json& item : *it) {
-      if (!item.is_object()) continue;
-      const auto uri = item.find("uri");
-      if (uri != item.end() && uri->is_string() && uri->get<std::string>() == kBinChunkUri) return std::nullopt;
+  if (const auto images = j.find("images"); images != j.end() && images->is_array()) {
+    for (const nlohmann::json& image : *images) {
+      const auto uri = image.is_object() ? image.find("uri") : image.end();
+      if (image.is_object() && uri != image.end() && uri->is_string() && uri->get<std::string>() == kBinChunkUri)
+        return std::nullopt;
     }
   }
   buffer["uri"] = kBinChunkUri;
